@@ -1,0 +1,1 @@
+//! Shared fixtures for the benchmarks live in `waveslice::synthetic`; this crate only hosts `benches/`.

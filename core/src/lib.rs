@@ -1,0 +1,2 @@
+//! waveslice core.
+#![no_std]

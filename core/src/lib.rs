@@ -1,2 +1,43 @@
-//! waveslice core.
+//! # waveslice-core
+//!
+//! The run-time half of the *stochastic extension method* of Tsedendorj & Chiba: a 2D water
+//! simulation, baked into a [`blob`] on a PC, is extended into an animated 3D height field by
+//! giving each of K transverse slices its own simulation frame, shifted in time by fBm noise
+//! (eq. 5, 6), and reconstructing the surface with a Gaussian filter (eq. 7).
+//!
+//! `#![no_std]`, no `alloc`, no `unsafe`, no panics on any input. The per-frame path uses
+//! integers only, so results are bit-exact on every target (x86-64, Cortex-M4, wasm).
+//!
+//! ## Layers
+//!
+//! | module | owns |
+//! |---|---|
+//! | [`blob`] | the binary format: checked zero-copy parse and in-place emit |
+//! | [`profile`] | bake time: particles → integer column profiles (SPEC §3) |
+//! | [`noise`] | the Q1.14 fBm table: bilinear periodic lookup, monotonicity check |
+//! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ |
+//! | [`kernel`] | the integer Gaussian weights |
+//! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice |
+//! | [`fixed_point`] | the documented integer helpers and formats |
+//!
+//! ## Determinism
+//!
+//! The core never reads a clock or an entropy source: the caller passes the time (τ, in noise
+//! rows) and the blob carries the noise. No cargo feature changes a numeric result.
 #![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod animator;
+pub mod blob;
+pub mod error;
+pub mod fixed_point;
+pub mod kernel;
+pub mod noise;
+pub mod profile;
+pub mod sampler;
+
+pub use animator::{Animator, KERNEL_CAPACITY, PlacedSplash, RowOutOfRange, RowReport, Settings};
+pub use blob::{Blob, FramePolicy};
+pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError};
+pub use fixed;

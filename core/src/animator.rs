@@ -1,0 +1,358 @@
+//! The per-frame animation step: slice sampling, then reconstruction by eq. (7) (SPEC §5–6).
+//!
+//! All state lives in [`Animator`], sized by its const generics; nothing allocates and the
+//! per-frame path ([`Animator::set_clock`], [`Animator::row`], [`Animator::fill`]) uses
+//! integers only.
+//!
+//! # Reconstruction in integers
+//!
+//! Slice line `j` (doubled index; even: real slice `j/2`, odd: inserted) lies at
+//! `z_j = (j + 1) · Lz / (2K)`; mesh row `m` has its centre at `(2m + 1) · Lz / (2M)`. A line
+//! is in row m's window iff `|d| <= window_z · K` with `d = (j + 1)·M − (2m + 1)·K`, an
+//! integer test, and its distance in cells is `d / (2K)`. `d` is always a multiple of
+//! `g = gcd(M, K)`, so the z kernel is a table over `d / g` built once at construction.
+//!
+//! Per row, over the lines of its window (at most `L` of them):
+//! `S_den[n] = Σ w_z · Den[n]`, `S_lo[n] = Σ w_z · Num_lo[n]`, `S_hi[n] = Σ w_z · Num_hi[n]`.
+//! The z weights have `q_z` bits with `L · 2^q_z <= 65535`, so `S_den, S_lo < 2^32` (`u32`)
+//! and `|S_hi| < 2^31` (`i32`): no overflow for any blob. Then one division per cell,
+//! `h = round((S_hi · 2^16 + S_lo) / S_den)` (ties up), which is exactly eq. (7) with the
+//! integer weights `w_x · w_z`. An empty window (`S_den = 0`) gives the rest level (0) and is
+//! counted in the [`RowReport`].
+
+use fixed::types::{U2F14, U16F16};
+
+use crate::blob::{Blob, FramePolicy, SplashParticle};
+use crate::error::{Found, SettingsError};
+use crate::fixed_point::{div_round_half_up, from_unsigned_fixed, gcd};
+use crate::kernel::gaussian_weight;
+use crate::noise::NoiseLookup;
+use crate::sampler::SliceSampler;
+
+/// Entries of the z kernel table an [`Animator`] holds (258 bytes).
+pub const KERNEL_CAPACITY: usize = 129;
+
+/// The run-time animation settings (the blob holds the defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Settings {
+    /// Fluctuation F of eq. (5): 0..=1, and `F · max|N| <= 1` (constraint 6). Default from the
+    /// blob; the paper's surging value is 0.3.
+    pub fluctuation: U2F14,
+    /// Speed A of eq. (5) in stored frames per noise row, > 0. Default from the blob.
+    pub speed: U16F16,
+    /// What happens past the first or last frame.
+    pub policy: FramePolicy,
+}
+
+impl Settings {
+    /// The defaults stored in `blob`.
+    pub fn from_blob<T: AsRef<[u8]>>(blob: &Blob<T>) -> Settings {
+        let f = blob.fields();
+        Settings {
+            fluctuation: U2F14::from_bits(f.fluctuation_q14),
+            speed: U16F16::from_bits(f.speed_q16),
+            policy: f.policy,
+        }
+    }
+}
+
+/// What a reconstructed row reports besides its heights.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RowReport {
+    /// Cells whose window held no particle (set to the rest level).
+    pub empty_cells: u32,
+}
+
+/// A row index past the mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RowOutOfRange {
+    /// The row asked for.
+    pub row: u32,
+    /// Mesh rows M.
+    pub rows: u32,
+}
+
+impl core::fmt::Display for RowOutOfRange {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "mesh row {} does not exist (the mesh has {} rows)", self.row, self.rows)
+    }
+}
+
+impl core::error::Error for RowOutOfRange {}
+
+/// A splash particle of the frame a real slice shows, placed at that slice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlacedSplash {
+    /// The stored particle (x, y, vx, vy in height quanta).
+    pub particle: SplashParticle,
+    /// The real slice k; its z is `(k + ½) · Lz / K`.
+    pub slice: u16,
+}
+
+/// The animation step for an `N × M` mesh and `K` real slices (plus `K − 1` inserted ones).
+///
+/// RAM: `size_of::<Animator<N, M, K>>()`, about `12 N + 4 K + 0.5 KiB` bytes (2.9 KiB for
+/// 128 × 128 × 256); the blob stays in flash.
+///
+/// ```
+/// # use waveslice_core::blob::*;
+/// # use waveslice_core::{Animator, Settings};
+/// # use fixed::types::U16F16;
+/// # let fields = HeaderFields { columns: 4, rows: 2, slices: 2, noise_rows: 1, frames: 1,
+/// #     splash_total: 0, inserted: true, weight_bits_x: 12, length_x: 1.0, length_z: 1.0,
+/// #     rest_level: 0.5, height_quantum: 1e-3, frame_dt: 0.01, sigma_q16: 2 << 16,
+/// #     window_x_q16: 3 << 16, window_z_q16: 2 << 16, speed_q16: 1 << 16, fluctuation_q14: 0,
+/// #     policy: FramePolicy::Clamp, noise_filter: NoiseFilter::None, noise_seed: 0,
+/// #     noise_beta: 2.0, noise_gamma: 2.0, noise_cutoff: 128.0 };
+/// # let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
+/// # let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
+/// # w.set_noise(&[0, 0]).unwrap();
+/// # w.push_frame(&[4096; 4], &[4096 * 7; 4], &[]).unwrap();
+/// # w.finish().unwrap();
+/// let blob = Blob::new_checked(&bytes[..])?;
+/// let mut animator = Animator::<4, 2, 2>::new(blob, Settings::from_blob(&blob))?;
+/// animator.set_clock(U16F16::from_num(0));
+/// let mut row = [0i16; 4];
+/// animator.row(0, &mut row)?;
+/// assert_eq!(row, [7; 4]); // a flat frame 7 quanta above the rest level
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
+    blob: Blob<&'a [u8]>,
+    sampler: SliceSampler,
+    inserted: bool,
+    /// Largest `|d|` in the z window: `floor(window_z · K)`.
+    half_span: u32,
+    /// `gcd(M, K)`: `d` is a multiple of it.
+    step: u32,
+    /// z weights for `d = (e − E) · step`, `e = 0..2E`.
+    kernel: [u16; KERNEL_CAPACITY],
+    kernel_half: u32,
+    /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
+    lines: [[u16; 2]; K],
+    acc_den: [u32; N],
+    acc_lo: [u32; N],
+    acc_hi: [i32; N],
+}
+
+impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
+    const SIZES_OK: () = assert!(
+        N >= 1 && N <= 4096 && M >= 1 && M <= 4096 && K >= 1 && K <= 8192,
+        "Animator sizes: 1 <= N, M <= 4096 and 1 <= K <= 8192"
+    );
+
+    /// Builds the animator: checks the sizes against the blob and the settings' ranges, and
+    /// precomputes the z kernel (the only floating-point step, via `libm`).
+    pub fn new(blob: Blob<&'a [u8]>, settings: Settings) -> Result<Self, SettingsError> {
+        let () = Self::SIZES_OK;
+        let fields = *blob.fields();
+        for (what, in_blob, here) in
+            [("columns", fields.columns as u32, N as u32), ("slices", fields.slices as u32, K as u32)]
+        {
+            if in_blob != here {
+                return Err(SettingsError::SizeMismatch { what, blob: in_blob, animator: here });
+            }
+        }
+        if NoiseLookup::new(blob.noise_values(), fields.noise_rows, fields.slices).is_none() {
+            return Err(SettingsError::OutOfRange {
+                field: "noise",
+                found: Found::Int(0),
+                allowed: "a T x K table",
+            });
+        }
+        let (m, k) = (M as u32, K as u32);
+        let half_span = ((fields.window_z_q16 as u64 * k as u64) >> 16) as u32;
+        let step = gcd(m, k);
+        let kernel_half = half_span / step;
+        let needed = 2 * kernel_half + 1;
+        if needed as usize > KERNEL_CAPACITY {
+            return Err(SettingsError::KernelTooLarge { needed, capacity: KERNEL_CAPACITY as u32 });
+        }
+        // Lines per window: t = j + 1 runs over an interval of length 2·half_span / M.
+        let max_lines = 2 * half_span / m + 1;
+        let mut bits = crate::kernel::MAX_WEIGHT_BITS;
+        while bits > 0 && (max_lines as u64) << bits > 65535 {
+            bits -= 1;
+        }
+        if bits == 0 {
+            return Err(SettingsError::OutOfRange {
+                field: "window_z",
+                found: Found::Float(from_unsigned_fixed(fields.window_z_q16, 16)),
+                allowed: "a window holding at most 32767 slice lines",
+            });
+        }
+        let sigma = from_unsigned_fixed(fields.sigma_q16, 16);
+        let mut kernel = [0u16; KERNEL_CAPACITY];
+        for (e, w) in kernel.iter_mut().enumerate().take(needed as usize) {
+            let d = (e as i64 - kernel_half as i64) * step as i64;
+            *w = gaussian_weight(d as f64 / (2.0 * k as f64), sigma, bits) as u16;
+        }
+        let mut animator = Animator {
+            blob,
+            sampler: SliceSampler {
+                fluctuation_q14: 0,
+                speed_q16: 1,
+                policy: FramePolicy::Clamp,
+                frames: fields.frames,
+            },
+            inserted: fields.inserted,
+            half_span,
+            step,
+            kernel,
+            kernel_half,
+            lines: [[0; 2]; K],
+            acc_den: [0; N],
+            acc_lo: [0; N],
+            acc_hi: [0; N],
+        };
+        animator.set_settings(settings)?;
+        Ok(animator)
+    }
+
+    /// Replaces F, A and the policy, checking their ranges and constraint (6) against the table.
+    pub fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
+        let f = settings.fluctuation.to_bits();
+        if f > 1 << 14 {
+            return Err(SettingsError::OutOfRange {
+                field: "fluctuation",
+                found: Found::Float(settings.fluctuation.to_num::<f64>()),
+                allowed: "0..=1",
+            });
+        }
+        if settings.speed.to_bits() == 0 {
+            return Err(SettingsError::OutOfRange {
+                field: "speed",
+                found: Found::Int(0),
+                allowed: "> 0 frames per noise row",
+            });
+        }
+        let f_times_max = f as u64 * self.noise().max_abs_q14() as u64;
+        if f_times_max > 1 << 28 {
+            return Err(SettingsError::FluctuationTooLarge { f_times_max_q28: f_times_max });
+        }
+        self.sampler.fluctuation_q14 = f;
+        self.sampler.speed_q16 = settings.speed.to_bits();
+        self.sampler.policy = settings.policy;
+        Ok(())
+    }
+
+    /// The current settings.
+    pub fn settings(&self) -> Settings {
+        Settings {
+            fluctuation: U2F14::from_bits(self.sampler.fluctuation_q14),
+            speed: U16F16::from_bits(self.sampler.speed_q16),
+            policy: self.sampler.policy,
+        }
+    }
+
+    /// The blob this animator plays.
+    pub fn blob(&self) -> &Blob<&'a [u8]> {
+        &self.blob
+    }
+
+    /// The noise table view (always present: checked at construction).
+    pub fn noise(&self) -> NoiseLookup<'_> {
+        let f = self.blob.fields();
+        // `new` returned an error if this were None; the empty fallback cannot be reached.
+        NoiseLookup::new(self.blob.noise_values(), f.noise_rows, f.slices).unwrap_or(NoiseLookup::EMPTY)
+    }
+
+    /// Slice sampling (eq. 5, 6) at clock τ (in noise rows): picks every line's frame.
+    pub fn set_clock(&mut self, tau: U16F16) {
+        let tau = tau.to_bits();
+        let f = self.blob.fields();
+        let Some(noise) = NoiseLookup::new(self.blob.noise_values(), f.noise_rows, f.slices) else { return };
+        for (k, pair) in self.lines.iter_mut().enumerate() {
+            let kappa2 = 2 * k as u32;
+            pair[0] = self.sampler.frame(&noise, tau, kappa2) as u16;
+            // The inserted slice after the last real one is never used (lines end at 2K − 2).
+            pair[1] = if k + 1 < K { self.sampler.frame(&noise, tau, kappa2 + 1) as u16 } else { pair[0] };
+        }
+    }
+
+    /// The frame line `j` (doubled index, `0..=2K−2`) shows, or `None` past the last line.
+    pub fn line_frame(&self, line: usize) -> Option<u16> {
+        if line + 1 >= 2 * K {
+            return None;
+        }
+        self.lines.get(line / 2).map(|pair| pair[line % 2])
+    }
+
+    /// The splash particles of the frame real slice `k` shows, placed at that slice.
+    pub fn slice_splashes(&self, k: u16) -> impl Iterator<Item = PlacedSplash> + '_ {
+        let frame = self.lines.get(k as usize).map_or(u32::MAX, |pair| pair[0] as u32);
+        self.blob.splashes(frame).map(move |particle| PlacedSplash { particle, slice: k })
+    }
+
+    /// Reconstructs mesh row `m` into `heights` (height quanta from the rest level).
+    pub fn row(&mut self, m: usize, heights: &mut [i16; N]) -> Result<RowReport, RowOutOfRange> {
+        if m >= M {
+            return Err(RowOutOfRange { row: m as u32, rows: M as u32 });
+        }
+        self.accumulate(m as u32);
+        let mut report = RowReport::default();
+        for (((h, &den), &lo), &hi) in
+            heights.iter_mut().zip(&self.acc_den).zip(&self.acc_lo).zip(&self.acc_hi)
+        {
+            if den == 0 {
+                *h = 0;
+                report.empty_cells += 1;
+            } else {
+                let num = ((hi as i64) << 16) + lo as i64;
+                // A weighted mean of values in [-32767, 32767] rounds into that range.
+                *h = div_round_half_up(num, den) as i16;
+            }
+        }
+        Ok(report)
+    }
+
+    /// Whether cell `n` of the row last computed had an empty window.
+    pub fn last_row_empty(&self, n: usize) -> bool {
+        self.acc_den.get(n).is_some_and(|&d| d == 0)
+    }
+
+    /// Reconstructs the whole field, row by row.
+    pub fn fill(&mut self, field: &mut [[i16; N]; M]) -> RowReport {
+        let mut total = RowReport::default();
+        for (m, row) in field.iter_mut().enumerate() {
+            if let Ok(r) = self.row(m, row) {
+                total.empty_cells += r.empty_cells;
+            }
+        }
+        total
+    }
+
+    /// The weighted sums of row `m` over the lines of its window.
+    fn accumulate(&mut self, m: u32) {
+        self.acc_den.fill(0);
+        self.acc_lo.fill(0);
+        self.acc_hi.fill(0);
+        let (mm, k) = (M as i64, K as i64);
+        let centre = (2 * m as i64 + 1) * k;
+        let span = self.half_span as i64;
+        // t = j + 1 with |t·M − centre| <= span, 1 <= t <= 2K − 1
+        let first = (centre - span + mm - 1).div_euclid(mm).max(1);
+        let last = (centre + span).div_euclid(mm).min(2 * k - 1);
+        for t in first..=last {
+            let j = (t - 1) as usize;
+            if !self.inserted && j % 2 == 1 {
+                continue;
+            }
+            let d = t * mm - centre;
+            let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
+            let w = self.kernel.get(e).copied().unwrap_or(0) as u32;
+            let frame = self.lines.get(j / 2).map_or(0, |pair| pair[j % 2]);
+            let Some(profile) = self.blob.profile(frame as u32) else { continue };
+            for (acc, v) in self.acc_den.iter_mut().zip(profile.den) {
+                *acc += w * v.get() as u32;
+            }
+            for (acc, v) in self.acc_lo.iter_mut().zip(profile.num_lo) {
+                *acc += w * v.get() as u32;
+            }
+            for (acc, v) in self.acc_hi.iter_mut().zip(profile.num_hi) {
+                *acc += w as i32 * v.get() as i32;
+            }
+        }
+    }
+}

@@ -1,0 +1,133 @@
+//! Writing a blob in place: header, noise, then frames in order, then the CRC.
+
+use zerocopy::IntoBytes;
+
+use super::header::{HeaderFields, Layout, SPLASH_RECORD_LEN};
+use super::parse::{Blob, CRC32, SplashParticle};
+use crate::error::{BlobError, EmitError};
+
+/// Bytes a blob with these header fields occupies (the buffer [`BlobWriter::new`] needs).
+pub fn blob_len(fields: &HeaderFields) -> Result<usize, EmitError> {
+    fields.validate().map_err(EmitError::Header)?;
+    let layout = fields.layout().map_err(EmitError::Header)?;
+    Ok(layout.total as usize)
+}
+
+/// Writes a blob into a caller-provided buffer of exactly [`blob_len`] bytes.
+///
+/// Order: [`new`](Self::new) (header), [`set_noise`](Self::set_noise), one
+/// [`push_frame`](Self::push_frame) per declared frame, [`finish`](Self::finish) (CRC, then
+/// the same checks as [`Blob::new_checked`]). Nothing allocates, so a `no_std` device could
+/// write blobs too.
+#[derive(Debug)]
+pub struct BlobWriter<'b> {
+    buf: &'b mut [u8],
+    fields: HeaderFields,
+    layout: Layout,
+    frames_pushed: u32,
+    splashes_pushed: u32,
+}
+
+fn put(buf: &mut [u8], at: u64, bytes: &[u8]) {
+    // Offsets come from a validated Layout and `buf.len() == layout.total`, so this range
+    // always exists; `get_mut` keeps the writer panic-free regardless.
+    if let Some(dst) = buf.get_mut(at as usize..at as usize + bytes.len()) {
+        dst.copy_from_slice(bytes);
+    }
+}
+
+impl<'b> BlobWriter<'b> {
+    /// Validates `fields` and writes the header into `buf`.
+    pub fn new(buf: &'b mut [u8], fields: &HeaderFields) -> Result<Self, EmitError> {
+        let header = fields.encode().map_err(EmitError::Header)?;
+        let layout = fields.layout().map_err(EmitError::Header)?;
+        if buf.len() as u64 != layout.total {
+            return Err(EmitError::BufferSize { needed: layout.total, got: buf.len() as u64 });
+        }
+        buf.fill(0);
+        put(buf, 0, header.as_bytes());
+        put(buf, layout.splash_index, &0u32.to_le_bytes());
+        Ok(BlobWriter { buf, fields: *fields, layout, frames_pushed: 0, splashes_pushed: 0 })
+    }
+
+    /// Writes the noise table: `T · K` values in Q1.14, row-major.
+    pub fn set_noise(&mut self, noise_q14: &[i16]) -> Result<(), EmitError> {
+        let expected = self.fields.noise_rows as u32 * self.fields.slices as u32;
+        if noise_q14.len() as u64 != expected as u64 {
+            return Err(EmitError::WrongLength {
+                what: "noise table",
+                expected,
+                got: noise_q14.len() as u32,
+            });
+        }
+        for (i, v) in noise_q14.iter().enumerate() {
+            put(self.buf, self.layout.noise + 2 * i as u64, &v.to_le_bytes());
+        }
+        Ok(())
+    }
+
+    /// Appends the next frame: `den[N]`, `num[N]` (the profile of SPEC §3 in integers) and
+    /// its splash particles.
+    pub fn push_frame(
+        &mut self,
+        den: &[u16],
+        num: &[i32],
+        splashes: &[SplashParticle],
+    ) -> Result<(), EmitError> {
+        let n = self.fields.columns as u32;
+        for (what, len) in [("profile den", den.len()), ("profile num", num.len())] {
+            if len as u64 != n as u64 {
+                return Err(EmitError::WrongLength { what, expected: n, got: len as u32 });
+            }
+        }
+        if self.frames_pushed >= self.fields.frames {
+            return Err(EmitError::TooMany { what: "frames", declared: self.fields.frames });
+        }
+        let after = self.splashes_pushed as u64 + splashes.len() as u64;
+        if after > self.fields.splash_total as u64 {
+            return Err(EmitError::TooMany { what: "splash particles", declared: self.fields.splash_total });
+        }
+        let base = self.layout.profiles + self.frames_pushed as u64 * self.layout.profile_len;
+        let plane = 2 * n as u64;
+        for (i, (&d, &v)) in den.iter().zip(num).enumerate() {
+            let at = base + 2 * i as u64;
+            put(self.buf, at, &d.to_le_bytes());
+            put(self.buf, at + plane, &(v as u32 as u16).to_le_bytes());
+            put(self.buf, at + 2 * plane, &((v >> 16) as i16).to_le_bytes());
+        }
+        for (i, s) in splashes.iter().enumerate() {
+            let at = self.layout.splashes + (self.splashes_pushed as u64 + i as u64) * SPLASH_RECORD_LEN;
+            for (k, v) in [s.x, s.y, s.vx, s.vy].into_iter().enumerate() {
+                put(self.buf, at + 4 * k as u64, &v.to_le_bytes());
+            }
+        }
+        self.frames_pushed += 1;
+        self.splashes_pushed = after as u32;
+        let index_at = self.layout.splash_index + 4 * self.frames_pushed as u64;
+        put(self.buf, index_at, &self.splashes_pushed.to_le_bytes());
+        Ok(())
+    }
+
+    /// Writes the CRC and returns the checked view of the finished blob.
+    pub fn finish(self) -> Result<Blob<&'b [u8]>, EmitError> {
+        if self.frames_pushed != self.fields.frames {
+            return Err(EmitError::Incomplete {
+                what: "frames",
+                declared: self.fields.frames,
+                pushed: self.frames_pushed,
+            });
+        }
+        if self.splashes_pushed != self.fields.splash_total {
+            return Err(EmitError::Incomplete {
+                what: "splash particles",
+                declared: self.fields.splash_total,
+                pushed: self.splashes_pushed,
+            });
+        }
+        let crc_at = self.layout.crc as usize;
+        let crc = CRC32.checksum(self.buf.get(..crc_at).unwrap_or(&[]));
+        put(self.buf, self.layout.crc, &crc.to_le_bytes());
+        let bytes: &'b [u8] = self.buf;
+        Blob::new_checked(bytes).map_err(|e: BlobError| EmitError::Header(e))
+    }
+}

@@ -1,0 +1,338 @@
+//! The fixed 128-byte header, its validation and the section layout derived from it.
+
+use zerocopy::little_endian::{F64, U16, U32, U64};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout, Unaligned};
+
+use crate::error::{BlobError, Found};
+
+/// The four bytes every blob starts with.
+pub const MAGIC: [u8; 4] = *b"WSLB";
+/// The format version this build reads and writes.
+pub const FORMAT_VERSION: u16 = 1;
+/// Header size in bytes.
+pub const HEADER_LEN: u16 = 128;
+
+/// Bytes of one splash record: four `i32`.
+pub(crate) const SPLASH_RECORD_LEN: u64 = 16;
+/// Bytes of the trailing CRC.
+pub(crate) const CRC_LEN: u64 = 4;
+
+/// The header exactly as stored (see the format table in [`crate::blob`]).
+#[derive(Debug, Clone, Copy, FromBytes, IntoBytes, KnownLayout, Immutable, Unaligned)]
+#[repr(C)]
+pub struct Header {
+    pub(crate) magic: [u8; 4],
+    pub(crate) version: U16,
+    pub(crate) header_len: U16,
+    pub(crate) total_len: U32,
+    pub(crate) columns: U16,
+    pub(crate) rows: U16,
+    pub(crate) slices: U16,
+    pub(crate) noise_rows: U16,
+    pub(crate) frames: U32,
+    pub(crate) splash_total: U32,
+    pub(crate) flags: U16,
+    pub(crate) weight_bits_x: U16,
+    pub(crate) length_x: F64,
+    pub(crate) length_z: F64,
+    pub(crate) rest_level: F64,
+    pub(crate) height_quantum: F64,
+    pub(crate) frame_dt: F64,
+    pub(crate) sigma: U32,
+    pub(crate) window_x: U32,
+    pub(crate) window_z: U32,
+    pub(crate) speed: U32,
+    pub(crate) fluctuation: U16,
+    pub(crate) policy: U16,
+    pub(crate) noise_filter: U16,
+    pub(crate) reserved: U16,
+    pub(crate) noise_seed: U64,
+    pub(crate) noise_beta: F64,
+    pub(crate) noise_gamma: F64,
+    pub(crate) noise_cutoff: F64,
+}
+
+const _: () = assert!(core::mem::size_of::<Header>() == HEADER_LEN as usize);
+
+/// What happens when a slice's frame index leaves `[0, S − 1]` (SPEC §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FramePolicy {
+    /// Clamp to the first or last frame (the default: simulations rarely loop).
+    Clamp,
+    /// Wrap modulo S (for periodic simulation data).
+    Wrap,
+}
+
+/// Which side of the cut-off the fBm table kept (metadata: the table is already filtered).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoiseFilter {
+    /// No filter.
+    None,
+    /// Low-pass: `f <= fc` kept.
+    LowPass,
+    /// High-pass: `f > fc` kept.
+    HighPass,
+}
+
+/// The header's fields as plain values, for writing a blob (and for tests).
+///
+/// Fixed-point fields are raw integers in the formats of [`crate::fixed_point`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeaderFields {
+    /// Mesh columns N (along x), 1..=4096.
+    pub columns: u16,
+    /// Default mesh rows M (along z), 1..=4096.
+    pub rows: u16,
+    /// Real slices K, 1..=8192.
+    pub slices: u16,
+    /// Noise table rows T, 1..=4096.
+    pub noise_rows: u16,
+    /// Stored frames S, 1..=65535.
+    pub frames: u32,
+    /// Splash particles over all frames.
+    pub splash_total: u32,
+    /// Whether inserted slices (κ = k + ½) take part in the reconstruction.
+    pub inserted: bool,
+    /// Fractional bits of the x weights, 1..=14.
+    pub weight_bits_x: u16,
+    /// Domain length along x, m.
+    pub length_x: f64,
+    /// Domain length along z, m.
+    pub length_z: f64,
+    /// Still-water height, m.
+    pub rest_level: f64,
+    /// Metres per height quantum.
+    pub height_quantum: f64,
+    /// Seconds between stored frames.
+    pub frame_dt: f64,
+    /// σ in cells, Q16.16.
+    pub sigma_q16: u32,
+    /// Full x window in cells, Q16.16.
+    pub window_x_q16: u32,
+    /// Full z window in cells, Q16.16.
+    pub window_z_q16: u32,
+    /// Default speed A in frames per noise row, Q16.16.
+    pub speed_q16: u32,
+    /// Default fluctuation F, Q2.14.
+    pub fluctuation_q14: u16,
+    /// Default frame policy.
+    pub policy: FramePolicy,
+    /// Noise filter (metadata).
+    pub noise_filter: NoiseFilter,
+    /// White-noise seed (metadata).
+    pub noise_seed: u64,
+    /// β (metadata).
+    pub noise_beta: f64,
+    /// γ (metadata).
+    pub noise_gamma: f64,
+    /// Cut-off c (metadata).
+    pub noise_cutoff: f64,
+}
+
+/// Byte offsets of every section, derived from the header's counts with checked arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// Start of the noise table.
+    pub noise: u64,
+    /// Start of the profiles.
+    pub profiles: u64,
+    /// Bytes per frame profile (`6 N`).
+    pub profile_len: u64,
+    /// Start of the splash index.
+    pub splash_index: u64,
+    /// Start of the splash records.
+    pub splashes: u64,
+    /// Start of the CRC.
+    pub crc: u64,
+    /// Whole blob.
+    pub total: u64,
+}
+
+impl Layout {
+    /// Section offsets for the given counts; `CountsOverflow` names the count that overflows.
+    pub fn of(
+        columns: u16,
+        slices: u16,
+        noise_rows: u16,
+        frames: u32,
+        splash_total: u32,
+    ) -> Result<Layout, BlobError> {
+        let overflow = |field| BlobError::CountsOverflow { field };
+        let noise = HEADER_LEN as u64;
+        let noise_len = 2 * noise_rows as u64 * slices as u64;
+        let profiles = noise + noise_len;
+        let profile_len = 6 * columns as u64;
+        let profiles_len = profile_len.checked_mul(frames as u64).ok_or(overflow("frames"))?;
+        let splash_index = profiles.checked_add(profiles_len).ok_or(overflow("frames"))?;
+        let index_len = 4 * (frames as u64 + 1);
+        let splashes = splash_index + index_len;
+        let splashes_len = SPLASH_RECORD_LEN * splash_total as u64;
+        let crc = splashes + splashes_len;
+        let total = crc + CRC_LEN;
+        if total > u32::MAX as u64 {
+            return Err(overflow(if splashes_len > profiles_len { "splash_total" } else { "frames" }));
+        }
+        Ok(Layout { noise, profiles, profile_len, splash_index, splashes, crc, total })
+    }
+}
+
+fn out_of_range(field: &'static str, found: Found, allowed: &'static str) -> BlobError {
+    BlobError::OutOfRange { field, found, allowed }
+}
+
+fn check_int(
+    field: &'static str,
+    value: u64,
+    min: u64,
+    max: u64,
+    allowed: &'static str,
+) -> Result<(), BlobError> {
+    if value < min || value > max {
+        return Err(out_of_range(field, Found::Int(value as i64), allowed));
+    }
+    Ok(())
+}
+
+fn check_positive(field: &'static str, value: f64) -> Result<(), BlobError> {
+    if !(value.is_finite() && value > 0.0) {
+        return Err(out_of_range(field, Found::Float(value), "finite and > 0"));
+    }
+    Ok(())
+}
+
+impl HeaderFields {
+    /// Checks every range that does not need the rest of the blob.
+    pub fn validate(&self) -> Result<(), BlobError> {
+        check_int("columns", self.columns as u64, 1, 4096, "1..=4096")?;
+        check_int("rows", self.rows as u64, 1, 4096, "1..=4096")?;
+        check_int("slices", self.slices as u64, 1, 8192, "1..=8192")?;
+        check_int("noise_rows", self.noise_rows as u64, 1, 4096, "1..=4096")?;
+        check_int("frames", self.frames as u64, 1, 65535, "1..=65535")?;
+        check_int("weight_bits_x", self.weight_bits_x as u64, 1, 14, "1..=14")?;
+        check_positive("length_x", self.length_x)?;
+        check_positive("length_z", self.length_z)?;
+        if !self.rest_level.is_finite() {
+            return Err(out_of_range("rest_level", Found::Float(self.rest_level), "finite"));
+        }
+        check_positive("height_quantum", self.height_quantum)?;
+        check_positive("frame_dt", self.frame_dt)?;
+        check_int("sigma", self.sigma_q16 as u64, 1, u32::MAX as u64, "> 0 cells (Q16.16)")?;
+        check_int("window_x", self.window_x_q16 as u64, 1 << 16, 64 << 16, "1..=64 cells (Q16.16)")?;
+        check_int("window_z", self.window_z_q16 as u64, 1 << 16, 64 << 16, "1..=64 cells (Q16.16)")?;
+        check_int("speed", self.speed_q16 as u64, 1, u32::MAX as u64, "> 0 frames per noise row (Q16.16)")?;
+        check_int("fluctuation", self.fluctuation_q14 as u64, 0, 1 << 14, "0..=1 (Q2.14: 0..=16384)")?;
+        for (field, v) in [
+            ("noise_beta", self.noise_beta),
+            ("noise_gamma", self.noise_gamma),
+            ("noise_cutoff", self.noise_cutoff),
+        ] {
+            if !v.is_finite() {
+                return Err(out_of_range(field, Found::Float(v), "finite"));
+            }
+        }
+        Layout::of(self.columns, self.slices, self.noise_rows, self.frames, self.splash_total).map(|_| ())
+    }
+
+    /// The layout of a blob with these counts.
+    pub fn layout(&self) -> Result<Layout, BlobError> {
+        Layout::of(self.columns, self.slices, self.noise_rows, self.frames, self.splash_total)
+    }
+
+    /// The stored header for these fields (`total_len` from the layout).
+    pub(crate) fn encode(&self) -> Result<Header, BlobError> {
+        self.validate()?;
+        let layout = self.layout()?;
+        Ok(Header {
+            magic: MAGIC,
+            version: FORMAT_VERSION.into(),
+            header_len: HEADER_LEN.into(),
+            total_len: (layout.total as u32).into(),
+            columns: self.columns.into(),
+            rows: self.rows.into(),
+            slices: self.slices.into(),
+            noise_rows: self.noise_rows.into(),
+            frames: self.frames.into(),
+            splash_total: self.splash_total.into(),
+            flags: (self.inserted as u16).into(),
+            weight_bits_x: self.weight_bits_x.into(),
+            length_x: self.length_x.into(),
+            length_z: self.length_z.into(),
+            rest_level: self.rest_level.into(),
+            height_quantum: self.height_quantum.into(),
+            frame_dt: self.frame_dt.into(),
+            sigma: self.sigma_q16.into(),
+            window_x: self.window_x_q16.into(),
+            window_z: self.window_z_q16.into(),
+            speed: self.speed_q16.into(),
+            fluctuation: self.fluctuation_q14.into(),
+            policy: match self.policy {
+                FramePolicy::Clamp => 0,
+                FramePolicy::Wrap => 1,
+            }
+            .into(),
+            noise_filter: match self.noise_filter {
+                NoiseFilter::None => 0,
+                NoiseFilter::LowPass => 1,
+                NoiseFilter::HighPass => 2,
+            }
+            .into(),
+            reserved: 0.into(),
+            noise_seed: self.noise_seed.into(),
+            noise_beta: self.noise_beta.into(),
+            noise_gamma: self.noise_gamma.into(),
+            noise_cutoff: self.noise_cutoff.into(),
+        })
+    }
+}
+
+impl Header {
+    /// Decodes the stored header into plain fields, checking the enums, flags and reserved bits.
+    pub(crate) fn fields(&self) -> Result<HeaderFields, BlobError> {
+        let flags = self.flags.get();
+        if flags & !1 != 0 {
+            return Err(out_of_range("flags", Found::Int(flags as i64), "bit 0 only"));
+        }
+        if self.reserved.get() != 0 {
+            return Err(out_of_range("reserved", Found::Int(self.reserved.get() as i64), "0"));
+        }
+        let policy = match self.policy.get() {
+            0 => FramePolicy::Clamp,
+            1 => FramePolicy::Wrap,
+            v => return Err(out_of_range("policy", Found::Int(v as i64), "0 (clamp) or 1 (wrap)")),
+        };
+        let noise_filter = match self.noise_filter.get() {
+            0 => NoiseFilter::None,
+            1 => NoiseFilter::LowPass,
+            2 => NoiseFilter::HighPass,
+            v => return Err(out_of_range("noise_filter", Found::Int(v as i64), "0, 1 or 2")),
+        };
+        let fields = HeaderFields {
+            columns: self.columns.get(),
+            rows: self.rows.get(),
+            slices: self.slices.get(),
+            noise_rows: self.noise_rows.get(),
+            frames: self.frames.get(),
+            splash_total: self.splash_total.get(),
+            inserted: flags & 1 == 1,
+            weight_bits_x: self.weight_bits_x.get(),
+            length_x: self.length_x.get(),
+            length_z: self.length_z.get(),
+            rest_level: self.rest_level.get(),
+            height_quantum: self.height_quantum.get(),
+            frame_dt: self.frame_dt.get(),
+            sigma_q16: self.sigma.get(),
+            window_x_q16: self.window_x.get(),
+            window_z_q16: self.window_z.get(),
+            speed_q16: self.speed.get(),
+            fluctuation_q14: self.fluctuation.get(),
+            policy,
+            noise_filter,
+            noise_seed: self.noise_seed.get(),
+            noise_beta: self.noise_beta.get(),
+            noise_gamma: self.noise_gamma.get(),
+            noise_cutoff: self.noise_cutoff.get(),
+        };
+        fields.validate()?;
+        Ok(fields)
+    }
+}

@@ -1,0 +1,250 @@
+//! The checked, zero-copy view over blob bytes.
+
+use zerocopy::FromBytes;
+use zerocopy::little_endian::{I16, I32, U16, U32};
+
+use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN};
+use crate::error::{BlobError, Found};
+
+/// CRC-32/ISO-HDLC (the zlib/PNG CRC), byte-table variant: 1 KiB of flash, about 8× faster
+/// than the bitwise variant, which matters for a multi-megabyte blob on a Cortex-M4.
+pub(crate) const CRC32: crc::Crc<u32> = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC);
+
+/// A checked view over blob bytes (see the module docs for the contract).
+///
+/// ```
+/// # use waveslice_core::blob::{Blob, BlobWriter, HeaderFields, FramePolicy, NoiseFilter, blob_len};
+/// # let fields = HeaderFields { columns: 2, rows: 2, slices: 1, noise_rows: 1, frames: 1,
+/// #     splash_total: 0, inserted: true, weight_bits_x: 12, length_x: 1.0, length_z: 1.0,
+/// #     rest_level: 0.0, height_quantum: 1e-3, frame_dt: 0.01, sigma_q16: 2 << 16,
+/// #     window_x_q16: 3 << 16, window_z_q16: 2 << 16, speed_q16: 1 << 16, fluctuation_q14: 0,
+/// #     policy: FramePolicy::Clamp, noise_filter: NoiseFilter::None, noise_seed: 0,
+/// #     noise_beta: 2.0, noise_gamma: 2.0, noise_cutoff: 128.0 };
+/// # let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
+/// # let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
+/// # w.set_noise(&[0]).unwrap();
+/// # w.push_frame(&[4096, 4096], &[0, 0], &[]).unwrap();
+/// # w.finish().unwrap();
+/// let blob = Blob::new_checked(&bytes[..])?;
+/// assert_eq!(blob.fields().columns, 2);
+/// assert!(blob.profile(1).is_none()); // only frame 0 exists
+/// # Ok::<(), waveslice_core::BlobError>(())
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Blob<T: AsRef<[u8]>> {
+    bytes: T,
+    fields: HeaderFields,
+    layout: Layout,
+}
+
+/// One frame's column profile: three 16-bit planes of N entries each.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameProfile<'a> {
+    /// `Den[n]`, the x-weight sum of column n.
+    pub den: &'a [U16],
+    /// Low 16 bits of `Num[n]` (unsigned).
+    pub num_lo: &'a [U16],
+    /// High 16 bits of `Num[n]` (signed): `Num = num_hi · 2^16 + num_lo`.
+    pub num_hi: &'a [I16],
+}
+
+impl FrameProfile<'_> {
+    /// `Num[n]` reassembled, or `None` past the last column.
+    pub fn num(&self, n: usize) -> Option<i32> {
+        Some(((self.num_hi.get(n)?.get() as i32) << 16) | self.num_lo.get(n)?.get() as i32)
+    }
+}
+
+/// A splash particle as stored: quanta of the blob's `height_quantum`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SplashParticle {
+    /// x from the domain start, quanta.
+    pub x: i32,
+    /// y from the rest level, quanta.
+    pub y: i32,
+    /// Velocity along x, quanta per second.
+    pub vx: i32,
+    /// Velocity along y, quanta per second.
+    pub vy: i32,
+}
+
+impl<T: AsRef<[u8]>> Blob<T> {
+    /// Validates `bytes` as a blob: length, magic, version, every header range, the section
+    /// sizes, the CRC-32, the noise magnitudes and the splash index.
+    pub fn new_checked(bytes: T) -> Result<Self, BlobError> {
+        let data = bytes.as_ref();
+        let got = data.len() as u64;
+        let header = data
+            .get(..HEADER_LEN as usize)
+            .and_then(|h| Header::read_from_bytes(h).ok())
+            .ok_or(BlobError::Truncated { section: "header", needed: HEADER_LEN as u64, got })?;
+        if header.magic != MAGIC {
+            return Err(BlobError::BadMagic { found: header.magic });
+        }
+        if header.version.get() != FORMAT_VERSION {
+            return Err(BlobError::UnsupportedVersion {
+                found: header.version.get(),
+                supported: FORMAT_VERSION,
+            });
+        }
+        if header.header_len.get() != HEADER_LEN {
+            return Err(BlobError::OutOfRange {
+                field: "header_len",
+                found: Found::Int(header.header_len.get() as i64),
+                allowed: "128",
+            });
+        }
+        let fields = header.fields()?;
+        let layout = fields.layout()?;
+        let sections = [
+            ("noise table", layout.profiles),
+            ("frame profiles", layout.splash_index),
+            ("splash index", layout.splashes),
+            ("splash particles", layout.crc),
+            ("CRC", layout.total),
+        ];
+        for (section, end) in sections {
+            if got < end {
+                return Err(BlobError::Truncated { section, needed: end, got });
+            }
+        }
+        if header.total_len.get() as u64 != got || layout.total != got {
+            return Err(BlobError::LengthMismatch { header_says: header.total_len.get() as u64, got });
+        }
+        let crc_at = layout.crc as usize;
+        let (content, stored) = data.split_at(crc_at);
+        let stored = U32::read_from_bytes(stored).map(|v| v.get()).unwrap_or(0);
+        let computed = CRC32.checksum(content);
+        if stored != computed {
+            return Err(BlobError::ChecksumMismatch { stored, computed });
+        }
+        let blob = Blob { bytes, fields, layout };
+        blob.check_noise()?;
+        blob.check_splash_index()?;
+        Ok(blob)
+    }
+
+    fn check_noise(&self) -> Result<(), BlobError> {
+        let slices = self.fields.slices as usize;
+        for (index, v) in self.noise_values().iter().enumerate() {
+            let v = v.get();
+            if v.unsigned_abs() > 1 << 14 {
+                return Err(BlobError::NoiseOutOfRange {
+                    row: (index / slices) as u16,
+                    slice: (index % slices) as u16,
+                    found: v,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn check_splash_index(&self) -> Result<(), BlobError> {
+        let index = self.splash_index();
+        let total = self.fields.splash_total;
+        let mut last = 0u32;
+        for (frame, entry) in index.iter().enumerate() {
+            let v = entry.get();
+            let first_is_zero = frame != 0 || v == 0;
+            if v < last || v > total || !first_is_zero {
+                return Err(BlobError::BadSplashIndex { frame: frame as u32 });
+            }
+            last = v;
+        }
+        if last != total {
+            return Err(BlobError::BadSplashIndex { frame: self.fields.frames });
+        }
+        Ok(())
+    }
+
+    fn section(&self, start: u64, len: u64) -> &[u8] {
+        let data = self.bytes.as_ref();
+        data.get(start as usize..(start + len) as usize).unwrap_or(&[])
+    }
+
+    /// The header fields (validated).
+    pub fn fields(&self) -> &HeaderFields {
+        &self.fields
+    }
+
+    /// The section offsets.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The whole blob.
+    pub fn as_bytes(&self) -> &[u8] {
+        self.bytes.as_ref()
+    }
+
+    /// The stored CRC-32.
+    pub fn crc(&self) -> u32 {
+        U32::read_from_bytes(self.section(self.layout.crc, 4)).map(|v| v.get()).unwrap_or(0)
+    }
+
+    /// The noise table, `T · K` entries in Q1.14, row-major.
+    pub fn noise_values(&self) -> &[I16] {
+        let len = self.layout.profiles - self.layout.noise;
+        <[I16]>::ref_from_bytes(self.section(self.layout.noise, len)).unwrap_or(&[])
+    }
+
+    /// Noise entry `N(row, slice)` in Q1.14, or `None` out of range.
+    pub fn noise(&self, row: u16, slice: u16) -> Option<i16> {
+        if row >= self.fields.noise_rows || slice >= self.fields.slices {
+            return None;
+        }
+        let index = row as usize * self.fields.slices as usize + slice as usize;
+        self.noise_values().get(index).map(|v| v.get())
+    }
+
+    /// The profile of `frame`, or `None` if there is no such frame.
+    pub fn profile(&self, frame: u32) -> Option<FrameProfile<'_>> {
+        if frame >= self.fields.frames {
+            return None;
+        }
+        let n = self.fields.columns as usize;
+        let start = self.layout.profiles + frame as u64 * self.layout.profile_len;
+        let bytes = self.section(start, self.layout.profile_len);
+        let (den, rest) = <[U16]>::ref_from_prefix_with_elems(bytes, n).ok()?;
+        let (num_lo, rest) = <[U16]>::ref_from_prefix_with_elems(rest, n).ok()?;
+        let num_hi = <[I16]>::ref_from_bytes(rest).ok()?;
+        Some(FrameProfile { den, num_lo, num_hi })
+    }
+
+    fn splash_index(&self) -> &[U32] {
+        let len = self.layout.splashes - self.layout.splash_index;
+        <[U32]>::ref_from_bytes(self.section(self.layout.splash_index, len)).unwrap_or(&[])
+    }
+
+    /// The splash particles of `frame` (empty iterator if there is no such frame).
+    pub fn splashes(&self, frame: u32) -> impl Iterator<Item = SplashParticle> + '_ {
+        let index = self.splash_index();
+        let first = index.get(frame as usize).map(|v| v.get()).unwrap_or(0);
+        let end = if frame < self.fields.frames {
+            index.get(frame as usize + 1).map(|v| v.get()).unwrap_or(first)
+        } else {
+            first
+        };
+        let count = end.saturating_sub(first) as u64;
+        let bytes =
+            self.section(self.layout.splashes + first as u64 * SPLASH_RECORD_LEN, count * SPLASH_RECORD_LEN);
+        let records = <[I32]>::ref_from_bytes(bytes).unwrap_or(&[]);
+        records.chunks_exact(4).map(|r| SplashParticle {
+            x: r[0].get(),
+            y: r[1].get(),
+            vx: r[2].get(),
+            vy: r[3].get(),
+        })
+    }
+
+    /// Number of splash particles in `frame` (0 if there is no such frame).
+    pub fn splash_count(&self, frame: u32) -> u32 {
+        if frame >= self.fields.frames {
+            return 0;
+        }
+        let index = self.splash_index();
+        let first = index.get(frame as usize).map(|v| v.get()).unwrap_or(0);
+        let end = index.get(frame as usize + 1).map(|v| v.get()).unwrap_or(first);
+        end.saturating_sub(first)
+    }
+}

@@ -1,0 +1,312 @@
+//! Error types: small, `Copy`, one per operation, each naming what was wrong.
+
+use core::fmt;
+
+/// A value that was out of range, as found in the input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Found {
+    /// An integer field.
+    Int(i64),
+    /// A floating-point field (metadata such as lengths and scales).
+    Float(f64),
+}
+
+impl fmt::Display for Found {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Found::Int(v) => write!(f, "{v}"),
+            Found::Float(v) => write!(f, "{v}"),
+        }
+    }
+}
+
+/// Why [`Blob::new_checked`](crate::blob::Blob::new_checked) refused a byte slice.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BlobError {
+    /// The slice ends before the structure it must hold.
+    Truncated {
+        /// What was being read when the bytes ran out.
+        section: &'static str,
+        /// Bytes the blob needs up to the end of that section.
+        needed: u64,
+        /// Bytes there are.
+        got: u64,
+    },
+    /// The header's `total_len` disagrees with the slice length.
+    LengthMismatch {
+        /// Length the header promises.
+        header_says: u64,
+        /// Length of the slice.
+        got: u64,
+    },
+    /// The first four bytes are not `WSLB`.
+    BadMagic {
+        /// The bytes found.
+        found: [u8; 4],
+    },
+    /// A format version this build does not read.
+    UnsupportedVersion {
+        /// Version in the blob.
+        found: u16,
+        /// Version this build reads.
+        supported: u16,
+    },
+    /// Section sizes computed from the header's counts overflow 64 bits or the slice.
+    CountsOverflow {
+        /// The count whose section could not be sized.
+        field: &'static str,
+    },
+    /// A header field outside its allowed range.
+    OutOfRange {
+        /// Header field name (as in the format table).
+        field: &'static str,
+        /// The value found.
+        found: Found,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// The CRC-32 over the content does not match the stored one.
+    ChecksumMismatch {
+        /// CRC stored in the last four bytes.
+        stored: u32,
+        /// CRC computed over the content.
+        computed: u32,
+    },
+    /// A noise table entry with `|N| > 1` (Q14 magnitude above 16384).
+    NoiseOutOfRange {
+        /// Noise row (time).
+        row: u16,
+        /// Noise column (slice).
+        slice: u16,
+        /// The Q14 value found.
+        found: i16,
+    },
+    /// The splash index of a frame goes backwards or past the splash total.
+    BadSplashIndex {
+        /// Frame whose index entry is wrong.
+        frame: u32,
+    },
+}
+
+impl fmt::Display for BlobError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            BlobError::Truncated { section, needed, got } => {
+                write!(f, "blob truncated in the {section}: needs {needed} bytes, got {got}")
+            }
+            BlobError::LengthMismatch { header_says, got } => {
+                write!(f, "blob length {got} bytes disagrees with the header's total_len {header_says}")
+            }
+            BlobError::BadMagic { found } => {
+                write!(f, "not a waveslice blob: magic {found:02x?}, expected \"WSLB\"")
+            }
+            BlobError::UnsupportedVersion { found, supported } => write!(
+                f,
+                "blob format version {found} is not supported (this build reads version {supported})"
+            ),
+            BlobError::CountsOverflow { field } => {
+                write!(f, "header count {field} makes the blob larger than addressable")
+            }
+            BlobError::OutOfRange { field, found, allowed } => {
+                write!(f, "header field {field} = {found} is out of range (allowed: {allowed})")
+            }
+            BlobError::ChecksumMismatch { stored, computed } => write!(
+                f,
+                "blob CRC-32 mismatch: stored {stored:#010x}, computed {computed:#010x} (corrupted blob)"
+            ),
+            BlobError::NoiseOutOfRange { row, slice, found } => write!(
+                f,
+                "noise table entry (row {row}, slice {slice}) = {found} exceeds |N| <= 1 (Q14: 16384)"
+            ),
+            BlobError::BadSplashIndex { frame } => {
+                write!(f, "splash index of frame {frame} decreases or passes splash_total")
+            }
+        }
+    }
+}
+
+impl core::error::Error for BlobError {}
+
+/// Why an [`Animator`](crate::Animator) could not be built from a blob and settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SettingsError {
+    /// A const-generic size of the animator disagrees with the blob.
+    SizeMismatch {
+        /// `"columns"` or `"slices"`.
+        what: &'static str,
+        /// Size in the blob.
+        blob: u32,
+        /// Size of the animator type.
+        animator: u32,
+    },
+    /// A setting outside its allowed range.
+    OutOfRange {
+        /// Setting name (as in the animation file).
+        field: &'static str,
+        /// The value found.
+        found: Found,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// Constraint (6) `F · max|N| <= 1` fails for this table.
+    FluctuationTooLarge {
+        /// `F · max|N|` in Q28 (1.0 = 2^28).
+        f_times_max_q28: u64,
+    },
+    /// The z kernel of the window needs more entries than the animator holds.
+    KernelTooLarge {
+        /// Entries needed: `2 * floor(window_z * K / gcd(M, K)) + 1`.
+        needed: u32,
+        /// [`KERNEL_CAPACITY`](crate::KERNEL_CAPACITY).
+        capacity: u32,
+    },
+}
+
+impl fmt::Display for SettingsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            SettingsError::SizeMismatch { what, blob, animator } => {
+                write!(f, "the blob has {blob} {what} but the animator type was built for {animator}")
+            }
+            SettingsError::OutOfRange { field, found, allowed } => {
+                write!(f, "setting {field} = {found} is out of range (allowed: {allowed})")
+            }
+            SettingsError::FluctuationTooLarge { f_times_max_q28 } => write!(
+                f,
+                "fluctuation F times max|N| = {:.6} violates constraint (6) F*|N| <= 1",
+                f_times_max_q28 as f64 / (1u64 << 28) as f64
+            ),
+            SettingsError::KernelTooLarge { needed, capacity } => write!(
+                f,
+                "the z window needs a {needed}-entry kernel but the animator holds {capacity}: \
+                 choose M and K with a larger common divisor or a narrower window_z"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for SettingsError {}
+
+/// Why [`BlobWriter`](crate::blob::BlobWriter) refused to emit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EmitError {
+    /// The output buffer is not exactly [`blob_len`](crate::blob::blob_len) bytes.
+    BufferSize {
+        /// Bytes needed.
+        needed: u64,
+        /// Bytes given.
+        got: u64,
+    },
+    /// The header description is invalid (the same checks `parse` applies).
+    Header(BlobError),
+    /// A slice handed to the writer has the wrong length.
+    WrongLength {
+        /// Which input.
+        what: &'static str,
+        /// Length expected.
+        expected: u32,
+        /// Length given.
+        got: u32,
+    },
+    /// More frames or splash particles pushed than the header declares.
+    TooMany {
+        /// `"frames"` or `"splash particles"`.
+        what: &'static str,
+        /// What the header declares.
+        declared: u32,
+    },
+    /// `finish` was called before every declared frame or splash was pushed.
+    Incomplete {
+        /// `"frames"` or `"splash particles"`.
+        what: &'static str,
+        /// What the header declares.
+        declared: u32,
+        /// What was pushed.
+        pushed: u32,
+    },
+}
+
+impl fmt::Display for EmitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            EmitError::BufferSize { needed, got } => {
+                write!(f, "blob buffer is {got} bytes, the header needs exactly {needed}")
+            }
+            EmitError::Header(e) => write!(f, "invalid blob header: {e}"),
+            EmitError::WrongLength { what, expected, got } => {
+                write!(f, "{what} has {got} entries, expected {expected}")
+            }
+            EmitError::TooMany { what, declared } => {
+                write!(f, "more {what} pushed than the {declared} the header declares")
+            }
+            EmitError::Incomplete { what, declared, pushed } => {
+                write!(f, "only {pushed} of the {declared} declared {what} were pushed")
+            }
+        }
+    }
+}
+
+impl core::error::Error for EmitError {}
+
+/// Why a frame's particles could not be turned into a column profile at bake time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ProfileError {
+    /// A particle coordinate is NaN or infinite.
+    NonFinite {
+        /// Index of the particle in the frame.
+        particle: u32,
+    },
+    /// A particle lies outside `0 <= x <= length_x`.
+    OutsideDomain {
+        /// Index of the particle in the frame.
+        particle: u32,
+        /// Its x in m.
+        x: f64,
+    },
+    /// A height does not fit the blob's height quantum: `|y - rest| / quantum > 32767`.
+    HeightOutOfRange {
+        /// Index of the particle in the frame.
+        particle: u32,
+        /// Its y in m.
+        y: f64,
+    },
+    /// A column's weight sum exceeds 65535 at the chosen weight bits.
+    DenominatorOverflow {
+        /// The mesh column.
+        column: u32,
+    },
+    /// The profiler's parameters are out of range.
+    BadParameters {
+        /// Which one.
+        field: &'static str,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+}
+
+impl fmt::Display for ProfileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            ProfileError::NonFinite { particle } => {
+                write!(f, "particle {particle} has a non-finite coordinate")
+            }
+            ProfileError::OutsideDomain { particle, x } => {
+                write!(f, "particle {particle} at x = {x} m lies outside the domain [0, length_x]")
+            }
+            ProfileError::HeightOutOfRange { particle, y } => write!(
+                f,
+                "particle {particle} at y = {y} m is beyond 32767 height quanta from the rest level"
+            ),
+            ProfileError::DenominatorOverflow { column } => write!(
+                f,
+                "column {column} holds more Gaussian weight than 65535 at these weight bits: \
+                 lower weight_bits_x"
+            ),
+            ProfileError::BadParameters { field, allowed } => {
+                write!(f, "profiler parameter {field} out of range (allowed: {allowed})")
+            }
+        }
+    }
+}
+
+impl core::error::Error for ProfileError {}

@@ -21,13 +21,20 @@
 //! counted in the [`RowReport`].
 
 use fixed::types::{U2F14, U16F16};
+use zerocopy::FromBytes;
+use zerocopy::little_endian::{I16, U16};
 
 use crate::blob::{Blob, FramePolicy, SplashParticle};
 use crate::error::{Found, SettingsError};
-use crate::fixed_point::{div_round_half_up, from_unsigned_fixed, gcd};
+use crate::fixed_point::{div_round_mean_i16, from_unsigned_fixed, gcd};
 use crate::kernel::gaussian_weight;
 use crate::noise::NoiseLookup;
 use crate::sampler::SliceSampler;
+
+/// Columns whose sums stay in registers while the lines of a batch are added.
+const CHUNK: usize = 16;
+/// Lines added per pass over the columns (the largest window at the defaults holds 9).
+const LINE_BATCH: usize = 16;
 
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
@@ -301,7 +308,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             } else {
                 let num = ((hi as i64) << 16) + lo as i64;
                 // A weighted mean of values in [-32767, 32767] rounds into that range.
-                *h = div_round_half_up(num, den) as i16;
+                *h = div_round_mean_i16(num, den);
             }
         }
         Ok(report)
@@ -323,7 +330,12 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         total
     }
 
-    /// The weighted sums of row `m` over the lines of its window.
+    /// The weighted sums of row `m` over the lines of its window, into the accumulators.
+    ///
+    /// Lines are taken in batches of [`LINE_BATCH`]; within a batch the sums of a chunk of
+    /// [`CHUNK`] columns stay in registers across all lines, so each multiply–add costs one
+    /// load instead of a load, a store and a reload of the accumulator (this loop is the
+    /// whole cost of a frame; it auto-vectorises to 16-bit multiplies).
     fn accumulate(&mut self, m: u32) {
         self.acc_den.fill(0);
         self.acc_lo.fill(0);
@@ -334,6 +346,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         // t = j + 1 with |t·M − centre| <= span, 1 <= t <= 2K − 1
         let first = (centre - span + mm - 1).div_euclid(mm).max(1);
         let last = (centre + span).div_euclid(mm).min(2 * k - 1);
+        let mut batch = [(0u16, 0u16); LINE_BATCH];
+        let mut len = 0;
         for t in first..=last {
             let j = (t - 1) as usize;
             if !self.inserted && j % 2 == 1 {
@@ -341,18 +355,85 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             }
             let d = t * mm - centre;
             let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
-            let w = self.kernel.get(e).copied().unwrap_or(0) as u32;
+            let w = self.kernel.get(e).copied().unwrap_or(0);
             let frame = self.lines.get(j / 2).map_or(0, |pair| pair[j % 2]);
-            let Some(profile) = self.blob.profile(frame as u32) else { continue };
-            for (acc, v) in self.acc_den.iter_mut().zip(profile.den) {
-                *acc += w * v.get() as u32;
+            if let Some(slot) = batch.get_mut(len) {
+                *slot = (frame, w);
+                len += 1;
             }
-            for (acc, v) in self.acc_lo.iter_mut().zip(profile.num_lo) {
-                *acc += w * v.get() as u32;
+            if len == LINE_BATCH || t == last {
+                self.add_lines(&batch[..len]);
+                len = 0;
             }
-            for (acc, v) in self.acc_hi.iter_mut().zip(profile.num_hi) {
-                *acc += w as i32 * v.get() as i32;
+        }
+        if len > 0 {
+            self.add_lines(&batch[..len]);
+        }
+    }
+
+    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
+    fn add_lines(&mut self, lines: &[(u16, u16)]) {
+        let layout = *self.blob.layout();
+        let bytes = self.blob.as_bytes();
+        let plane = 2 * N;
+        let mut n0 = 0;
+        while n0 < N {
+            let c = CHUNK.min(N - n0);
+            let mut den = [0u32; CHUNK];
+            let mut lo = [0u32; CHUNK];
+            let mut hi = [0i32; CHUNK];
+            for &(frame, w) in lines {
+                let base = layout.profiles as usize + frame as usize * 3 * plane + 2 * n0;
+                let (Some(d), Some(l), Some(h)) = (
+                    bytes.get(base..base + 2 * c),
+                    bytes.get(base + plane..base + plane + 2 * c),
+                    bytes.get(base + 2 * plane..base + 2 * plane + 2 * c),
+                ) else {
+                    continue;
+                };
+                let w32 = w as u32;
+                if let (Ok(d), Ok(l), Ok(h)) = (
+                    <[U16; CHUNK]>::ref_from_bytes(d),
+                    <[U16; CHUNK]>::ref_from_bytes(l),
+                    <[I16; CHUNK]>::ref_from_bytes(h),
+                ) {
+                    // Full chunk: constant indices, so the compiler vectorises all 16 lanes.
+                    for i in 0..CHUNK {
+                        den[i] += w32 * d[i].get() as u32;
+                        lo[i] += w32 * l[i].get() as u32;
+                        hi[i] += w as i32 * h[i].get() as i32;
+                    }
+                } else {
+                    // The last, partial chunk when N is not a multiple of CHUNK.
+                    for (i, ((b, bl), bh)) in
+                        d.chunks_exact(2).zip(l.chunks_exact(2)).zip(h.chunks_exact(2)).enumerate()
+                    {
+                        if let (Some(a), Some(al), Some(ah)) = (den.get_mut(i), lo.get_mut(i), hi.get_mut(i))
+                        {
+                            *a += w32 * u16::from_le_bytes([b[0], b[1]]) as u32;
+                            *al += w32 * u16::from_le_bytes([bl[0], bl[1]]) as u32;
+                            *ah += w as i32 * i16::from_le_bytes([bh[0], bh[1]]) as i32;
+                        }
+                    }
+                }
             }
+            let accs = (
+                self.acc_den.get_mut(n0..n0 + c),
+                self.acc_lo.get_mut(n0..n0 + c),
+                self.acc_hi.get_mut(n0..n0 + c),
+            );
+            if let (Some(ad), Some(al), Some(ah)) = accs {
+                for (a, v) in ad.iter_mut().zip(den) {
+                    *a += v;
+                }
+                for (a, v) in al.iter_mut().zip(lo) {
+                    *a += v;
+                }
+                for (a, v) in ah.iter_mut().zip(hi) {
+                    *a += v;
+                }
+            }
+            n0 += c;
         }
     }
 }

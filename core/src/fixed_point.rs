@@ -24,6 +24,20 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
     (2 * num + d).div_euclid(2 * d)
 }
 
+/// [`div_round_half_up`] for a weighted mean `num / den` known to lie in `[-32768, 32767]`,
+/// through an unsigned division (about twice as fast as a signed 64-bit one on x86-64, and
+/// the same result): `round(num/den) = round((num + 32768·den) / den) − 32768`, where the
+/// shifted numerator is non-negative. Requires `den > 0` and `|num| <= 32768 · den`.
+#[inline]
+pub const fn div_round_mean_i16(num: i64, den: u32) -> i16 {
+    if den == 0 {
+        return 0;
+    }
+    let d = den as u64;
+    let shifted = (num + 32768 * den as i64) as u64;
+    ((2 * shifted + d) / (2 * d)) as i64 as i16 ^ i16::MIN
+}
+
 /// `floor(x · 2^frac + ½)` for a finite, non-negative `x`, saturating at `u32::MAX`.
 /// Construction-time only (floats never enter the per-frame path); NaN gives 0.
 #[inline]

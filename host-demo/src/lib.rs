@@ -8,9 +8,17 @@
 //! - [`fbm`]: the float64 fBm noise table of SPEC §4 (Fourier filtering, pinned white noise).
 //! - [`reference`]: an independent float64 literal implementation of eq. (5)–(7), for tests and
 //!   the speed/accuracy chart.
+//! - [`animation`]: the animation settings file (mesh, slices, noise, sampling, filter).
+//! - [`bake`]: frames + settings + noise into a blob through the core's emit.
+//! - [`playback`]: the core's animator for any supported size, on the host.
+//! - [`synthetic`]: an analytic travelling-wave scene for demos, tests and benches.
 //! - [`render`]: the embedded-graphics renderer and the PNG target.
+pub mod animation;
+pub mod bake;
 pub mod fbm;
 pub mod frames;
 pub mod mps;
+pub mod playback;
 pub mod reference;
 pub mod render;
+pub mod synthetic;

@@ -1,0 +1,128 @@
+//! Host playback of a blob through the no_std core, for any supported mesh size.
+//!
+//! The core's [`Animator`] takes N, M and K as const generics (a device is built for one
+//! scene). The host CLI reads blobs of any size, so this module instantiates the animator for
+//! a fixed list of sizes and dispatches at run time; other sizes get a clear error.
+
+use std::fmt;
+
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Animator, Blob, PlacedSplash, Settings, SettingsError};
+
+/// A played height field in height quanta, row-major `rows × columns`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct QuantaField {
+    /// N.
+    pub columns: usize,
+    /// M.
+    pub rows: usize,
+    /// Heights in quanta from the rest level.
+    pub quanta: Vec<i16>,
+    /// Cells with an empty window.
+    pub empty_cells: u32,
+}
+
+impl QuantaField {
+    /// Heights in metres (absolute y).
+    pub fn metres(&self, rest_level: f64, quantum: f64) -> Vec<f64> {
+        self.quanta.iter().map(|&q| rest_level + q as f64 * quantum).collect()
+    }
+}
+
+/// What the host needs of an animator, whatever its const sizes.
+pub trait Player {
+    /// Slice sampling at clock τ (noise rows).
+    fn set_clock(&mut self, tau: U16F16);
+    /// The whole field at the current clock.
+    fn field(&mut self) -> QuantaField;
+    /// The frame of every slice line (doubled index, 2K − 1 lines).
+    fn line_frames(&self) -> Vec<u16>;
+    /// Splash particles of every real slice.
+    fn splashes(&self) -> Vec<PlacedSplash>;
+    /// `size_of` the animator: its RAM.
+    fn ram_bytes(&self) -> usize;
+    /// Replace F, A, policy.
+    fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError>;
+}
+
+struct Sized<'a, const N: usize, const M: usize, const K: usize>(Box<Animator<'a, N, M, K>>);
+
+impl<const N: usize, const M: usize, const K: usize> Player for Sized<'_, N, M, K> {
+    fn set_clock(&mut self, tau: U16F16) {
+        self.0.set_clock(tau);
+    }
+    fn field(&mut self) -> QuantaField {
+        let mut quanta = vec![0i16; N * M];
+        let mut empty_cells = 0;
+        for (m, chunk) in quanta.chunks_exact_mut(N).enumerate() {
+            let row: &mut [i16; N] = chunk.try_into().expect("chunks_exact gives N entries");
+            empty_cells += self.0.row(m, row).map(|r| r.empty_cells).unwrap_or(0);
+        }
+        QuantaField { columns: N, rows: M, quanta, empty_cells }
+    }
+    fn line_frames(&self) -> Vec<u16> {
+        (0..2 * K - 1).filter_map(|j| self.0.line_frame(j)).collect()
+    }
+    fn splashes(&self) -> Vec<PlacedSplash> {
+        (0..K as u16).flat_map(|k| self.0.slice_splashes(k).collect::<Vec<_>>()).collect()
+    }
+    fn ram_bytes(&self) -> usize {
+        std::mem::size_of::<Animator<'static, N, M, K>>()
+    }
+    fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
+        self.0.set_settings(settings)
+    }
+}
+
+/// Why a blob cannot be played on the host.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlayError {
+    /// No instantiation for this size.
+    UnsupportedSize {
+        /// N, M, K of the blob.
+        size: (u16, u16, u16),
+    },
+    /// The core refused the settings.
+    Settings(SettingsError),
+}
+
+impl fmt::Display for PlayError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlayError::UnsupportedSize { size: (n, m, k) } => write!(
+                f,
+                "no host animator for N x M = {n} x {m} with K = {k}; supported: {}",
+                SUPPORTED.iter().map(|(n, m, k)| format!("{n}x{m}/K={k}")).collect::<Vec<_>>().join(", ")
+            ),
+            PlayError::Settings(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for PlayError {}
+
+macro_rules! sizes {
+    ($($n:literal x $m:literal x $k:literal),* $(,)?) => {
+        /// The (N, M, K) sizes the host can play.
+        pub const SUPPORTED: &[(u16, u16, u16)] = &[$(($n, $m, $k)),*];
+
+        /// An animator for `blob`'s sizes with `settings`.
+        pub fn player<'a>(blob: Blob<&'a [u8]>, settings: Settings) -> Result<Box<dyn Player + 'a>, PlayError> {
+            let f = blob.fields();
+            match (f.columns, f.rows, f.slices) {
+                $(($n, $m, $k) => Ok(Box::new(Sized(Box::new(
+                    Animator::<$n, $m, $k>::new(blob, settings).map_err(PlayError::Settings)?,
+                ))))),*,
+                size => Err(PlayError::UnsupportedSize { size }),
+            }
+        }
+    };
+}
+
+sizes!(
+    16 x 16 x 16, 16 x 16 x 32,
+    32 x 32 x 32, 32 x 32 x 64,
+    64 x 64 x 64, 64 x 64 x 128, 64 x 64 x 256,
+    128 x 128 x 128, 128 x 128 x 256, 128 x 128 x 512,
+    256 x 256 x 256, 256 x 256 x 512,
+);

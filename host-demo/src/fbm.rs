@@ -495,17 +495,21 @@ impl NoiseTable {
     }
 
     /// Largest drop `N(i, κ) − N(i + 1, κ)` over every row `i` (including the wrap `T−1 → 0`)
-    /// and every sampled slice position `κ ∈ {k, k + ½}` (real and inserted slice lines).
+    /// and every slice position a slice line samples: the real slices `κ = k` (`0 ≤ k < K`) and
+    /// the inserted ones `κ = k + ½` (`0 ≤ k < K − 1`; no line lies at `K − ½`, Fig. 7).
     /// Along τ the bilinear lookup is linear within a row, so `τ + F·N(τ, κ)` has slope
-    /// `1 − F·drop` there: frames are monotone iff `F · max_drop ≤ 1` (SPEC §5).
+    /// `1 − F·drop` there: the frames of all lines are monotone iff `F · max_drop ≤ 1`
+    /// (SPEC §5). Without inserted slices the real-slice drops alone would do; this value is
+    /// then a safe upper bound.
     pub fn max_drop(&self) -> f64 {
         let mut worst = f64::NEG_INFINITY;
         for i in 0..self.rows {
             for k in 0..self.slices {
-                for fraction in [0.0, 0.5] {
-                    let drop =
-                        self.along_slices(i, k, fraction) - self.along_slices(i + 1, k, fraction);
-                    worst = worst.max(drop);
+                worst = worst.max(self.at(i, k) - self.at(i + 1, k));
+                if k + 1 < self.slices {
+                    let inserted_drop =
+                        self.along_slices(i, k, 0.5) - self.along_slices(i + 1, k, 0.5);
+                    worst = worst.max(inserted_drop);
                 }
             }
         }

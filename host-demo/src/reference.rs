@@ -376,10 +376,15 @@ impl ColumnWindow {
     }
 }
 
-/// The slice lines inside the z window of mesh row `m`, with `Δz_l/Δz` in cells:
-/// `|(j + 1)·M − (2m + 1)·K| ≤ w_z·K` in integers (doubled when `w_z` is a multiple of ½),
-/// `Δz_l/Δz = ((j + 1)·M − (2m + 1)·K) / (2K)`.
-fn lines_in_window(p: &ReferenceParams, m: usize) -> Vec<(usize, f64)> {
+/// The slice lines inside the z window of mesh row `m`, in ascending order, each with its
+/// offset `Δz_l/Δz` in cells: `|(j + 1)·M − (2m + 1)·K| ≤ w_z·K` in integers (both sides
+/// doubled when `w_z` is a multiple of ½, so the comparison is exact; otherwise in f64), and
+/// `Δz_l/Δz = ((j + 1)·M − (2m + 1)·K) / (2K)`. Entries are `(line, Δz_l/Δz)`.
+///
+/// # Panics
+/// If `p` is invalid.
+pub fn window_lines(p: &ReferenceParams, m: usize) -> Vec<(usize, f64)> {
+    let p = p.validated();
     let rows = p.rows as i64;
     let slices = p.slices as i64;
     let doubled_window = 2.0 * p.window_z; // exact: scaling by 2
@@ -453,7 +458,7 @@ pub fn heights_for_frames(
             let mut num = vec![CompensatedSum::default(); p.columns];
             let mut den = vec![CompensatedSum::default(); p.columns];
             // Per cell the terms arrive in (line, particle) order: the literal double sum.
-            for (line, dz) in lines_in_window(p, m) {
+            for (line, dz) in window_lines(p, m) {
                 for &[x, y] in &frames[line_frames[line]].surface {
                     window.for_each_column(x, |n, dx| {
                         let weight = libm::exp(-(dx * dx + dz * dz) / two_sigma_squared);
@@ -538,7 +543,7 @@ pub fn heights_separable(
         .map(|m| {
             let mut num = vec![CompensatedSum::default(); p.columns];
             let mut den = vec![CompensatedSum::default(); p.columns];
-            for (line, dz) in lines_in_window(p, m) {
+            for (line, dz) in window_lines(p, m) {
                 let weight = libm::exp(-(dz * dz) / two_sigma_squared);
                 let Some((frame_num, frame_den)) = &frame_profiles[line_frames[line]] else {
                     unreachable!("profiles exist for every frame a line shows");

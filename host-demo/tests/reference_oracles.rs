@@ -637,6 +637,21 @@ fn clamp_and_wrap_policies_and_round_half_up() {
         ..plain
     };
     assert_eq!(frame_of_line(&noise, 9.5, 0, &plain_wrap, 10), 0); // 10 mod 10
+
+    // A negative tie also goes up (floor(x + ½), not round-half-away): with N(0, 0) = −1,
+    // F = ½, A = 5, τ = 0 the value is −2.5, so s = −2, wrapped to 8 (round() would give 7).
+    let hand_made = NoiseTable {
+        rows: 2,
+        slices: 2,
+        values: vec![-1.0, 0.5, 0.25, 1.0],
+    };
+    let tie = ReferenceParams {
+        fluctuation: 0.5,
+        speed: 5.0,
+        policy: FramePolicy::Wrap,
+        ..mesh(4, 4, 2, true)
+    };
+    assert_eq!(frame_of_line(&hand_made, 0.0, 0, &tie, 10), 8);
 }
 
 #[test]

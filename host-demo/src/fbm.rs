@@ -277,8 +277,13 @@ impl SplitMix64 {
 /// SplitMix64 from `seed`; per pair two uniforms `u_a, u_b`; `u1 = 1 − u_a ∈ (0, 1]`,
 /// `u2 = u_b`, `r = sqrt(−2 ln u1)`; the pair is `(r cos 2πu2, r sin 2πu2)` in that order.
 /// If `rows · slices` is odd, the sine of the last pair is dropped.
+///
+/// # Panics
+/// If `rows · slices` overflows `usize` ([`synthesize`] rejects such sizes first).
 pub fn white_noise(seed: u64, rows: usize, slices: usize) -> Vec<f64> {
-    let count = rows * slices;
+    let count = rows
+        .checked_mul(slices)
+        .expect("white_noise: rows · slices overflows usize");
     let mut generator = SplitMix64::new(seed);
     let mut values = Vec::with_capacity(count + 1);
     while values.len() < count {

@@ -136,6 +136,8 @@ pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
     /// z weights for `d = (e − E) · step`, `e = 0..2E`.
     kernel: [u16; KERNEL_CAPACITY],
     kernel_half: u32,
+    /// Fractional bits of the z weights.
+    z_bits: u8,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     lines: [[u16; 2]; K],
     acc_den: [u32; N],
@@ -208,6 +210,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             step,
             kernel,
             kernel_half,
+            z_bits: bits as u8,
             lines: [[0; 2]; K],
             acc_den: [0; N],
             acc_lo: [0; N],
@@ -251,6 +254,20 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             speed: U16F16::from_bits(self.sampler.speed_q16),
             policy: self.sampler.policy,
         }
+    }
+
+    /// Fractional bits `q_z` of the z weights (chosen so that no row sum can overflow).
+    pub fn z_weight_bits(&self) -> u32 {
+        self.z_bits as u32
+    }
+
+    /// The z weight of a line at `d = (j + 1)·M − (2m + 1)·K` (see the module docs), or
+    /// `None` outside the window.
+    pub fn z_weight(&self, d: i64) -> Option<u16> {
+        if d.unsigned_abs() > self.half_span as u64 || d % self.step as i64 != 0 {
+            return None;
+        }
+        self.kernel.get((d / self.step as i64 + self.kernel_half as i64) as usize).copied()
     }
 
     /// The blob this animator plays.

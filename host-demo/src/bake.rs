@@ -64,6 +64,8 @@ pub enum BakeError {
         /// max|N| of the table.
         max_abs: f64,
     },
+    /// The noise settings cannot make a table.
+    Noise(crate::fbm::NoiseError),
     /// A setting that only the frames can check.
     OutOfRange {
         /// `table.key`.
@@ -93,6 +95,7 @@ impl fmt::Display for BakeError {
             BakeError::OutOfRange { key, value, allowed } => {
                 write!(f, "{key} = {value} is out of range (allowed: {allowed})")
             }
+            BakeError::Noise(e) => write!(f, "[noise] settings: {e}"),
         }
     }
 }
@@ -269,6 +272,35 @@ pub fn bake(
         bytes: bytes.len(),
     };
     Ok((bytes, report))
+}
+
+/// The fBm parameters of an animation's `[noise]` table.
+pub fn noise_params(settings: &AnimationSettings) -> crate::fbm::NoiseParams {
+    use crate::animation::FilterKind;
+    use crate::fbm::PassFilter;
+    crate::fbm::NoiseParams {
+        rows: settings.noise.rows as usize,
+        slices: settings.slices.count as usize,
+        beta: settings.noise.beta,
+        gamma: settings.noise.gamma,
+        cutoff: settings.noise.cutoff,
+        filter: match settings.noise.filter {
+            FilterKind::LowPass => PassFilter::Low,
+            FilterKind::HighPass => PassFilter::High,
+            FilterKind::None => PassFilter::None,
+        },
+        seed: settings.noise.seed,
+    }
+}
+
+/// Synthesises the animation's noise table and bakes the frame sequence with it.
+pub fn bake_sequence(
+    sequence: &crate::frames::FrameSequence,
+    settings: &AnimationSettings,
+) -> Result<(Vec<u8>, BakeReport), BakeError> {
+    let table = crate::fbm::synthesize(&noise_params(settings)).map_err(BakeError::Noise)?;
+    let grid = NoiseGrid { rows: table.rows, slices: table.slices, values: &table.values };
+    bake(&sequence.frames, &sequence.scales, settings, grid)
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and

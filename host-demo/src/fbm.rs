@@ -122,10 +122,7 @@ impl NoiseParams {
         match self.rows.checked_mul(self.slices) {
             Some(entries) if entries <= MAX_ENTRIES => {}
             _ => {
-                return Err(NoiseError::TooLarge {
-                    rows: self.rows,
-                    slices: self.slices,
-                });
+                return Err(NoiseError::TooLarge { rows: self.rows, slices: self.slices });
             }
         }
         let in_range = |v: f64| v >= EXPONENT_RANGE.0 && v <= EXPONENT_RANGE.1; // false for NaN
@@ -197,21 +194,14 @@ impl fmt::Display for NoiseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             NoiseError::Rows { got } => {
-                write!(
-                    f,
-                    "noise rows T = {got} is out of range: need T ≥ {MIN_SIDE}"
-                )
+                write!(f, "noise rows T = {got} is out of range: need T ≥ {MIN_SIDE}")
             }
             NoiseError::Slices { got } => {
-                write!(
-                    f,
-                    "noise slices K = {got} is out of range: need K ≥ {MIN_SIDE}"
-                )
+                write!(f, "noise slices K = {got} is out of range: need K ≥ {MIN_SIDE}")
             }
-            NoiseError::TooLarge { rows, slices } => write!(
-                f,
-                "noise table {rows} × {slices} is too large: need rows · slices ≤ {MAX_ENTRIES}"
-            ),
+            NoiseError::TooLarge { rows, slices } => {
+                write!(f, "noise table {rows} × {slices} is too large: need rows · slices ≤ {MAX_ENTRIES}")
+            }
             NoiseError::Beta { got } => write!(
                 f,
                 "noise beta = {got} is out of range: need {} ≤ beta ≤ {}",
@@ -225,17 +215,14 @@ impl fmt::Display for NoiseError {
             NoiseError::Cutoff { got } => {
                 write!(f, "noise cutoff c = {got} is out of range: need c > 0")
             }
-            NoiseError::FilterRemovesEverything {
-                filter,
-                cutoff,
-                cutoff_frequency,
-                max_frequency,
-            } => write!(
-                f,
-                "noise filter {filter} with cutoff c = {cutoff} (fc = {cutoff_frequency} cycles/sample) \
+            NoiseError::FilterRemovesEverything { filter, cutoff, cutoff_frequency, max_frequency } => {
+                write!(
+                    f,
+                    "noise filter {filter} with cutoff c = {cutoff} (fc = {cutoff_frequency} cycles/sample) \
                  removes every frequency of the table (nonzero frequencies lie in \
                  (0, {max_frequency}]): choose another cutoff"
-            ),
+                )
+            }
         }
     }
 }
@@ -281,9 +268,7 @@ impl SplitMix64 {
 /// # Panics
 /// If `rows · slices` overflows `usize` ([`synthesize`] rejects such sizes first).
 pub fn white_noise(seed: u64, rows: usize, slices: usize) -> Vec<f64> {
-    let count = rows
-        .checked_mul(slices)
-        .expect("white_noise: rows · slices overflows usize");
+    let count = rows.checked_mul(slices).expect("white_noise: rows · slices overflows usize");
     let mut generator = SplitMix64::new(seed);
     let mut values = Vec::with_capacity(count + 1);
     while values.len() < count {
@@ -301,11 +286,7 @@ pub fn white_noise(seed: u64, rows: usize, slices: usize) -> Vec<f64> {
 /// numpy's `fftfreq(n)[index]`: the signed frequency of DFT bin `index` of an `n`-point
 /// transform, in cycles per sample, in `[−½, ½)`.
 pub fn fft_frequency(n: usize, index: usize) -> f64 {
-    let signed = if index < n.div_ceil(2) {
-        index as f64
-    } else {
-        index as f64 - n as f64
-    };
+    let signed = if index < n.div_ceil(2) { index as f64 } else { index as f64 - n as f64 };
     signed / n as f64
 }
 
@@ -318,21 +299,9 @@ pub fn radial_frequency(rows: usize, slices: usize, p: usize, q: usize) -> f64 {
 /// `P, Q` the signed integer bin indices (multiply `f² ≤ (c/K)²` by `T²K²`): the left side is
 /// an exact integer, so a bin exactly on the cut-off (e.g. `f = 0.5` for `c = 128, K = 256`)
 /// is classified exactly, not by the rounding of a square root.
-fn mask_keeps(
-    filter: PassFilter,
-    cutoff: f64,
-    rows: usize,
-    slices: usize,
-    p: usize,
-    q: usize,
-) -> bool {
-    let signed = |n: usize, i: usize| -> f64 {
-        if i < n.div_ceil(2) {
-            i as f64
-        } else {
-            i as f64 - n as f64
-        }
-    };
+fn mask_keeps(filter: PassFilter, cutoff: f64, rows: usize, slices: usize, p: usize, q: usize) -> bool {
+    let signed =
+        |n: usize, i: usize| -> f64 { if i < n.div_ceil(2) { i as f64 } else { i as f64 - n as f64 } };
     let lhs = (signed(rows, p) * slices as f64).powi(2) + (signed(slices, q) * rows as f64).powi(2);
     let rhs = (cutoff * rows as f64).powi(2);
     match filter {
@@ -401,10 +370,8 @@ pub fn synthesize(params: &NoiseParams) -> Result<NoiseTable, NoiseError> {
     let (rows, slices) = (params.rows, params.slices);
     let weights = spectral_weights(params, params.effective_gamma());
     let removes_everything = || {
-        let max_frequency = libm::hypot(
-            fft_frequency(rows, rows / 2).abs(),
-            fft_frequency(slices, slices / 2).abs(),
-        );
+        let max_frequency =
+            libm::hypot(fft_frequency(rows, rows / 2).abs(), fft_frequency(slices, slices / 2).abs());
         NoiseError::FilterRemovesEverything {
             filter: params.filter,
             cutoff: params.cutoff,
@@ -434,11 +401,7 @@ pub fn synthesize(params: &NoiseParams) -> Result<NoiseTable, NoiseError> {
     for value in &mut values {
         *value /= peak;
     }
-    Ok(NoiseTable {
-        rows,
-        slices,
-        values,
-    })
+    Ok(NoiseTable { rows, slices, values })
 }
 
 /// A periodic `T × K` noise table, row-major (`values[i * slices + k] = N(i, k)`).
@@ -512,8 +475,7 @@ impl NoiseTable {
             for k in 0..self.slices {
                 worst = worst.max(self.at(i, k) - self.at(i + 1, k));
                 if k + 1 < self.slices {
-                    let inserted_drop =
-                        self.along_slices(i, k, 0.5) - self.along_slices(i + 1, k, 0.5);
+                    let inserted_drop = self.along_slices(i, k, 0.5) - self.along_slices(i + 1, k, 0.5);
                     worst = worst.max(inserted_drop);
                 }
             }

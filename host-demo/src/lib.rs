@@ -6,7 +6,7 @@
 //! - [`frames`]: one stored simulation instant (surface and splash particles), and the
 //!   external-frames directory format (`frames.toml` plus one CSV per frame).
 //! - [`fbm`]: the float64 fBm noise table of SPEC §4 (Fourier filtering, pinned white noise).
-//! - [`reference`]: an independent float64 literal implementation of eq. (5)–(7), for tests and
+//! - [`mod@reference`]: an independent float64 literal implementation of eq. (5)–(7), for tests and
 //!   the speed/accuracy chart.
 //! - [`animation`]: the animation settings file (mesh, slices, noise, sampling, filter).
 //! - [`bake`]: frames + settings + noise into a blob through the core's emit.
@@ -15,6 +15,8 @@
 //! - [`render`]: the embedded-graphics renderer and the PNG target.
 pub mod animation;
 pub mod bake;
+pub mod blob_info;
+pub mod demo;
 pub mod fbm;
 pub mod frames;
 pub mod mps;

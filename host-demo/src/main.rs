@@ -1,1 +1,204 @@
-fn main() {}
+//! The `waveslice` command line: bake, inspect, play and show.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use waveslice::animation::AnimationSettings;
+use waveslice::bake::{bake_sequence, write_atomically};
+use waveslice::blob_info::{describe, noise_table, reference_params};
+use waveslice::fbm::{self, NoiseParams, PassFilter};
+use waveslice::frames::read_frames_dir;
+use waveslice::playback::player;
+use waveslice::reference;
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Blob, Settings};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "waveslice",
+    version,
+    about = "Stochastic extension of 2D water simulations into animated 3D height fields"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Bake frames into a blob: `bake --frames DIR --animation FILE -o OUT.wsb`.
+    Bake {
+        /// Directory of external frames (frames.toml + 00000.csv, …).
+        #[arg(long)]
+        frames: Option<PathBuf>,
+        /// Animation settings file (TOML); every key has the paper's default.
+        #[arg(long)]
+        animation: Option<PathBuf>,
+        /// Output blob.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Write the height field at clock tau (noise rows) as CSV: M lines of N values in metres.
+    Heights {
+        /// The blob.
+        blob: PathBuf,
+        /// Clock in noise rows (>= 0).
+        #[arg(long)]
+        tau: f64,
+        /// Use the float64 literal reference over the particles (needs --frames).
+        #[arg(long)]
+        reference: bool,
+        /// The frames the blob was baked from (for --reference).
+        #[arg(long)]
+        frames: Option<PathBuf>,
+        /// Output CSV.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Write a float64 fBm table as CSV: T lines of K values.
+    Noise {
+        #[arg(long)]
+        seed: u64,
+        #[arg(long)]
+        rows: usize,
+        #[arg(long)]
+        slices: usize,
+        #[arg(long)]
+        beta: f64,
+        #[arg(long)]
+        gamma: Option<f64>,
+        #[arg(long)]
+        cutoff: f64,
+        /// lpf | hpf | none
+        #[arg(long)]
+        filter: String,
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Print a blob's header and memory budget.
+    Inspect {
+        /// The blob.
+        blob: PathBuf,
+    },
+    /// Bake the built-in scene, animate it and write viewable output under out/.
+    Demo {
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Frames to render.
+        #[arg(long, default_value_t = 48)]
+        frames: usize,
+    },
+}
+
+fn read_blob(path: &Path) -> Result<Vec<u8>> {
+    let bytes = fs::read(path).with_context(|| format!("cannot read blob {}", path.display()))?;
+    Blob::new_checked(&bytes[..]).with_context(|| format!("{} is not a valid blob", path.display()))?;
+    Ok(bytes)
+}
+
+fn write_csv_rows(path: &Path, columns: usize, values: &[f64]) -> Result<()> {
+    let mut out = String::with_capacity(values.len() * 20);
+    for row in values.chunks(columns) {
+        let line: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+        out.push_str(&line.join(","));
+        out.push('\n');
+    }
+    write_atomically(path, out.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn tau_q16(tau: f64) -> Result<U16F16> {
+    if !(tau.is_finite() && (0.0..65536.0).contains(&tau)) {
+        bail!("--tau {tau} is out of range (allowed: 0 <= tau < 65536 noise rows)");
+    }
+    Ok(U16F16::from_num(tau))
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Bake { frames, animation, output } => {
+            let Some(dir) = frames else {
+                bail!("bake needs --frames DIR (scene files arrive with the MPS simulator)")
+            };
+            let settings = match &animation {
+                Some(path) => {
+                    let text = fs::read_to_string(path)
+                        .with_context(|| format!("cannot read {}", path.display()))?;
+                    AnimationSettings::from_toml_str(&text, &path.display().to_string())?
+                }
+                None => AnimationSettings::default(),
+            };
+            let sequence = read_frames_dir(&dir)?;
+            let (bytes, report) = bake_sequence(&sequence, &settings)?;
+            write_atomically(&output, &bytes)
+                .with_context(|| format!("cannot write {}", output.display()))?;
+            println!(
+                "baked {} frames, {} splash particles into {} ({} bytes); height quantum {:.3e} m, \
+                 x-weight bits {}; F * max drop {} 1: frames {}",
+                report.frames,
+                report.splashes,
+                output.display(),
+                report.bytes,
+                report.height_quantum,
+                report.weight_bits_x,
+                if report.monotonicity.monotone { "<=" } else { ">" },
+                if report.monotonicity.monotone { "are monotone" } else { "can go backwards" },
+            );
+        }
+        Command::Heights { blob, tau, reference: use_reference, frames, output } => {
+            let bytes = read_blob(&blob)?;
+            let view = Blob::new_checked(&bytes[..])?;
+            let fields = *view.fields();
+            let clock = tau_q16(tau)?;
+            let metres = if use_reference {
+                let Some(dir) = frames else {
+                    bail!("--reference needs --frames DIR: the blob holds profiles, not particles")
+                };
+                let sequence = read_frames_dir(&dir)?;
+                if sequence.frames.len() != fields.frames as usize {
+                    bail!(
+                        "{} holds {} frames but the blob {}",
+                        dir.display(),
+                        sequence.frames.len(),
+                        fields.frames
+                    );
+                }
+                let params = reference_params(&fields);
+                reference::heights(&sequence.frames, &noise_table(&view), clock.to_num::<f64>(), &params)
+                    .heights
+            } else {
+                let mut animator = player(view, Settings::from_blob(&view))?;
+                animator.set_clock(clock);
+                animator.field().metres(fields.rest_level, fields.height_quantum)
+            };
+            write_csv_rows(&output, fields.columns as usize, &metres)?;
+        }
+        Command::Noise { seed, rows, slices, beta, gamma, cutoff, filter, output } => {
+            let filter = match filter.as_str() {
+                "lpf" => PassFilter::Low,
+                "hpf" => PassFilter::High,
+                "none" => PassFilter::None,
+                other => bail!("--filter {other} is not one of lpf, hpf, none"),
+            };
+            let table = fbm::synthesize(&NoiseParams { rows, slices, beta, gamma, cutoff, filter, seed })?;
+            fbm::write_csv(&table, &output).with_context(|| format!("cannot write {}", output.display()))?;
+        }
+        Command::Inspect { blob } => {
+            let bytes = read_blob(&blob)?;
+            print!("{}", describe(&Blob::new_checked(&bytes[..])?));
+        }
+        Command::Demo { out, frames } => {
+            let result = waveslice::demo::run(&out, frames).map_err(|e| anyhow::anyhow!("{e}"))?;
+            println!(
+                "demo: baked {} ({} bytes), wrote {} height maps under {}",
+                result.blob.display(),
+                result.bake.bytes,
+                result.height_maps.len(),
+                out.join("heights").display()
+            );
+        }
+    }
+    Ok(())
+}

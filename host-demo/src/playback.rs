@@ -41,6 +41,8 @@ pub trait Player {
     fn splashes(&self) -> Vec<PlacedSplash>;
     /// `size_of` the animator: its RAM.
     fn ram_bytes(&self) -> usize;
+    /// Fractional bits of the z weights.
+    fn z_weight_bits(&self) -> u32;
     /// Replace F, A, policy.
     fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError>;
 }
@@ -71,6 +73,9 @@ impl<const N: usize, const M: usize, const K: usize> Player for Sized<'_, N, M, 
     }
     fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
         self.0.set_settings(settings)
+    }
+    fn z_weight_bits(&self) -> u32 {
+        self.0.z_weight_bits()
     }
 }
 

@@ -138,11 +138,7 @@ impl std::error::Error for ReferenceError {}
 impl ReferenceParams {
     /// Number of slice lines: `2K − 1` with inserted slices, else `K`.
     pub fn line_count(&self) -> usize {
-        if self.inserted {
-            2 * self.slices - 1
-        } else {
-            self.slices
-        }
+        if self.inserted { 2 * self.slices - 1 } else { self.slices }
     }
 
     /// Doubled index `j = 2κ` of slice line `line`.
@@ -176,54 +172,22 @@ impl ReferenceParams {
             if (1..=MAX_SIDE).contains(&value) {
                 Ok(())
             } else {
-                Err(ReferenceError {
-                    field,
-                    value: value as f64,
-                    allowed: "1 ..= 2^20",
-                })
+                Err(ReferenceError { field, value: value as f64, allowed: "1 ..= 2^20" })
             }
         };
         count("columns", self.columns)?;
         count("rows", self.rows)?;
         count("slices", self.slices)?;
         let real = |field: &'static str, value: f64, ok: bool, allowed: &'static str| {
-            if ok && value.is_finite() {
-                Ok(())
-            } else {
-                Err(ReferenceError {
-                    field,
-                    value,
-                    allowed,
-                })
-            }
+            if ok && value.is_finite() { Ok(()) } else { Err(ReferenceError { field, value, allowed }) }
         };
         real("length_x", self.length_x, self.length_x > 0.0, "(0, ∞) m")?;
         real("length_z", self.length_z, self.length_z > 0.0, "(0, ∞) m")?;
         real("sigma", self.sigma, self.sigma > 0.0, "(0, ∞) cells")?;
-        real(
-            "window_x",
-            self.window_x,
-            self.window_x >= 1.0,
-            "[1, ∞) cells",
-        )?;
-        real(
-            "window_z",
-            self.window_z,
-            self.window_z >= 1.0,
-            "[1, ∞) cells",
-        )?;
-        real(
-            "fluctuation",
-            self.fluctuation,
-            self.fluctuation >= 0.0,
-            "[0, ∞)",
-        )?;
-        real(
-            "speed",
-            self.speed,
-            self.speed > 0.0,
-            "(0, ∞) frames per noise row",
-        )?;
+        real("window_x", self.window_x, self.window_x >= 1.0, "[1, ∞) cells")?;
+        real("window_z", self.window_z, self.window_z >= 1.0, "[1, ∞) cells")?;
+        real("fluctuation", self.fluctuation, self.fluctuation >= 0.0, "[0, ∞)")?;
+        real("speed", self.speed, self.speed > 0.0, "(0, ∞) frames per noise row")?;
         real("rest_level", self.rest_level, true, "any finite value in m")?;
         Ok(())
     }
@@ -252,18 +216,9 @@ pub fn frame_of_line(
 ) -> usize {
     let p = p.validated();
     assert!(frame_count > 0, "frame_of_line: no frames");
-    assert!(
-        tau.is_finite(),
-        "frame_of_line: clock τ = {tau} is not finite"
-    );
-    assert!(
-        line < p.line_count(),
-        "frame_of_line: line {line} out of range"
-    );
-    assert_eq!(
-        noise.slices, p.slices,
-        "noise table K differs from the slice count"
-    );
+    assert!(tau.is_finite(), "frame_of_line: clock τ = {tau} is not finite");
+    assert!(line < p.line_count(), "frame_of_line: line {line} out of range");
+    assert_eq!(noise.slices, p.slices, "noise table K differs from the slice count");
     let offset = tau + p.fluctuation * noise.bilinear(tau, p.kappa(line));
     let frame = (offset * p.speed + 0.5).floor();
     let last = (frame_count - 1) as f64;
@@ -279,15 +234,8 @@ pub fn frame_of_line(
 ///
 /// # Panics
 /// As [`frame_of_line`].
-pub fn line_frames(
-    noise: &NoiseTable,
-    tau: f64,
-    p: &ReferenceParams,
-    frame_count: usize,
-) -> Vec<usize> {
-    (0..p.line_count())
-        .map(|line| frame_of_line(noise, tau, line, p, frame_count))
-        .collect()
+pub fn line_frames(noise: &NoiseTable, tau: f64, p: &ReferenceParams, frame_count: usize) -> Vec<usize> {
+    (0..p.line_count()).map(|line| frame_of_line(noise, tau, line, p, frame_count)).collect()
 }
 
 /// A reconstructed height field on the N × M base mesh.
@@ -348,11 +296,7 @@ struct ColumnWindow {
 
 impl ColumnWindow {
     fn new(p: &ReferenceParams) -> Self {
-        ColumnWindow {
-            cell_x: p.cell_x(),
-            half_width: p.window_x / 2.0,
-            columns: p.columns,
-        }
+        ColumnWindow { cell_x: p.cell_x(), half_width: p.window_x / 2.0, columns: p.columns }
     }
 
     /// Calls `visit(n, u)` for every column `n` whose closed window holds the particle at
@@ -388,8 +332,8 @@ pub fn window_lines(p: &ReferenceParams, m: usize) -> Vec<(usize, f64)> {
     let rows = p.rows as i64;
     let slices = p.slices as i64;
     let doubled_window = 2.0 * p.window_z; // exact: scaling by 2
-    let exact_limit = (doubled_window.fract() == 0.0 && doubled_window <= 1e12)
-        .then(|| doubled_window as i64 * slices);
+    let exact_limit =
+        (doubled_window.fract() == 0.0 && doubled_window <= 1e12).then(|| doubled_window as i64 * slices);
     let centre = (2 * m as i64 + 1) * slices;
     (0..p.line_count())
         .filter_map(|line| {
@@ -405,36 +349,20 @@ pub fn window_lines(p: &ReferenceParams, m: usize) -> Vec<(usize, f64)> {
 
 fn check_inputs(frames: &[SurfaceFrame], line_frames: &[usize], p: &ReferenceParams) {
     assert!(!frames.is_empty(), "reference: no frames");
-    assert_eq!(
-        line_frames.len(),
-        p.line_count(),
-        "reference: need one frame index per slice line"
-    );
+    assert_eq!(line_frames.len(), p.line_count(), "reference: need one frame index per slice line");
     if let Some(&bad) = line_frames.iter().find(|&&s| s >= frames.len()) {
-        panic!(
-            "reference: frame index {bad} out of range (S = {})",
-            frames.len()
-        );
+        panic!("reference: frame index {bad} out of range (S = {})", frames.len());
     }
 }
 
 fn finish_cell(num: f64, den: f64, rest_level: f64) -> (f64, bool) {
-    if den > 0.0 {
-        (num / den, false)
-    } else {
-        (rest_level, true)
-    }
+    if den > 0.0 { (num / den, false) } else { (rest_level, true) }
 }
 
 fn assemble(p: &ReferenceParams, rows: Vec<Vec<(f64, bool)>>) -> ReferenceField {
     let cells = rows.into_iter().flatten();
     let (heights, empty) = cells.unzip();
-    ReferenceField {
-        columns: p.columns,
-        rows: p.rows,
-        heights,
-        empty,
-    }
+    ReferenceField { columns: p.columns, rows: p.rows, heights, empty }
 }
 
 /// Literal eq. (7) over particles, for slice line `line` showing frame `line_frames[line]`
@@ -480,12 +408,7 @@ pub fn heights_for_frames(
 ///
 /// # Panics
 /// As [`line_frames`] and [`heights_for_frames`].
-pub fn heights(
-    frames: &[SurfaceFrame],
-    noise: &NoiseTable,
-    tau: f64,
-    p: &ReferenceParams,
-) -> ReferenceField {
+pub fn heights(frames: &[SurfaceFrame], noise: &NoiseTable, tau: f64, p: &ReferenceParams) -> ReferenceField {
     assert!(!frames.is_empty(), "reference: no frames");
     let chosen = line_frames(noise, tau, p, frames.len());
     heights_for_frames(frames, &chosen, p)
@@ -532,11 +455,8 @@ pub fn heights_separable(
     for &s in line_frames {
         used[s] = true;
     }
-    let frame_profiles: Vec<Option<(Vec<f64>, Vec<f64>)>> = frames
-        .par_iter()
-        .zip(&used)
-        .map(|(frame, &used)| used.then(|| profiles(frame, p)))
-        .collect();
+    let frame_profiles: Vec<Option<(Vec<f64>, Vec<f64>)>> =
+        frames.par_iter().zip(&used).map(|(frame, &used)| used.then(|| profiles(frame, p))).collect();
     let two_sigma_squared = 2.0 * p.sigma * p.sigma;
     let rows: Vec<Vec<(f64, bool)>> = (0..p.rows)
         .into_par_iter()

@@ -7,8 +7,8 @@ use std::f64::consts::PI;
 
 use rustfft::num_complex::Complex;
 use waveslice::fbm::{
-    NoiseError, NoiseParams, NoiseTable, PassFilter, SplitMix64, spectrum_slope, synthesize,
-    white_noise, write_csv,
+    NoiseError, NoiseParams, NoiseTable, PassFilter, SplitMix64, spectrum_slope, synthesize, white_noise,
+    write_csv,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -16,26 +16,17 @@ use waveslice::fbm::{
 
 /// numpy's fftfreq, written from its definition: bins `0 .. ⌈n/2⌉` are `i/n`, the rest `(i−n)/n`.
 fn fftfreq(n: usize, i: usize) -> f64 {
-    if 2 * i < n {
-        i as f64 / n as f64
-    } else {
-        (i as f64 - n as f64) / n as f64
-    }
+    if 2 * i < n { i as f64 / n as f64 } else { (i as f64 - n as f64) / n as f64 }
 }
 
 fn signed_bin(n: usize, i: usize) -> i64 {
-    if 2 * i < n {
-        i as i64
-    } else {
-        i as i64 - n as i64
-    }
+    if 2 * i < n { i as i64 } else { i as i64 - n as i64 }
 }
 
 /// Whether the SPEC §4 mask keeps bin (p, q) for an integer cut-off `c`: `f ≤ c/K` for the
 /// low-pass, `f > c/K` for the high-pass, decided exactly as `(P·K)² + (Q·T)² ≤ (c·T)²`.
 fn kept(filter: PassFilter, cutoff: i64, rows: usize, slices: usize, p: usize, q: usize) -> bool {
-    let lhs =
-        (signed_bin(rows, p) * slices as i64).pow(2) + (signed_bin(slices, q) * rows as i64).pow(2);
+    let lhs = (signed_bin(rows, p) * slices as i64).pow(2) + (signed_bin(slices, q) * rows as i64).pow(2);
     let rhs = (cutoff * rows as i64).pow(2);
     match filter {
         PassFilter::None => true,
@@ -64,19 +55,15 @@ fn dft_axis(
     sign: f64,
 ) -> Vec<Complex<f64>> {
     let n = if along_slices { slices } else { rows };
-    let twiddle: Vec<Complex<f64>> = (0..n)
-        .map(|r| Complex::from_polar(1.0, sign * 2.0 * PI * r as f64 / n as f64))
-        .collect();
+    let twiddle: Vec<Complex<f64>> =
+        (0..n).map(|r| Complex::from_polar(1.0, sign * 2.0 * PI * r as f64 / n as f64)).collect();
     let mut out = vec![Complex::new(0.0, 0.0); rows * slices];
     for p in 0..rows {
         for q in 0..slices {
             let mut sum = Complex::new(0.0, 0.0);
             for t in 0..n {
-                let (value, frequency_index) = if along_slices {
-                    (data[p * slices + t], q)
-                } else {
-                    (data[t * slices + q], p)
-                };
+                let (value, frequency_index) =
+                    if along_slices { (data[p * slices + t], q) } else { (data[t * slices + q], p) };
                 sum += value * twiddle[(frequency_index * t) % n];
             }
             out[p * slices + q] = sum;
@@ -94,23 +81,8 @@ fn real_to_complex(values: &[f64]) -> Vec<Complex<f64>> {
     values.iter().map(|&v| Complex::new(v, 0.0)).collect()
 }
 
-fn params(
-    rows: usize,
-    slices: usize,
-    beta: f64,
-    filter: PassFilter,
-    cutoff: f64,
-    seed: u64,
-) -> NoiseParams {
-    NoiseParams {
-        rows,
-        slices,
-        beta,
-        gamma: None,
-        cutoff,
-        filter,
-        seed,
-    }
+fn params(rows: usize, slices: usize, beta: f64, filter: PassFilter, cutoff: f64, seed: u64) -> NoiseParams {
+    NoiseParams { rows, slices, beta, gamma: None, cutoff, filter, seed }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -151,24 +123,14 @@ fn splitmix64_matches_hand_computed_outputs() {
 
     // Uniform = top 53 bits · 2^−53: 0xE220A8397B1DCDAF >> 11 = 7956156453446585.
     let mut generator = SplitMix64::new(0);
-    assert_eq!(
-        generator.next_uniform(),
-        7_956_156_453_446_585.0 / 2f64.powi(53)
-    );
-    assert_eq!(
-        generator.next_uniform(),
-        3_886_858_653_415_212.0 / 2f64.powi(53)
-    );
+    assert_eq!(generator.next_uniform(), 7_956_156_453_446_585.0 / 2f64.powi(53));
+    assert_eq!(generator.next_uniform(), 3_886_858_653_415_212.0 / 2f64.powi(53));
 }
 
 #[test]
 fn box_muller_pairs_cos_then_sin_row_major() {
-    let outputs = [
-        0xE220_A839_7B1D_CDAF_u64,
-        0x6E78_9E6A_A1B9_65F4,
-        0x06C4_5D18_8009_454F,
-        0xF88B_B8A8_724C_81EC,
-    ];
+    let outputs =
+        [0xE220_A839_7B1D_CDAF_u64, 0x6E78_9E6A_A1B9_65F4, 0x06C4_5D18_8009_454F, 0xF88B_B8A8_724C_81EC];
     let uniform = |z: u64| (z >> 11) as f64 / 2f64.powi(53);
     let pair = |a: u64, b: u64| {
         let u1 = 1.0 - uniform(a);
@@ -178,10 +140,7 @@ fn box_muller_pairs_cos_then_sin_row_major() {
     };
     let expected: Vec<f64> = [pair(outputs[0], outputs[1]), pair(outputs[2], outputs[3])].concat();
     let noise = white_noise(0, 2, 2);
-    assert_eq!(
-        noise, expected,
-        "row-major [r cos, r sin] from (u_a, u_b) pairs"
-    );
+    assert_eq!(noise, expected, "row-major [r cos, r sin] from (u_a, u_b) pairs");
     // The swapped reading (u1 = 1 − u_b, u2 = u_a) must be a different sequence, or this
     // test could not tell the orders apart.
     let swapped = pair(outputs[1], outputs[0]);
@@ -201,10 +160,7 @@ fn white_noise_is_standard_normal() {
     let mean = noise.iter().sum::<f64>() / n;
     let variance = noise.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
     assert!(mean.abs() < 5.0 / 256.0, "mean {mean}");
-    assert!(
-        (variance - 1.0).abs() < 5.0 * (2.0 / n).sqrt(),
-        "variance {variance}"
-    );
+    assert!((variance - 1.0).abs() < 5.0 * (2.0 / n).sqrt(), "variance {variance}");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -219,19 +175,13 @@ fn check_amplitude_law(params: &NoiseParams) {
         .map(|index| spectrum_w[index] * amplitude(params, index / slices, index % slices))
         .collect();
     // x = Re IFFT2(a ⊙ FFT2(w)), by the same naive transform, normalised by 1/(T·K).
-    let x: Vec<f64> = dft2(&expected, rows, slices, 1.0)
-        .iter()
-        .map(|c| c.re / (rows * slices) as f64)
-        .collect();
+    let x: Vec<f64> =
+        dft2(&expected, rows, slices, 1.0).iter().map(|c| c.re / (rows * slices) as f64).collect();
     let peak = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
 
     let spectrum_n = dft2(&real_to_complex(&table.values), rows, slices, -1.0);
     let scale = expected.iter().fold(0.0_f64, |m, c| m.max(c.norm()));
-    let worst = spectrum_n
-        .iter()
-        .zip(&expected)
-        .map(|(n, e)| (n * peak - e).norm())
-        .fold(0.0_f64, f64::max);
+    let worst = spectrum_n.iter().zip(&expected).map(|(n, e)| (n * peak - e).norm()).fold(0.0_f64, f64::max);
     assert!(
         worst <= 1e-12 * scale,
         "{params:?}: |FFT2(N)·max|x| − a⊙FFT2(w)| = {worst:e}, relative {:e}",
@@ -281,15 +231,7 @@ fn gamma_defaults_to_beta() {
 /// 0.099, 0.051). The residual depends on the seed only, not on γ.
 fn check_slope(rows: usize, slices: usize, gamma: f64, tolerance: f64, seed: u64) {
     // The paper's low-pass at fc = 0.5 leaves the whole fitted band [2/min(T,K), 0.45] intact.
-    let table = synthesize(&params(
-        rows,
-        slices,
-        gamma,
-        PassFilter::Low,
-        slices as f64 / 2.0,
-        seed,
-    ))
-    .unwrap();
+    let table = synthesize(&params(rows, slices, gamma, PassFilter::Low, slices as f64 / 2.0, seed)).unwrap();
     let slope = spectrum_slope(&table);
     assert!(
         (slope + gamma).abs() <= tolerance,
@@ -344,30 +286,17 @@ fn filters_remove_their_side_keep_zero_mean_and_unit_peak() {
         let label = format!("{rows}×{slices} β={beta} {filter} c={cutoff}");
         let table = synthesize(&params(rows, slices, beta, filter, cutoff as f64, 21)).unwrap();
         let ratio = removed_energy_ratio(&table, filter, cutoff);
-        assert!(
-            ratio <= 1e-20,
-            "{label}: removed-side energy ratio {ratio:e}"
-        );
+        assert!(ratio <= 1e-20, "{label}: removed-side energy ratio {ratio:e}");
         let mean = table.values.iter().sum::<f64>() / table.values.len() as f64;
         assert!(mean.abs() <= 1e-15, "{label}: mean {mean:e}");
         let peak = table.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         assert_eq!(peak, 1.0, "{label}: max|N|");
 
         // The same measure on the unfiltered table is far from zero: the check can fail.
-        let unfiltered = synthesize(&params(
-            rows,
-            slices,
-            beta,
-            PassFilter::None,
-            cutoff as f64,
-            21,
-        ))
-        .unwrap();
+        let unfiltered =
+            synthesize(&params(rows, slices, beta, PassFilter::None, cutoff as f64, 21)).unwrap();
         let leak = removed_energy_ratio(&unfiltered, filter, cutoff);
-        assert!(
-            leak > 1e-4,
-            "{label}: unfiltered removed-side ratio only {leak:e}"
-        );
+        assert!(leak > 1e-4, "{label}: unfiltered removed-side ratio only {leak:e}");
     }
 }
 
@@ -382,109 +311,33 @@ fn every_bad_parameter_is_a_typed_error_naming_its_field() {
         (NoiseParams { rows: 1, ..good }, "rows"),
         (NoiseParams { slices: 0, ..good }, "slices"),
         (NoiseParams { slices: 1, ..good }, "slices"),
-        (
-            NoiseParams {
-                rows: 1 << 14,
-                slices: 1 << 13,
-                ..good
-            },
-            "too large",
-        ),
-        (
-            NoiseParams {
-                rows: usize::MAX,
-                slices: 3,
-                ..good
-            },
-            "too large",
-        ),
-        (
-            NoiseParams {
-                beta: f64::NAN,
-                ..good
-            },
-            "beta",
-        ),
+        (NoiseParams { rows: 1 << 14, slices: 1 << 13, ..good }, "too large"),
+        (NoiseParams { rows: usize::MAX, slices: 3, ..good }, "too large"),
+        (NoiseParams { beta: f64::NAN, ..good }, "beta"),
         (NoiseParams { beta: -0.1, ..good }, "beta"),
         (NoiseParams { beta: 6.5, ..good }, "beta"),
-        (
-            NoiseParams {
-                gamma: Some(f64::NAN),
-                ..good
-            },
-            "gamma",
-        ),
-        (
-            NoiseParams {
-                gamma: Some(7.0),
-                ..good
-            },
-            "gamma",
-        ),
-        (
-            NoiseParams {
-                cutoff: 0.0,
-                ..good
-            },
-            "cutoff",
-        ),
-        (
-            NoiseParams {
-                cutoff: -1.0,
-                ..good
-            },
-            "cutoff",
-        ),
-        (
-            NoiseParams {
-                cutoff: f64::NAN,
-                ..good
-            },
-            "cutoff",
-        ),
+        (NoiseParams { gamma: Some(f64::NAN), ..good }, "gamma"),
+        (NoiseParams { gamma: Some(7.0), ..good }, "gamma"),
+        (NoiseParams { cutoff: 0.0, ..good }, "cutoff"),
+        (NoiseParams { cutoff: -1.0, ..good }, "cutoff"),
+        (NoiseParams { cutoff: f64::NAN, ..good }, "cutoff"),
         // fc = 0.5/256 is below the lowest nonzero frequency 1/256: only DC would remain.
-        (
-            NoiseParams {
-                cutoff: 0.5,
-                ..good
-            },
-            "removes every frequency",
-        ),
+        (NoiseParams { cutoff: 0.5, ..good }, "removes every frequency"),
         // fc = 1000/256 is above the highest frequency √(½² + ½²).
-        (
-            NoiseParams {
-                cutoff: 1000.0,
-                filter: PassFilter::High,
-                ..good
-            },
-            "removes every frequency",
-        ),
+        (NoiseParams { cutoff: 1000.0, filter: PassFilter::High, ..good }, "removes every frequency"),
     ];
     for (bad, needle) in cases {
         let error = synthesize(&bad).expect_err(&format!("{bad:?} must be rejected"));
         let message = error.to_string();
-        assert!(
-            message.contains(needle),
-            "{bad:?}: message {message:?} lacks {needle:?}"
-        );
-        assert!(
-            message.contains("need") || message.contains("choose"),
-            "{message:?} gives no range"
-        );
+        assert!(message.contains(needle), "{bad:?}: message {message:?} lacks {needle:?}");
+        assert!(message.contains("need") || message.contains("choose"), "{message:?} gives no range");
     }
     // The closed ends of the ranges are accepted.
     for edge in [
         NoiseParams { beta: 0.0, ..good },
         NoiseParams { beta: 6.0, ..good },
-        NoiseParams {
-            rows: 2,
-            slices: 2,
-            ..good
-        },
-        NoiseParams {
-            cutoff: 1.0,
-            ..good
-        }, // fc = 1/256 keeps the lowest frequency
+        NoiseParams { rows: 2, slices: 2, ..good },
+        NoiseParams { cutoff: 1.0, ..good }, // fc = 1/256 keeps the lowest frequency
     ] {
         synthesize(&edge).unwrap_or_else(|e| panic!("{edge:?} rejected: {e}"));
     }
@@ -504,10 +357,7 @@ fn lookup_is_exact_on_the_grid_bilinear_between_and_periodic() {
         assert_eq!(table.at(i, k), table.values[i * 64 + k]);
         assert_eq!(table.bilinear(i as f64, k as f64), table.at(i, k));
         // Periodic: shift by whole periods (dyadic, so the shifted coordinate is exact).
-        assert_eq!(
-            table.bilinear(i as f64 + 32.0, k as f64 - 64.0),
-            table.at(i, k)
-        );
+        assert_eq!(table.bilinear(i as f64 + 32.0, k as f64 - 64.0), table.at(i, k));
         assert_eq!(table.at(i + 16, k + 128), table.at(i, k));
     }
     // Midpoints: the average of the two (or four) neighbours, the wrap included.
@@ -539,14 +389,8 @@ fn max_drop_matches_a_brute_force_scan_and_drives_the_verdicts() {
             }
         }
         let drop = table.max_drop();
-        assert!(
-            (drop - expected).abs() <= 1e-15,
-            "β={beta}: {drop} vs {expected}"
-        );
-        assert!(
-            drop > 0.0 && drop <= 2.0,
-            "peak-normalised: 0 < drop ≤ 2, got {drop}"
-        );
+        assert!((drop - expected).abs() <= 1e-15, "β={beta}: {drop} vs {expected}");
+        assert!(drop > 0.0 && drop <= 2.0, "peak-normalised: 0 < drop ≤ 2, got {drop}");
 
         let below = table.monotonicity(0.999 / drop);
         assert!(below.monotone);
@@ -597,18 +441,10 @@ fn synthesis_is_deterministic_and_seeded() {
     let a = synthesize(&defaults).unwrap();
     let b = synthesize(&defaults).unwrap();
     assert_eq!(digest(&a.values), digest(&b.values));
-    let other = synthesize(&NoiseParams {
-        seed: 1,
-        ..defaults
-    })
-    .unwrap();
+    let other = synthesize(&NoiseParams { seed: 1, ..defaults }).unwrap();
     assert_ne!(digest(&a.values), digest(&other.values));
     // Golden value (x86-64, rustfft 6.4.1 scalar planner, libm 0.2.16). The synthesis uses
     // only IEEE-exact operations plus pure-Rust libm, so other hosts must agree; if a
     // dependency update changes it, find out why before re-recording.
-    assert_eq!(
-        digest(&a.values),
-        0x826f_2206_c6e7_8828,
-        "default table digest changed"
-    );
+    assert_eq!(digest(&a.values), 0x826f_2206_c6e7_8828, "default table digest changed");
 }

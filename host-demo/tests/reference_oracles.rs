@@ -13,26 +13,12 @@ use waveslice::reference::{
 // Helpers
 
 fn table(rows: usize, slices: usize, beta: f64, filter: PassFilter, seed: u64) -> NoiseTable {
-    synthesize(&NoiseParams {
-        rows,
-        slices,
-        beta,
-        gamma: None,
-        cutoff: slices as f64 / 2.0,
-        filter,
-        seed,
-    })
-    .unwrap()
+    synthesize(&NoiseParams { rows, slices, beta, gamma: None, cutoff: slices as f64 / 2.0, filter, seed })
+        .unwrap()
 }
 
 fn mesh(columns: usize, rows: usize, slices: usize, inserted: bool) -> ReferenceParams {
-    ReferenceParams {
-        columns,
-        rows,
-        slices,
-        inserted,
-        ..ReferenceParams::default()
-    }
+    ReferenceParams { columns, rows, slices, inserted, ..ReferenceParams::default() }
 }
 
 fn uniform(rng: &mut SplitMix64, low: f64, high: f64) -> f64 {
@@ -48,23 +34,14 @@ fn random_frame(
     y_range: (f64, f64),
 ) -> SurfaceFrame {
     let surface = (0..count)
-        .map(|_| {
-            [
-                uniform(rng, x_range.0, x_range.1),
-                uniform(rng, y_range.0, y_range.1),
-            ]
-        })
+        .map(|_| [uniform(rng, x_range.0, x_range.1), uniform(rng, y_range.0, y_range.1)])
         .collect();
-    let splash = (0..5)
-        .map(|_| [uniform(rng, x_range.0, x_range.1), 9.0, 1.0, -1.0])
-        .collect();
+    let splash = (0..5).map(|_| [uniform(rng, x_range.0, x_range.1), 9.0, 1.0, -1.0]).collect();
     SurfaceFrame { surface, splash }
 }
 
 fn random_line_frames(rng: &mut SplitMix64, p: &ReferenceParams, frame_count: usize) -> Vec<usize> {
-    (0..p.line_count())
-        .map(|_| ((rng.next_u64() >> 11) as usize) % frame_count)
-        .collect()
+    (0..p.line_count()).map(|_| ((rng.next_u64() >> 11) as usize) % frame_count).collect()
 }
 
 /// SPEC §6 z test, written here from the formula: `|(j + 1)·M − (2m + 1)·K| ≤ w_z·K` for the
@@ -86,10 +63,7 @@ fn assert_fields_close(a: &ReferenceField, b: &ReferenceField, relative: f64, la
         let error = (x - y).abs() / y.abs().max(f64::MIN_POSITIVE);
         worst = worst.max(error);
     }
-    assert!(
-        worst <= relative,
-        "{label}: worst relative difference {worst:e} > {relative:e}"
-    );
+    assert!(worst <= relative, "{label}: worst relative difference {worst:e} > {relative:e}");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -102,11 +76,7 @@ fn interior_window_holds_four_real_and_five_inserted_lines() {
     for m in 1..127 {
         let lines = window_lines(&p, m);
         let js: Vec<usize> = lines.iter().map(|&(line, _)| line).collect();
-        assert_eq!(
-            js,
-            ((4 * m - 3)..=(4 * m + 5)).collect::<Vec<_>>(),
-            "row {m}"
-        );
+        assert_eq!(js, ((4 * m - 3)..=(4 * m + 5)).collect::<Vec<_>>(), "row {m}");
         assert_eq!(js.iter().filter(|j| *j % 2 == 0).count(), 4);
         // The outermost (inserted) lines sit exactly on the window edges, Δz_l/Δz = ±1.
         assert_eq!(lines.first().unwrap().1, -1.0);
@@ -115,10 +85,7 @@ fn interior_window_holds_four_real_and_five_inserted_lines() {
     // Row 0 loses the lines below z = 0.
     assert_eq!(window_lines(&p, 0).len(), 6);
     // Without inserted slices: line k at z = (k + ½)Lz/K, 4 lines per interior window.
-    let q = ReferenceParams {
-        inserted: false,
-        ..p
-    };
+    let q = ReferenceParams { inserted: false, ..p };
     assert_eq!(q.line_count(), 256);
     assert_eq!(q.line_z(3), 3.5 / 256.0);
     assert_eq!(q.kappa(3), 3.0);
@@ -165,14 +132,9 @@ fn brute_force(frames: &[SurfaceFrame], chosen: &[usize], p: &ReferenceParams) -
 fn literal_form_matches_a_brute_force_reading_of_eq7() {
     let mut rng = SplitMix64::new(101);
     for inserted in [true, false] {
-        let p = ReferenceParams {
-            length_x: 2.0,
-            length_z: 1.5,
-            ..mesh(24, 16, 20, inserted)
-        };
-        let frames: Vec<SurfaceFrame> = (0..6)
-            .map(|_| random_frame(&mut rng, 60, (-0.1, 2.1), (0.2, 0.8)))
-            .collect();
+        let p = ReferenceParams { length_x: 2.0, length_z: 1.5, ..mesh(24, 16, 20, inserted) };
+        let frames: Vec<SurfaceFrame> =
+            (0..6).map(|_| random_frame(&mut rng, 60, (-0.1, 2.1), (0.2, 0.8))).collect();
         let chosen = random_line_frames(&mut rng, &p, frames.len());
         let field = heights_for_frames(&frames, &chosen, &p);
         let expected = brute_force(&frames, &chosen, &p);
@@ -185,10 +147,7 @@ fn literal_form_matches_a_brute_force_reading_of_eq7() {
                 Some(h) => {
                     assert!(!field.empty[cell]);
                     let got = field.heights[cell];
-                    assert!(
-                        (got - h).abs() <= 1e-13 * h.abs(),
-                        "cell {cell}: {got} vs {h}"
-                    );
+                    assert!((got - h).abs() <= 1e-13 * h.abs(), "cell {cell}: {got} vs {h}");
                 }
             }
         }
@@ -202,23 +161,13 @@ fn literal_form_matches_a_brute_force_reading_of_eq7() {
 fn separable_form_equals_literal_form() {
     let mut rng = SplitMix64::new(202);
     for (inserted, count) in [(true, 150), (false, 150), (true, 1500)] {
-        let p = ReferenceParams {
-            length_x: 3.0,
-            length_z: 2.0,
-            ..mesh(64, 48, 96, inserted)
-        };
-        let frames: Vec<SurfaceFrame> = (0..8)
-            .map(|_| random_frame(&mut rng, count, (-0.2, 3.2), (0.2, 0.8)))
-            .collect();
+        let p = ReferenceParams { length_x: 3.0, length_z: 2.0, ..mesh(64, 48, 96, inserted) };
+        let frames: Vec<SurfaceFrame> =
+            (0..8).map(|_| random_frame(&mut rng, count, (-0.2, 3.2), (0.2, 0.8))).collect();
         let chosen = random_line_frames(&mut rng, &p, frames.len());
         let literal = heights_for_frames(&frames, &chosen, &p);
         let separable = heights_separable(&frames, &chosen, &p);
-        assert_fields_close(
-            &separable,
-            &literal,
-            1e-12,
-            &format!("inserted={inserted} count={count}"),
-        );
+        assert_fields_close(&separable, &literal, 1e-12, &format!("inserted={inserted} count={count}"));
     }
     // Particles on the half-cell lattice: many sit exactly on a window edge (|u| = 1.5); both
     // forms must make the same closed-window decision.
@@ -268,20 +217,13 @@ fn flat_surface_is_reproduced() {
     let p = mesh(64, 64, 128, true);
     // 200 particles per frame give about 9 per window, 2 000 about 90 (≈ 800 terms per cell):
     // enough for plain summation to drift past 1e-15.
-    for (count, c) in [
-        (200, 0.731_058_578_630_004_9),
-        (200, -3.3e-3),
-        (2000, 12.5),
-        (2000, 1.0e6 + 0.1),
-        (2000, 0.1),
-    ] {
+    for (count, c) in
+        [(200, 0.731_058_578_630_004_9), (200, -3.3e-3), (2000, 12.5), (2000, 1.0e6 + 0.1), (2000, 0.1)]
+    {
         let frames: Vec<SurfaceFrame> = (0..5)
             .map(|_| {
                 let mut frame = random_frame(&mut rng, count, (0.0, 1.0), (0.0, 1.0));
-                frame
-                    .surface
-                    .iter_mut()
-                    .for_each(|particle| particle[1] = c);
+                frame.surface.iter_mut().for_each(|particle| particle[1] = c);
                 frame
             })
             .collect();
@@ -290,19 +232,9 @@ fn flat_surface_is_reproduced() {
             ("literal", heights_for_frames(&frames, &chosen, &p)),
             ("separable", heights_separable(&frames, &chosen, &p)),
         ] {
-            assert!(
-                field.empty.iter().all(|e| !e),
-                "{form}: dense frames leave no empty cell"
-            );
-            let worst = field
-                .heights
-                .iter()
-                .map(|h| (h - c).abs())
-                .fold(0.0, f64::max);
-            assert!(
-                worst <= 1e-15 * c.abs(),
-                "{form} c={c} count={count}: |h − c| = {worst:e}"
-            );
+            assert!(field.empty.iter().all(|e| !e), "{form}: dense frames leave no empty cell");
+            let worst = field.heights.iter().map(|h| (h - c).abs()).fold(0.0, f64::max);
+            assert!(worst <= 1e-15 * c.abs(), "{form} c={c} count={count}: |h − c| = {worst:e}");
         }
     }
 }
@@ -314,26 +246,14 @@ fn flat_surface_is_reproduced() {
 fn splash_particles_never_enter_the_heights() {
     let mut rng = SplitMix64::new(404);
     let p = mesh(32, 16, 16, true);
-    let frames: Vec<SurfaceFrame> = (0..4)
-        .map(|_| random_frame(&mut rng, 80, (0.0, 1.0), (0.2, 0.8)))
-        .collect();
-    let bare: Vec<SurfaceFrame> = frames
-        .iter()
-        .map(|f| SurfaceFrame {
-            surface: f.surface.clone(),
-            splash: vec![],
-        })
-        .collect();
+    let frames: Vec<SurfaceFrame> =
+        (0..4).map(|_| random_frame(&mut rng, 80, (0.0, 1.0), (0.2, 0.8))).collect();
+    let bare: Vec<SurfaceFrame> =
+        frames.iter().map(|f| SurfaceFrame { surface: f.surface.clone(), splash: vec![] }).collect();
     assert!(frames.iter().all(|f| !f.splash.is_empty()));
     let chosen = random_line_frames(&mut rng, &p, frames.len());
-    assert_eq!(
-        heights_for_frames(&frames, &chosen, &p),
-        heights_for_frames(&bare, &chosen, &p)
-    );
-    assert_eq!(
-        heights_separable(&frames, &chosen, &p),
-        heights_separable(&bare, &chosen, &p)
-    );
+    assert_eq!(heights_for_frames(&frames, &chosen, &p), heights_for_frames(&bare, &chosen, &p));
+    assert_eq!(heights_separable(&frames, &chosen, &p), heights_separable(&bare, &chosen, &p));
 }
 
 #[test]
@@ -341,19 +261,12 @@ fn empty_windows_report_the_rest_level() {
     let mut rng = SplitMix64::new(505);
     let rest_level = -0.125;
     // Particles only in x ∈ [0, 0.4]: columns whose 3Δx window misses them are empty.
-    let p = ReferenceParams {
-        rest_level,
-        ..mesh(32, 8, 8, true)
-    };
-    let frames: Vec<SurfaceFrame> = (0..3)
-        .map(|_| random_frame(&mut rng, 100, (0.0, 0.4), (0.2, 0.8)))
-        .collect();
+    let p = ReferenceParams { rest_level, ..mesh(32, 8, 8, true) };
+    let frames: Vec<SurfaceFrame> =
+        (0..3).map(|_| random_frame(&mut rng, 100, (0.0, 0.4), (0.2, 0.8))).collect();
     let chosen = random_line_frames(&mut rng, &p, frames.len());
     let dx = p.cell_x();
-    for field in [
-        heights_for_frames(&frames, &chosen, &p),
-        heights_separable(&frames, &chosen, &p),
-    ] {
+    for field in [heights_for_frames(&frames, &chosen, &p), heights_separable(&frames, &chosen, &p)] {
         for m in 0..p.rows {
             for n in 0..p.columns {
                 let reached = window_lines(&p, m).iter().any(|&(line, _)| {
@@ -369,32 +282,21 @@ fn empty_windows_report_the_rest_level() {
             }
         }
         let empties = field.empty.iter().filter(|e| **e).count();
-        assert!(
-            empties > 0 && empties < field.empty.len(),
-            "{empties} empty cells"
-        );
+        assert!(empties > 0 && empties < field.empty.len(), "{empties} empty cells");
     }
 
     // A frame with no surface particles (splashes only): every cell empty.
-    let only_splash = SurfaceFrame {
-        surface: vec![],
-        splash: vec![[0.5, 0.5, 0.0, 0.0]],
-    };
+    let only_splash = SurfaceFrame { surface: vec![], splash: vec![[0.5, 0.5, 0.0, 0.0]] };
     let field = heights_for_frames(&[only_splash], &vec![0; p.line_count()], &p);
     assert!(field.empty.iter().all(|e| *e));
     assert!(field.heights.iter().all(|h| *h == rest_level));
 
     // Rows that no slice line reaches: K = 2 real slices at z = ¼, ¾ on a 16-row mesh.
-    let sparse = ReferenceParams {
-        rest_level,
-        ..mesh(8, 16, 2, false)
-    };
+    let sparse = ReferenceParams { rest_level, ..mesh(8, 16, 2, false) };
     let dense_frame = random_frame(&mut rng, 200, (0.0, 1.0), (0.2, 0.8));
     let field = heights_for_frames(&[dense_frame], &[0, 0], &sparse);
     for m in 0..16 {
-        let row_has_line = [0usize, 2]
-            .iter()
-            .any(|&j| z_offset(j, m, &sparse).is_some());
+        let row_has_line = [0usize, 2].iter().any(|&j| z_offset(j, m, &sparse).is_some());
         for n in 0..8 {
             assert_eq!(field.empty_at(n, m), !row_has_line, "cell ({n}, {m})");
         }
@@ -408,19 +310,13 @@ fn empty_windows_report_the_rest_level() {
 #[test]
 fn inserted_slices_get_their_own_frames() {
     let noise = table(16, 32, 0.0, PassFilter::None, 606);
-    let p = ReferenceParams {
-        fluctuation: 0.5,
-        speed: 8.0,
-        ..mesh(16, 16, 32, true)
-    };
+    let p = ReferenceParams { fluctuation: 0.5, speed: 8.0, ..mesh(16, 16, 32, true) };
     let frame_count = 200;
     // Every frame has the same particle x positions (4 per cell) and a flat height that names
     // the frame, y = s / 100: the height then reveals which frames the window mixed.
     let frames: Vec<SurfaceFrame> = (0..frame_count)
         .map(|s| SurfaceFrame {
-            surface: (0..64)
-                .map(|i| [(i as f64 + 0.5) / 64.0, s as f64 / 100.0])
-                .collect(),
+            surface: (0..64).map(|i| [(i as f64 + 0.5) / 64.0, s as f64 / 100.0]).collect(),
             splash: vec![],
         })
         .collect();
@@ -440,10 +336,7 @@ fn inserted_slices_get_their_own_frames() {
         .step_by(2)
         .filter(|&j| chosen[j] != chosen[j - 1] && chosen[j] != chosen[j + 1])
         .count();
-    assert!(
-        own > 5,
-        "only {own} inserted lines differ from both neighbours"
-    );
+    assert!(own > 5, "only {own} inserted lines differ from both neighbours");
 
     // Heights: Σ_j g_z·y(s_j) / Σ_j g_z (the x part is the same in every frame and cancels).
     let field = heights_for_frames(&frames, &chosen, &p);
@@ -461,57 +354,37 @@ fn inserted_slices_get_their_own_frames() {
     };
     let own_height = |j: usize| chosen[j] as f64 / 100.0;
     let averaged_height = |j: usize| {
-        if j % 2 == 1 {
-            (chosen[j - 1] + chosen[j + 1]) as f64 / 200.0
-        } else {
-            chosen[j] as f64 / 100.0
-        }
+        if j % 2 == 1 { (chosen[j - 1] + chosen[j + 1]) as f64 / 200.0 } else { chosen[j] as f64 / 100.0 }
     };
     let mut distinguishable: f64 = 0.0;
     for m in 0..p.rows {
         let want = weighted(&own_height, m);
         for col in 0..p.columns {
             let got = field.height(col, m);
-            assert!(
-                (got - want).abs() <= 1e-13 * want.abs(),
-                "cell ({col}, {m}): {got} vs {want}"
-            );
+            assert!((got - want).abs() <= 1e-13 * want.abs(), "cell ({col}, {m}): {got} vs {want}");
         }
         distinguishable = distinguishable.max((weighted(&averaged_height, m) - want).abs());
     }
     // Averaging the neighbours instead would have given a visibly different field.
-    assert!(
-        distinguishable > 1e-3,
-        "neighbour average indistinguishable: {distinguishable}"
-    );
+    assert!(distinguishable > 1e-3, "neighbour average indistinguishable: {distinguishable}");
 }
 
 #[test]
 fn offset_is_bounded_by_f_a_peak_plus_half_exactly() {
     // Dyadic F, A and τ make τ·A and the bound exact, so the comparison needs no slack.
-    for noise in [
-        table(16, 256, 2.0, PassFilter::Low, 707),
-        table(16, 64, 0.0, PassFilter::None, 708),
-    ] {
+    for noise in [table(16, 256, 2.0, PassFilter::Low, 707), table(16, 64, 0.0, PassFilter::None, 708)] {
         let peak = noise.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         assert_eq!(peak, 1.0);
         for fluctuation in [0.25, 0.5, 1.0] {
             for speed in [64.0, 4096.0] {
-                let p = ReferenceParams {
-                    fluctuation,
-                    speed,
-                    ..mesh(8, 8, noise.slices, true)
-                };
+                let p = ReferenceParams { fluctuation, speed, ..mesh(8, 8, noise.slices, true) };
                 // τA ≤ 16·4096 < S − 1, so clamping can only pull s towards τA.
                 let frame_count = 1 << 20;
                 let bound = fluctuation * speed * peak + 0.5;
                 let mut largest: f64 = 0.0;
                 for q in 0..=16 * 128 {
                     let tau = q as f64 / 128.0;
-                    for (line, s) in line_frames(&noise, tau, &p, frame_count)
-                        .into_iter()
-                        .enumerate()
-                    {
+                    for (line, s) in line_frames(&noise, tau, &p, frame_count).into_iter().enumerate() {
                         let offset = (s as f64 - tau * speed).abs();
                         assert!(
                             offset <= bound,
@@ -521,10 +394,7 @@ fn offset_is_bounded_by_f_a_peak_plus_half_exactly() {
                     }
                 }
                 // The bound is nearly reached: F really enters.
-                assert!(
-                    largest >= 0.9 * fluctuation * speed,
-                    "largest offset {largest}"
-                );
+                assert!(largest >= 0.9 * fluctuation * speed, "largest offset {largest}");
             }
         }
     }
@@ -534,11 +404,7 @@ fn offset_is_bounded_by_f_a_peak_plus_half_exactly() {
 /// every row and the wrap (τ ∈ [0, T + 1]); negative means a frame went backwards.
 fn smallest_frame_step(noise: &NoiseTable, fluctuation: f64) -> i64 {
     let speed = 1.0e6; // a drop of (F·drop − 1)·A ≥ 10³ frames per row cannot hide
-    let p = ReferenceParams {
-        fluctuation,
-        speed,
-        ..mesh(8, 8, noise.slices, true)
-    };
+    let p = ReferenceParams { fluctuation, speed, ..mesh(8, 8, noise.slices, true) };
     let frame_count = ((noise.rows + 3) as f64 * speed) as usize; // never clamps above
     let steps_per_row = 64;
     let mut previous = line_frames(noise, 0.0, &p, frame_count);
@@ -567,10 +433,7 @@ fn frames_are_monotone_iff_f_times_max_drop_is_at_most_one() {
         let above = 1.001 / drop;
         assert!(noise.monotonicity(below).monotone && !noise.monotonicity(above).monotone);
         let step = smallest_frame_step(&noise, below);
-        assert!(
-            step >= 0,
-            "β table drop {drop}: F = {below} went backwards by {step}"
-        );
+        assert!(step >= 0, "β table drop {drop}: F = {below} went backwards by {step}");
         let step = smallest_frame_step(&noise, above);
         assert!(step < 0, "drop {drop}: F = {above} never went backwards");
         // F ≤ ½ suffices for any peak-normalised table.
@@ -585,72 +448,38 @@ fn frames_are_monotone_iff_f_times_max_drop_is_at_most_one() {
 #[test]
 fn clamp_and_wrap_policies_and_round_half_up() {
     let noise = table(16, 64, 2.0, PassFilter::Low, 909);
-    let base = ReferenceParams {
-        fluctuation: 0.3,
-        speed: 10.0,
-        ..mesh(8, 8, 64, true)
-    };
+    let base = ReferenceParams { fluctuation: 0.3, speed: 10.0, ..mesh(8, 8, 64, true) };
     let frame_count = 50;
     let raw = |tau: f64, line: usize| -> i64 {
         ((tau + 0.3 * noise.bilinear(tau, line as f64 / 2.0)) * 10.0 + 0.5).floor() as i64
     };
-    let clamp = ReferenceParams {
-        policy: FramePolicy::Clamp,
-        ..base
-    };
-    let wrap = ReferenceParams {
-        policy: FramePolicy::Wrap,
-        ..base
-    };
+    let clamp = ReferenceParams { policy: FramePolicy::Clamp, ..base };
+    let wrap = ReferenceParams { policy: FramePolicy::Wrap, ..base };
     let (mut saw_above, mut saw_below) = (false, false);
     for tau in [0.0, 0.1, 7.0, 12.34] {
         for line in 0..base.line_count() {
             let s = raw(tau, line);
             saw_above |= s > 49;
             saw_below |= s < 0;
-            assert_eq!(
-                frame_of_line(&noise, tau, line, &clamp, frame_count) as i64,
-                s.clamp(0, 49)
-            );
-            assert_eq!(
-                frame_of_line(&noise, tau, line, &wrap, frame_count) as i64,
-                s.rem_euclid(50)
-            );
+            assert_eq!(frame_of_line(&noise, tau, line, &clamp, frame_count) as i64, s.clamp(0, 49));
+            assert_eq!(frame_of_line(&noise, tau, line, &wrap, frame_count) as i64, s.rem_euclid(50));
         }
     }
-    assert!(
-        saw_above && saw_below,
-        "the sweep must leave [0, S−1] on both sides"
-    );
+    assert!(saw_above && saw_below, "the sweep must leave [0, S−1] on both sides");
 
     // Ties go up: F = 0, A = 1 gives s = floor(τ + ½).
-    let plain = ReferenceParams {
-        fluctuation: 0.0,
-        speed: 1.0,
-        ..base
-    };
+    let plain = ReferenceParams { fluctuation: 0.0, speed: 1.0, ..base };
     assert_eq!(frame_of_line(&noise, 2.5, 0, &plain, 10), 3);
     assert_eq!(frame_of_line(&noise, 2.499_999, 0, &plain, 10), 2);
     assert_eq!(frame_of_line(&noise, 9.5, 0, &plain, 10), 9); // 10 clamped to S − 1
-    let plain_wrap = ReferenceParams {
-        policy: FramePolicy::Wrap,
-        ..plain
-    };
+    let plain_wrap = ReferenceParams { policy: FramePolicy::Wrap, ..plain };
     assert_eq!(frame_of_line(&noise, 9.5, 0, &plain_wrap, 10), 0); // 10 mod 10
 
     // A negative tie also goes up (floor(x + ½), not round-half-away): with N(0, 0) = −1,
     // F = ½, A = 5, τ = 0 the value is −2.5, so s = −2, wrapped to 8 (round() would give 7).
-    let hand_made = NoiseTable {
-        rows: 2,
-        slices: 2,
-        values: vec![-1.0, 0.5, 0.25, 1.0],
-    };
-    let tie = ReferenceParams {
-        fluctuation: 0.5,
-        speed: 5.0,
-        policy: FramePolicy::Wrap,
-        ..mesh(4, 4, 2, true)
-    };
+    let hand_made = NoiseTable { rows: 2, slices: 2, values: vec![-1.0, 0.5, 0.25, 1.0] };
+    let tie =
+        ReferenceParams { fluctuation: 0.5, speed: 5.0, policy: FramePolicy::Wrap, ..mesh(4, 4, 2, true) };
     assert_eq!(frame_of_line(&hand_made, 0.0, 0, &tie, 10), 8);
 }
 
@@ -658,19 +487,12 @@ fn clamp_and_wrap_policies_and_round_half_up() {
 fn heights_composes_eq5_and_eq7() {
     let mut rng = SplitMix64::new(1001);
     let noise = table(16, 32, 2.0, PassFilter::Low, 1002);
-    let p = ReferenceParams {
-        speed: 2.0,
-        ..mesh(16, 16, 32, true)
-    };
-    let frames: Vec<SurfaceFrame> = (0..40)
-        .map(|_| random_frame(&mut rng, 60, (0.0, 1.0), (0.2, 0.8)))
-        .collect();
+    let p = ReferenceParams { speed: 2.0, ..mesh(16, 16, 32, true) };
+    let frames: Vec<SurfaceFrame> =
+        (0..40).map(|_| random_frame(&mut rng, 60, (0.0, 1.0), (0.2, 0.8))).collect();
     let tau = 6.75;
     let chosen = line_frames(&noise, tau, &p, frames.len());
-    assert_eq!(
-        heights(&frames, &noise, tau, &p),
-        heights_for_frames(&frames, &chosen, &p)
-    );
+    assert_eq!(heights(&frames, &noise, tau, &p), heights_for_frames(&frames, &chosen, &p));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -683,50 +505,14 @@ fn every_bad_parameter_is_named() {
         (ReferenceParams { columns: 0, ..good }, "columns"),
         (ReferenceParams { rows: 0, ..good }, "rows"),
         (ReferenceParams { slices: 0, ..good }, "slices"),
-        (
-            ReferenceParams {
-                length_x: 0.0,
-                ..good
-            },
-            "length_x",
-        ),
-        (
-            ReferenceParams {
-                length_z: f64::NAN,
-                ..good
-            },
-            "length_z",
-        ),
+        (ReferenceParams { length_x: 0.0, ..good }, "length_x"),
+        (ReferenceParams { length_z: f64::NAN, ..good }, "length_z"),
         (ReferenceParams { sigma: 0.0, ..good }, "sigma"),
-        (
-            ReferenceParams {
-                window_x: 0.5,
-                ..good
-            },
-            "window_x",
-        ),
-        (
-            ReferenceParams {
-                window_z: 0.9,
-                ..good
-            },
-            "window_z",
-        ),
-        (
-            ReferenceParams {
-                fluctuation: -0.1,
-                ..good
-            },
-            "fluctuation",
-        ),
+        (ReferenceParams { window_x: 0.5, ..good }, "window_x"),
+        (ReferenceParams { window_z: 0.9, ..good }, "window_z"),
+        (ReferenceParams { fluctuation: -0.1, ..good }, "fluctuation"),
         (ReferenceParams { speed: 0.0, ..good }, "speed"),
-        (
-            ReferenceParams {
-                rest_level: f64::INFINITY,
-                ..good
-            },
-            "rest_level",
-        ),
+        (ReferenceParams { rest_level: f64::INFINITY, ..good }, "rest_level"),
     ];
     for (bad, field) in cases {
         let error = bad.validate().expect_err(field);
@@ -741,13 +527,9 @@ fn paper_size_field_is_fast() {
     // 128 × 128 mesh, K = 256 with inserted slices, 300 surface particles per frame.
     let mut rng = SplitMix64::new(1111);
     let noise = table(16, 256, 2.0, PassFilter::Low, 1112);
-    let p = ReferenceParams {
-        speed: 4.0,
-        ..ReferenceParams::default()
-    };
-    let frames: Vec<SurfaceFrame> = (0..80)
-        .map(|_| random_frame(&mut rng, 300, (0.0, 1.0), (0.2, 0.8)))
-        .collect();
+    let p = ReferenceParams { speed: 4.0, ..ReferenceParams::default() };
+    let frames: Vec<SurfaceFrame> =
+        (0..80).map(|_| random_frame(&mut rng, 300, (0.0, 1.0), (0.2, 0.8))).collect();
     let mut best = f64::INFINITY;
     for _ in 0..3 {
         let start = Instant::now();
@@ -755,9 +537,6 @@ fn paper_size_field_is_fast() {
         best = best.min(start.elapsed().as_secs_f64());
         assert_eq!(field.heights.len(), 128 * 128);
     }
-    println!(
-        "literal reference, 128×128, K = 256, 300 particles/frame: {:.1} ms",
-        best * 1e3
-    );
+    println!("literal reference, 128×128, K = 256, 300 particles/frame: {:.1} ms", best * 1e3);
     assert!(best < 1.0, "literal reference took {best} s");
 }

@@ -1,0 +1,82 @@
+//! `waveslice demo`: bake a built-in scene, animate it with the paper's surging parameters and
+//! write viewable output under `out/`.
+
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Blob, Settings};
+
+use crate::animation::AnimationSettings;
+use crate::bake::{BakeReport, bake_sequence, write_atomically};
+use crate::frames::FrameSequence;
+use crate::playback::{QuantaField, player};
+use crate::synthetic::SyntheticWave;
+
+/// Animation settings of the built-in synthetic scene: the paper's surging parameters
+/// (Table 4: LPF, c = 128, β = 2, F = 0.3; Table 5: 128 × 128, K = 256), with the speed set
+/// so that the 16 noise rows span the baked frames.
+pub fn synthetic_settings(frames: usize) -> AnimationSettings {
+    let mut settings = AnimationSettings::default();
+    settings.sampling.speed = Some((frames as f64 - 1.0) / settings.noise.rows as f64);
+    settings
+}
+
+/// Writes a height field as an 8-bit grayscale PNG, mapping `[low, high]` metres to 0..=255.
+pub fn write_height_png(
+    path: &Path,
+    field: &QuantaField,
+    metres: &[f64],
+    low: f64,
+    high: f64,
+) -> io::Result<()> {
+    let file = io::BufWriter::new(fs::File::create(path)?);
+    let mut encoder = png::Encoder::new(file, field.columns as u32, field.rows as u32);
+    encoder.set_color(png::ColorType::Grayscale);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    let span = (high - low).max(1e-12);
+    let pixels: Vec<u8> =
+        metres.iter().map(|&y| (((y - low) / span).clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+    writer.write_image_data(&pixels).map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)
+}
+
+/// What the demo wrote.
+#[derive(Debug, Clone)]
+pub struct DemoOutput {
+    /// The blob.
+    pub blob: PathBuf,
+    /// The height-map frames.
+    pub height_maps: Vec<PathBuf>,
+    /// The bake's report.
+    pub bake: BakeReport,
+}
+
+/// Runs the demo into `out`: `scene.wsb` and `heights/frame_NNN.png`.
+pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn std::error::Error>> {
+    let wave = SyntheticWave::default();
+    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let settings = synthetic_settings(sequence.frames.len());
+    let (bytes, report) = bake_sequence(&sequence, &settings)?;
+    fs::create_dir_all(out.join("heights"))?;
+    let blob_path = out.join("scene.wsb");
+    write_atomically(&blob_path, &bytes)?;
+    let blob = Blob::new_checked(&bytes[..])?;
+    let fields = *blob.fields();
+    let mut animator = player(blob, Settings::from_blob(&blob))?;
+    let (low, high) = (fields.rest_level - wave.wave_height(), fields.rest_level + wave.wave_height());
+    let tau_end = fields.frames as f64 / (fields.speed_q16 as f64 / 65536.0);
+    let mut height_maps = Vec::new();
+    for i in 0..frames_to_render {
+        let tau = tau_end * i as f64 / frames_to_render as f64;
+        animator.set_clock(U16F16::from_num(tau));
+        let field = animator.field();
+        let metres = field.metres(fields.rest_level, fields.height_quantum);
+        let path = out.join("heights").join(format!("frame_{i:03}.png"));
+        write_height_png(&path, &field, &metres, low, high)?;
+        height_maps.push(path);
+    }
+    Ok(DemoOutput { blob: blob_path, height_maps, bake: report })
+}

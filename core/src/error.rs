@@ -81,6 +81,13 @@ pub enum BlobError {
         /// The Q14 value found.
         found: i16,
     },
+    /// A profile whose `|Num|` exceeds `32767 · Den`: not a mean of valid heights.
+    ProfileOutOfRange {
+        /// The frame.
+        frame: u32,
+        /// The mesh column.
+        column: u16,
+    },
     /// The splash index of a frame goes backwards or past the splash total.
     BadSplashIndex {
         /// Frame whose index entry is wrong.
@@ -117,6 +124,10 @@ impl fmt::Display for BlobError {
             BlobError::NoiseOutOfRange { row, slice, found } => write!(
                 f,
                 "noise table entry (row {row}, slice {slice}) = {found} exceeds |N| <= 1 (Q14: 16384)"
+            ),
+            BlobError::ProfileOutOfRange { frame, column } => write!(
+                f,
+                "profile of frame {frame}, column {column}: |Num| exceeds 32767 * Den (not a mean of heights)"
             ),
             BlobError::BadSplashIndex { frame } => {
                 write!(f, "splash index of frame {frame} decreases or passes splash_total")

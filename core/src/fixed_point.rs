@@ -27,15 +27,28 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 /// [`div_round_half_up`] for a weighted mean `num / den` known to lie in `[-32768, 32767]`,
 /// through an unsigned division (about twice as fast as a signed 64-bit one on x86-64, and
 /// the same result): `round(num/den) = round((num + 32768·den) / den) − 32768`, where the
-/// shifted numerator is non-negative. Requires `den > 0` and `|num| <= 32768 · den`.
+/// shifted numerator is non-negative. A `num` outside `[-32768·den, 32767·den]` (which a
+/// validated blob cannot produce) saturates to the end of the range; `den == 0` gives 0.
+/// Exact for `den < 2^32` and `|num| < 2^62`.
 #[inline]
 pub const fn div_round_mean_i16(num: i64, den: u32) -> i16 {
     if den == 0 {
         return 0;
     }
-    let d = den as u64;
-    let shifted = (num + 32768 * den as i64) as u64;
-    ((2 * shifted + d) / (2 * d)) as i64 as i16 ^ i16::MIN
+    let d = den as i64;
+    let num = if num < -32768 * d {
+        -32768 * d
+    } else if num > 32767 * d {
+        32767 * d
+    } else {
+        num
+    };
+    // 0 <= shifted <= 65535·den < 2^48, so 2·shifted + den fits u64.
+    let shifted = (num + 32768 * d) as u64;
+    let q = (2 * shifted + d as u64) / (2 * d as u64);
+    // q <= 65535 except when num is at the top saturation (rounding 65535.5 → 65536).
+    let q = if q > 65535 { 65535 } else { q };
+    (q as i64 - 32768) as i16
 }
 
 /// `floor(x · 2^frac + ½)` for a finite, non-negative `x`, saturating at `u32::MAX`.
@@ -92,6 +105,22 @@ mod tests {
         assert_eq!(div_round_half_up(num, 1), num);
         assert_eq!(div_round_half_up(-num, u32::MAX), -(num / u32::MAX as i64));
         assert_eq!(div_round_half_up(5, 0), 0);
+    }
+
+    #[test]
+    fn mean_division_equals_the_signed_rounding_and_saturates() {
+        for den in 1u32..=50 {
+            for num in -(32768 * den as i64)..=(32767 * den as i64) {
+                if num % 97 != 0 && num.abs() > 300 && (32767 * den as i64 - num.abs()) > 300 {
+                    continue;
+                }
+                assert_eq!(div_round_mean_i16(num, den) as i64, div_round_half_up(num, den), "{num}/{den}");
+            }
+        }
+        assert_eq!(div_round_mean_i16(i64::MAX / 4, 1), 32767);
+        assert_eq!(div_round_mean_i16(-(1 << 61), 3), -32768);
+        assert_eq!(div_round_mean_i16(5, 0), 0);
+        assert_eq!(div_round_mean_i16(32767 * u32::MAX as i64, u32::MAX), 32767);
     }
 
     #[test]

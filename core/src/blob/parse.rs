@@ -10,6 +10,11 @@ use crate::error::{BlobError, Found};
 /// than the bitwise variant, which matters for a multi-megabyte blob on a Cortex-M4.
 pub(crate) const CRC32: crc::Crc<u32> = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC);
 
+/// CRC-32/ISO-HDLC of `bytes`, as stored in a blob's last four bytes over everything before.
+pub fn crc32(bytes: &[u8]) -> u32 {
+    CRC32.checksum(bytes)
+}
+
 /// A checked view over blob bytes (see the module docs for the contract).
 ///
 /// ```
@@ -120,6 +125,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
         }
         let blob = Blob { bytes, fields, layout };
         blob.check_noise()?;
+        blob.check_profiles()?;
         blob.check_splash_index()?;
         Ok(blob)
     }
@@ -134,6 +140,22 @@ impl<T: AsRef<[u8]>> Blob<T> {
                     slice: (index % slices) as u16,
                     found: v,
                 });
+            }
+        }
+        Ok(())
+    }
+
+    /// Every column's `Num / Den` must be a mean of heights in `[-32767, 32767]`:
+    /// `|Num| <= 32767 · Den` (so an empty column has `Num = 0`). This bounds every sum the
+    /// animator forms, whatever bytes a blob holds.
+    fn check_profiles(&self) -> Result<(), BlobError> {
+        for frame in 0..self.fields.frames {
+            let Some(p) = self.profile(frame) else { continue };
+            for n in 0..self.fields.columns as usize {
+                let (Some(den), Some(num)) = (p.den.get(n), p.num(n)) else { continue };
+                if (num as i64).abs() > 32767 * den.get() as i64 {
+                    return Err(BlobError::ProfileOutOfRange { frame, column: n as u16 });
+                }
             }
         }
         Ok(())

@@ -26,3 +26,22 @@ pub fn small_scene(n: u32, k: u32, frames: usize) -> (SyntheticWave, FrameSequen
 pub fn bake_or_panic(sequence: &FrameSequence, settings: &AnimationSettings) -> (Vec<u8>, BakeReport) {
     bake_sequence(sequence, settings).unwrap_or_else(|e| panic!("bake failed: {e}"))
 }
+
+/// The tiny fixture blob's scene: 16 × 16 mesh, K = 32, 24 frames of the synthetic wave.
+/// `tests/fixtures/tiny.wsb` is this bake; the firmware test plays it on a Cortex-M4.
+pub fn tiny_scene() -> (FrameSequence, AnimationSettings) {
+    let (_, mut sequence, settings) = small_scene(16, 32, 24);
+    sequence.frames.iter_mut().for_each(|f| f.splash.truncate(2));
+    (sequence, settings)
+}
+
+/// Clocks (Q16.16 noise rows) at which the determinism digest samples the tiny fixture.
+pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
+
+/// FNV-1a 64 over bytes: a tiny digest both the host and the firmware can compute.
+pub fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(state, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3))
+}
+
+/// The FNV-1a offset basis.
+pub const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;

@@ -1,0 +1,67 @@
+//! Determinism: a small bake and its height fields reproduce bit for bit, pinned by golden
+//! digests. The same digests are checked on a Cortex-M4 (QEMU) by `tests/firmware`.
+
+use sha2::{Digest, Sha256};
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Animator, Blob, Settings};
+use waveslice_tests::{DIGEST_CLOCKS, FNV_OFFSET, bake_or_panic, fnv1a64, tiny_scene};
+
+const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
+
+/// Size and SHA-256 of `tests/fixtures/tiny.wsb`.
+const GOLDEN_BLOB: (usize, &str) = (4328, "11a41b0d4d7c0ff1a536de4238fb0533d1ffe06ae0dc7e1e336e5ae7ef3f2c4e");
+/// FNV-1a 64 of the fixture's heights (i16 LE, row-major) at every `DIGEST_CLOCKS` clock.
+const GOLDEN_HEIGHTS: u64 = 0x30b1_ce9c_5b7b_3271;
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The digest the firmware prints: every height of every field, then every slice's frame.
+pub fn heights_digest(bytes: &[u8]) -> u64 {
+    let blob = Blob::new_checked(bytes).unwrap();
+    let mut animator = Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut h = FNV_OFFSET;
+    let mut field = [[0i16; 16]; 16];
+    for tau in DIGEST_CLOCKS {
+        animator.set_clock(U16F16::from_bits(tau));
+        animator.fill(&mut field);
+        for row in &field {
+            for v in row {
+                h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+    h
+}
+
+#[test]
+fn the_committed_fixture_is_exactly_what_the_baker_produces_today() {
+    let (sequence, settings) = tiny_scene();
+    let (bytes, _) = bake_or_panic(&sequence, &settings);
+    if std::env::var_os("WAVESLICE_BLESS").is_some() {
+        std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/tiny.wsb"), &bytes).unwrap();
+        println!(
+            "blessed: ({}, \"{}\"), heights {:#018x}",
+            bytes.len(),
+            sha256_hex(&bytes),
+            heights_digest(&bytes)
+        );
+    }
+    assert!(
+        bytes == FIXTURE,
+        "tests/fixtures/tiny.wsb is stale: the bake changed (rerun with WAVESLICE_BLESS=1 if intended)"
+    );
+    // Baking twice gives the same bytes.
+    assert_eq!(bake_or_panic(&sequence, &settings).0, bytes);
+}
+
+#[test]
+fn golden_digest_of_the_small_bake() {
+    assert_eq!((FIXTURE.len(), sha256_hex(FIXTURE).as_str()), GOLDEN_BLOB);
+}
+
+#[test]
+fn golden_digest_of_its_height_fields() {
+    assert_eq!(heights_digest(FIXTURE), GOLDEN_HEIGHTS, "got {:#018x}", heights_digest(FIXTURE));
+}

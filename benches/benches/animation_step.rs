@@ -1,1 +1,59 @@
-fn main() {}
+//! One animation step (slice sampling + reconstruction of the whole field) with the paper's
+//! surging parameters (Table 4/5: LPF, c = K/2, β = 2, F = 0.3), on the synthetic scene.
+//!
+//! `cargo bench -p waveslice-benches --bench animation_step`
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use waveslice::animation::AnimationSettings;
+use waveslice::bake::bake_sequence;
+use waveslice::frames::FrameSequence;
+use waveslice::synthetic::SyntheticWave;
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Animator, Blob, Settings};
+
+fn surging_blob(n: u32, k: u32) -> Vec<u8> {
+    let wave = SyntheticWave::default();
+    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let mut settings = AnimationSettings::default();
+    settings.mesh.columns = n;
+    settings.mesh.rows = n;
+    settings.slices.count = k;
+    settings.noise.cutoff = k as f64 / 2.0;
+    settings.sampling.speed = Some((sequence.frames.len() as f64 - 1.0) / settings.noise.rows as f64);
+    bake_sequence(&sequence, &settings).expect("bake").0
+}
+
+fn bench_size<const N: usize, const K: usize>(c: &mut Criterion) {
+    let bytes = surging_blob(N as u32, K as u32);
+    let blob = Blob::new_checked(&bytes[..]).unwrap();
+    let mut animator = Box::new(Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
+    let mut field = vec![[0i16; N]; N];
+    let mut clock = 0u32;
+    c.bench_function(&format!("frame {N}x{N} K={K} (set_clock + all rows)"), |b| {
+        b.iter(|| {
+            clock = clock.wrapping_add(40_503) % (16 << 16);
+            animator.set_clock(U16F16::from_bits(clock));
+            let mut row = [0i16; N];
+            for (m, out) in field.iter_mut().enumerate() {
+                animator.row(m, &mut row).unwrap();
+                *out = row;
+            }
+            black_box(&field);
+        })
+    });
+    c.bench_function(&format!("set_clock {N}x{N} K={K} (slice sampling only)"), |b| {
+        b.iter(|| {
+            clock = clock.wrapping_add(40_503) % (16 << 16);
+            animator.set_clock(black_box(U16F16::from_bits(clock)));
+        })
+    });
+}
+
+fn animation_step(c: &mut Criterion) {
+    bench_size::<128, 256>(c);
+    bench_size::<64, 128>(c);
+}
+
+criterion_group!(benches, animation_step);
+criterion_main!(benches);

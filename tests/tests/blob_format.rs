@@ -293,13 +293,13 @@ proptest! {
         let end = b.len() - 4;
         let crc = crc32(&b[..end]);
         b[end..].copy_from_slice(&crc.to_le_bytes());
-        if let Ok(blob) = Blob::new_checked(&b[..]) {
-            if let Ok(mut animator) = Animator::<4, 4, 2>::new(blob, Settings::from_blob(&blob)) {
-                animator.set_clock(U16F16::from_bits(tau));
-                let mut field = [[0i16; 4]; 4];
-                animator.fill(&mut field);
-                let _ = animator.slice_splashes(0).count();
-            }
+        if let Ok(blob) = Blob::new_checked(&b[..])
+            && let Ok(mut animator) = Animator::<4, 4, 2>::new(blob, Settings::from_blob(&blob))
+        {
+            animator.set_clock(U16F16::from_bits(tau));
+            let mut field = [[0i16; 4]; 4];
+            animator.fill(&mut field);
+            let _ = animator.slice_splashes(0).count();
         }
     }
 }

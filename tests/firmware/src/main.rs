@@ -1,0 +1,180 @@
+//! Cortex-M4 determinism check of `waveslice-core` (QEMU `mps2-an386`).
+//!
+//! Plays the committed fixture `tests/fixtures/tiny.wsb` with `Animator::<16, 16, 32>` at the
+//! `DIGEST_CLOCKS` of `tests/src/lib.rs`, hashes the heights exactly as `heights_digest` in
+//! `tests/tests/determinism.rs` does (FNV-1a 64 over i16 LE, row-major), and compares with
+//! the golden digest the host test pins. It also counts the instructions of one frame
+//! (`set_clock` + `fill`) with SysTick, which under `qemu -icount shift=0` advances one tick
+//! per 40 executed instructions (25 MHz processor clock, 1 ns of virtual time per
+//! instruction); the ratio is measured at start-up on a loop of known length, not assumed.
+//!
+//! Output (semihosting): `digest=0x…`, `instructions_per_frame=…` and details; exit status
+//! success only if the digest matches.
+#![no_std]
+#![no_main]
+
+use core::arch::asm;
+use core::hint::black_box;
+use core::panic::PanicInfo;
+use core::sync::atomic::{Ordering, compiler_fence};
+
+use cortex_m::peripheral::SYST;
+use cortex_m::peripheral::syst::SystClkSource;
+use cortex_m_rt::entry;
+use cortex_m_semihosting::{debug, hprintln};
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Animator, Blob, Settings};
+
+/// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
+static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
+
+/// Size of the fixture (`GOLDEN_BLOB.0` in `tests/tests/determinism.rs`).
+const GOLDEN_BLOB_LEN: usize = 4328;
+/// `GOLDEN_HEIGHTS` of `tests/tests/determinism.rs`.
+const GOLDEN_HEIGHTS: u64 = 0x30b1_ce9c_5b7b_3271;
+/// `DIGEST_CLOCKS` of `tests/src/lib.rs` (Q16.16 noise rows): keep the two in step.
+const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
+/// `FNV_OFFSET` of `tests/src/lib.rs`.
+const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
+
+/// SysTick reload: the full 24-bit range.
+const RELOAD: u32 = 0x00FF_FFFF;
+/// Iterations of the calibration loop (two instructions each: `subs`, `bne`).
+const CALIBRATION_ITERATIONS: u32 = 1_000_000;
+
+/// `fnv1a64` of `tests/src/lib.rs`.
+fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(state, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3))
+}
+
+/// Ticks SysTick counted down during `f`, with the counter restarted from `RELOAD` first.
+/// Fails (rather than guessing) if the counter wrapped.
+fn ticks<R>(syst: &mut SYST, f: impl FnOnce() -> R) -> (u32, R) {
+    syst.clear_current();
+    // Writing CVR reloads it on the next tick; wait for that, then clear COUNTFLAG.
+    while SYST::get_current() == 0 {}
+    let _ = syst.has_wrapped();
+    compiler_fence(Ordering::SeqCst);
+    let start = SYST::get_current();
+    compiler_fence(Ordering::SeqCst);
+    let r = black_box(f());
+    compiler_fence(Ordering::SeqCst);
+    let end = SYST::get_current();
+    compiler_fence(Ordering::SeqCst);
+    if syst.has_wrapped() {
+        fail(format_args!("SysTick wrapped: the measured code ran longer than 2^24 ticks"));
+    }
+    (start - end, r)
+}
+
+/// Runs exactly `2 * n` instructions (plus the few that set the register up).
+#[inline(never)]
+fn counted_loop(n: u32) {
+    // SAFETY: a register-only countdown loop; touches neither memory nor the stack.
+    unsafe {
+        asm!("2:", "subs {n}, #1", "bne 2b", n = inout(reg) n => _, options(nomem, nostack));
+    }
+}
+
+fn fail(args: core::fmt::Arguments) -> ! {
+    hprintln!("FAIL: {}", args);
+    debug::exit(debug::EXIT_FAILURE);
+    loop {
+        cortex_m::asm::bkpt();
+    }
+}
+
+#[entry]
+fn main() -> ! {
+    // SAFETY: the only user of the core peripherals, before anything else runs.
+    let mut p = unsafe { cortex_m::Peripherals::steal() };
+    let syst = &mut p.SYST;
+    syst.disable_interrupt();
+    syst.set_clock_source(SystClkSource::Core);
+    syst.set_reload(RELOAD);
+    syst.clear_current();
+    syst.enable_counter();
+
+    // Calibration: ticks of an empty window, and of a loop of known instruction count.
+    let (empty, ()) = ticks(syst, || ());
+    let (calib, ()) = ticks(syst, || counted_loop(black_box(CALIBRATION_ITERATIONS)));
+    let calib_instructions = 2 * CALIBRATION_ITERATIONS;
+    hprintln!(
+        "systick: empty window {} ticks; {} loop instructions = {} ticks",
+        empty,
+        calib_instructions,
+        calib
+    );
+    let net = calib.saturating_sub(empty);
+    if net == 0 {
+        fail(format_args!("SysTick does not advance (run QEMU with -icount shift=0)"));
+    }
+    // Nearest integer ratio (40 expected with the 25 MHz clock and -icount shift=0).
+    let per_tick = (calib_instructions + net / 2) / net;
+    hprintln!("instructions_per_tick={}", per_tick);
+
+    let bytes: &'static [u8] = black_box(FIXTURE);
+    if bytes.len() != GOLDEN_BLOB_LEN {
+        fail(format_args!("fixture is {} bytes, expected {}", bytes.len(), GOLDEN_BLOB_LEN));
+    }
+    let blob = match Blob::new_checked(bytes) {
+        Ok(b) => b,
+        Err(e) => fail(format_args!("Blob::new_checked: {:?}", e)),
+    };
+    let mut animator = match Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)) {
+        Ok(a) => a,
+        Err(e) => fail(format_args!("Animator::new: {:?}", e)),
+    };
+    hprintln!(
+        "fixture: {} bytes at {:p}; Animator<16,16,32> is {} bytes",
+        bytes.len(),
+        bytes.as_ptr(),
+        core::mem::size_of_val(&animator)
+    );
+
+    let mut h = FNV_OFFSET;
+    let mut field = [[0i16; 16]; 16];
+    let mut frame_ticks = [0u32; DIGEST_CLOCKS.len()];
+    for (i, &tau) in DIGEST_CLOCKS.iter().enumerate() {
+        let (t, _report) = ticks(syst, || {
+            let a = black_box(&mut animator);
+            a.set_clock(U16F16::from_bits(black_box(tau)));
+            a.fill(black_box(&mut field))
+        });
+        frame_ticks[i] = t.saturating_sub(empty);
+        for row in black_box(&field) {
+            for v in row {
+                h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+
+    for (&tau, &t) in DIGEST_CLOCKS.iter().zip(&frame_ticks) {
+        hprintln!("frame tau={}: {} ticks = {} instructions", tau, t, t * per_tick);
+    }
+    let max = frame_ticks.iter().copied().max().unwrap_or(0);
+    let min = frame_ticks.iter().copied().min().unwrap_or(0);
+    hprintln!("instructions_per_frame_min={}", min * per_tick);
+    // The figure reported: the slowest of the six frames (resolution: one tick).
+    hprintln!("instructions_per_frame={}", max * per_tick);
+    hprintln!("digest={:#018x}", h);
+    if h == GOLDEN_HEIGHTS {
+        hprintln!("OK: digest matches the host's golden {:#018x}", GOLDEN_HEIGHTS);
+        debug::exit(debug::EXIT_SUCCESS);
+    } else {
+        hprintln!("FAIL: digest differs from the host's golden {:#018x}", GOLDEN_HEIGHTS);
+        debug::exit(debug::EXIT_FAILURE);
+    }
+    loop {
+        cortex_m::asm::bkpt();
+    }
+}
+
+#[panic_handler]
+fn panic(info: &PanicInfo) -> ! {
+    hprintln!("PANIC: {}", info);
+    debug::exit(debug::EXIT_FAILURE);
+    loop {
+        cortex_m::asm::bkpt();
+    }
+}

@@ -131,3 +131,26 @@ sizes!(
     128 x 128 x 128, 128 x 128 x 256, 128 x 128 x 512,
     256 x 256 x 256, 256 x 256 x 512,
 );
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::blob_info::animator_ram_bytes;
+    use std::mem::size_of;
+
+    #[test]
+    fn the_ram_formula_matches_size_of_for_the_documented_sizes() {
+        assert_eq!(animator_ram_bytes(128, 256), size_of::<Animator<'static, 128, 128, 256>>());
+        assert_eq!(animator_ram_bytes(128, 128), size_of::<Animator<'static, 128, 128, 128>>());
+        assert_eq!(animator_ram_bytes(16, 32), size_of::<Animator<'static, 16, 16, 32>>());
+        assert_eq!(animator_ram_bytes(64, 128), size_of::<Animator<'static, 64, 64, 128>>());
+        // The budget: at most 4 KiB for 128 × 128 × 256 when streaming rows.
+        assert!(size_of::<Animator<'static, 128, 128, 256>>() <= 4096);
+        println!(
+            "size_of Animator: 128x128x256 {} B, 128x128x128 {} B, 16x16x32 {} B",
+            size_of::<Animator<'static, 128, 128, 256>>(),
+            size_of::<Animator<'static, 128, 128, 128>>(),
+            size_of::<Animator<'static, 16, 16, 32>>()
+        );
+    }
+}

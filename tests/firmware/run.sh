@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Builds the Cortex-M4 firmware (release) and runs it under QEMU mps2-an386 with
+# -icount shift=0; fails unless it exits successfully and prints the host's golden digest.
+#
+# Installs nothing. Needs: qemu-system-arm, and the rustup target thumbv7em-none-eabihf.
+# CARGO_TARGET_DIR defaults to tests/firmware/target.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+
+# A relative CARGO_TARGET_DIR means relative to the caller's directory.
+target_dir="${CARGO_TARGET_DIR:-$here/target}"
+case "$target_dir" in
+    /*) ;;
+    *) target_dir="$(pwd)/$target_dir" ;;
+esac
+export CARGO_TARGET_DIR="$target_dir"
+
+die() {
+    echo "firmware: FAIL: $*" >&2
+    exit 1
+}
+
+command -v qemu-system-arm > /dev/null ||
+    die "qemu-system-arm not found on PATH (Debian/Ubuntu: apt-get install -y qemu-system-arm)"
+command -v cargo > /dev/null || die "cargo not found on PATH"
+if command -v rustup > /dev/null && ! rustup target list --installed | grep -qx thumbv7em-none-eabihf; then
+    die "rust target thumbv7em-none-eabihf missing (rustup target add thumbv7em-none-eabihf)"
+fi
+
+# The golden digest is the host test's: read it from there so the two cannot drift apart
+# silently (the firmware also compiles it in and exits with failure on a mismatch).
+determinism="$here/../tests/determinism.rs"
+golden="$(sed -n 's/.*GOLDEN_HEIGHTS: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/p' "$determinism" | tr -d _ | tr A-F a-f)"
+[[ -n "$golden" ]] || die "could not read GOLDEN_HEIGHTS from $determinism"
+golden="0x$golden"
+
+cd "$here"
+cargo build --release || die "cargo build --release failed"
+elf="$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/waveslice-firmware"
+[[ -f "$elf" ]] || die "no firmware at $elf"
+
+set +e
+output="$(timeout 120 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+    -semihosting-config enable=on,target=native -icount shift=0 -kernel "$elf" < /dev/null 2>&1)"
+status=$?
+set -e
+printf '%s\n' "$output"
+
+[[ $status -ne 124 ]] || die "QEMU timed out after 120 s"
+[[ $status -eq 0 ]] || die "QEMU / firmware exited with status $status"
+digest="$(printf '%s\n' "$output" | sed -n 's/^digest=\(0x[0-9a-f]*\)$/\1/p')"
+[[ -n "$digest" ]] || die "firmware printed no digest= line"
+[[ "$digest" == "$golden" ]] || die "digest $digest differs from golden $golden (tests/tests/determinism.rs)"
+printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
+    echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
+echo "firmware: OK: digest $digest matches the host's golden digest"

@@ -25,11 +25,11 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 }
 
 /// [`div_round_half_up`] for a weighted mean `num / den` known to lie in `[-32768, 32767]`,
-/// through an unsigned division (about twice as fast as a signed 64-bit one on x86-64, and
-/// the same result): `round(num/den) = round((num + 32768·den) / den) − 32768`, where the
-/// shifted numerator is non-negative. A `num` outside `[-32768·den, 32767·den]` (which a
-/// validated blob cannot produce) saturates to the end of the range; `den == 0` gives 0.
-/// Exact for `den < 2^32` and `|num| < 2^62`.
+/// the same result without a 64-bit division (which is a library call on a Cortex-M4 and
+/// twice the cost of a 32-bit one on x86-64): `round(num/den) = floor(a / b) − 32768` with
+/// `a = 2(num + 32768·den) + den >= 0` and `b = 2·den`, a 16-bit quotient, computed by
+/// [`div_16bit_quotient`]. A `num` outside `[-32768·den, 32767·den]` (which a validated blob
+/// cannot produce) saturates; `den == 0` gives 0.
 #[inline]
 pub const fn div_round_mean_i16(num: i64, den: u32) -> i16 {
     if den == 0 {
@@ -43,12 +43,49 @@ pub const fn div_round_mean_i16(num: i64, den: u32) -> i16 {
     } else {
         num
     };
-    // 0 <= shifted <= 65535·den < 2^48, so 2·shifted + den fits u64.
-    let shifted = (num + 32768 * d) as u64;
-    let q = (2 * shifted + d as u64) / (2 * d as u64);
-    // q <= 65535 except when num is at the top saturation (rounding 65535.5 → 65536).
+    // 0 <= a <= 131071·den < 2^16·b, so the quotient has 16 bits.
+    let a = (2 * (num + 32768 * d) + d) as u64;
+    let b = 2 * den as u64;
+    let q = div_16bit_quotient(a, b);
+    // q <= 65535 always here; the clamp only documents the i16 range.
     let q = if q > 65535 { 65535 } else { q };
     (q as i64 - 32768) as i16
+}
+
+/// `floor(a / b)` for `b > 0` and `a < 2^16 · b` (a quotient below 2^16), with one 32-bit
+/// division and an exact remainder correction.
+///
+/// With `s = max(0, bits(b) − 16)`, `a₁ = a >> s < 2^32` and `b₁ = b >> s` (16 bits), the
+/// estimate `floor(a₁ / b₁)` is within `[q − 1, q + 3]` of the true quotient q (b₁ >= 2^15
+/// when s > 0), so at most four correction steps against the exact remainder `a − q·b`
+/// finish it; when s = 0 the estimate is already exact.
+#[inline]
+pub const fn div_16bit_quotient(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        return 0;
+    }
+    let bits = 64 - b.leading_zeros();
+    let shift = bits.saturating_sub(16);
+    let a1 = a >> shift;
+    let b1 = b >> shift;
+    if a1 > u32::MAX as u64 {
+        // Outside the stated domain: fall back to the full division.
+        return a / b;
+    }
+    let mut q = ((a1 as u32) / (b1 as u32)) as u64;
+    let mut steps = 0;
+    while steps < 4 {
+        let qb = q * b;
+        if qb > a {
+            q -= 1;
+        } else if a - qb >= b {
+            q += 1;
+        } else {
+            return q;
+        }
+        steps += 1;
+    }
+    q
 }
 
 /// `floor(x · 2^frac + ½)` for a finite, non-negative `x`, saturating at `u32::MAX`.
@@ -121,6 +158,32 @@ mod tests {
         assert_eq!(div_round_mean_i16(-(1 << 61), 3), -32768);
         assert_eq!(div_round_mean_i16(5, 0), 0);
         assert_eq!(div_round_mean_i16(32767 * u32::MAX as i64, u32::MAX), 32767);
+        assert_eq!(div_round_mean_i16(-32768 * u32::MAX as i64, u32::MAX), -32768);
+    }
+
+    #[test]
+    fn the_16bit_quotient_division_is_exact_over_its_whole_domain() {
+        // xorshift test data over every magnitude of b up to 2^33 and quotients up to 2^16.
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for _ in 0..400_000 {
+            let bits = 1 + next() % 33;
+            let b = (next() >> (64 - bits)).max(1);
+            let q = next() % 65536;
+            let a = q * b + next() % b;
+            assert_eq!(div_16bit_quotient(a, b), a / b, "{a} / {b}");
+            // the edges of each quotient step
+            assert_eq!(div_16bit_quotient(q * b, b), q);
+            if q > 0 {
+                assert_eq!(div_16bit_quotient(q * b - 1, b), q - 1);
+            }
+        }
+        assert_eq!(div_16bit_quotient(5, 0), 0);
     }
 
     #[test]

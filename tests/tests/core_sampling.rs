@@ -96,7 +96,7 @@ fn offsets_obey_the_exact_bound_on_a_real_table() {
     let max_abs = a.noise().max_abs_q14() as f64 / 16384.0;
     let (f, speed) = (4915.0 / 16384.0, 6000.0);
     for step in 0..2000u32 {
-        let tau = U16F16::from_bits(1 << 16 | step * 173);
+        let tau = U16F16::from_bits((1 << 16) + step * 173);
         a.set_clock(tau);
         for j in 0..2 * K - 1 {
             let s = a.line_frame(j).unwrap() as f64;

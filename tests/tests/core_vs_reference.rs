@@ -177,3 +177,30 @@ fn with_no_fluctuation_every_row_is_the_same_plain_duplication() {
     animator.fill(&mut field);
     assert!((2..N - 2).any(|m| field[m] != field[N / 2]), "F = 0.3 should break the uniformity");
 }
+
+#[test]
+fn each_real_slice_exposes_the_splashes_of_the_frame_it_shows() {
+    let (_, sequence, settings) = small_scene(N as u32, K as u32, 96);
+    let (bytes, _) = bake_or_panic(&sequence, &settings);
+    let blob = Blob::new_checked(&bytes[..]).unwrap();
+    let fields = *blob.fields();
+    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    animator.set_clock(U16F16::from_num(4.4));
+    let q = fields.height_quantum;
+    let mut total = 0;
+    for k in 0..K as u16 {
+        let frame = animator.line_frame(2 * k as usize).unwrap() as usize;
+        let placed: Vec<_> = animator.slice_splashes(k).collect();
+        let expected = &sequence.frames[frame].splash;
+        assert_eq!(placed.len(), expected.len(), "slice {k}");
+        for (p, e) in placed.iter().zip(expected) {
+            assert_eq!(p.slice, k);
+            // Stored to within half a quantum of the frame's particle (x from 0, y from rest).
+            assert!((p.particle.x as f64 * q - e[0]).abs() <= q / 2.0 + 1e-12);
+            assert!((fields.rest_level + p.particle.y as f64 * q - e[1]).abs() <= q / 2.0 + 1e-12);
+            assert!((p.particle.vy as f64 * q - e[3]).abs() <= q / 2.0 + 1e-12);
+        }
+        total += placed.len();
+    }
+    assert!(total > 0);
+}

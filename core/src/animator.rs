@@ -32,7 +32,7 @@ use crate::noise::NoiseLookup;
 use crate::sampler::SliceSampler;
 
 /// Columns whose sums stay in registers while the lines of a batch are added.
-const CHUNK: usize = 16;
+const CHUNK: usize = 8;
 /// Lines added per pass over the columns (the largest window at the defaults holds 9).
 const LINE_BATCH: usize = 16;
 
@@ -390,67 +390,53 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
     fn add_lines(&mut self, lines: &[(u16, u16)]) {
-        let layout = *self.blob.layout();
-        let bytes = self.blob.as_bytes();
-        let plane = 2 * N;
-        let mut n0 = 0;
-        while n0 < N {
-            let c = CHUNK.min(N - n0);
+        type Planes<'p, const N: usize> = (&'p [U16; N], &'p [U16; N], &'p [I16; N]);
+        // Resolve each line's three planes once, as fixed-size arrays: with N a constant the
+        // column indices below need no bounds checks.
+        let mut planes: [Option<Planes<'_, N>>; LINE_BATCH] = [None; LINE_BATCH];
+        let mut weights = [0u16; LINE_BATCH];
+        let count = lines.len().min(LINE_BATCH);
+        for (slot, (weight, &(frame, w))) in planes.iter_mut().zip(weights.iter_mut().zip(lines)) {
+            *weight = w;
+            *slot = self.blob.profile(frame as u32).and_then(|p| {
+                Some((
+                    <&[U16; N]>::try_from(p.den).ok()?,
+                    <&[U16; N]>::try_from(p.num_lo).ok()?,
+                    <&[I16; N]>::try_from(p.num_hi).ok()?,
+                ))
+            });
+        }
+        for c in 0..N / CHUNK {
+            let n0 = c * CHUNK;
             let mut den = [0u32; CHUNK];
             let mut lo = [0u32; CHUNK];
             let mut hi = [0i32; CHUNK];
-            for &(frame, w) in lines {
-                let base = layout.profiles as usize + frame as usize * 3 * plane + 2 * n0;
-                let (Some(d), Some(l), Some(h)) = (
-                    bytes.get(base..base + 2 * c),
-                    bytes.get(base + plane..base + plane + 2 * c),
-                    bytes.get(base + 2 * plane..base + 2 * plane + 2 * c),
-                ) else {
-                    continue;
-                };
+            for (p, &w) in planes[..count].iter().zip(&weights) {
+                let Some((d, l, h)) = p else { continue };
                 let w32 = w as u32;
-                if let (Ok(d), Ok(l), Ok(h)) = (
-                    <[U16; CHUNK]>::ref_from_bytes(d),
-                    <[U16; CHUNK]>::ref_from_bytes(l),
-                    <[I16; CHUNK]>::ref_from_bytes(h),
-                ) {
-                    // Full chunk: constant indices, so the compiler vectorises all 16 lanes.
-                    for i in 0..CHUNK {
-                        den[i] += w32 * d[i].get() as u32;
-                        lo[i] += w32 * l[i].get() as u32;
-                        hi[i] += w as i32 * h[i].get() as i32;
-                    }
-                } else {
-                    // The last, partial chunk when N is not a multiple of CHUNK.
-                    for (i, ((b, bl), bh)) in
-                        d.chunks_exact(2).zip(l.chunks_exact(2)).zip(h.chunks_exact(2)).enumerate()
-                    {
-                        if let (Some(a), Some(al), Some(ah)) = (den.get_mut(i), lo.get_mut(i), hi.get_mut(i))
-                        {
-                            *a += w32 * u16::from_le_bytes([b[0], b[1]]) as u32;
-                            *al += w32 * u16::from_le_bytes([bl[0], bl[1]]) as u32;
-                            *ah += w as i32 * i16::from_le_bytes([bh[0], bh[1]]) as i32;
-                        }
-                    }
+                // w <= 2^14 fits i16: both factors sign-extend from 16 bits, so the signed
+                // plane multiplies in 16-bit lanes too.
+                let w_signed = w as i16 as i32;
+                for i in 0..CHUNK {
+                    den[i] += w32 * d[n0 + i].get() as u32;
+                    lo[i] += w32 * l[n0 + i].get() as u32;
+                    hi[i] += w_signed * h[n0 + i].get() as i32;
                 }
             }
-            let accs = (
-                self.acc_den.get_mut(n0..n0 + c),
-                self.acc_lo.get_mut(n0..n0 + c),
-                self.acc_hi.get_mut(n0..n0 + c),
-            );
-            if let (Some(ad), Some(al), Some(ah)) = accs {
-                for (a, v) in ad.iter_mut().zip(den) {
-                    *a += v;
-                }
-                for (a, v) in al.iter_mut().zip(lo) {
-                    *a += v;
-                }
-                for (a, v) in ah.iter_mut().zip(hi) {
-                    *a += v;
-                }
+            for i in 0..CHUNK {
+                self.acc_den[n0 + i] += den[i];
+                self.acc_lo[n0 + i] += lo[i];
+                self.acc_hi[n0 + i] += hi[i];
             }
-            n0 += c;
+        }
+        // The last columns when N is not a multiple of CHUNK.
+        for n in (N / CHUNK) * CHUNK..N {
+            for (p, &w) in planes[..count].iter().zip(&weights) {
+                let Some((d, l, h)) = p else { continue };
+                self.acc_den[n] += w as u32 * d[n].get() as u32;
+                self.acc_lo[n] += w as u32 * l[n].get() as u32;
+                self.acc_hi[n] += w as i16 as i32 * h[n].get() as i32;
+            }
         }
     }
 }

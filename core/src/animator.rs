@@ -21,7 +21,6 @@
 //! counted in the [`RowReport`].
 
 use fixed::types::{U2F14, U16F16};
-use zerocopy::FromBytes;
 use zerocopy::little_endian::{I16, U16};
 
 use crate::blob::{Blob, FramePolicy, SplashParticle};

@@ -30,10 +30,13 @@ use crate::kernel::gaussian_weight;
 use crate::noise::NoiseLookup;
 use crate::sampler::SliceSampler;
 
-/// Columns whose sums stay in registers while the lines of a batch are added.
+/// Columns whose sums stay in (SIMD) registers while the lines of a batch are added.
 const CHUNK: usize = 8;
 /// Lines added per pass over the columns (the largest window at the defaults holds 9).
 const LINE_BATCH: usize = 16;
+
+/// One frame's three profile planes as fixed-size arrays.
+type Planes<'p, const N: usize> = (&'p [U16; N], &'p [U16; N], &'p [I16; N]);
 
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
@@ -389,15 +392,16 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
     fn add_lines(&mut self, lines: &[(u16, u16)]) {
-        type Planes<'p, const N: usize> = (&'p [U16; N], &'p [U16; N], &'p [I16; N]);
         // Resolve each line's three planes once, as fixed-size arrays: with N a constant the
         // column indices below need no bounds checks.
         let mut planes: [Option<Planes<'_, N>>; LINE_BATCH] = [None; LINE_BATCH];
         let mut weights = [0u16; LINE_BATCH];
         let count = lines.len().min(LINE_BATCH);
+        // A copy of the (Copy) view, so the planes borrow it rather than `self`.
+        let blob = self.blob;
         for (slot, (weight, &(frame, w))) in planes.iter_mut().zip(weights.iter_mut().zip(lines)) {
             *weight = w;
-            *slot = self.blob.profile(frame as u32).and_then(|p| {
+            *slot = blob.profile(frame as u32).and_then(|p| {
                 Some((
                     <&[U16; N]>::try_from(p.den).ok()?,
                     <&[U16; N]>::try_from(p.num_lo).ok()?,
@@ -405,12 +409,22 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 ))
             });
         }
+        self.sum_planes(&planes[..count], &weights[..count]);
+    }
+
+    /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
+    /// across all lines, so each multiply–add costs one load.
+    ///
+    /// Integer sums are exact, so this loop order and the one for targets without SIMD give
+    /// identical results (the Cortex-M4 replay checks the digest).
+    #[cfg(not(target_arch = "arm"))]
+    fn sum_planes(&mut self, planes: &[Option<Planes<'_, N>>], weights: &[u16]) {
         for c in 0..N / CHUNK {
             let n0 = c * CHUNK;
             let mut den = [0u32; CHUNK];
             let mut lo = [0u32; CHUNK];
             let mut hi = [0i32; CHUNK];
-            for (p, &w) in planes[..count].iter().zip(&weights) {
+            for (p, &w) in planes.iter().zip(weights) {
                 let Some((d, l, h)) = p else { continue };
                 let w32 = w as u32;
                 // w <= 2^14 fits i16: both factors sign-extend from 16 bits, so the signed
@@ -430,11 +444,30 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         }
         // The last columns when N is not a multiple of CHUNK.
         for n in (N / CHUNK) * CHUNK..N {
-            for (p, &w) in planes[..count].iter().zip(&weights) {
+            for (p, &w) in planes.iter().zip(weights) {
                 let Some((d, l, h)) = p else { continue };
                 self.acc_den[n] += w as u32 * d[n].get() as u32;
                 self.acc_lo[n] += w as u32 * l[n].get() as u32;
                 self.acc_hi[n] += w as i16 as i32 * h[n].get() as i32;
+            }
+        }
+    }
+
+    /// Line-by-line sums for targets without SIMD (Cortex-M4: 13 registers, so register
+    /// blocking spills; streaming each plane through the accumulators is 15 % fewer instructions).
+    #[cfg(target_arch = "arm")]
+    fn sum_planes(&mut self, planes: &[Option<Planes<'_, N>>], weights: &[u16]) {
+        for (p, &w) in planes.iter().zip(weights) {
+            let Some((d, l, h)) = p else { continue };
+            let (w32, w_signed) = (w as u32, w as i16 as i32);
+            for (acc, v) in self.acc_den.iter_mut().zip(d.iter()) {
+                *acc += w32 * v.get() as u32;
+            }
+            for (acc, v) in self.acc_lo.iter_mut().zip(l.iter()) {
+                *acc += w32 * v.get() as u32;
+            }
+            for (acc, v) in self.acc_hi.iter_mut().zip(h.iter()) {
+                *acc += w_signed * v.get() as i32;
             }
         }
     }

@@ -31,6 +31,7 @@ use crate::noise::NoiseLookup;
 use crate::sampler::SliceSampler;
 
 /// Columns whose sums stay in (SIMD) registers while the lines of a batch are added.
+#[cfg(not(target_arch = "arm"))]
 const CHUNK: usize = 8;
 /// Lines added per pass over the columns (the largest window at the defaults holds 9).
 const LINE_BATCH: usize = 16;

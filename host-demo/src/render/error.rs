@@ -1,0 +1,121 @@
+//! The renderer's one error type: every variant names the size, frame or path that was wrong.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// The largest image side [`PngTarget::new`](super::PngTarget::new) accepts, in pixels.
+///
+/// 8192 × 8192 RGB is 192 MiB: beyond that a size is a typo, not a wish.
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+
+/// What went wrong while creating, composing or saving images.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// An image side was 0 or larger than [`MAX_IMAGE_SIDE`].
+    InvalidSize {
+        /// Requested width in pixels.
+        width: u32,
+        /// Requested height in pixels.
+        height: u32,
+    },
+    /// A height field view is inconsistent (wrong buffer length, zero cells, non-finite values…).
+    InvalidHeightField {
+        /// What is wrong, in words.
+        reason: &'static str,
+    },
+    /// An animation was asked for with no frames.
+    NoFrames,
+    /// An animation frame's size differs from the first frame's.
+    FrameSizeMismatch {
+        /// Index of the offending frame.
+        index: usize,
+        /// Size of frame 0, (width, height) in pixels.
+        expected: (u32, u32),
+        /// Size of the offending frame.
+        found: (u32, u32),
+    },
+    /// A frame delay of 0 ms: APNG viewers disagree on what that means.
+    ZeroFrameDelay,
+    /// A contact sheet was asked for with no tiles.
+    NoTiles,
+    /// A contact sheet was asked for with 0 columns.
+    ZeroColumns,
+    /// Creating or writing a file failed.
+    Io {
+        /// The file being written.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// The PNG encoder refused the image.
+    Png {
+        /// The file being written.
+        path: PathBuf,
+        /// The encoder's error.
+        source: png::EncodingError,
+    },
+}
+
+impl fmt::Display for RenderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::InvalidSize { width, height } => write!(
+                f,
+                "image size {width}×{height} is invalid: each side must be 1..={MAX_IMAGE_SIDE} pixels"
+            ),
+            Self::InvalidHeightField { reason } => write!(f, "invalid height field: {reason}"),
+            Self::NoFrames => write!(f, "an animation needs at least one frame"),
+            Self::FrameSizeMismatch {
+                index,
+                expected,
+                found,
+            } => write!(
+                f,
+                "animation frame {index} is {}×{} but frame 0 is {}×{}: all frames must be the same size",
+                found.0, found.1, expected.0, expected.1
+            ),
+            Self::ZeroFrameDelay => {
+                write!(
+                    f,
+                    "a frame delay of 0 ms is not allowed: give at least 1 ms"
+                )
+            }
+            Self::NoTiles => write!(f, "a contact sheet needs at least one tile"),
+            Self::ZeroColumns => write!(f, "a contact sheet needs at least one column"),
+            Self::Io { path, source } => {
+                write!(f, "cannot write {}: {source}", path.display())
+            }
+            Self::Png { path, source } => {
+                write!(f, "cannot encode PNG {}: {source}", path.display())
+            }
+        }
+    }
+}
+
+impl std::error::Error for RenderError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Io { source, .. } => Some(source),
+            Self::Png { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+impl RenderError {
+    /// Wrap a PNG encoder error for `path`, keeping I/O failures as [`RenderError::Io`] so the
+    /// message says "cannot write" for a full disk or a missing directory.
+    pub(crate) fn from_png(path: &std::path::Path, error: png::EncodingError) -> Self {
+        match error {
+            png::EncodingError::IoError(source) => Self::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            other => Self::Png {
+                path: path.to_path_buf(),
+                source: other,
+            },
+        }
+    }
+}

@@ -1,0 +1,246 @@
+//! The water surface as the renderer sees it: a borrowed grid of heights, sampled bilinearly,
+//! with normals from central differences. Finding where a ray meets it is `ray_march`'s job.
+
+use super::error::RenderError;
+use super::vector::Vec3;
+
+/// A height field in metres, row-major: `heights[m * columns + n]` is the absolute water
+/// surface y at cell centre `((n + ½)·length_x/columns, (m + ½)·length_z/rows)`; x along the
+/// wave, z transverse, y up. The tank spans `[0, length_x] × [0, length_z]`.
+#[derive(Clone, Copy, Debug)]
+pub struct HeightFieldView<'a> {
+    /// Cells along x (≥ 1).
+    pub columns: usize,
+    /// Cells along z (≥ 1).
+    pub rows: usize,
+    /// Tank length along x, metres (> 0).
+    pub length_x: f64,
+    /// Tank width along z, metres (> 0).
+    pub length_z: f64,
+    /// `columns · rows` surface heights y, metres, row-major.
+    pub heights: &'a [f64],
+    /// Height of the still surface, metres (the camera aims at it).
+    pub rest_level: f64,
+    /// Tank bottom y, metres: refraction depth is `surface − floor`. Must lie below every height.
+    pub floor: f64,
+}
+
+impl HeightFieldView<'_> {
+    /// Check the view is consistent: at least one cell, `heights.len() == columns · rows`,
+    /// positive finite lengths, finite heights, and a floor below the lowest height.
+    ///
+    /// The render functions panic with this message on an invalid view; call this first to
+    /// turn bad input into an error before any work starts.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        let invalid = |reason| Err(RenderError::InvalidHeightField { reason });
+        if self.columns == 0 || self.rows == 0 {
+            return invalid("it has no cells (columns and rows must both be at least 1)");
+        }
+        if self.columns.checked_mul(self.rows) != Some(self.heights.len()) {
+            return invalid("heights.len() is not columns × rows");
+        }
+        let positive = |length: f64| length.is_finite() && length > 0.0;
+        if !positive(self.length_x) || !positive(self.length_z) {
+            return invalid("length_x and length_z must be finite and positive");
+        }
+        if !self.rest_level.is_finite() || !self.floor.is_finite() {
+            return invalid("rest_level and floor must be finite");
+        }
+        if self.heights.iter().any(|h| !h.is_finite()) {
+            return invalid("a height is not finite");
+        }
+        if self.heights.iter().any(|&h| h <= self.floor) {
+            return invalid("a height lies at or below the floor");
+        }
+        Ok(())
+    }
+
+    /// Cell size along x, metres.
+    pub fn cell_x(&self) -> f64 {
+        self.length_x / self.columns as f64
+    }
+
+    /// Cell size along z, metres.
+    pub fn cell_z(&self) -> f64 {
+        self.length_z / self.rows as f64
+    }
+}
+
+/// A validated view with its per-frame constants: cell sizes and the surface slopes at the
+/// cell centres.
+#[derive(Clone, Debug)]
+pub(crate) struct SurfaceSampler<'a> {
+    pub field: HeightFieldView<'a>,
+    inverse_cell_x: f64,
+    inverse_cell_z: f64,
+    /// `(∂h/∂x, ∂h/∂z)` at each cell centre by central differences, row-major like the heights.
+    slopes: Vec<(f64, f64)>,
+}
+
+impl<'a> SurfaceSampler<'a> {
+    /// # Panics
+    /// If the view is invalid (see [`HeightFieldView::validate`]).
+    pub fn new(field: &HeightFieldView<'a>) -> Self {
+        if let Err(error) = field.validate() {
+            panic!("{error}");
+        }
+        Self {
+            field: *field,
+            inverse_cell_x: 1.0 / field.cell_x(),
+            inverse_cell_z: 1.0 / field.cell_z(),
+            slopes: centre_slopes(field),
+        }
+    }
+
+    /// Bilinear surface height at (`x`, `z`), clamped to the outermost cell centres.
+    ///
+    /// Interpolation is `a + (b − a)·t`, so equal neighbours give their value exactly: a field
+    /// whose rows are all equal samples identically at every z, bit for bit.
+    pub fn height(&self, x: f64, z: f64) -> f64 {
+        let (column, column_next, along_x) =
+            cell_coordinates(x * self.inverse_cell_x, self.field.columns);
+        let (row, row_next, along_z) = cell_coordinates(z * self.inverse_cell_z, self.field.rows);
+        let heights = self.field.heights;
+        let width = self.field.columns;
+        let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
+        let near = lerp(
+            heights[row * width + column],
+            heights[row * width + column_next],
+            along_x,
+        );
+        let far = lerp(
+            heights[row_next * width + column],
+            heights[row_next * width + column_next],
+            along_x,
+        );
+        lerp(near, far, along_z)
+    }
+
+    /// Unit surface normal at (`x`, `z`): the central-difference slopes at the four nearest
+    /// cell centres, blended bilinearly like the heights.
+    ///
+    /// Blending slopes rather than differencing the bilinear height gives normals that vary
+    /// continuously across cell edges (no faceting in highlights) at a quarter of the lookups.
+    pub fn normal(&self, x: f64, z: f64) -> Vec3 {
+        let (column, column_next, along_x) =
+            cell_coordinates(x * self.inverse_cell_x, self.field.columns);
+        let (row, row_next, along_z) = cell_coordinates(z * self.inverse_cell_z, self.field.rows);
+        let width = self.field.columns;
+        let slopes = &self.slopes;
+        let lerp =
+            |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t);
+        let near = lerp(
+            slopes[row * width + column],
+            slopes[row * width + column_next],
+            along_x,
+        );
+        let far = lerp(
+            slopes[row_next * width + column],
+            slopes[row_next * width + column_next],
+            along_x,
+        );
+        let (slope_x, slope_z) = lerp(near, far, along_z);
+        Vec3::new(-slope_x, 1.0, -slope_z).normalized()
+    }
+}
+
+/// `(∂h/∂x, ∂h/∂z)` at every cell centre: central differences over the two neighbours, one-sided
+/// at the walls (where a neighbour is missing the span is one cell, not two). Rows that are all
+/// equal give ∂h/∂z = 0 exactly.
+fn centre_slopes(field: &HeightFieldView) -> Vec<(f64, f64)> {
+    let (columns, rows) = (field.columns, field.rows);
+    let height = |column: usize, row: usize| field.heights[row * columns + column];
+    // A single cell along an axis has no neighbour: its slope along that axis is 0.
+    let slope = |before: f64, after: f64, cells_apart: usize, cell: f64| {
+        if cells_apart == 0 {
+            0.0
+        } else {
+            (after - before) / (cells_apart as f64 * cell)
+        }
+    };
+    let mut slopes = Vec::with_capacity(columns * rows);
+    for row in 0..rows {
+        let (above, below) = (row.saturating_sub(1), (row + 1).min(rows - 1));
+        for column in 0..columns {
+            let (left, right) = (column.saturating_sub(1), (column + 1).min(columns - 1));
+            slopes.push((
+                slope(
+                    height(left, row),
+                    height(right, row),
+                    right - left,
+                    field.cell_x(),
+                ),
+                slope(
+                    height(column, above),
+                    height(column, below),
+                    below - above,
+                    field.cell_z(),
+                ),
+            ));
+        }
+    }
+    slopes
+}
+
+/// Split a continuous cell coordinate (`position / cell size`) into the two cell indices to
+/// blend and the blend weight, clamped so positions beyond the outer centres take the edge value.
+fn cell_coordinates(scaled: f64, count: usize) -> (usize, usize, f64) {
+    let last = (count - 1) as f64;
+    let centred = (scaled - 0.5).clamp(0.0, last);
+    // `centred` is in [0, count − 1], so truncation is the floor and in range; `f64::floor`
+    // would be a library call on baseline x86-64 (no SSE4.1), in the innermost loop.
+    let lower = (centred as usize).min(count.saturating_sub(2));
+    let upper = (lower + 1).min(count - 1);
+    (lower, upper, centred - lower as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
+        HeightFieldView {
+            columns,
+            rows,
+            length_x: 1.0,
+            length_z: 1.0,
+            heights,
+            rest_level: 0.5,
+            floor: 0.0,
+        }
+    }
+
+    #[test]
+    fn bilinear_height_hits_cell_centres_and_interpolates_between() {
+        let heights = [0.1, 0.3, 0.5, 0.9];
+        let sampler = SurfaceSampler::new(&view(&heights, 2, 2));
+        assert_eq!(sampler.height(0.25, 0.25), 0.1);
+        assert!((sampler.height(0.75, 0.75) - 0.9).abs() < 1e-15);
+        assert!((sampler.height(0.5, 0.25) - 0.2).abs() < 1e-15);
+        assert!((sampler.height(0.5, 0.5) - 0.45).abs() < 1e-15);
+        // Clamped beyond the outer centres.
+        assert_eq!(sampler.height(-3.0, 0.0), 0.1);
+    }
+
+    #[test]
+    fn normal_of_a_plane_is_exact_away_from_walls() {
+        // h = 0.2 + 0.1·x sampled at centres of an 8 × 8 grid: slope 0.1 along x.
+        let heights: Vec<f64> = (0..64)
+            .map(|i| 0.2 + 0.1 * ((i % 8) as f64 + 0.5) / 8.0)
+            .collect();
+        let sampler = SurfaceSampler::new(&view(&heights, 8, 8));
+        let normal = sampler.normal(0.5, 0.5);
+        let expected = Vec3::new(-0.1, 1.0, 0.0).normalized();
+        assert!((normal - expected).length() < 1e-12, "{normal:?}");
+    }
+
+    #[test]
+    fn validation_names_the_problem() {
+        let heights = [0.5; 3];
+        let error = view(&heights, 2, 2).validate().unwrap_err();
+        assert!(error.to_string().contains("columns × rows"), "{error}");
+        let below_floor = [0.5, -0.1, 0.5, 0.5];
+        assert!(view(&below_floor, 2, 2).validate().is_err());
+        assert!(view(&[], 0, 0).validate().is_err());
+    }
+}

@@ -1,0 +1,100 @@
+//! The perspective view: a ray-marched primary ray per sample, rows in parallel, then the
+//! splash sprites.
+
+use super::camera::Camera;
+use super::frame::LinearFrame;
+use super::height_field::{HeightFieldView, SurfaceSampler};
+use super::options::RenderOptions;
+use super::ray_march::{MarchSteps, RayHit, RayMarcher};
+use super::sampling::{Sample, sample_image};
+use super::shading::SurfaceShader;
+use super::sprites::{Splash, SpriteStyle, splat_perspective};
+use embedded_graphics::pixelcolor::Rgb888;
+use embedded_graphics::prelude::*;
+use embedded_graphics::primitives::Rectangle;
+
+/// Render `field` and `splashes` seen through `camera` into the whole of `target`'s bounding
+/// box, drawing every pixel exactly once.
+///
+/// Pixels are supersampled adaptively per [`RenderOptions::antialias`]. A ray that misses the water sees
+/// the environment; one that meets the surface gets the Fresnel mix of the reflected
+/// environment and the light refracted from the floor, plus the sun highlight; one that
+/// enters the tank below the surface, through a side wall, sees the water's cross-section.
+/// Rows are shaded in parallel on rayon's pool; the result does not depend on the thread count.
+///
+/// # Panics
+/// If `field` is invalid (see [`HeightFieldView::validate`]).
+pub fn render_perspective<D>(
+    target: &mut D,
+    field: &HeightFieldView,
+    splashes: &[Splash],
+    camera: &Camera,
+    options: &RenderOptions,
+) -> Result<(), D::Error>
+where
+    D: DrawTarget<Color = Rgb888>,
+{
+    let area = target.bounding_box();
+    if area.size.width == 0 || area.size.height == 0 {
+        return Ok(());
+    }
+    let sampler = SurfaceSampler::new(field);
+    let mut frame = shade_frame(&sampler, camera, options, area.size);
+    let cell = field.cell_x().min(field.cell_z());
+    splat_perspective(
+        &mut frame,
+        splashes,
+        camera,
+        &SpriteStyle::new(options, cell),
+    );
+    frame.present(target, &Rectangle::new(area.top_left, area.size))
+}
+
+/// Shade every pixel of a `size` image (no sprites yet).
+fn shade_frame(
+    sampler: &SurfaceSampler,
+    camera: &Camera,
+    options: &RenderOptions,
+    size: Size,
+) -> LinearFrame {
+    let (width, height) = (size.width, size.height);
+    let field = &sampler.field;
+    let shader = SurfaceShader::new(
+        &options.environment,
+        &options.water,
+        field.floor,
+        field.rest_level - field.floor,
+        field.cell_x(),
+    );
+    let marcher = RayMarcher::new(sampler);
+    let steps = MarchSteps {
+        step_cells: options.march_step_cells.clamp(1e-3, 4.0),
+        // A sample covers 1/n of a pixel: march no finer than that at distance.
+        cone_slope: camera.pixel_angle(height) / f64::from(options.samples_per_axis()),
+    };
+    let origin = camera.origin();
+    sample_image(width as usize, height as usize, options, |x, y| {
+        let direction = camera.ray_through(x, y, width, height);
+        match marcher.intersect(origin, direction, steps) {
+            RayHit::Miss => Sample {
+                color: shader.sky.radiance_towards(direction),
+                distance: f64::INFINITY,
+            },
+            RayHit::Surface { distance, point } => {
+                let normal = sampler.normal(point.x, point.z);
+                Sample {
+                    color: shader.surface_light(direction, normal, point).total(),
+                    distance,
+                }
+            }
+            RayHit::CrossSection {
+                distance,
+                point,
+                surface,
+            } => Sample {
+                color: shader.cross_section(surface - point.y),
+                distance,
+            },
+        }
+    })
+}

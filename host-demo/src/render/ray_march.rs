@@ -1,0 +1,473 @@
+//! Where a view ray first meets the water: clipped to the tank, skipped over empty space with
+//! per-block height ceilings, marched in cell-sized steps, refined by regula falsi.
+
+use super::height_field::{HeightFieldView, SurfaceSampler};
+use super::vector::Vec3;
+
+/// Metres by which the march's vertical bounds clear the surface's height range, far above the
+/// rounding error of a ray position (about 1e-16 of the scene size) and far below a pixel.
+const ROUNDING_MARGIN: f64 = 1e-7;
+
+/// Cells per side of a ceiling block: small enough that a ceiling hugs the waves, large enough
+/// that skipping a block saves several steps.
+const BLOCK_CELLS: usize = 4;
+
+/// What a ray meets in the tank.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum RayHit {
+    /// The ray passes the tank without touching water.
+    Miss,
+    /// The ray meets the water surface from above at `distance` metres along it.
+    Surface { distance: f64, point: Vec3 },
+    /// The ray enters the tank below the surface, through a side wall (the water's cross-section).
+    CrossSection {
+        distance: f64,
+        point: Vec3,
+        /// Surface height above the entry point.
+        surface: f64,
+    },
+}
+
+/// A surface with what the march needs to skip empty space, built once per frame.
+#[derive(Clone, Debug)]
+pub(crate) struct RayMarcher<'s, 'a> {
+    pub surface: &'s SurfaceSampler<'a>,
+    lowest: f64,
+    highest: f64,
+    /// An upper bound on the bilinear surface's slope `|∇h|` anywhere (a Lipschitz constant).
+    steepest: f64,
+    ceilings: BlockCeilings,
+}
+
+/// Marching parameters fixed for one frame.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MarchSteps {
+    /// Fixed step, in cells measured horizontally.
+    pub step_cells: f64,
+    /// Growth of the step with distance (radians per sample): no finer than a sample's
+    /// footprint far away.
+    pub cone_slope: f64,
+}
+
+impl<'s, 'a> RayMarcher<'s, 'a> {
+    pub fn new(surface: &'s SurfaceSampler<'a>) -> Self {
+        let heights = surface.field.heights;
+        Self {
+            surface,
+            lowest: heights.iter().copied().fold(f64::INFINITY, f64::min),
+            highest: heights.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            steepest: steepest_slope(&surface.field),
+            ceilings: BlockCeilings::new(&surface.field),
+        }
+    }
+
+    /// Intersect the ray `origin + t·direction` (unit `direction`) with the water.
+    ///
+    /// The ray is clipped to the tank's box `[0, Lx] × [floor, highest] × [0, Lz]`. Over a block
+    /// whose ceiling (highest surface) it is above, it jumps to where it leaves the block or
+    /// comes down to the ceiling. Otherwise it steps by the larger of: the distance the surface
+    /// provably cannot close (the gap above it over the fastest the gap can shrink, given the
+    /// steepest slope), and a fixed `steps.step_cells` cells horizontally, growing to
+    /// `steps.cone_slope · t` far away. A sign change of `y − h(x, z)` is then refined by five
+    /// Illinois (regula falsi) steps. Only the fixed step can skip a feature: crests thinner
+    /// than it, at grazing angles.
+    pub fn intersect(&self, origin: Vec3, direction: Vec3, steps: MarchSteps) -> RayHit {
+        let surface = self.surface;
+        let field = &surface.field;
+        let ray = Ray::new(origin, direction);
+        // The lid sits a hair above the highest crest, so that a ray coming down through it
+        // is not judged to enter below the surface by a rounding error.
+        let lid = self.highest + ROUNDING_MARGIN;
+        let Some((enter, exit)) = clip_to_box(
+            &ray,
+            Vec3::new(0.0, field.floor, 0.0),
+            Vec3::new(field.length_x, lid, field.length_z),
+        ) else {
+            return RayHit::Miss;
+        };
+        let entry = origin + direction * enter;
+        let surface_at_entry = surface.height(entry.x, entry.z);
+        if entry.y < surface_at_entry {
+            return RayHit::CrossSection {
+                distance: enter,
+                point: entry,
+                surface: surface_at_entry,
+            };
+        }
+        // A hair below the lowest trough the ray must already have crossed the surface (on a
+        // flat surface the crossing is exactly at the lowest height: the margin keeps it inside).
+        let mut end = exit;
+        if direction.y < 0.0 {
+            end = end.min((self.lowest - ROUNDING_MARGIN - origin.y) * ray.inverse.y);
+        }
+        // Not `hypot`: a library call per ray, and the components are well scaled.
+        let horizontal_speed = (direction.x * direction.x + direction.z * direction.z).sqrt();
+        // The gap y − h shrinks at most this fast per metre of ray.
+        let closing_rate = self.steepest * horizontal_speed - direction.y;
+        if closing_rate <= 0.0 {
+            // The ray climbs faster than any slope: above the surface now, above it for good.
+            return RayHit::Miss;
+        }
+        let base_step = steps.step_cells * field.cell_x().min(field.cell_z());
+        let gap = |t: f64| {
+            let point = origin + direction * t;
+            point.y - surface.height(point.x, point.z)
+        };
+        let mut t_above = enter;
+        let mut gap_above = entry.y - surface_at_entry;
+        while t_above < end {
+            let here = origin + direction * t_above;
+            let block = self.ceilings.block_at(here.x, here.z);
+            let ceiling = self.ceilings.ceiling(block);
+            let t_next = if here.y > ceiling {
+                // Nothing in this block reaches the ray: go to where it leaves the block or
+                // comes down to the ceiling. The nudge makes sure the next lookup is past the
+                // block edge, whichever way the ray travels.
+                let leave = self.ceilings.exit_distance(block, &ray);
+                let down_to_ceiling = if direction.y < 0.0 {
+                    (ceiling - origin.y) * ray.inverse.y
+                } else {
+                    f64::INFINITY
+                };
+                leave.min(down_to_ceiling) * (1.0 + 1e-12) + 1e-9
+            } else {
+                let step_length = base_step.max(steps.cone_slope * t_above);
+                // A vertical ray moves no cells: then one step spans the whole height range.
+                let fixed_step = if horizontal_speed > 1e-9 {
+                    step_length / horizontal_speed
+                } else {
+                    end - t_above
+                };
+                t_above + fixed_step.max(gap_above / closing_rate)
+            };
+            let t_next = t_next.min(end);
+            let gap_next = gap(t_next);
+            if gap_next < 0.0 {
+                let distance = refine_crossing(&gap, (t_above, gap_above), (t_next, gap_next));
+                return RayHit::Surface {
+                    distance,
+                    point: origin + direction * distance,
+                };
+            }
+            t_above = t_next;
+            gap_above = gap_next;
+        }
+        RayHit::Miss
+    }
+}
+
+/// A ray with its per-component inverse direction, so slab tests multiply instead of divide.
+#[derive(Clone, Copy, Debug)]
+struct Ray {
+    origin: Vec3,
+    direction: Vec3,
+    /// `1 / direction` per component (infinite for a zero component; callers test the
+    /// direction's sign first).
+    inverse: Vec3,
+}
+
+impl Ray {
+    fn new(origin: Vec3, direction: Vec3) -> Self {
+        Self {
+            origin,
+            direction,
+            inverse: Vec3::new(1.0 / direction.x, 1.0 / direction.y, 1.0 / direction.z),
+        }
+    }
+}
+
+/// The highest surface height over each `BLOCK_CELLS × BLOCK_CELLS` block of cells: a
+/// one-level maximum mipmap.
+#[derive(Clone, Debug)]
+struct BlockCeilings {
+    blocks_x: usize,
+    blocks_z: usize,
+    /// Block side, metres, along x and z.
+    block_x: f64,
+    block_z: f64,
+    /// Their inverses, 1/m: lookups multiply rather than divide.
+    inverse_block_x: f64,
+    inverse_block_z: f64,
+    /// Row-major, `blocks_x` per row.
+    ceilings: Vec<f64>,
+}
+
+impl BlockCeilings {
+    /// The bilinear surface over a block blends cell centres up to one cell beyond it, so each
+    /// ceiling is the maximum over the block and a one-cell border.
+    fn new(field: &HeightFieldView) -> Self {
+        let blocks_x = field.columns.div_ceil(BLOCK_CELLS);
+        let blocks_z = field.rows.div_ceil(BLOCK_CELLS);
+        let mut ceilings = Vec::with_capacity(blocks_x * blocks_z);
+        for block_row in 0..blocks_z {
+            let rows = (block_row * BLOCK_CELLS).saturating_sub(1)
+                ..((block_row + 1) * BLOCK_CELLS + 1).min(field.rows);
+            for block_column in 0..blocks_x {
+                let columns = (block_column * BLOCK_CELLS).saturating_sub(1)
+                    ..((block_column + 1) * BLOCK_CELLS + 1).min(field.columns);
+                let ceiling = rows
+                    .clone()
+                    .flat_map(|row| {
+                        field.heights[row * field.columns..][columns.clone()]
+                            .iter()
+                            .copied()
+                    })
+                    .fold(f64::NEG_INFINITY, f64::max);
+                ceilings.push(ceiling);
+            }
+        }
+        Self {
+            blocks_x,
+            blocks_z,
+            block_x: BLOCK_CELLS as f64 * field.cell_x(),
+            block_z: BLOCK_CELLS as f64 * field.cell_z(),
+            inverse_block_x: 1.0 / (BLOCK_CELLS as f64 * field.cell_x()),
+            inverse_block_z: 1.0 / (BLOCK_CELLS as f64 * field.cell_z()),
+            ceilings,
+        }
+    }
+
+    /// The block holding (`x`, `z`), clamped to the grid.
+    fn block_at(&self, x: f64, z: f64) -> (usize, usize) {
+        // Clamped to the grid before the casts, which then truncate (floor) a non-negative value.
+        let column = (x * self.inverse_block_x).clamp(0.0, (self.blocks_x - 1) as f64) as usize;
+        let row = (z * self.inverse_block_z).clamp(0.0, (self.blocks_z - 1) as f64) as usize;
+        (column, row)
+    }
+
+    fn ceiling(&self, (column, row): (usize, usize)) -> f64 {
+        self.ceilings[row * self.blocks_x + column]
+    }
+
+    /// The ray parameter at which `ray` leaves the block's (x, z) rectangle.
+    fn exit_distance(&self, (column, row): (usize, usize), ray: &Ray) -> f64 {
+        let leave = |start: f64, step: f64, per_step: f64, index: usize, size: f64| {
+            if step > 0.0 {
+                ((index + 1) as f64 * size - start) * per_step
+            } else if step < 0.0 {
+                (index as f64 * size - start) * per_step
+            } else {
+                f64::INFINITY
+            }
+        };
+        let (origin, direction, inverse) = (ray.origin, ray.direction, ray.inverse);
+        leave(origin.x, direction.x, inverse.x, column, self.block_x).min(leave(
+            origin.z,
+            direction.z,
+            inverse.z,
+            row,
+            self.block_z,
+        ))
+    }
+}
+
+/// The steepest slope of the bilinear surface: within a cell `∂h/∂x` blends two neighbour
+/// differences along x, so it never exceeds the largest of them over Δx; likewise along z.
+/// Outside the outer cell centres the surface is flat.
+fn steepest_slope(field: &HeightFieldView) -> f64 {
+    let columns = field.columns;
+    let height = |column: usize, row: usize| field.heights[row * columns + column];
+    let mut largest_step_x = 0.0_f64;
+    let mut largest_step_z = 0.0_f64;
+    for row in 0..field.rows {
+        for column in 0..columns {
+            if column + 1 < columns {
+                largest_step_x =
+                    largest_step_x.max((height(column + 1, row) - height(column, row)).abs());
+            }
+            if row + 1 < field.rows {
+                largest_step_z =
+                    largest_step_z.max((height(column, row + 1) - height(column, row)).abs());
+            }
+        }
+    }
+    (largest_step_x / field.cell_x()).hypot(largest_step_z / field.cell_z())
+}
+
+/// Refine a bracketed sign change of `gap` (positive at `above`, negative at `below`) by the
+/// Illinois variant of regula falsi: within one step the gap is nearly linear, and the
+/// Illinois halving keeps a kink (the bilinear surface bends at cell centres) from stalling one
+/// end of the bracket. Five iterations bring a one-cell bracket to about a hundredth of a cell on
+/// smooth water.
+fn refine_crossing(gap: &impl Fn(f64) -> f64, above: (f64, f64), below: (f64, f64)) -> f64 {
+    let (mut t_above, mut gap_above) = above;
+    let (mut t_below, mut gap_below) = below;
+    let secant = |t_a: f64, g_a: f64, t_b: f64, g_b: f64| t_a + (t_b - t_a) * g_a / (g_a - g_b);
+    // +1 when the last iteration moved the upper end, −1 the lower, 0 at the start.
+    let mut last_moved = 0;
+    for _ in 0..5 {
+        let t = secant(t_above, gap_above, t_below, gap_below);
+        let value = gap(t);
+        if value >= 0.0 {
+            (t_above, gap_above) = (t, value);
+            if last_moved == 1 {
+                gap_below /= 2.0;
+            }
+            last_moved = 1;
+        } else {
+            (t_below, gap_below) = (t, value);
+            if last_moved == -1 {
+                gap_above /= 2.0;
+            }
+            last_moved = -1;
+        }
+    }
+    secant(t_above, gap_above, t_below, gap_below)
+}
+
+/// Slab test: the parameter interval `[enter, exit]` (with `enter ≥ 0`) where the ray lies in the
+/// axis-aligned box `[low, high]`, or `None` if it misses or the box is behind the origin.
+fn clip_to_box(ray: &Ray, low: Vec3, high: Vec3) -> Option<(f64, f64)> {
+    let mut enter = 0.0_f64;
+    let mut exit = f64::INFINITY;
+    let (origin, direction, inverse) = (ray.origin, ray.direction, ray.inverse);
+    for (start, step, per_step, low, high) in [
+        (origin.x, direction.x, inverse.x, low.x, high.x),
+        (origin.y, direction.y, inverse.y, low.y, high.y),
+        (origin.z, direction.z, inverse.z, low.z, high.z),
+    ] {
+        if step.abs() < 1e-15 {
+            if start < low || start > high {
+                return None;
+            }
+            continue;
+        }
+        let (a, b) = ((low - start) * per_step, (high - start) * per_step);
+        enter = enter.max(a.min(b));
+        exit = exit.min(a.max(b));
+    }
+    (enter <= exit).then_some((enter, exit))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
+        HeightFieldView {
+            columns,
+            rows,
+            length_x: 1.0,
+            length_z: 1.0,
+            heights,
+            rest_level: 0.5,
+            floor: 0.0,
+        }
+    }
+
+    fn intersect(
+        field: &HeightFieldView,
+        origin: Vec3,
+        direction: Vec3,
+        step_cells: f64,
+    ) -> RayHit {
+        let surface = SurfaceSampler::new(field);
+        let steps = MarchSteps {
+            step_cells,
+            cone_slope: 0.0,
+        };
+        RayMarcher::new(&surface).intersect(origin, direction.normalized(), steps)
+    }
+
+    #[test]
+    fn a_vertical_ray_hits_the_flat_surface_at_its_height() {
+        let heights = [0.4; 16];
+        let hit = intersect(
+            &view(&heights, 4, 4),
+            Vec3::new(0.3, 2.0, 0.6),
+            Vec3::new(0.0, -1.0, 0.0),
+            0.75,
+        );
+        let RayHit::Surface { distance, point } = hit else {
+            panic!("expected a surface hit, got {hit:?}");
+        };
+        assert!((distance - 1.6).abs() < 1e-12 && (point.y - 0.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_oblique_ray_finds_the_crest_not_the_trough_behind_it() {
+        // A ridge along column 4 of 16, rising to 0.8 above a 0.3 plane.
+        let heights: Vec<f64> = (0..16 * 4)
+            .map(|i| if i % 16 == 4 { 0.8 } else { 0.3 })
+            .collect();
+        // Level ray at y = 0.6 travelling +x from outside the tank.
+        let hit = intersect(
+            &view(&heights, 16, 4),
+            Vec3::new(-1.0, 0.6, 0.5),
+            Vec3::new(1.0, 0.0, 0.0),
+            0.5,
+        );
+        let RayHit::Surface { point, .. } = hit else {
+            panic!("expected a surface hit, got {hit:?}");
+        };
+        // The rising flank between centres 3.5/16 and 4.5/16 reaches 0.6 at 60 % of the way.
+        let expected_x = (3.5 + 0.6) / 16.0;
+        assert!((point.x - expected_x).abs() < 1e-6, "{point:?}");
+    }
+
+    #[test]
+    fn a_ray_entering_below_the_surface_hits_the_cross_section() {
+        let heights = [0.5; 4];
+        let hit = intersect(
+            &view(&heights, 2, 2),
+            Vec3::new(0.5, 0.25, -1.0),
+            Vec3::new(0.0, 0.0, 1.0),
+            0.75,
+        );
+        assert!(
+            matches!(hit, RayHit::CrossSection { distance, .. } if (distance - 1.0).abs() < 1e-12)
+        );
+    }
+
+    #[test]
+    fn a_ray_above_the_water_misses() {
+        let heights = [0.5; 4];
+        let hit = intersect(
+            &view(&heights, 2, 2),
+            Vec3::new(-1.0, 0.7, 0.5),
+            Vec3::new(1.0, 0.0, 0.0),
+            0.75,
+        );
+        assert_eq!(hit, RayHit::Miss);
+    }
+
+    /// Block skipping and Lipschitz steps are shortcuts: on smooth waves (wavelength 16 cells)
+    /// they must find the same first hit as a march in steps of 1/50 cell.
+    #[test]
+    fn skipping_finds_the_same_hits_as_a_fine_march() {
+        let (columns, rows) = (64, 48);
+        let heights: Vec<f64> = (0..columns * rows)
+            .map(|i| {
+                let (n, m) = ((i % columns) as f64, (i / columns) as f64);
+                0.5 + 0.05 * (n * 0.39).sin() * (m * 0.21 + 0.3).cos()
+                    + 0.03 * (n * 0.2 + m * 0.1).sin()
+            })
+            .collect();
+        let field = view(&heights, columns, rows);
+        let mut hits = 0;
+        for i in 0..200 {
+            let t = f64::from(i);
+            let origin = Vec3::new(
+                -0.3 + 0.2 * (t * 0.7).sin(),
+                0.9 + 0.3 * (t * 0.3).cos(),
+                -0.2 + 0.1 * t.sin(),
+            );
+            let target = Vec3::new((t * 0.618).fract(), 0.45, (t * 0.414).fract());
+            let direction = target - origin;
+            let quick = intersect(&field, origin, direction, 0.75);
+            let fine = intersect(&field, origin, direction, 0.02);
+            match (quick, fine) {
+                (RayHit::Surface { distance: a, .. }, RayHit::Surface { distance: b, .. }) => {
+                    // A hundredth of a cell (1/64 m).
+                    assert!((a - b).abs() < 1.5e-4, "ray {i}: {a} vs {b}");
+                    hits += 1;
+                }
+                (a, b) => assert_eq!(a, b, "ray {i}"),
+            }
+        }
+        assert!(
+            hits > 150,
+            "only {hits} rays hit: the test would prove little"
+        );
+    }
+}

@@ -15,10 +15,10 @@ pub struct Environment {
     /// Default: 28° above the horizon, in front of the [`Camera::overview`](super::Camera::overview)
     /// camera so that its glitter path crosses the water.
     pub sun_direction: [f64; 3],
-    /// Radiance of the sun disc. Default (30, 28, 24): far above 1 so that even a weak Fresnel
+    /// Radiance of the sun disc. Default (20, 19, 16): far above 1 so that even a weak Fresnel
     /// reflection of it saturates to white.
     pub sun_radiance: LinearRgb,
-    /// Angular radius of the sun disc, degrees. Default 1.5 (the real sun's 0.27° would vanish
+    /// Angular radius of the sun disc, degrees. Default 0.8 (the real sun's 0.27° would vanish
     /// between pixels).
     pub sun_radius_degrees: f64,
     /// Radiance added around the sun, falling off as `cos^64` of the angle. Default (0.9, 0.75, 0.5).
@@ -27,7 +27,7 @@ pub struct Environment {
     pub zenith: LinearRgb,
     /// Sky at the horizon, a paler haze. Default (0.62, 0.74, 0.86).
     pub horizon: LinearRgb,
-    /// Ground below the horizon (seen in reflections of steep wave faces). Default (0.20, 0.18, 0.15).
+    /// Ground below the horizon (seen around the tank and in reflections of steep wave faces). Default (0.09, 0.09, 0.10), a dark slate that lets the water stand out.
     pub ground: LinearRgb,
 }
 
@@ -35,12 +35,12 @@ impl Default for Environment {
     fn default() -> Self {
         Self {
             sun_direction: [0.25, 0.47, 0.85],
-            sun_radiance: LinearRgb::new(30.0, 28.0, 24.0),
-            sun_radius_degrees: 1.5,
+            sun_radiance: LinearRgb::new(20.0, 19.0, 16.0),
+            sun_radius_degrees: 0.8,
             sun_glow: LinearRgb::new(0.9, 0.75, 0.5),
             zenith: LinearRgb::new(0.06, 0.22, 0.62),
             horizon: LinearRgb::new(0.62, 0.74, 0.86),
-            ground: LinearRgb::new(0.20, 0.18, 0.15),
+            ground: LinearRgb::new(0.09, 0.09, 0.10),
         }
     }
 }

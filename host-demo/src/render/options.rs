@@ -33,7 +33,7 @@ pub struct RenderOptions {
     /// Colour of splash droplets (lit foam), linear. Default (0.85, 0.9, 0.95).
     pub splash_color: LinearRgb,
     /// Ray-march step in mesh cells, measured horizontally (perspective only); smaller finds
-    /// thinner crests at grazing angles and costs proportionally more. Default 0.75; range (0, 4].
+    /// thinner crests at grazing angles and costs proportionally more. Default 1; range (0, 4].
     pub march_step_cells: f64,
 }
 
@@ -47,7 +47,7 @@ impl Default for RenderOptions {
             splash_radius_cells: 0.6,
             splash_opacity: 0.85,
             splash_color: LinearRgb::new(0.85, 0.9, 0.95),
-            march_step_cells: 0.75,
+            march_step_cells: 1.0,
         }
     }
 }

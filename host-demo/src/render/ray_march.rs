@@ -68,7 +68,7 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
     /// comes down to the ceiling. Otherwise it steps by the larger of: the distance the surface
     /// provably cannot close (the gap above it over the fastest the gap can shrink, given the
     /// steepest slope), and a fixed `steps.step_cells` cells horizontally, growing to
-    /// `steps.cone_slope · t` far away. A sign change of `y − h(x, z)` is then refined by five
+    /// `steps.cone_slope · t` far away. A sign change of `y − h(x, z)` is then refined by four
     /// Illinois (regula falsi) steps. Only the fixed step can skip a feature: crests thinner
     /// than it, at grazing angles.
     pub fn intersect(&self, origin: Vec3, direction: Vec3, steps: MarchSteps) -> RayHit {
@@ -86,14 +86,21 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             return RayHit::Miss;
         };
         let entry = origin + direction * enter;
-        let surface_at_entry = surface.height(entry.x, entry.z);
-        if entry.y < surface_at_entry {
-            return RayHit::CrossSection {
-                distance: enter,
-                point: entry,
-                surface: surface_at_entry,
-            };
-        }
+        // Entering through the lid, the ray starts above every crest; through a side wall it
+        // may start under the surface, looking at the water's cross-section.
+        let entry_gap = if entry.y >= self.highest {
+            None
+        } else {
+            let surface_at_entry = surface.height(entry.x, entry.z);
+            if entry.y < surface_at_entry {
+                return RayHit::CrossSection {
+                    distance: enter,
+                    point: entry,
+                    surface: surface_at_entry,
+                };
+            }
+            Some(entry.y - surface_at_entry)
+        };
         // A hair below the lowest trough the ray must already have crossed the surface (on a
         // flat surface the crossing is exactly at the lowest height: the margin keeps it inside).
         let mut end = exit;
@@ -113,44 +120,77 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             let point = origin + direction * t;
             point.y - surface.height(point.x, point.z)
         };
+        let hit_at = |distance: f64| RayHit::Surface {
+            distance,
+            point: origin + direction * distance,
+        };
+        // The march keeps the last point known to be above the surface. Its gap is computed
+        // lazily: after a jump over a block it is not needed unless a fixed step follows.
         let mut t_above = enter;
-        let mut gap_above = entry.y - surface_at_entry;
+        let mut gap_above = entry_gap;
+        // Where the current run of jumps started (above the surface, gap unknown).
+        let mut jump_start = enter;
         while t_above < end {
             let here = origin + direction * t_above;
             let block = self.ceilings.block_at(here.x, here.z);
             let ceiling = self.ceilings.ceiling(block);
-            let t_next = if here.y > ceiling {
-                // Nothing in this block reaches the ray: go to where it leaves the block or
+            if here.y > ceiling {
+                // Nothing in this block reaches the ray: jump to where it leaves the block or
                 // comes down to the ceiling. The nudge makes sure the next lookup is past the
-                // block edge, whichever way the ray travels.
+                // block edge, whichever way the ray travels; the surface there is still under
+                // this block's ceiling, which covers a one-cell border.
                 let leave = self.ceilings.exit_distance(block, &ray);
                 let down_to_ceiling = if direction.y < 0.0 {
                     (ceiling - origin.y) * ray.inverse.y
                 } else {
                     f64::INFINITY
                 };
-                leave.min(down_to_ceiling) * (1.0 + 1e-12) + 1e-9
-            } else {
-                let step_length = base_step.max(steps.cone_slope * t_above);
-                // A vertical ray moves no cells: then one step spans the whole height range.
-                let fixed_step = if horizontal_speed > 1e-9 {
-                    step_length / horizontal_speed
-                } else {
-                    end - t_above
-                };
-                t_above + fixed_step.max(gap_above / closing_rate)
+                if gap_above.is_some() {
+                    jump_start = t_above;
+                }
+                t_above = (leave.min(down_to_ceiling) * (1.0 + 1e-12) + 1e-9).min(end);
+                gap_above = None;
+                continue;
+            }
+            let gap_here = match gap_above {
+                Some(known) => known,
+                None => {
+                    let landed = gap(t_above);
+                    if landed < 0.0 {
+                        // Only the nudge past a ceiling can land below the surface.
+                        let start = (jump_start, gap(jump_start));
+                        return hit_at(refine_crossing(&gap, start, (t_above, landed)));
+                    }
+                    landed
+                }
             };
-            let t_next = t_next.min(end);
+            let step_length = base_step.max(steps.cone_slope * t_above);
+            // A vertical ray moves no cells: then one step spans the whole height range.
+            let fixed_step = if horizontal_speed > 1e-9 {
+                step_length / horizontal_speed
+            } else {
+                end - t_above
+            };
+            let t_next = (t_above + fixed_step.max(gap_here / closing_rate)).min(end);
             let gap_next = gap(t_next);
             if gap_next < 0.0 {
-                let distance = refine_crossing(&gap, (t_above, gap_above), (t_next, gap_next));
-                return RayHit::Surface {
-                    distance,
-                    point: origin + direction * distance,
-                };
+                return hit_at(refine_crossing(
+                    &gap,
+                    (t_above, gap_here),
+                    (t_next, gap_next),
+                ));
             }
             t_above = t_next;
-            gap_above = gap_next;
+            gap_above = Some(gap_next);
+        }
+        if gap_above.is_none() {
+            // The last jump ended at the end of the march, below the lowest trough if the ray
+            // is still over the tank there.
+            let landed = gap(end);
+            if landed < 0.0 {
+                let start = (jump_start, gap(jump_start));
+                return hit_at(refine_crossing(&gap, start, (end, landed)));
+            }
         }
         RayHit::Miss
     }
@@ -287,15 +327,15 @@ fn steepest_slope(field: &HeightFieldView) -> f64 {
 /// Refine a bracketed sign change of `gap` (positive at `above`, negative at `below`) by the
 /// Illinois variant of regula falsi: within one step the gap is nearly linear, and the
 /// Illinois halving keeps a kink (the bilinear surface bends at cell centres) from stalling one
-/// end of the bracket. Five iterations bring a one-cell bracket to about a hundredth of a cell on
-/// smooth water.
+/// end of the bracket. Four iterations bring a one-cell bracket to about 1e-5 of a cell on
+/// smooth water (three are worse than two: the halving overshoots once).
 fn refine_crossing(gap: &impl Fn(f64) -> f64, above: (f64, f64), below: (f64, f64)) -> f64 {
     let (mut t_above, mut gap_above) = above;
     let (mut t_below, mut gap_below) = below;
     let secant = |t_a: f64, g_a: f64, t_b: f64, g_b: f64| t_a + (t_b - t_a) * g_a / (g_a - g_b);
     // +1 when the last iteration moved the upper end, −1 the lower, 0 at the start.
     let mut last_moved = 0;
-    for _ in 0..5 {
+    for _ in 0..4 {
         let t = secant(t_above, gap_above, t_below, gap_below);
         let value = gap(t);
         if value >= 0.0 {

@@ -53,9 +53,9 @@ pub struct WaterOptics {
     /// itself is uniform along z and cannot break the top-down uniformity oracle. Default 8;
     /// 0 draws none.
     pub floor_stripe_cells: f64,
-    /// Peak radiance added by the Blinn–Phong sun highlight. Default 1.5; 0 turns it off.
+    /// Peak radiance added by the Blinn–Phong sun highlight. Default 0.8; 0 turns it off.
     pub sun_highlight_strength: f64,
-    /// Blinn–Phong exponent of the highlight (sharper when larger). Default 300.
+    /// Blinn–Phong exponent of the highlight (sharper when larger). Default 600.
     pub sun_highlight_shininess: i32,
 }
 
@@ -68,8 +68,8 @@ impl Default for WaterOptics {
             floor_color: LinearRgb::new(0.55, 0.47, 0.33),
             floor_stripe_color: LinearRgb::new(0.25, 0.22, 0.17),
             floor_stripe_cells: 8.0,
-            sun_highlight_strength: 1.5,
-            sun_highlight_shininess: 300,
+            sun_highlight_strength: 0.8,
+            sun_highlight_shininess: 600,
         }
     }
 }
@@ -156,7 +156,7 @@ impl<'a> SurfaceShader<'a> {
     /// down `below` metres of water.
     pub fn cross_section(&self, below: f64) -> LinearRgb {
         let transmitted = self.transmittance(below.max(0.0));
-        self.water.deep_color + (self.sky.environment.zenith * 0.6).filtered_by(transmitted)
+        self.water.deep_color + (self.sky.environment.zenith * 0.3).filtered_by(transmitted)
     }
 
     /// Radiance arriving at `point` from below along the refracted ray `inward`: the floor,

@@ -71,8 +71,8 @@ impl HeightFieldView<'_> {
 #[derive(Clone, Debug)]
 pub(crate) struct SurfaceSampler<'a> {
     pub field: HeightFieldView<'a>,
-    inverse_cell_x: f64,
-    inverse_cell_z: f64,
+    along_x: GridAxis,
+    along_z: GridAxis,
     /// `(∂h/∂x, ∂h/∂z)` at each cell centre by central differences, row-major like the heights.
     slopes: Vec<(f64, f64)>,
 }
@@ -86,8 +86,8 @@ impl<'a> SurfaceSampler<'a> {
         }
         Self {
             field: *field,
-            inverse_cell_x: 1.0 / field.cell_x(),
-            inverse_cell_z: 1.0 / field.cell_z(),
+            along_x: GridAxis::new(field.columns, field.cell_x()),
+            along_z: GridAxis::new(field.rows, field.cell_z()),
             slopes: centre_slopes(field),
         }
     }
@@ -97,9 +97,8 @@ impl<'a> SurfaceSampler<'a> {
     /// Interpolation is `a + (b − a)·t`, so equal neighbours give their value exactly: a field
     /// whose rows are all equal samples identically at every z, bit for bit.
     pub fn height(&self, x: f64, z: f64) -> f64 {
-        let (column, column_next, along_x) =
-            cell_coordinates(x * self.inverse_cell_x, self.field.columns);
-        let (row, row_next, along_z) = cell_coordinates(z * self.inverse_cell_z, self.field.rows);
+        let (column, column_next, along_x) = self.along_x.locate(x);
+        let (row, row_next, along_z) = self.along_z.locate(z);
         let heights = self.field.heights;
         let width = self.field.columns;
         let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
@@ -122,9 +121,8 @@ impl<'a> SurfaceSampler<'a> {
     /// Blending slopes rather than differencing the bilinear height gives normals that vary
     /// continuously across cell edges (no faceting in highlights) at a quarter of the lookups.
     pub fn normal(&self, x: f64, z: f64) -> Vec3 {
-        let (column, column_next, along_x) =
-            cell_coordinates(x * self.inverse_cell_x, self.field.columns);
-        let (row, row_next, along_z) = cell_coordinates(z * self.inverse_cell_z, self.field.rows);
+        let (column, column_next, along_x) = self.along_x.locate(x);
+        let (row, row_next, along_z) = self.along_z.locate(z);
         let width = self.field.columns;
         let slopes = &self.slopes;
         let lerp =
@@ -182,16 +180,50 @@ fn centre_slopes(field: &HeightFieldView) -> Vec<(f64, f64)> {
     slopes
 }
 
-/// Split a continuous cell coordinate (`position / cell size`) into the two cell indices to
-/// blend and the blend weight, clamped so positions beyond the outer centres take the edge value.
-fn cell_coordinates(scaled: f64, count: usize) -> (usize, usize, f64) {
-    let last = (count - 1) as f64;
-    let centred = (scaled - 0.5).clamp(0.0, last);
-    // `centred` is in [0, count − 1], so truncation is the floor and in range; `f64::floor`
-    // would be a library call on baseline x86-64 (no SSE4.1), in the innermost loop.
-    let lower = (centred as usize).min(count.saturating_sub(2));
-    let upper = (lower + 1).min(count - 1);
-    (lower, upper, centred - lower as f64)
+/// One axis of the grid, with what locating a position on it needs worked out once.
+#[derive(Clone, Copy, Debug)]
+struct GridAxis {
+    /// 1 / cell size, 1/m.
+    inverse_cell: f64,
+    /// Index of the last cell.
+    last: usize,
+    /// The same, as a float.
+    last_as_float: f64,
+}
+
+impl GridAxis {
+    fn new(count: usize, cell: f64) -> Self {
+        Self {
+            inverse_cell: 1.0 / cell,
+            last: count - 1,
+            last_as_float: (count - 1) as f64,
+        }
+    }
+
+    /// The two cell centres to blend for `position` (metres) and the weight of the second,
+    /// clamped so positions beyond the outer centres take the edge value.
+    fn locate(&self, position: f64) -> (usize, usize, f64) {
+        let centred = position * self.inverse_cell - 0.5;
+        // Plain comparisons rather than `f64::clamp`, whose NaN and argument checks cost more
+        // than the rest of this function; a NaN position falls through and casts to cell 0.
+        let centred = if centred < 0.0 {
+            0.0
+        } else if centred > self.last_as_float {
+            self.last_as_float
+        } else {
+            centred
+        };
+        // `centred` is in [0, last] and `last` < 2^31 (a grid that large would not fit in
+        // memory as f64), so truncation is the floor and the i32 holds it. Through i32 because
+        // the saturating float-to-u64 cast and the u64-to-float conversion back cost several
+        // instructions more; `f64::floor` would be a library call on baseline x86-64 (no
+        // SSE4.1). This runs several million times a frame.
+        let lower = centred as i32;
+        let fraction = centred - f64::from(lower);
+        let lower = lower as usize;
+        let upper = if lower < self.last { lower + 1 } else { lower };
+        (lower, upper, fraction)
+    }
 }
 
 #[cfg(test)]

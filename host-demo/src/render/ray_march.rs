@@ -8,9 +8,12 @@ use super::vector::Vec3;
 /// rounding error of a ray position (about 1e-16 of the scene size) and far below a pixel.
 const ROUNDING_MARGIN: f64 = 1e-7;
 
-/// Cells per side of a ceiling block: small enough that a ceiling hugs the waves, large enough
-/// that skipping a block saves several steps.
-const BLOCK_CELLS: usize = 4;
+/// Cells per side of a fine ceiling block: small enough that a ceiling hugs the waves, large
+/// enough that jumping a block saves several steps.
+const FINE_BLOCK_CELLS: usize = 4;
+/// Cells per side of a coarse ceiling block: a ray high above the water crosses the tank in a
+/// few coarse jumps instead of dozens of fine ones.
+const COARSE_BLOCK_CELLS: usize = 16;
 
 /// What a ray meets in the tank.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,7 +39,10 @@ pub(crate) struct RayMarcher<'s, 'a> {
     highest: f64,
     /// An upper bound on the bilinear surface's slope `|∇h|` anywhere (a Lipschitz constant).
     steepest: f64,
-    ceilings: BlockCeilings,
+    /// Ceilings over `COARSE_BLOCK_CELLS` and `FINE_BLOCK_CELLS` blocks: a two-level
+    /// maximum mipmap.
+    coarse: BlockCeilings,
+    fine: BlockCeilings,
 }
 
 /// Marching parameters fixed for one frame.
@@ -57,7 +63,8 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             lowest: heights.iter().copied().fold(f64::INFINITY, f64::min),
             highest: heights.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             steepest: steepest_slope(&surface.field),
-            ceilings: BlockCeilings::new(&surface.field),
+            coarse: BlockCeilings::new(&surface.field, COARSE_BLOCK_CELLS),
+            fine: BlockCeilings::new(&surface.field, FINE_BLOCK_CELLS),
         }
     }
 
@@ -130,27 +137,49 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         let mut gap_above = entry_gap;
         // Where the current run of jumps started (above the surface, gap unknown).
         let mut jump_start = enter;
+        // Until this distance the ray is in the fine block whose ceiling it was last found
+        // under: keep stepping without looking the blocks up again.
+        let mut under_ceiling_until = f64::NEG_INFINITY;
+        // A vertical ray moves no cells: then one step spans the whole height range.
+        let (fixed_step, step_per_distance) = if horizontal_speed > 1e-9 {
+            (
+                base_step / horizontal_speed,
+                steps.cone_slope / horizontal_speed,
+            )
+        } else {
+            (f64::INFINITY, 0.0)
+        };
         while t_above < end {
-            let here = origin + direction * t_above;
-            let block = self.ceilings.block_at(here.x, here.z);
-            let ceiling = self.ceilings.ceiling(block);
-            if here.y > ceiling {
-                // Nothing in this block reaches the ray: jump to where it leaves the block or
-                // comes down to the ceiling. The nudge makes sure the next lookup is past the
-                // block edge, whichever way the ray travels; the surface there is still under
-                // this block's ceiling, which covers a one-cell border.
-                let leave = self.ceilings.exit_distance(block, &ray);
-                let down_to_ceiling = if direction.y < 0.0 {
-                    (ceiling - origin.y) * ray.inverse.y
-                } else {
-                    f64::INFINITY
-                };
-                if gap_above.is_some() {
-                    jump_start = t_above;
+            if gap_above.is_none() || t_above >= under_ceiling_until {
+                let here = origin + direction * t_above;
+                // The coarse ceiling first: above it, one jump clears a large block.
+                let mut ceilings = &self.coarse;
+                let mut block = ceilings.block_at(here.x, here.z);
+                let mut ceiling = ceilings.ceiling(block);
+                if here.y <= ceiling {
+                    ceilings = &self.fine;
+                    block = ceilings.block_at(here.x, here.z);
+                    ceiling = ceilings.ceiling(block);
                 }
-                t_above = (leave.min(down_to_ceiling) * (1.0 + 1e-12) + 1e-9).min(end);
-                gap_above = None;
-                continue;
+                if here.y > ceiling {
+                    // Nothing in this block reaches the ray: jump to where it leaves the block or
+                    // comes down to the ceiling. The nudge makes sure the next lookup is past the
+                    // block edge, whichever way the ray travels; the surface there is still under
+                    // this block's ceiling, which covers a one-cell border.
+                    let leave = ceilings.exit_distance(block, &ray);
+                    let down_to_ceiling = if direction.y < 0.0 {
+                        (ceiling - origin.y) * ray.inverse.y
+                    } else {
+                        f64::INFINITY
+                    };
+                    if gap_above.is_some() {
+                        jump_start = t_above;
+                    }
+                    t_above = (leave.min(down_to_ceiling) * (1.0 + 1e-12) + 1e-9).min(end);
+                    gap_above = None;
+                    continue;
+                }
+                under_ceiling_until = ceilings.exit_distance(block, &ray);
             }
             let gap_here = match gap_above {
                 Some(known) => known,
@@ -164,14 +193,10 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
                     landed
                 }
             };
-            let step_length = base_step.max(steps.cone_slope * t_above);
-            // A vertical ray moves no cells: then one step spans the whole height range.
-            let fixed_step = if horizontal_speed > 1e-9 {
-                step_length / horizontal_speed
-            } else {
-                end - t_above
-            };
-            let t_next = (t_above + fixed_step.max(gap_here / closing_rate)).min(end);
+            let step = fixed_step
+                .max(step_per_distance * t_above)
+                .max(gap_here / closing_rate);
+            let t_next = (t_above + step).min(end);
             let gap_next = gap(t_next);
             if gap_next < 0.0 {
                 return hit_at(refine_crossing(
@@ -216,8 +241,7 @@ impl Ray {
     }
 }
 
-/// The highest surface height over each `BLOCK_CELLS × BLOCK_CELLS` block of cells: a
-/// one-level maximum mipmap.
+/// The highest surface height over each square block of cells: one level of a maximum mipmap.
 #[derive(Clone, Debug)]
 struct BlockCeilings {
     blocks_x: usize,
@@ -235,16 +259,16 @@ struct BlockCeilings {
 impl BlockCeilings {
     /// The bilinear surface over a block blends cell centres up to one cell beyond it, so each
     /// ceiling is the maximum over the block and a one-cell border.
-    fn new(field: &HeightFieldView) -> Self {
-        let blocks_x = field.columns.div_ceil(BLOCK_CELLS);
-        let blocks_z = field.rows.div_ceil(BLOCK_CELLS);
+    fn new(field: &HeightFieldView, block_cells: usize) -> Self {
+        let blocks_x = field.columns.div_ceil(block_cells);
+        let blocks_z = field.rows.div_ceil(block_cells);
         let mut ceilings = Vec::with_capacity(blocks_x * blocks_z);
         for block_row in 0..blocks_z {
-            let rows = (block_row * BLOCK_CELLS).saturating_sub(1)
-                ..((block_row + 1) * BLOCK_CELLS + 1).min(field.rows);
+            let rows = (block_row * block_cells).saturating_sub(1)
+                ..((block_row + 1) * block_cells + 1).min(field.rows);
             for block_column in 0..blocks_x {
-                let columns = (block_column * BLOCK_CELLS).saturating_sub(1)
-                    ..((block_column + 1) * BLOCK_CELLS + 1).min(field.columns);
+                let columns = (block_column * block_cells).saturating_sub(1)
+                    ..((block_column + 1) * block_cells + 1).min(field.columns);
                 let ceiling = rows
                     .clone()
                     .flat_map(|row| {
@@ -259,20 +283,22 @@ impl BlockCeilings {
         Self {
             blocks_x,
             blocks_z,
-            block_x: BLOCK_CELLS as f64 * field.cell_x(),
-            block_z: BLOCK_CELLS as f64 * field.cell_z(),
-            inverse_block_x: 1.0 / (BLOCK_CELLS as f64 * field.cell_x()),
-            inverse_block_z: 1.0 / (BLOCK_CELLS as f64 * field.cell_z()),
+            block_x: block_cells as f64 * field.cell_x(),
+            block_z: block_cells as f64 * field.cell_z(),
+            inverse_block_x: 1.0 / (block_cells as f64 * field.cell_x()),
+            inverse_block_z: 1.0 / (block_cells as f64 * field.cell_z()),
             ceilings,
         }
     }
 
     /// The block holding (`x`, `z`), clamped to the grid.
     fn block_at(&self, x: f64, z: f64) -> (usize, usize) {
-        // Clamped to the grid before the casts, which then truncate (floor) a non-negative value.
-        let column = (x * self.inverse_block_x).clamp(0.0, (self.blocks_x - 1) as f64) as usize;
-        let row = (z * self.inverse_block_z).clamp(0.0, (self.blocks_z - 1) as f64) as usize;
-        (column, row)
+        // Negative positions cast to 0 (the casts saturate) and truncation floors the rest; the
+        // `min` clamps the far side. Through i32, which holds any block count that fits in
+        // memory, because the float-to-u64 cast costs several instructions more.
+        let column = ((x * self.inverse_block_x) as i32).max(0) as usize;
+        let row = ((z * self.inverse_block_z) as i32).max(0) as usize;
+        (column.min(self.blocks_x - 1), row.min(self.blocks_z - 1))
     }
 
     fn ceiling(&self, (column, row): (usize, usize)) -> f64 {
@@ -357,26 +383,34 @@ fn refine_crossing(gap: &impl Fn(f64) -> f64, above: (f64, f64), below: (f64, f6
 
 /// Slab test: the parameter interval `[enter, exit]` (with `enter ≥ 0`) where the ray lies in the
 /// axis-aligned box `[low, high]`, or `None` if it misses or the box is behind the origin.
+///
+/// The three axes are written out rather than looped over an array: the array iterator cost
+/// more than the arithmetic, and this runs for every primary ray.
 fn clip_to_box(ray: &Ray, low: Vec3, high: Vec3) -> Option<(f64, f64)> {
-    let mut enter = 0.0_f64;
-    let mut exit = f64::INFINITY;
     let (origin, direction, inverse) = (ray.origin, ray.direction, ray.inverse);
-    for (start, step, per_step, low, high) in [
-        (origin.x, direction.x, inverse.x, low.x, high.x),
-        (origin.y, direction.y, inverse.y, low.y, high.y),
-        (origin.z, direction.z, inverse.z, low.z, high.z),
-    ] {
-        if step.abs() < 1e-15 {
-            if start < low || start > high {
-                return None;
-            }
-            continue;
-        }
-        let (a, b) = ((low - start) * per_step, (high - start) * per_step);
-        enter = enter.max(a.min(b));
-        exit = exit.min(a.max(b));
-    }
+    let (enter, exit) = (0.0_f64, f64::INFINITY);
+    let (enter, exit) = slab(origin.x, direction.x, inverse.x, low.x, high.x, enter, exit)?;
+    let (enter, exit) = slab(origin.y, direction.y, inverse.y, low.y, high.y, enter, exit)?;
+    let (enter, exit) = slab(origin.z, direction.z, inverse.z, low.z, high.z, enter, exit)?;
     (enter <= exit).then_some((enter, exit))
+}
+
+/// Narrow `[enter, exit]` to where `start + t·step` lies in `[low, high]` (`per_step = 1/step`).
+fn slab(
+    start: f64,
+    step: f64,
+    per_step: f64,
+    low: f64,
+    high: f64,
+    enter: f64,
+    exit: f64,
+) -> Option<(f64, f64)> {
+    if step.abs() < 1e-15 {
+        return (start >= low && start <= high).then_some((enter, exit));
+    }
+    let (a, b) = ((low - start) * per_step, (high - start) * per_step);
+    let (near, far) = if a < b { (a, b) } else { (b, a) };
+    Some((enter.max(near), exit.min(far)))
 }
 
 #[cfg(test)]

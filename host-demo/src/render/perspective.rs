@@ -73,9 +73,14 @@ fn shade_frame(
         cone_slope: camera.pixel_angle(height) / f64::from(options.samples_per_axis()),
     };
     let origin = camera.origin();
+    let tank_in_image = image_bounds_of(&marcher, camera, size);
     sample_image(width as usize, height as usize, options, |x, y| {
         let direction = camera.ray_through(x, y, width, height);
-        match marcher.intersect(origin, direction, steps) {
+        let hit = match tank_in_image {
+            Some(bounds) if !bounds.contains(x, y) => RayHit::Miss,
+            _ => marcher.intersect(origin, direction, steps),
+        };
+        match hit {
             RayHit::Miss => Sample {
                 color: shader.sky.radiance_towards(direction),
                 distance: f64::INFINITY,
@@ -97,4 +102,46 @@ fn shade_frame(
             },
         }
     })
+}
+
+/// An axis-aligned rectangle of continuous image coordinates.
+#[derive(Clone, Copy, Debug)]
+struct ImageBounds {
+    left: f64,
+    right: f64,
+    top: f64,
+    bottom: f64,
+}
+
+impl ImageBounds {
+    fn contains(&self, x: f64, y: f64) -> bool {
+        x >= self.left && x <= self.right && y >= self.top && y <= self.bottom
+    }
+}
+
+/// Where the march's box can appear in the image, widened by a pixel against rounding; `None`
+/// when a box corner is behind the camera (then every ray must be tested).
+///
+/// A box entirely in front of the camera projects inside the rectangle around its projected
+/// corners, so a sample outside it sees the environment: most samples skip the box test.
+fn image_bounds_of(marcher: &RayMarcher, camera: &Camera, size: Size) -> Option<ImageBounds> {
+    let (low, high) = marcher.bounds();
+    let mut bounds = ImageBounds {
+        left: f64::INFINITY,
+        right: f64::NEG_INFINITY,
+        top: f64::INFINITY,
+        bottom: f64::NEG_INFINITY,
+    };
+    for x in [low.x, high.x] {
+        for y in [low.y, high.y] {
+            for z in [low.z, high.z] {
+                let corner = camera.project([x, y, z], size.width, size.height)?;
+                bounds.left = bounds.left.min(corner.x - 1.0);
+                bounds.right = bounds.right.max(corner.x + 1.0);
+                bounds.top = bounds.top.min(corner.y - 1.0);
+                bounds.bottom = bounds.bottom.max(corner.y + 1.0);
+            }
+        }
+    }
+    Some(bounds)
 }

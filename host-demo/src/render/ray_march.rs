@@ -51,7 +51,7 @@ pub(crate) struct MarchSteps {
     /// Fixed step, in cells measured horizontally.
     pub step_cells: f64,
     /// Growth of the step with distance (radians per sample): no finer than a sample's
-    /// footprint far away.
+    /// footprint on the water far away.
     pub cone_slope: f64,
 }
 
@@ -68,14 +68,29 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         }
     }
 
+    /// The box the march clips rays to: the tank footprint from the floor up to just above
+    /// the highest crest, as (low, high) corners in metres.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let field = &self.surface.field;
+        (
+            Vec3::new(0.0, field.floor, 0.0),
+            Vec3::new(
+                field.length_x,
+                self.highest + ROUNDING_MARGIN,
+                field.length_z,
+            ),
+        )
+    }
+
     /// Intersect the ray `origin + t·direction` (unit `direction`) with the water.
     ///
     /// The ray is clipped to the tank's box `[0, Lx] × [floor, highest] × [0, Lz]`. Over a block
     /// whose ceiling (highest surface) it is above, it jumps to where it leaves the block or
     /// comes down to the ceiling. Otherwise it steps by the larger of: the distance the surface
     /// provably cannot close (the gap above it over the fastest the gap can shrink, given the
-    /// steepest slope), and a fixed `steps.step_cells` cells horizontally, growing to
-    /// `steps.cone_slope · t` far away. A sign change of `y − h(x, z)` is then refined by four
+    /// steepest slope), and a fixed `steps.step_cells` cells horizontally, growing far away to
+    /// a sample's footprint on the water (`steps.cone_slope · t`, stretched by the grazing
+    /// angle). A sign change of `y − h(x, z)` is then refined by four
     /// Illinois (regula falsi) steps. Only the fixed step can skip a feature: crests thinner
     /// than it, at grazing angles.
     pub fn intersect(&self, origin: Vec3, direction: Vec3, steps: MarchSteps) -> RayHit {
@@ -84,12 +99,8 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         let ray = Ray::new(origin, direction);
         // The lid sits a hair above the highest crest, so that a ray coming down through it
         // is not judged to enter below the surface by a rounding error.
-        let lid = self.highest + ROUNDING_MARGIN;
-        let Some((enter, exit)) = clip_to_box(
-            &ray,
-            Vec3::new(0.0, field.floor, 0.0),
-            Vec3::new(field.length_x, lid, field.length_z),
-        ) else {
+        let (low, high) = self.bounds();
+        let Some((enter, exit)) = clip_to_box(&ray, low, high) else {
             return RayHit::Miss;
         };
         let entry = origin + direction * enter;
@@ -141,10 +152,14 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         // under: keep stepping without looking the blocks up again.
         let mut under_ceiling_until = f64::NEG_INFINITY;
         // A vertical ray moves no cells: then one step spans the whole height range.
+        // A sample's footprint is `cone_slope · t` across the ray; laid on the water at a
+        // grazing angle it stretches by 1/|d_y| along the ray's horizontal direction (capped at
+        // 8×, about 7°). Detail shorter than that footprint is below the sampling rate anyway.
+        let stretch = 1.0 / direction.y.abs().max(0.125);
         let (fixed_step, step_per_distance) = if horizontal_speed > 1e-9 {
             (
                 base_step / horizontal_speed,
-                steps.cone_slope / horizontal_speed,
+                steps.cone_slope * stretch / horizontal_speed,
             )
         } else {
             (f64::INFINITY, 0.0)

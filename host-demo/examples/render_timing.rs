@@ -69,10 +69,7 @@ fn milliseconds_per_frame(mut render: impl FnMut()) -> (f64, Option<f64>) {
             cpu.push((after - before) as f64 * 1e-6);
         }
     }
-    (
-        median(&mut wall),
-        (cpu.len() == REPEATS).then(|| median(&mut cpu)),
-    )
+    (median(&mut wall), (cpu.len() == REPEATS).then(|| median(&mut cpu)))
 }
 
 fn median(values: &mut [f64]) -> f64 {
@@ -116,10 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         splashes.len()
     );
     for antialias in [1, 2] {
-        let options = RenderOptions {
-            antialias,
-            ..RenderOptions::default()
-        };
+        let options = RenderOptions { antialias, ..RenderOptions::default() };
         let mut render = || {
             let Ok(()) = render_perspective(&mut image, &field, &splashes, &camera, &options);
         };
@@ -141,10 +135,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let Ok(()) = render_top_down(&mut top, &field, &splashes, &options);
         })
     });
-    println!(
-        "640×320 top-down frame, antialias 2: one thread {}",
-        describe(single)
-    );
+    println!("640×320 top-down frame, antialias 2: one thread {}", describe(single));
     if let Some(dir) = &output_dir {
         top.save(&dir.join("top_down.png"))?;
         println!("wrote PNGs to {}", dir.display());

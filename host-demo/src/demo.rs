@@ -50,14 +50,58 @@ pub struct DemoOutput {
     pub blob: PathBuf,
     /// The height-map frames.
     pub height_maps: Vec<PathBuf>,
+    /// The shaded frames.
+    pub frames: Vec<PathBuf>,
+    /// The animated PNG.
+    pub animation: Option<PathBuf>,
+    /// The page that shows them.
+    pub index: PathBuf,
     /// The bake's report.
     pub bake: BakeReport,
+    /// Where the frames came from.
+    pub scene: String,
 }
 
-/// Runs the demo into `out`: `scene.wsb` and `heights/frame_NNN.png`.
+/// The index page: the animation, then every frame.
+fn index_html(
+    scene: &str,
+    animation: Option<&Path>,
+    frames: &[PathBuf],
+    heights: &[PathBuf],
+    out: &Path,
+) -> String {
+    let rel = |p: &Path| p.strip_prefix(out).unwrap_or(p).display().to_string();
+    let mut html = format!(
+        "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>waveslice demo</title>\n\
+         <style>body{{font-family:sans-serif;background:#111;color:#ddd}}img{{margin:2px}}</style></head><body>\n\
+         <h1>waveslice demo</h1>\n<p>{scene}</p>\n"
+    );
+    if let Some(a) = animation {
+        html.push_str(&format!("<h2>Animation</h2>\n<img src=\"{}\" alt=\"animation\">\n", rel(a)));
+    }
+    html.push_str("<h2>Frames</h2>\n");
+    for f in frames {
+        html.push_str(&format!("<img src=\"{}\" width=\"320\">\n", rel(f)));
+    }
+    html.push_str("<h2>Height maps (grayscale, rest level mid-grey)</h2>\n");
+    for h in heights {
+        html.push_str(&format!("<img src=\"{}\" width=\"128\">\n", rel(h)));
+    }
+    html.push_str("</body></html>\n");
+    html
+}
+
+/// Runs the demo into `out`: `scene.wsb`, `frames/` (shaded), `animation.png`, `heights/`
+/// (grayscale) and `index.html`, written last so that a page only exists for complete output.
 pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn std::error::Error>> {
+    crate::showcase::check_output_dir(out)?;
+    let index = out.join("index.html");
+    if index.exists() {
+        fs::remove_file(&index)?;
+    }
     let wave = SyntheticWave::default();
     let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let scene = "synthetic travelling wave (analytic surface sampled as particles)".to_string();
     let settings = synthetic_settings(sequence.frames.len());
     let (bytes, report) = bake_sequence(&sequence, &settings)?;
     fs::create_dir_all(out.join("heights"))?;
@@ -78,5 +122,17 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn st
         write_height_png(&path, &field, &metres, low, high)?;
         height_maps.push(path);
     }
-    Ok(DemoOutput { blob: blob_path, height_maps, bake: report })
+    let show = crate::showcase::ShowOptions { frames: frames_to_render, ..Default::default() };
+    let shaded = crate::showcase::render_blob(&bytes, &out.join("frames"), &show)?;
+    let html = index_html(&scene, shaded.animation.as_deref(), &shaded.frames, &height_maps, out);
+    write_atomically(&index, html.as_bytes())?;
+    Ok(DemoOutput {
+        blob: blob_path,
+        height_maps,
+        frames: shaded.frames,
+        animation: shaded.animation,
+        index,
+        bake: report,
+        scene,
+    })
 }

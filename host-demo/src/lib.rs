@@ -23,4 +23,6 @@ pub mod mps;
 pub mod playback;
 pub mod reference;
 pub mod render;
+pub mod showcase;
+pub mod splashes;
 pub mod synthetic;

@@ -12,6 +12,7 @@ use waveslice::fbm::{self, NoiseParams, PassFilter};
 use waveslice::frames::read_frames_dir;
 use waveslice::playback::player;
 use waveslice::reference;
+use waveslice::showcase::{ShowOptions, render_blob};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
@@ -82,6 +83,26 @@ enum Command {
         /// The blob.
         blob: PathBuf,
     },
+    /// Render a blob's animation: numbered PNG frames and an animated PNG.
+    Render {
+        /// The blob.
+        blob: PathBuf,
+        /// Output directory.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Frames, spread over the clock range that shows new simulation frames.
+        #[arg(long, default_value_t = 48)]
+        frames: usize,
+        /// Image size, WIDTHxHEIGHT.
+        #[arg(long, default_value = "640x360")]
+        size: String,
+        /// Also write animation.png (APNG).
+        #[arg(long)]
+        animated: bool,
+        /// Orthographic top-down view.
+        #[arg(long)]
+        top_down: bool,
+    },
     /// Bake the built-in scene, animate it and write viewable output under out/.
     Demo {
         /// Output directory.
@@ -107,6 +128,16 @@ fn write_csv_rows(path: &Path, columns: usize, values: &[f64]) -> Result<()> {
         out.push('\n');
     }
     write_atomically(path, out.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// `WIDTHxHEIGHT`, each 1..=8192.
+fn parse_size(size: &str) -> Result<(u32, u32)> {
+    let parsed =
+        size.split_once('x').and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)));
+    match parsed {
+        Some((w, h)) if (1..=8192).contains(&w) && (1..=8192).contains(&h) => Ok((w, h)),
+        _ => bail!("--size {size} must be WIDTHxHEIGHT with each side in 1..=8192"),
+    }
 }
 
 fn tau_q16(tau: f64) -> Result<U16F16> {
@@ -189,14 +220,36 @@ fn main() -> Result<()> {
             let bytes = read_blob(&blob)?;
             print!("{}", describe(&Blob::new_checked(&bytes[..])?));
         }
+        Command::Render { blob, output, frames, size, animated, top_down } => {
+            let (width, height) = parse_size(&size)?;
+            let bytes = read_blob(&blob)?;
+            let options = ShowOptions { width, height, frames, animated, top_down, ..ShowOptions::default() };
+            let result = render_blob(&bytes, &output, &options)?;
+            println!(
+                "rendered {} frames into {}{}",
+                result.frames.len(),
+                output.display(),
+                result.animation.map(|a| format!(", animation {}", a.display())).unwrap_or_default()
+            );
+        }
         Command::Demo { out, frames } => {
+            let started = std::time::Instant::now();
             let result = waveslice::demo::run(&out, frames).map_err(|e| anyhow::anyhow!("{e}"))?;
             println!(
-                "demo: baked {} ({} bytes), wrote {} height maps under {}",
+                "demo: {} baked into {} ({} bytes)",
+                result.scene,
                 result.blob.display(),
-                result.bake.bytes,
-                result.height_maps.len(),
-                out.join("heights").display()
+                result.bake.bytes
+            );
+            println!("  {} shaded frames in {}", result.frames.len(), out.join("frames").display());
+            if let Some(a) = &result.animation {
+                println!("  animation         {}", a.display());
+            }
+            println!("  {} height maps in {}", result.height_maps.len(), out.join("heights").display());
+            println!(
+                "  open              {}  ({:.1} s)",
+                result.index.display(),
+                started.elapsed().as_secs_f64()
             );
         }
     }

@@ -14,12 +14,7 @@ use waveslice::render::{PngTarget, RenderError, caption, contact_sheet, write_ap
 fn gradient(width: u32, height: u32, seed: u8) -> PngTarget {
     let mut image = PngTarget::new(width, height).unwrap();
     let pixels = (0..height).flat_map(|y| {
-        (0..width).map(move |x| {
-            Pixel(
-                Point::new(x as i32, y as i32),
-                Rgb888::new(x as u8, y as u8, seed),
-            )
-        })
+        (0..width).map(move |x| Pixel(Point::new(x as i32, y as i32), Rgb888::new(x as u8, y as u8, seed)))
     });
     let Ok(()) = image.draw_iter(pixels);
     image
@@ -33,9 +28,7 @@ fn decode(path: &Path) -> (u32, u32, u32, Vec<Vec<u8>>) {
     let (width, height) = (info.width, info.height);
     assert_eq!(info.color_type, png::ColorType::Rgb);
     assert_eq!(info.bit_depth, png::BitDepth::Eight);
-    let frame_count = info
-        .animation_control()
-        .map_or(1, |control| control.num_frames);
+    let frame_count = info.animation_control().map_or(1, |control| control.num_frames);
     let mut frames = Vec::new();
     for _ in 0..frame_count {
         let mut buffer = vec![0; reader.output_buffer_size().unwrap()];
@@ -49,19 +42,9 @@ fn decode(path: &Path) -> (u32, u32, u32, Vec<Vec<u8>>) {
 
 #[test]
 fn sizes_outside_one_to_8192_are_refused_with_the_size_named() {
-    for (width, height) in [
-        (0, 10),
-        (10, 0),
-        (0, 0),
-        (8193, 10),
-        (10, 8193),
-        (u32::MAX, u32::MAX),
-    ] {
+    for (width, height) in [(0, 10), (10, 0), (0, 0), (8193, 10), (10, 8193), (u32::MAX, u32::MAX)] {
         let error = PngTarget::new(width, height).unwrap_err();
-        assert!(
-            matches!(error, RenderError::InvalidSize { .. }),
-            "{width}×{height}: {error:?}"
-        );
+        assert!(matches!(error, RenderError::InvalidSize { .. }), "{width}×{height}: {error:?}");
         let message = error.to_string();
         assert!(message.contains(&format!("{width}×{height}")), "{message}");
     }
@@ -109,27 +92,14 @@ fn an_apng_decodes_to_its_frames_in_order() {
 fn apng_input_is_checked_before_a_file_is_created() {
     let directory = tempfile::tempdir().unwrap();
     let path = directory.path().join("bad.png");
-    assert!(matches!(
-        write_apng(&path, &[], 40),
-        Err(RenderError::NoFrames)
-    ));
+    assert!(matches!(write_apng(&path, &[], 40), Err(RenderError::NoFrames)));
     let mixed = [gradient(4, 4, 0), gradient(4, 4, 1), gradient(5, 4, 2)];
     let error = write_apng(&path, &mixed, 40).unwrap_err();
     assert!(
-        matches!(
-            error,
-            RenderError::FrameSizeMismatch {
-                index: 2,
-                expected: (4, 4),
-                found: (5, 4)
-            }
-        ),
+        matches!(error, RenderError::FrameSizeMismatch { index: 2, expected: (4, 4), found: (5, 4) }),
         "{error:?}"
     );
-    assert!(matches!(
-        write_apng(&path, &mixed[..2], 0),
-        Err(RenderError::ZeroFrameDelay)
-    ));
+    assert!(matches!(write_apng(&path, &mixed[..2], 0), Err(RenderError::ZeroFrameDelay)));
     assert!(!path.exists(), "a refused animation left a file behind");
 }
 
@@ -146,14 +116,8 @@ fn an_unwritable_path_is_named_in_the_error() {
 
 #[test]
 fn a_contact_sheet_lays_out_tiles_and_captions() {
-    let tiles: Vec<(String, PngTarget)> = (0..5)
-        .map(|seed| {
-            (
-                format!("tile {seed}: HPF F = 0.3"),
-                gradient(30, 20, 40 * seed),
-            )
-        })
-        .collect();
+    let tiles: Vec<(String, PngTarget)> =
+        (0..5).map(|seed| (format!("tile {seed}: HPF F = 0.3"), gradient(30, 20, 40 * seed))).collect();
     // A title short enough for one line of the 10-pixel font over the 68-pixel-wide content.
     let sheet = contact_sheet(&tiles, 2, "Fig 8").unwrap();
     // Two columns of 30-pixel cells with 8-pixel margins; three rows.
@@ -166,11 +130,7 @@ fn a_contact_sheet_lays_out_tiles_and_captions() {
     };
     let (x0, y0) = tile_origin(3);
     for (x, y) in [(0, 0), (29, 0), (0, 19), (29, 19), (13, 7)] {
-        assert_eq!(
-            sheet.pixel(x0 + x, y0 + y),
-            tiles[3].1.pixel(x, y),
-            "tile 3 at ({x}, {y})"
-        );
+        assert_eq!(sheet.pixel(x0 + x, y0 + y), tiles[3].1.pixel(x, y), "tile 3 at ({x}, {y})");
     }
     // The caption under tile 0 is inked (dark pixels between the tile and the next row).
     let (cx, cy) = tile_origin(0);
@@ -188,30 +148,18 @@ fn title_height() -> u32 {
 
 #[test]
 fn contact_sheet_errors() {
-    assert!(matches!(
-        contact_sheet(&[], 2, "empty"),
-        Err(RenderError::NoTiles)
-    ));
+    assert!(matches!(contact_sheet(&[], 2, "empty"), Err(RenderError::NoTiles)));
     let tiles = vec![("a".to_string(), gradient(4, 4, 0))];
-    assert!(matches!(
-        contact_sheet(&tiles, 0, "none"),
-        Err(RenderError::ZeroColumns)
-    ));
+    assert!(matches!(contact_sheet(&tiles, 0, "none"), Err(RenderError::ZeroColumns)));
     let huge = vec![("big".to_string(), PngTarget::new(8000, 10).unwrap()); 2];
-    assert!(matches!(
-        contact_sheet(&huge, 2, "wide"),
-        Err(RenderError::InvalidSize { .. })
-    ));
+    assert!(matches!(contact_sheet(&huge, 2, "wide"), Err(RenderError::InvalidSize { .. })));
 }
 
 #[test]
 fn captions_draw_with_embedded_graphics_text() {
     let mut image = PngTarget::new(40, 12).unwrap();
     let Ok(()) = caption(&mut image, "F = 0", Point::new(1, 1));
-    let dark = image
-        .colors()
-        .filter(|pixel| pixel.r() < 100 && pixel.r() > 0)
-        .count();
+    let dark = image.colors().filter(|pixel| pixel.r() < 100 && pixel.r() > 0).count();
     assert!(dark > 10, "{dark} inked pixels");
     // Nothing is drawn below the 10-pixel line.
     assert!((0..40).all(|x| image.pixel(x, 11) == Some(Rgb888::BLACK)));

@@ -34,11 +34,7 @@ fn field(heights: &[f64]) -> HeightFieldView<'_> {
 
 /// One sample per pixel, at its centre, so each pixel is exactly one camera ray.
 fn one_sample(water: WaterOptics) -> RenderOptions {
-    RenderOptions {
-        antialias: 1,
-        water,
-        ..RenderOptions::default()
-    }
+    RenderOptions { antialias: 1, water, ..RenderOptions::default() }
 }
 
 /// Where the pixel's centre ray meets the plane y = REST inside the tank's footprint, with
@@ -49,28 +45,18 @@ fn hits_the_water(camera: &Camera, direction: [f64; 3]) -> Option<[f64; 3]> {
         return None;
     }
     let t = (REST - origin[1]) / direction[1];
-    let point = [
-        origin[0] + t * direction[0],
-        REST,
-        origin[2] + t * direction[2],
-    ];
+    let point = [origin[0] + t * direction[0], REST, origin[2] + t * direction[2]];
     let inside = |value: f64, length: f64| value > 1e-3 && value < length - 1e-3;
     (inside(point[0], LENGTH_X) && inside(point[2], LENGTH_Z)).then_some(point)
 }
 
 fn channel_difference(a: Rgb888, b: Rgb888) -> u8 {
-    a.r()
-        .abs_diff(b.r())
-        .max(a.g().abs_diff(b.g()))
-        .max(a.b().abs_diff(b.b()))
+    a.r().abs_diff(b.r()).max(a.g().abs_diff(b.g())).max(a.b().abs_diff(b.b()))
 }
 
 /// Compare every pixel whose centre ray lands on the water with `expected(direction)`,
 /// allowing one level of rounding; returns how many pixels were compared.
-fn compare_water_pixels(
-    options: &RenderOptions,
-    expected: impl Fn([f64; 3]) -> LinearRgb,
-) -> usize {
+fn compare_water_pixels(options: &RenderOptions, expected: impl Fn([f64; 3]) -> LinearRgb) -> usize {
     let heights = flat_heights();
     let field = field(&heights);
     let camera = Camera::overview(&field);
@@ -79,17 +65,13 @@ fn compare_water_pixels(
     let mut compared = 0;
     for y in 0..HEIGHT {
         for x in 0..WIDTH {
-            let direction =
-                camera.ray_direction(f64::from(x) + 0.5, f64::from(y) + 0.5, WIDTH, HEIGHT);
+            let direction = camera.ray_direction(f64::from(x) + 0.5, f64::from(y) + 0.5, WIDTH, HEIGHT);
             if hits_the_water(&camera, direction).is_none() {
                 continue;
             }
             let want = expected(direction).to_rgb888();
             let got = image.pixel(x, y).unwrap();
-            assert!(
-                channel_difference(want, got) <= 1,
-                "pixel ({x}, {y}): drew {got:?}, expected {want:?}"
-            );
+            assert!(channel_difference(want, got) <= 1, "pixel ({x}, {y}): drew {got:?}, expected {want:?}");
             compared += 1;
         }
     }
@@ -116,10 +98,7 @@ fn a_flat_surface_with_no_light_from_below_shows_the_fresnel_weighted_reflection
     let compared = compare_water_pixels(&options, |direction| {
         environment.radiance(mirrored(direction)) * fresnel_schlick(-direction[1], 1.33)
     });
-    assert!(
-        compared > 1000,
-        "only {compared} water pixels: the camera misses the tank"
-    );
+    assert!(compared > 1000, "only {compared} water pixels: the camera misses the tank");
 }
 
 /// With light from below, each water pixel is
@@ -130,11 +109,8 @@ fn a_flat_surface_with_no_light_from_below_shows_the_fresnel_weighted_reflection
 /// Floor stripes and the highlight are off, so that the term depends on the angle alone.
 #[test]
 fn a_flat_surface_adds_beer_lambert_refraction_weighted_by_one_minus_fresnel() {
-    let water = WaterOptics {
-        floor_stripe_cells: 0.0,
-        sun_highlight_strength: 0.0,
-        ..WaterOptics::default()
-    };
+    let water =
+        WaterOptics { floor_stripe_cells: 0.0, sun_highlight_strength: 0.0, ..WaterOptics::default() };
     let options = one_sample(water);
     let environment = options.environment;
     let depth = REST;
@@ -145,11 +121,7 @@ fn a_flat_surface_adds_beer_lambert_refraction_weighted_by_one_minus_fresnel() {
         let sin_transmitted = (1.0 - cos_view * cos_view).sqrt() / 1.33;
         let path = depth / (1.0 - sin_transmitted * sin_transmitted).sqrt();
         let transmitted = |sigma: f64| (-sigma * path).exp();
-        let t = LinearRgb::new(
-            transmitted(sigma.red),
-            transmitted(sigma.green),
-            transmitted(sigma.blue),
-        );
+        let t = LinearRgb::new(transmitted(sigma.red), transmitted(sigma.green), transmitted(sigma.blue));
         let from_below = LinearRgb::new(
             water.floor_color.red * t.red * t.red + water.deep_color.red * (1.0 - t.red),
             water.floor_color.green * t.green * t.green + water.deep_color.green * (1.0 - t.green),
@@ -157,10 +129,7 @@ fn a_flat_surface_adds_beer_lambert_refraction_weighted_by_one_minus_fresnel() {
         );
         environment.radiance(mirrored(direction)) * fresnel + from_below * (1.0 - fresnel)
     });
-    assert!(
-        compared > 1000,
-        "only {compared} water pixels: the camera misses the tank"
-    );
+    assert!(compared > 1000, "only {compared} water pixels: the camera misses the tank");
 }
 
 /// Rays that miss the tank entirely see the environment itself.
@@ -175,14 +144,8 @@ fn rays_past_the_tank_see_the_environment_unmirrored() {
     // The top row looks over the tank into the sky.
     for x in 0..WIDTH {
         let direction = camera.ray_direction(f64::from(x) + 0.5, 0.5, WIDTH, HEIGHT);
-        assert!(
-            direction[1] > 0.0,
-            "the overview camera should see sky in its top row"
-        );
+        assert!(direction[1] > 0.0, "the overview camera should see sky in its top row");
         let want = options.environment.radiance(direction).to_rgb888();
-        assert!(
-            channel_difference(want, image.pixel(x, 0).unwrap()) <= 1,
-            "pixel ({x}, 0)"
-        );
+        assert!(channel_difference(want, image.pixel(x, 0).unwrap()) <= 1, "pixel ({x}, 0)");
     }
 }

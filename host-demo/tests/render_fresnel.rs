@@ -29,15 +29,9 @@ fn reflectance_rises_with_the_viewing_angle() {
     for tenth_degree in 1..=900 {
         let angle = f64::from(tenth_degree) / 10.0;
         let value = fresnel_schlick(angle.to_radians().cos(), WATER_REFRACTIVE_INDEX);
-        assert!(
-            value >= previous,
-            "F({angle}°) = {value} fell below {previous}"
-        );
+        assert!(value >= previous, "F({angle}°) = {value} fell below {previous}");
         if tenth_degree > 20 {
-            assert!(
-                value > previous,
-                "F({angle}°) = {value} did not rise above {previous}"
-            );
+            assert!(value > previous, "F({angle}°) = {value} did not rise above {previous}");
         }
         previous = value;
     }
@@ -48,9 +42,6 @@ fn matches_schlicks_formula_in_between() {
     for angle in [15.0_f64, 45.0, 60.0, 80.0] {
         let cos = angle.to_radians().cos();
         let expected = R0_WATER + (1.0 - R0_WATER) * (1.0 - cos).powi(5);
-        assert!(
-            (fresnel_schlick(cos, 1.33) - expected).abs() < 1e-15,
-            "{angle}°"
-        );
+        assert!((fresnel_schlick(cos, 1.33) - expected).abs() < 1e-15, "{angle}°");
     }
 }

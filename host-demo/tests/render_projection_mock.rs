@@ -54,22 +54,12 @@ fn render_perspective_mock(splashes: &[Splash], size: u32) -> MockDisplay<Rgb888
     let mut display = MockDisplay::new();
     let area = Rectangle::new(Point::zero(), Size::new(size, size));
     let mut view = display.cropped(&area);
-    let Ok(()) = render_perspective(
-        &mut view,
-        &flat_tank(&heights),
-        splashes,
-        &camera_above(),
-        &options(),
-    );
+    let Ok(()) = render_perspective(&mut view, &flat_tank(&heights), splashes, &camera_above(), &options());
     display
 }
 
 /// '#' where the two displays differ, '.' where they agree, over the top-left `size × size`.
-fn changed_pixels(
-    a: &MockDisplay<Rgb888>,
-    b: &MockDisplay<Rgb888>,
-    size: u32,
-) -> MockDisplay<BinaryColor> {
+fn changed_pixels(a: &MockDisplay<Rgb888>, b: &MockDisplay<Rgb888>, size: u32) -> MockDisplay<BinaryColor> {
     let mut changes = MockDisplay::new();
     for y in 0..size as i32 {
         for x in 0..size as i32 {
@@ -103,24 +93,14 @@ fn the_tank_covers_the_pixels_its_projection_predicts() {
 /// Its radius, 0.45 cells · 0.25 m, is 0.9 pixels: only that pixel's centre lies inside it.
 #[test]
 fn a_splash_sprite_lands_on_the_pixel_its_position_predicts() {
-    let splash = Splash {
-        position: [0.5 + 2.5 * 0.125, WATER_LEVEL + 0.5, 0.5 - 1.5 * 0.125],
-    };
+    let splash = Splash { position: [0.5 + 2.5 * 0.125, WATER_LEVEL + 0.5, 0.5 - 1.5 * 0.125] };
     let with_splash = {
         let heights = [WATER_LEVEL; 16];
         let mut display = MockDisplay::new();
         let mut view = display.cropped(&Rectangle::new(Point::zero(), Size::new(8, 8)));
-        let options = RenderOptions {
-            splash_radius_cells: 0.45,
-            ..options()
-        };
-        let Ok(()) = render_perspective(
-            &mut view,
-            &flat_tank(&heights),
-            &[splash],
-            &camera_above(),
-            &options,
-        );
+        let options = RenderOptions { splash_radius_cells: 0.45, ..options() };
+        let Ok(()) =
+            render_perspective(&mut view, &flat_tank(&heights), &[splash], &camera_above(), &options);
         display
     };
     let without = render_perspective_mock(&[], 8);
@@ -138,21 +118,14 @@ fn a_splash_sprite_lands_on_the_pixel_its_position_predicts() {
 
 #[test]
 fn a_splash_under_the_water_is_hidden_by_the_depth_test() {
-    let under = Splash {
-        position: [0.5 + 0.0625, WATER_LEVEL - 0.1, 0.5 + 0.0625],
-    };
-    let above = Splash {
-        position: [0.5 + 0.0625, WATER_LEVEL + 0.1, 0.5 + 0.0625],
-    };
+    let under = Splash { position: [0.5 + 0.0625, WATER_LEVEL - 0.1, 0.5 + 0.0625] };
+    let above = Splash { position: [0.5 + 0.0625, WATER_LEVEL + 0.1, 0.5 + 0.0625] };
     let plain = render_perspective_mock(&[], 8);
     let blank = ["........"; 8];
     changed_pixels(&render_perspective_mock(&[under], 8), &plain, 8).assert_pattern(&blank);
     // The same splash above the water does show (so the test above can fail).
     let changes = changed_pixels(&render_perspective_mock(&[above], 8), &plain, 8);
-    assert!(
-        (0..8)
-            .any(|y| (0..8).any(|x| changes.get_pixel(Point::new(x, y)) == Some(BinaryColor::On)))
-    );
+    assert!((0..8).any(|y| (0..8).any(|x| changes.get_pixel(Point::new(x, y)) == Some(BinaryColor::On))));
 }
 
 /// Top-down: an 8 × 4 image of a 2 m × 1 m tank is 4 pixels per metre both ways; a splash at
@@ -170,19 +143,14 @@ fn a_top_down_splash_lands_on_its_pixel() {
         rest_level: WATER_LEVEL,
         floor: 0.0,
     };
-    let options = RenderOptions {
-        splash_radius_cells: 0.9,
-        ..options()
-    };
+    let options = RenderOptions { splash_radius_cells: 0.9, ..options() };
     let area = Rectangle::new(Point::zero(), Size::new(8, 4));
     let render = |splashes: &[Splash]| {
         let mut display = MockDisplay::new();
         let Ok(()) = render_top_down(&mut display.cropped(&area), &field, splashes, &options);
         display
     };
-    let splash = Splash {
-        position: [5.5 / 4.0, WATER_LEVEL + 0.2, 1.5 / 4.0],
-    };
+    let splash = Splash { position: [5.5 / 4.0, WATER_LEVEL + 0.2, 1.5 / 4.0] };
     let changes = changed_pixels(&render(&[splash]), &render(&[]), 8);
     changes.assert_pattern(&[
         "........", //

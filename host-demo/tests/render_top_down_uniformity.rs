@@ -30,10 +30,7 @@ fn render(heights: &[f64], options: &RenderOptions, splashes: &[Splash]) -> PngT
 }
 
 fn rows_of(image: &PngTarget) -> Vec<&[u8]> {
-    image
-        .as_rgb_bytes()
-        .chunks(3 * image.width() as usize)
-        .collect()
+    image.as_rgb_bytes().chunks(3 * image.width() as usize).collect()
 }
 
 fn duplicated_field() -> Vec<f64> {
@@ -44,17 +41,11 @@ fn duplicated_field() -> Vec<f64> {
 fn plain_duplication_renders_identical_rows_at_every_antialiasing_level() {
     let heights = duplicated_field();
     for antialias in [1, 2, 3] {
-        let options = RenderOptions {
-            antialias,
-            ..RenderOptions::default()
-        };
+        let options = RenderOptions { antialias, ..RenderOptions::default() };
         let image = render(&heights, &options, &[]);
         let rows = rows_of(&image);
         for (index, row) in rows.iter().enumerate() {
-            assert_eq!(
-                row, &rows[0],
-                "antialias {antialias}: row {index} differs from row 0"
-            );
+            assert_eq!(row, &rows[0], "antialias {antialias}: row {index} differs from row 0");
         }
         // Not trivially uniform: the wave shows along x.
         let first_row = rows[0];
@@ -77,20 +68,14 @@ fn rows_that_differ_render_differing_rows() {
     let image = render(&heights, &RenderOptions::default(), &[]);
     let rows = rows_of(&image);
     let distinct = rows.iter().filter(|row| **row != rows[0]).count();
-    assert!(
-        distinct > rows.len() / 2,
-        "only {distinct} of {} rows differ from row 0",
-        rows.len()
-    );
+    assert!(distinct > rows.len() / 2, "only {distinct} of {} rows differ from row 0", rows.len());
 }
 
 #[test]
 fn a_single_splash_breaks_the_uniformity() {
     // Guards the test above against an image that ignores z entirely.
     let heights = duplicated_field();
-    let splash = Splash {
-        position: [1.2, 0.6, 0.5],
-    };
+    let splash = Splash { position: [1.2, 0.6, 0.5] };
     let image = render(&heights, &RenderOptions::default(), &[splash]);
     let rows = rows_of(&image);
     assert!(rows.iter().any(|row| *row != rows[0]));

@@ -76,10 +76,7 @@ impl Camera {
         vertical_fov_degrees: f64,
     ) -> Self {
         assert!(
-            eye.iter()
-                .chain(&target)
-                .chain(&up_hint)
-                .all(|c| c.is_finite()),
+            eye.iter().chain(&target).chain(&up_hint).all(|c| c.is_finite()),
             "camera coordinates must be finite: eye {eye:?}, target {target:?}, up {up_hint:?}"
         );
         assert!(
@@ -88,25 +85,13 @@ impl Camera {
         );
         let position = Vec3::from_array(eye);
         let view = Vec3::from_array(target) - position;
-        assert!(
-            view.length() > 0.0,
-            "camera eye and target coincide at {eye:?}"
-        );
+        assert!(view.length() > 0.0, "camera eye and target coincide at {eye:?}");
         let forward = view.normalized();
         let right = forward.cross(Vec3::from_array(up_hint));
-        assert!(
-            right.length() > 1e-9,
-            "camera up hint {up_hint:?} is parallel to the view direction"
-        );
+        assert!(right.length() > 1e-9, "camera up hint {up_hint:?} is parallel to the view direction");
         let right = right.normalized();
         let up = right.cross(forward);
-        Self {
-            position,
-            forward,
-            right,
-            up,
-            tan_half_fov: (vertical_fov_degrees.to_radians() / 2.0).tan(),
-        }
+        Self { position, forward, right, up, tan_half_fov: (vertical_fov_degrees.to_radians() / 2.0).tan() }
     }
 
     /// A default view over the tank, framed for a 16:9 image: from the near long side
@@ -120,16 +105,10 @@ impl Camera {
         const AZIMUTH_DEGREES: f64 = 20.0;
         const VERTICAL_FOV_DEGREES: f64 = 40.0;
         let centre = Vec3::new(field.length_x / 2.0, field.rest_level, field.length_z / 2.0);
-        let (elevation, azimuth, pitch) = (
-            ELEVATION_DEGREES.to_radians(),
-            AZIMUTH_DEGREES.to_radians(),
-            PITCH_DEGREES.to_radians(),
-        );
-        let towards_eye = Vec3::new(
-            -azimuth.sin() * elevation.cos(),
-            elevation.sin(),
-            -azimuth.cos() * elevation.cos(),
-        );
+        let (elevation, azimuth, pitch) =
+            (ELEVATION_DEGREES.to_radians(), AZIMUTH_DEGREES.to_radians(), PITCH_DEGREES.to_radians());
+        let towards_eye =
+            Vec3::new(-azimuth.sin() * elevation.cos(), elevation.sin(), -azimuth.cos() * elevation.cos());
         let level_forward = Vec3::new(-towards_eye.x, 0.0, -towards_eye.z).normalized();
         let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
         let depth = (field.rest_level - field.floor).abs();

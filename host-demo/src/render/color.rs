@@ -37,11 +37,7 @@ impl LinearRgb {
 
     /// Channel-wise product: a colour filtered by another (transmittance, albedo).
     pub fn filtered_by(self, filter: Self) -> Self {
-        Self::new(
-            self.red * filter.red,
-            self.green * filter.green,
-            self.blue * filter.blue,
-        )
+        Self::new(self.red * filter.red, self.green * filter.green, self.blue * filter.blue)
     }
 
     /// `self + (other − self)·t`: equal to `self` exactly when `other == self`, whatever `t`.
@@ -57,22 +53,14 @@ impl LinearRgb {
     /// to the nearest of 0..=255. A non-finite channel encodes as 0, so a numeric slip shows as
     /// black rather than aborting a long render.
     pub fn to_rgb888(self) -> Rgb888 {
-        Rgb888::new(
-            encode_channel(self.red),
-            encode_channel(self.green),
-            encode_channel(self.blue),
-        )
+        Rgb888::new(encode_channel(self.red), encode_channel(self.green), encode_channel(self.blue))
     }
 }
 
 /// Gamma-2 encoding of one linear channel to 8 bits, rounding half up.
 fn encode_channel(linear: f64) -> u8 {
     // `f64::clamp` keeps NaN, which the cast would turn into 0 anyway; say so explicitly.
-    let clamped = if linear.is_nan() {
-        0.0
-    } else {
-        linear.clamp(0.0, 1.0)
-    };
+    let clamped = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) };
     // In [0.5, 255.5], so the truncating cast is the rounding we want and cannot overflow.
     (clamped.sqrt() * 255.0 + 0.5) as u8
 }
@@ -80,11 +68,7 @@ fn encode_channel(linear: f64) -> u8 {
 impl Add for LinearRgb {
     type Output = Self;
     fn add(self, other: Self) -> Self {
-        Self::new(
-            self.red + other.red,
-            self.green + other.green,
-            self.blue + other.blue,
-        )
+        Self::new(self.red + other.red, self.green + other.green, self.blue + other.blue)
     }
 }
 
@@ -102,21 +86,12 @@ mod tests {
     #[test]
     fn encoding_clamps_and_rounds() {
         assert_eq!(LinearRgb::splat(0.0).to_rgb888(), Rgb888::new(0, 0, 0));
-        assert_eq!(
-            LinearRgb::splat(1.0).to_rgb888(),
-            Rgb888::new(255, 255, 255)
-        );
-        assert_eq!(
-            LinearRgb::splat(7.0).to_rgb888(),
-            Rgb888::new(255, 255, 255)
-        );
+        assert_eq!(LinearRgb::splat(1.0).to_rgb888(), Rgb888::new(255, 255, 255));
+        assert_eq!(LinearRgb::splat(7.0).to_rgb888(), Rgb888::new(255, 255, 255));
         assert_eq!(LinearRgb::splat(-1.0).to_rgb888(), Rgb888::new(0, 0, 0));
         assert_eq!(LinearRgb::splat(f64::NAN).to_rgb888(), Rgb888::new(0, 0, 0));
         // 0.25 linear is 0.5 encoded: 127.5 + 0.5 rounds to 128.
-        assert_eq!(
-            LinearRgb::new(0.25, 0.0, 1.0).to_rgb888(),
-            Rgb888::new(128, 0, 255)
-        );
+        assert_eq!(LinearRgb::new(0.25, 0.0, 1.0).to_rgb888(), Rgb888::new(128, 0, 255));
     }
 
     #[test]

@@ -90,9 +90,7 @@ impl PreparedSky {
             return environment.horizon.lerp(environment.ground, blend);
         }
         // The square root keeps the pale haze low on the sky, as in a real sky.
-        let mut radiance = environment
-            .horizon
-            .lerp(environment.zenith, elevation.sqrt());
+        let mut radiance = environment.horizon.lerp(environment.zenith, elevation.sqrt());
         let cos_to_sun = direction.dot(self.sun);
         if cos_to_sun > 0.0 {
             // cos^64 by six squarings: a glow about 10° wide, and no `powf`.
@@ -116,25 +114,13 @@ mod tests {
 
     #[test]
     fn sky_gradient_runs_from_horizon_to_zenith() {
-        let environment = Environment {
-            sun_direction: [0.0, -1.0, 0.0],
-            ..Environment::default()
-        };
+        let environment = Environment { sun_direction: [0.0, -1.0, 0.0], ..Environment::default() };
         let close = |a: LinearRgb, b: LinearRgb| {
             (a.red - b.red).abs() + (a.green - b.green).abs() + (a.blue - b.blue).abs() < 1e-12
         };
-        assert!(close(
-            environment.radiance([0.0, 1.0, 0.0]),
-            environment.zenith
-        ));
-        assert!(close(
-            environment.radiance([1.0, 0.0, 0.0]),
-            environment.horizon
-        ));
-        assert!(close(
-            environment.radiance([0.0, -1.0, 0.0]),
-            environment.ground
-        ));
+        assert!(close(environment.radiance([0.0, 1.0, 0.0]), environment.zenith));
+        assert!(close(environment.radiance([1.0, 0.0, 0.0]), environment.horizon));
+        assert!(close(environment.radiance([0.0, -1.0, 0.0]), environment.ground));
     }
 
     #[test]

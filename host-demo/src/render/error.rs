@@ -66,20 +66,13 @@ impl fmt::Display for RenderError {
             ),
             Self::InvalidHeightField { reason } => write!(f, "invalid height field: {reason}"),
             Self::NoFrames => write!(f, "an animation needs at least one frame"),
-            Self::FrameSizeMismatch {
-                index,
-                expected,
-                found,
-            } => write!(
+            Self::FrameSizeMismatch { index, expected, found } => write!(
                 f,
                 "animation frame {index} is {}×{} but frame 0 is {}×{}: all frames must be the same size",
                 found.0, found.1, expected.0, expected.1
             ),
             Self::ZeroFrameDelay => {
-                write!(
-                    f,
-                    "a frame delay of 0 ms is not allowed: give at least 1 ms"
-                )
+                write!(f, "a frame delay of 0 ms is not allowed: give at least 1 ms")
             }
             Self::NoTiles => write!(f, "a contact sheet needs at least one tile"),
             Self::ZeroColumns => write!(f, "a contact sheet needs at least one column"),
@@ -108,14 +101,8 @@ impl RenderError {
     /// message says "cannot write" for a full disk or a missing directory.
     pub(crate) fn from_png(path: &std::path::Path, error: png::EncodingError) -> Self {
         match error {
-            png::EncodingError::IoError(source) => Self::Io {
-                path: path.to_path_buf(),
-                source,
-            },
-            other => Self::Png {
-                path: path.to_path_buf(),
-                source: other,
-            },
+            png::EncodingError::IoError(source) => Self::Io { path: path.to_path_buf(), source },
+            other => Self::Png { path: path.to_path_buf(), source: other },
         }
     }
 }

@@ -102,16 +102,8 @@ impl<'a> SurfaceSampler<'a> {
         let heights = self.field.heights;
         let width = self.field.columns;
         let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
-        let near = lerp(
-            heights[row * width + column],
-            heights[row * width + column_next],
-            along_x,
-        );
-        let far = lerp(
-            heights[row_next * width + column],
-            heights[row_next * width + column_next],
-            along_x,
-        );
+        let near = lerp(heights[row * width + column], heights[row * width + column_next], along_x);
+        let far = lerp(heights[row_next * width + column], heights[row_next * width + column_next], along_x);
         lerp(near, far, along_z)
     }
 
@@ -125,18 +117,9 @@ impl<'a> SurfaceSampler<'a> {
         let (row, row_next, along_z) = self.along_z.locate(z);
         let width = self.field.columns;
         let slopes = &self.slopes;
-        let lerp =
-            |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t);
-        let near = lerp(
-            slopes[row * width + column],
-            slopes[row * width + column_next],
-            along_x,
-        );
-        let far = lerp(
-            slopes[row_next * width + column],
-            slopes[row_next * width + column_next],
-            along_x,
-        );
+        let lerp = |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t);
+        let near = lerp(slopes[row * width + column], slopes[row * width + column_next], along_x);
+        let far = lerp(slopes[row_next * width + column], slopes[row_next * width + column_next], along_x);
         let (slope_x, slope_z) = lerp(near, far, along_z);
         Vec3::new(-slope_x, 1.0, -slope_z).normalized()
     }
@@ -150,11 +133,7 @@ fn centre_slopes(field: &HeightFieldView) -> Vec<(f64, f64)> {
     let height = |column: usize, row: usize| field.heights[row * columns + column];
     // A single cell along an axis has no neighbour: its slope along that axis is 0.
     let slope = |before: f64, after: f64, cells_apart: usize, cell: f64| {
-        if cells_apart == 0 {
-            0.0
-        } else {
-            (after - before) / (cells_apart as f64 * cell)
-        }
+        if cells_apart == 0 { 0.0 } else { (after - before) / (cells_apart as f64 * cell) }
     };
     let mut slopes = Vec::with_capacity(columns * rows);
     for row in 0..rows {
@@ -162,18 +141,8 @@ fn centre_slopes(field: &HeightFieldView) -> Vec<(f64, f64)> {
         for column in 0..columns {
             let (left, right) = (column.saturating_sub(1), (column + 1).min(columns - 1));
             slopes.push((
-                slope(
-                    height(left, row),
-                    height(right, row),
-                    right - left,
-                    field.cell_x(),
-                ),
-                slope(
-                    height(column, above),
-                    height(column, below),
-                    below - above,
-                    field.cell_z(),
-                ),
+                slope(height(left, row), height(right, row), right - left, field.cell_x()),
+                slope(height(column, above), height(column, below), below - above, field.cell_z()),
             ));
         }
     }
@@ -193,11 +162,7 @@ struct GridAxis {
 
 impl GridAxis {
     fn new(count: usize, cell: f64) -> Self {
-        Self {
-            inverse_cell: 1.0 / cell,
-            last: count - 1,
-            last_as_float: (count - 1) as f64,
-        }
+        Self { inverse_cell: 1.0 / cell, last: count - 1, last_as_float: (count - 1) as f64 }
     }
 
     /// The two cell centres to blend for `position` (metres) and the weight of the second,
@@ -231,15 +196,7 @@ mod tests {
     use super::*;
 
     fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
-        HeightFieldView {
-            columns,
-            rows,
-            length_x: 1.0,
-            length_z: 1.0,
-            heights,
-            rest_level: 0.5,
-            floor: 0.0,
-        }
+        HeightFieldView { columns, rows, length_x: 1.0, length_z: 1.0, heights, rest_level: 0.5, floor: 0.0 }
     }
 
     #[test]
@@ -257,9 +214,7 @@ mod tests {
     #[test]
     fn normal_of_a_plane_is_exact_away_from_walls() {
         // h = 0.2 + 0.1·x sampled at centres of an 8 × 8 grid: slope 0.1 along x.
-        let heights: Vec<f64> = (0..64)
-            .map(|i| 0.2 + 0.1 * ((i % 8) as f64 + 0.5) / 8.0)
-            .collect();
+        let heights: Vec<f64> = (0..64).map(|i| 0.2 + 0.1 * ((i % 8) as f64 + 0.5) / 8.0).collect();
         let sampler = SurfaceSampler::new(&view(&heights, 8, 8));
         let normal = sampler.normal(0.5, 0.5);
         let expected = Vec3::new(-0.1, 1.0, 0.0).normalized();

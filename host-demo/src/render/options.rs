@@ -62,8 +62,6 @@ impl RenderOptions {
     pub(crate) fn sample_offsets(&self) -> Vec<(f64, f64)> {
         let n = self.samples_per_axis();
         let centre = |i: u32| (f64::from(i) + 0.5) / f64::from(n);
-        (0..n)
-            .flat_map(|row| (0..n).map(move |column| (centre(column), centre(row))))
-            .collect()
+        (0..n).flat_map(|row| (0..n).map(move |column| (centre(column), centre(row)))).collect()
     }
 }

@@ -41,12 +41,7 @@ where
     let sampler = SurfaceSampler::new(field);
     let mut frame = shade_frame(&sampler, camera, options, area.size);
     let cell = field.cell_x().min(field.cell_z());
-    splat_perspective(
-        &mut frame,
-        splashes,
-        camera,
-        &SpriteStyle::new(options, cell),
-    );
+    splat_perspective(&mut frame, splashes, camera, &SpriteStyle::new(options, cell));
     frame.present(target, &Rectangle::new(area.top_left, area.size))
 }
 
@@ -81,25 +76,14 @@ fn shade_frame(
             _ => marcher.intersect(origin, direction, steps),
         };
         match hit {
-            RayHit::Miss => Sample {
-                color: shader.sky.radiance_towards(direction),
-                distance: f64::INFINITY,
-            },
+            RayHit::Miss => Sample { color: shader.sky.radiance_towards(direction), distance: f64::INFINITY },
             RayHit::Surface { distance, point } => {
                 let normal = sampler.normal(point.x, point.z);
-                Sample {
-                    color: shader.surface_light(direction, normal, point).total(),
-                    distance,
-                }
+                Sample { color: shader.surface_light(direction, normal, point).total(), distance }
             }
-            RayHit::CrossSection {
-                distance,
-                point,
-                surface,
-            } => Sample {
-                color: shader.cross_section(surface - point.y),
-                distance,
-            },
+            RayHit::CrossSection { distance, point, surface } => {
+                Sample { color: shader.cross_section(surface - point.y), distance }
+            }
         }
     })
 }

@@ -42,11 +42,7 @@ impl PngTarget {
         }
         // Both sides ≤ 8192, so 3·w·h ≤ 2^27.6 fits any usize of 32 bits or more.
         let byte_count = 3 * width as usize * height as usize;
-        Ok(Self {
-            width,
-            height,
-            rgb: vec![0; byte_count],
-        })
+        Ok(Self { width, height, rgb: vec![0; byte_count] })
     }
 
     /// Width in pixels.
@@ -74,17 +70,13 @@ impl PngTarget {
     /// Every pixel's colour in row-major order: feed it to `fill_contiguous` to copy this image
     /// into another target.
     pub fn colors(&self) -> impl Iterator<Item = Rgb888> + '_ {
-        self.rgb
-            .chunks_exact(3)
-            .map(|rgb| Rgb888::new(rgb[0], rgb[1], rgb[2]))
+        self.rgb.chunks_exact(3).map(|rgb| Rgb888::new(rgb[0], rgb[1], rgb[2]))
     }
 
     /// Write the image as an 8-bit RGB PNG at `path` (created or truncated).
     pub fn save(&self, path: &Path) -> Result<(), RenderError> {
-        let file = File::create(path).map_err(|source| RenderError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let file =
+            File::create(path).map_err(|source| RenderError::Io { path: path.to_path_buf(), source })?;
         let mut encoder = png::Encoder::new(BufWriter::new(file), self.width, self.height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
@@ -95,8 +87,7 @@ impl PngTarget {
     }
 
     fn byte_offset(&self, x: u32, y: u32) -> Option<usize> {
-        (x < self.width && y < self.height)
-            .then(|| 3 * (y as usize * self.width as usize + x as usize))
+        (x < self.width && y < self.height).then(|| 3 * (y as usize * self.width as usize + x as usize))
     }
 }
 

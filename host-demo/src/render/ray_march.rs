@@ -74,11 +74,7 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         let field = &self.surface.field;
         (
             Vec3::new(0.0, field.floor, 0.0),
-            Vec3::new(
-                field.length_x,
-                self.highest + ROUNDING_MARGIN,
-                field.length_z,
-            ),
+            Vec3::new(field.length_x, self.highest + ROUNDING_MARGIN, field.length_z),
         )
     }
 
@@ -111,11 +107,7 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         } else {
             let surface_at_entry = surface.height(entry.x, entry.z);
             if entry.y < surface_at_entry {
-                return RayHit::CrossSection {
-                    distance: enter,
-                    point: entry,
-                    surface: surface_at_entry,
-                };
+                return RayHit::CrossSection { distance: enter, point: entry, surface: surface_at_entry };
             }
             Some(entry.y - surface_at_entry)
         };
@@ -138,10 +130,7 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             let point = origin + direction * t;
             point.y - surface.height(point.x, point.z)
         };
-        let hit_at = |distance: f64| RayHit::Surface {
-            distance,
-            point: origin + direction * distance,
-        };
+        let hit_at = |distance: f64| RayHit::Surface { distance, point: origin + direction * distance };
         // The march keeps the last point known to be above the surface. Its gap is computed
         // lazily: after a jump over a block it is not needed unless a fixed step follows.
         let mut t_above = enter;
@@ -157,10 +146,7 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         // 8×, about 7°). Detail shorter than that footprint is below the sampling rate anyway.
         let stretch = 1.0 / direction.y.abs().max(0.125);
         let (fixed_step, step_per_distance) = if horizontal_speed > 1e-9 {
-            (
-                base_step / horizontal_speed,
-                steps.cone_slope * stretch / horizontal_speed,
-            )
+            (base_step / horizontal_speed, steps.cone_slope * stretch / horizontal_speed)
         } else {
             (f64::INFINITY, 0.0)
         };
@@ -182,11 +168,8 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
                     // block edge, whichever way the ray travels; the surface there is still under
                     // this block's ceiling, which covers a one-cell border.
                     let leave = ceilings.exit_distance(block, &ray);
-                    let down_to_ceiling = if direction.y < 0.0 {
-                        (ceiling - origin.y) * ray.inverse.y
-                    } else {
-                        f64::INFINITY
-                    };
+                    let down_to_ceiling =
+                        if direction.y < 0.0 { (ceiling - origin.y) * ray.inverse.y } else { f64::INFINITY };
                     if gap_above.is_some() {
                         jump_start = t_above;
                     }
@@ -208,17 +191,11 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
                     landed
                 }
             };
-            let step = fixed_step
-                .max(step_per_distance * t_above)
-                .max(gap_here / closing_rate);
+            let step = fixed_step.max(step_per_distance * t_above).max(gap_here / closing_rate);
             let t_next = (t_above + step).min(end);
             let gap_next = gap(t_next);
             if gap_next < 0.0 {
-                return hit_at(refine_crossing(
-                    &gap,
-                    (t_above, gap_here),
-                    (t_next, gap_next),
-                ));
+                return hit_at(refine_crossing(&gap, (t_above, gap_here), (t_next, gap_next)));
             }
             t_above = t_next;
             gap_above = Some(gap_next);
@@ -286,11 +263,7 @@ impl BlockCeilings {
                     ..((block_column + 1) * block_cells + 1).min(field.columns);
                 let ceiling = rows
                     .clone()
-                    .flat_map(|row| {
-                        field.heights[row * field.columns..][columns.clone()]
-                            .iter()
-                            .copied()
-                    })
+                    .flat_map(|row| field.heights[row * field.columns..][columns.clone()].iter().copied())
                     .fold(f64::NEG_INFINITY, f64::max);
                 ceilings.push(ceiling);
             }
@@ -353,12 +326,10 @@ fn steepest_slope(field: &HeightFieldView) -> f64 {
     for row in 0..field.rows {
         for column in 0..columns {
             if column + 1 < columns {
-                largest_step_x =
-                    largest_step_x.max((height(column + 1, row) - height(column, row)).abs());
+                largest_step_x = largest_step_x.max((height(column + 1, row) - height(column, row)).abs());
             }
             if row + 1 < field.rows {
-                largest_step_z =
-                    largest_step_z.max((height(column, row + 1) - height(column, row)).abs());
+                largest_step_z = largest_step_z.max((height(column, row + 1) - height(column, row)).abs());
             }
         }
     }
@@ -433,40 +404,19 @@ mod tests {
     use super::*;
 
     fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
-        HeightFieldView {
-            columns,
-            rows,
-            length_x: 1.0,
-            length_z: 1.0,
-            heights,
-            rest_level: 0.5,
-            floor: 0.0,
-        }
+        HeightFieldView { columns, rows, length_x: 1.0, length_z: 1.0, heights, rest_level: 0.5, floor: 0.0 }
     }
 
-    fn intersect(
-        field: &HeightFieldView,
-        origin: Vec3,
-        direction: Vec3,
-        step_cells: f64,
-    ) -> RayHit {
+    fn intersect(field: &HeightFieldView, origin: Vec3, direction: Vec3, step_cells: f64) -> RayHit {
         let surface = SurfaceSampler::new(field);
-        let steps = MarchSteps {
-            step_cells,
-            cone_slope: 0.0,
-        };
+        let steps = MarchSteps { step_cells, cone_slope: 0.0 };
         RayMarcher::new(&surface).intersect(origin, direction.normalized(), steps)
     }
 
     #[test]
     fn a_vertical_ray_hits_the_flat_surface_at_its_height() {
         let heights = [0.4; 16];
-        let hit = intersect(
-            &view(&heights, 4, 4),
-            Vec3::new(0.3, 2.0, 0.6),
-            Vec3::new(0.0, -1.0, 0.0),
-            0.75,
-        );
+        let hit = intersect(&view(&heights, 4, 4), Vec3::new(0.3, 2.0, 0.6), Vec3::new(0.0, -1.0, 0.0), 0.75);
         let RayHit::Surface { distance, point } = hit else {
             panic!("expected a surface hit, got {hit:?}");
         };
@@ -476,16 +426,9 @@ mod tests {
     #[test]
     fn an_oblique_ray_finds_the_crest_not_the_trough_behind_it() {
         // A ridge along column 4 of 16, rising to 0.8 above a 0.3 plane.
-        let heights: Vec<f64> = (0..16 * 4)
-            .map(|i| if i % 16 == 4 { 0.8 } else { 0.3 })
-            .collect();
+        let heights: Vec<f64> = (0..16 * 4).map(|i| if i % 16 == 4 { 0.8 } else { 0.3 }).collect();
         // Level ray at y = 0.6 travelling +x from outside the tank.
-        let hit = intersect(
-            &view(&heights, 16, 4),
-            Vec3::new(-1.0, 0.6, 0.5),
-            Vec3::new(1.0, 0.0, 0.0),
-            0.5,
-        );
+        let hit = intersect(&view(&heights, 16, 4), Vec3::new(-1.0, 0.6, 0.5), Vec3::new(1.0, 0.0, 0.0), 0.5);
         let RayHit::Surface { point, .. } = hit else {
             panic!("expected a surface hit, got {hit:?}");
         };
@@ -497,26 +440,15 @@ mod tests {
     #[test]
     fn a_ray_entering_below_the_surface_hits_the_cross_section() {
         let heights = [0.5; 4];
-        let hit = intersect(
-            &view(&heights, 2, 2),
-            Vec3::new(0.5, 0.25, -1.0),
-            Vec3::new(0.0, 0.0, 1.0),
-            0.75,
-        );
-        assert!(
-            matches!(hit, RayHit::CrossSection { distance, .. } if (distance - 1.0).abs() < 1e-12)
-        );
+        let hit =
+            intersect(&view(&heights, 2, 2), Vec3::new(0.5, 0.25, -1.0), Vec3::new(0.0, 0.0, 1.0), 0.75);
+        assert!(matches!(hit, RayHit::CrossSection { distance, .. } if (distance - 1.0).abs() < 1e-12));
     }
 
     #[test]
     fn a_ray_above_the_water_misses() {
         let heights = [0.5; 4];
-        let hit = intersect(
-            &view(&heights, 2, 2),
-            Vec3::new(-1.0, 0.7, 0.5),
-            Vec3::new(1.0, 0.0, 0.0),
-            0.75,
-        );
+        let hit = intersect(&view(&heights, 2, 2), Vec3::new(-1.0, 0.7, 0.5), Vec3::new(1.0, 0.0, 0.0), 0.75);
         assert_eq!(hit, RayHit::Miss);
     }
 
@@ -528,19 +460,15 @@ mod tests {
         let heights: Vec<f64> = (0..columns * rows)
             .map(|i| {
                 let (n, m) = ((i % columns) as f64, (i / columns) as f64);
-                0.5 + 0.05 * (n * 0.39).sin() * (m * 0.21 + 0.3).cos()
-                    + 0.03 * (n * 0.2 + m * 0.1).sin()
+                0.5 + 0.05 * (n * 0.39).sin() * (m * 0.21 + 0.3).cos() + 0.03 * (n * 0.2 + m * 0.1).sin()
             })
             .collect();
         let field = view(&heights, columns, rows);
         let mut hits = 0;
         for i in 0..200 {
             let t = f64::from(i);
-            let origin = Vec3::new(
-                -0.3 + 0.2 * (t * 0.7).sin(),
-                0.9 + 0.3 * (t * 0.3).cos(),
-                -0.2 + 0.1 * t.sin(),
-            );
+            let origin =
+                Vec3::new(-0.3 + 0.2 * (t * 0.7).sin(), 0.9 + 0.3 * (t * 0.3).cos(), -0.2 + 0.1 * t.sin());
             let target = Vec3::new((t * 0.618).fract(), 0.45, (t * 0.414).fract());
             let direction = target - origin;
             let quick = intersect(&field, origin, direction, 0.75);
@@ -554,9 +482,6 @@ mod tests {
                 (a, b) => assert_eq!(a, b, "ray {i}"),
             }
         }
-        assert!(
-            hits > 150,
-            "only {hits} rays hit: the test would prove little"
-        );
+        assert!(hits > 150, "only {hits} rays hit: the test would prove little");
     }
 }

@@ -50,77 +50,50 @@ impl Corner {
 
 /// Shade a `width × height` image by calling `shade(x, y)` at continuous image points (pixel
 /// centres at `i + ½`), supersampled per `options`.
-pub(crate) fn sample_image<F>(
-    width: usize,
-    height: usize,
-    options: &RenderOptions,
-    shade: F,
-) -> LinearFrame
+pub(crate) fn sample_image<F>(width: usize, height: usize, options: &RenderOptions, shade: F) -> LinearFrame
 where
     F: Fn(f64, f64) -> Sample + Sync,
 {
     let mut frame = LinearFrame::new(width, height);
     let per_axis = options.samples_per_axis();
     if per_axis == 1 {
-        rows_in_parallel(&mut frame, |row, column| {
-            shade(column as f64 + 0.5, row as f64 + 0.5)
-        });
+        rows_in_parallel(&mut frame, |row, column| shade(column as f64 + 0.5, row as f64 + 0.5));
         return frame;
     }
     let corners_per_row = width + 1;
     let mut corners = vec![
-        Corner::new(Sample {
-            color: LinearRgb::BLACK,
-            distance: f64::INFINITY
-        });
+        Corner::new(Sample { color: LinearRgb::BLACK, distance: f64::INFINITY });
         corners_per_row * (height + 1)
     ];
-    corners
-        .par_chunks_mut(corners_per_row)
-        .enumerate()
-        .for_each(|(row, corners)| {
-            for (column, corner) in corners.iter_mut().enumerate() {
-                *corner = Corner::new(shade(column as f64, row as f64));
-            }
-        });
+    corners.par_chunks_mut(corners_per_row).enumerate().for_each(|(row, corners)| {
+        for (column, corner) in corners.iter_mut().enumerate() {
+            *corner = Corner::new(shade(column as f64, row as f64));
+        }
+    });
     let offsets = options.sample_offsets();
     let weight = 1.0 / (offsets.len() + 4) as f64;
     let threshold = options.antialias_threshold.max(0.0);
     rows_in_parallel(&mut frame, |row, column| {
         let at = |dx: usize, dy: usize| corners[(row + dy) * corners_per_row + column + dx];
         let four = [at(0, 0), at(1, 0), at(0, 1), at(1, 1)];
-        let (darkest, brightest) = four
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), corner| {
+        let (darkest, brightest) =
+            four.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), corner| {
                 (low.min(corner.brightness), high.max(corner.brightness))
             });
-        let nearest = four
-            .iter()
-            .map(|corner| corner.sample.distance)
-            .fold(f64::INFINITY, f64::min);
+        let nearest = four.iter().map(|corner| corner.sample.distance).fold(f64::INFINITY, f64::min);
         if brightest - darkest <= threshold {
-            let sum = four
-                .iter()
-                .fold(LinearRgb::BLACK, |sum, corner| sum + corner.sample.color);
-            return Sample {
-                color: sum * 0.25,
-                distance: nearest,
-            };
+            let sum = four.iter().fold(LinearRgb::BLACK, |sum, corner| sum + corner.sample.color);
+            return Sample { color: sum * 0.25, distance: nearest };
         }
         // The corners are already paid for: average them in with the interior grid.
-        let corner_sum = four
-            .iter()
-            .fold(LinearRgb::BLACK, |sum, corner| sum + corner.sample.color);
+        let corner_sum = four.iter().fold(LinearRgb::BLACK, |sum, corner| sum + corner.sample.color);
         let (mut sum, mut distance) = (corner_sum, nearest);
         for &(offset_x, offset_y) in &offsets {
             let sample = shade(column as f64 + offset_x, row as f64 + offset_y);
             sum = sum + sample.color;
             distance = distance.min(sample.distance);
         }
-        Sample {
-            color: sum * weight,
-            distance,
-        }
+        Sample { color: sum * weight, distance }
     });
     frame
 }
@@ -128,16 +101,13 @@ where
 /// Fill `frame` row by row in parallel with `pixel(row, column)`.
 fn rows_in_parallel(frame: &mut LinearFrame, pixel: impl Fn(usize, usize) -> Sample + Sync) {
     let width = frame.width;
-    frame
-        .colors
-        .par_chunks_mut(width)
-        .zip(frame.distances.par_chunks_mut(width))
-        .enumerate()
-        .for_each(|(row, (colors, distances))| {
+    frame.colors.par_chunks_mut(width).zip(frame.distances.par_chunks_mut(width)).enumerate().for_each(
+        |(row, (colors, distances))| {
             for (column, (color, distance)) in colors.iter_mut().zip(distances).enumerate() {
                 let sample = pixel(row, column);
                 *color = sample.color;
                 *distance = sample.distance;
             }
-        });
+        },
+    );
 }

@@ -143,12 +143,7 @@ impl<'a> SurfaceShader<'a> {
             None => LinearRgb::BLACK,
         };
         let highlight = self.sun_highlight(view, normal);
-        SurfaceLight {
-            fresnel,
-            reflected,
-            refracted,
-            highlight,
-        }
+        SurfaceLight { fresnel, reflected, refracted, highlight }
     }
 
     /// The cut face of the water seen through a tank side wall, `below` metres under the
@@ -177,10 +172,7 @@ impl<'a> SurfaceShader<'a> {
         let along_path = self.transmittance(path);
         let there_and_back = along_path.filtered_by(along_path);
         self.floor_albedo(floor_x).filtered_by(there_and_back)
-            + self
-                .water
-                .deep_color
-                .filtered_by(LinearRgb::splat(1.0) + along_path * -1.0)
+            + self.water.deep_color.filtered_by(LinearRgb::splat(1.0) + along_path * -1.0)
     }
 
     /// Beer–Lambert transmittance `exp(−σ·path)` per channel for `path` metres of water.
@@ -205,11 +197,7 @@ impl<'a> SurfaceShader<'a> {
         if fraction < 0.0 {
             fraction += 1.0;
         }
-        if fraction < STRIPE_FRACTION {
-            self.water.floor_stripe_color
-        } else {
-            self.water.floor_color
-        }
+        if fraction < STRIPE_FRACTION { self.water.floor_stripe_color } else { self.water.floor_color }
     }
 
     /// Blinn–Phong: `strength · (n·h)^shininess` in the sun's colour (normalised to its
@@ -272,12 +260,8 @@ mod tests {
         let down = Vec3::new(0.0, -1.0, 0.0);
         let up = Vec3::new(0.0, 1.0, 0.0);
         // Between stripes: x = 0.04 m with stripes every 0.08 m.
-        let shallow = shader
-            .surface_light(down, up, Vec3::new(0.04, 0.2, 0.04))
-            .refracted;
-        let deep = shader
-            .surface_light(down, up, Vec3::new(0.04, 1.5, 0.04))
-            .refracted;
+        let shallow = shader.surface_light(down, up, Vec3::new(0.04, 0.2, 0.04)).refracted;
+        let deep = shader.surface_light(down, up, Vec3::new(0.04, 1.5, 0.04)).refracted;
         assert!(deep.red < shallow.red, "{deep:?} vs {shallow:?}");
     }
 }

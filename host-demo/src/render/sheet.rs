@@ -51,61 +51,37 @@ pub fn contact_sheet(
     }
     let columns = columns.min(tiles.len());
     let rows = tiles.len().div_ceil(columns);
-    let cell_width = tiles
-        .iter()
-        .map(|(_, tile)| tile.width())
-        .max()
-        .unwrap_or(1);
-    let cell_height = tiles
-        .iter()
-        .map(|(_, tile)| tile.height())
-        .max()
-        .unwrap_or(1);
+    let cell_width = tiles.iter().map(|(_, tile)| tile.width()).max().unwrap_or(1);
+    let cell_height = tiles.iter().map(|(_, tile)| tile.height()).max().unwrap_or(1);
 
     let caption_font = &FONT_6X10;
     let title_font = &FONT_10X20;
     let captions: Vec<Vec<String>> = tiles
         .iter()
-        .map(|(text, _)| {
-            wrap(
-                text,
-                chars_per_line(cell_width, caption_font.character_size.width),
-            )
-        })
+        .map(|(text, _)| wrap(text, chars_per_line(cell_width, caption_font.character_size.width)))
         .collect();
     let caption_lines = captions.iter().map(Vec::len).max().unwrap_or(0);
     let caption_height = lines_height(caption_lines, caption_font.character_size.height);
 
-    let sheet_width =
-        u64::from(MARGIN) + columns as u64 * (u64::from(cell_width) + u64::from(MARGIN));
+    let sheet_width = u64::from(MARGIN) + columns as u64 * (u64::from(cell_width) + u64::from(MARGIN));
     let title_lines = wrap(
         title,
         chars_per_line(
-            sheet_width
-                .saturating_sub(2 * u64::from(MARGIN))
-                .min(u64::from(u32::MAX)) as u32,
+            sheet_width.saturating_sub(2 * u64::from(MARGIN)).min(u64::from(u32::MAX)) as u32,
             title_font.character_size.width,
         ),
     );
     let title_height = lines_height(title_lines.len(), title_font.character_size.height);
-    let row_height = u64::from(cell_height)
-        + u64::from(CAPTION_GAP)
-        + u64::from(caption_height)
-        + u64::from(MARGIN);
+    let row_height =
+        u64::from(cell_height) + u64::from(CAPTION_GAP) + u64::from(caption_height) + u64::from(MARGIN);
     let sheet_height = u64::from(MARGIN) + u64::from(title_height) + rows as u64 * row_height;
     let to_side = |side: u64| u32::try_from(side).unwrap_or(u32::MAX);
     let mut sheet = PngTarget::new(to_side(sheet_width), to_side(sheet_height))?;
 
     // PngTarget draws infallibly, so the `Infallible` results below cannot be errors.
     let Ok(()) = sheet.clear(SHEET_BACKGROUND);
-    let title_style = MonoTextStyleBuilder::new()
-        .font(title_font)
-        .text_color(INK)
-        .build();
-    let caption_style = MonoTextStyleBuilder::new()
-        .font(caption_font)
-        .text_color(INK)
-        .build();
+    let title_style = MonoTextStyleBuilder::new().font(title_font).text_color(INK).build();
+    let caption_style = MonoTextStyleBuilder::new().font(caption_font).text_color(INK).build();
     let Ok(_) = Text::with_baseline(
         &title_lines.join("\n"),
         Point::new(MARGIN as i32, MARGIN as i32),
@@ -119,15 +95,12 @@ pub fn contact_sheet(
         // Sheet sides are ≤ 8192 here, so every coordinate fits an i32.
         let cell_x = MARGIN + (index % columns) as u32 * (cell_width + MARGIN);
         let cell_y = title_bottom + (index / columns) as u32 * row_height as u32;
-        let tile_area = Rectangle::new(
-            Point::new(cell_x as i32, cell_y as i32),
-            Size::new(tile.width(), tile.height()),
-        );
+        let tile_area =
+            Rectangle::new(Point::new(cell_x as i32, cell_y as i32), Size::new(tile.width(), tile.height()));
         let Ok(()) = sheet.fill_contiguous(&tile_area, tile.colors());
         let caption_at = Point::new(cell_x as i32, (cell_y + cell_height + CAPTION_GAP) as i32);
         let Ok(_) =
-            Text::with_baseline(&lines.join("\n"), caption_at, caption_style, Baseline::Top)
-                .draw(&mut sheet);
+            Text::with_baseline(&lines.join("\n"), caption_at, caption_style, Baseline::Top).draw(&mut sheet);
     }
     Ok(sheet)
 }
@@ -140,9 +113,7 @@ fn chars_per_line(width: u32, char_width: u32) -> usize {
 /// Height of `lines` lines of a font `line_height` pixels tall, plus one pixel of leading each,
 /// or 0 for no lines.
 fn lines_height(lines: usize, line_height: u32) -> u32 {
-    u32::try_from(lines)
-        .unwrap_or(u32::MAX)
-        .saturating_mul(line_height + 1)
+    u32::try_from(lines).unwrap_or(u32::MAX).saturating_mul(line_height + 1)
 }
 
 /// Greedy word wrap to at most `width` characters per line; explicit `\n` breaks are kept and
@@ -160,8 +131,7 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
                 lines.push(word.drain(..width).collect());
             }
             let word: String = word.into_iter().collect();
-            let needed =
-                line.chars().count() + usize::from(!line.is_empty()) + word.chars().count();
+            let needed = line.chars().count() + usize::from(!line.is_empty()) + word.chars().count();
             if needed > width && !line.is_empty() {
                 lines.push(std::mem::take(&mut line));
             }

@@ -51,11 +51,7 @@ pub(crate) fn splat_perspective(
     projected.sort_by(|a, b| b.distance.total_cmp(&a.distance));
     for point in projected {
         let radius = style.radius * point.pixels_per_metre;
-        let disc = Disc {
-            centre: (point.x, point.y),
-            radius: (radius, radius),
-            depth: Some(point.distance),
-        };
+        let disc = Disc { centre: (point.x, point.y), radius: (radius, radius), depth: Some(point.distance) };
         disc.blend_into(frame, style);
     }
 }
@@ -97,10 +93,7 @@ impl Disc {
                     continue;
                 }
                 let index = row * frame.width + column;
-                if self
-                    .depth
-                    .is_some_and(|depth| depth >= frame.distances[index])
-                {
+                if self.depth.is_some_and(|depth| depth >= frame.distances[index]) {
                     continue;
                 }
                 let fade = 1.0 - squared;

@@ -44,10 +44,8 @@ where
     let mut frame = shade_frame(&sampler, options, area.size);
     let cell = field.cell_x().min(field.cell_z());
     let style = SpriteStyle::new(options, cell);
-    let pixels_per_metre = (
-        f64::from(area.size.width) / field.length_x,
-        f64::from(area.size.height) / field.length_z,
-    );
+    let pixels_per_metre =
+        (f64::from(area.size.width) / field.length_x, f64::from(area.size.height) / field.length_z);
     for splash in splashes {
         let [x, y, z] = splash.position;
         if !(x.is_finite() && y.is_finite() && z.is_finite()) || y <= sampler.height(x, z) {
@@ -55,10 +53,7 @@ where
         }
         let disc = Disc {
             centre: (x * pixels_per_metre.0, z * pixels_per_metre.1),
-            radius: (
-                style.radius * pixels_per_metre.0,
-                style.radius * pixels_per_metre.1,
-            ),
+            radius: (style.radius * pixels_per_metre.0, style.radius * pixels_per_metre.1),
             depth: None,
         };
         disc.blend_into(&mut frame, &style);
@@ -75,24 +70,16 @@ fn shade_frame(sampler: &SurfaceSampler, options: &RenderOptions, size: Size) ->
         field.rest_level - field.floor,
         field.cell_x(),
     );
-    let metres_per_pixel = (
-        field.length_x / f64::from(size.width),
-        field.length_z / f64::from(size.height),
-    );
+    let metres_per_pixel = (field.length_x / f64::from(size.width), field.length_z / f64::from(size.height));
     let down = Vec3::new(0.0, -1.0, 0.0);
-    sample_image(
-        size.width as usize,
-        size.height as usize,
-        options,
-        |u, v| {
-            let (x, z) = (u * metres_per_pixel.0, v * metres_per_pixel.1);
-            let point = Vec3::new(x, sampler.height(x, z), z);
-            let normal = sampler.normal(x, z);
-            Sample {
-                color: shader.surface_light(down, normal, point).total(),
-                // Sprites are depth-tested against the height at their own position instead.
-                distance: f64::INFINITY,
-            }
-        },
-    )
+    sample_image(size.width as usize, size.height as usize, options, |u, v| {
+        let (x, z) = (u * metres_per_pixel.0, v * metres_per_pixel.1);
+        let point = Vec3::new(x, sampler.height(x, z), z);
+        let normal = sampler.normal(x, z);
+        Sample {
+            color: shader.surface_light(down, normal, point).total(),
+            // Sprites are depth-tested against the height at their own position instead.
+            distance: f64::INFINITY,
+        }
+    })
 }

@@ -45,11 +45,7 @@ impl Vec3 {
     /// where that matters).
     pub fn normalized(self) -> Self {
         let length = self.length();
-        if length > 0.0 {
-            self * (1.0 / length)
-        } else {
-            self
-        }
+        if length > 0.0 { self * (1.0 / length) } else { self }
     }
 }
 

@@ -1,0 +1,181 @@
+//! Rendering a blob's animation: numbered PNG frames, an animated PNG and a progress bar.
+
+use std::fmt;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Blob, BlobError, Settings};
+
+use crate::playback::{PlayError, player};
+use crate::render::{
+    Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, render_perspective, render_top_down,
+    write_apng,
+};
+use crate::splashes::{ArtificialSplashes, sprites};
+
+/// Height of the tank floor below the surface, m: every scene's floor is at y = 0.
+pub const FLOOR: f64 = 0.0;
+/// Most frames a render may ask for.
+pub const MAX_FRAMES: usize = 10_000;
+
+/// What to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShowOptions {
+    /// Image width, pixels (1..=8192).
+    pub width: u32,
+    /// Image height, pixels (1..=8192).
+    pub height: u32,
+    /// Frames, 1..=10 000, spread evenly over the clock range that shows new frames.
+    pub frames: usize,
+    /// Also write `animation.png` (APNG).
+    pub animated: bool,
+    /// Orthographic top-down view instead of the perspective one.
+    pub top_down: bool,
+    /// Artificial splashes.
+    pub splashes: ArtificialSplashes,
+    /// Show a progress bar (hidden anyway when stderr is not a terminal).
+    pub progress: bool,
+}
+
+impl Default for ShowOptions {
+    fn default() -> Self {
+        ShowOptions {
+            width: 640,
+            height: 360,
+            frames: 48,
+            animated: true,
+            top_down: false,
+            splashes: ArtificialSplashes::default(),
+            progress: true,
+        }
+    }
+}
+
+/// What went wrong before or while rendering.
+#[derive(Debug)]
+pub enum ShowError {
+    /// The blob is not valid.
+    Blob(BlobError),
+    /// The host cannot play it.
+    Play(PlayError),
+    /// A bad size, frame count or file.
+    Render(RenderError),
+    /// The frame count is out of range.
+    Frames {
+        /// Frames asked for.
+        frames: usize,
+    },
+    /// The output directory cannot be created or written.
+    Output {
+        /// The directory.
+        dir: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+}
+
+impl fmt::Display for ShowError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ShowError::Blob(e) => write!(f, "{e}"),
+            ShowError::Play(e) => write!(f, "{e}"),
+            ShowError::Render(e) => write!(f, "{e}"),
+            ShowError::Frames { frames } => {
+                write!(f, "--frames {frames} is out of range (allowed: 1..={MAX_FRAMES})")
+            }
+            ShowError::Output { dir, source } => {
+                write!(f, "output directory {} is not writable: {source}", dir.display())
+            }
+        }
+    }
+}
+
+impl std::error::Error for ShowError {}
+
+/// What a render wrote.
+#[derive(Debug, Clone)]
+pub struct ShowOutput {
+    /// The frames, in order.
+    pub frames: Vec<PathBuf>,
+    /// The animated PNG, if asked for.
+    pub animation: Option<PathBuf>,
+    /// Clock of each frame, noise rows.
+    pub clocks: Vec<f64>,
+}
+
+/// Checks that `dir` can be created and written, before any work starts.
+pub fn check_output_dir(dir: &Path) -> Result<(), ShowError> {
+    let output = |source| ShowError::Output { dir: dir.to_path_buf(), source };
+    fs::create_dir_all(dir).map_err(output)?;
+    let probe = dir.join(".waveslice-write-probe");
+    fs::write(&probe, b"").map_err(output)?;
+    fs::remove_file(&probe).map_err(output)
+}
+
+/// The clock (noise rows) at which the last stored frame is reached at the blob's speed.
+pub fn last_frame_clock<T: AsRef<[u8]>>(blob: &Blob<T>) -> f64 {
+    let f = blob.fields();
+    ((f.frames as f64 - 1.0) / (f.speed_q16 as f64 / 65536.0)).clamp(0.0, 65535.0)
+}
+
+/// Renders `frames` clocks evenly spread over `[0, last_frame_clock)` into `dir`.
+pub fn render_blob(bytes: &[u8], dir: &Path, options: &ShowOptions) -> Result<ShowOutput, ShowError> {
+    let blob = Blob::new_checked(bytes).map_err(ShowError::Blob)?;
+    if options.frames == 0 || options.frames > MAX_FRAMES {
+        return Err(ShowError::Frames { frames: options.frames });
+    }
+    // Size errors before any work: one throw-away target of the requested size.
+    PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
+    check_output_dir(dir)?;
+    let fields = *blob.fields();
+    let mut animator = player(blob, Settings::from_blob(&blob)).map_err(ShowError::Play)?;
+    let end = last_frame_clock(&blob);
+    let bar = if options.progress { ProgressBar::new(options.frames as u64) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("rendering {bar:40} {pos}/{len} frames, ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let render_options = RenderOptions::default();
+    let mut images = Vec::with_capacity(if options.animated { options.frames } else { 0 });
+    let mut out = ShowOutput { frames: Vec::new(), animation: None, clocks: Vec::new() };
+    for i in 0..options.frames {
+        let tau = end * i as f64 / options.frames as f64;
+        animator.set_clock(U16F16::from_num(tau));
+        let metres = animator.field().metres(fields.rest_level, fields.height_quantum);
+        let view = HeightFieldView {
+            columns: fields.columns as usize,
+            rows: fields.rows as usize,
+            length_x: fields.length_x,
+            length_z: fields.length_z,
+            heights: &metres,
+            rest_level: fields.rest_level,
+            floor: FLOOR,
+        };
+        let splashes = sprites(&fields, &animator.splashes(), &options.splashes);
+        let mut image = PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
+        let drawn = if options.top_down {
+            render_top_down(&mut image, &view, &splashes, &render_options)
+        } else {
+            render_perspective(&mut image, &view, &splashes, &Camera::overview(&view), &render_options)
+        };
+        // Drawing into a PngTarget cannot fail (its error type is Infallible).
+        let Ok(()) = drawn;
+        let path = dir.join(format!("frame_{i:04}.png"));
+        image.save(&path).map_err(ShowError::Render)?;
+        out.frames.push(path);
+        out.clocks.push(tau);
+        if options.animated {
+            images.push(image);
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if options.animated {
+        let path = dir.join("animation.png");
+        write_apng(&path, &images, 50).map_err(ShowError::Render)?;
+        out.animation = Some(path);
+    }
+    Ok(out)
+}

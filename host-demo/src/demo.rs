@@ -23,6 +23,14 @@ pub fn synthetic_settings(frames: usize) -> AnimationSettings {
     settings
 }
 
+/// The demo's scene: its frames and animation settings.
+pub fn demo_scene() -> (FrameSequence, AnimationSettings) {
+    let wave = SyntheticWave::default();
+    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let settings = synthetic_settings(sequence.frames.len());
+    (sequence, settings)
+}
+
 /// Writes a height field as an 8-bit grayscale PNG, mapping `[low, high]` metres to 0..=255.
 pub fn write_height_png(
     path: &Path,
@@ -99,11 +107,10 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn st
     if index.exists() {
         fs::remove_file(&index)?;
     }
-    let wave = SyntheticWave::default();
-    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let (sequence, settings) = demo_scene();
     let scene = "synthetic travelling wave (analytic surface sampled as particles)".to_string();
-    let settings = synthetic_settings(sequence.frames.len());
     let (bytes, report) = bake_sequence(&sequence, &settings)?;
+    let wave = SyntheticWave::default();
     fs::create_dir_all(out.join("heights"))?;
     let blob_path = out.join("scene.wsb");
     write_atomically(&blob_path, &bytes)?;

@@ -18,6 +18,7 @@ pub mod bake;
 pub mod blob_info;
 pub mod demo;
 pub mod fbm;
+pub mod figures;
 pub mod frames;
 pub mod mps;
 pub mod playback;

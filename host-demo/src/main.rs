@@ -103,6 +103,18 @@ enum Command {
         #[arg(long)]
         top_down: bool,
     },
+    /// Reproduce the paper's Figures 8, 9, 12 and 13 as labelled contact sheets.
+    Figures {
+        /// Output directory.
+        #[arg(short, long, default_value = "out/figures")]
+        output: PathBuf,
+        /// Clock (noise rows) at which every tile is shown.
+        #[arg(long, default_value_t = 6.0)]
+        tau: f64,
+        /// Tile size, WIDTHxHEIGHT.
+        #[arg(long, default_value = "480x270")]
+        size: String,
+    },
     /// Bake the built-in scene, animate it and write viewable output under out/.
     Demo {
         /// Output directory.
@@ -231,6 +243,23 @@ fn main() -> Result<()> {
                 output.display(),
                 result.animation.map(|a| format!(", animation {}", a.display())).unwrap_or_default()
             );
+        }
+        Command::Figures { output, tau, size } => {
+            let size = parse_size(&size)?;
+            tau_q16(tau)?;
+            let (sequence, settings) = waveslice::demo::demo_scene();
+            let written = waveslice::figures::write_figures(
+                &sequence,
+                &settings,
+                &waveslice::figures::paper_figures(),
+                tau,
+                size,
+                &output,
+            )
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+            for path in written {
+                println!("wrote {}", path.display());
+            }
         }
         Command::Demo { out, frames } => {
             let started = std::time::Instant::now();

@@ -1,0 +1,220 @@
+//! `waveslice figures`: the paper's comparisons as labelled contact sheets (SPEC §8).
+//!
+//! - Figure 8: plain duplication (F = 0) against HPF sampling (F = 0.5, β = 1.5).
+//! - Figure 9: LPF sampling with F = 0.5 at β = 1.5 against β = 2.8.
+//! - Figure 12: the 2D fBm table itself (β = 2, LPF), as an image.
+//! - Figure 13: surging wave: the 2D simulation, plain duplication, HPF and LPF
+//!   (F = 0.3, β = 2.0, c = K/2).
+//!
+//! Every tile of a figure shows the same scene at the same clock, re-baked with the variant's
+//! noise (a different β or filter is a different table). Figure 14 (ripple, whirlpool) can join
+//! as another [`Figure`] once those reconstructions exist.
+
+use std::path::{Path, PathBuf};
+
+use embedded_graphics::Pixel;
+use embedded_graphics::pixelcolor::Rgb888;
+use embedded_graphics::prelude::*;
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Blob, Settings};
+
+use crate::animation::{AnimationSettings, FilterKind};
+use crate::bake::bake_sequence;
+use crate::frames::{FrameSequence, SurfaceFrame};
+use crate::playback::player;
+use crate::render::{Camera, HeightFieldView, PngTarget, RenderOptions, contact_sheet, render_perspective};
+use crate::showcase::FLOOR;
+use crate::splashes::{ArtificialSplashes, sprites};
+
+/// One sampling variant of a figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    /// The caption.
+    pub label: String,
+    /// F.
+    pub fluctuation: f64,
+    /// β (γ = β).
+    pub beta: f64,
+    /// The noise filter.
+    pub filter: FilterKind,
+}
+
+/// A tile: a variant, or the 2D simulation frame itself, or the noise table.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Tile {
+    /// The reconstruction with this sampling.
+    Sampling(Variant),
+    /// The 2D frame the middle slice shows, particles drawn from the side.
+    Simulation,
+    /// The noise table as an image.
+    Noise(Variant),
+}
+
+/// A figure: a title and its tiles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// The file name stem.
+    pub name: &'static str,
+    /// The sheet's title.
+    pub title: &'static str,
+    /// The tiles, left to right.
+    pub tiles: Vec<Tile>,
+}
+
+fn variant(label: &str, fluctuation: f64, beta: f64, filter: FilterKind) -> Variant {
+    Variant { label: label.to_string(), fluctuation, beta, filter }
+}
+
+/// The paper's figures 8, 9, 12 and 13 with the parameters of their captions.
+pub fn paper_figures() -> Vec<Figure> {
+    use FilterKind::{HighPass, LowPass};
+    vec![
+        Figure {
+            name: "figure08",
+            title: "Figure 8: a) plain duplication F = 0, b) HPF F = 0.5, beta = 1.5",
+            tiles: vec![
+                Tile::Sampling(variant("a) plain duplication, F = 0", 0.0, 2.0, LowPass)),
+                Tile::Sampling(variant("b) HPF, F = 0.5, beta = 1.5", 0.5, 1.5, HighPass)),
+            ],
+        },
+        Figure {
+            name: "figure09",
+            title: "Figure 9: LPF with F = 0.5, a) beta = 1.5, b) beta = 2.8",
+            tiles: vec![
+                Tile::Sampling(variant("a) LPF, F = 0.5, beta = 1.5", 0.5, 1.5, LowPass)),
+                Tile::Sampling(variant("b) LPF, F = 0.5, beta = 2.8", 0.5, 2.8, LowPass)),
+            ],
+        },
+        Figure {
+            name: "figure12",
+            title: "Figure 12: the 2D fBm noise table (beta = 2, LPF); rows: time, columns: slices",
+            tiles: vec![Tile::Noise(variant("N(i, k), T x K, black -1, white +1", 0.3, 2.0, LowPass))],
+        },
+        Figure {
+            name: "figure13",
+            title: "Figure 13: surging wave: 2D simulation, plain duplication, HPF, LPF (F = 0.3, beta = 2.0)",
+            tiles: vec![
+                Tile::Simulation,
+                Tile::Sampling(variant("plain duplication, F = 0", 0.0, 2.0, LowPass)),
+                Tile::Sampling(variant("HPF, F = 0.3, beta = 2.0", 0.3, 2.0, HighPass)),
+                Tile::Sampling(variant("LPF, F = 0.3, beta = 2.0", 0.3, 2.0, LowPass)),
+            ],
+        },
+    ]
+}
+
+fn settings_for(base: &AnimationSettings, v: &Variant) -> AnimationSettings {
+    let mut s = *base;
+    s.sampling.fluctuation = v.fluctuation;
+    s.noise.beta = v.beta;
+    s.noise.gamma = None;
+    s.noise.filter = v.filter;
+    s
+}
+
+/// The side view of one 2D frame: surface particles blue, splash particles yellow.
+fn side_view(frame: &SurfaceFrame, length_x: f64, rest_level: f64, width: u32, height: u32) -> PngTarget {
+    let mut image = PngTarget::new(width, height).unwrap_or_else(|_| PngTarget::new(1, 1).expect("1x1"));
+    let top = 2.0 * rest_level.max(1e-3);
+    let bg = (0..height).flat_map(|y| {
+        (0..width).map(move |x| Pixel(Point::new(x as i32, y as i32), Rgb888::new(18, 22, 30)))
+    });
+    let _ = image.draw_iter(bg);
+    let to_pixel = |x: f64, y: f64| {
+        Point::new((x / length_x * (width - 1) as f64) as i32, ((1.0 - y / top) * (height - 1) as f64) as i32)
+    };
+    let surface = frame.surface.iter().map(|p| Pixel(to_pixel(p[0], p[1]), Rgb888::new(90, 170, 255)));
+    let splash = frame.splash.iter().map(|p| Pixel(to_pixel(p[0], p[1]), Rgb888::new(255, 220, 60)));
+    let _ = image.draw_iter(surface.chain(splash));
+    image
+}
+
+/// A noise table as a grayscale image, nearest-neighbour scaled to the tile.
+fn noise_view(values: &[i16], rows: usize, slices: usize, width: u32, height: u32) -> PngTarget {
+    let mut image = PngTarget::new(width, height).unwrap_or_else(|_| PngTarget::new(1, 1).expect("1x1"));
+    let pixels = (0..height).flat_map(|y| {
+        (0..width).map(move |x| {
+            let (i, k) = (y as usize * rows / height as usize, x as usize * slices / width as usize);
+            let v = values.get(i * slices + k).copied().unwrap_or(0) as f64 / 16384.0;
+            let g = ((v + 1.0) / 2.0 * 255.0).round().clamp(0.0, 255.0) as u8;
+            Pixel(Point::new(x as i32, y as i32), Rgb888::new(g, g, g))
+        })
+    });
+    let _ = image.draw_iter(pixels);
+    image
+}
+
+/// Renders every figure of `figures` for `sequence` into `dir` (one PNG per figure).
+pub fn write_figures(
+    sequence: &FrameSequence,
+    base: &AnimationSettings,
+    figures: &[Figure],
+    tau: f64,
+    (width, height): (u32, u32),
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    crate::showcase::check_output_dir(dir)?;
+    let mut written = Vec::new();
+    for figure in figures {
+        let mut tiles = Vec::new();
+        for tile in &figure.tiles {
+            match tile {
+                Tile::Sampling(v) => {
+                    let (bytes, _) = bake_sequence(sequence, &settings_for(base, v))?;
+                    let blob = Blob::new_checked(&bytes[..])?;
+                    let fields = *blob.fields();
+                    let mut animator = player(blob, Settings::from_blob(&blob))?;
+                    animator.set_clock(U16F16::from_num(tau));
+                    let metres = animator.field().metres(fields.rest_level, fields.height_quantum);
+                    let view = HeightFieldView {
+                        columns: fields.columns as usize,
+                        rows: fields.rows as usize,
+                        length_x: fields.length_x,
+                        length_z: fields.length_z,
+                        heights: &metres,
+                        rest_level: fields.rest_level,
+                        floor: FLOOR,
+                    };
+                    let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());
+                    let mut image = PngTarget::new(width, height)?;
+                    let Ok(()) = render_perspective(
+                        &mut image,
+                        &view,
+                        &splashes,
+                        &Camera::overview(&view),
+                        &RenderOptions::default(),
+                    );
+                    tiles.push((v.label.clone(), image));
+                }
+                Tile::Simulation => {
+                    let speed = base.speed(sequence.scales.dt);
+                    let frame = ((tau * speed).round() as usize).min(sequence.frames.len() - 1);
+                    let image = side_view(
+                        &sequence.frames[frame],
+                        sequence.scales.length_x,
+                        sequence.scales.rest_level,
+                        width,
+                        height,
+                    );
+                    tiles
+                        .push((format!("2D simulation, frame {frame} (blue surface, yellow splash)"), image));
+                }
+                Tile::Noise(v) => {
+                    let (bytes, _) = bake_sequence(sequence, &settings_for(base, v))?;
+                    let blob = Blob::new_checked(&bytes[..])?;
+                    let f = blob.fields();
+                    let values: Vec<i16> = blob.noise_values().iter().map(|v| v.get()).collect();
+                    tiles.push((
+                        v.label.clone(),
+                        noise_view(&values, f.noise_rows as usize, f.slices as usize, width, height / 2),
+                    ));
+                }
+            }
+        }
+        let sheet = contact_sheet(&tiles, tiles.len().min(4), figure.title)?;
+        let path = dir.join(format!("{}.png", figure.name));
+        sheet.save(&path)?;
+        written.push(path);
+    }
+    Ok(written)
+}

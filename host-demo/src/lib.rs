@@ -14,3 +14,4 @@ pub mod frames;
 pub mod mps;
 pub mod reference;
 pub mod render;
+pub mod validate;

@@ -1,0 +1,154 @@
+//! Stability guards and the errors a run can end with.
+//!
+//! SPEC §2: the Courant number `u_max Δt / l0 ≤ 0.2` is checked every step (the diffusion
+//! number `ν Δt / l0² ≤ 0.1` is constant and checked with the scene); non-finite values,
+//! particles leaving the domain and a pressure solve that misses its tolerance are errors.
+//! Semi-implicit MPS with a collision model tends *not* to blow up past the Courant limit but
+//! to lose energy silently, which is why the limit is enforced rather than trusted to a crash.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use super::scene::SceneError;
+
+/// Why a run stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimError {
+    /// The scene was rejected before the run.
+    Scene(SceneError),
+    /// The Courant number passed its limit.
+    Courant {
+        /// Step at which it happened (1-based: the step being computed).
+        step: u64,
+        /// `u_max Δt / l0`.
+        value: f64,
+        /// The limit (`simulation.courant_limit`).
+        limit: f64,
+        /// The largest water speed, m/s.
+        speed: f64,
+        /// The Δt that would have passed, s.
+        max_dt: f64,
+    },
+    /// A position, velocity or pressure became NaN or infinite.
+    NonFinite {
+        /// Step.
+        step: u64,
+        /// `"position"`, `"velocity"` or `"pressure"`.
+        quantity: &'static str,
+        /// Particle index (in the current order).
+        particle: usize,
+    },
+    /// A particle left the domain of the neighbour grid.
+    LeftDomain {
+        /// Step.
+        step: u64,
+        /// Particle index.
+        particle: usize,
+        /// Where it went, m.
+        position: [f64; 2],
+    },
+    /// The pressure solve hit its iteration cap.
+    PressureNotConverged {
+        /// Step.
+        step: u64,
+        /// Iterations done.
+        iterations: usize,
+        /// Relative residual reached.
+        residual: f64,
+        /// Tolerance asked for.
+        tolerance: f64,
+    },
+    /// Reading or writing a checkpoint failed, or it belongs to another scene.
+    Checkpoint {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// The interrupt flag was raised; the state is in the checkpoint.
+    Interrupted {
+        /// Steps finished.
+        step: u64,
+        /// The checkpoint written (None when the run had no checkpoint path).
+        checkpoint: Option<PathBuf>,
+    },
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Scene(e) => write!(f, "{e}"),
+            SimError::Courant {
+                step,
+                value,
+                limit,
+                speed,
+                max_dt,
+            } => write!(
+                f,
+                "step {step}: Courant number {value:.3} exceeds {limit} (water speed \
+                 {speed:.3} m/s); remedy: set simulation.dt ≤ {max_dt:.3e} s"
+            ),
+            SimError::NonFinite {
+                step,
+                quantity,
+                particle,
+            } => write!(
+                f,
+                "step {step}: non-finite {quantity} at particle {particle}; remedy: reduce \
+                 simulation.dt or tighten simulation.ppe_tolerance"
+            ),
+            SimError::LeftDomain {
+                step,
+                particle,
+                position,
+            } => write!(
+                f,
+                "step {step}: particle {particle} left the domain at ({:.4}, {:.4}) m; \
+                 remedy: raise the wall height or reduce simulation.dt",
+                position[0], position[1]
+            ),
+            SimError::PressureNotConverged {
+                step,
+                iterations,
+                residual,
+                tolerance,
+            } => write!(
+                f,
+                "step {step}: pressure solve stopped at relative residual {residual:.2e} \
+                 (tolerance {tolerance:.0e}) after {iterations} iterations; remedy: raise \
+                 simulation.ppe_max_iterations, loosen simulation.ppe_tolerance or reduce \
+                 simulation.dt"
+            ),
+            SimError::Checkpoint { path, message } => {
+                write!(f, "checkpoint {}: {message}", path.display())
+            }
+            SimError::Interrupted { step, checkpoint } => match checkpoint {
+                Some(p) => write!(
+                    f,
+                    "interrupted after step {step}; state saved to {}, resume with --resume",
+                    p.display()
+                ),
+                None => write!(
+                    f,
+                    "interrupted after step {step} (no checkpoint file given)"
+                ),
+            },
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl From<SceneError> for SimError {
+    fn from(e: SceneError) -> Self {
+        SimError::Scene(e)
+    }
+}
+
+/// The Courant number `u Δt / l0`.
+#[inline]
+#[must_use]
+pub fn courant_number(speed: f64, dt: f64, spacing: f64) -> f64 {
+    speed * dt / spacing
+}

@@ -1,0 +1,359 @@
+//! The pressure Poisson equation (PPE) and its solver.
+//!
+//! Koshizuka & Oka (1996), eq. (17): `⟨∇²p⟩_i = −(ρ/Δt²)(n*_i − n0)/n0`, with the Laplacian
+//! model `2d/(λ n0) Σ_j (p_j − p_i) w(r_ij)`. Free-surface particles (`n* < β n0`) carry the
+//! Dirichlet condition `p = 0` and drop out of the unknowns; wall particles stay in, dummy
+//! particles are not in the system at all. Divided by the Laplacian coefficient the system is
+//!
+//! ```text
+//! Σ_j w_ij (p_i − p_j) = ρ / (Δt² · 2d/(λ n0)) · (n*_i − n0)/n0
+//! ```
+//!
+//! whose matrix (diagonal `Σ_j w_ij` over all pressure neighbours, off-diagonal `−w_ij` for
+//! unknown neighbours) is symmetric, and positive definite when every connected group of
+//! unknowns touches a Dirichlet particle. It is stored in CSR form and solved by conjugate
+//! gradients with a Jacobi preconditioner, warm-started from the last pressure. All
+//! parallel reductions go through fixed-size chunks summed in order, so the solution is the
+//! same on any thread count.
+
+use rayon::prelude::*;
+
+use super::kernels::{Kernels, weight};
+use super::neighbours::{CHUNK, NeighbourList};
+use super::particles::Kind;
+
+/// Marker for "not an unknown" in the particle → unknown map.
+const NOT_UNKNOWN: u32 = u32::MAX;
+
+/// The assembled PPE for one step.
+#[derive(Debug, Clone, Default)]
+pub struct PressureSystem {
+    /// Particle index of each unknown.
+    pub particle: Vec<u32>,
+    row_start: Vec<u32>,
+    column: Vec<u32>,
+    value: Vec<f64>,
+    inverse_diagonal: Vec<f64>,
+    /// Right-hand side, Pa (after dividing by the Laplacian coefficient: Pa × m⁰).
+    pub rhs: Vec<f64>,
+}
+
+/// Inputs of [`PressureSystem::assemble`] that come from the scene.
+#[derive(Debug, Clone, Copy)]
+pub struct PpeParameters {
+    /// Water density ρ, kg/m³.
+    pub density: f64,
+    /// Time step Δt, s.
+    pub dt: f64,
+    /// Free-surface threshold β: Dirichlet `p = 0` where `n* < β n0`.
+    pub free_surface: f64,
+}
+
+/// What one solve took.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveStats {
+    /// Unknowns in the system.
+    pub unknowns: usize,
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+    /// Final residual `‖b − A p‖ / ‖b‖`.
+    pub relative_residual: f64,
+}
+
+/// The solver hit its iteration cap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NotConverged {
+    /// Iterations done.
+    pub iterations: usize,
+    /// Relative residual reached.
+    pub relative_residual: f64,
+}
+
+impl PressureSystem {
+    /// Assembles the PPE from the predicted positions, their PND `n*` and the neighbour
+    /// lists (built with the Laplacian radius).
+    #[must_use]
+    pub fn assemble(
+        kernels: &Kernels,
+        params: &PpeParameters,
+        neighbours: &NeighbourList,
+        positions: &[[f64; 2]],
+        kinds: &[Kind],
+        pnd: &[f64],
+    ) -> Self {
+        let n0 = kernels.n0_pnd;
+        let mut unknown = vec![NOT_UNKNOWN; positions.len()];
+        let mut particle = Vec::new();
+        for i in 0..positions.len() {
+            if kinds[i].in_pressure_solve() && pnd[i] >= params.free_surface * n0 {
+                unknown[i] = particle.len() as u32;
+                particle.push(i as u32);
+            }
+        }
+        let source_scale =
+            params.density / (params.dt * params.dt * kernels.laplacian_coefficient());
+        let re = kernels.re_laplacian;
+        type Rows = (Vec<u32>, Vec<f64>, Vec<u32>, Vec<f64>, Vec<f64>);
+        let chunks: Vec<Rows> = particle
+            .par_chunks(CHUNK)
+            .map(|rows| {
+                let mut cols = Vec::with_capacity(rows.len() * 28);
+                let mut vals = Vec::with_capacity(rows.len() * 28);
+                let mut counts = Vec::with_capacity(rows.len());
+                let mut inv_diag = Vec::with_capacity(rows.len());
+                let mut rhs = Vec::with_capacity(rows.len());
+                for &i in rows {
+                    let i = i as usize;
+                    let p = positions[i];
+                    let mut diagonal = 0.0;
+                    let before = cols.len();
+                    cols.push(unknown[i]);
+                    vals.push(0.0);
+                    for &j in neighbours.of(i) {
+                        let j = j as usize;
+                        if !kinds[j].in_pressure_solve() {
+                            continue;
+                        }
+                        let q = positions[j];
+                        let r = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
+                        let w = weight(r, re);
+                        if w == 0.0 {
+                            continue;
+                        }
+                        diagonal += w;
+                        if unknown[j] != NOT_UNKNOWN {
+                            cols.push(unknown[j]);
+                            vals.push(-w);
+                        }
+                    }
+                    vals[before] = diagonal;
+                    counts.push((cols.len() - before) as u32);
+                    inv_diag.push(if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 });
+                    rhs.push(source_scale * (pnd[i] - n0) / n0);
+                }
+                (cols, vals, counts, inv_diag, rhs)
+            })
+            .collect();
+        let mut system = PressureSystem {
+            particle,
+            ..Self::default()
+        };
+        system.row_start.push(0);
+        for (cols, vals, counts, inv_diag, rhs) in chunks {
+            for n in counts {
+                let last = *system.row_start.last().unwrap_or(&0);
+                system.row_start.push(last + n);
+            }
+            system.column.extend_from_slice(&cols);
+            system.value.extend_from_slice(&vals);
+            system.inverse_diagonal.extend_from_slice(&inv_diag);
+            system.rhs.extend_from_slice(&rhs);
+        }
+        system
+    }
+
+    /// Number of unknowns.
+    #[must_use]
+    pub fn unknowns(&self) -> usize {
+        self.particle.len()
+    }
+
+    /// Number of stored matrix entries.
+    #[must_use]
+    pub fn nonzeros(&self) -> usize {
+        self.value.len()
+    }
+
+    #[inline]
+    fn row_times(&self, row: usize, x: &[f64]) -> f64 {
+        let (a, b) = (
+            self.row_start[row] as usize,
+            self.row_start[row + 1] as usize,
+        );
+        let mut s = 0.0;
+        for k in a..b {
+            s += self.value[k] * x[self.column[k] as usize];
+        }
+        s
+    }
+
+    /// `y = A x`.
+    pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
+        y.par_chunks_mut(CHUNK).enumerate().for_each(|(c, ys)| {
+            for (k, y) in ys.iter_mut().enumerate() {
+                *y = self.row_times(c * CHUNK + k, x);
+            }
+        });
+    }
+
+    /// Solves `A x = b` by Jacobi-preconditioned conjugate gradients, starting from `x`
+    /// (the warm start), to `‖b − A x‖ ≤ tolerance ‖b‖`.
+    ///
+    /// # Errors
+    /// [`NotConverged`] after `max_iterations` iterations.
+    pub fn solve(
+        &self,
+        x: &mut [f64],
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> Result<SolveStats, NotConverged> {
+        let n = self.unknowns();
+        let b_norm = ordered_sum(&self.rhs, |c| c.iter().map(|v| v * v).sum()).sqrt();
+        if n == 0 || b_norm == 0.0 {
+            x.iter_mut().for_each(|v| *v = 0.0);
+            return Ok(SolveStats {
+                unknowns: n,
+                iterations: 0,
+                relative_residual: 0.0,
+            });
+        }
+        let mut r = vec![0.0; n];
+        self.multiply(x, &mut r);
+        r.par_iter_mut()
+            .zip(self.rhs.par_iter())
+            .for_each(|(r, b)| *r = b - *r);
+        let mut p: Vec<f64> = r
+            .par_iter()
+            .zip(self.inverse_diagonal.par_iter())
+            .map(|(r, d)| r * d)
+            .collect();
+        let mut rz = ordered_dot(&r, &p);
+        let mut r_norm = ordered_sum(&r, |c| c.iter().map(|v| v * v).sum()).sqrt();
+        let mut q = vec![0.0; n];
+        let mut iterations = 0;
+        while r_norm > tolerance * b_norm {
+            if iterations == max_iterations {
+                return Err(NotConverged {
+                    iterations,
+                    relative_residual: r_norm / b_norm,
+                });
+            }
+            iterations += 1;
+            // q = A p and p·q in one pass.
+            let pq: Vec<f64> = q
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .map(|(c, qs)| {
+                    let mut s = 0.0;
+                    for (k, qv) in qs.iter_mut().enumerate() {
+                        let row = c * CHUNK + k;
+                        *qv = self.row_times(row, &p);
+                        s += *qv * p[row];
+                    }
+                    s
+                })
+                .collect();
+            let pq: f64 = pq.iter().sum();
+            if pq <= 0.0 || !pq.is_finite() {
+                return Err(NotConverged {
+                    iterations,
+                    relative_residual: r_norm / b_norm,
+                });
+            }
+            let alpha = rz / pq;
+            // x += α p, r −= α q, and the reductions r·r, r·z (z = D⁻¹ r) in one pass.
+            let sums: Vec<(f64, f64)> = x
+                .par_chunks_mut(CHUNK)
+                .zip(r.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(|(c, (xs, rs))| {
+                    let (mut rr, mut rzs) = (0.0, 0.0);
+                    for k in 0..xs.len() {
+                        let row = c * CHUNK + k;
+                        xs[k] += alpha * p[row];
+                        rs[k] -= alpha * q[row];
+                        rr += rs[k] * rs[k];
+                        rzs += rs[k] * rs[k] * self.inverse_diagonal[row];
+                    }
+                    (rr, rzs)
+                })
+                .collect();
+            let (rr, rz_new) = sums.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0, a.1 + s.1));
+            r_norm = rr.sqrt();
+            let beta = rz_new / rz;
+            rz = rz_new;
+            p.par_iter_mut()
+                .zip(r.par_iter())
+                .zip(self.inverse_diagonal.par_iter())
+                .for_each(|((p, r), d)| *p = r * d + beta * *p);
+        }
+        Ok(SolveStats {
+            unknowns: n,
+            iterations,
+            relative_residual: r_norm / b_norm,
+        })
+    }
+}
+
+/// Sum of `f(chunk)` over fixed-size chunks, added in chunk order (thread-count independent).
+fn ordered_sum(v: &[f64], f: impl Fn(&[f64]) -> f64 + Sync + Send) -> f64 {
+    let partial: Vec<f64> = v.par_chunks(CHUNK).map(f).collect();
+    partial.iter().sum()
+}
+
+/// `a · b` with the fixed chunked reduction order.
+fn ordered_dot(a: &[f64], b: &[f64]) -> f64 {
+    let partial: Vec<f64> = a
+        .par_chunks(CHUNK)
+        .zip(b.par_chunks(CHUNK))
+        .map(|(x, y)| x.iter().zip(y).map(|(x, y)| x * y).sum())
+        .collect();
+    partial.iter().sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 1D Poisson matrix tridiag(−1, 2, −1) built by hand in the CSR layout.
+    fn poisson_1d(n: usize) -> PressureSystem {
+        let mut s = PressureSystem::default();
+        s.row_start.push(0);
+        for i in 0..n {
+            s.column.push(i as u32);
+            s.value.push(2.0);
+            if i > 0 {
+                s.column.push(i as u32 - 1);
+                s.value.push(-1.0);
+            }
+            if i + 1 < n {
+                s.column.push(i as u32 + 1);
+                s.value.push(-1.0);
+            }
+            s.row_start.push(s.column.len() as u32);
+            s.inverse_diagonal.push(0.5);
+            s.particle.push(i as u32);
+            s.rhs.push(1.0);
+        }
+        s
+    }
+
+    #[test]
+    fn pcg_solves_poisson_to_tolerance() {
+        let n = 1500;
+        let s = poisson_1d(n);
+        let mut x = vec![0.0; n];
+        let stats = s.solve(&mut x, 1e-10, 5000).expect("converges");
+        // Exact solution of −u'' = 1 with u(0) = u(n+1) = 0 on the grid: i(n+1−i)/2.
+        for (i, v) in x.iter().enumerate() {
+            let k = (i + 1) as f64;
+            let exact = k * ((n + 1) as f64 - k) / 2.0;
+            assert!(
+                (v - exact).abs() <= 1e-6 * exact.max(1.0),
+                "row {i}: {v} vs {exact}"
+            );
+        }
+        assert!(stats.iterations > 0);
+    }
+
+    #[test]
+    fn pcg_reports_non_convergence() {
+        let s = poisson_1d(400);
+        let mut x = vec![0.0; 400];
+        let err = s
+            .solve(&mut x, 1e-12, 3)
+            .expect_err("3 iterations cannot do");
+        assert_eq!(err.iterations, 3);
+        assert!(err.relative_residual > 1e-12);
+    }
+}

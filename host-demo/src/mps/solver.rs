@@ -1,0 +1,466 @@
+//! The MPS time step: Koshizuka & Oka (1996), semi-implicit projection.
+//!
+//! One step (SPEC §2): (1) viscosity `ν∇²u` and gravity explicitly, predicted velocity and
+//! position; the piston moves; (2) the collision model below `collision_distance · l0`;
+//! (3) the PND `n*`; (4) the pressure Poisson equation ([`super::pressure`]), negative
+//! pressure clamped to 0; (5) the pressure gradient with the neighbourhood minimum
+//! `p̂_i = min(p_i, min_j p_j)`, so that every pair repels, and the velocity and position
+//! correction. Then the inflow channel advances, and the guards check the new state.
+//!
+//! Every per-particle quantity is computed by the particle itself from its own neighbour
+//! list in a fixed order, so results do not depend on how rayon splits the work.
+
+use rayon::prelude::*;
+
+use crate::frames::SurfaceFrame;
+
+use super::classify::{Thresholds, extract_frame};
+use super::guards::{SimError, courant_number};
+use super::kernels::{Kernels, weight};
+use super::neighbours::{CHUNK, CellBuckets, CellGrid, NeighbourList};
+use super::particles::{Geometry, Kind, Particles, Rect};
+use super::pressure::{PpeParameters, PressureSystem, SolveStats};
+use super::scene::{Scene, SimulationParams};
+use super::walls::{InflowChannel, InflowState, PistonStroke};
+
+/// Running totals of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Counters {
+    /// Times the collision model fired (particle pairs, each counted once).
+    pub collisions: u64,
+    /// Water particles found outside the tank (summed over steps).
+    pub escapes: u64,
+    /// Pressure-solve iterations, summed.
+    pub ppe_iterations: u64,
+    /// Largest Courant number seen.
+    pub max_courant: f64,
+}
+
+/// A running MPS simulation.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    params: SimulationParams,
+    kernels: Kernels,
+    grid: CellGrid,
+    domain: Rect,
+    water_bounds: Rect,
+    stroke: Option<PistonStroke>,
+    channel: Option<InflowChannel>,
+    /// Inflow state of a ripple scene (recycling counters).
+    pub inflow: InflowState,
+    particles: Particles,
+    /// Steps done.
+    pub step: u64,
+    /// Running totals.
+    pub counters: Counters,
+    /// Statistics of the last pressure solve.
+    pub last_solve: SolveStats,
+    /// Neighbours for the current positions (None when the particles moved since).
+    neighbours: Option<NeighbourList>,
+}
+
+/// Per-particle chunked parallel map in index order.
+fn map_particles<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    (0..n).into_par_iter().with_min_len(CHUNK).map(f).collect()
+}
+
+#[inline]
+fn distance(a: [f64; 2], b: [f64; 2]) -> ([f64; 2], f64) {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    (d, (d[0] * d[0] + d[1] * d[1]).sqrt())
+}
+
+impl Simulation {
+    /// The simulation of `scene` at step 0.
+    #[must_use]
+    pub fn new(scene: &Scene) -> Self {
+        let geometry = Geometry::build(scene);
+        let p = scene.simulation.clone();
+        let kernels = Kernels::new(p.spacing, p.re_pnd, p.re_laplacian);
+        let grid = CellGrid::new(geometry.domain, kernels.re_laplacian);
+        let inflow = geometry
+            .channel
+            .as_ref()
+            .map(InflowChannel::initial_state)
+            .unwrap_or_default();
+        Simulation {
+            params: p,
+            kernels,
+            grid,
+            domain: geometry.domain,
+            water_bounds: geometry.water_bounds,
+            stroke: geometry.stroke,
+            channel: geometry.channel,
+            inflow,
+            particles: geometry.particles,
+            step: 0,
+            counters: Counters::default(),
+            last_solve: SolveStats::default(),
+            neighbours: None,
+        }
+    }
+
+    /// The particles (in the current, cell-sorted order).
+    #[must_use]
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Replaces the particle state (used when resuming from a checkpoint).
+    pub fn restore(
+        &mut self,
+        particles: Particles,
+        step: u64,
+        counters: Counters,
+        inflow: InflowState,
+    ) {
+        self.particles = particles;
+        self.step = step;
+        self.counters = counters;
+        self.inflow = inflow;
+        self.neighbours = None;
+    }
+
+    /// The kernel constants.
+    #[must_use]
+    pub fn kernels(&self) -> &Kernels {
+        &self.kernels
+    }
+
+    /// Simulated time, s.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.params.dt
+    }
+
+    /// Sorts the particles by cell and builds the neighbour lists for the current positions
+    /// (once per position update).
+    fn ensure_neighbours(&mut self) {
+        if self.neighbours.is_none() {
+            let order = CellBuckets::new(&self.grid, &self.particles.position)
+                .order()
+                .to_vec();
+            self.particles.permute(&order);
+            self.neighbours = Some(self.build_neighbours());
+        }
+    }
+
+    fn build_neighbours(&self) -> NeighbourList {
+        NeighbourList::build(
+            &self.grid,
+            &self.particles.position,
+            &self.particles.kind,
+            self.kernels.re_laplacian,
+            Kind::in_pressure_solve,
+        )
+    }
+
+    /// PND with the PND radius for every non-dummy particle (0 for dummies).
+    fn number_density(&self, list: &NeighbourList) -> Vec<f64> {
+        let (pos, kind) = (&self.particles.position, &self.particles.kind);
+        let re = self.kernels.re_pnd;
+        map_particles(pos.len(), |i| {
+            if !kind[i].in_pressure_solve() {
+                return 0.0;
+            }
+            list.of(i)
+                .iter()
+                .map(|&j| weight(distance(pos[i], pos[j as usize]).1, re))
+                .sum()
+        })
+    }
+
+    /// Classifies the current state (eq. 4) and returns its frame.
+    pub fn frame(&mut self) -> SurfaceFrame {
+        self.ensure_neighbours();
+        let list = self.neighbours.as_ref().unwrap_or_else(|| unreachable!());
+        let pnd = self.number_density(list);
+        let thresholds = Thresholds {
+            splash_below: self.params.splash_below,
+            surface_up_to: self.params.surface_up_to,
+            n0: self.kernels.n0_pnd,
+        };
+        extract_frame(&self.particles, &pnd, &thresholds)
+    }
+
+    /// Advances one step.
+    ///
+    /// # Errors
+    /// A guard that fired ([`SimError`]), naming the step, the quantity and the remedy.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let p = self.params.clone();
+        let dt = p.dt;
+        let t = self.time();
+        let step = self.step + 1;
+        self.ensure_neighbours();
+        let list = self.neighbours.take().unwrap_or_else(|| unreachable!());
+
+        // (1) Viscosity and gravity, explicit; prediction.
+        {
+            let (pos, vel, kind) = (
+                &self.particles.position,
+                &self.particles.velocity,
+                &self.particles.kind,
+            );
+            let viscous = p.kinematic_viscosity * self.kernels.laplacian_coefficient();
+            let re = self.kernels.re_laplacian;
+            let g = p.gravity;
+            let predicted: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
+                if kind[i] != Kind::Water {
+                    return vel[i];
+                }
+                let (mut ax, mut ay) = (0.0, 0.0);
+                for &j in list.of(i) {
+                    let j = j as usize;
+                    if !kind[j].in_pressure_solve() {
+                        continue;
+                    }
+                    let w = weight(distance(pos[i], pos[j]).1, re);
+                    ax += (vel[j][0] - vel[i][0]) * w;
+                    ay += (vel[j][1] - vel[i][1]) * w;
+                }
+                [
+                    vel[i][0] + dt * viscous * ax,
+                    vel[i][1] + dt * (viscous * ay - g),
+                ]
+            });
+            for i in 0..pos.len() {
+                if self.particles.kind[i] == Kind::Water {
+                    self.particles.velocity[i] = predicted[i];
+                    self.particles.position[i][0] += dt * predicted[i][0];
+                    self.particles.position[i][1] += dt * predicted[i][1];
+                }
+            }
+        }
+        if let Some(stroke) = &self.stroke {
+            stroke.advance(&mut self.particles, t, dt);
+        }
+        drop(list);
+        let list = self.build_neighbours();
+
+        // (2) Collision model.
+        if p.collision_distance > 0.0 {
+            self.collide(&list, step);
+        }
+
+        // (3) PND and (4) the pressure Poisson equation.
+        let pnd = self.number_density(&list);
+        let ppe = PpeParameters {
+            density: p.density,
+            dt,
+            free_surface: p.free_surface,
+        };
+        let system = PressureSystem::assemble(
+            &self.kernels,
+            &ppe,
+            &list,
+            &self.particles.position,
+            &self.particles.kind,
+            &pnd,
+        );
+        let mut x: Vec<f64> = system
+            .particle
+            .iter()
+            .map(|&i| self.particles.pressure[i as usize])
+            .collect();
+        let stats = system
+            .solve(&mut x, p.ppe_tolerance, p.ppe_max_iterations)
+            .map_err(|e| SimError::PressureNotConverged {
+                step,
+                iterations: e.iterations,
+                residual: e.relative_residual,
+                tolerance: p.ppe_tolerance,
+            })?;
+        self.last_solve = stats;
+        self.counters.ppe_iterations += stats.iterations as u64;
+        self.particles.pressure.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &i) in system.particle.iter().enumerate() {
+            self.particles.pressure[i as usize] = x[k].max(0.0);
+        }
+
+        // (5) Pressure gradient and correction.
+        self.correct(&list);
+
+        if let Some(channel) = &self.channel {
+            channel.advance(&mut self.particles, &mut self.inflow, dt);
+        }
+        self.step = step;
+        self.check(step)
+    }
+
+    /// Collision model (Koshizuka et al. 1998; Lee et al. 2011): an approaching pair closer
+    /// than `collision_distance · l0` loses the approaching part of its relative normal
+    /// velocity up to the restitution `e`. Against walls and inflow particles (prescribed
+    /// motion) the water particle takes the whole impulse.
+    fn collide(&mut self, list: &NeighbourList, step: u64) {
+        let _ = step;
+        let (pos, vel, kind) = (
+            &self.particles.position,
+            &self.particles.velocity,
+            &self.particles.kind,
+        );
+        let reach = self.params.collision_distance * self.kernels.spacing;
+        let e = self.params.collision_restitution;
+        let changes: Vec<([f64; 2], u64)> = map_particles(pos.len(), |i| {
+            let mut du = [0.0, 0.0];
+            let mut fired = 0u64;
+            if kind[i] != Kind::Water {
+                return (du, fired);
+            }
+            for &j in list.of(i) {
+                let j = j as usize;
+                if !kind[j].in_pressure_solve() {
+                    continue;
+                }
+                let (d, r) = distance(pos[i], pos[j]);
+                if r >= reach || r == 0.0 {
+                    continue;
+                }
+                let n = [d[0] / r, d[1] / r];
+                let approach = (vel[i][0] - vel[j][0]) * n[0] + (vel[i][1] - vel[j][1]) * n[1];
+                if approach <= 0.0 {
+                    continue;
+                }
+                let share = if kind[j] == Kind::Water { 0.5 } else { 1.0 };
+                let impulse = (1.0 + e) * share * approach;
+                du[0] -= impulse * n[0];
+                du[1] -= impulse * n[1];
+                if kind[j] != Kind::Water || i < j {
+                    fired += 1;
+                }
+            }
+            (du, fired)
+        });
+        let dt = self.params.dt;
+        for (i, (du, fired)) in changes.into_iter().enumerate() {
+            if fired > 0 {
+                self.counters.collisions += fired;
+                self.particles.velocity[i][0] += du[0];
+                self.particles.velocity[i][1] += du[1];
+                self.particles.position[i][0] += dt * du[0];
+                self.particles.position[i][1] += dt * du[1];
+            }
+        }
+    }
+
+    /// Pressure gradient `d/n0 Σ (p_j − p̂_i)(r_j − r_i) w / r²` and the correction
+    /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles.
+    fn correct(&mut self, list: &NeighbourList) {
+        let (pos, kind, pressure) = (
+            &self.particles.position,
+            &self.particles.kind,
+            &self.particles.pressure,
+        );
+        let re = self.kernels.re_pnd;
+        let scale = -self.params.dt / self.params.density * self.kernels.gradient_coefficient();
+        let corrections: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
+            if kind[i] != Kind::Water {
+                return [0.0, 0.0];
+            }
+            let mut p_min = pressure[i];
+            for &j in list.of(i) {
+                let j = j as usize;
+                if kind[j].in_pressure_solve() && distance(pos[i], pos[j]).1 < re {
+                    p_min = p_min.min(pressure[j]);
+                }
+            }
+            let (mut gx, mut gy) = (0.0, 0.0);
+            for &j in list.of(i) {
+                let j = j as usize;
+                if !kind[j].in_pressure_solve() {
+                    continue;
+                }
+                let (d, r) = distance(pos[i], pos[j]);
+                let w = weight(r, re);
+                if w == 0.0 {
+                    continue;
+                }
+                let f = (pressure[j] - p_min) * w / (r * r);
+                gx += f * d[0];
+                gy += f * d[1];
+            }
+            [scale * gx, scale * gy]
+        });
+        let dt = self.params.dt;
+        for (i, du) in corrections.into_iter().enumerate() {
+            if self.particles.kind[i] == Kind::Water {
+                self.particles.velocity[i][0] += du[0];
+                self.particles.velocity[i][1] += du[1];
+                self.particles.position[i][0] += dt * du[0];
+                self.particles.position[i][1] += dt * du[1];
+            }
+        }
+    }
+
+    /// Guards after a step: non-finite values, domain, Courant; counts escapes.
+    fn check(&mut self, step: u64) -> Result<(), SimError> {
+        let ps = &self.particles;
+        let mut max_speed2: f64 = 0.0;
+        for i in 0..ps.len() {
+            let (x, v) = (ps.position[i], ps.velocity[i]);
+            if !(x[0].is_finite() && x[1].is_finite()) {
+                return Err(SimError::NonFinite {
+                    step,
+                    quantity: "position",
+                    particle: i,
+                });
+            }
+            if !(v[0].is_finite() && v[1].is_finite()) {
+                return Err(SimError::NonFinite {
+                    step,
+                    quantity: "velocity",
+                    particle: i,
+                });
+            }
+            if !ps.pressure[i].is_finite() {
+                return Err(SimError::NonFinite {
+                    step,
+                    quantity: "pressure",
+                    particle: i,
+                });
+            }
+            if !self.domain.contains(x) {
+                return Err(SimError::LeftDomain {
+                    step,
+                    particle: i,
+                    position: x,
+                });
+            }
+            if ps.kind[i].is_fluid() {
+                max_speed2 = max_speed2.max(v[0] * v[0] + v[1] * v[1]);
+                if ps.kind[i] == Kind::Water && !self.water_bounds.contains(x) {
+                    self.counters.escapes += 1;
+                }
+            }
+        }
+        let speed = max_speed2.sqrt();
+        let courant = courant_number(speed, self.params.dt, self.params.spacing);
+        self.counters.max_courant = self.counters.max_courant.max(courant);
+        if courant > self.params.courant_limit {
+            return Err(SimError::Courant {
+                step,
+                value: courant,
+                limit: self.params.courant_limit,
+                speed,
+                max_dt: self.params.courant_limit * self.params.spacing / speed,
+            });
+        }
+        Ok(())
+    }
+
+    /// Kinetic and potential energy of the water per metre of depth, J/m
+    /// (mass per particle `ρ l0²`, potential from `y = 0`).
+    #[must_use]
+    pub fn energy(&self) -> (f64, f64) {
+        let m = self.params.density * self.params.spacing * self.params.spacing;
+        let (mut kinetic, mut potential) = (0.0, 0.0);
+        for i in 0..self.particles.len() {
+            if self.particles.kind[i].is_fluid() {
+                let [vx, vy] = self.particles.velocity[i];
+                kinetic += 0.5 * m * (vx * vx + vy * vy);
+                potential += m * self.params.gravity * self.particles.position[i][1];
+            }
+        }
+        (kinetic, potential)
+    }
+}

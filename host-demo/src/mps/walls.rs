@@ -1,0 +1,215 @@
+//! Moving boundaries: the piston wavemaker of the surging tank and the inflow/outflow
+//! channel of the ripple scene.
+//!
+//! Fixed walls need no code here: they are wall and dummy particles that never move
+//! (see [`super::particles::WallLayers`]).
+
+use super::particles::{Kind, Particles, lattice_centre};
+
+/// Columns of inflow particles at the channel inlet (≥ `re_laplacian`, so that the water
+/// next to the buffer sees a full neighbourhood of prescribed-velocity particles).
+pub const INFLOW_BUFFER_COLUMNS: usize = 4;
+
+/// SplitMix64 (Steele, Lea & Flood 2014), the generator SPEC §4 pins; here it seeds the stroke.
+#[derive(Debug, Clone)]
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)` with 53 bits.
+    fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// The piston's seeded smooth random stroke `S(t)` (displacement of the face from rest).
+///
+/// Knots `(t_k, S_k)`: `t_0 = 0, S_0 = 0`; intervals uniform in `[0.75, 1.25] · period`;
+/// displacements uniform in `[−amplitude, amplitude]`. Between knots
+/// `S = S_k + (S_{k+1} − S_k)(3s² − 2s³)`, `s = (t − t_k)/(t_{k+1} − t_k)`: continuous
+/// position and velocity, and the piston rests at every knot, so it moves "back and forth
+/// in a random manner" (the paper, §3.3) without jerks that would spray the water.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PistonStroke {
+    times: Vec<f64>,
+    displacements: Vec<f64>,
+}
+
+impl PistonStroke {
+    /// The stroke for `duration` seconds (knots generated to cover it).
+    #[must_use]
+    pub fn new(amplitude: f64, period: f64, seed: u64, duration: f64) -> Self {
+        let mut rng = SplitMix64(seed);
+        let (mut times, mut displacements) = (vec![0.0], vec![0.0]);
+        while *times.last().unwrap_or(&0.0) <= duration + period {
+            let dt = period * (0.75 + 0.5 * rng.next_f64());
+            let s = amplitude * (2.0 * rng.next_f64() - 1.0);
+            times.push(times.last().unwrap_or(&0.0) + dt);
+            displacements.push(s);
+        }
+        Self {
+            times,
+            displacements,
+        }
+    }
+
+    fn segment(&self, t: f64) -> (usize, f64, f64) {
+        let k = self.times.partition_point(|&tk| tk <= t).saturating_sub(1);
+        let k = k.min(self.times.len() - 2);
+        let span = self.times[k + 1] - self.times[k];
+        let s = ((t - self.times[k]) / span).clamp(0.0, 1.0);
+        (k, s, span)
+    }
+
+    /// Displacement `S(t)`, m.
+    #[must_use]
+    pub fn displacement(&self, t: f64) -> f64 {
+        let (k, s, _) = self.segment(t);
+        let (a, b) = (self.displacements[k], self.displacements[k + 1]);
+        a + (b - a) * s * s * (3.0 - 2.0 * s)
+    }
+
+    /// Velocity `S'(t)`, m/s.
+    #[must_use]
+    pub fn velocity(&self, t: f64) -> f64 {
+        let (k, s, span) = self.segment(t);
+        let (a, b) = (self.displacements[k], self.displacements[k + 1]);
+        (b - a) * 6.0 * s * (1.0 - s) / span
+    }
+
+    /// Largest `|S|` over the whole stroke, m.
+    #[must_use]
+    pub fn max_excursion(&self) -> f64 {
+        self.displacements.iter().fold(0.0, |m, d| m.max(d.abs()))
+    }
+
+    /// Moves the piston particles from time `t` to `t + dt`.
+    pub fn advance(&self, particles: &mut Particles, t: f64, dt: f64) {
+        let shift = self.displacement(t + dt) - self.displacement(t);
+        let v = self.velocity(t + dt);
+        for i in 0..particles.len() {
+            if particles.kind[i].is_piston() {
+                particles.position[i][0] += shift;
+                particles.velocity[i] = [v, 0.0];
+            }
+        }
+    }
+}
+
+/// Inflow and outflow of the ripple channel, with particle recycling
+/// (after Shakibaeinia & Jin 2010, the paper's reference [31]).
+///
+/// The inlet is a buffer of [`INFLOW_BUFFER_COLUMNS`] lattice columns of [`Kind::Inflow`]
+/// particles moving at the inflow speed; a buffer particle that passes the buffer's end
+/// becomes water, and whenever the buffer has moved a full spacing a new column enters at
+/// its back. Water passing the outlet is removed; removed particles are the ones a new
+/// column reuses (recycling), so the particle count only changes when inflow and outflow
+/// differ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InflowChannel {
+    /// Inflow velocity, m/s.
+    pub speed: f64,
+    /// Spacing `l0`, m.
+    pub spacing: f64,
+    /// Rows of particles in an inflow column.
+    pub rows: usize,
+    /// Outlet position: fluid beyond it is removed, m.
+    pub outlet_x: f64,
+}
+
+/// Where the inflow stands, saved in checkpoints.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InflowState {
+    /// x of the rearmost buffer column, m.
+    pub rear_x: f64,
+    /// Removed particles waiting to be reused.
+    pub reservoir: u64,
+    /// Particles removed at the outlet so far.
+    pub removed: u64,
+    /// Particles added at the inlet so far.
+    pub added: u64,
+}
+
+impl InflowChannel {
+    /// The state at the start of a run (the buffer's rear column at `½ l0`).
+    #[must_use]
+    pub fn initial_state(&self) -> InflowState {
+        InflowState {
+            rear_x: 0.5 * self.spacing,
+            ..InflowState::default()
+        }
+    }
+
+    /// End of the inflow buffer, m.
+    #[must_use]
+    pub fn buffer_end(&self) -> f64 {
+        INFLOW_BUFFER_COLUMNS as f64 * self.spacing
+    }
+
+    /// Moves the buffer one step, turns buffer particles past its end into water, removes
+    /// water beyond the outlet and feeds new columns at the back of the buffer.
+    pub fn advance(&self, particles: &mut Particles, state: &mut InflowState, dt: f64) {
+        let shift = self.speed * dt;
+        let end = self.buffer_end();
+        for i in 0..particles.len() {
+            if particles.kind[i] == Kind::Inflow {
+                particles.position[i][0] += shift;
+                particles.velocity[i] = [self.speed, 0.0];
+                if particles.position[i][0] >= end {
+                    particles.kind[i] = Kind::Water;
+                }
+            }
+        }
+        // Remove from the back so the remaining indices stay valid and the result is fixed.
+        for i in (0..particles.len()).rev() {
+            if particles.kind[i].is_fluid() && particles.position[i][0] > self.outlet_x {
+                particles.swap_remove(i);
+                state.reservoir += 1;
+                state.removed += 1;
+            }
+        }
+        state.rear_x += shift;
+        while state.rear_x >= 1.5 * self.spacing {
+            state.rear_x -= self.spacing;
+            for j in 0..self.rows {
+                let y = lattice_centre(j as i64, self.spacing);
+                particles.push(Kind::Inflow, [state.rear_x, y], [self.speed, 0.0]);
+                if state.reservoir > 0 {
+                    state.reservoir -= 1;
+                } else {
+                    state.added += 1;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stroke_is_smooth_bounded_and_seeded() {
+        let a = PistonStroke::new(0.05, 1.0, 7, 20.0);
+        let b = PistonStroke::new(0.05, 1.0, 7, 20.0);
+        assert_eq!(a, b);
+        assert_ne!(a, PistonStroke::new(0.05, 1.0, 8, 20.0));
+        assert_eq!(a.displacement(0.0), 0.0);
+        assert!(a.max_excursion() <= 0.05);
+        // Velocity is the derivative of displacement (central difference).
+        for k in 1..2000 {
+            let t = f64::from(k) * 0.01;
+            let h = 1e-6;
+            let fd = (a.displacement(t + h) - a.displacement(t - h)) / (2.0 * h);
+            assert!((fd - a.velocity(t)).abs() < 1e-6, "t = {t}");
+            assert!(a.velocity(t).abs() <= 1.5 * 0.1 / 0.75 + 1e-12);
+        }
+    }
+}

@@ -26,6 +26,9 @@ pub enum Kind {
     PistonWall = 4,
     /// Dummy particle of the moving piston.
     PistonDummy = 5,
+    /// Water in the outflow buffer of the ripple channel: moved kinematically at the
+    /// outflow velocity until it leaves through the outlet.
+    Outflow = 6,
 }
 
 impl Kind {
@@ -33,7 +36,7 @@ impl Kind {
     #[inline]
     #[must_use]
     pub fn is_fluid(self) -> bool {
-        matches!(self, Kind::Water | Kind::Inflow)
+        matches!(self, Kind::Water | Kind::Inflow | Kind::Outflow)
     }
 
     /// Takes part in the pressure Poisson equation (water and wall particles).
@@ -66,6 +69,7 @@ impl Kind {
             3 => Kind::Dummy,
             4 => Kind::PistonWall,
             5 => Kind::PistonDummy,
+            6 => Kind::Outflow,
             _ => return None,
         })
     }
@@ -533,6 +537,8 @@ impl Geometry {
                     particles.velocity[i] = [r.inflow_speed, 0.0];
                     if particles.position[i][0] < buffer_end {
                         particles.kind[i] = Kind::Inflow;
+                    } else if particles.position[i][0] >= length - buffer_end {
+                        particles.kind[i] = Kind::Outflow;
                     }
                 }
                 let channel = InflowChannel {

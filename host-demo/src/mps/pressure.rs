@@ -32,7 +32,9 @@ pub struct PressureSystem {
     pub particle: Vec<u32>,
     row_start: Vec<u32>,
     column: Vec<u32>,
-    value: Vec<f64>,
+    /// Matrix entries in f32: the solve is bound by memory traffic, and rounding the
+    /// entries (relative 6e-8, identically for `A_ij` and `A_ji`) keeps the matrix symmetric.
+    value: Vec<f32>,
     inverse_diagonal: Vec<f64>,
     /// Right-hand side, Pa (after dividing by the Laplacian coefficient: Pa × m⁰).
     pub rhs: Vec<f64>,
@@ -93,7 +95,7 @@ impl PressureSystem {
         let source_scale =
             params.density / (params.dt * params.dt * kernels.laplacian_coefficient());
         let re = kernels.re_laplacian;
-        type Rows = (Vec<u32>, Vec<f64>, Vec<u32>, Vec<f64>, Vec<f64>);
+        type Rows = (Vec<u32>, Vec<f32>, Vec<u32>, Vec<f64>, Vec<f64>);
         let chunks: Vec<Rows> = particle
             .par_chunks(CHUNK)
             .map(|rows| {
@@ -123,12 +125,16 @@ impl PressureSystem {
                         diagonal += w;
                         if unknown[j] != NOT_UNKNOWN {
                             cols.push(unknown[j]);
-                            vals.push(-w);
+                            vals.push(-w as f32);
                         }
                     }
-                    vals[before] = diagonal;
+                    vals[before] = diagonal as f32;
                     counts.push((cols.len() - before) as u32);
-                    inv_diag.push(if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 });
+                    inv_diag.push(if diagonal > 0.0 {
+                        1.0 / f64::from(diagonal as f32)
+                    } else {
+                        0.0
+                    });
                     rhs.push(source_scale * (pnd[i] - n0) / n0);
                 }
                 (cols, vals, counts, inv_diag, rhs)
@@ -170,11 +176,20 @@ impl PressureSystem {
             self.row_start[row] as usize,
             self.row_start[row + 1] as usize,
         );
-        let mut s = 0.0;
-        for k in a..b {
-            s += self.value[k] * x[self.column[k] as usize];
+        let (cols, vals) = (&self.column[a..b], &self.value[a..b]);
+        // Four accumulators hide the floating-point add latency; the order is still fixed.
+        let mut acc = [0.0f64; 4];
+        let mut col4 = cols.chunks_exact(4);
+        let mut val4 = vals.chunks_exact(4);
+        for (c, v) in (&mut col4).zip(&mut val4) {
+            for k in 0..4 {
+                acc[k] += f64::from(v[k]) * x[c[k] as usize];
+            }
         }
-        s
+        for (&c, &v) in col4.remainder().iter().zip(val4.remainder()) {
+            acc[0] += f64::from(v) * x[c as usize];
+        }
+        (acc[0] + acc[1]) + (acc[2] + acc[3])
     }
 
     /// `y = A x`.
@@ -188,6 +203,10 @@ impl PressureSystem {
 
     /// Solves `A x = b` by Jacobi-preconditioned conjugate gradients, starting from `x`
     /// (the warm start), to `‖b − A x‖ ≤ tolerance ‖b‖`.
+    ///
+    /// This is the Chronopoulos & Gear (1989) arrangement of CG: both inner products of an
+    /// iteration come from the same two passes over the vectors, so each iteration has two
+    /// parallel passes (one of them the matrix product) instead of three.
     ///
     /// # Errors
     /// [`NotConverged`] after `max_iterations` iterations.
@@ -212,76 +231,98 @@ impl PressureSystem {
         r.par_iter_mut()
             .zip(self.rhs.par_iter())
             .for_each(|(r, b)| *r = b - *r);
-        let mut p: Vec<f64> = r
+        let mut u: Vec<f64> = r
             .par_iter()
             .zip(self.inverse_diagonal.par_iter())
             .map(|(r, d)| r * d)
             .collect();
-        let mut rz = ordered_dot(&r, &p);
+        let mut w = vec![0.0; n];
+        let mut delta = self.multiply_dot(&u, &mut w);
+        let mut gamma = ordered_dot(&r, &u);
         let mut r_norm = ordered_sum(&r, |c| c.iter().map(|v| v * v).sum()).sqrt();
-        let mut q = vec![0.0; n];
+        if r_norm <= tolerance * b_norm {
+            return Ok(SolveStats {
+                unknowns: n,
+                iterations: 0,
+                relative_residual: r_norm / b_norm,
+            });
+        }
+        let mut alpha = gamma / delta;
+        let mut beta = 0.0;
+        let mut p = vec![0.0; n];
+        let mut s = vec![0.0; n];
         let mut iterations = 0;
-        while r_norm > tolerance * b_norm {
-            if iterations == max_iterations {
-                return Err(NotConverged {
-                    iterations,
-                    relative_residual: r_norm / b_norm,
-                });
-            }
+        loop {
             iterations += 1;
-            // q = A p and p·q in one pass.
-            let pq: Vec<f64> = q
-                .par_chunks_mut(CHUNK)
-                .enumerate()
-                .map(|(c, qs)| {
-                    let mut s = 0.0;
-                    for (k, qv) in qs.iter_mut().enumerate() {
-                        let row = c * CHUNK + k;
-                        *qv = self.row_times(row, &p);
-                        s += *qv * p[row];
-                    }
-                    s
-                })
-                .collect();
-            let pq: f64 = pq.iter().sum();
-            if pq <= 0.0 || !pq.is_finite() {
-                return Err(NotConverged {
-                    iterations,
-                    relative_residual: r_norm / b_norm,
-                });
-            }
-            let alpha = rz / pq;
-            // x += α p, r −= α q, and the reductions r·r, r·z (z = D⁻¹ r) in one pass.
+            // p = u + βp, s = w + βs, x += αp, r −= αs, u = D⁻¹r, with r·r and r·u.
             let sums: Vec<(f64, f64)> = x
                 .par_chunks_mut(CHUNK)
                 .zip(r.par_chunks_mut(CHUNK))
+                .zip(u.par_chunks_mut(CHUNK))
+                .zip(p.par_chunks_mut(CHUNK).zip(s.par_chunks_mut(CHUNK)))
                 .enumerate()
-                .map(|(c, (xs, rs))| {
-                    let (mut rr, mut rzs) = (0.0, 0.0);
+                .map(|(c, (((xs, rs), us), (ps, ss)))| {
+                    let (mut rr, mut ru) = (0.0, 0.0);
+                    let ws = &w[c * CHUNK..c * CHUNK + xs.len()];
+                    let ds = &self.inverse_diagonal[c * CHUNK..c * CHUNK + xs.len()];
                     for k in 0..xs.len() {
-                        let row = c * CHUNK + k;
-                        xs[k] += alpha * p[row];
-                        rs[k] -= alpha * q[row];
+                        ps[k] = us[k] + beta * ps[k];
+                        ss[k] = ws[k] + beta * ss[k];
+                        xs[k] += alpha * ps[k];
+                        rs[k] -= alpha * ss[k];
+                        us[k] = ds[k] * rs[k];
                         rr += rs[k] * rs[k];
-                        rzs += rs[k] * rs[k] * self.inverse_diagonal[row];
+                        ru += rs[k] * us[k];
                     }
-                    (rr, rzs)
+                    (rr, ru)
                 })
                 .collect();
-            let (rr, rz_new) = sums.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0, a.1 + s.1));
+            let (rr, gamma_new) = sums.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0, a.1 + s.1));
             r_norm = rr.sqrt();
-            let beta = rz_new / rz;
-            rz = rz_new;
-            p.par_iter_mut()
-                .zip(r.par_iter())
-                .zip(self.inverse_diagonal.par_iter())
-                .for_each(|((p, r), d)| *p = r * d + beta * *p);
+            if r_norm <= tolerance * b_norm {
+                break;
+            }
+            if iterations == max_iterations || !r_norm.is_finite() {
+                return Err(NotConverged {
+                    iterations,
+                    relative_residual: r_norm / b_norm,
+                });
+            }
+            delta = self.multiply_dot(&u, &mut w);
+            beta = gamma_new / gamma;
+            let denominator = delta - beta * gamma_new / alpha;
+            if denominator <= 0.0 || !denominator.is_finite() {
+                return Err(NotConverged {
+                    iterations,
+                    relative_residual: r_norm / b_norm,
+                });
+            }
+            alpha = gamma_new / denominator;
+            gamma = gamma_new;
         }
         Ok(SolveStats {
             unknowns: n,
             iterations,
             relative_residual: r_norm / b_norm,
         })
+    }
+
+    /// `y = A x`, returning `x · y` (one pass, fixed reduction order).
+    fn multiply_dot(&self, x: &[f64], y: &mut [f64]) -> f64 {
+        let partial: Vec<f64> = y
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(c, ys)| {
+                let mut s = 0.0;
+                for (k, yv) in ys.iter_mut().enumerate() {
+                    let row = c * CHUNK + k;
+                    *yv = self.row_times(row, x);
+                    s += *yv * x[row];
+                }
+                s
+            })
+            .collect();
+        partial.iter().sum()
     }
 }
 
@@ -311,7 +352,7 @@ mod tests {
         s.row_start.push(0);
         for i in 0..n {
             s.column.push(i as u32);
-            s.value.push(2.0);
+            s.value.push(2.0f32);
             if i > 0 {
                 s.column.push(i as u32 - 1);
                 s.value.push(-1.0);
@@ -330,10 +371,10 @@ mod tests {
 
     #[test]
     fn pcg_solves_poisson_to_tolerance() {
-        let n = 1500;
+        let n = 300;
         let s = poisson_1d(n);
         let mut x = vec![0.0; n];
-        let stats = s.solve(&mut x, 1e-10, 5000).expect("converges");
+        let stats = s.solve(&mut x, 1e-13, 5000).expect("converges");
         // Exact solution of −u'' = 1 with u(0) = u(n+1) = 0 on the grid: i(n+1−i)/2.
         for (i, v) in x.iter().enumerate() {
             let k = (i + 1) as f64;

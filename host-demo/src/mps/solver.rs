@@ -36,6 +36,19 @@ pub struct Counters {
     pub max_courant: f64,
 }
 
+/// Wall-clock time spent per phase, s (for profiling; never feeds back into the numerics).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PhaseTimes {
+    /// Sorting and neighbour lists.
+    pub neighbours: f64,
+    /// Viscosity, collisions, PND and the correction.
+    pub particle_loops: f64,
+    /// PPE assembly.
+    pub assembly: f64,
+    /// PCG.
+    pub solve: f64,
+}
+
 /// A running MPS simulation.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -57,6 +70,8 @@ pub struct Simulation {
     pub last_solve: SolveStats,
     /// Neighbours for the current positions (None when the particles moved since).
     neighbours: Option<NeighbourList>,
+    /// Time per phase.
+    pub times: PhaseTimes,
 }
 
 /// Per-particle chunked parallel map in index order.
@@ -97,6 +112,7 @@ impl Simulation {
             counters: Counters::default(),
             last_solve: SolveStats::default(),
             neighbours: None,
+            times: PhaseTimes::default(),
         }
     }
 
@@ -137,11 +153,13 @@ impl Simulation {
     /// (once per position update).
     fn ensure_neighbours(&mut self) {
         if self.neighbours.is_none() {
+            let clock = std::time::Instant::now();
             let order = CellBuckets::new(&self.grid, &self.particles.position)
                 .order()
                 .to_vec();
             self.particles.permute(&order);
             self.neighbours = Some(self.build_neighbours());
+            self.times.neighbours += clock.elapsed().as_secs_f64();
         }
     }
 
@@ -195,6 +213,11 @@ impl Simulation {
         self.ensure_neighbours();
         let list = self.neighbours.take().unwrap_or_else(|| unreachable!());
 
+        let mut clock = std::time::Instant::now();
+        let mut lap = |slot: &mut f64| {
+            *slot += clock.elapsed().as_secs_f64();
+            clock = std::time::Instant::now();
+        };
         // (1) Viscosity and gravity, explicit; prediction.
         {
             let (pos, vel, kind) = (
@@ -236,7 +259,9 @@ impl Simulation {
             stroke.advance(&mut self.particles, t, dt);
         }
         drop(list);
+        lap(&mut self.times.particle_loops);
         let list = self.build_neighbours();
+        lap(&mut self.times.neighbours);
 
         // (2) Collision model.
         if p.collision_distance > 0.0 {
@@ -245,6 +270,7 @@ impl Simulation {
 
         // (3) PND and (4) the pressure Poisson equation.
         let pnd = self.number_density(&list);
+        lap(&mut self.times.particle_loops);
         let ppe = PpeParameters {
             density: p.density,
             dt,
@@ -258,6 +284,7 @@ impl Simulation {
             &self.particles.kind,
             &pnd,
         );
+        lap(&mut self.times.assembly);
         let mut x: Vec<f64> = system
             .particle
             .iter()
@@ -271,6 +298,7 @@ impl Simulation {
                 residual: e.relative_residual,
                 tolerance: p.ppe_tolerance,
             })?;
+        lap(&mut self.times.solve);
         self.last_solve = stats;
         self.counters.ppe_iterations += stats.iterations as u64;
         self.particles.pressure.iter_mut().for_each(|v| *v = 0.0);
@@ -280,10 +308,13 @@ impl Simulation {
 
         // (5) Pressure gradient and correction.
         self.correct(&list);
+        lap(&mut self.times.particle_loops);
 
         if let Some(channel) = &self.channel {
             channel.advance(&mut self.particles, &mut self.inflow, dt);
         }
+        // Moving walls and the channel changed positions (and maybe indices).
+        self.neighbours = None;
         self.step = step;
         self.check(step)
     }

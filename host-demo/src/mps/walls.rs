@@ -109,9 +109,12 @@ impl PistonStroke {
 /// The inlet is a buffer of [`INFLOW_BUFFER_COLUMNS`] lattice columns of [`Kind::Inflow`]
 /// particles moving at the inflow speed; a buffer particle that passes the buffer's end
 /// becomes water, and whenever the buffer has moved a full spacing a new column enters at
-/// its back. Water passing the outlet is removed; removed particles are the ones a new
-/// column reuses (recycling), so the particle count only changes when inflow and outflow
-/// differ.
+/// its back (skipping lattice cells still occupied). The outlet is a buffer of the same width
+/// at the channel's end: water entering it becomes [`Kind::Outflow`] and moves at the same
+/// speed, so outflow matches inflow where the levels match and the level regulates itself
+/// (a free overfall would drain the channel). Particles passing the outlet, and water pushed
+/// back into the inflow buffer, are removed; removed particles are the ones a new column
+/// reuses (recycling), so the particle count only changes when inflow and outflow differ.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InflowChannel {
     /// Inflow velocity, m/s.
@@ -158,18 +161,27 @@ impl InflowChannel {
     pub fn advance(&self, particles: &mut Particles, state: &mut InflowState, dt: f64) {
         let shift = self.speed * dt;
         let end = self.buffer_end();
+        let outlet_start = self.outlet_x - end;
         for i in 0..particles.len() {
-            if particles.kind[i] == Kind::Inflow {
+            let kind = particles.kind[i];
+            if matches!(kind, Kind::Inflow | Kind::Outflow) {
                 particles.position[i][0] += shift;
                 particles.velocity[i] = [self.speed, 0.0];
-                if particles.position[i][0] >= end {
-                    particles.kind[i] = Kind::Water;
-                }
+            }
+            let x = particles.position[i][0];
+            if kind == Kind::Inflow && x >= end {
+                particles.kind[i] = Kind::Water;
+            } else if kind == Kind::Water && x >= outlet_start {
+                particles.kind[i] = Kind::Outflow;
+                particles.velocity[i] = [self.speed, 0.0];
             }
         }
         // Remove from the back so the remaining indices stay valid and the result is fixed.
         for i in (0..particles.len()).rev() {
-            if particles.kind[i].is_fluid() && particles.position[i][0] > self.outlet_x {
+            let (kind, x) = (particles.kind[i], particles.position[i][0]);
+            let through_outlet = kind.is_fluid() && x > self.outlet_x;
+            let pushed_back = kind == Kind::Water && x < end - self.spacing;
+            if through_outlet || pushed_back {
                 particles.swap_remove(i);
                 state.reservoir += 1;
                 state.removed += 1;
@@ -178,9 +190,17 @@ impl InflowChannel {
         state.rear_x += shift;
         while state.rear_x >= 1.5 * self.spacing {
             state.rear_x -= self.spacing;
+            let near = |p: [f64; 2], q: [f64; 2]| {
+                (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) < 0.25 * self.spacing * self.spacing
+            };
             for j in 0..self.rows {
-                let y = lattice_centre(j as i64, self.spacing);
-                particles.push(Kind::Inflow, [state.rear_x, y], [self.speed, 0.0]);
+                let cell = [state.rear_x, lattice_centre(j as i64, self.spacing)];
+                let occupied = (0..particles.len())
+                    .any(|i| particles.kind[i].is_fluid() && near(particles.position[i], cell));
+                if occupied {
+                    continue;
+                }
+                particles.push(Kind::Inflow, cell, [self.speed, 0.0]);
                 if state.reservoir > 0 {
                     state.reservoir -= 1;
                 } else {

@@ -50,12 +50,12 @@ impl Thresholds {
 #[must_use]
 pub fn extract_frame(particles: &Particles, pnd: &[f64], thresholds: &Thresholds) -> SurfaceFrame {
     let mut frame = SurfaceFrame::default();
-    for i in 0..particles.len() {
+    for (i, &n) in pnd.iter().enumerate().take(particles.len()) {
         if !particles.kind[i].is_fluid() {
             continue;
         }
         let [x, y] = particles.position[i];
-        match thresholds.classify(pnd[i]) {
+        match thresholds.classify(n) {
             Class::Splash => {
                 let [vx, vy] = particles.velocity[i];
                 frame.splash.push([x, y, vx, vy]);

@@ -178,7 +178,7 @@ pub fn simulate(
     let started = Instant::now();
     while sim.step < steps {
         sim.step()?;
-        if sim.step % stride == 0 {
+        if sim.step.is_multiple_of(stride) {
             let frame = sim.frame();
             record.frames.push(frame);
             record
@@ -195,10 +195,10 @@ pub fn simulate(
             .interrupt
             .as_ref()
             .is_some_and(|flag| flag.load(Ordering::SeqCst));
-        if let Some(path) = &options.checkpoint {
-            if interrupted || sim.step % p.checkpoint_every as u64 == 0 || sim.step == steps {
-                write_checkpoint(path, scene, &sim, &record)?;
-            }
+        let due =
+            interrupted || sim.step.is_multiple_of(p.checkpoint_every as u64) || sim.step == steps;
+        if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
+            write_checkpoint(path, scene, &sim, &record)?;
         }
         if interrupted && sim.step < steps {
             bar.abandon();

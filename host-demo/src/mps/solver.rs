@@ -247,11 +247,11 @@ impl Simulation {
                     vel[i][1] + dt * (viscous * ay - g),
                 ]
             });
-            for i in 0..pos.len() {
+            for (i, u) in predicted.into_iter().enumerate() {
                 if self.particles.kind[i] == Kind::Water {
-                    self.particles.velocity[i] = predicted[i];
-                    self.particles.position[i][0] += dt * predicted[i][0];
-                    self.particles.position[i][1] += dt * predicted[i][1];
+                    self.particles.velocity[i] = u;
+                    self.particles.position[i][0] += dt * u[0];
+                    self.particles.position[i][1] += dt * u[1];
                 }
             }
         }

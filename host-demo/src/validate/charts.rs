@@ -46,13 +46,14 @@ fn save_png(path: &Path, buffer: &[u8], width: u32, height: u32) -> Result<PathB
     Ok(path.to_path_buf())
 }
 
-const PALETTE: [RGBColor; 6] = [
+const PALETTE: [RGBColor; 7] = [
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
     RGBColor(255, 127, 14),
     RGBColor(214, 39, 40),
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
 ];
 
 /// Surge front Z(T) of the simulation against Martin & Moyce and Koshizuka & Oka.
@@ -214,7 +215,7 @@ pub fn stability(path: &Path, points: &[StabilityPoint]) -> Result<PathBuf, Vali
         root.fill(&WHITE).map_err(|e| chart_error(path, e))?;
         let root = root
             .titled(
-                "Small dam break past the Courant limit 0.2: no crash, but energy and front go wrong",
+                "Small dam break against the nominal Courant number 2 sqrt(2ga) dt / l0 (guard limit 0.2)",
                 ("sans-serif", 22),
             )
             .map_err(|e| chart_error(path, e))?;
@@ -227,7 +228,7 @@ pub fn stability(path: &Path, points: &[StabilityPoint]) -> Result<PathBuf, Vali
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(50)
-            .build_cartesian_2d(0.0f64..3.5, 0.5f64..1.02)
+            .build_cartesian_2d(0.0f64..3.5, 0.8f64..1.1)
             .map_err(|e| chart_error(path, e))?;
         energy
             .configure_mesh()
@@ -290,16 +291,14 @@ pub fn stability(path: &Path, points: &[StabilityPoint]) -> Result<PathBuf, Vali
             .map_err(|e| chart_error(path, e))?
             .label("Martin & Moyce 1952")
             .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
-        for chart in [&mut energy] {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 15))
-                .draw()
-                .map_err(|e| chart_error(path, e))?;
-        }
+        energy
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()
+            .map_err(|e| chart_error(path, e))?;
         front
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)

@@ -317,7 +317,7 @@ pub struct StabilityPoint {
 }
 
 /// Nominal Courant numbers of the stability study.
-pub const STABILITY_COURANT: [f64; 6] = [0.1, 0.2, 0.5, 1.0, 2.0, 3.4];
+pub const STABILITY_COURANT: [f64; 7] = [0.1, 0.2, 0.3, 0.4, 0.6, 1.0, 2.0];
 
 /// The small dam break at each of [`STABILITY_COURANT`] (guard raised out of the way),
 /// run to the same simulated time.

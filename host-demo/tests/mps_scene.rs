@@ -1,0 +1,326 @@
+//! Every malformed scene file gets its own error, before any simulation starts (issue 3,
+//! "Bad input").
+
+use waveslice::mps::scene::{Scene, SceneError, Setup};
+
+const GOOD: &str = "
+[simulation]
+spacing = 0.01
+dt = 0.001
+steps = 100
+
+[hydrostatic]
+width = 0.2
+depth = 0.1
+";
+
+fn parse(text: &str) -> Result<Scene, SceneError> {
+    Scene::from_toml_str(text, "test.toml")
+}
+
+fn error(text: &str) -> SceneError {
+    let e = parse(text).expect_err("must be rejected");
+    // Every message names the file or the key.
+    let message = e.to_string();
+    assert!(
+        message.contains("test.toml") || message.contains('`'),
+        "vague message: {message}"
+    );
+    e
+}
+
+#[test]
+fn good_scene_parses_with_defaults() {
+    let s = parse(GOOD).expect("valid");
+    assert_eq!(s.simulation.stride, 1);
+    assert_eq!(s.simulation.re_laplacian, 3.1);
+    assert!(matches!(s.setup, Setup::Hydrostatic(_)));
+    assert!(s.animation.is_empty());
+}
+
+#[test]
+fn bundled_scenes_are_valid() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("scenes/ exists") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            Scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            n += 1;
+        }
+    }
+    assert_eq!(n, 8, "four scenes and their -small twins");
+}
+
+#[test]
+fn animation_tables_are_kept_unparsed() {
+    let text = format!("{GOOD}\n[mesh]\ncolumns = 128\nanything = \"kept\"\n[noise]\nbeta = 2.0\n");
+    let s = parse(&text).expect("valid");
+    assert_eq!(s.animation["mesh"]["anything"].as_str(), Some("kept"));
+    assert_eq!(s.animation["noise"]["beta"].as_float(), Some(2.0));
+}
+
+#[test]
+fn unknown_key_is_named() {
+    let e = error(&GOOD.replace("steps = 100", "steps = 100\nstpes = 3"));
+    assert!(
+        matches!(&e, SceneError::UnknownKey { key, .. } if key == "stpes"),
+        "{e:?}"
+    );
+    let e = error(&GOOD.replace("depth = 0.1", "depth = 0.1\ncolour = 1"));
+    assert!(
+        matches!(&e, SceneError::UnknownKey { key, .. } if key == "colour"),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn unknown_table_is_named() {
+    let e = error(&format!("{GOOD}\n[render]\nfov = 60\n"));
+    assert!(
+        matches!(&e, SceneError::UnknownKey { key, .. } if key == "render"),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn missing_value_is_named() {
+    let e = error(&GOOD.replace("dt = 0.001\n", ""));
+    assert_eq!(
+        e,
+        SceneError::MissingKey {
+            origin: "test.toml".into(),
+            key: "dt".into()
+        }
+    );
+    let e = error(&GOOD.replace("depth = 0.1\n", ""));
+    assert!(
+        matches!(&e, SceneError::MissingKey { key, .. } if key == "depth"),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn exactly_one_setup() {
+    let e = error("[simulation]\nspacing = 0.01\ndt = 0.001\nsteps = 1\n");
+    assert!(matches!(e, SceneError::Setup { found: 0, .. }), "{e:?}");
+    let e = error(&format!("{GOOD}\n[dam_break]\na = 0.1\n"));
+    assert!(matches!(e, SceneError::Setup { found: 2, .. }), "{e:?}");
+}
+
+#[test]
+fn syntax_and_type_errors() {
+    assert!(matches!(
+        error("[simulation\nspacing = 1"),
+        SceneError::Syntax { .. }
+    ));
+    let e = error(&GOOD.replace("dt = 0.001", "dt = \"fast\""));
+    assert!(matches!(e, SceneError::Syntax { .. }), "{e:?}");
+}
+
+#[test]
+fn spacing_that_cannot_fill_the_geometry() {
+    let e = error(&GOOD.replace("width = 0.2", "width = 0.205"));
+    assert!(
+        matches!(
+            e,
+            SceneError::SpacingDoesNotFill {
+                key: "hydrostatic.width",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Fewer than four particles across.
+    let e = error(&GOOD.replace("depth = 0.1", "depth = 0.03"));
+    assert!(
+        matches!(
+            e,
+            SceneError::SpacingDoesNotFill {
+                key: "hydrostatic.depth",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e =
+        error("[simulation]\nspacing = 0.0073\ndt = 0.0003\nsteps = 1\n[dam_break]\na = 0.15\n");
+    assert!(
+        matches!(
+            e,
+            SceneError::SpacingDoesNotFill {
+                key: "dam_break.a",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn time_step_beyond_the_guards() {
+    let e =
+        error("[simulation]\nspacing = 0.0073\ndt = 0.002\nsteps = 1\n[dam_break]\na = 0.146\n");
+    match e {
+        SceneError::TimeStepBeyondGuard {
+            number: "Courant",
+            value,
+            limit,
+            max_dt,
+        } => {
+            assert!(value > limit);
+            // The suggested Δt passes.
+            assert!(max_dt < 0.002 && max_dt > 0.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    let e = error(&GOOD.replace("steps = 100", "steps = 100\nkinematic_viscosity = 0.5"));
+    assert!(
+        matches!(
+            e,
+            SceneError::TimeStepBeyondGuard {
+                number: "diffusion",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn walls_that_leave_the_water_open() {
+    let e = error(&GOOD.replace("depth = 0.1", "depth = 0.1\nwall_height = 0.05"));
+    assert!(
+        matches!(
+            e,
+            SceneError::OpenWalls {
+                key: "hydrostatic.wall_height",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = error(&GOOD.replace("steps = 100", "steps = 100\ndummy_layers = 0"));
+    assert!(
+        matches!(
+            e,
+            SceneError::OpenWalls {
+                key: "simulation.dummy_layers",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = error(&GOOD.replace(
+        "steps = 100",
+        "steps = 100\nwall_layers = 1\ndummy_layers = 3",
+    ));
+    assert!(
+        matches!(
+            e,
+            SceneError::OpenWalls {
+                key: "simulation.wall_layers",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = error(
+        "[simulation]\nspacing = 0.0073\ndt = 0.0003\nsteps = 1\n[dam_break]\na = 0.146\ntank_length = 0.146\n",
+    );
+    assert!(
+        matches!(
+            e,
+            SceneError::OpenWalls {
+                key: "dam_break.tank_length",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn values_out_of_range_name_key_and_range() {
+    for (line, key) in [
+        ("stride = 0", "simulation.stride"),
+        ("free_surface = 1.5", "simulation.free_surface"),
+        ("re_laplacian = 2.0", "simulation.re_laplacian"),
+        ("splash_below = 0.97", "simulation.splash_below"),
+        ("ppe_tolerance = 0.5", "simulation.ppe_tolerance"),
+        ("courant_limit = 0", "simulation.courant_limit"),
+        ("gravity = -9.81", "simulation.gravity"),
+    ] {
+        let e = error(&GOOD.replace("steps = 100", &format!("steps = 100\n{line}")));
+        match &e {
+            SceneError::OutOfRange {
+                key: k, allowed, ..
+            } => {
+                assert_eq!(*k, key);
+                assert!(!allowed.is_empty());
+                assert!(e.to_string().contains(key));
+            }
+            other => panic!("{line}: {other:?}"),
+        }
+    }
+    let e = error(&GOOD.replace("dt = 0.001", "dt = -0.001"));
+    assert!(
+        matches!(
+            e,
+            SceneError::OutOfRange {
+                key: "simulation.dt",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn surging_and_ripple_specific_ranges() {
+    let surging = "[simulation]\nspacing = 0.02\ndt = 0.002\nsteps = 10\n[surging]\ntank_length = 1.6\n\
+                   depth = 0.16\nwall_height = 0.32\nstroke = 0.03\nstroke_period = 0.8\n";
+    parse(surging).expect("valid");
+    let e = error(&surging.replace("stroke = 0.03", "stroke = 0.5"));
+    assert!(
+        matches!(
+            e,
+            SceneError::OutOfRange {
+                key: "surging.stroke",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let ripple = "[simulation]\nspacing = 0.02\ndt = 0.002\nsteps = 10\n[ripple]\nchannel_length = 1.6\n\
+                  depth = 0.12\ninflow_speed = 0.2\nobstacle_x = 0.5\nobstacle_width = 0.08\nobstacle_height = 0.06\n";
+    parse(ripple).expect("valid");
+    let e = error(&ripple.replace("obstacle_x = 0.5", "obstacle_x = 0.05"));
+    assert!(
+        matches!(
+            e,
+            SceneError::OutOfRange {
+                key: "ripple.obstacle_x",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = error(&ripple.replace("obstacle_height = 0.06", "obstacle_height = 0.2"));
+    assert!(
+        matches!(
+            e,
+            SceneError::OutOfRange {
+                key: "ripple.obstacle_height",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn load_reports_missing_file() {
+    let e = Scene::load(std::path::Path::new("/nonexistent/scene.toml")).expect_err("no file");
+    assert!(matches!(e, SceneError::Io { .. }));
+}

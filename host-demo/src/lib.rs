@@ -13,6 +13,10 @@
 //! - [`playback`]: the core's animator for any supported size, on the host.
 //! - [`synthetic`]: an analytic travelling-wave scene for demos, tests and benches.
 //! - [`render`]: the embedded-graphics renderer and the PNG target.
+//! - [`showcase`], [`splashes`], [`figures`], [`demo`]: rendered animations, artificial
+//!   splashes, the paper's figures and the one-command demo.
+//! - [`validate`]: the MPS validation cases (hydrostatic tank, dam break) and their charts.
+//! - [`blob_info`]: a blob's header in words, its memory budget and its float64 view.
 pub mod animation;
 pub mod bake;
 pub mod blob_info;
@@ -27,3 +31,4 @@ pub mod render;
 pub mod showcase;
 pub mod splashes;
 pub mod synthetic;
+pub mod validate;

@@ -10,7 +10,9 @@ use waveslice_core::{Blob, Settings};
 
 use crate::animation::AnimationSettings;
 use crate::bake::{BakeReport, bake_sequence, write_atomically};
-use crate::frames::FrameSequence;
+use crate::frames::{FrameScales, FrameSequence};
+use crate::mps::run::{RunOptions, simulate};
+use crate::mps::scene::Scene;
 use crate::playback::{QuantaField, player};
 use crate::synthetic::SyntheticWave;
 
@@ -23,8 +25,34 @@ pub fn synthetic_settings(frames: usize) -> AnimationSettings {
     settings
 }
 
-/// The demo's scene: its frames and animation settings.
-pub fn demo_scene() -> (FrameSequence, AnimationSettings) {
+/// The demo's scene file, built in so that `waveslice demo` works from any directory.
+pub const DEMO_SCENE: &str = include_str!("../../scenes/surging-small.toml");
+
+/// The demo's scene: the small surging tank simulated with the 2D MPS solver (a few
+/// seconds), its frames and animation settings, and a one-line description.
+pub fn demo_scene() -> Result<(FrameSequence, AnimationSettings, String), Box<dyn std::error::Error>> {
+    let scene = Scene::from_toml_str(DEMO_SCENE, "scenes/surging-small.toml")?;
+    let settings = AnimationSettings::from_table(scene.animation.clone(), "scenes/surging-small.toml")?;
+    let options = RunOptions { progress_bar: true, ..RunOptions::default() };
+    let simulated = simulate(&scene, &options, |_| {})?;
+    let description = format!(
+        "{} (scenes/surging-small.toml), simulated with the 2D MPS solver: {}",
+        scene.description.as_deref().unwrap_or("surging wave"),
+        simulated.summary
+    );
+    let sequence = FrameSequence {
+        scales: FrameScales {
+            length_x: simulated.length_x,
+            dt: simulated.frame_dt,
+            rest_level: simulated.rest_level,
+        },
+        frames: simulated.frames,
+    };
+    Ok((sequence, settings, description))
+}
+
+/// The synthetic scene (an analytic travelling wave) with the paper's surging settings.
+pub fn synthetic_scene() -> (FrameSequence, AnimationSettings) {
     let wave = SyntheticWave::default();
     let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
     let settings = synthetic_settings(sequence.frames.len());
@@ -107,17 +135,21 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn st
     if index.exists() {
         fs::remove_file(&index)?;
     }
-    let (sequence, settings) = demo_scene();
-    let scene = "synthetic travelling wave (analytic surface sampled as particles)".to_string();
+    let (sequence, settings, scene) = demo_scene()?;
     let (bytes, report) = bake_sequence(&sequence, &settings)?;
-    let wave = SyntheticWave::default();
+    // Height maps span the surface's extremes, rest level mid-grey.
+    let deviation = sequence
+        .frames
+        .iter()
+        .flat_map(|f| f.surface.iter().map(|p| (p[1] - sequence.scales.rest_level).abs()))
+        .fold(1e-6f64, f64::max);
     fs::create_dir_all(out.join("heights"))?;
     let blob_path = out.join("scene.wsb");
     write_atomically(&blob_path, &bytes)?;
     let blob = Blob::new_checked(&bytes[..])?;
     let fields = *blob.fields();
     let mut animator = player(blob, Settings::from_blob(&blob))?;
-    let (low, high) = (fields.rest_level - wave.wave_height(), fields.rest_level + wave.wave_height());
+    let (low, high) = (fields.rest_level - deviation, fields.rest_level + deviation);
     let tau_end = fields.frames as f64 / (fields.speed_q16 as f64 / 65536.0);
     let mut height_maps = Vec::new();
     for i in 0..frames_to_render {

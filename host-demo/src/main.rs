@@ -5,11 +5,17 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use waveslice::animation::AnimationSettings;
-use waveslice::bake::{bake_sequence, write_atomically};
+
+use waveslice::bake::{NoiseGrid, bake, bake_sequence, noise_params, write_atomically};
 use waveslice::blob_info::{describe, noise_table, reference_params};
 use waveslice::fbm::{self, NoiseParams, PassFilter};
 use waveslice::frames::read_frames_dir;
+use waveslice::frames::{FrameScales, FrameSequence, write_frames_dir};
+use waveslice::mps::run::{RunOptions, simulate};
+use waveslice::mps::scene::Scene;
 use waveslice::playback::player;
 use waveslice::reference;
 use waveslice::showcase::{ShowOptions, render_blob};
@@ -29,8 +35,17 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Bake frames into a blob: `bake --frames DIR --animation FILE -o OUT.wsb`.
+    /// Bake a scene (`bake SCENE.toml -o OUT.wsb`: MPS simulation, then the blob) or external
+    /// frames (`bake --frames DIR --animation FILE -o OUT.wsb`).
     Bake {
+        /// Scene file (TOML), simulated with the 2D MPS solver.
+        scene: Option<PathBuf>,
+        /// Continue an interrupted scene bake from its checkpoint (OUT.wsb.checkpoint).
+        #[arg(long)]
+        resume: bool,
+        /// Also write the extracted frames in the external-frames format.
+        #[arg(long)]
+        frames_out: Option<PathBuf>,
         /// Directory of external frames (frames.toml + 00000.csv, …).
         #[arg(long)]
         frames: Option<PathBuf>,
@@ -126,6 +141,66 @@ enum Command {
     },
 }
 
+fn print_bake_report(output: &Path, report: &waveslice::bake::BakeReport) {
+    println!(
+        "baked {} frames, {} splash particles into {} ({} bytes); height quantum {:.3e} m, \
+         x-weight bits {}; F * max drop {} 1: frames {}",
+        report.frames,
+        report.splashes,
+        output.display(),
+        report.bytes,
+        report.height_quantum,
+        report.weight_bits_x,
+        if report.monotonicity.monotone { "<=" } else { ">" },
+        if report.monotonicity.monotone { "are monotone" } else { "can go backwards" },
+    );
+}
+
+/// `bake SCENE.toml`: every setting is checked before the simulation starts; the simulation
+/// checkpoints next to the output (`OUT.wsb.checkpoint`), Ctrl-C leaves a resumable state, and
+/// the blob is written atomically.
+fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Path) -> Result<()> {
+    let scene = Scene::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let settings = AnimationSettings::from_table(scene.animation.clone(), &path.display().to_string())?;
+    let noise =
+        fbm::synthesize(&noise_params(&settings)).map_err(|e| anyhow::anyhow!("[noise] settings: {e}"))?;
+    let checkpoint = PathBuf::from(format!("{}.checkpoint", output.display()));
+    if resume && !checkpoint.exists() {
+        bail!("--resume: no checkpoint {} to resume from", checkpoint.display());
+    }
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&interrupt);
+    // Ctrl-C asks the run to checkpoint and stop; checkpoints are written atomically, so even
+    // a second Ctrl-C during the write leaves the previous one intact.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    let options = RunOptions {
+        checkpoint: Some(checkpoint.clone()),
+        resume,
+        progress_bar: true,
+        interrupt: Some(interrupt),
+    };
+    let simulated = simulate(&scene, &options, |_| {}).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let sequence = FrameSequence {
+        scales: FrameScales {
+            length_x: simulated.length_x,
+            dt: simulated.frame_dt,
+            rest_level: simulated.rest_level,
+        },
+        frames: simulated.frames,
+    };
+    if let Some(dir) = frames_out {
+        write_frames_dir(dir, &sequence)?;
+    }
+    let grid = NoiseGrid { rows: noise.rows, slices: noise.slices, values: &noise.values };
+    let (bytes, report) = bake(&sequence.frames, &sequence.scales, &settings, grid)?;
+    write_atomically(output, &bytes).with_context(|| format!("cannot write {}", output.display()))?;
+    // The blob now holds every finished step; the checkpoint is no longer needed.
+    let _ = fs::remove_file(&checkpoint);
+    print_bake_report(output, &report);
+    println!("{}", simulated.summary);
+    Ok(())
+}
+
 fn read_blob(path: &Path) -> Result<Vec<u8>> {
     let bytes = fs::read(path).with_context(|| format!("cannot read blob {}", path.display()))?;
     Blob::new_checked(&bytes[..]).with_context(|| format!("{} is not a valid blob", path.display()))?;
@@ -161,10 +236,19 @@ fn tau_q16(tau: f64) -> Result<U16F16> {
 
 fn main() -> Result<()> {
     match Cli::parse().command {
-        Command::Bake { frames, animation, output } => {
-            let Some(dir) = frames else {
-                bail!("bake needs --frames DIR (scene files arrive with the MPS simulator)")
-            };
+        Command::Bake { scene: Some(scene), resume, frames_out, frames, animation, output } => {
+            if frames.is_some() || animation.is_some() {
+                bail!(
+                    "bake SCENE.toml takes its frames and animation from the scene; drop --frames/--animation"
+                );
+            }
+            bake_scene(&scene, resume, frames_out.as_deref(), &output)?;
+        }
+        Command::Bake { scene: None, resume, frames_out, frames, animation, output } => {
+            let Some(dir) = frames else { bail!("bake needs a SCENE.toml or --frames DIR") };
+            if resume || frames_out.is_some() {
+                bail!("--resume and --frames-out apply to scene bakes only");
+            }
             let settings = match &animation {
                 Some(path) => {
                     let text = fs::read_to_string(path)
@@ -177,18 +261,7 @@ fn main() -> Result<()> {
             let (bytes, report) = bake_sequence(&sequence, &settings)?;
             write_atomically(&output, &bytes)
                 .with_context(|| format!("cannot write {}", output.display()))?;
-            println!(
-                "baked {} frames, {} splash particles into {} ({} bytes); height quantum {:.3e} m, \
-                 x-weight bits {}; F * max drop {} 1: frames {}",
-                report.frames,
-                report.splashes,
-                output.display(),
-                report.bytes,
-                report.height_quantum,
-                report.weight_bits_x,
-                if report.monotonicity.monotone { "<=" } else { ">" },
-                if report.monotonicity.monotone { "are monotone" } else { "can go backwards" },
-            );
+            print_bake_report(&output, &report);
         }
         Command::Heights { blob, tau, reference: use_reference, frames, output } => {
             let bytes = read_blob(&blob)?;
@@ -247,7 +320,8 @@ fn main() -> Result<()> {
         Command::Figures { output, tau, size } => {
             let size = parse_size(&size)?;
             tau_q16(tau)?;
-            let (sequence, settings) = waveslice::demo::demo_scene();
+            let (sequence, settings, _) =
+                waveslice::demo::demo_scene().map_err(|e| anyhow::anyhow!("{e}"))?;
             let written = waveslice::figures::write_figures(
                 &sequence,
                 &settings,

@@ -12,8 +12,7 @@ use waveslice::mps::scene::Scene;
 
 /// The small surging scene, cut to 300 steps: piston, walls, collisions and splashes, fast.
 fn scene() -> Scene {
-    let text =
-        include_str!("../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
+    let text = include_str!("../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
     Scene::from_toml_str(&text, "surging-small (300 steps)").expect("valid")
 }
 
@@ -33,10 +32,7 @@ fn digest(frames: &[SurfaceFrame]) -> String {
 }
 
 fn run_with_threads(threads: usize) -> SimulationOutput {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .expect("pool");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
     pool.install(|| simulate(&scene(), &RunOptions::default(), |_| {}).expect("runs"))
 }
 
@@ -74,28 +70,11 @@ fn interrupted_run_resumes_to_identical_frames() {
         }
     })
     .expect_err("interrupted");
-    assert!(
-        matches!(
-            err,
-            SimError::Interrupted {
-                step: 137,
-                checkpoint: Some(_)
-            }
-        ),
-        "{err:?}"
-    );
+    assert!(matches!(err, SimError::Interrupted { step: 137, checkpoint: Some(_) }), "{err:?}");
     assert!(err.to_string().contains("--resume"));
     assert!(checkpoint.exists());
     flag.store(false, Ordering::SeqCst);
-    let resumed = simulate(
-        &scene,
-        &RunOptions {
-            resume: true,
-            ..options.clone()
-        },
-        |_| {},
-    )
-    .expect("resumes");
+    let resumed = simulate(&scene, &RunOptions { resume: true, ..options.clone() }, |_| {}).expect("resumes");
     assert_eq!(resumed.summary.resumed_from, Some(137));
     assert_eq!(resumed.summary.steps_this_run, 300 - 137);
     let straight = simulate(&scene, &RunOptions::default(), |_| {}).expect("runs");
@@ -103,32 +82,15 @@ fn interrupted_run_resumes_to_identical_frames() {
     assert_eq!(resumed.summary.collisions, straight.summary.collisions);
 
     // A checkpoint of another scene is refused.
-    let mut other =
-        include_str!("../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
+    let mut other = include_str!("../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
     other.push_str("\n# edited\n");
     let other = Scene::from_toml_str(&other, "edited").expect("valid");
-    let e = simulate(
-        &other,
-        &RunOptions {
-            resume: true,
-            ..options.clone()
-        },
-        |_| {},
-    )
-    .expect_err("refused");
+    let e = simulate(&other, &RunOptions { resume: true, ..options.clone() }, |_| {}).expect_err("refused");
     assert!(matches!(e, SimError::Checkpoint { .. }), "{e:?}");
 
     // A truncated checkpoint is an error, not a panic.
     let bytes = std::fs::read(&checkpoint).expect("read");
     std::fs::write(&checkpoint, &bytes[..bytes.len() / 2]).expect("write");
-    let e = simulate(
-        &scene,
-        &RunOptions {
-            resume: true,
-            ..options
-        },
-        |_| {},
-    )
-    .expect_err("corrupt");
+    let e = simulate(&scene, &RunOptions { resume: true, ..options }, |_| {}).expect_err("corrupt");
     assert!(matches!(e, SimError::Checkpoint { .. }), "{e:?}");
 }

@@ -16,16 +16,7 @@ fn too_large_dt_is_rejected_before_the_run() {
     let mut scene = small_dam_break();
     scene.simulation.dt = 0.0015;
     let e = simulate(&scene, &RunOptions::default(), |_| {}).expect_err("rejected");
-    assert!(
-        matches!(
-            e,
-            SimError::Scene(SceneError::TimeStepBeyondGuard {
-                number: "Courant",
-                ..
-            })
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SimError::Scene(SceneError::TimeStepBeyondGuard { number: "Courant", .. })), "{e:?}");
 }
 
 /// The run-time guard sees the real speed: a Δt that passes the up-front estimate only
@@ -43,20 +34,11 @@ fn courant_guard_fires_during_the_run() {
         assert!(sim.step < 400, "the guard never fired");
     };
     match err {
-        SimError::Courant {
-            step,
-            value,
-            limit,
-            max_dt,
-            ..
-        } => {
+        SimError::Courant { step, value, limit, max_dt, .. } => {
             assert!(value > limit && limit == 0.3);
             assert!(step > 1, "the water starts at rest");
             assert!(max_dt < 0.0012);
-            assert!(
-                err.to_string().contains("simulation.dt"),
-                "message names the remedy"
-            );
+            assert!(err.to_string().contains("simulation.dt"), "message names the remedy");
         }
         other => panic!("{other:?}"),
     }
@@ -69,12 +51,7 @@ fn pressure_solve_that_cannot_converge_is_an_error() {
     scene.simulation.ppe_tolerance = 1e-10;
     let e = simulate(&scene, &RunOptions::default(), |_| {}).expect_err("must fail");
     match e {
-        SimError::PressureNotConverged {
-            step: 1,
-            iterations: 2,
-            residual,
-            tolerance,
-        } => {
+        SimError::PressureNotConverged { step: 1, iterations: 2, residual, tolerance } => {
             assert!(residual > tolerance);
         }
         other => panic!("{other:?}"),
@@ -105,11 +82,7 @@ fn past_the_limit_the_method_fails_visibly() {
     let within = run(0.2);
     let peak = |r: &validate::DamBreakResult| r.energy.iter().fold(0.0f64, |m, e| m.max(e.1));
     assert!(within.stopped.is_none());
-    assert!(
-        peak(&within) <= 1.02,
-        "energy grew within the limit: {}",
-        peak(&within)
-    );
+    assert!(peak(&within) <= 1.02, "energy grew within the limit: {}", peak(&within));
     let beyond = run(1.0);
     println!(
         "peak E/E0: Courant 0.2 → {:.4}, Courant 1 → {:.4} ({:?})",

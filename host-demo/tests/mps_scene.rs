@@ -22,10 +22,7 @@ fn error(text: &str) -> SceneError {
     let e = parse(text).expect_err("must be rejected");
     // Every message names the file or the key.
     let message = e.to_string();
-    assert!(
-        message.contains("test.toml") || message.contains('`'),
-        "vague message: {message}"
-    );
+    assert!(message.contains("test.toml") || message.contains('`'), "vague message: {message}");
     e
 }
 
@@ -63,41 +60,23 @@ fn animation_tables_are_kept_unparsed() {
 #[test]
 fn unknown_key_is_named() {
     let e = error(&GOOD.replace("steps = 100", "steps = 100\nstpes = 3"));
-    assert!(
-        matches!(&e, SceneError::UnknownKey { key, .. } if key == "stpes"),
-        "{e:?}"
-    );
+    assert!(matches!(&e, SceneError::UnknownKey { key, .. } if key == "stpes"), "{e:?}");
     let e = error(&GOOD.replace("depth = 0.1", "depth = 0.1\ncolour = 1"));
-    assert!(
-        matches!(&e, SceneError::UnknownKey { key, .. } if key == "colour"),
-        "{e:?}"
-    );
+    assert!(matches!(&e, SceneError::UnknownKey { key, .. } if key == "colour"), "{e:?}");
 }
 
 #[test]
 fn unknown_table_is_named() {
     let e = error(&format!("{GOOD}\n[render]\nfov = 60\n"));
-    assert!(
-        matches!(&e, SceneError::UnknownKey { key, .. } if key == "render"),
-        "{e:?}"
-    );
+    assert!(matches!(&e, SceneError::UnknownKey { key, .. } if key == "render"), "{e:?}");
 }
 
 #[test]
 fn missing_value_is_named() {
     let e = error(&GOOD.replace("dt = 0.001\n", ""));
-    assert_eq!(
-        e,
-        SceneError::MissingKey {
-            origin: "test.toml".into(),
-            key: "dt".into()
-        }
-    );
+    assert_eq!(e, SceneError::MissingKey { origin: "test.toml".into(), key: "dt".into() });
     let e = error(&GOOD.replace("depth = 0.1\n", ""));
-    assert!(
-        matches!(&e, SceneError::MissingKey { key, .. } if key == "depth"),
-        "{e:?}"
-    );
+    assert!(matches!(&e, SceneError::MissingKey { key, .. } if key == "depth"), "{e:?}");
 }
 
 #[test]
@@ -110,10 +89,7 @@ fn exactly_one_setup() {
 
 #[test]
 fn syntax_and_type_errors() {
-    assert!(matches!(
-        error("[simulation\nspacing = 1"),
-        SceneError::Syntax { .. }
-    ));
+    assert!(matches!(error("[simulation\nspacing = 1"), SceneError::Syntax { .. }));
     let e = error(&GOOD.replace("dt = 0.001", "dt = \"fast\""));
     assert!(matches!(e, SceneError::Syntax { .. }), "{e:?}");
 }
@@ -121,53 +97,19 @@ fn syntax_and_type_errors() {
 #[test]
 fn spacing_that_cannot_fill_the_geometry() {
     let e = error(&GOOD.replace("width = 0.2", "width = 0.205"));
-    assert!(
-        matches!(
-            e,
-            SceneError::SpacingDoesNotFill {
-                key: "hydrostatic.width",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::SpacingDoesNotFill { key: "hydrostatic.width", .. }), "{e:?}");
     // Fewer than four particles across.
     let e = error(&GOOD.replace("depth = 0.1", "depth = 0.03"));
-    assert!(
-        matches!(
-            e,
-            SceneError::SpacingDoesNotFill {
-                key: "hydrostatic.depth",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e =
-        error("[simulation]\nspacing = 0.0073\ndt = 0.0003\nsteps = 1\n[dam_break]\na = 0.15\n");
-    assert!(
-        matches!(
-            e,
-            SceneError::SpacingDoesNotFill {
-                key: "dam_break.a",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::SpacingDoesNotFill { key: "hydrostatic.depth", .. }), "{e:?}");
+    let e = error("[simulation]\nspacing = 0.0073\ndt = 0.0003\nsteps = 1\n[dam_break]\na = 0.15\n");
+    assert!(matches!(e, SceneError::SpacingDoesNotFill { key: "dam_break.a", .. }), "{e:?}");
 }
 
 #[test]
 fn time_step_beyond_the_guards() {
-    let e =
-        error("[simulation]\nspacing = 0.0073\ndt = 0.002\nsteps = 1\n[dam_break]\na = 0.146\n");
+    let e = error("[simulation]\nspacing = 0.0073\ndt = 0.002\nsteps = 1\n[dam_break]\na = 0.146\n");
     match e {
-        SceneError::TimeStepBeyondGuard {
-            number: "Courant",
-            value,
-            limit,
-            max_dt,
-        } => {
+        SceneError::TimeStepBeyondGuard { number: "Courant", value, limit, max_dt } => {
             assert!(value > limit);
             // The suggested Δt passes.
             assert!(max_dt < 0.002 && max_dt > 0.0);
@@ -175,69 +117,21 @@ fn time_step_beyond_the_guards() {
         other => panic!("{other:?}"),
     }
     let e = error(&GOOD.replace("steps = 100", "steps = 100\nkinematic_viscosity = 0.5"));
-    assert!(
-        matches!(
-            e,
-            SceneError::TimeStepBeyondGuard {
-                number: "diffusion",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::TimeStepBeyondGuard { number: "diffusion", .. }), "{e:?}");
 }
 
 #[test]
 fn walls_that_leave_the_water_open() {
     let e = error(&GOOD.replace("depth = 0.1", "depth = 0.1\nwall_height = 0.05"));
-    assert!(
-        matches!(
-            e,
-            SceneError::OpenWalls {
-                key: "hydrostatic.wall_height",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::OpenWalls { key: "hydrostatic.wall_height", .. }), "{e:?}");
     let e = error(&GOOD.replace("steps = 100", "steps = 100\ndummy_layers = 0"));
-    assert!(
-        matches!(
-            e,
-            SceneError::OpenWalls {
-                key: "simulation.dummy_layers",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e = error(&GOOD.replace(
-        "steps = 100",
-        "steps = 100\nwall_layers = 1\ndummy_layers = 3",
-    ));
-    assert!(
-        matches!(
-            e,
-            SceneError::OpenWalls {
-                key: "simulation.wall_layers",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::OpenWalls { key: "simulation.dummy_layers", .. }), "{e:?}");
+    let e = error(&GOOD.replace("steps = 100", "steps = 100\nwall_layers = 1\ndummy_layers = 3"));
+    assert!(matches!(e, SceneError::OpenWalls { key: "simulation.wall_layers", .. }), "{e:?}");
     let e = error(
         "[simulation]\nspacing = 0.0073\ndt = 0.0003\nsteps = 1\n[dam_break]\na = 0.146\ntank_length = 0.146\n",
     );
-    assert!(
-        matches!(
-            e,
-            SceneError::OpenWalls {
-                key: "dam_break.tank_length",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::OpenWalls { key: "dam_break.tank_length", .. }), "{e:?}");
 }
 
 #[test]
@@ -253,9 +147,7 @@ fn values_out_of_range_name_key_and_range() {
     ] {
         let e = error(&GOOD.replace("steps = 100", &format!("steps = 100\n{line}")));
         match &e {
-            SceneError::OutOfRange {
-                key: k, allowed, ..
-            } => {
+            SceneError::OutOfRange { key: k, allowed, .. } => {
                 assert_eq!(*k, key);
                 assert!(!allowed.is_empty());
                 assert!(e.to_string().contains(key));
@@ -264,16 +156,7 @@ fn values_out_of_range_name_key_and_range() {
         }
     }
     let e = error(&GOOD.replace("dt = 0.001", "dt = -0.001"));
-    assert!(
-        matches!(
-            e,
-            SceneError::OutOfRange {
-                key: "simulation.dt",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::OutOfRange { key: "simulation.dt", .. }), "{e:?}");
 }
 
 #[test]
@@ -282,41 +165,14 @@ fn surging_and_ripple_specific_ranges() {
                    depth = 0.16\nwall_height = 0.32\nstroke = 0.03\nstroke_period = 0.8\n";
     parse(surging).expect("valid");
     let e = error(&surging.replace("stroke = 0.03", "stroke = 0.5"));
-    assert!(
-        matches!(
-            e,
-            SceneError::OutOfRange {
-                key: "surging.stroke",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::OutOfRange { key: "surging.stroke", .. }), "{e:?}");
     let ripple = "[simulation]\nspacing = 0.02\ndt = 0.002\nsteps = 10\n[ripple]\nchannel_length = 1.6\n\
                   depth = 0.12\ninflow_speed = 0.2\nobstacle_x = 0.5\nobstacle_width = 0.08\nobstacle_height = 0.06\n";
     parse(ripple).expect("valid");
     let e = error(&ripple.replace("obstacle_x = 0.5", "obstacle_x = 0.05"));
-    assert!(
-        matches!(
-            e,
-            SceneError::OutOfRange {
-                key: "ripple.obstacle_x",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::OutOfRange { key: "ripple.obstacle_x", .. }), "{e:?}");
     let e = error(&ripple.replace("obstacle_height = 0.06", "obstacle_height = 0.2"));
-    assert!(
-        matches!(
-            e,
-            SceneError::OutOfRange {
-                key: "ripple.obstacle_height",
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    assert!(matches!(e, SceneError::OutOfRange { key: "ripple.obstacle_height", .. }), "{e:?}");
 }
 
 #[test]

@@ -9,8 +9,7 @@ use waveslice::validate;
 #[test]
 #[ignore = "benchmark: run explicitly in release"]
 fn paper_sized_dam_break_throughput() {
-    let scene =
-        Scene::from_toml_str(validate::scenes::DAM_BREAK, "scenes/dam-break.toml").expect("valid");
+    let scene = Scene::from_toml_str(validate::scenes::DAM_BREAK, "scenes/dam-break.toml").expect("valid");
     let t = measure_throughput(&scene, 20, 300).expect("runs");
     println!(
         "dam break: {} particles, {} steps in {:.2} s: {:.0} particle-steps/s, {:.1} PCG iterations/step, {} rayon threads",

@@ -11,10 +11,7 @@ fn scene(text: &str, name: &str) -> Scene {
 #[test]
 fn hydrostatic_small_holds_pressure_and_height() {
     let s = scene(validate::scenes::HYDROSTATIC_SMALL, "hydrostatic-small");
-    assert!(
-        s.simulation.steps as f64 * s.simulation.dt >= 2.0 - 1e-9,
-        "the case must cover 2 s"
-    );
+    assert!(s.simulation.steps as f64 * s.simulation.dt >= 2.0 - 1e-9, "the case must cover 2 s");
     let r = validate::hydrostatic(&s).expect("runs");
     println!(
         "bottom p {:.1} Pa vs {:.1} Pa ({:+.2} %), drift {:+.3} %",
@@ -23,16 +20,8 @@ fn hydrostatic_small_holds_pressure_and_height() {
         100.0 * r.pressure_error,
         100.0 * r.height_drift
     );
-    assert!(
-        r.pressure_error.abs() <= 0.05,
-        "bottom pressure off by {:.2} %",
-        100.0 * r.pressure_error
-    );
-    assert!(
-        r.height_drift.abs() <= 0.01,
-        "height drift {:.3} %",
-        100.0 * r.height_drift
-    );
+    assert!(r.pressure_error.abs() <= 0.05, "bottom pressure off by {:.2} %", 100.0 * r.pressure_error);
+    assert!(r.height_drift.abs() <= 0.01, "height drift {:.3} %", 100.0 * r.height_drift);
 }
 
 /// Front within 20 % of Martin & Moyce for T in [0.8, 2.8]; no particle escapes the tank.
@@ -51,15 +40,8 @@ fn dam_break_small_front_follows_martin_moyce() {
         r.collisions,
         r.max_courant
     );
-    assert!(
-        r.front.last().is_some_and(|f| f.0 >= 2.8),
-        "run must reach T = 2.8"
-    );
-    assert!(
-        r.error_vs_experiment <= 0.20,
-        "front off by {:.1} %",
-        100.0 * r.error_vs_experiment
-    );
+    assert!(r.front.last().is_some_and(|f| f.0 >= 2.8), "run must reach T = 2.8");
+    assert!(r.error_vs_experiment <= 0.20, "front off by {:.1} %", 100.0 * r.error_vs_experiment);
     assert_eq!(r.escapes, 0, "water particles escaped through the walls");
 }
 
@@ -68,11 +50,7 @@ fn dam_break_small_front_follows_martin_moyce() {
 fn paper_sized_cases() {
     let s = scene(validate::scenes::HYDROSTATIC, "hydrostatic");
     let r = validate::hydrostatic(&s).expect("runs");
-    println!(
-        "bottom {:+.2} % drift {:+.3} %",
-        100.0 * r.pressure_error,
-        100.0 * r.height_drift
-    );
+    println!("bottom {:+.2} % drift {:+.3} %", 100.0 * r.pressure_error, 100.0 * r.height_drift);
     for h in r.height.iter().step_by(10) {
         println!("{h:?}");
     }

@@ -73,11 +73,7 @@ mod tests {
 
     #[test]
     fn thresholds_are_closed_on_the_surface_side() {
-        let t = Thresholds {
-            splash_below: 0.49,
-            surface_up_to: 0.96,
-            n0: 10.0,
-        };
+        let t = Thresholds { splash_below: 0.49, surface_up_to: 0.96, n0: 10.0 };
         assert_eq!(t.classify(4.89), Class::Splash);
         assert_eq!(t.classify(4.9), Class::Surface);
         assert_eq!(t.classify(9.6), Class::Surface);

@@ -78,42 +78,23 @@ impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SimError::Scene(e) => write!(f, "{e}"),
-            SimError::Courant {
-                step,
-                value,
-                limit,
-                speed,
-                max_dt,
-            } => write!(
+            SimError::Courant { step, value, limit, speed, max_dt } => write!(
                 f,
                 "step {step}: Courant number {value:.3} exceeds {limit} (water speed \
                  {speed:.3} m/s); remedy: set simulation.dt ≤ {max_dt:.3e} s"
             ),
-            SimError::NonFinite {
-                step,
-                quantity,
-                particle,
-            } => write!(
+            SimError::NonFinite { step, quantity, particle } => write!(
                 f,
                 "step {step}: non-finite {quantity} at particle {particle}; remedy: reduce \
                  simulation.dt or tighten simulation.ppe_tolerance"
             ),
-            SimError::LeftDomain {
-                step,
-                particle,
-                position,
-            } => write!(
+            SimError::LeftDomain { step, particle, position } => write!(
                 f,
                 "step {step}: particle {particle} left the domain at ({:.4}, {:.4}) m; \
                  remedy: raise the wall height or reduce simulation.dt",
                 position[0], position[1]
             ),
-            SimError::PressureNotConverged {
-                step,
-                iterations,
-                residual,
-                tolerance,
-            } => write!(
+            SimError::PressureNotConverged { step, iterations, residual, tolerance } => write!(
                 f,
                 "step {step}: pressure solve stopped at relative residual {residual:.2e} \
                  (tolerance {tolerance:.0e}) after {iterations} iterations; remedy: raise \
@@ -129,10 +110,7 @@ impl fmt::Display for SimError {
                     "interrupted after step {step}; state saved to {}, resume with --resume",
                     p.display()
                 ),
-                None => write!(
-                    f,
-                    "interrupted after step {step} (no checkpoint file given)"
-                ),
+                None => write!(f, "interrupted after step {step} (no checkpoint file given)"),
             },
         }
     }

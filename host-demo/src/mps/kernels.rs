@@ -109,21 +109,9 @@ mod tests {
 
     #[test]
     fn lattice_values_match_spec() {
-        assert!(
-            (lattice_n0(2.1) - 6.539697).abs() < 1e-6,
-            "{}",
-            lattice_n0(2.1)
-        );
-        assert!(
-            (lattice_n0(3.1) - 18.976417).abs() < 1e-6,
-            "{}",
-            lattice_n0(3.1)
-        );
-        assert!(
-            (lattice_lambda(3.1) - 2.448472).abs() < 1e-6,
-            "{}",
-            lattice_lambda(3.1)
-        );
+        assert!((lattice_n0(2.1) - 6.539697).abs() < 1e-6, "{}", lattice_n0(2.1));
+        assert!((lattice_n0(3.1) - 18.976417).abs() < 1e-6, "{}", lattice_n0(3.1));
+        assert!((lattice_lambda(3.1) - 2.448472).abs() < 1e-6, "{}", lattice_lambda(3.1));
     }
 
     #[test]

@@ -27,12 +27,7 @@ impl CellGrid {
     pub fn new(domain: Rect, cell: f64) -> Self {
         let columns = ((domain.x1 - domain.x0) / cell).ceil().max(1.0) as usize + 1;
         let rows = ((domain.y1 - domain.y0) / cell).ceil().max(1.0) as usize + 1;
-        Self {
-            origin: [domain.x0, domain.y0],
-            cell,
-            columns,
-            rows,
-        }
+        Self { origin: [domain.x0, domain.y0], cell, columns, rows }
     }
 
     /// Number of cells.
@@ -49,11 +44,7 @@ impl CellGrid {
         let cx = ((p[0] - self.origin[0]) / self.cell).floor();
         let cy = ((p[1] - self.origin[1]) / self.cell).floor();
         let clamp = |v: f64, n: usize| {
-            if v.is_nan() || v < 0.0 {
-                0
-            } else {
-                (v as usize).min(n - 1)
-            }
+            if v.is_nan() || v < 0.0 { 0 } else { (v as usize).min(n - 1) }
         };
         (clamp(cx, self.columns), clamp(cy, self.rows))
     }
@@ -195,19 +186,11 @@ mod tests {
         let mut positions = Vec::new();
         for i in 0..13 {
             for j in 0..7 {
-                positions.push([
-                    f64::from(i) * 0.37 + 0.01 * f64::from(j),
-                    f64::from(j) * 0.41,
-                ]);
+                positions.push([f64::from(i) * 0.37 + 0.01 * f64::from(j), f64::from(j) * 0.41]);
             }
         }
         let kinds = vec![Kind::Water; positions.len()];
-        let domain = Rect {
-            x0: -1.0,
-            y0: -1.0,
-            x1: 6.0,
-            y1: 4.0,
-        };
+        let domain = Rect { x0: -1.0, y0: -1.0, x1: 6.0, y1: 4.0 };
         let grid = CellGrid::new(domain, 1.0);
         let list = NeighbourList::build(&grid, &positions, &kinds, 1.0, Kind::is_fluid);
         for (i, p) in positions.iter().enumerate() {

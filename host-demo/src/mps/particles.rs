@@ -214,11 +214,7 @@ impl WallLayers {
                 }
                 // Centres sit at (k − ½) l0 outside the hole for layer k.
                 let layer = (outside / l0 + 0.5).round() as usize;
-                let kind = if layer <= self.wall {
-                    solid_kind
-                } else {
-                    dummy_kind
-                };
+                let kind = if layer <= self.wall { solid_kind } else { dummy_kind };
                 particles.push(kind, [x, y], [0.0, 0.0]);
             }
         }
@@ -234,11 +230,7 @@ impl WallLayers {
                 let y = lattice_centre(j, l0);
                 let depth = (x - block.x0).min(block.x1 - x).min(block.y1 - y);
                 let layer = (depth / l0 + 0.5).round() as usize;
-                let kind = if layer <= self.wall {
-                    Kind::Wall
-                } else {
-                    Kind::Dummy
-                };
+                let kind = if layer <= self.wall { Kind::Wall } else { Kind::Dummy };
                 particles.push(kind, [x, y], [0.0, 0.0]);
             }
         }
@@ -247,12 +239,7 @@ impl WallLayers {
 
 /// Fills the lattice cells of `region` with water at rest, skipping cells for which `skip`
 /// is true.
-pub fn fill_water(
-    particles: &mut Particles,
-    region: Rect,
-    spacing: f64,
-    skip: impl Fn([f64; 2]) -> bool,
-) {
+pub fn fill_water(particles: &mut Particles, region: Rect, spacing: f64, skip: impl Fn([f64; 2]) -> bool) {
     for i in lattice_range(region.x0, region.x1, spacing) {
         let x = lattice_centre(i, spacing);
         for j in lattice_range(region.y0, region.y1, spacing) {
@@ -276,24 +263,10 @@ mod tests {
 
     #[test]
     fn tank_walls_have_requested_layers() {
-        let layers = WallLayers {
-            spacing: 1.0,
-            wall: 2,
-            dummy: 2,
-        };
+        let layers = WallLayers { spacing: 1.0, wall: 2, dummy: 2 };
         let mut p = Particles::default();
-        let hole = Rect {
-            x0: 0.0,
-            y0: 0.0,
-            x1: 10.0,
-            y1: 5.0,
-        };
-        let outer = Rect {
-            x0: -4.0,
-            y0: -4.0,
-            x1: 14.0,
-            y1: 5.0,
-        };
+        let hole = Rect { x0: 0.0, y0: 0.0, x1: 10.0, y1: 5.0 };
+        let outer = Rect { x0: -4.0, y0: -4.0, x1: 14.0, y1: 5.0 };
         layers.fill_around(&mut p, outer, hole, Kind::Wall, Kind::Dummy);
         // Bottom: 18 wide × 4 deep; sides: 2 × 4 wide × 5 high.
         assert_eq!(p.len(), 18 * 4 + 2 * 4 * 5);
@@ -326,29 +299,15 @@ impl Geometry {
         use super::walls::{INFLOW_BUFFER_COLUMNS, InflowChannel, PistonStroke};
         let sim = &scene.simulation;
         let l0 = sim.spacing;
-        let layers = WallLayers {
-            spacing: l0,
-            wall: sim.wall_layers,
-            dummy: sim.dummy_layers,
-        };
+        let layers = WallLayers { spacing: l0, wall: sim.wall_layers, dummy: sim.dummy_layers };
         let t = layers.thickness();
         let far = 1e9;
         let mut particles = Particles::default();
         let closed_tank = |particles: &mut Particles, length: f64, wall: f64| {
             layers.fill_around(
                 particles,
-                Rect {
-                    x0: -t,
-                    y0: -t,
-                    x1: length + t,
-                    y1: wall,
-                },
-                Rect {
-                    x0: 0.0,
-                    y0: 0.0,
-                    x1: length,
-                    y1: far,
-                },
+                Rect { x0: -t, y0: -t, x1: length + t, y1: wall },
+                Rect { x0: 0.0, y0: 0.0, x1: length, y1: far },
                 Kind::Wall,
                 Kind::Dummy,
             );
@@ -360,31 +319,11 @@ impl Geometry {
                 let length = d.tank_length.unwrap_or(4.0 * d.a);
                 let wall = d.wall_height.unwrap_or(height + d.a);
                 closed_tank(&mut particles, length, wall);
-                fill_water(
-                    &mut particles,
-                    Rect {
-                        x0: 0.0,
-                        y0: 0.0,
-                        x1: d.a,
-                        y1: height,
-                    },
-                    l0,
-                    |_| false,
-                );
+                fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: d.a, y1: height }, l0, |_| false);
                 Geometry {
                     particles,
-                    domain: Rect {
-                        x0: -t - l0,
-                        y0: -t - l0,
-                        x1: length + t + l0,
-                        y1: 2.0 * wall + height,
-                    },
-                    water_bounds: Rect {
-                        x0: -half,
-                        y0: -half,
-                        x1: length + half,
-                        y1: far,
-                    },
+                    domain: Rect { x0: -t - l0, y0: -t - l0, x1: length + t + l0, y1: 2.0 * wall + height },
+                    water_bounds: Rect { x0: -half, y0: -half, x1: length + half, y1: far },
                     stroke: None,
                     channel: None,
                 }
@@ -392,31 +331,13 @@ impl Geometry {
             Setup::Hydrostatic(h) => {
                 let wall = h.wall_height.unwrap_or(1.25 * h.depth);
                 closed_tank(&mut particles, h.width, wall);
-                fill_water(
-                    &mut particles,
-                    Rect {
-                        x0: 0.0,
-                        y0: 0.0,
-                        x1: h.width,
-                        y1: h.depth,
-                    },
-                    l0,
-                    |_| false,
-                );
+                fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: h.width, y1: h.depth }, l0, |_| {
+                    false
+                });
                 Geometry {
                     particles,
-                    domain: Rect {
-                        x0: -t - l0,
-                        y0: -t - l0,
-                        x1: h.width + t + l0,
-                        y1: 2.0 * wall,
-                    },
-                    water_bounds: Rect {
-                        x0: -half,
-                        y0: -half,
-                        x1: h.width + half,
-                        y1: far,
-                    },
+                    domain: Rect { x0: -t - l0, y0: -t - l0, x1: h.width + t + l0, y1: 2.0 * wall },
+                    water_bounds: Rect { x0: -half, y0: -half, x1: h.width + half, y1: far },
                     stroke: None,
                     channel: None,
                 }
@@ -429,50 +350,20 @@ impl Geometry {
                 // Floor under the whole piston travel, and the far wall.
                 layers.fill_around(
                     &mut particles,
-                    Rect {
-                        x0: -back - t - l0,
-                        y0: -t,
-                        x1: length + t,
-                        y1: w.wall_height,
-                    },
-                    Rect {
-                        x0: -far,
-                        y0: 0.0,
-                        x1: length,
-                        y1: far,
-                    },
+                    Rect { x0: -back - t - l0, y0: -t, x1: length + t, y1: w.wall_height },
+                    Rect { x0: -far, y0: 0.0, x1: length, y1: far },
                     Kind::Wall,
                     Kind::Dummy,
                 );
                 // The piston, its face at x = 0 at rest.
                 layers.fill_around(
                     &mut particles,
-                    Rect {
-                        x0: -t,
-                        y0: 0.0,
-                        x1: 0.0,
-                        y1: w.wall_height,
-                    },
-                    Rect {
-                        x0: 0.0,
-                        y0: -far,
-                        x1: far,
-                        y1: far,
-                    },
+                    Rect { x0: -t, y0: 0.0, x1: 0.0, y1: w.wall_height },
+                    Rect { x0: 0.0, y0: -far, x1: far, y1: far },
                     Kind::PistonWall,
                     Kind::PistonDummy,
                 );
-                fill_water(
-                    &mut particles,
-                    Rect {
-                        x0: 0.0,
-                        y0: 0.0,
-                        x1: length,
-                        y1: w.depth,
-                    },
-                    l0,
-                    |_| false,
-                );
+                fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: length, y1: w.depth }, l0, |_| false);
                 Geometry {
                     particles,
                     domain: Rect {
@@ -481,12 +372,7 @@ impl Geometry {
                         x1: length + t + l0,
                         y1: 2.0 * w.wall_height,
                     },
-                    water_bounds: Rect {
-                        x0: -back - half,
-                        y0: -half,
-                        x1: length + half,
-                        y1: far,
-                    },
+                    water_bounds: Rect { x0: -back - half, y0: -half, x1: length + half, y1: far },
                     stroke: Some(stroke),
                     channel: None,
                 }
@@ -495,18 +381,8 @@ impl Geometry {
                 let length = r.channel_length;
                 layers.fill_around(
                     &mut particles,
-                    Rect {
-                        x0: 0.0,
-                        y0: -t,
-                        x1: length,
-                        y1: 0.0,
-                    },
-                    Rect {
-                        x0: -far,
-                        y0: 0.0,
-                        x1: far,
-                        y1: far,
-                    },
+                    Rect { x0: 0.0, y0: -t, x1: length, y1: 0.0 },
+                    Rect { x0: -far, y0: 0.0, x1: far, y1: far },
                     Kind::Wall,
                     Kind::Dummy,
                 );
@@ -522,17 +398,9 @@ impl Geometry {
                 }
                 let buffer_end = INFLOW_BUFFER_COLUMNS as f64 * l0;
                 let first = particles.len();
-                fill_water(
-                    &mut particles,
-                    Rect {
-                        x0: 0.0,
-                        y0: 0.0,
-                        x1: length,
-                        y1: r.depth,
-                    },
-                    l0,
-                    |p| has_block && block.contains(p),
-                );
+                fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: length, y1: r.depth }, l0, |p| {
+                    has_block && block.contains(p)
+                });
                 for i in first..particles.len() {
                     particles.velocity[i] = [r.inflow_speed, 0.0];
                     if particles.position[i][0] < buffer_end {
@@ -549,18 +417,8 @@ impl Geometry {
                 };
                 Geometry {
                     particles,
-                    domain: Rect {
-                        x0: -t - l0,
-                        y0: -t - l0,
-                        x1: length + t + l0,
-                        y1: 4.0 * r.depth,
-                    },
-                    water_bounds: Rect {
-                        x0: -half,
-                        y0: -half,
-                        x1: length + l0,
-                        y1: far,
-                    },
+                    domain: Rect { x0: -t - l0, y0: -t - l0, x1: length + t + l0, y1: 4.0 * r.depth },
+                    water_bounds: Rect { x0: -half, y0: -half, x1: length + l0, y1: far },
                     stroke: None,
                     channel: Some(channel),
                 }

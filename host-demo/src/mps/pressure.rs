@@ -92,8 +92,7 @@ impl PressureSystem {
                 particle.push(i as u32);
             }
         }
-        let source_scale =
-            params.density / (params.dt * params.dt * kernels.laplacian_coefficient());
+        let source_scale = params.density / (params.dt * params.dt * kernels.laplacian_coefficient());
         let re = kernels.re_laplacian;
         type Rows = (Vec<u32>, Vec<f32>, Vec<u32>, Vec<f64>, Vec<f64>);
         let chunks: Vec<Rows> = particle
@@ -130,20 +129,13 @@ impl PressureSystem {
                     }
                     vals[before] = diagonal as f32;
                     counts.push((cols.len() - before) as u32);
-                    inv_diag.push(if diagonal > 0.0 {
-                        1.0 / f64::from(diagonal as f32)
-                    } else {
-                        0.0
-                    });
+                    inv_diag.push(if diagonal > 0.0 { 1.0 / f64::from(diagonal as f32) } else { 0.0 });
                     rhs.push(source_scale * (pnd[i] - n0) / n0);
                 }
                 (cols, vals, counts, inv_diag, rhs)
             })
             .collect();
-        let mut system = PressureSystem {
-            particle,
-            ..Self::default()
-        };
+        let mut system = PressureSystem { particle, ..Self::default() };
         system.row_start.push(0);
         for (cols, vals, counts, inv_diag, rhs) in chunks {
             for n in counts {
@@ -172,10 +164,7 @@ impl PressureSystem {
 
     #[inline]
     fn row_times(&self, row: usize, x: &[f64]) -> f64 {
-        let (a, b) = (
-            self.row_start[row] as usize,
-            self.row_start[row + 1] as usize,
-        );
+        let (a, b) = (self.row_start[row] as usize, self.row_start[row + 1] as usize);
         let (cols, vals) = (&self.column[a..b], &self.value[a..b]);
         // Four accumulators hide the floating-point add latency; the order is still fixed.
         let mut acc = [0.0f64; 4];
@@ -220,32 +209,19 @@ impl PressureSystem {
         let b_norm = ordered_sum(&self.rhs, |c| c.iter().map(|v| v * v).sum()).sqrt();
         if n == 0 || b_norm == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
-            return Ok(SolveStats {
-                unknowns: n,
-                iterations: 0,
-                relative_residual: 0.0,
-            });
+            return Ok(SolveStats { unknowns: n, iterations: 0, relative_residual: 0.0 });
         }
         let mut r = vec![0.0; n];
         self.multiply(x, &mut r);
-        r.par_iter_mut()
-            .zip(self.rhs.par_iter())
-            .for_each(|(r, b)| *r = b - *r);
-        let mut u: Vec<f64> = r
-            .par_iter()
-            .zip(self.inverse_diagonal.par_iter())
-            .map(|(r, d)| r * d)
-            .collect();
+        r.par_iter_mut().zip(self.rhs.par_iter()).for_each(|(r, b)| *r = b - *r);
+        let mut u: Vec<f64> =
+            r.par_iter().zip(self.inverse_diagonal.par_iter()).map(|(r, d)| r * d).collect();
         let mut w = vec![0.0; n];
         let mut delta = self.multiply_dot(&u, &mut w);
         let mut gamma = ordered_dot(&r, &u);
         let mut r_norm = ordered_sum(&r, |c| c.iter().map(|v| v * v).sum()).sqrt();
         if r_norm <= tolerance * b_norm {
-            return Ok(SolveStats {
-                unknowns: n,
-                iterations: 0,
-                relative_residual: r_norm / b_norm,
-            });
+            return Ok(SolveStats { unknowns: n, iterations: 0, relative_residual: r_norm / b_norm });
         }
         let mut alpha = gamma / delta;
         let mut beta = 0.0;
@@ -283,28 +259,18 @@ impl PressureSystem {
                 break;
             }
             if iterations == max_iterations || !r_norm.is_finite() {
-                return Err(NotConverged {
-                    iterations,
-                    relative_residual: r_norm / b_norm,
-                });
+                return Err(NotConverged { iterations, relative_residual: r_norm / b_norm });
             }
             delta = self.multiply_dot(&u, &mut w);
             beta = gamma_new / gamma;
             let denominator = delta - beta * gamma_new / alpha;
             if denominator <= 0.0 || !denominator.is_finite() {
-                return Err(NotConverged {
-                    iterations,
-                    relative_residual: r_norm / b_norm,
-                });
+                return Err(NotConverged { iterations, relative_residual: r_norm / b_norm });
             }
             alpha = gamma_new / denominator;
             gamma = gamma_new;
         }
-        Ok(SolveStats {
-            unknowns: n,
-            iterations,
-            relative_residual: r_norm / b_norm,
-        })
+        Ok(SolveStats { unknowns: n, iterations, relative_residual: r_norm / b_norm })
     }
 
     /// `y = A x`, returning `x · y` (one pass, fixed reduction order).
@@ -379,10 +345,7 @@ mod tests {
         for (i, v) in x.iter().enumerate() {
             let k = (i + 1) as f64;
             let exact = k * ((n + 1) as f64 - k) / 2.0;
-            assert!(
-                (v - exact).abs() <= 1e-6 * exact.max(1.0),
-                "row {i}: {v} vs {exact}"
-            );
+            assert!((v - exact).abs() <= 1e-6 * exact.max(1.0), "row {i}: {v} vs {exact}");
         }
         assert!(stats.iterations > 0);
     }
@@ -391,9 +354,7 @@ mod tests {
     fn pcg_reports_non_convergence() {
         let s = poisson_1d(400);
         let mut x = vec![0.0; 400];
-        let err = s
-            .solve(&mut x, 1e-12, 3)
-            .expect_err("3 iterations cannot do");
+        let err = s.solve(&mut x, 1e-12, 3).expect_err("3 iterations cannot do");
         assert_eq!(err.iterations, 3);
         assert!(err.relative_residual > 1e-12);
     }

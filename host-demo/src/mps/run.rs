@@ -157,9 +157,7 @@ pub fn simulate(
     if sim.step == 0 && record.frames.is_empty() {
         let frame = sim.frame();
         record.frames.push(frame);
-        record
-            .fluid_counts
-            .push(sim.particles().count(Kind::is_fluid) as u64);
+        record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
     }
     let bar = if options.progress_bar {
         let bar = indicatif::ProgressBar::new(steps);
@@ -181,41 +179,24 @@ pub fn simulate(
         if sim.step.is_multiple_of(stride) {
             let frame = sim.frame();
             record.frames.push(frame);
-            record
-                .fluid_counts
-                .push(sim.particles().count(Kind::is_fluid) as u64);
+            record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
         }
         bar.set_position(sim.step);
-        on_progress(&Progress {
-            step: sim.step,
-            steps,
-            time: sim.time(),
-        });
-        let interrupted = options
-            .interrupt
-            .as_ref()
-            .is_some_and(|flag| flag.load(Ordering::SeqCst));
-        let due =
-            interrupted || sim.step.is_multiple_of(p.checkpoint_every as u64) || sim.step == steps;
+        on_progress(&Progress { step: sim.step, steps, time: sim.time() });
+        let interrupted = options.interrupt.as_ref().is_some_and(|flag| flag.load(Ordering::SeqCst));
+        let due = interrupted || sim.step.is_multiple_of(p.checkpoint_every as u64) || sim.step == steps;
         if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
             write_checkpoint(path, scene, &sim, &record)?;
         }
         if interrupted && sim.step < steps {
             bar.abandon();
-            return Err(SimError::Interrupted {
-                step: sim.step,
-                checkpoint: options.checkpoint.clone(),
-            });
+            return Err(SimError::Interrupted { step: sim.step, checkpoint: options.checkpoint.clone() });
         }
     }
     bar.finish_and_clear();
     let wall_time_s = started.elapsed().as_secs_f64();
     let steps_this_run = sim.step - start_step;
-    let kept: u64 = record
-        .frames
-        .iter()
-        .map(|f| (f.surface.len() + f.splash.len()) as u64)
-        .sum();
+    let kept: u64 = record.frames.iter().map(|f| (f.surface.len() + f.splash.len()) as u64).sum();
     let frames = record.frames.len().max(1) as f64;
     let mean_kept = kept as f64 / frames;
     let mean_fluid = record.fluid_counts.iter().sum::<u64>() as f64 / frames;
@@ -232,11 +213,7 @@ pub fn simulate(
             0.0
         },
         mean_kept_particles: mean_kept,
-        particle_reduction: if mean_kept > 0.0 {
-            mean_fluid / mean_kept
-        } else {
-            0.0
-        },
+        particle_reduction: if mean_kept > 0.0 { mean_fluid / mean_kept } else { 0.0 },
         collisions: counters.collisions,
         escapes: counters.escapes,
         max_courant: counters.max_courant,
@@ -294,8 +271,7 @@ pub fn measure_throughput(scene: &Scene, warmup: u64, steps: u64) -> Result<Thro
         steps,
         wall_time_s,
         particle_steps_per_s: particles as f64 * steps as f64 / wall_time_s,
-        mean_ppe_iterations: (sim.counters.ppe_iterations - iterations_before) as f64
-            / steps.max(1) as f64,
+        mean_ppe_iterations: (sim.counters.ppe_iterations - iterations_before) as f64 / steps.max(1) as f64,
     })
 }
 
@@ -309,12 +285,7 @@ fn put_f64(out: &mut Vec<u8>, v: f64) {
     out.extend_from_slice(&v.to_le_bytes());
 }
 
-fn write_checkpoint(
-    path: &Path,
-    scene: &Scene,
-    sim: &Simulation,
-    record: &Record,
-) -> Result<(), SimError> {
+fn write_checkpoint(path: &Path, scene: &Scene, sim: &Simulation, record: &Record) -> Result<(), SimError> {
     let mut out = Vec::new();
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&scene.digest);
@@ -333,13 +304,8 @@ fn write_checkpoint(
     put_u64(&mut out, ps.len() as u64);
     for i in 0..ps.len() {
         out.push(ps.kind[i].to_byte());
-        for v in [
-            ps.position[i][0],
-            ps.position[i][1],
-            ps.velocity[i][0],
-            ps.velocity[i][1],
-            ps.pressure[i],
-        ] {
+        for v in [ps.position[i][0], ps.position[i][1], ps.velocity[i][0], ps.velocity[i][1], ps.pressure[i]]
+        {
             put_f64(&mut out, v);
         }
     }
@@ -355,10 +321,7 @@ fn write_checkpoint(
             s.iter().for_each(|v| put_f64(&mut out, *v));
         }
     }
-    let error = |e: std::io::Error| SimError::Checkpoint {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
+    let error = |e: std::io::Error| SimError::Checkpoint { path: path.to_path_buf(), message: e.to_string() };
     let mut temp = path.as_os_str().to_owned();
     temp.push(".tmp");
     let temp = PathBuf::from(temp);
@@ -398,23 +361,15 @@ impl Reader<'_> {
 type Restored = (Particles, u64, Counters, InflowState, Record);
 
 fn read_checkpoint(path: &Path, scene: &Scene) -> Result<Restored, SimError> {
-    let fail = |message: &str| SimError::Checkpoint {
-        path: path.to_path_buf(),
-        message: message.into(),
-    };
+    let fail = |message: &str| SimError::Checkpoint { path: path.to_path_buf(), message: message.into() };
     let bytes = std::fs::read(path).map_err(|e| fail(&e.to_string()))?;
-    let mut r = Reader {
-        bytes: &bytes,
-        at: 0,
-    };
+    let mut r = Reader { bytes: &bytes, at: 0 };
     let corrupt = || fail("truncated or corrupt checkpoint");
     if r.take(8) != Some(MAGIC.as_slice()) {
         return Err(fail("not a waveslice MPS checkpoint"));
     }
     if r.take(32) != Some(scene.digest.as_slice()) {
-        return Err(fail(
-            "checkpoint belongs to a different scene file (start without --resume)",
-        ));
+        return Err(fail("checkpoint belongs to a different scene file (start without --resume)"));
     }
     let mut parse = || -> Option<Restored> {
         let step = r.u64()?;
@@ -424,12 +379,8 @@ fn read_checkpoint(path: &Path, scene: &Scene) -> Result<Restored, SimError> {
             ppe_iterations: r.u64()?,
             max_courant: r.f64()?,
         };
-        let inflow = InflowState {
-            rear_x: r.f64()?,
-            reservoir: r.u64()?,
-            removed: r.u64()?,
-            added: r.u64()?,
-        };
+        let inflow =
+            InflowState { rear_x: r.f64()?, reservoir: r.u64()?, removed: r.u64()?, added: r.u64()? };
         let n = r.len()?;
         let mut ps = Particles::default();
         for _ in 0..n {

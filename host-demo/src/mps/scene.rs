@@ -359,36 +359,21 @@ impl fmt::Display for SceneError {
         match self {
             SceneError::Io { path, message } => write!(f, "cannot read scene {path}: {message}"),
             SceneError::Syntax { origin, message } => write!(f, "{origin}: {message}"),
-            SceneError::UnknownKey {
-                origin,
-                key,
-                message,
-            } => {
+            SceneError::UnknownKey { origin, key, message } => {
                 write!(f, "{origin}: unknown key `{key}`: {message}")
             }
             SceneError::MissingKey { origin, key } => {
-                write!(
-                    f,
-                    "{origin}: missing required key `{key}` (see docs/mps.md)"
-                )
+                write!(f, "{origin}: missing required key `{key}` (see docs/mps.md)")
             }
             SceneError::Setup { origin, found } => write!(
                 f,
                 "{origin}: exactly one of [dam_break], [hydrostatic], [surging], [ripple] \
                  is required, found {found}"
             ),
-            SceneError::OutOfRange {
-                key,
-                value,
-                allowed,
-            } => {
+            SceneError::OutOfRange { key, value, allowed } => {
                 write!(f, "`{key}` = {value} is out of range: allowed {allowed}")
             }
-            SceneError::SpacingDoesNotFill {
-                key,
-                length,
-                spacing,
-            } => write!(
+            SceneError::SpacingDoesNotFill { key, length, spacing } => write!(
                 f,
                 "`{key}` = {length} m is not a whole number of particles at \
                  `simulation.spacing` = {spacing} m ({:.3} spacings): make it a multiple of \
@@ -397,12 +382,7 @@ impl fmt::Display for SceneError {
                 FILL_TOLERANCE * 100.0
             ),
             SceneError::OpenWalls { key, reason } => write!(f, "`{key}`: {reason}"),
-            SceneError::TimeStepBeyondGuard {
-                number,
-                value,
-                limit,
-                max_dt,
-            } => write!(
+            SceneError::TimeStepBeyondGuard { number, value, limit, max_dt } => write!(
                 f,
                 "`simulation.dt` gives a {number} number of {value:.4}, beyond the limit \
                  {limit}: use dt ≤ {max_dt:.3e} s (or a coarser spacing)"
@@ -423,10 +403,8 @@ impl Scene {
     /// # Errors
     /// [`SceneError`] naming the key and the allowed range.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Scene::from_toml_str(&text, &path.display().to_string())
     }
 
@@ -438,21 +416,11 @@ impl Scene {
         let file: SceneFile = toml::from_str(text).map_err(|e| {
             let message = e.message().to_string();
             if message.starts_with("unknown field") {
-                SceneError::UnknownKey {
-                    origin: origin.into(),
-                    key: backticked(&message),
-                    message,
-                }
+                SceneError::UnknownKey { origin: origin.into(), key: backticked(&message), message }
             } else if message.starts_with("missing field") {
-                SceneError::MissingKey {
-                    origin: origin.into(),
-                    key: backticked(&message),
-                }
+                SceneError::MissingKey { origin: origin.into(), key: backticked(&message) }
             } else {
-                SceneError::Syntax {
-                    origin: origin.into(),
-                    message: e.to_string(),
-                }
+                SceneError::Syntax { origin: origin.into(), message: e.to_string() }
             }
         })?;
         let mut setups = Vec::new();
@@ -469,19 +437,12 @@ impl Scene {
             setups.push(Setup::Ripple(s));
         }
         if setups.len() != 1 {
-            return Err(SceneError::Setup {
-                origin: origin.into(),
-                found: setups.len(),
-            });
+            return Err(SceneError::Setup { origin: origin.into(), found: setups.len() });
         }
         let mut animation = toml::Table::new();
-        for (name, table) in ANIMATION_TABLES.iter().zip([
-            file.mesh,
-            file.slices,
-            file.noise,
-            file.sampling,
-            file.filter,
-        ]) {
+        for (name, table) in
+            ANIMATION_TABLES.iter().zip([file.mesh, file.slices, file.noise, file.sampling, file.filter])
+        {
             if let Some(t) = table {
                 animation.insert((*name).to_string(), toml::Value::Table(t));
             }
@@ -513,49 +474,24 @@ impl Scene {
         let s = &self.simulation;
         let l0 = s.spacing;
         range("simulation.spacing", l0, l0 > 0.0 && l0 <= 1.0, "(0, 1] m")?;
-        range(
-            "simulation.dt",
-            s.dt,
-            s.dt > 0.0 && s.dt <= 0.01,
-            "(0, 0.01] s",
-        )?;
+        range("simulation.dt", s.dt, s.dt > 0.0 && s.dt <= 0.01, "(0, 0.01] s")?;
         let steps = s.steps as f64;
-        range(
-            "simulation.steps",
-            steps,
-            (1..=10_000_000).contains(&s.steps),
-            "1 ..= 10000000",
-        )?;
+        range("simulation.steps", steps, (1..=10_000_000).contains(&s.steps), "1 ..= 10000000")?;
         range(
             "simulation.stride",
             s.stride as f64,
             s.stride >= 1 && s.stride <= s.steps,
             "1 ..= simulation.steps",
         )?;
-        range(
-            "simulation.gravity",
-            s.gravity,
-            (0.0..=100.0).contains(&s.gravity),
-            "[0, 100] m/s²",
-        )?;
-        range(
-            "simulation.density",
-            s.density,
-            s.density > 0.0 && s.density <= 1e5,
-            "(0, 100000] kg/m³",
-        )?;
+        range("simulation.gravity", s.gravity, (0.0..=100.0).contains(&s.gravity), "[0, 100] m/s²")?;
+        range("simulation.density", s.density, s.density > 0.0 && s.density <= 1e5, "(0, 100000] kg/m³")?;
         range(
             "simulation.kinematic_viscosity",
             s.kinematic_viscosity,
             (0.0..=1.0).contains(&s.kinematic_viscosity),
             "[0, 1] m²/s",
         )?;
-        range(
-            "simulation.re_pnd",
-            s.re_pnd,
-            (1.5..=4.0).contains(&s.re_pnd),
-            "[1.5, 4] l0",
-        )?;
+        range("simulation.re_pnd", s.re_pnd, (1.5..=4.0).contains(&s.re_pnd), "[1.5, 4] l0")?;
         range(
             "simulation.re_laplacian",
             s.re_laplacian,
@@ -610,12 +546,7 @@ impl Scene {
             (1..=100_000).contains(&s.ppe_max_iterations),
             "1 ..= 100000",
         )?;
-        range(
-            "simulation.checkpoint_every",
-            s.checkpoint_every as f64,
-            s.checkpoint_every >= 1,
-            "≥ 1 step",
-        )?;
+        range("simulation.checkpoint_every", s.checkpoint_every as f64, s.checkpoint_every >= 1, "≥ 1 step")?;
         let min_wall = s.re_pnd.floor() as usize;
         if s.wall_layers < min_wall || s.wall_layers > 6 {
             return Err(SceneError::OpenWalls {
@@ -794,25 +725,14 @@ fn range(key: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), S
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(SceneError::OutOfRange {
-            key,
-            value,
-            allowed: allowed.to_string(),
-        })
+        Err(SceneError::OutOfRange { key, value, allowed: allowed.to_string() })
     }
 }
 
 fn fills(key: &'static str, length: f64, spacing: f64) -> Result<(), SceneError> {
     let n = length / spacing;
-    if !n.is_finite()
-        || n < MIN_PARTICLES_ACROSS - FILL_TOLERANCE
-        || (n - n.round()).abs() > FILL_TOLERANCE
-    {
-        return Err(SceneError::SpacingDoesNotFill {
-            key,
-            length,
-            spacing,
-        });
+    if !n.is_finite() || n < MIN_PARTICLES_ACROSS - FILL_TOLERANCE || (n - n.round()).abs() > FILL_TOLERANCE {
+        return Err(SceneError::SpacingDoesNotFill { key, length, spacing });
     }
     Ok(())
 }

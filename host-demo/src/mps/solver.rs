@@ -93,11 +93,7 @@ impl Simulation {
         let p = scene.simulation.clone();
         let kernels = Kernels::new(p.spacing, p.re_pnd, p.re_laplacian);
         let grid = CellGrid::new(geometry.domain, kernels.re_laplacian);
-        let inflow = geometry
-            .channel
-            .as_ref()
-            .map(InflowChannel::initial_state)
-            .unwrap_or_default();
+        let inflow = geometry.channel.as_ref().map(InflowChannel::initial_state).unwrap_or_default();
         Simulation {
             params: p,
             kernels,
@@ -123,13 +119,7 @@ impl Simulation {
     }
 
     /// Replaces the particle state (used when resuming from a checkpoint).
-    pub fn restore(
-        &mut self,
-        particles: Particles,
-        step: u64,
-        counters: Counters,
-        inflow: InflowState,
-    ) {
+    pub fn restore(&mut self, particles: Particles, step: u64, counters: Counters, inflow: InflowState) {
         self.particles = particles;
         self.step = step;
         self.counters = counters;
@@ -154,9 +144,7 @@ impl Simulation {
     fn ensure_neighbours(&mut self) {
         if self.neighbours.is_none() {
             let clock = std::time::Instant::now();
-            let order = CellBuckets::new(&self.grid, &self.particles.position)
-                .order()
-                .to_vec();
+            let order = CellBuckets::new(&self.grid, &self.particles.position).order().to_vec();
             self.particles.permute(&order);
             self.neighbours = Some(self.build_neighbours());
             self.times.neighbours += clock.elapsed().as_secs_f64();
@@ -181,10 +169,7 @@ impl Simulation {
             if !kind[i].in_pressure_solve() {
                 return 0.0;
             }
-            list.of(i)
-                .iter()
-                .map(|&j| weight(distance(pos[i], pos[j as usize]).1, re))
-                .sum()
+            list.of(i).iter().map(|&j| weight(distance(pos[i], pos[j as usize]).1, re)).sum()
         })
     }
 
@@ -220,11 +205,7 @@ impl Simulation {
         };
         // (1) Viscosity and gravity, explicit; prediction.
         {
-            let (pos, vel, kind) = (
-                &self.particles.position,
-                &self.particles.velocity,
-                &self.particles.kind,
-            );
+            let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
             let viscous = p.kinematic_viscosity * self.kernels.laplacian_coefficient();
             let re = self.kernels.re_laplacian;
             let g = p.gravity;
@@ -242,10 +223,7 @@ impl Simulation {
                     ax += (vel[j][0] - vel[i][0]) * w;
                     ay += (vel[j][1] - vel[i][1]) * w;
                 }
-                [
-                    vel[i][0] + dt * viscous * ax,
-                    vel[i][1] + dt * (viscous * ay - g),
-                ]
+                [vel[i][0] + dt * viscous * ax, vel[i][1] + dt * (viscous * ay - g)]
             });
             for (i, u) in predicted.into_iter().enumerate() {
                 if self.particles.kind[i] == Kind::Water {
@@ -271,11 +249,7 @@ impl Simulation {
         // (3) PND and (4) the pressure Poisson equation.
         let pnd = self.number_density(&list);
         lap(&mut self.times.particle_loops);
-        let ppe = PpeParameters {
-            density: p.density,
-            dt,
-            free_surface: p.free_surface,
-        };
+        let ppe = PpeParameters { density: p.density, dt, free_surface: p.free_surface };
         let system = PressureSystem::assemble(
             &self.kernels,
             &ppe,
@@ -285,19 +259,15 @@ impl Simulation {
             &pnd,
         );
         lap(&mut self.times.assembly);
-        let mut x: Vec<f64> = system
-            .particle
-            .iter()
-            .map(|&i| self.particles.pressure[i as usize])
-            .collect();
-        let stats = system
-            .solve(&mut x, p.ppe_tolerance, p.ppe_max_iterations)
-            .map_err(|e| SimError::PressureNotConverged {
+        let mut x: Vec<f64> = system.particle.iter().map(|&i| self.particles.pressure[i as usize]).collect();
+        let stats = system.solve(&mut x, p.ppe_tolerance, p.ppe_max_iterations).map_err(|e| {
+            SimError::PressureNotConverged {
                 step,
                 iterations: e.iterations,
                 residual: e.relative_residual,
                 tolerance: p.ppe_tolerance,
-            })?;
+            }
+        })?;
         lap(&mut self.times.solve);
         self.last_solve = stats;
         self.counters.ppe_iterations += stats.iterations as u64;
@@ -325,11 +295,7 @@ impl Simulation {
     /// motion) the water particle takes the whole impulse.
     fn collide(&mut self, list: &NeighbourList, step: u64) {
         let _ = step;
-        let (pos, vel, kind) = (
-            &self.particles.position,
-            &self.particles.velocity,
-            &self.particles.kind,
-        );
+        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
         let reach = self.params.collision_distance * self.kernels.spacing;
         let e = self.params.collision_restitution;
         let changes: Vec<([f64; 2], u64)> = map_particles(pos.len(), |i| {
@@ -377,11 +343,8 @@ impl Simulation {
     /// Pressure gradient `d/n0 Σ (p_j − p̂_i)(r_j − r_i) w / r²` and the correction
     /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles.
     fn correct(&mut self, list: &NeighbourList) {
-        let (pos, kind, pressure) = (
-            &self.particles.position,
-            &self.particles.kind,
-            &self.particles.pressure,
-        );
+        let (pos, kind, pressure) =
+            (&self.particles.position, &self.particles.kind, &self.particles.pressure);
         let re = self.kernels.re_pnd;
         let scale = -self.params.dt / self.params.density * self.kernels.gradient_coefficient();
         let corrections: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
@@ -430,32 +393,16 @@ impl Simulation {
         for i in 0..ps.len() {
             let (x, v) = (ps.position[i], ps.velocity[i]);
             if !(x[0].is_finite() && x[1].is_finite()) {
-                return Err(SimError::NonFinite {
-                    step,
-                    quantity: "position",
-                    particle: i,
-                });
+                return Err(SimError::NonFinite { step, quantity: "position", particle: i });
             }
             if !(v[0].is_finite() && v[1].is_finite()) {
-                return Err(SimError::NonFinite {
-                    step,
-                    quantity: "velocity",
-                    particle: i,
-                });
+                return Err(SimError::NonFinite { step, quantity: "velocity", particle: i });
             }
             if !ps.pressure[i].is_finite() {
-                return Err(SimError::NonFinite {
-                    step,
-                    quantity: "pressure",
-                    particle: i,
-                });
+                return Err(SimError::NonFinite { step, quantity: "pressure", particle: i });
             }
             if !self.domain.contains(x) {
-                return Err(SimError::LeftDomain {
-                    step,
-                    particle: i,
-                    position: x,
-                });
+                return Err(SimError::LeftDomain { step, particle: i, position: x });
             }
             if ps.kind[i].is_fluid() {
                 max_speed2 = max_speed2.max(v[0] * v[0] + v[1] * v[1]);

@@ -54,10 +54,7 @@ impl PistonStroke {
             times.push(times.last().unwrap_or(&0.0) + dt);
             displacements.push(s);
         }
-        Self {
-            times,
-            displacements,
-        }
+        Self { times, displacements }
     }
 
     fn segment(&self, t: f64) -> (usize, f64, f64) {
@@ -144,10 +141,7 @@ impl InflowChannel {
     /// The state at the start of a run (the buffer's rear column at `½ l0`).
     #[must_use]
     pub fn initial_state(&self) -> InflowState {
-        InflowState {
-            rear_x: 0.5 * self.spacing,
-            ..InflowState::default()
-        }
+        InflowState { rear_x: 0.5 * self.spacing, ..InflowState::default() }
     }
 
     /// End of the inflow buffer, m.

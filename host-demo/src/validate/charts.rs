@@ -26,10 +26,7 @@ fn register_font() {
 }
 
 fn chart_error(path: &Path, e: impl std::fmt::Debug) -> ValidateError {
-    ValidateError::Chart {
-        path: path.to_path_buf(),
-        message: format!("{e:?}"),
-    }
+    ValidateError::Chart { path: path.to_path_buf(), message: format!("{e:?}") }
 }
 
 /// Writes an RGB8 buffer as PNG.
@@ -39,9 +36,7 @@ fn save_png(path: &Path, buffer: &[u8], width: u32, height: u32) -> Result<PathB
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
     let mut writer = encoder.write_header().map_err(|e| chart_error(path, e))?;
-    writer
-        .write_image_data(buffer)
-        .map_err(|e| chart_error(path, e))?;
+    writer.write_image_data(buffer).map_err(|e| chart_error(path, e))?;
     writer.finish().map_err(|e| chart_error(path, e))?;
     Ok(path.to_path_buf())
 }
@@ -67,54 +62,33 @@ pub fn surge_front(path: &Path, result: &DamBreakResult) -> Result<PathBuf, Vali
         let root = BitMapBackend::with_buffer(&mut buffer, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| chart_error(path, e))?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "Dam-break surge front Z = z/a against T = t sqrt(2g/a)",
-                ("sans-serif", 22),
-            )
+            .caption("Dam-break surge front Z = z/a against T = t sqrt(2g/a)", ("sans-serif", 22))
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(50)
             .build_cartesian_2d(0.0f64..3.5, 0.8f64..4.6)
             .map_err(|e| chart_error(path, e))?;
+        chart.configure_mesh().x_desc("T").y_desc("Z").draw().map_err(|e| chart_error(path, e))?;
         chart
-            .configure_mesh()
-            .x_desc("T")
-            .y_desc("Z")
-            .draw()
-            .map_err(|e| chart_error(path, e))?;
-        chart
-            .draw_series(LineSeries::new(
-                result.front.iter().copied(),
-                PALETTE[0].stroke_width(2),
-            ))
+            .draw_series(LineSeries::new(result.front.iter().copied(), PALETTE[0].stroke_width(2)))
             .map_err(|e| chart_error(path, e))?
             .label(format!("this MPS (a = {} m)", result.a))
-            .legend(|(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[0].stroke_width(2))
-            });
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[0].stroke_width(2)));
         chart
-            .draw_series(
-                series("mm1952_a2.25in")
-                    .into_iter()
-                    .map(|p| Circle::new(p, 5, PALETTE[3].filled())),
-            )
+            .draw_series(series("mm1952_a2.25in").into_iter().map(|p| Circle::new(p, 5, PALETTE[3].filled())))
             .map_err(|e| chart_error(path, e))?
             .label("Martin & Moyce 1952, a = 2.25 in")
             .legend(|(x, y)| Circle::new((x + 10, y), 5, PALETTE[3].filled()));
         chart
             .draw_series(
-                series("mm1952_a1.125in")
-                    .into_iter()
-                    .map(|p| TriangleMarker::new(p, 6, PALETTE[2].filled())),
+                series("mm1952_a1.125in").into_iter().map(|p| TriangleMarker::new(p, 6, PALETTE[2].filled())),
             )
             .map_err(|e| chart_error(path, e))?
             .label("Martin & Moyce 1952, a = 1.125 in")
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, PALETTE[2].filled()));
         chart
             .draw_series(
-                series("ko1996_mps")
-                    .into_iter()
-                    .map(|p| Cross::new(p, 6, PALETTE[1].stroke_width(2))),
+                series("ko1996_mps").into_iter().map(|p| Cross::new(p, 6, PALETTE[1].stroke_width(2))),
             )
             .map_err(|e| chart_error(path, e))?
             .label("Koshizuka & Oka 1996 (MPS)")
@@ -150,10 +124,7 @@ pub fn hydrostatic_profile(
         root.fill(&WHITE).map_err(|e| chart_error(path, e))?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
-                format!(
-                    "Hydrostatic tank: time-averaged pressure, H = {} m",
-                    result.depth
-                ),
+                format!("Hydrostatic tank: time-averaged pressure, H = {} m", result.depth),
                 ("sans-serif", 22),
             )
             .margin(15)
@@ -176,12 +147,7 @@ pub fn hydrostatic_profile(
             .label("ρ g d")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
         chart
-            .draw_series(
-                result
-                    .profile
-                    .iter()
-                    .map(|&(d, p)| Circle::new((p, d), 4, PALETTE[0].filled())),
-            )
+            .draw_series(result.profile.iter().map(|&(d, p)| Circle::new((p, d), 4, PALETTE[0].filled())))
             .map_err(|e| chart_error(path, e))?
             .label(format!(
                 "MPS, mean over t in [{:.1}, {:.1}] s per particle row",
@@ -221,21 +187,13 @@ pub fn stability(path: &Path, points: &[StabilityPoint]) -> Result<PathBuf, Vali
             .map_err(|e| chart_error(path, e))?;
         let (left, right) = root.split_horizontally(width / 2);
         let mut energy = ChartBuilder::on(&left)
-            .caption(
-                "water energy E/E0 (kinetic + potential)",
-                ("sans-serif", 18),
-            )
+            .caption("water energy E/E0 (kinetic + potential)", ("sans-serif", 18))
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(50)
             .build_cartesian_2d(0.0f64..3.5, 0.8f64..1.1)
             .map_err(|e| chart_error(path, e))?;
-        energy
-            .configure_mesh()
-            .x_desc("T")
-            .y_desc("E/E0")
-            .draw()
-            .map_err(|e| chart_error(path, e))?;
+        energy.configure_mesh().x_desc("T").y_desc("E/E0").draw().map_err(|e| chart_error(path, e))?;
         let mut front = ChartBuilder::on(&right)
             .caption("surge front Z", ("sans-serif", 18))
             .margin(15)
@@ -243,51 +201,28 @@ pub fn stability(path: &Path, points: &[StabilityPoint]) -> Result<PathBuf, Vali
             .y_label_area_size(50)
             .build_cartesian_2d(0.0f64..3.5, 0.8f64..4.6)
             .map_err(|e| chart_error(path, e))?;
-        front
-            .configure_mesh()
-            .x_desc("T")
-            .y_desc("Z")
-            .draw()
-            .map_err(|e| chart_error(path, e))?;
+        front.configure_mesh().x_desc("T").y_desc("Z").draw().map_err(|e| chart_error(path, e))?;
         for (k, point) in points.iter().enumerate() {
             let color = PALETTE[k % PALETTE.len()];
             let r = &point.result;
             let label = format!(
                 "Courant {:.1}{}",
                 r.nominal_courant,
-                if r.stopped.is_some() {
-                    " (stopped)"
-                } else {
-                    ""
-                }
+                if r.stopped.is_some() { " (stopped)" } else { "" }
             );
             energy
-                .draw_series(LineSeries::new(
-                    r.energy.iter().copied(),
-                    color.stroke_width(2),
-                ))
+                .draw_series(LineSeries::new(r.energy.iter().copied(), color.stroke_width(2)))
                 .map_err(|e| chart_error(path, e))?
                 .label(label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
             front
-                .draw_series(LineSeries::new(
-                    r.front.iter().copied(),
-                    color.stroke_width(2),
-                ))
+                .draw_series(LineSeries::new(r.front.iter().copied(), color.stroke_width(2)))
                 .map_err(|e| chart_error(path, e))?
                 .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         }
         front
-            .draw_series(
-                series("mm1952_a2.25in")
-                    .into_iter()
-                    .map(|p| Circle::new(p, 5, BLACK.filled())),
-            )
+            .draw_series(series("mm1952_a2.25in").into_iter().map(|p| Circle::new(p, 5, BLACK.filled())))
             .map_err(|e| chart_error(path, e))?
             .label("Martin & Moyce 1952")
             .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));

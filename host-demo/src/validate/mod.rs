@@ -61,10 +61,7 @@ pub fn reference_series() -> Vec<Series> {
         };
         match out.iter_mut().find(|s| s.name == name) {
             Some(s) => s.points.push((t, z)),
-            None => out.push(Series {
-                name: name.to_string(),
-                points: vec![(t, z)],
-            }),
+            None => out.push(Series { name: name.to_string(), points: vec![(t, z)] }),
         }
     }
     out
@@ -73,11 +70,7 @@ pub fn reference_series() -> Vec<Series> {
 /// The named reference series (empty if absent).
 #[must_use]
 pub fn series(name: &str) -> Vec<(f64, f64)> {
-    reference_series()
-        .into_iter()
-        .find(|s| s.name == name)
-        .map(|s| s.points)
-        .unwrap_or_default()
+    reference_series().into_iter().find(|s| s.name == name).map(|s| s.points).unwrap_or_default()
 }
 
 /// Linear interpolation of `(x, y)` points sorted by x; None outside their range.
@@ -85,11 +78,7 @@ pub fn series(name: &str) -> Vec<(f64, f64)> {
 pub fn interpolate(points: &[(f64, f64)], x: f64) -> Option<f64> {
     let k = points.windows(2).position(|w| w[0].0 <= x && x <= w[1].0)?;
     let ((x0, y0), (x1, y1)) = (points[k], points[k + 1]);
-    Some(if x1 > x0 {
-        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-    } else {
-        y0
-    })
+    Some(if x1 > x0 { y0 + (y1 - y0) * (x - x0) / (x1 - x0) } else { y0 })
 }
 
 /// Outcome of the hydrostatic case.
@@ -138,10 +127,7 @@ fn surface_height(sim: &Simulation, width: f64, spacing: f64) -> f64 {
 /// A guard of the simulation.
 pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
     let Setup::Hydrostatic(setup) = &scene.setup else {
-        return Err(SimError::Scene(SceneError::Setup {
-            origin: scene.origin.clone(),
-            found: 0,
-        }));
+        return Err(SimError::Scene(SceneError::Setup { origin: scene.origin.clone(), found: 0 }));
     };
     let p = &scene.simulation;
     let (l0, depth) = (p.spacing, setup.depth);
@@ -168,19 +154,12 @@ pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
             height.push((sim.time(), surface_height(&sim, setup.width, l0)));
         }
     }
-    let profile: Vec<(f64, f64)> = sums
-        .iter()
-        .filter(|s| s.2 > 0)
-        .map(|s| (depth - s.1 / s.2 as f64, s.0 / s.2 as f64))
-        .collect();
+    let profile: Vec<(f64, f64)> =
+        sums.iter().filter(|s| s.2 > 0).map(|s| (depth - s.1 / s.2 as f64, s.0 / s.2 as f64)).collect();
     let (bottom_depth, bottom_pressure) = profile.first().copied().unwrap_or((depth, 0.0));
     let expected_pressure = p.density * p.gravity * bottom_depth;
     let tail = (height.len() / 10).max(1);
-    let end_height = height[height.len() - tail..]
-        .iter()
-        .map(|h| h.1)
-        .sum::<f64>()
-        / tail as f64;
+    let end_height = height[height.len() - tail..].iter().map(|h| h.1).sum::<f64>() / tail as f64;
     Ok(HydrostaticResult {
         depth,
         duration: sim.time(),
@@ -256,10 +235,7 @@ pub fn deviation(sim: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64) {
 /// A guard of the simulation (when `keep_going` is false).
 pub fn dam_break(scene: &Scene, keep_going: bool) -> Result<DamBreakResult, SimError> {
     let Setup::DamBreak(setup) = &scene.setup else {
-        return Err(SimError::Scene(SceneError::Setup {
-            origin: scene.origin.clone(),
-            found: 0,
-        }));
+        return Err(SimError::Scene(SceneError::Setup { origin: scene.origin.clone(), found: 0 }));
     };
     let p = &scene.simulation;
     let a = setup.a;
@@ -326,10 +302,7 @@ pub const STABILITY_COURANT: [f64; 7] = [0.1, 0.2, 0.3, 0.4, 0.6, 1.0, 2.0];
 /// A scene error.
 pub fn stability_study(base: &Scene) -> Result<Vec<StabilityPoint>, SimError> {
     let Setup::DamBreak(setup) = &base.setup else {
-        return Err(SimError::Scene(SceneError::Setup {
-            origin: base.origin.clone(),
-            found: 0,
-        }));
+        return Err(SimError::Scene(SceneError::Setup { origin: base.origin.clone(), found: 0 }));
     };
     let p = &base.simulation;
     let height = setup.height.unwrap_or(2.0 * setup.a);
@@ -345,10 +318,7 @@ pub fn stability_study(base: &Scene) -> Result<Vec<StabilityPoint>, SimError> {
         s.stride = ((frame_dt / s.dt).round() as usize).max(1);
         s.courant_limit = 10.0;
         let result = dam_break(&scene, true)?;
-        out.push(StabilityPoint {
-            dt: scene.simulation.dt,
-            result,
-        });
+        out.push(StabilityPoint { dt: scene.simulation.dt, result });
     }
     Ok(out)
 }
@@ -370,10 +340,7 @@ impl fmt::Display for ValidationReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let h = &self.hydrostatic;
         let d = &self.dam_break;
-        writeln!(
-            f,
-            "case                      measured        reference       deviation"
-        )?;
+        writeln!(f, "case                      measured        reference       deviation")?;
         writeln!(
             f,
             "hydrostatic bottom p      {:>10.1} Pa   {:>10.1} Pa   {:>+7.2} %",
@@ -388,18 +355,10 @@ impl fmt::Display for ValidationReport {
             100.0 * h.height_drift
         )?;
         for (name, label, e) in [
-            (
-                "mm1952_a2.25in",
-                "Martin & Moyce 1952",
-                d.error_vs_experiment,
-            ),
+            ("mm1952_a2.25in", "Martin & Moyce 1952", d.error_vs_experiment),
             ("ko1996_mps", "Koshizuka & Oka 1996", d.error_vs_mps),
         ] {
-            writeln!(
-                f,
-                "dam-break front vs {label} (max |dev| for T in [0.8, 2.8]: {:.1} %)",
-                100.0 * e
-            )?;
+            writeln!(f, "dam-break front vs {label} (max |dev| for T in [0.8, 2.8]: {:.1} %)", 100.0 * e)?;
             for &(t, z) in series(name).iter().filter(|(t, _)| (0.8..=2.8).contains(t)) {
                 if let Some(zs) = interpolate(&d.front, t) {
                     writeln!(
@@ -410,10 +369,7 @@ impl fmt::Display for ValidationReport {
                 }
             }
         }
-        writeln!(
-            f,
-            "stability (small dam break): Courant  E/E0 at end  front error vs M&M  stopped"
-        )?;
+        writeln!(f, "stability (small dam break): Courant  E/E0 at end  front error vs M&M  stopped")?;
         for s in &self.stability {
             let r = &s.result;
             writeln!(
@@ -493,25 +449,14 @@ pub fn run(out_dir: &Path, small: bool) -> Result<ValidationReport, ValidateErro
     let hydrostatic = hydrostatic(&h_scene)?;
     let dam_break = dam_break(&d_scene, false)?;
     let stability = stability_study(&small_dam)?;
-    std::fs::create_dir_all(out_dir).map_err(|e| ValidateError::Chart {
-        path: out_dir.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| ValidateError::Chart { path: out_dir.to_path_buf(), message: e.to_string() })?;
     let charts = vec![
         charts::surge_front(&out_dir.join("surge_front.png"), &dam_break)?,
-        charts::hydrostatic_profile(
-            &out_dir.join("hydrostatic_profile.png"),
-            &hydrostatic,
-            &h_scene,
-        )?,
+        charts::hydrostatic_profile(&out_dir.join("hydrostatic_profile.png"), &hydrostatic, &h_scene)?,
         charts::stability(&out_dir.join("stability.png"), &stability)?,
     ];
-    let report = ValidationReport {
-        hydrostatic,
-        dam_break,
-        stability,
-        charts,
-    };
+    let report = ValidationReport { hydrostatic, dam_break, stability, charts };
     println!("{report}");
     Ok(report)
 }

@@ -130,6 +130,16 @@ enum Command {
         #[arg(long, default_value = "480x270")]
         size: String,
     },
+    /// Run the MPS validation cases (hydrostatic tank, dam break, stability over Courant
+    /// numbers): a table against the references and PNG charts.
+    Validate {
+        /// Output directory for the charts.
+        #[arg(short, long, default_value = "out/validate")]
+        output: PathBuf,
+        /// Use the small scenes (seconds instead of minutes).
+        #[arg(long)]
+        small: bool,
+    },
     /// Bake the built-in scene, animate it and write viewable output under out/.
     Demo {
         /// Output directory.
@@ -333,6 +343,12 @@ fn main() -> Result<()> {
             .map_err(|e| anyhow::anyhow!("{e}"))?;
             for path in written {
                 println!("wrote {}", path.display());
+            }
+        }
+        Command::Validate { output, small } => {
+            let report = waveslice::validate::run(&output, small).map_err(|e| anyhow::anyhow!("{e}"))?;
+            for chart in &report.charts {
+                println!("wrote {}", chart.display());
             }
         }
         Command::Demo { out, frames } => {

@@ -163,7 +163,30 @@ fn a_flat_surface_adds_beer_lambert_refraction_weighted_by_one_minus_fresnel() {
     );
 }
 
-/// Rays that miss the tank entirely see the environment itself.
+/// Whether the ray from `origin` along `direction` misses the box [0, Lx] × [0, REST] × [0, Lz]
+/// by a margin (slab test).
+fn misses_the_tank(origin: [f64; 3], direction: [f64; 3]) -> bool {
+    let (mut enter, mut exit) = (0.0_f64, f64::INFINITY);
+    for axis in 0..3 {
+        let (low, high) = [(0.0, LENGTH_X), (0.0, REST), (0.0, LENGTH_Z)][axis];
+        let (low, high) = (low - 1e-3, high + 1e-3);
+        if direction[axis].abs() < 1e-12 {
+            if origin[axis] < low || origin[axis] > high {
+                return true;
+            }
+            continue;
+        }
+        let (a, b) = (
+            (low - origin[axis]) / direction[axis],
+            (high - origin[axis]) / direction[axis],
+        );
+        enter = enter.max(a.min(b));
+        exit = exit.min(a.max(b));
+    }
+    enter > exit
+}
+
+/// Rays that miss the tank entirely see the environment itself, sky or ground.
 #[test]
 fn rays_past_the_tank_see_the_environment_unmirrored() {
     let heights = flat_heights();
@@ -172,17 +195,22 @@ fn rays_past_the_tank_see_the_environment_unmirrored() {
     let options = one_sample(WaterOptics::default());
     let mut image = PngTarget::new(WIDTH, HEIGHT).unwrap();
     let Ok(()) = render_perspective(&mut image, &field, &[], &camera, &options);
-    // The top row looks over the tank into the sky.
-    for x in 0..WIDTH {
-        let direction = camera.ray_direction(f64::from(x) + 0.5, 0.5, WIDTH, HEIGHT);
-        assert!(
-            direction[1] > 0.0,
-            "the overview camera should see sky in its top row"
-        );
-        let want = options.environment.radiance(direction).to_rgb888();
-        assert!(
-            channel_difference(want, image.pixel(x, 0).unwrap()) <= 1,
-            "pixel ({x}, 0)"
-        );
+    let mut compared = 0;
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let direction =
+                camera.ray_direction(f64::from(x) + 0.5, f64::from(y) + 0.5, WIDTH, HEIGHT);
+            if !misses_the_tank(camera.position(), direction) {
+                continue;
+            }
+            let want = options.environment.radiance(direction).to_rgb888();
+            let got = image.pixel(x, y).unwrap();
+            assert!(
+                channel_difference(want, got) <= 1,
+                "pixel ({x}, {y}): {got:?} vs {want:?}"
+            );
+            compared += 1;
+        }
     }
+    assert!(compared > 5000, "only {compared} pixels miss the tank");
 }

@@ -195,3 +195,24 @@ fn a_top_down_splash_lands_on_its_pixel() {
         "........", //
     ]);
 }
+
+/// A target whose drawable area is not at the origin (a clipped region of a larger display)
+/// gets exactly that area filled, each pixel once, and nothing around it.
+#[test]
+fn a_target_offset_from_the_origin_is_filled_exactly() {
+    let heights = [WATER_LEVEL; 16];
+    let mut display = MockDisplay::<Rgb888>::new();
+    let area = Rectangle::new(Point::new(2, 1), Size::new(4, 3));
+    let Ok(()) = render_top_down(
+        &mut display.clipped(&area),
+        &flat_tank(&heights),
+        &[],
+        &options(),
+    );
+    display.map(|_| BinaryColor::On).assert_pattern(&[
+        "      ", //
+        "  ####", //
+        "  ####", //
+        "  ####", //
+    ]);
+}

@@ -110,28 +110,25 @@ impl Camera {
     }
 
     /// A default view over the tank, framed for a 16:9 image: from the near long side
-    /// (z < 0), 20° round towards x = 0, seeing the tank centre 16° below the horizontal while
-    /// looking only 13° down, so a band of sky shows above the tank; 40° vertical field of
-    /// view; as close as keeps the whole tank (floor to a quarter depth above the rest level)
-    /// inside the middle 94 % of the frame.
+    /// (z < 0), 20° round towards x = 0, seeing the tank centre 16° below the horizontal, with
+    /// a 40° vertical field of view. The pitch is then trimmed so that the tank's image is
+    /// centred a little below the middle of the frame (leaving room for sky above a flat
+    /// tank), and the camera placed as close as keeps the whole tank (floor to a quarter depth
+    /// above the rest level) inside the middle 94 % of the frame.
     pub fn overview(field: &HeightFieldView) -> Self {
         const ELEVATION_DEGREES: f64 = 16.0;
-        const PITCH_DEGREES: f64 = 13.0;
         const AZIMUTH_DEGREES: f64 = 20.0;
         const VERTICAL_FOV_DEGREES: f64 = 40.0;
+        /// Where the middle of the tank's image should sit, as a fraction of the image height.
+        const TANK_MIDDLE: f64 = 0.58;
         let centre = Vec3::new(field.length_x / 2.0, field.rest_level, field.length_z / 2.0);
-        let (elevation, azimuth, pitch) = (
-            ELEVATION_DEGREES.to_radians(),
-            AZIMUTH_DEGREES.to_radians(),
-            PITCH_DEGREES.to_radians(),
-        );
+        let (elevation, azimuth) = (ELEVATION_DEGREES.to_radians(), AZIMUTH_DEGREES.to_radians());
         let towards_eye = Vec3::new(
             -azimuth.sin() * elevation.cos(),
             elevation.sin(),
             -azimuth.cos() * elevation.cos(),
         );
         let level_forward = Vec3::new(-towards_eye.x, 0.0, -towards_eye.z).normalized();
-        let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
         let depth = (field.rest_level - field.floor).abs();
         let top = field.rest_level + 0.25 * depth;
         let corners: Vec<[f64; 3]> = [0.0, field.length_x]
@@ -139,8 +136,10 @@ impl Camera {
             .flat_map(|x| [field.floor, top].map(|y| (x, y)))
             .flat_map(|(x, y)| [0.0, field.length_z].map(|z| [x, y, z]))
             .collect();
-        let camera_at = |distance: f64| {
+        let (width, height) = (1600, 900);
+        let camera_at = |pitch: f64, distance: f64| {
             let eye = centre + towards_eye * distance;
+            let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
             Self::look_at_with_up(
                 eye.to_array(),
                 (eye + forward).to_array(),
@@ -148,9 +147,17 @@ impl Camera {
                 VERTICAL_FOV_DEGREES,
             )
         };
-        let (width, height) = (1600, 900);
-        let fits = |distance: f64| {
-            let camera = camera_at(distance);
+        // The rows the tank's corners span, or `None` if one is behind the camera.
+        let vertical_extent = |camera: &Self| {
+            corners.iter().try_fold(
+                (f64::INFINITY, f64::NEG_INFINITY),
+                |(low, high), &corner| {
+                    let p = camera.project(corner, width, height)?;
+                    Some((low.min(p.y), high.max(p.y)))
+                },
+            )
+        };
+        let fits = |camera: &Self| {
             corners.iter().all(|&corner| {
                 camera.project(corner, width, height).is_some_and(|p| {
                     (0.03..=0.97).contains(&(p.x / f64::from(width)))
@@ -160,16 +167,32 @@ impl Camera {
         };
         // Fitting is monotone in the distance: bisect between "too close" and "fits".
         let radius = 0.5 * field.length_x.hypot(field.length_z).hypot(depth);
-        let (mut near, mut far) = (0.0, 100.0 * radius);
-        for _ in 0..48 {
-            let middle = 0.5 * (near + far);
-            if fits(middle) {
-                far = middle;
-            } else {
-                near = middle;
+        let closest_fit = |pitch: f64| {
+            let (mut near, mut far) = (0.0, 100.0 * radius);
+            for _ in 0..48 {
+                let middle = 0.5 * (near + far);
+                if fits(&camera_at(pitch, middle)) {
+                    far = middle;
+                } else {
+                    near = middle;
+                }
             }
+            camera_at(pitch, far)
+        };
+        // Start a few degrees above the tank centre, then trim: each pass moves the tank's
+        // image middle to TANK_MIDDLE (an angle per image fraction of about the field of view)
+        // and refits the distance. Three passes settle it to within a pixel or two.
+        let mut pitch = elevation - 3.0_f64.to_radians();
+        let mut camera = closest_fit(pitch);
+        for _ in 0..3 {
+            let Some((top_row, bottom_row)) = vertical_extent(&camera) else {
+                break;
+            };
+            let middle = 0.5 * (top_row + bottom_row) / f64::from(height);
+            pitch += (middle - TANK_MIDDLE) * VERTICAL_FOV_DEGREES.to_radians();
+            camera = closest_fit(pitch);
         }
-        camera_at(far)
+        camera
     }
 
     /// The camera position, in metres.
@@ -246,6 +269,45 @@ mod tests {
         let below_centre = camera.project([0.0, 0.0, 0.5], 10, 10).unwrap();
         assert!((right_of_centre.x - 7.5).abs() < 1e-12 && (right_of_centre.y - 5.0).abs() < 1e-12);
         assert!((below_centre.x - 5.0).abs() < 1e-12 && (below_centre.y - 7.5).abs() < 1e-12);
+    }
+
+    /// The overview frames any tank shape: every corner of the water volume lands inside a
+    /// 16:9 image, and the tank is not a speck (it spans at least half the width or height).
+    #[test]
+    fn the_overview_frames_long_square_and_wide_tanks() {
+        for (length_x, length_z) in [(8.0, 0.5), (1.0, 1.0), (0.3, 2.0), (4.0, 2.0)] {
+            let heights = [0.4; 4];
+            let field = HeightFieldView {
+                columns: 2,
+                rows: 2,
+                length_x,
+                length_z,
+                heights: &heights,
+                rest_level: 0.4,
+                floor: 0.0,
+            };
+            let camera = Camera::overview(&field);
+            let (width, height) = (640, 360);
+            let (mut left, mut right, mut top, mut bottom) =
+                (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for x in [0.0, length_x] {
+                for y in [0.0, 0.4] {
+                    for z in [0.0, length_z] {
+                        let p = camera.project([x, y, z], width, height).unwrap();
+                        assert!(
+                            p.x > 0.0 && p.x < 640.0 && p.y > 0.0 && p.y < 360.0,
+                            "{length_x}×{length_z}: {p:?}"
+                        );
+                        (left, right) = (left.min(p.x), right.max(p.x));
+                        (top, bottom) = (top.min(p.y), bottom.max(p.y));
+                    }
+                }
+            }
+            assert!(
+                right - left > 320.0 || bottom - top > 180.0,
+                "{length_x}×{length_z}: too small: x {left}..{right}, y {top}..{bottom}"
+            );
+        }
     }
 
     #[test]

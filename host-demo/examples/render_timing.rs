@@ -4,6 +4,10 @@
 //!
 //! `cargo run --release -p waveslice --example render_timing [OUTPUT_DIR]`: with a directory,
 //! also writes the perspective and top-down frames there as PNGs to look at.
+//!
+//! `… render_timing --single-frame [ANTIALIAS]` renders one perspective frame and exits: on a
+//! shared machine, where timings swing with the neighbours' load, count its instructions instead
+//! (`RAYON_NUM_THREADS=1 valgrind --tool=cachegrind --cache-sim=no target/release/examples/render_timing --single-frame`).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -94,7 +98,14 @@ fn describe((wall, cpu): (f64, Option<f64>)) -> String {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let output_dir = std::env::args_os().nth(1).map(PathBuf::from);
+    let mut arguments = std::env::args().skip(1);
+    let first = arguments.next();
+    let single_frame = first.as_deref() == Some("--single-frame");
+    let output_dir = if single_frame {
+        None
+    } else {
+        first.map(PathBuf::from)
+    };
     let heights = synthetic_heights();
     let field = HeightFieldView {
         columns: COLUMNS,
@@ -110,6 +121,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let camera = Camera::overview(&field);
     let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let mut image = PngTarget::new(640, 360)?;
+    if single_frame {
+        let antialias = arguments.next().map_or(Ok(2), |text| text.parse())?;
+        let options = RenderOptions {
+            antialias,
+            ..RenderOptions::default()
+        };
+        let Ok(()) = render_perspective(&mut image, &field, &splashes, &camera, &options);
+        return Ok(());
+    }
 
     println!(
         "640×360 perspective frame, {COLUMNS}×{ROWS} mesh, {} splashes, median of {REPEATS}:",

@@ -19,6 +19,21 @@
 //! - [`PngTarget`] (`png_target`), [`write_apng`] (`animation`), [`contact_sheet`] and
 //!   [`caption`] (`sheet`): images in memory, PNG and animated PNG files, labelled sheets.
 //!
+//! # Cost
+//!
+//! One 640 × 360 perspective frame of the `render_timing` example (a synthetic surging wave on
+//! a 128 × 128 mesh, 400 splashes, default camera), on one rayon thread of the 2-core build
+//! machine, which other jobs were loading at the time (load average 4 to 7):
+//!
+//! | antialias | samples per pixel | instructions (cachegrind) | on-CPU time |
+//! |---|---|---|---|
+//! | 1 | 1 | 185 M | 26–28 ms |
+//! | 2 (default, adaptive) | ≈ 1.3 | 381 M | 60–64 ms |
+//!
+//! Three fifths of the instructions are the ray march. The refined 7 % of pixels cost as much
+//! as all the others, because they sit where rays graze the water. Instruction counts are the
+//! figure to compare across changes on a shared machine.
+//!
 //! Colours are shaded in linear light ([`LinearRgb`]) and encoded with gamma 2 only when
 //! drawn. Everything is deterministic: no clock, no randomness, no dependence on thread count.
 //!

@@ -1,5 +1,6 @@
-//! Where a view ray first meets the water: clipped to the tank, skipped over empty space with
-//! per-block height ceilings, marched in cell-sized steps, refined by regula falsi.
+//! Where a view ray first meets the water: clipped to the tank, walked block by block over
+//! per-block height ceilings (skipping blocks it passes above), marched in cell-sized steps
+//! where it may meet the water, refined by regula falsi.
 
 use super::height_field::{HeightFieldView, SurfaceSampler};
 use super::vector::Vec3;
@@ -8,12 +9,9 @@ use super::vector::Vec3;
 /// rounding error of a ray position (about 1e-16 of the scene size) and far below a pixel.
 const ROUNDING_MARGIN: f64 = 1e-7;
 
-/// Cells per side of a fine ceiling block: small enough that a ceiling hugs the waves, large
-/// enough that jumping a block saves several steps.
-const FINE_BLOCK_CELLS: usize = 4;
-/// Cells per side of a coarse ceiling block: a ray high above the water crosses the tank in a
-/// few coarse jumps instead of dozens of fine ones.
-const COARSE_BLOCK_CELLS: usize = 16;
+/// Cells per side of a ceiling block: small enough that a ceiling hugs the waves, large enough
+/// that passing over a block saves several steps.
+const BLOCK_CELLS: usize = 4;
 
 /// What a ray meets in the tank.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,10 +37,8 @@ pub(crate) struct RayMarcher<'s, 'a> {
     highest: f64,
     /// An upper bound on the bilinear surface's slope `|∇h|` anywhere (a Lipschitz constant).
     steepest: f64,
-    /// Ceilings over `COARSE_BLOCK_CELLS` and `FINE_BLOCK_CELLS` blocks: a two-level
-    /// maximum mipmap.
-    coarse: BlockCeilings,
-    fine: BlockCeilings,
+    /// The highest surface over each `BLOCK_CELLS`-square block.
+    ceilings: BlockCeilings,
 }
 
 /// Marching parameters fixed for one frame.
@@ -63,8 +59,7 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             lowest: heights.iter().copied().fold(f64::INFINITY, f64::min),
             highest: heights.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             steepest: steepest_slope(&surface.field),
-            coarse: BlockCeilings::new(&surface.field, COARSE_BLOCK_CELLS),
-            fine: BlockCeilings::new(&surface.field, FINE_BLOCK_CELLS),
+            ceilings: BlockCeilings::new(&surface.field, BLOCK_CELLS),
         }
     }
 
@@ -84,15 +79,15 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
 
     /// Intersect the ray `origin + t·direction` (unit `direction`) with the water.
     ///
-    /// The ray is clipped to the tank's box `[0, Lx] × [floor, highest] × [0, Lz]`. Over a block
-    /// whose ceiling (highest surface) it is above, it jumps to where it leaves the block or
-    /// comes down to the ceiling. Otherwise it steps by the larger of: the distance the surface
-    /// provably cannot close (the gap above it over the fastest the gap can shrink, given the
-    /// steepest slope), and a fixed `steps.step_cells` cells horizontally, growing far away to
-    /// a sample's footprint on the water (`steps.cone_slope · t`, stretched by the grazing
-    /// angle). A sign change of `y − h(x, z)` is then refined by four
-    /// Illinois (regula falsi) steps. Only the fixed step can skip a feature: crests thinner
-    /// than it, at grazing angles.
+    /// The ray is clipped to the tank's box `[0, Lx] × [floor, highest] × [0, Lz]` and walks
+    /// the grid of blocks. Over a block whose ceiling (highest surface) it is above, it goes on
+    /// to where it leaves the block or comes down to the ceiling, without looking at heights.
+    /// Otherwise it steps by the larger of: the distance the surface provably cannot close (the
+    /// gap above it over the fastest the gap can shrink, given the steepest slope), and a fixed
+    /// `steps.step_cells` cells horizontally, growing far away to a sample's footprint on the
+    /// water (`steps.cone_slope · t`, stretched by the grazing angle). A sign change of
+    /// `y − h(x, z)` is then refined by four Illinois (regula falsi) steps. Only the fixed step
+    /// can skip a feature: crests thinner than it, at grazing angles.
     pub fn intersect(&self, origin: Vec3, direction: Vec3, steps: MarchSteps) -> RayHit {
         let surface = self.surface;
         let field = &surface.field;
@@ -143,19 +138,16 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             point: origin + direction * distance,
         };
         // The march keeps the last point known to be above the surface. Its gap is computed
-        // lazily: after a jump over a block it is not needed unless a fixed step follows.
+        // lazily: after passing over blocks it is not needed unless a fixed step follows.
         let mut t_above = enter;
         let mut gap_above = entry_gap;
-        // Where the current run of jumps started (above the surface, gap unknown).
-        let mut jump_start = enter;
-        // Until this distance the ray is in the fine block whose ceiling it was last found
-        // under: keep stepping without looking the blocks up again.
-        let mut under_ceiling_until = f64::NEG_INFINITY;
-        // A vertical ray moves no cells: then one step spans the whole height range.
+        // Where the current run of passes over blocks started (above the surface, gap unknown).
+        let mut pass_start = enter;
         // A sample's footprint is `cone_slope · t` across the ray; laid on the water at a
         // grazing angle it stretches by 1/|d_y| along the ray's horizontal direction (capped at
         // 8×, about 7°). Detail shorter than that footprint is below the sampling rate anyway.
         let stretch = 1.0 / direction.y.abs().max(0.125);
+        // A vertical ray moves no cells: then one step spans the whole height range.
         let (fixed_step, step_per_distance) = if horizontal_speed > 1e-9 {
             (
                 base_step / horizontal_speed,
@@ -164,45 +156,39 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         } else {
             (f64::INFINITY, 0.0)
         };
-        while t_above < end {
-            if gap_above.is_none() || t_above >= under_ceiling_until {
-                let here = origin + direction * t_above;
-                // The coarse ceiling first: above it, one jump clears a large block.
-                let mut ceilings = &self.coarse;
-                let mut block = ceilings.block_at(here.x, here.z);
-                let mut ceiling = ceilings.ceiling(block);
-                if here.y <= ceiling {
-                    ceilings = &self.fine;
-                    block = ceilings.block_at(here.x, here.z);
-                    ceiling = ceilings.ceiling(block);
+        let mut walk = BlockWalk::start(&self.ceilings, &ray, t_above);
+        'march: while t_above < end {
+            let ceiling = self.ceilings.ceiling(walk.block);
+            if origin.y + direction.y * t_above > ceiling {
+                // Nothing in this block reaches the ray until it comes down to the ceiling.
+                let down_to_ceiling = if direction.y < 0.0 {
+                    (ceiling - origin.y) * ray.inverse.y
+                } else {
+                    f64::INFINITY
+                };
+                if gap_above.is_some() {
+                    pass_start = t_above;
                 }
-                if here.y > ceiling {
-                    // Nothing in this block reaches the ray: jump to where it leaves the block or
-                    // comes down to the ceiling. The nudge makes sure the next lookup is past the
-                    // block edge, whichever way the ray travels; the surface there is still under
-                    // this block's ceiling, which covers a one-cell border.
-                    let leave = ceilings.exit_distance(block, &ray);
-                    let down_to_ceiling = if direction.y < 0.0 {
-                        (ceiling - origin.y) * ray.inverse.y
-                    } else {
-                        f64::INFINITY
-                    };
-                    if gap_above.is_some() {
-                        jump_start = t_above;
+                gap_above = None;
+                let leave = walk.exit();
+                if down_to_ceiling >= leave {
+                    // Above the whole block: on to the next. On the boundary the surface is
+                    // still under this block's ceiling, which covers a one-cell border.
+                    t_above = leave.min(end);
+                    if !walk.advance() {
+                        break;
                     }
-                    t_above = (leave.min(down_to_ceiling) * (1.0 + 1e-12) + 1e-9).min(end);
-                    gap_above = None;
                     continue;
                 }
-                under_ceiling_until = ceilings.exit_distance(block, &ray);
+                t_above = down_to_ceiling.min(end);
             }
             let gap_here = match gap_above {
                 Some(known) => known,
                 None => {
                     let landed = gap(t_above);
                     if landed < 0.0 {
-                        // Only the nudge past a ceiling can land below the surface.
-                        let start = (jump_start, gap(jump_start));
+                        // Only rounding at a ceiling can land below the surface.
+                        let start = (pass_start, gap(pass_start));
                         return hit_at(refine_crossing(&gap, start, (t_above, landed)));
                     }
                     landed
@@ -222,13 +208,18 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             }
             t_above = t_next;
             gap_above = Some(gap_next);
+            while walk.exit() <= t_above {
+                if !walk.advance() {
+                    break 'march;
+                }
+            }
         }
         if gap_above.is_none() {
-            // The last jump ended at the end of the march, below the lowest trough if the ray
+            // The last pass over a block ended at the end of the march, below the lowest trough if the ray
             // is still over the tank there.
             let landed = gap(end);
             if landed < 0.0 {
-                let start = (jump_start, gap(jump_start));
+                let start = (pass_start, gap(pass_start));
                 return hit_at(refine_crossing(&gap, start, (end, landed)));
             }
         }
@@ -252,6 +243,104 @@ impl Ray {
             origin,
             direction,
             inverse: Vec3::new(1.0 / direction.x, 1.0 / direction.y, 1.0 / direction.z),
+        }
+    }
+}
+
+/// A ray's walk through the block grid (Amanatides and Woo, "A Fast Voxel Traversal Algorithm
+/// for Ray Tracing", 1987): the block it is in, and the distances at which it crosses the next
+/// block boundary along x and along z.
+#[derive(Clone, Copy, Debug)]
+struct BlockWalk {
+    block: (usize, usize),
+    /// Blocks in the grid along x and z.
+    blocks: (usize, usize),
+    /// +1, −1 or 0: which way the ray moves through columns and rows.
+    step: (isize, isize),
+    /// Ray distance at which it crosses the next column and row boundary (∞ if never).
+    next_crossing: (f64, f64),
+    /// Ray distance between successive column and row boundaries.
+    crossing_interval: (f64, f64),
+}
+
+impl BlockWalk {
+    /// Start the walk at ray distance `t` (the point is clamped into the grid).
+    fn start(ceilings: &BlockCeilings, ray: &Ray, t: f64) -> Self {
+        let point = ray.origin + ray.direction * t;
+        let block = ceilings.block_at(point.x, point.z);
+        // Along one axis: direction of travel, distance to the first boundary ahead, and the
+        // distance between boundaries.
+        let axis = |start: f64, step: f64, per_step: f64, index: usize, size: f64| {
+            if step > 0.0 {
+                (
+                    1,
+                    ((index + 1) as f64 * size - start) * per_step,
+                    size * per_step,
+                )
+            } else if step < 0.0 {
+                (
+                    -1,
+                    (index as f64 * size - start) * per_step,
+                    -size * per_step,
+                )
+            } else {
+                (0, f64::INFINITY, f64::INFINITY)
+            }
+        };
+        let (step_x, next_x, interval_x) = axis(
+            ray.origin.x,
+            ray.direction.x,
+            ray.inverse.x,
+            block.0,
+            ceilings.block_x,
+        );
+        let (step_z, next_z, interval_z) = axis(
+            ray.origin.z,
+            ray.direction.z,
+            ray.inverse.z,
+            block.1,
+            ceilings.block_z,
+        );
+        Self {
+            block,
+            blocks: (ceilings.blocks_x, ceilings.blocks_z),
+            step: (step_x, step_z),
+            next_crossing: (next_x, next_z),
+            crossing_interval: (interval_x, interval_z),
+        }
+    }
+
+    /// Ray distance at which the ray leaves the current block.
+    fn exit(&self) -> f64 {
+        self.next_crossing.0.min(self.next_crossing.1)
+    }
+
+    /// Move into the next block along the ray; `false` when that leaves the grid.
+    fn advance(&mut self) -> bool {
+        let (index, count, next, interval, step) = if self.next_crossing.0 < self.next_crossing.1 {
+            (
+                &mut self.block.0,
+                self.blocks.0,
+                &mut self.next_crossing.0,
+                self.crossing_interval.0,
+                self.step.0,
+            )
+        } else {
+            (
+                &mut self.block.1,
+                self.blocks.1,
+                &mut self.next_crossing.1,
+                self.crossing_interval.1,
+                self.step.1,
+            )
+        };
+        *next += interval;
+        match index.checked_add_signed(step) {
+            Some(moved) if moved < count => {
+                *index = moved;
+                true
+            }
+            _ => false,
         }
     }
 }
@@ -318,27 +407,6 @@ impl BlockCeilings {
 
     fn ceiling(&self, (column, row): (usize, usize)) -> f64 {
         self.ceilings[row * self.blocks_x + column]
-    }
-
-    /// The ray parameter at which `ray` leaves the block's (x, z) rectangle.
-    fn exit_distance(&self, (column, row): (usize, usize), ray: &Ray) -> f64 {
-        let leave = |start: f64, step: f64, per_step: f64, index: usize, size: f64| {
-            if step > 0.0 {
-                ((index + 1) as f64 * size - start) * per_step
-            } else if step < 0.0 {
-                (index as f64 * size - start) * per_step
-            } else {
-                f64::INFINITY
-            }
-        };
-        let (origin, direction, inverse) = (ray.origin, ray.direction, ray.inverse);
-        leave(origin.x, direction.x, inverse.x, column, self.block_x).min(leave(
-            origin.z,
-            direction.z,
-            inverse.z,
-            row,
-            self.block_z,
-        ))
     }
 }
 

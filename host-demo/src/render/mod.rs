@@ -27,12 +27,13 @@
 //!
 //! | antialias | samples per pixel | instructions (cachegrind) | on-CPU time |
 //! |---|---|---|---|
-//! | 1 | 1 | 185 M | 26–28 ms |
-//! | 2 (default, adaptive) | ≈ 1.3 | 381 M | 60–64 ms |
+//! | 1 | 1 | 177 M | 26–30 ms |
+//! | 2 (default: adaptive, threshold 0.08) | ≈ 1.1 | 274 M | 42–46 ms |
+//! | 2, threshold 0.03 | ≈ 1.3 | 363 M | 58–62 ms |
 //!
-//! Three fifths of the instructions are the ray march. The refined 7 % of pixels cost as much
-//! as all the others, because they sit where rays graze the water. Instruction counts are the
-//! figure to compare across changes on a shared machine.
+//! Three fifths of the instructions are the ray march. The few refined pixels cost as much
+//! as many others, because they sit where rays graze the water. Instruction counts are the
+//! figure to compare across changes on a shared machine (`render_timing --single-frame`).
 //!
 //! Colours are shaded in linear light ([`LinearRgb`]) and encoded with gamma 2 only when
 //! drawn. Everything is deterministic: no clock, no randomness, no dependence on thread count.

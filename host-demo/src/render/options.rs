@@ -17,8 +17,10 @@ pub struct RenderOptions {
     /// Default 2; range 1..=[`MAX_ANTIALIAS`], 0 counts as 1 and larger values as the maximum.
     pub antialias: u32,
     /// Largest difference in encoded brightness (0..=1, gamma 2) between a pixel's corners that
-    /// still counts as smooth (no extra samples). Default 0.03 (about 8 of 255 levels); 0
-    /// supersamples every pixel. Unused when `antialias` is 1.
+    /// still counts as smooth (no extra samples). Default 0.08 (about 20 of 255 levels: against
+    /// a 4 × 4 supersampled reference, 0.36 % of the timing example's pixels are off by more
+    /// than 8 levels, against 0.31 % at 0.03 for a third more work, and 0.97 % with no
+    /// antialiasing); 0 supersamples every pixel. Unused when `antialias` is 1.
     pub antialias_threshold: f64,
     /// What the water reflects.
     pub environment: Environment,
@@ -41,7 +43,7 @@ impl Default for RenderOptions {
     fn default() -> Self {
         Self {
             antialias: 2,
-            antialias_threshold: 0.03,
+            antialias_threshold: 0.08,
             environment: Environment::default(),
             water: WaterOptics::default(),
             splash_radius_cells: 0.6,

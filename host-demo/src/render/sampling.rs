@@ -6,7 +6,7 @@
 //! whose corners differ by more than the threshold in encoded brightness gets an `n × n` grid
 //! of sample centres inside it, averaged with equal weight together with its four corners.
 //! Water is smooth almost everywhere: the extra samples go to the tank's silhouette, glints,
-//! crests and floor stripes (about 7 % of the pixels of the timing example's frame). Detail that falls entirely between
+//! crests and floor stripes (about 3 % of the pixels of the timing example's frame). Detail that falls entirely between
 //! four agreeing corners (a glint smaller than a pixel) is missed; a threshold of 0 resamples
 //! every pixel and so gives plain `n × n` supersampling.
 //!

@@ -1,8 +1,11 @@
 //! Labelled contact sheets (the paper's side-by-side figures) and captions, drawn with
 //! embedded-graphics' monospaced fonts.
+//!
+//! The fonts are the ISO 8859-7 (Latin/Greek) variants: ASCII plus Greek letters, so captions
+//! can say "β = 2.0" or "τ" as the paper does; characters outside the set draw as '?'.
 
 use embedded_graphics::mono_font::MonoTextStyleBuilder;
-use embedded_graphics::mono_font::ascii::{FONT_6X10, FONT_10X20};
+use embedded_graphics::mono_font::iso_8859_7::{FONT_6X10, FONT_10X20};
 use embedded_graphics::pixelcolor::Rgb888;
 use embedded_graphics::prelude::*;
 use embedded_graphics::primitives::Rectangle;
@@ -180,6 +183,22 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn greek_letters_are_drawn_not_replaced() {
+        let draw = |text: &str| {
+            let mut image = PngTarget::new(8, 12).unwrap();
+            let Ok(()) = caption(&mut image, text, Point::zero());
+            image
+        };
+        assert_ne!(draw("β"), draw("?"));
+        assert_ne!(draw("τ"), draw("?"));
+        assert_eq!(
+            draw("≤"),
+            draw("?"),
+            "outside ISO 8859-7, so the test above can fail"
+        );
+    }
 
     #[test]
     fn wrap_breaks_on_words_and_splits_long_ones() {

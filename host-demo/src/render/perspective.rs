@@ -1,6 +1,10 @@
 //! The perspective view: a ray-marched primary ray per sample, rows in parallel, then the
 //! splash sprites.
 
+use embedded_graphics::pixelcolor::Rgb888;
+use embedded_graphics::prelude::*;
+use embedded_graphics::primitives::Rectangle;
+
 use super::camera::Camera;
 use super::frame::LinearFrame;
 use super::height_field::{HeightFieldView, SurfaceSampler};
@@ -9,17 +13,15 @@ use super::ray_march::{MarchSteps, RayHit, RayMarcher};
 use super::sampling::{Sample, sample_image};
 use super::shading::SurfaceShader;
 use super::sprites::{Splash, SpriteStyle, splat_perspective};
-use embedded_graphics::pixelcolor::Rgb888;
-use embedded_graphics::prelude::*;
-use embedded_graphics::primitives::Rectangle;
 
 /// Render `field` and `splashes` seen through `camera` into the whole of `target`'s bounding
 /// box, drawing every pixel exactly once.
 ///
-/// Pixels are supersampled adaptively per [`RenderOptions::antialias`]. A ray that misses the water sees
-/// the environment; one that meets the surface gets the Fresnel mix of the reflected
-/// environment and the light refracted from the floor, plus the sun highlight; one that
-/// enters the tank below the surface, through a side wall, sees the water's cross-section.
+/// Pixels are supersampled adaptively per [`RenderOptions::antialias`]. A ray that misses the
+/// water sees the environment; one that meets the surface gets the Fresnel mix of the
+/// reflected environment and the light refracted from the floor, plus the sun highlight; one
+/// that enters the tank below the surface, through a side wall, sees the water's cross-section.
+/// Splashes are then blended in as sprites, hidden where the water is nearer.
 /// Rows are shaded in parallel on rayon's pool; the result does not depend on the thread count.
 ///
 /// # Panics

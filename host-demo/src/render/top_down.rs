@@ -1,6 +1,10 @@
 //! The orthographic top-down view: the tank stretched over the whole target, x across the
 //! columns and z down the rows, every sample looking straight down.
 
+use embedded_graphics::pixelcolor::Rgb888;
+use embedded_graphics::prelude::*;
+use embedded_graphics::primitives::Rectangle;
+
 use super::frame::LinearFrame;
 use super::height_field::{HeightFieldView, SurfaceSampler};
 use super::options::RenderOptions;
@@ -8,9 +12,6 @@ use super::sampling::{Sample, sample_image};
 use super::shading::SurfaceShader;
 use super::sprites::{Disc, Splash, SpriteStyle};
 use super::vector::Vec3;
-use embedded_graphics::pixelcolor::Rgb888;
-use embedded_graphics::prelude::*;
-use embedded_graphics::primitives::Rectangle;
 
 /// Render `field` seen from straight above into the whole of `target`'s bounding box, drawing
 /// every pixel exactly once.

@@ -27,8 +27,8 @@
 //!
 //! | antialias | samples per pixel | instructions (cachegrind) | on-CPU time |
 //! |---|---|---|---|
-//! | 1 | 1 | 177 M | 26–30 ms |
-//! | 2 (default: adaptive, threshold 0.08) | ≈ 1.1 | 274 M | 42–46 ms |
+//! | 1 | 1 | 177 M | 24–30 ms |
+//! | 2 (default: adaptive, threshold 0.08) | ≈ 1.1 | 274 M | 40–46 ms |
 //! | 2, threshold 0.03 | ≈ 1.3 | 363 M | 58–62 ms |
 //!
 //! Three fifths of the instructions are the ray march. The few refined pixels cost as much

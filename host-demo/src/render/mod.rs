@@ -19,6 +19,22 @@
 //! - [`PngTarget`] (`png_target`), [`write_apng`] (`animation`), [`contact_sheet`] and
 //!   [`caption`] (`sheet`): images in memory, PNG and animated PNG files, labelled sheets.
 //!
+//! # Cost
+//!
+//! One 640 × 360 perspective frame of the `render_timing` example (a synthetic surging wave on
+//! a 128 × 128 mesh, 400 splashes, default camera), on one rayon thread of the 2-core build
+//! machine, which other jobs were loading at the time (load average 4 to 7):
+//!
+//! | antialias | samples per pixel | instructions (cachegrind) | on-CPU time |
+//! |---|---|---|---|
+//! | 1 | 1 | 177 M | 24–30 ms |
+//! | 2 (default: adaptive, threshold 0.08) | ≈ 1.1 | 274 M | 40–46 ms |
+//! | 2, threshold 0.03 | ≈ 1.3 | 363 M | 58–62 ms |
+//!
+//! Three fifths of the instructions are the ray march. The few refined pixels cost as much
+//! as many others, because they sit where rays graze the water. Instruction counts are the
+//! figure to compare across changes on a shared machine (`render_timing --single-frame`).
+//!
 //! Colours are shaded in linear light ([`LinearRgb`]) and encoded with gamma 2 only when
 //! drawn. Everything is deterministic: no clock, no randomness, no dependence on thread count.
 //!

@@ -175,6 +175,7 @@ pub fn write_figures(
                         rest_level: fields.rest_level,
                         floor: FLOOR,
                     };
+                    view.validate()?;
                     let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());
                     let mut image = PngTarget::new(width, height)?;
                     let Ok(()) = render_perspective(

@@ -153,6 +153,8 @@ pub fn render_blob(bytes: &[u8], dir: &Path, options: &ShowOptions) -> Result<Sh
             rest_level: fields.rest_level,
             floor: FLOOR,
         };
+        // The renderer panics on an invalid field; a validated blob gives a valid one, but check.
+        view.validate().map_err(ShowError::Render)?;
         let splashes = sprites(&fields, &animator.splashes(), &options.splashes);
         let mut image = PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
         let drawn = if options.top_down {

@@ -294,16 +294,40 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             .label("floor: errors of exactly 0 drawn at 1e-17")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.25)));
 
-        chart.draw_series(points.iter().map(|&(m, us, err)| {
+        // Points, then their labels: each label starts right of its point and is nudged down past
+        // labels already placed (a thin leader line then joins it to its point).
+        let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+        let mut labels = Vec::new();
+        let mut order: Vec<_> =
+            points.iter().map(|&(m, us, err)| (m, us, err, chart.backend_coord(&(us, err)))).collect();
+        order.sort_by_key(|&(_, _, _, (_, py))| py);
+        for &(_, _, _, (px, py)) in &order {
+            placed.push((px - 7, py - 7, px + 7, py + 7));
+        }
+        for &(m, us, err, (px, py)) in &order {
             let wrong = m.label.contains("wrong");
             let colour = if wrong { red } else { RGBColor(30, 70, 170) };
-            EmptyElement::at((us, err))
-                + Circle::new((0, 0), 6, colour.filled())
-                + Text::new(format!("{} ({us:.0} µs)", m.label), (9, -16), ("sans-serif", 15).into_font())
-        }))?;
+            chart.draw_series(std::iter::once(Circle::new((us, err), 6, colour.filled())))?;
+            let zero = if m.max_error == 0.0 { ", error exactly 0: drawn at the floor" } else { "" };
+            let text = format!("{} ({us:.0} µs){zero}", m.label);
+            let width = 8 * text.chars().count() as i32;
+            let (lx, mut ly) = (px + 10, py - 22);
+            while placed.iter().any(|&(x0, y0, x1, y1)| lx < x1 && lx + width > x0 && ly < y1 && ly + 18 > y0)
+            {
+                ly += 6;
+            }
+            placed.push((lx, ly, lx + width, ly + 18));
+            labels.push((text, (px, py), (lx, ly)));
+        }
+        for (text, (px, py), (lx, ly)) in labels {
+            if ly != py - 22 {
+                root.draw(&PathElement::new([(px, py), (lx, ly + 9)], BLACK.mix(0.4)))?;
+            }
+            root.draw(&Text::new(text, (lx, ly), ("sans-serif", 15).into_font()))?;
+        }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
+            .position(SeriesLabelPosition::UpperRight)
             .label_font(("sans-serif", 15))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)

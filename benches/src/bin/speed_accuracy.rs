@@ -256,10 +256,10 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
     let (x_lo, x_hi) = (x_lo / 3.0, x_hi * 20.0);
     let (y_lo, y_hi) = (ZERO_FLOOR / 10.0, 1.0);
 
-    let (width, height_px) = (1200u32, 800u32);
-    let mut pixels = vec![0u8; (width * height_px * 3) as usize];
+    let (width_px, height_px) = (1200u32, 800u32);
+    let mut pixels = vec![0u8; (width_px * height_px * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut pixels, (width, height_px)).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut pixels, (width_px, height_px)).into_drawing_area();
         root.fill(&WHITE)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
@@ -308,10 +308,12 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             let wrong = m.label.contains("wrong");
             let colour = if wrong { red } else { RGBColor(30, 70, 170) };
             chart.draw_series(std::iter::once(Circle::new((us, err), 6, colour.filled())))?;
-            let zero = if m.max_error == 0.0 { ", error exactly 0: drawn at the floor" } else { "" };
+            let zero = if m.max_error == 0.0 { ", exactly 0: drawn at the floor" } else { "" };
             let text = format!("{} ({us:.0} µs){zero}", m.label);
             let width = 8 * text.chars().count() as i32;
-            let (lx, mut ly) = (px + 10, py - 22);
+            // A label that would leave the picture goes left of its point.
+            let lx = if px + 10 + width > width_px as i32 - 10 { px - 10 - width } else { px + 10 };
+            let mut ly = py - 22;
             while placed.iter().any(|&(x0, y0, x1, y1)| lx < x1 && lx + width > x0 && ly < y1 && ly + 18 > y0)
             {
                 ly += 6;
@@ -334,7 +336,8 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             .draw()?;
         root.present()?;
     }
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(fs::File::create(path)?), width, height_px);
+    let mut encoder =
+        png::Encoder::new(std::io::BufWriter::new(fs::File::create(path)?), width_px, height_px);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.write_header()?.write_image_data(&pixels)?;

@@ -43,7 +43,7 @@ fn run_with_threads(threads: usize) -> SimulationOutput {
 /// Golden digest of the frames of `scene()`. A change here means the numerics changed:
 /// if that was intended, re-derive it with `cargo test -p waveslice --test mps_determinism
 /// -- --nocapture` and say why in the commit.
-const GOLDEN: &str = "9b87866547fe546f1e4629b018865df493fa1a6c3bd84cdd14c57ee3579acc68";
+const GOLDEN: &str = "4890faadd6688a2dc2103035c972084fc243ee50c944d09ad6240ab3717e7c3b";
 
 #[test]
 fn same_frames_on_one_and_two_threads_and_golden() {

@@ -104,7 +104,7 @@ fn past_the_limit_the_method_fails_visibly() {
     };
     let within = run(0.2);
     let peak = |r: &validate::DamBreakResult| r.energy.iter().fold(0.0f64, |m, e| m.max(e.1));
-    assert!(within.stopped.is_none());
+    assert!(within.stopped.is_none(), "{:?}", within.stopped);
     assert!(
         peak(&within) <= 1.02,
         "energy grew within the limit: {}",

@@ -16,6 +16,7 @@ fn hydrostatic_small_holds_pressure_and_height() {
         "the case must cover 2 s"
     );
     let r = validate::hydrostatic(&s).expect("runs");
+    assert_eq!(r.stopped, None);
     println!(
         "bottom p {:.1} Pa vs {:.1} Pa ({:+.2} %), drift {:+.3} %",
         r.bottom_pressure,
@@ -63,17 +64,52 @@ fn dam_break_small_front_follows_martin_moyce() {
     assert_eq!(r.escapes, 0, "water particles escaped through the walls");
 }
 
+/// Issue 3 targets at the paper's resolution (minutes in release):
+/// `cargo test --release -p waveslice --test mps_validation -- --ignored --nocapture`
 #[test]
-#[ignore = "paper-sized: minutes"]
-fn paper_sized_cases() {
+#[ignore = "paper-sized: minutes, run in release"]
+fn paper_sized_dam_break_within_10_percent() {
+    let s = scene(validate::scenes::DAM_BREAK, "dam-break");
+    let r = validate::dam_break(&s, false).expect("runs");
+    println!(
+        "dam break (a/l0 = 65): max dev vs M&M {:.1} % (mean {:+.1} %), vs K&O {:.1} %, \
+         escapes {}, max Courant {:.3}, {:.1} s",
+        100.0 * r.error_vs_experiment,
+        100.0 * r.lead_vs_experiment,
+        100.0 * r.error_vs_mps,
+        r.escapes,
+        r.max_courant,
+        r.wall_time_s
+    );
+    for &(t, z) in &validate::series("mm1952_a2.25in") {
+        if let Some(zs) = validate::interpolate(&r.front, t) {
+            println!(
+                "  T {t:.3}: Z {zs:.3} vs {z:.3} ({:+.1} %)",
+                100.0 * (zs / z - 1.0)
+            );
+        }
+    }
+    assert_eq!(r.escapes, 0);
+    assert!(
+        r.error_vs_experiment <= 0.10,
+        "front off by {:.1} %",
+        100.0 * r.error_vs_experiment
+    );
+}
+
+#[test]
+#[ignore = "paper-sized: minutes, run in release"]
+fn paper_sized_hydrostatic_within_2_percent() {
     let s = scene(validate::scenes::HYDROSTATIC, "hydrostatic");
     let r = validate::hydrostatic(&s).expect("runs");
+    assert_eq!(r.stopped, None);
     println!(
-        "bottom {:+.2} % drift {:+.3} %",
+        "hydrostatic (120 x 60, 5 s): bottom p {:.1} vs {:.1} Pa ({:+.2} %), drift {:+.3} %",
+        r.bottom_pressure,
+        r.expected_pressure,
         100.0 * r.pressure_error,
         100.0 * r.height_drift
     );
-    for h in r.height.iter().step_by(10) {
-        println!("{h:?}");
-    }
+    assert!(r.pressure_error.abs() <= 0.02);
+    assert!(r.height_drift.abs() <= 0.005);
 }

@@ -28,6 +28,8 @@ pub enum SimError {
         speed: f64,
         /// The Δt that would have passed, s.
         max_dt: f64,
+        /// The scene's `max_substeps`.
+        substeps: usize,
     },
     /// A position, velocity or pressure became NaN or infinite.
     NonFinite {
@@ -84,10 +86,12 @@ impl fmt::Display for SimError {
                 limit,
                 speed,
                 max_dt,
+                substeps,
             } => write!(
                 f,
                 "step {step}: Courant number {value:.3} exceeds {limit} (water speed \
-                 {speed:.3} m/s); remedy: set simulation.dt ≤ {max_dt:.3e} s"
+                 {speed:.3} m/s, {substeps} sub-steps allowed); remedy: set simulation.dt ≤ \
+                 {max_dt:.3e} s or raise simulation.max_substeps"
             ),
             SimError::NonFinite {
                 step,

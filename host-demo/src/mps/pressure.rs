@@ -22,6 +22,11 @@ use super::kernels::{Kernels, weight};
 use super::neighbours::{CHUNK, NeighbourList};
 use super::particles::Kind;
 
+/// Rows per parallel task in the solver: large, because an iteration is only about 0.1 ms
+/// and each task costs scheduling time; fixed, so the reduction order never depends on the
+/// thread count.
+const SOLVE_CHUNK: usize = 2048;
+
 /// Marker for "not an unknown" in the particle → unknown map.
 const NOT_UNKNOWN: u32 = u32::MAX;
 
@@ -49,6 +54,8 @@ pub struct PpeParameters {
     pub dt: f64,
     /// Free-surface threshold β: Dirichlet `p = 0` where `n* < β n0`.
     pub free_surface: f64,
+    /// Relaxation γ of the source term.
+    pub relaxation: f64,
 }
 
 /// What one solve took.
@@ -82,8 +89,10 @@ impl PressureSystem {
         positions: &[[f64; 2]],
         kinds: &[Kind],
         pnd: &[f64],
+        divergence: Option<&[f64]>,
     ) -> Self {
         let n0 = kernels.n0_pnd;
+        let divergence_scale = params.density / (params.dt * kernels.laplacian_coefficient());
         let mut unknown = vec![NOT_UNKNOWN; positions.len()];
         let mut particle = Vec::new();
         for i in 0..positions.len() {
@@ -92,8 +101,8 @@ impl PressureSystem {
                 particle.push(i as u32);
             }
         }
-        let source_scale =
-            params.density / (params.dt * params.dt * kernels.laplacian_coefficient());
+        let source_scale = params.relaxation * params.density
+            / (params.dt * params.dt * kernels.laplacian_coefficient());
         let re = kernels.re_laplacian;
         type Rows = (Vec<u32>, Vec<f32>, Vec<u32>, Vec<f64>, Vec<f64>);
         let chunks: Vec<Rows> = particle
@@ -135,7 +144,8 @@ impl PressureSystem {
                     } else {
                         0.0
                     });
-                    rhs.push(source_scale * (pnd[i] - n0) / n0);
+                    let div = divergence.map_or(0.0, |d| d[i]);
+                    rhs.push(source_scale * (pnd[i] - n0) / n0 - divergence_scale * div);
                 }
                 (cols, vals, counts, inv_diag, rhs)
             })
@@ -194,11 +204,13 @@ impl PressureSystem {
 
     /// `y = A x`.
     pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
-        y.par_chunks_mut(CHUNK).enumerate().for_each(|(c, ys)| {
-            for (k, y) in ys.iter_mut().enumerate() {
-                *y = self.row_times(c * CHUNK + k, x);
-            }
-        });
+        y.par_chunks_mut(SOLVE_CHUNK)
+            .enumerate()
+            .for_each(|(c, ys)| {
+                for (k, y) in ys.iter_mut().enumerate() {
+                    *y = self.row_times(c * SOLVE_CHUNK + k, x);
+                }
+            });
     }
 
     /// Solves `A x = b` by Jacobi-preconditioned conjugate gradients, starting from `x`
@@ -256,15 +268,18 @@ impl PressureSystem {
             iterations += 1;
             // p = u + βp, s = w + βs, x += αp, r −= αs, u = D⁻¹r, with r·r and r·u.
             let sums: Vec<(f64, f64)> = x
-                .par_chunks_mut(CHUNK)
-                .zip(r.par_chunks_mut(CHUNK))
-                .zip(u.par_chunks_mut(CHUNK))
-                .zip(p.par_chunks_mut(CHUNK).zip(s.par_chunks_mut(CHUNK)))
+                .par_chunks_mut(SOLVE_CHUNK)
+                .zip(r.par_chunks_mut(SOLVE_CHUNK))
+                .zip(u.par_chunks_mut(SOLVE_CHUNK))
+                .zip(
+                    p.par_chunks_mut(SOLVE_CHUNK)
+                        .zip(s.par_chunks_mut(SOLVE_CHUNK)),
+                )
                 .enumerate()
                 .map(|(c, (((xs, rs), us), (ps, ss)))| {
                     let (mut rr, mut ru) = (0.0, 0.0);
-                    let ws = &w[c * CHUNK..c * CHUNK + xs.len()];
-                    let ds = &self.inverse_diagonal[c * CHUNK..c * CHUNK + xs.len()];
+                    let ws = &w[c * SOLVE_CHUNK..c * SOLVE_CHUNK + xs.len()];
+                    let ds = &self.inverse_diagonal[c * SOLVE_CHUNK..c * SOLVE_CHUNK + xs.len()];
                     for k in 0..xs.len() {
                         ps[k] = us[k] + beta * ps[k];
                         ss[k] = ws[k] + beta * ss[k];
@@ -310,12 +325,12 @@ impl PressureSystem {
     /// `y = A x`, returning `x · y` (one pass, fixed reduction order).
     fn multiply_dot(&self, x: &[f64], y: &mut [f64]) -> f64 {
         let partial: Vec<f64> = y
-            .par_chunks_mut(CHUNK)
+            .par_chunks_mut(SOLVE_CHUNK)
             .enumerate()
             .map(|(c, ys)| {
                 let mut s = 0.0;
                 for (k, yv) in ys.iter_mut().enumerate() {
-                    let row = c * CHUNK + k;
+                    let row = c * SOLVE_CHUNK + k;
                     *yv = self.row_times(row, x);
                     s += *yv * x[row];
                 }

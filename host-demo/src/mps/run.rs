@@ -75,6 +75,8 @@ pub struct RunSummary {
     pub mean_ppe_iterations: f64,
     /// Particles removed at the outlet and recycled into the inlet (ripple).
     pub recycled: u64,
+    /// Extra sub-steps taken because the water was fast.
+    pub substeps: u64,
     /// Step the run resumed from, if it did.
     pub resumed_from: Option<u64>,
 }
@@ -246,6 +248,7 @@ pub fn simulate(
             0.0
         },
         recycled: sim.inflow.removed,
+        substeps: counters.substeps,
         resumed_from,
     };
     Ok(SimulationOutput {
@@ -324,6 +327,7 @@ fn write_checkpoint(
     put_u64(&mut out, c.escapes);
     put_u64(&mut out, c.ppe_iterations);
     put_f64(&mut out, c.max_courant);
+    put_u64(&mut out, c.substeps);
     let f = sim.inflow;
     put_f64(&mut out, f.rear_x);
     put_u64(&mut out, f.reservoir);
@@ -423,6 +427,7 @@ fn read_checkpoint(path: &Path, scene: &Scene) -> Result<Restored, SimError> {
             escapes: r.u64()?,
             ppe_iterations: r.u64()?,
             max_courant: r.f64()?,
+            substeps: r.u64()?,
         };
         let inflow = InflowState {
             rear_x: r.f64()?,

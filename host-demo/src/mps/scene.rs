@@ -83,7 +83,22 @@ pub struct SimulationParams {
     /// Values above 0.2 exist only to show how the method fails (the stability chart).
     #[serde(default = "defaults::courant_limit")]
     pub courant_limit: f64,
-    /// Relative residual the pressure solve must reach. Default 1e-6. [1e-14, 0.1].
+    /// Relaxation γ of the PND source: `∇²p = (ρ/Δt) ∇·u* − γ (ρ/Δt²)(n* − n0)/n0` (the
+    /// divergence term only with `mixed_source`). Default 0.01. (0, 1]. The PND source alone
+    /// (`mixed_source = false, γ = 1`, Koshizuka & Oka 1996) corrects any density error in one
+    /// step, so its velocity noise grows like `l0/Δt`: the paper-sized hydrostatic tank
+    /// (l0 = 5 mm, Δt = 1 ms) blows up within 30 steps with it.
+    #[serde(default = "defaults::pnd_source_relaxation")]
+    pub pnd_source_relaxation: f64,
+    /// Mixed source of Tanaka & Masunaga (2010): add the velocity divergence
+    /// `(ρ/Δt) ∇·u*` to the relaxed PND source. Default true.
+    #[serde(default = "defaults::mixed_source")]
+    pub mixed_source: bool,
+    /// Most sub-steps a step may be split into when the water is fast (1: never; then a
+    /// Courant number past the limit is an error). Default 1. 1 ..= 64.
+    #[serde(default = "defaults::max_substeps")]
+    pub max_substeps: usize,
+    /// Relative residual the pressure solve must reach. Default 1e-5. [1e-14, 0.1].
     #[serde(default = "defaults::ppe_tolerance")]
     pub ppe_tolerance: f64,
     /// Iteration cap of the pressure solve. Default 2000. 1 ..= 100 000.
@@ -138,8 +153,17 @@ mod defaults {
     pub fn courant_limit() -> f64 {
         0.2
     }
+    pub fn pnd_source_relaxation() -> f64 {
+        0.01
+    }
+    pub fn mixed_source() -> bool {
+        true
+    }
+    pub fn max_substeps() -> usize {
+        1
+    }
     pub fn ppe_tolerance() -> f64 {
-        1e-6
+        1e-5
     }
     pub fn ppe_max_iterations() -> usize {
         2000
@@ -597,6 +621,18 @@ impl Scene {
             s.courant_limit,
             s.courant_limit > 0.0 && s.courant_limit <= 10.0,
             "(0, 10] (0.2 for trustworthy results)",
+        )?;
+        range(
+            "simulation.pnd_source_relaxation",
+            s.pnd_source_relaxation,
+            s.pnd_source_relaxation > 0.0 && s.pnd_source_relaxation <= 1.0,
+            "(0, 1]",
+        )?;
+        range(
+            "simulation.max_substeps",
+            s.max_substeps as f64,
+            (1..=64).contains(&s.max_substeps),
+            "1 ..= 64",
         )?;
         range(
             "simulation.ppe_tolerance",

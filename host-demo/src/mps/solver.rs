@@ -34,6 +34,8 @@ pub struct Counters {
     pub ppe_iterations: u64,
     /// Largest Courant number seen.
     pub max_courant: f64,
+    /// Extra sub-steps taken (0 when every step was one sub-step).
+    pub substeps: u64,
 }
 
 /// Wall-clock time spent per phase, s (for profiling; never feeds back into the numerics).
@@ -81,8 +83,26 @@ fn map_particles<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec
 
 #[inline]
 fn distance(a: [f64; 2], b: [f64; 2]) -> ([f64; 2], f64) {
+    let (d, r2) = offset(a, b);
+    (d, r2.sqrt())
+}
+
+/// `b − a` and its squared length: radius tests on `r²` skip the square root for the
+/// neighbours outside the smaller radii.
+#[inline]
+fn offset(a: [f64; 2], b: [f64; 2]) -> ([f64; 2], f64) {
     let d = [b[0] - a[0], b[1] - a[1]];
-    (d, (d[0] * d[0] + d[1] * d[1]).sqrt())
+    (d, d[0] * d[0] + d[1] * d[1])
+}
+
+/// `w(r)` from `r²`, with the square root only inside the support.
+#[inline]
+fn weight_squared(r2: f64, re: f64) -> f64 {
+    if r2 < re * re && r2 > 0.0 {
+        re / r2.sqrt() - 1.0
+    } else {
+        0.0
+    }
 }
 
 impl Simulation {
@@ -183,8 +203,40 @@ impl Simulation {
             }
             list.of(i)
                 .iter()
-                .map(|&j| weight(distance(pos[i], pos[j as usize]).1, re))
+                .map(|&j| weight_squared(offset(pos[i], pos[j as usize]).1, re))
                 .sum()
+        })
+    }
+
+    /// Velocity divergence `d/n0 Σ (u_j − u_i)·(r_j − r_i) w / r²` (1/s) with the PND radius
+    /// over the pressure neighbours, for the mixed source of Tanaka & Masunaga (2010).
+    fn divergence(&self, list: &NeighbourList) -> Vec<f64> {
+        let (pos, vel, kind) = (
+            &self.particles.position,
+            &self.particles.velocity,
+            &self.particles.kind,
+        );
+        let re = self.kernels.re_pnd;
+        let c = self.kernels.gradient_coefficient();
+        map_particles(pos.len(), |i| {
+            if !kind[i].in_pressure_solve() {
+                return 0.0;
+            }
+            let mut sum = 0.0;
+            for &j in list.of(i) {
+                let j = j as usize;
+                if !kind[j].in_pressure_solve() {
+                    continue;
+                }
+                let (d, r2) = offset(pos[i], pos[j]);
+                let w = weight_squared(r2, re);
+                if w == 0.0 {
+                    continue;
+                }
+                let du = [vel[j][0] - vel[i][0], vel[j][1] - vel[i][1]];
+                sum += (du[0] * d[0] + du[1] * d[1]) * w / r2;
+            }
+            c * sum
         })
     }
 
@@ -201,15 +253,47 @@ impl Simulation {
         extract_frame(&self.particles, &pnd, &thresholds)
     }
 
-    /// Advances one step.
+    /// Advances one step of `simulation.dt`, in sub-steps when the water is fast and the
+    /// scene allows it (`max_substeps`): the step is split into `n` equal sub-steps with
+    /// `n = ⌈C / (½ courant_limit)⌉` for the Courant number `C` of the current velocities
+    /// at the full Δt, at most `max_substeps`. The decision depends on the state only, so it
+    /// is deterministic.
     ///
     /// # Errors
     /// A guard that fired ([`SimError`]), naming the step, the quantity and the remedy.
     pub fn step(&mut self) -> Result<(), SimError> {
-        let p = self.params.clone();
-        let dt = p.dt;
+        let dt = self.params.dt;
         let t = self.time();
         let step = self.step + 1;
+        let n = self.substeps(dt);
+        let sub = dt / n as f64;
+        for k in 0..n {
+            self.advance(t + k as f64 * sub, sub, step)?;
+        }
+        self.counters.substeps += (n - 1) as u64;
+        self.step = step;
+        Ok(())
+    }
+
+    fn substeps(&self, dt: f64) -> usize {
+        if self.params.max_substeps <= 1 {
+            return 1;
+        }
+        let ps = &self.particles;
+        let speed2 = (0..ps.len())
+            .filter(|&i| ps.kind[i].is_fluid())
+            .map(|i| ps.velocity[i][0].powi(2) + ps.velocity[i][1].powi(2))
+            .fold(0.0, f64::max);
+        let courant = courant_number(speed2.sqrt(), dt, self.params.spacing);
+        let n = (courant / (0.5 * self.params.courant_limit))
+            .ceil()
+            .max(1.0);
+        (n as usize).min(self.params.max_substeps)
+    }
+
+    /// One (sub-)step of length `dt` from time `t`, part of step number `step`.
+    fn advance(&mut self, t: f64, dt: f64, step: u64) -> Result<(), SimError> {
+        let p = self.params.clone();
         self.ensure_neighbours();
         let list = self.neighbours.take().unwrap_or_else(|| unreachable!());
 
@@ -265,16 +349,18 @@ impl Simulation {
 
         // (2) Collision model.
         if p.collision_distance > 0.0 {
-            self.collide(&list, step);
+            self.collide(&list, dt);
         }
 
         // (3) PND and (4) the pressure Poisson equation.
         let pnd = self.number_density(&list);
+        let divergence = p.mixed_source.then(|| self.divergence(&list));
         lap(&mut self.times.particle_loops);
         let ppe = PpeParameters {
             density: p.density,
             dt,
             free_surface: p.free_surface,
+            relaxation: p.pnd_source_relaxation,
         };
         let system = PressureSystem::assemble(
             &self.kernels,
@@ -283,6 +369,7 @@ impl Simulation {
             &self.particles.position,
             &self.particles.kind,
             &pnd,
+            divergence.as_deref(),
         );
         lap(&mut self.times.assembly);
         let mut x: Vec<f64> = system
@@ -307,7 +394,7 @@ impl Simulation {
         }
 
         // (5) Pressure gradient and correction.
-        self.correct(&list);
+        self.correct(&list, dt);
         lap(&mut self.times.particle_loops);
 
         if let Some(channel) = &self.channel {
@@ -315,16 +402,14 @@ impl Simulation {
         }
         // Moving walls and the channel changed positions (and maybe indices).
         self.neighbours = None;
-        self.step = step;
-        self.check(step)
+        self.check(step, dt)
     }
 
     /// Collision model (Koshizuka et al. 1998; Lee et al. 2011): an approaching pair closer
     /// than `collision_distance · l0` loses the approaching part of its relative normal
     /// velocity up to the restitution `e`. Against walls and inflow particles (prescribed
     /// motion) the water particle takes the whole impulse.
-    fn collide(&mut self, list: &NeighbourList, step: u64) {
-        let _ = step;
+    fn collide(&mut self, list: &NeighbourList, dt: f64) {
         let (pos, vel, kind) = (
             &self.particles.position,
             &self.particles.velocity,
@@ -343,10 +428,11 @@ impl Simulation {
                 if !kind[j].in_pressure_solve() {
                     continue;
                 }
-                let (d, r) = distance(pos[i], pos[j]);
-                if r >= reach || r == 0.0 {
+                let (d, r2) = offset(pos[i], pos[j]);
+                if r2 >= reach * reach || r2 == 0.0 {
                     continue;
                 }
+                let r = r2.sqrt();
                 let n = [d[0] / r, d[1] / r];
                 let approach = (vel[i][0] - vel[j][0]) * n[0] + (vel[i][1] - vel[j][1]) * n[1];
                 if approach <= 0.0 {
@@ -362,7 +448,6 @@ impl Simulation {
             }
             (du, fired)
         });
-        let dt = self.params.dt;
         for (i, (du, fired)) in changes.into_iter().enumerate() {
             if fired > 0 {
                 self.counters.collisions += fired;
@@ -376,43 +461,42 @@ impl Simulation {
 
     /// Pressure gradient `d/n0 Σ (p_j − p̂_i)(r_j − r_i) w / r²` and the correction
     /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles.
-    fn correct(&mut self, list: &NeighbourList) {
+    fn correct(&mut self, list: &NeighbourList, dt: f64) {
         let (pos, kind, pressure) = (
             &self.particles.position,
             &self.particles.kind,
             &self.particles.pressure,
         );
         let re = self.kernels.re_pnd;
-        let scale = -self.params.dt / self.params.density * self.kernels.gradient_coefficient();
+        let scale = -dt / self.params.density * self.kernels.gradient_coefficient();
         let corrections: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
             if kind[i] != Kind::Water {
                 return [0.0, 0.0];
             }
+            // Σ (p_j − p̂_i) e_ij = Σ p_j e_ij − p̂_i Σ e_ij with e_ij = (r_j − r_i) w / r²:
+            // one pass finds the minimum and both sums.
             let mut p_min = pressure[i];
-            for &j in list.of(i) {
-                let j = j as usize;
-                if kind[j].in_pressure_solve() && distance(pos[i], pos[j]).1 < re {
-                    p_min = p_min.min(pressure[j]);
-                }
-            }
-            let (mut gx, mut gy) = (0.0, 0.0);
+            let (mut ax, mut ay, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0);
             for &j in list.of(i) {
                 let j = j as usize;
                 if !kind[j].in_pressure_solve() {
                     continue;
                 }
-                let (d, r) = distance(pos[i], pos[j]);
-                let w = weight(r, re);
+                let (d, r2) = offset(pos[i], pos[j]);
+                let w = weight_squared(r2, re);
                 if w == 0.0 {
                     continue;
                 }
-                let f = (pressure[j] - p_min) * w / (r * r);
-                gx += f * d[0];
-                gy += f * d[1];
+                p_min = p_min.min(pressure[j]);
+                let e = w / r2;
+                ax += pressure[j] * e * d[0];
+                ay += pressure[j] * e * d[1];
+                bx += e * d[0];
+                by += e * d[1];
             }
+            let (gx, gy) = (ax - p_min * bx, ay - p_min * by);
             [scale * gx, scale * gy]
         });
-        let dt = self.params.dt;
         for (i, du) in corrections.into_iter().enumerate() {
             if self.particles.kind[i] == Kind::Water {
                 self.particles.velocity[i][0] += du[0];
@@ -424,7 +508,7 @@ impl Simulation {
     }
 
     /// Guards after a step: non-finite values, domain, Courant; counts escapes.
-    fn check(&mut self, step: u64) -> Result<(), SimError> {
+    fn check(&mut self, step: u64, dt: f64) -> Result<(), SimError> {
         let ps = &self.particles;
         let mut max_speed2: f64 = 0.0;
         for i in 0..ps.len() {
@@ -465,7 +549,7 @@ impl Simulation {
             }
         }
         let speed = max_speed2.sqrt();
-        let courant = courant_number(speed, self.params.dt, self.params.spacing);
+        let courant = courant_number(speed, dt, self.params.spacing);
         self.counters.max_courant = self.counters.max_courant.max(courant);
         if courant > self.params.courant_limit {
             return Err(SimError::Courant {
@@ -474,6 +558,7 @@ impl Simulation {
                 limit: self.params.courant_limit,
                 speed,
                 max_dt: self.params.courant_limit * self.params.spacing / speed,
+                substeps: self.params.max_substeps,
             });
         }
         Ok(())

@@ -111,6 +111,8 @@ pub struct HydrostaticResult {
     pub profile: Vec<(f64, f64)>,
     /// `(t, height)` samples, s and m.
     pub height: Vec<(f64, f64)>,
+    /// The guard that stopped the run early, if any (the figures then cover what ran).
+    pub stopped: Option<String>,
 }
 
 /// Height of the free surface: the top water particle of every lattice-column bin, averaged
@@ -132,10 +134,11 @@ fn surface_height(sim: &Simulation, width: f64, spacing: f64) -> f64 {
     filled.iter().sum::<f64>() / filled.len().max(1) as f64 + 0.5 * spacing
 }
 
-/// Runs a hydrostatic scene and measures bottom pressure, profile and height drift.
+/// Runs a hydrostatic scene and measures bottom pressure, profile and height drift. A guard
+/// that fires ends the run early and is recorded in [`HydrostaticResult::stopped`].
 ///
 /// # Errors
-/// A guard of the simulation.
+/// The scene is not a hydrostatic one.
 pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
     let Setup::Hydrostatic(setup) = &scene.setup else {
         return Err(SimError::Scene(SceneError::Setup {
@@ -150,8 +153,12 @@ pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
     let mut sums = vec![(0.0, 0.0, 0usize); rows + 2];
     let mut height = vec![(0.0, surface_height(&sim, setup.width, l0))];
     let half = p.steps / 2;
+    let mut stopped = None;
     for step in 1..=p.steps {
-        sim.step()?;
+        if let Err(e) = sim.step() {
+            stopped = Some(e.to_string());
+            break;
+        }
         if step > half {
             let ps = sim.particles();
             for i in 0..ps.len() {
@@ -190,6 +197,7 @@ pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
         height_drift: end_height / height[0].1 - 1.0,
         profile,
         height,
+        stopped,
     })
 }
 
@@ -387,6 +395,9 @@ impl fmt::Display for ValidationReport {
             h.duration,
             100.0 * h.height_drift
         )?;
+        if let Some(e) = &h.stopped {
+            writeln!(f, "hydrostatic run STOPPED: {e}")?;
+        }
         for (name, label, e) in [
             (
                 "mm1952_a2.25in",
@@ -491,7 +502,7 @@ pub fn run(out_dir: &Path, small: bool) -> Result<ValidationReport, ValidateErro
     let d_scene = Scene::from_toml_str(d_text, "dam-break scene")?;
     let small_dam = Scene::from_toml_str(scenes::DAM_BREAK_SMALL, "scenes/dam-break-small.toml")?;
     let hydrostatic = hydrostatic(&h_scene)?;
-    let dam_break = dam_break(&d_scene, false)?;
+    let dam_break = dam_break(&d_scene, true)?;
     let stability = stability_study(&small_dam)?;
     std::fs::create_dir_all(out_dir).map_err(|e| ValidateError::Chart {
         path: out_dir.to_path_buf(),

@@ -113,3 +113,28 @@ fn paper_sized_hydrostatic_within_2_percent() {
     assert!(r.pressure_error.abs() <= 0.02);
     assert!(r.height_drift.abs() <= 0.005);
 }
+
+/// `validate::run` on the small scenes prints its table and writes three PNG charts.
+#[test]
+fn validate_small_writes_the_three_charts() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out =
+        std::env::var_os("MPS_CHART_DIR").map_or_else(|| dir.path().to_path_buf(), Into::into);
+    let report = validate::run(&out, true).expect("validation runs");
+    assert_eq!(report.charts.len(), 3);
+    for chart in &report.charts {
+        let file = std::fs::File::open(chart).expect("chart written");
+        let decoder = png::Decoder::new(std::io::BufReader::new(file));
+        let reader = decoder.read_info().expect("valid PNG");
+        let info = reader.info();
+        assert!(
+            info.width >= 900 && info.height == 600,
+            "{}: {}x{}",
+            chart.display(),
+            info.width,
+            info.height
+        );
+    }
+    assert_eq!(report.stability.len(), validate::STABILITY_COURANT.len());
+    assert!(report.to_string().contains("Martin & Moyce"));
+}

@@ -104,7 +104,7 @@ impl PistonStroke {
 }
 
 /// Inflow and outflow of the ripple channel, with particle recycling
-/// (after Shakibaeinia & Jin 2010, the paper's reference [31]).
+/// (after Shakibaeinia & Jin 2010, reference 31 of the paper).
 ///
 /// The inlet is a buffer of [`INFLOW_BUFFER_COLUMNS`] lattice columns of [`Kind::Inflow`]
 /// particles moving at the inflow speed; a buffer particle that passes the buffer's end

@@ -98,7 +98,8 @@ pub struct SimulationParams {
     /// Courant number past the limit is an error). Default 1. 1 ..= 64.
     #[serde(default = "defaults::max_substeps")]
     pub max_substeps: usize,
-    /// Relative residual the pressure solve must reach. Default 1e-5. [1e-14, 0.1].
+    /// Relative residual the pressure solve must reach. Default 1e-4 (the small dam break
+    /// and hydrostatic cases measure the same at 1e-4, 1e-5 and 1e-6). [1e-14, 0.1].
     #[serde(default = "defaults::ppe_tolerance")]
     pub ppe_tolerance: f64,
     /// Iteration cap of the pressure solve. Default 2000. 1 ..= 100 000.
@@ -163,7 +164,7 @@ mod defaults {
         1
     }
     pub fn ppe_tolerance() -> f64 {
-        1e-5
+        1e-4
     }
     pub fn ppe_max_iterations() -> usize {
         2000

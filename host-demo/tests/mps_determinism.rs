@@ -43,7 +43,7 @@ fn run_with_threads(threads: usize) -> SimulationOutput {
 /// Golden digest of the frames of `scene()`. A change here means the numerics changed:
 /// if that was intended, re-derive it with `cargo test -p waveslice --test mps_determinism
 /// -- --nocapture` and say why in the commit.
-const GOLDEN: &str = "976a23a7bda076d02336696a79220d96caa3501b1dd7863a2c576fe690b4ecd5";
+const GOLDEN: &str = "791af998be7ebbf626478034a53761bd57affacc29e505b6ed6bf44af06d3a08";
 
 #[test]
 fn same_frames_on_one_and_two_threads_and_golden() {

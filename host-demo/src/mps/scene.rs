@@ -84,14 +84,13 @@ pub struct SimulationParams {
     #[serde(default = "defaults::courant_limit")]
     pub courant_limit: f64,
     /// Relaxation γ of the PND source: `∇²p = (ρ/Δt) ∇·u* − γ (ρ/Δt²)(n* − n0)/n0` (the
-    /// divergence term only with `mixed_source`). Default 0.01. (0, 1]. The PND source alone
-    /// (`mixed_source = false, γ = 1`, Koshizuka & Oka 1996) corrects any density error in one
-    /// step, so its velocity noise grows like `l0/Δt`: the paper-sized hydrostatic tank
-    /// (l0 = 5 mm, Δt = 1 ms) blows up within 30 steps with it.
+    /// divergence term only with `mixed_source`). Default 1 (Koshizuka & Oka 1996). (0, 1].
     #[serde(default = "defaults::pnd_source_relaxation")]
     pub pnd_source_relaxation: f64,
     /// Mixed source of Tanaka & Masunaga (2010): add the velocity divergence
-    /// `(ρ/Δt) ∇·u*` to the relaxed PND source. Default true.
+    /// `(ρ/Δt) ∇·u*` to the relaxed PND source (use with γ ≈ 0.01). Default false: in the
+    /// dam break and the small piston and channel scenes it blew up where the PND source
+    /// alone did not.
     #[serde(default = "defaults::mixed_source")]
     pub mixed_source: bool,
     /// Most sub-steps a step may be split into when the water is fast (1: never; then a
@@ -155,10 +154,10 @@ mod defaults {
         0.2
     }
     pub fn pnd_source_relaxation() -> f64 {
-        0.01
+        1.0
     }
     pub fn mixed_source() -> bool {
-        true
+        false
     }
     pub fn max_substeps() -> usize {
         1

@@ -120,22 +120,13 @@ fn validate_small_writes_the_three_charts() {
 fn small_animation_scenes_run_to_the_end() {
     use waveslice::mps::run::{RunOptions, simulate};
     for name in ["surging-small", "ripple-small"] {
-        let path =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../scenes/{name}.toml"));
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../scenes/{name}.toml"));
         let s = Scene::load(&path).expect("valid");
-        let out =
-            simulate(&s, &RunOptions::default(), |_| {}).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let out = simulate(&s, &RunOptions::default(), |_| {}).unwrap_or_else(|e| panic!("{name}: {e}"));
         println!("{name}: {}", out.summary);
-        assert_eq!(
-            out.frames.len(),
-            s.simulation.steps / s.simulation.stride + 1
-        );
+        assert_eq!(out.frames.len(), s.simulation.steps / s.simulation.stride + 1);
         assert_eq!(out.summary.escapes, 0, "{name}: water escaped");
-        assert!(
-            out.summary.particle_reduction > 3.0,
-            "{name}: {}",
-            out.summary.particle_reduction
-        );
+        assert!(out.summary.particle_reduction > 3.0, "{name}: {}", out.summary.particle_reduction);
         assert!(out.frames.iter().all(|f| !f.surface.is_empty()));
     }
 }

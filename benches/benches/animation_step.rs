@@ -5,7 +5,6 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use waveslice::animation::AnimationSettings;
 use waveslice::bake::bake_sequence;
 use waveslice::frames::FrameSequence;
 use waveslice::synthetic::SyntheticWave;
@@ -15,12 +14,7 @@ use waveslice_core::{Animator, Blob, Settings};
 fn surging_blob(n: u32, k: u32) -> Vec<u8> {
     let wave = SyntheticWave::default();
     let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
-    let mut settings = AnimationSettings::default();
-    settings.mesh.columns = n;
-    settings.mesh.rows = n;
-    settings.slices.count = k;
-    settings.noise.cutoff = k as f64 / 2.0;
-    settings.sampling.speed = Some((sequence.frames.len() as f64 - 1.0) / settings.noise.rows as f64);
+    let settings = waveslice::demo::surging_settings(n, k, sequence.frames.len());
     bake_sequence(&sequence, &settings).expect("bake").0
 }
 

@@ -10,7 +10,7 @@ use waveslice_core::{Blob, Settings};
 
 use crate::animation::AnimationSettings;
 use crate::bake::{BakeReport, bake_sequence, write_atomically};
-use crate::frames::{FrameScales, FrameSequence};
+use crate::frames::FrameSequence;
 use crate::mps::run::{RunOptions, simulate};
 use crate::mps::scene::Scene;
 use crate::playback::{QuantaField, player};
@@ -20,7 +20,17 @@ use crate::synthetic::SyntheticWave;
 /// (Table 4: LPF, c = 128, β = 2, F = 0.3; Table 5: 128 × 128, K = 256), with the speed set
 /// so that the 16 noise rows span the baked frames.
 pub fn synthetic_settings(frames: usize) -> AnimationSettings {
+    surging_settings(128, 256, frames)
+}
+
+/// The paper's surging settings on an `n × n` mesh with `k` slices (LPF with c = K/2, β = 2,
+/// F = 0.3), the speed set so that the noise rows span `frames` stored frames.
+pub fn surging_settings(n: u32, k: u32, frames: usize) -> AnimationSettings {
     let mut settings = AnimationSettings::default();
+    settings.mesh.columns = n;
+    settings.mesh.rows = n;
+    settings.slices.count = k;
+    settings.noise.cutoff = k as f64 / 2.0;
     settings.sampling.speed = Some((frames as f64 - 1.0) / settings.noise.rows as f64);
     settings
 }
@@ -40,14 +50,7 @@ pub fn demo_scene() -> Result<(FrameSequence, AnimationSettings, String), Box<dy
         scene.description.as_deref().unwrap_or("surging wave"),
         simulated.summary
     );
-    let sequence = FrameSequence {
-        scales: FrameScales {
-            length_x: simulated.length_x,
-            dt: simulated.frame_dt,
-            rest_level: simulated.rest_level,
-        },
-        frames: simulated.frames,
-    };
+    let sequence = FrameSequence::from_simulation(simulated);
     Ok((sequence, settings, description))
 }
 

@@ -22,8 +22,8 @@ use crate::animation::{AnimationSettings, FilterKind};
 use crate::bake::bake_sequence;
 use crate::frames::{FrameSequence, SurfaceFrame};
 use crate::playback::player;
-use crate::render::{Camera, HeightFieldView, PngTarget, RenderOptions, contact_sheet, render_perspective};
-use crate::showcase::FLOOR;
+use crate::render::{Camera, PngTarget, RenderOptions, contact_sheet, render_perspective};
+use crate::showcase::field_view;
 use crate::splashes::{ArtificialSplashes, sprites};
 
 /// One sampling variant of a figure.
@@ -166,15 +166,7 @@ pub fn write_figures(
                     let mut animator = player(blob, Settings::from_blob(&blob))?;
                     animator.set_clock(U16F16::from_num(tau));
                     let metres = animator.field().metres(fields.rest_level, fields.height_quantum);
-                    let view = HeightFieldView {
-                        columns: fields.columns as usize,
-                        rows: fields.rows as usize,
-                        length_x: fields.length_x,
-                        length_z: fields.length_z,
-                        heights: &metres,
-                        rest_level: fields.rest_level,
-                        floor: FLOOR,
-                    };
+                    let view = field_view(&fields, &metres);
                     view.validate()?;
                     let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());
                     let mut image = PngTarget::new(width, height)?;

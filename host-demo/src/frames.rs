@@ -53,6 +53,16 @@ pub struct FrameSequence {
     pub frames: Vec<SurfaceFrame>,
 }
 
+impl FrameSequence {
+    /// The frames an MPS run extracted, with its scales.
+    pub fn from_simulation(run: crate::mps::run::SimulationOutput) -> Self {
+        FrameSequence {
+            scales: FrameScales { length_x: run.length_x, dt: run.frame_dt, rest_level: run.rest_level },
+            frames: run.frames,
+        }
+    }
+}
+
 /// What was wrong with a frames directory.
 #[derive(Debug)]
 pub enum FramesError {

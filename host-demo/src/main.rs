@@ -13,7 +13,7 @@ use waveslice::bake::{NoiseGrid, bake, bake_sequence, noise_params, write_atomic
 use waveslice::blob_info::{describe, noise_table, reference_params};
 use waveslice::fbm::{self, NoiseParams, PassFilter};
 use waveslice::frames::read_frames_dir;
-use waveslice::frames::{FrameScales, FrameSequence, write_frames_dir};
+use waveslice::frames::{FrameSequence, write_frames_dir};
 use waveslice::mps::run::{RunOptions, simulate};
 use waveslice::mps::scene::Scene;
 use waveslice::playback::player;
@@ -190,14 +190,8 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
         interrupt: Some(interrupt),
     };
     let simulated = simulate(&scene, &options, |_| {}).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let sequence = FrameSequence {
-        scales: FrameScales {
-            length_x: simulated.length_x,
-            dt: simulated.frame_dt,
-            rest_level: simulated.rest_level,
-        },
-        frames: simulated.frames,
-    };
+    let summary = simulated.summary.clone();
+    let sequence = FrameSequence::from_simulation(simulated);
     if let Some(dir) = frames_out {
         write_frames_dir(dir, &sequence)?;
     }
@@ -207,7 +201,7 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
     // The blob now holds every finished step; the checkpoint is no longer needed.
     let _ = fs::remove_file(&checkpoint);
     print_bake_report(output, &report);
-    println!("{}", simulated.summary);
+    println!("{summary}");
     Ok(())
 }
 

@@ -5,6 +5,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
+use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, BlobError, Settings};
 
@@ -105,6 +106,19 @@ pub struct ShowOutput {
     pub clocks: Vec<f64>,
 }
 
+/// The renderer's view of a played field (heights in metres, row-major `M × N`).
+pub fn field_view<'a>(fields: &HeaderFields, metres: &'a [f64]) -> HeightFieldView<'a> {
+    HeightFieldView {
+        columns: fields.columns as usize,
+        rows: fields.rows as usize,
+        length_x: fields.length_x,
+        length_z: fields.length_z,
+        heights: metres,
+        rest_level: fields.rest_level,
+        floor: FLOOR,
+    }
+}
+
 /// Checks that `dir` can be created and written, before any work starts.
 pub fn check_output_dir(dir: &Path) -> Result<(), ShowError> {
     let output = |source| ShowError::Output { dir: dir.to_path_buf(), source };
@@ -144,15 +158,7 @@ pub fn render_blob(bytes: &[u8], dir: &Path, options: &ShowOptions) -> Result<Sh
         let tau = end * i as f64 / options.frames as f64;
         animator.set_clock(U16F16::from_num(tau));
         let metres = animator.field().metres(fields.rest_level, fields.height_quantum);
-        let view = HeightFieldView {
-            columns: fields.columns as usize,
-            rows: fields.rows as usize,
-            length_x: fields.length_x,
-            length_z: fields.length_z,
-            heights: &metres,
-            rest_level: fields.rest_level,
-            floor: FLOOR,
-        };
+        let view = field_view(&fields, &metres);
         // The renderer panics on an invalid field; a validated blob gives a valid one, but check.
         view.validate().map_err(ShowError::Render)?;
         let splashes = sprites(&fields, &animator.splashes(), &options.splashes);

@@ -13,13 +13,7 @@ use waveslice::synthetic::SyntheticWave;
 pub fn small_scene(n: u32, k: u32, frames: usize) -> (SyntheticWave, FrameSequence, AnimationSettings) {
     let wave = SyntheticWave { frames, ..SyntheticWave::default() };
     let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
-    let mut settings = AnimationSettings::default();
-    settings.mesh.columns = n;
-    settings.mesh.rows = n;
-    settings.slices.count = k;
-    settings.noise.cutoff = k as f64 / 2.0;
-    settings.sampling.speed = Some((frames as f64 - 1.0) / settings.noise.rows as f64);
-    (wave, sequence, settings)
+    (wave, sequence, waveslice::demo::surging_settings(n, k, frames))
 }
 
 /// Bakes a scene, panicking with the error's message on failure (tests only).

@@ -165,7 +165,7 @@ pub fn write_figures(
                     let fields = *blob.fields();
                     let mut animator = player(blob, Settings::from_blob(&blob))?;
                     animator.set_clock(U16F16::from_num(tau));
-                    let metres = animator.field().metres(fields.rest_level, fields.height_quantum);
+                    let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
                     let view = field_view(&fields, &metres);
                     view.validate()?;
                     let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());

@@ -20,12 +20,39 @@ pub struct QuantaField {
     pub quanta: Vec<i16>,
     /// Cells with an empty window.
     pub empty_cells: u32,
+    /// Which cells had an empty window (row-major, like `quanta`).
+    pub empty: Vec<bool>,
 }
 
 impl QuantaField {
-    /// Heights in metres (absolute y).
+    /// Heights in metres (absolute y); empty cells are at the rest level (SPEC §6).
     pub fn metres(&self, rest_level: f64, quantum: f64) -> Vec<f64> {
         self.quanta.iter().map(|&q| rest_level + q as f64 * quantum).collect()
+    }
+
+    /// Heights in metres for display: an empty cell takes the linear interpolation of the
+    /// nearest non-empty cells of its row (or the nearer one at a row end; the rest level if
+    /// the whole row is empty). The core's answer for an empty window is the rest level, which
+    /// shows as a dimple when the surface is far from it; this fill is a rendering choice only
+    /// (`docs/decisions.md`), never used for the numbers `heights` writes.
+    pub fn metres_filled(&self, rest_level: f64, quantum: f64) -> Vec<f64> {
+        let mut metres = self.metres(rest_level, quantum);
+        for (row, mask) in metres.chunks_exact_mut(self.columns).zip(self.empty.chunks_exact(self.columns)) {
+            let known: Vec<usize> = (0..row.len()).filter(|&n| !mask[n]).collect();
+            if known.is_empty() || known.len() == row.len() {
+                continue;
+            }
+            for n in (0..row.len()).filter(|&n| mask[n]) {
+                let right = known.partition_point(|&k| k < n);
+                row[n] = match (right.checked_sub(1).map(|i| known[i]), known.get(right)) {
+                    (Some(l), Some(&r)) => row[l] + (row[r] - row[l]) * (n - l) as f64 / (r - l) as f64,
+                    (Some(l), None) => row[l],
+                    (None, Some(&r)) => row[r],
+                    (None, None) => rest_level,
+                };
+            }
+        }
+        metres
     }
 }
 
@@ -55,12 +82,16 @@ impl<const N: usize, const M: usize, const K: usize> Player for Sized<'_, N, M, 
     }
     fn field(&mut self) -> QuantaField {
         let mut quanta = vec![0i16; N * M];
+        let mut empty = vec![false; N * M];
         let mut empty_cells = 0;
-        for (m, chunk) in quanta.chunks_exact_mut(N).enumerate() {
+        for (m, (chunk, mask)) in quanta.chunks_exact_mut(N).zip(empty.chunks_exact_mut(N)).enumerate() {
             let row: &mut [i16; N] = chunk.try_into().expect("chunks_exact gives N entries");
             empty_cells += self.0.row(m, row).map(|r| r.empty_cells).unwrap_or(0);
+            for (n, e) in mask.iter_mut().enumerate() {
+                *e = self.0.last_row_empty(n);
+            }
         }
-        QuantaField { columns: N, rows: M, quanta, empty_cells }
+        QuantaField { columns: N, rows: M, quanta, empty_cells, empty }
     }
     fn line_frames(&self) -> Vec<u16> {
         (0..2 * K - 1).filter_map(|j| self.0.line_frame(j)).collect()
@@ -152,5 +183,28 @@ mod tests {
             size_of::<Animator<'static, 128, 128, 128>>(),
             size_of::<Animator<'static, 16, 16, 32>>()
         );
+    }
+}
+
+#[cfg(test)]
+mod fill_tests {
+    use super::QuantaField;
+
+    #[test]
+    fn empty_cells_are_interpolated_along_their_row_for_display_only() {
+        let field = QuantaField {
+            columns: 5,
+            rows: 2,
+            quanta: vec![10, 0, 0, 40, 0, 0, 0, 0, 0, 0],
+            empty_cells: 8,
+            empty: vec![false, true, true, false, true, true, true, true, true, true],
+        };
+        let plain = field.metres(1.0, 0.1);
+        assert_eq!(plain[1], 1.0, "the core's answer stays the rest level");
+        let shown = field.metres_filled(1.0, 0.1);
+        let expected = [2.0, 3.0, 4.0, 5.0, 5.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+        for (s, e) in shown.iter().zip(expected) {
+            assert!((s - e).abs() < 1e-12, "{shown:?}");
+        }
     }
 }

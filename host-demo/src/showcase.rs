@@ -157,7 +157,7 @@ pub fn render_blob(bytes: &[u8], dir: &Path, options: &ShowOptions) -> Result<Sh
     for i in 0..options.frames {
         let tau = end * i as f64 / options.frames as f64;
         animator.set_clock(U16F16::from_num(tau));
-        let metres = animator.field().metres(fields.rest_level, fields.height_quantum);
+        let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
         let view = field_view(&fields, &metres);
         // The renderer panics on an invalid field; a validated blob gives a valid one, but check.
         view.validate().map_err(ShowError::Render)?;

@@ -6,7 +6,7 @@
 //! (eq. 5, 6), and reconstructing the surface with a Gaussian filter (eq. 7).
 //!
 //! `#![no_std]`, no `alloc`, no `unsafe`, no panics on any input. The per-frame path uses
-//! integers only, so results are bit-exact on every target (x86-64, Cortex-M4, wasm).
+//! integers only, so results are bit-exact on every target (x86-64 and a Cortex-M4 model are compared in CI).
 //!
 //! ## Layers
 //!

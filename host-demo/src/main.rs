@@ -238,8 +238,20 @@ fn tau_q16(tau: f64) -> Result<U16F16> {
     Ok(U16F16::from_num(tau))
 }
 
-fn main() -> Result<()> {
-    match Cli::parse().command {
+fn main() -> std::process::ExitCode {
+    // Print the error chain as one message (no backtrace even with RUST_BACKTRACE set):
+    // every error here names what was wrong and the remedy.
+    match run(Cli::parse().command) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> Result<()> {
+    match command {
         Command::Bake { scene: Some(scene), resume, frames_out, frames, animation, output } => {
             if frames.is_some() || animation.is_some() {
                 bail!(

@@ -23,29 +23,39 @@ fn paper_sized_dam_break_throughput() {
     );
 }
 
+fn run_paper_scene(name: &str) -> waveslice::mps::run::RunSummary {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../scenes/{name}.toml"));
+    let scene = Scene::load(&path).expect("valid");
+    let out =
+        simulate(&scene, &RunOptions::default(), |_| {}).unwrap_or_else(|e| panic!("{name}: {e}"));
+    println!(
+        "{name}: {} ; {} frames, {:.1} PCG iterations/step, {} sub-steps, {} recycled, {} escapes",
+        out.summary,
+        out.frames.len(),
+        out.summary.mean_ppe_iterations,
+        out.summary.substeps,
+        out.summary.recycled,
+        out.summary.escapes
+    );
+    assert_eq!(out.summary.escapes, 0);
+    out.summary
+}
+
 /// Issue 3: the paper-sized surging scene must simulate in at most 3 minutes here.
 #[test]
 #[ignore = "paper-sized: minutes, run in release"]
-fn paper_sized_surging_and_ripple_runs() {
-    for name in ["surging", "ripple"] {
-        let path =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../scenes/{name}.toml"));
-        let scene = Scene::load(&path).expect("valid");
-        let out = simulate(&scene, &RunOptions::default(), |_| {}).expect("runs");
-        println!(
-            "{name}: {} ; {} frames, {:.1} PCG iterations/step, {} recycled, {} escapes",
-            out.summary,
-            out.frames.len(),
-            out.summary.mean_ppe_iterations,
-            out.summary.recycled,
-            out.summary.escapes
-        );
-        if name == "surging" {
-            assert!(
-                out.summary.wall_time_s <= 180.0,
-                "surging took {:.0} s",
-                out.summary.wall_time_s
-            );
-        }
-    }
+fn paper_sized_surging_within_three_minutes() {
+    let summary = run_paper_scene("surging");
+    assert!(
+        summary.wall_time_s <= 180.0,
+        "surging took {:.0} s",
+        summary.wall_time_s
+    );
+}
+
+#[test]
+#[ignore = "paper-sized: minutes, run in release"]
+fn paper_sized_ripple_runs() {
+    run_paper_scene("ripple");
 }

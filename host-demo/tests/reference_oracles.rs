@@ -522,8 +522,11 @@ fn every_bad_parameter_is_named() {
     assert!(good.validate().is_ok());
 }
 
+/// A paper-sized field (the size the speed/accuracy chart measures) is complete and inside
+/// the particles' height range. Its time is printed for information only: timings belong to
+/// the criterion benches, never to test assertions.
 #[test]
-fn paper_size_field_is_fast() {
+fn paper_size_field_is_complete_and_within_the_particle_heights() {
     // 128 × 128 mesh, K = 256 with inserted slices, 300 surface particles per frame.
     let mut rng = SplitMix64::new(1111);
     let noise = table(16, 256, 2.0, PassFilter::Low, 1112);
@@ -536,7 +539,12 @@ fn paper_size_field_is_fast() {
         let field = heights(&frames, &noise, 7.3, &p);
         best = best.min(start.elapsed().as_secs_f64());
         assert_eq!(field.heights.len(), 128 * 128);
+        for (h, &empty) in field.heights.iter().zip(&field.empty) {
+            assert!(
+                empty || (0.2 - 1e-12..=0.8 + 1e-12).contains(h),
+                "height {h} outside the particles' range"
+            );
+        }
     }
     println!("literal reference, 128×128, K = 256, 300 particles/frame: {:.1} ms", best * 1e3);
-    assert!(best < 1.0, "literal reference took {best} s");
 }

@@ -39,12 +39,13 @@ fn run_paper_scene(name: &str) -> waveslice::mps::run::RunSummary {
     out.summary
 }
 
-/// Issue 3: the paper-sized surging scene must simulate in at most 3 minutes here.
+/// Issue 3: the paper-sized surging scene runs to the end without escapes; its wall time
+/// (target: 3 minutes here) is printed for the report, not asserted (no timing in tests).
 #[test]
 #[ignore = "paper-sized: minutes, run in release"]
-fn paper_sized_surging_within_three_minutes() {
+fn paper_sized_surging_runs_to_the_end() {
     let summary = run_paper_scene("surging");
-    // The issue's 3-minute target is reported (printed), not asserted: no timing in tests.
+    println!("paper-sized surging: {:.0} s (target 180 s)", summary.wall_time_s);
 }
 
 #[test]

@@ -14,7 +14,7 @@ use waveslice_core::blob::{BlobWriter, HeaderFields, blob_len};
 use waveslice_core::fixed_point::to_unsigned_fixed;
 use waveslice_core::noise::{Monotonicity, NoiseLookup, to_q14};
 use waveslice_core::profile::ProfileBuilder;
-use waveslice_core::{Blob, EmitError, ProfileError};
+use waveslice_core::{EmitError, ProfileError};
 
 use crate::animation::AnimationSettings;
 use crate::frames::{FrameScales, SurfaceFrame};
@@ -64,6 +64,8 @@ pub enum BakeError {
         /// max|N| of the table.
         max_abs: f64,
     },
+    /// An animation setting is out of range.
+    Settings(crate::animation::AnimationError),
     /// The noise settings cannot make a table.
     Noise(crate::fbm::NoiseError),
     /// A setting that only the frames can check.
@@ -96,6 +98,7 @@ impl fmt::Display for BakeError {
                 write!(f, "{key} = {value} is out of range (allowed: {allowed})")
             }
             BakeError::Noise(e) => write!(f, "[noise] settings: {e}"),
+            BakeError::Settings(e) => write!(f, "{e}"),
         }
     }
 }
@@ -173,11 +176,7 @@ pub fn bake(
     settings: &AnimationSettings,
     noise: NoiseGrid<'_>,
 ) -> Result<(Vec<u8>, BakeReport), BakeError> {
-    settings.validate().map_err(|_| BakeError::OutOfRange {
-        key: "settings",
-        value: f64::NAN,
-        allowed: "valid",
-    })?;
+    settings.validate().map_err(BakeError::Settings)?;
     if frames.is_empty() || frames.len() > 65535 {
         return Err(BakeError::FrameCount { frames: frames.len() });
     }
@@ -319,9 +318,4 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
         let _ = fs::remove_file(&tmp);
     }
     result
-}
-
-/// Checks that bytes are a valid blob (used after reading a file).
-pub fn check_blob(bytes: &[u8]) -> Result<Blob<&[u8]>, waveslice_core::BlobError> {
-    Blob::new_checked(bytes)
 }

@@ -52,15 +52,34 @@ pub const fn div_round_mean_i16(num: i64, den: u32) -> i16 {
     (q as i64 - 32768) as i16
 }
 
-/// `floor(a / b)` for `b > 0` and `a < 2^16 · b` (a quotient below 2^16), with one 32-bit
-/// division and an exact remainder correction.
+/// `floor(a / b)` for `b > 0` and `a < 2^16 · b` (a quotient below 2^16); 0 for `b == 0`.
+///
+/// Targets with a fast 64-bit divide (x86-64: about as fast as the alternatives, measured)
+/// use it directly; 32-bit Arm, where a 64-bit division is a library call, uses
+/// [`div_16bit_quotient_narrow`]. Both are exact, so the result never depends on the target.
+#[inline]
+pub const fn div_16bit_quotient(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        return 0;
+    }
+    #[cfg(target_arch = "arm")]
+    {
+        div_16bit_quotient_narrow(a, b)
+    }
+    #[cfg(not(target_arch = "arm"))]
+    {
+        a / b
+    }
+}
+
+/// [`div_16bit_quotient`] with one 32-bit division and an exact remainder correction, for
+/// targets without a 64-bit divide instruction (compiled everywhere, so host tests check it).
 ///
 /// With `s = max(0, bits(b) − 16)`, `a₁ = a >> s < 2^32` and `b₁ = b >> s` (16 bits), the
 /// estimate `floor(a₁ / b₁)` is within `[q − 1, q + 3]` of the true quotient q (b₁ >= 2^15
-/// when s > 0), so at most four correction steps against the exact remainder `a − q·b`
-/// finish it; when s = 0 the estimate is already exact.
+/// when s > 0; exact when s = 0), so at most four steps against the exact remainder finish it.
 #[inline]
-pub const fn div_16bit_quotient(a: u64, b: u64) -> u64 {
+pub const fn div_16bit_quotient_narrow(a: u64, b: u64) -> u64 {
     if b == 0 {
         return 0;
     }
@@ -68,11 +87,13 @@ pub const fn div_16bit_quotient(a: u64, b: u64) -> u64 {
     let shift = bits.saturating_sub(16);
     let a1 = a >> shift;
     let b1 = b >> shift;
-    if a1 > u32::MAX as u64 {
-        // Outside the stated domain: fall back to the full division.
+    if a1 > u32::MAX as u64 || b > 1 << 48 {
+        // Outside the stated domain: the full division.
         return a / b;
     }
     let mut q = ((a1 as u32) / (b1 as u32)) as u64;
+    // Short, data-dependent steps: on a Cortex-M4 a taken branch costs about 2 cycles, less
+    // than the comparisons a branch-free correction needs (measured in instructions on QEMU).
     let mut steps = 0;
     while steps < 4 {
         let qb = q * b;
@@ -176,14 +197,17 @@ mod tests {
             let b = (next() >> (64 - bits)).max(1);
             let q = next() % 65536;
             let a = q * b + next() % b;
-            assert_eq!(div_16bit_quotient(a, b), a / b, "{a} / {b}");
-            // the edges of each quotient step
-            assert_eq!(div_16bit_quotient(q * b, b), q);
-            if q > 0 {
-                assert_eq!(div_16bit_quotient(q * b - 1, b), q - 1);
+            for divide in [div_16bit_quotient, div_16bit_quotient_narrow] {
+                assert_eq!(divide(a, b), a / b, "{a} / {b}");
+                // the edges of each quotient step
+                assert_eq!(divide(q * b, b), q);
+                if q > 0 {
+                    assert_eq!(divide(q * b - 1, b), q - 1);
+                }
             }
         }
         assert_eq!(div_16bit_quotient(5, 0), 0);
+        assert_eq!(div_16bit_quotient_narrow(5, 0), 0);
     }
 
     #[test]

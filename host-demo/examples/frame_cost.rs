@@ -21,7 +21,7 @@ fn main() {
     let mut fastest = std::time::Duration::MAX;
     for i in 0..frames {
         let start = std::time::Instant::now();
-        animator.set_clock(U16F16::from_bits(i * 20_011));
+        animator.set_clock(U16F16::from_bits(i.wrapping_mul(20_011) % (16 << 16)));
         animator.fill(&mut field);
         fastest = fastest.min(start.elapsed());
         checksum += field[64][64] as i64;

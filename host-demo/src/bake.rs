@@ -162,7 +162,7 @@ fn column_bound(
         for (n, b) in bound.iter_mut().enumerate().take(last + 1).skip(first) {
             let u = x / cell - (n as f64 + 0.5);
             if u.abs() <= half_window {
-                *b += (-(u * u) / (2.0 * sigma * sigma)).exp() * (1u32 << q) as f64 + 0.5;
+                *b += libm::exp(-(u * u) / (2.0 * sigma * sigma)) * (1u32 << q) as f64 + 0.5;
             }
         }
     }

@@ -61,7 +61,8 @@ impl SyntheticWave {
         for (c, (&a, &lambda)) in self.amplitudes.iter().zip(&self.wavelengths).enumerate() {
             let k = 2.0 * std::f64::consts::PI / lambda;
             let omega = (g * k).sqrt();
-            y += a * (k * x - omega * t + 1.3 * c as f64).sin();
+            // libm, not std: the same bits on every host, so the committed fixture reproduces.
+            y += a * libm::sin(k * x - omega * t + 1.3 * c as f64);
         }
         y
     }

@@ -12,6 +12,19 @@ fn waveslice(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_waveslice")).args(args).output().expect("run waveslice")
 }
 
+/// `waveslice bake --frames FRAMES --animation ANIMATION -o BLOB`.
+fn bake(frames: &Path, animation: &Path, blob: &Path) -> Output {
+    waveslice(&[
+        "bake",
+        "--frames",
+        frames.to_str().unwrap(),
+        "--animation",
+        animation.to_str().unwrap(),
+        "-o",
+        blob.to_str().unwrap(),
+    ])
+}
+
 fn small_sequence() -> (SyntheticWave, FrameSequence) {
     let wave = SyntheticWave { frames: 20, length_x: 2.0, ..SyntheticWave::default() };
     (wave, FrameSequence { scales: wave.scales(), frames: wave.frames() })
@@ -45,15 +58,7 @@ fn bake_inspect_and_heights_agree_with_the_float64_reference() {
     let animation = dir.path().join("anim.toml");
     fs::write(&animation, ANIMATION).unwrap();
     let blob = dir.path().join("scene.wsb");
-    let out = waveslice(&[
-        "bake",
-        "--frames",
-        frames.to_str().unwrap(),
-        "--animation",
-        animation.to_str().unwrap(),
-        "-o",
-        blob.to_str().unwrap(),
-    ]);
+    let out = bake(&frames, &animation, &blob);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let out = waveslice(&["inspect", blob.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&out.stdout);
@@ -144,15 +149,7 @@ fn bake_error(spoil: impl FnOnce(&Path)) -> String {
     let animation = dir.path().join("anim.toml");
     fs::write(&animation, ANIMATION).unwrap();
     let blob = dir.path().join("out.wsb");
-    let out = waveslice(&[
-        "bake",
-        "--frames",
-        frames.to_str().unwrap(),
-        "--animation",
-        animation.to_str().unwrap(),
-        "-o",
-        blob.to_str().unwrap(),
-    ]);
+    let out = bake(&frames, &animation, &blob);
     assert!(!out.status.success(), "bake accepted a spoiled directory");
     assert!(!blob.exists(), "no partial output");
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -210,15 +207,7 @@ fn animation_settings_out_of_range_are_refused_before_any_work() {
         let animation = dir.path().join("anim.toml");
         fs::write(&animation, text).unwrap();
         let blob = dir.path().join("out.wsb");
-        let out = waveslice(&[
-            "bake",
-            "--frames",
-            frames.to_str().unwrap(),
-            "--animation",
-            animation.to_str().unwrap(),
-            "-o",
-            blob.to_str().unwrap(),
-        ]);
+        let out = bake(&frames, &animation, &blob);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success() && stderr.contains(key), "{text}: {stderr}");
     }

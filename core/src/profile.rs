@@ -26,6 +26,25 @@ pub struct ProfileBuilder {
     bits: u32,
 }
 
+/// The mesh columns whose x window holds a particle at `x`, with its offset `u` in cells:
+/// every `n` with `|u| <= half_window`, `u = x / cell − (n + ½)`, clipped to `0..columns`.
+/// The profiler and the baker's weight-bit bound both use it, so they agree on the window.
+pub fn columns_in_window(
+    x: f64,
+    cell: f64,
+    half_window: f64,
+    columns: usize,
+) -> impl Iterator<Item = (usize, f64)> {
+    let centre = x / cell - 0.5;
+    // `as usize` saturates: a negative start clips to column 0.
+    let first = libm::ceil(centre - half_window).max(0.0) as usize;
+    let last = (libm::floor(centre + half_window) as usize).min(columns.saturating_sub(1));
+    (first..=last).filter_map(move |n| {
+        let u = x / cell - (n as f64 + 0.5);
+        (u.abs() <= half_window && n < columns).then_some((n, u))
+    })
+}
+
 fn quantise(v: f64, quantum: f64) -> Option<i32> {
     let q = libm::floor(v / quantum + 0.5);
     (q.is_finite() && q.abs() <= i32::MAX as f64).then_some(q as i32)
@@ -79,14 +98,7 @@ impl ProfileBuilder {
                 return Err(ProfileError::OutsideDomain { particle, x });
             }
             let height = self.height_quanta(particle, y)?;
-            let centre = x / self.cell - 0.5;
-            let first = libm::ceil(centre - self.half_window).max(0.0) as usize;
-            let last = (libm::floor(centre + self.half_window) as usize).min(self.columns - 1);
-            for n in first..=last {
-                let u = x / self.cell - (n as f64 + 0.5);
-                if u.abs() > self.half_window {
-                    continue;
-                }
+            for (n, u) in columns_in_window(x, self.cell, self.half_window, self.columns) {
                 let w = gaussian_weight(u, self.sigma, self.bits);
                 let (Some(d), Some(v)) = (den.get_mut(n), num.get_mut(n)) else { continue };
                 *d = d

@@ -13,7 +13,7 @@ use std::path::Path;
 use waveslice_core::blob::{BlobWriter, HeaderFields, blob_len};
 use waveslice_core::fixed_point::to_unsigned_fixed;
 use waveslice_core::noise::{Monotonicity, NoiseLookup, to_q14};
-use waveslice_core::profile::ProfileBuilder;
+use waveslice_core::profile::{ProfileBuilder, columns_in_window};
 use waveslice_core::{EmitError, ProfileError};
 
 use crate::animation::AnimationSettings;
@@ -156,14 +156,8 @@ fn column_bound(
 ) -> f64 {
     let mut bound = vec![0.0f64; columns];
     for &[x, _] in &frame.surface {
-        let centre = x / cell - 0.5;
-        let first = (centre - half_window).ceil().max(0.0) as usize;
-        let last = ((centre + half_window).floor().max(0.0) as usize).min(columns - 1);
-        for (n, b) in bound.iter_mut().enumerate().take(last + 1).skip(first) {
-            let u = x / cell - (n as f64 + 0.5);
-            if u.abs() <= half_window {
-                *b += libm::exp(-(u * u) / (2.0 * sigma * sigma)) * (1u32 << q) as f64 + 0.5;
-            }
+        for (n, u) in columns_in_window(x, cell, half_window, columns) {
+            bound[n] += libm::exp(-(u * u) / (2.0 * sigma * sigma)) * (1u32 << q) as f64 + 0.5;
         }
     }
     bound.into_iter().fold(0.0, f64::max)

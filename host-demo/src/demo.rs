@@ -165,7 +165,7 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn st
         height_maps.push(path);
     }
     let show = crate::showcase::ShowOptions { frames: frames_to_render, ..Default::default() };
-    let shaded = crate::showcase::render_blob(&bytes, &out.join("frames"), &show)?;
+    let shaded = crate::showcase::render_blob(blob, &out.join("frames"), &show)?;
     let html = index_html(&scene, shaded.animation.as_deref(), &shaded.frames, &height_maps, out);
     write_atomically(&index, html.as_bytes())?;
     Ok(DemoOutput {

@@ -206,9 +206,12 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
 }
 
 fn read_blob(path: &Path) -> Result<Vec<u8>> {
-    let bytes = fs::read(path).with_context(|| format!("cannot read blob {}", path.display()))?;
-    Blob::new_checked(&bytes[..]).with_context(|| format!("{} is not a valid blob", path.display()))?;
-    Ok(bytes)
+    fs::read(path).with_context(|| format!("cannot read blob {}", path.display()))
+}
+
+/// The checked view of a blob read from `path` (parsed once; errors name the file).
+fn parse_blob<'a>(path: &Path, bytes: &'a [u8]) -> Result<Blob<&'a [u8]>> {
+    Blob::new_checked(bytes).with_context(|| format!("{} is not a valid blob", path.display()))
 }
 
 fn write_csv_rows(path: &Path, columns: usize, values: &[f64]) -> Result<()> {
@@ -281,7 +284,7 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Heights { blob, tau, reference: use_reference, frames, output } => {
             let bytes = read_blob(&blob)?;
-            let view = Blob::new_checked(&bytes[..])?;
+            let view = parse_blob(&blob, &bytes)?;
             let fields = *view.fields();
             let clock = tau_q16(tau)?;
             let metres = if use_reference {
@@ -319,13 +322,13 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Inspect { blob } => {
             let bytes = read_blob(&blob)?;
-            print!("{}", describe(&Blob::new_checked(&bytes[..])?));
+            print!("{}", describe(&parse_blob(&blob, &bytes)?));
         }
         Command::Render { blob, output, frames, size, animated, top_down } => {
             let (width, height) = parse_size(&size)?;
             let bytes = read_blob(&blob)?;
             let options = ShowOptions { width, height, frames, animated, top_down, ..ShowOptions::default() };
-            let result = render_blob(&bytes, &output, &options)?;
+            let result = render_blob(parse_blob(&blob, &bytes)?, &output, &options)?;
             println!(
                 "rendered {} frames into {}{}",
                 result.frames.len(),

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Blob, BlobError, Settings};
+use waveslice_core::{Blob, Settings};
 
 use crate::playback::{PlayError, player};
 use crate::render::{
@@ -57,8 +57,6 @@ impl Default for ShowOptions {
 /// What went wrong before or while rendering.
 #[derive(Debug)]
 pub enum ShowError {
-    /// The blob is not valid.
-    Blob(BlobError),
     /// The host cannot play it.
     Play(PlayError),
     /// A bad size, frame count or file.
@@ -80,7 +78,6 @@ pub enum ShowError {
 impl fmt::Display for ShowError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ShowError::Blob(e) => write!(f, "{e}"),
             ShowError::Play(e) => write!(f, "{e}"),
             ShowError::Render(e) => write!(f, "{e}"),
             ShowError::Frames { frames } => {
@@ -135,8 +132,7 @@ pub fn last_frame_clock<T: AsRef<[u8]>>(blob: &Blob<T>) -> f64 {
 }
 
 /// Renders `frames` clocks evenly spread over `[0, last_frame_clock)` into `dir`.
-pub fn render_blob(bytes: &[u8], dir: &Path, options: &ShowOptions) -> Result<ShowOutput, ShowError> {
-    let blob = Blob::new_checked(bytes).map_err(ShowError::Blob)?;
+pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Result<ShowOutput, ShowError> {
     if options.frames == 0 || options.frames > MAX_FRAMES {
         return Err(ShowError::Frames { frames: options.frames });
     }

@@ -238,16 +238,22 @@ impl<T: AsRef<[u8]>> Blob<T> {
         <[U32]>::ref_from_bytes(self.section(self.layout.splash_index, len)).unwrap_or(&[])
     }
 
+    /// The index range `first..end` of `frame`'s splash records (empty if there is no such
+    /// frame; the index was checked monotone and bounded at parse).
+    fn splash_range(&self, frame: u32) -> (u32, u32) {
+        if frame >= self.fields.frames {
+            return (0, 0);
+        }
+        let index = self.splash_index();
+        let first = index.get(frame as usize).map_or(0, |v| v.get());
+        let end = index.get(frame as usize + 1).map_or(first, |v| v.get());
+        (first, end.max(first))
+    }
+
     /// The splash particles of `frame` (empty iterator if there is no such frame).
     pub fn splashes(&self, frame: u32) -> impl Iterator<Item = SplashParticle> + '_ {
-        let index = self.splash_index();
-        let first = index.get(frame as usize).map(|v| v.get()).unwrap_or(0);
-        let end = if frame < self.fields.frames {
-            index.get(frame as usize + 1).map(|v| v.get()).unwrap_or(first)
-        } else {
-            first
-        };
-        let count = end.saturating_sub(first) as u64;
+        let (first, end) = self.splash_range(frame);
+        let count = (end - first) as u64;
         let bytes =
             self.section(self.layout.splashes + first as u64 * SPLASH_RECORD_LEN, count * SPLASH_RECORD_LEN);
         let records = <[I32]>::ref_from_bytes(bytes).unwrap_or(&[]);
@@ -261,12 +267,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
 
     /// Number of splash particles in `frame` (0 if there is no such frame).
     pub fn splash_count(&self, frame: u32) -> u32 {
-        if frame >= self.fields.frames {
-            return 0;
-        }
-        let index = self.splash_index();
-        let first = index.get(frame as usize).map(|v| v.get()).unwrap_or(0);
-        let end = index.get(frame as usize + 1).map(|v| v.get()).unwrap_or(first);
-        end.saturating_sub(first)
+        let (first, end) = self.splash_range(frame);
+        end - first
     }
 }

@@ -7,7 +7,12 @@
 //! - [`particles`]: particle kinds and arrays, and the scene geometry on the lattice.
 //! - [`kernels`]: the weight function and the lattice constants `n0`, `λ`.
 //! - [`neighbours`]: the cell-list neighbour search.
+//! - [`neighbourhood`]: per-particle PND, neighbour vector and moment matrix.
+//! - [`surface`]: the free-surface test (the Dirichlet set of the pressure solve).
+//! - [`source`]: the source term of the pressure Poisson equation (classic, stabilised).
 //! - [`pressure`]: the pressure Poisson equation in CSR form and its PCG solver.
+//! - [`gradient`]: the pressure gradient (classic, corrected).
+//! - [`shifting`]: particle shifting.
 //! - [`walls`]: moving boundaries (piston stroke, inflow/outflow with recycling).
 //! - [`solver`]: one time step (viscosity, gravity, collisions, PND, pressure, correction).
 //! - [`guards`]: the stability guards and the run errors.
@@ -18,12 +23,17 @@
 //! fixed order, and every reduction over particles uses fixed chunks summed in order, so a
 //! scene gives the same frames on every run and every rayon thread count.
 pub mod classify;
+pub mod gradient;
 pub mod guards;
 pub mod kernels;
+pub mod neighbourhood;
 pub mod neighbours;
 pub mod particles;
 pub mod pressure;
 pub mod run;
 pub mod scene;
+pub mod shifting;
 pub mod solver;
+pub mod source;
+pub mod surface;
 pub mod walls;

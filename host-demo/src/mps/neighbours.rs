@@ -12,6 +12,65 @@ use super::particles::{Kind, Rect};
 /// Particles per parallel work item: big enough to amortise scheduling, small enough to balance.
 pub const CHUNK: usize = 512;
 
+/// Per-particle chunked parallel map in index order.
+pub fn map_particles<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    (0..n).into_par_iter().with_min_len(CHUNK).map(f).collect()
+}
+
+/// `b − a` and its squared length: radius tests on `r²` skip the square root for the
+/// neighbours outside the smaller radii.
+#[inline]
+#[must_use]
+pub fn offset(a: [f64; 2], b: [f64; 2]) -> ([f64; 2], f64) {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    (d, d[0] * d[0] + d[1] * d[1])
+}
+
+/// `w(r)` from `r²`, with the square root only inside the support.
+#[inline]
+#[must_use]
+pub fn weight_squared(r2: f64, re: f64) -> f64 {
+    if r2 < re * re && r2 > 0.0 { re / r2.sqrt() - 1.0 } else { 0.0 }
+}
+
+/// The neighbours `j` of particle `i` that lie within `re` and satisfy `wanted`, in list
+/// order, with `r_j − r_i`, `r²` and `w(r)`: the loop every MPS operator shares.
+#[inline]
+pub fn neighbours_within<'a>(
+    list: &'a NeighbourList,
+    pos: &'a [[f64; 2]],
+    kind: &'a [Kind],
+    i: usize,
+    re: f64,
+    wanted: fn(Kind) -> bool,
+) -> impl Iterator<Item = (usize, [f64; 2], f64, f64)> + 'a {
+    list.of(i).iter().map(|&j| j as usize).filter(move |&j| wanted(kind[j])).filter_map(move |j| {
+        let (d, r2) = offset(pos[i], pos[j]);
+        let w = weight_squared(r2, re);
+        (w != 0.0).then_some((j, d, r2, w))
+    })
+}
+
+/// The pressure-solve neighbours (water, inflow, outflow and wall particles, no dummies)
+/// of particle `i` within `re`: the viscosity, divergence and gradient models' loop.
+#[inline]
+pub fn pressure_neighbours<'a>(
+    list: &'a NeighbourList,
+    pos: &'a [[f64; 2]],
+    kind: &'a [Kind],
+    i: usize,
+    re: f64,
+) -> impl Iterator<Item = (usize, [f64; 2], f64, f64)> + 'a {
+    neighbours_within(list, pos, kind, i, re, Kind::in_pressure_solve)
+}
+
+/// Every neighbour kind (for the PND and the sums that must see dummy particles too).
+#[inline]
+#[must_use]
+pub fn any_kind(_: Kind) -> bool {
+    true
+}
+
 /// A uniform grid of square cells over a fixed domain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CellGrid {

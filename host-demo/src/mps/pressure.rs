@@ -1,12 +1,13 @@
 //! The pressure Poisson equation (PPE) and its solver.
 //!
-//! Koshizuka & Oka (1996), eq. (17): `⟨∇²p⟩_i = −(ρ/Δt²)(n*_i − n0)/n0`, with the Laplacian
-//! model `2d/(λ n0) Σ_j (p_j − p_i) w(r_ij)`. Free-surface particles (`n* < β n0`) carry the
+//! `⟨∇²p⟩_i = s_i` with the Laplacian model `2d/(λ n0) Σ_j (p_j − p_i) w(r_ij)` and the
+//! source `s_i` of the model ([`super::source`]; Koshizuka & Oka 1996, eq. 17:
+//! `s_i = −(ρ/Δt²)(n*_i − n0)/n0`). Free-surface particles ([`super::surface`]) carry the
 //! Dirichlet condition `p = 0` and drop out of the unknowns; wall particles stay in, dummy
 //! particles are not in the system at all. Divided by the Laplacian coefficient the system is
 //!
 //! ```text
-//! Σ_j w_ij (p_i − p_j) = ρ / (Δt² · 2d/(λ n0)) · (n*_i − n0)/n0
+//! Σ_j w_ij (p_i − p_j) = b_i = −s_i / (2d/(λ n0))
 //! ```
 //!
 //! whose matrix (diagonal `Σ_j w_ij` over all pressure neighbours, off-diagonal `−w_ij` for
@@ -47,19 +48,6 @@ pub struct PressureSystem {
     pub rhs: Vec<f64>,
 }
 
-/// Inputs of [`PressureSystem::assemble`] that come from the scene.
-#[derive(Debug, Clone, Copy)]
-pub struct PpeParameters {
-    /// Water density ρ, kg/m³.
-    pub density: f64,
-    /// Time step Δt, s.
-    pub dt: f64,
-    /// Free-surface threshold β: Dirichlet `p = 0` where `n* < β n0`.
-    pub free_surface: f64,
-    /// Relaxation γ of the source term.
-    pub relaxation: f64,
-}
-
 /// What one solve took.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SolveStats {
@@ -81,30 +69,27 @@ pub struct NotConverged {
 }
 
 impl PressureSystem {
-    /// Assembles the PPE from the predicted positions, their PND `n*` and the neighbour
-    /// lists (built with the Laplacian radius).
+    /// Assembles the PPE from the predicted positions and the neighbour lists (built with
+    /// at least the Laplacian radius): the unknowns are the particles with `is_unknown`
+    /// (the others in the pressure solve are Dirichlet `p = 0`), and `source[i]` is the
+    /// right-hand side `b_i` of particle `i` ([`super::source`]).
     #[must_use]
     pub fn assemble(
         kernels: &Kernels,
-        params: &PpeParameters,
         neighbours: &NeighbourList,
         positions: &[[f64; 2]],
         kinds: &[Kind],
-        pnd: &[f64],
-        divergence: Option<&[f64]>,
+        is_unknown: &[bool],
+        source: &[f64],
     ) -> Self {
-        let n0 = kernels.n0_pnd;
-        let divergence_scale = params.density / (params.dt * kernels.laplacian_coefficient());
         let mut unknown = vec![NOT_UNKNOWN; positions.len()];
         let mut particle = Vec::new();
         for i in 0..positions.len() {
-            if kinds[i].in_pressure_solve() && pnd[i] >= params.free_surface * n0 {
+            if kinds[i].in_pressure_solve() && is_unknown[i] {
                 unknown[i] = particle.len() as u32;
                 particle.push(i as u32);
             }
         }
-        let source_scale =
-            params.relaxation * params.density / (params.dt * params.dt * kernels.laplacian_coefficient());
         let re = kernels.re_laplacian;
         type Rows = (Vec<u32>, Vec<f32>, Vec<u32>, Vec<f64>, Vec<f64>);
         let chunks: Vec<Rows> = particle
@@ -142,8 +127,7 @@ impl PressureSystem {
                     vals[before] = diagonal as f32;
                     counts.push((cols.len() - before) as u32);
                     inv_diag.push(if diagonal > 0.0 { 1.0 / f64::from(diagonal as f32) } else { 0.0 });
-                    let div = divergence.map_or(0.0, |d| d[i]);
-                    rhs.push(source_scale * (pnd[i] - n0) / n0 - divergence_scale * div);
+                    rhs.push(source[i]);
                 }
                 (cols, vals, counts, inv_diag, rhs)
             })

@@ -83,16 +83,34 @@ pub struct SimulationParams {
     /// Values above 0.2 exist only to show how the method fails (the stability chart).
     #[serde(default = "defaults::courant_limit")]
     pub courant_limit: f64,
-    /// Relaxation γ of the PND source: `∇²p = (ρ/Δt) ∇·u* − γ (ρ/Δt²)(n* − n0)/n0` (the
-    /// divergence term only with `mixed_source`). Default 1 (Koshizuka & Oka 1996). (0, 1].
-    #[serde(default = "defaults::pnd_source_relaxation")]
-    pub pnd_source_relaxation: f64,
-    /// Mixed source of Tanaka & Masunaga (2010): add the velocity divergence
-    /// `(ρ/Δt) ∇·u*` to the relaxed PND source (use with γ ≈ 0.01). Default false: in the
-    /// dam break and the small piston and channel scenes it blew up where the PND source
-    /// alone did not.
+    /// The MPS variant ([`Model`]): `"stabilised"` (default: Khayyer & Gotoh's source and
+    /// corrected gradient, particle shifting, the geometric free-surface test) or
+    /// `"classic"` (Koshizuka & Oka 1996, for comparison).
+    #[serde(default)]
+    pub model: Model,
+    /// Weight γ of the PND-deviation source `−γ (ρ/Δt²)(n* − n0)/n0`. Classic: the whole
+    /// source, relaxed (Koshizuka & Oka: 1). Stabilised: a small term beside Khayyer &
+    /// Gotoh's rate source, which alone restores no drifted PND. Default 1 (classic) or
+    /// [`STABILISED_PND_WEIGHT`] (stabilised). (0, 1]. Read it through
+    /// [`SimulationParams::pnd_source_weight`].
+    #[serde(default)]
+    pub pnd_source_relaxation: Option<f64>,
+    /// Mixed source of Tanaka & Masunaga (2010), classic model only: add the velocity
+    /// divergence `(ρ/Δt) ∇·u*` to the relaxed PND source (use with γ ≈ 0.01). Default false:
+    /// in the dam break and the small piston and channel scenes it blew up where the PND
+    /// source alone did not.
     #[serde(default = "defaults::mixed_source")]
     pub mixed_source: bool,
+    /// Particle shifting coefficient α of the stabilised model: each step water particles
+    /// move by `δr = −α l0² ∇C` (tangentially only at the free surface). Default
+    /// [`STABILISED_SHIFTING`]. [0, 0.2]; 0 disables shifting.
+    #[serde(default = "defaults::shifting_coefficient")]
+    pub shifting_coefficient: f64,
+    /// Threshold θ of the geometric free-surface test of the stabilised model: a particle
+    /// can be free surface only where `|Σ w r̂| / Σ w > θ` (0 inside a lattice, 0.29–0.42 on
+    /// its top row). Default 0.2. (0, 1).
+    #[serde(default = "defaults::surface_vector_threshold")]
+    pub surface_vector_threshold: f64,
     /// Most sub-steps a step may be split into when the water is fast (1: never; then a
     /// Courant number past the limit is an error). Default 1. 1 ..= 64.
     #[serde(default = "defaults::max_substeps")]
@@ -114,6 +132,64 @@ pub struct SimulationParams {
     /// Steps between checkpoints when a checkpoint file is given. Default 500. ≥ 1.
     #[serde(default = "defaults::checkpoint_every")]
     pub checkpoint_every: usize,
+}
+
+/// The MPS variant of a run (`simulation.model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Model {
+    /// Koshizuka & Oka (1996) as SPEC §2 first fixed it: PND source, gradient with the
+    /// neighbourhood minimum, free surface by PND alone. Keeps particle-scale motion alive
+    /// in still water (docs/mps.md); kept for comparison.
+    Classic,
+    /// SPEC §2's stabilised model: Khayyer & Gotoh's higher-order source with error
+    /// compensation, the corrected pressure gradient, particle shifting and the geometric
+    /// free-surface test.
+    #[default]
+    Stabilised,
+}
+
+impl Model {
+    /// The names a scene file may give, in the order the error message lists them.
+    pub const NAMES: [&'static str; 2] = ["stabilised", "classic"];
+
+    /// The scene-file name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Classic => "classic",
+            Model::Stabilised => "stabilised",
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Model {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        match name.as_str() {
+            "stabilised" => Ok(Model::Stabilised),
+            "classic" => Ok(Model::Classic),
+            other => Err(serde::de::Error::custom(format!(
+                "`simulation.model` = \"{other}\" is not a model: allowed \"stabilised\" or \"classic\""
+            ))),
+        }
+    }
+}
+
+/// Default γ of the stabilised model's PND-deviation term (SPEC §2, amendment 3).
+pub const STABILISED_PND_WEIGHT: f64 = 0.01;
+
+/// Default shifting coefficient α of the stabilised model.
+pub const STABILISED_SHIFTING: f64 = 0.02;
+
+impl SimulationParams {
+    /// γ of the PND-deviation source for this model (the scene's value or the model's default).
+    #[must_use]
+    pub fn pnd_source_weight(&self) -> f64 {
+        self.pnd_source_relaxation.unwrap_or(match self.model {
+            Model::Classic => 1.0,
+            Model::Stabilised => STABILISED_PND_WEIGHT,
+        })
+    }
 }
 
 mod defaults {
@@ -153,8 +229,11 @@ mod defaults {
     pub fn courant_limit() -> f64 {
         0.2
     }
-    pub fn pnd_source_relaxation() -> f64 {
-        1.0
+    pub fn shifting_coefficient() -> f64 {
+        super::STABILISED_SHIFTING
+    }
+    pub fn surface_vector_threshold() -> f64 {
+        0.2
     }
     pub fn mixed_source() -> bool {
         false
@@ -558,12 +637,29 @@ impl Scene {
             s.courant_limit > 0.0 && s.courant_limit <= 10.0,
             "(0, 10] (0.2 for trustworthy results)",
         )?;
+        let gamma = s.pnd_source_weight();
+        range("simulation.pnd_source_relaxation", gamma, gamma > 0.0 && gamma <= 1.0, "(0, 1]")?;
         range(
-            "simulation.pnd_source_relaxation",
-            s.pnd_source_relaxation,
-            s.pnd_source_relaxation > 0.0 && s.pnd_source_relaxation <= 1.0,
-            "(0, 1]",
+            "simulation.shifting_coefficient",
+            s.shifting_coefficient,
+            (0.0..=0.2).contains(&s.shifting_coefficient),
+            "[0, 0.2] (0 disables shifting)",
         )?;
+        range(
+            "simulation.surface_vector_threshold",
+            s.surface_vector_threshold,
+            s.surface_vector_threshold > 0.0 && s.surface_vector_threshold < 1.0,
+            "(0, 1)",
+        )?;
+        if s.mixed_source && s.model != Model::Classic {
+            return Err(SceneError::OutOfRange {
+                key: "simulation.mixed_source",
+                value: 1.0,
+                allowed: "false unless simulation.model = \"classic\" (the stabilised model has \
+                          its own rate source)"
+                    .into(),
+            });
+        }
         range(
             "simulation.max_substeps",
             s.max_substeps as f64,

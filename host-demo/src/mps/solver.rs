@@ -10,17 +10,19 @@
 //! Every per-particle quantity is computed by the particle itself from its own neighbour
 //! list in a fixed order, so results do not depend on how rayon splits the work.
 
-use rayon::prelude::*;
-
 use crate::frames::SurfaceFrame;
 
-use super::classify::{Thresholds, extract_frame};
+use super::classify::{Classifier, Thresholds, extract_frame};
+use super::gradient::{CorrectedGradient, Reference};
 use super::guards::{SimError, courant_number};
 use super::kernels::Kernels;
-use super::neighbours::{CHUNK, CellBuckets, CellGrid, NeighbourList};
+use super::neighbourhood::Neighbourhood;
+use super::neighbours::{CellBuckets, CellGrid, NeighbourList, map_particles, offset, pressure_neighbours};
 use super::particles::{Geometry, Kind, Particles, Rect};
-use super::pressure::{PpeParameters, PressureSystem, SolveStats};
-use super::scene::{Scene, SimulationParams};
+use super::pressure::{PressureSystem, SolveStats};
+use super::scene::{Model, Scene, SimulationParams};
+use super::surface::SurfaceTest;
+use super::{gradient, shifting, source};
 use super::walls::{InflowChannel, InflowState, PistonStroke};
 
 /// Running totals of a simulation.
@@ -92,45 +94,6 @@ fn search_radius(kernels: &Kernels) -> f64 {
 struct CachedNeighbours {
     list: NeighbourList,
     built_at: Vec<[f64; 2]>,
-}
-
-/// Per-particle chunked parallel map in index order.
-fn map_particles<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    (0..n).into_par_iter().with_min_len(CHUNK).map(f).collect()
-}
-
-/// `b − a` and its squared length: radius tests on `r²` skip the square root for the
-/// neighbours outside the smaller radii.
-#[inline]
-fn offset(a: [f64; 2], b: [f64; 2]) -> ([f64; 2], f64) {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    (d, d[0] * d[0] + d[1] * d[1])
-}
-
-/// The pressure-solve neighbours `j` of particle `i` (water, inflow, outflow and wall
-/// particles, no dummies) that lie within `re`, in list order, with `r_j − r_i`, `r²` and
-/// `w(r)`: the loop that the viscosity, divergence and gradient models share.
-#[inline]
-fn pressure_neighbours<'a>(
-    list: &'a NeighbourList,
-    pos: &'a [[f64; 2]],
-    kind: &'a [Kind],
-    i: usize,
-    re: f64,
-) -> impl Iterator<Item = (usize, [f64; 2], f64, f64)> + 'a {
-    list.of(i).iter().map(|&j| j as usize).filter(move |&j| kind[j].in_pressure_solve()).filter_map(
-        move |j| {
-            let (d, r2) = offset(pos[i], pos[j]);
-            let w = weight_squared(r2, re);
-            (w != 0.0).then_some((j, d, r2, w))
-        },
-    )
-}
-
-/// `w(r)` from `r²`, with the square root only inside the support.
-#[inline]
-fn weight_squared(r2: f64, re: f64) -> f64 {
-    if r2 < re * re && r2 > 0.0 { re / r2.sqrt() - 1.0 } else { 0.0 }
 }
 
 impl Simulation {
@@ -227,48 +190,26 @@ impl Simulation {
         CachedNeighbours { list, built_at: self.particles.position.clone() }
     }
 
-    /// PND with the PND radius for every non-dummy particle (0 for dummies).
-    fn number_density(&self, list: &NeighbourList) -> Vec<f64> {
-        let (pos, kind) = (&self.particles.position, &self.particles.kind);
-        let re = self.kernels.re_pnd;
-        map_particles(pos.len(), |i| {
-            if !kind[i].in_pressure_solve() {
-                return 0.0;
-            }
-            list.of(i).iter().map(|&j| weight_squared(offset(pos[i], pos[j as usize]).1, re)).sum()
-        })
-    }
-
-    /// Velocity divergence `d/n0 Σ (u_j − u_i)·(r_j − r_i) w / r²` (1/s) with the PND radius
-    /// over the pressure neighbours, for the mixed source of Tanaka & Masunaga (2010).
-    fn divergence(&self, list: &NeighbourList) -> Vec<f64> {
-        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
-        let re = self.kernels.re_pnd;
-        let c = self.kernels.gradient_coefficient();
-        map_particles(pos.len(), |i| {
-            if !kind[i].in_pressure_solve() {
-                return 0.0;
-            }
-            let mut sum = 0.0;
-            for (j, d, r2, w) in pressure_neighbours(list, pos, kind, i, re) {
-                let du = [vel[j][0] - vel[i][0], vel[j][1] - vel[i][1]];
-                sum += (du[0] * d[0] + du[1] * d[1]) * w / r2;
-            }
-            c * sum
-        })
-    }
-
-    /// Classifies the current state (eq. 4) and returns its frame.
+    /// Classifies the current state (eq. 4 with the model's geometric conditions) and
+    /// returns its frame.
     pub fn frame(&mut self) -> SurfaceFrame {
         self.ensure_neighbours();
         let list = &self.neighbours.as_ref().unwrap_or_else(|| unreachable!()).list;
-        let pnd = self.number_density(list);
-        let thresholds = Thresholds {
-            splash_below: self.params.splash_below,
-            surface_up_to: self.params.surface_up_to,
-            n0: self.kernels.n0_pnd,
-        };
-        extract_frame(&self.particles, &pnd, &thresholds)
+        let hood = Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
+        extract_frame(&self.particles, &hood, list, self.params.spacing, &self.classifier())
+    }
+
+    /// The classifier of this run's model and thresholds.
+    #[must_use]
+    pub fn classifier(&self) -> Classifier {
+        Classifier {
+            thresholds: Thresholds {
+                splash_below: self.params.splash_below,
+                surface_up_to: self.params.surface_up_to,
+                n0: self.kernels.n0_pnd,
+            },
+            test: SurfaceTest::new(&self.params, self.kernels.n0_pnd),
+        }
     }
 
     /// Advances one step of `simulation.dt`, in sub-steps when the water is fast and the
@@ -367,24 +308,22 @@ impl Simulation {
             self.collide(list, dt);
         }
 
-        // (3) PND and (4) the pressure Poisson equation.
-        let pnd = self.number_density(list);
-        let divergence = p.mixed_source.then(|| self.divergence(list));
+        // (3) PND and the free surface, (4) the pressure Poisson equation.
+        let hood = Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
+        let test = SurfaceTest::new(&p, self.kernels.n0_pnd);
+        let surface: Vec<bool> = (0..self.particles.len())
+            .map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i]))
+            .collect();
+        let source = self.source(list, &hood.pnd, dt);
         lap(&mut self.times.particle_loops);
-        let ppe = PpeParameters {
-            density: p.density,
-            dt,
-            free_surface: p.free_surface,
-            relaxation: p.pnd_source_relaxation,
-        };
+        let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
         let system = PressureSystem::assemble(
             &self.kernels,
-            &ppe,
             list,
             &self.particles.position,
             &self.particles.kind,
-            &pnd,
-            divergence.as_deref(),
+            &is_unknown,
+            &source,
         );
         lap(&mut self.times.assembly);
         let mut x: Vec<f64> = system.particle.iter().map(|&i| self.particles.pressure[i as usize]).collect();
@@ -404,8 +343,11 @@ impl Simulation {
             self.particles.pressure[i as usize] = x[k].max(0.0);
         }
 
-        // (5) Pressure gradient and correction.
-        self.correct(list, dt);
+        // (5) Pressure gradient and correction; (6) shifting (stabilised model).
+        self.correct(list, dt, &hood.moment, &surface);
+        if p.model == Model::Stabilised && p.shifting_coefficient > 0.0 {
+            self.shift(list, &surface);
+        }
         lap(&mut self.times.particle_loops);
 
         if let Some(channel) = &self.channel {
@@ -467,39 +409,64 @@ impl Simulation {
         }
     }
 
-    /// Pressure gradient `d/n0 Σ (p_j − p̂_i)(r_j − r_i) w / r²` and the correction
-    /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles.
-    fn correct(&mut self, list: &NeighbourList, dt: f64) {
+    /// The right-hand side of the pressure solve for this step's model, from the predicted
+    /// positions and velocities and their PND `pnd`.
+    fn source(&self, list: &NeighbourList, pnd: &[f64], dt: f64) -> Vec<f64> {
+        let p = &self.params;
+        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
+        let params = source::SourceParameters { density: p.density, dt, pnd_weight: p.pnd_source_weight() };
+        match p.model {
+            Model::Classic => {
+                let divergence = p.mixed_source.then(|| source::divergence(&self.kernels, list, pos, vel, kind));
+                source::classic(&self.kernels, &params, kind, pnd, divergence.as_deref())
+            }
+            Model::Stabilised => {
+                let rate = source::pnd_rate(&self.kernels, list, pos, vel, kind);
+                source::stabilised(&self.kernels, &params, kind, pnd, &rate)
+            }
+        }
+    }
+
+    /// Pressure gradient of the model ([`gradient`]) and the correction
+    /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles; `moment` are the moment
+    /// matrices of the current positions.
+    fn correct(&mut self, list: &NeighbourList, dt: f64, moment: &[[f64; 3]], surface: &[bool]) {
         let (pos, kind, pressure) =
             (&self.particles.position, &self.particles.kind, &self.particles.pressure);
-        let re = self.kernels.re_pnd;
-        let scale = -dt / self.params.density * self.kernels.gradient_coefficient();
-        let corrections: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
-            if kind[i] != Kind::Water {
-                return [0.0, 0.0];
+        let gradients = match self.params.model {
+            Model::Classic => gradient::classic(&self.kernels, list, pos, kind, pressure),
+            Model::Stabilised => CorrectedGradient {
+                density: self.params.density,
+                gravity: self.params.gravity,
+                reference: gradient_reference(),
             }
-            // Σ (p_j − p̂_i) e_ij = Σ p_j e_ij − p̂_i Σ e_ij with e_ij = (r_j − r_i) w / r²:
-            // one pass finds the minimum and both sums.
-            let mut p_min = pressure[i];
-            let (mut ax, mut ay, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0);
-            for (j, d, r2, w) in pressure_neighbours(list, pos, kind, i, re) {
-                p_min = p_min.min(pressure[j]);
-                let e = w / r2;
-                ax += pressure[j] * e * d[0];
-                ay += pressure[j] * e * d[1];
-                bx += e * d[0];
-                by += e * d[1];
-            }
-            let (gx, gy) = (ax - p_min * bx, ay - p_min * by);
-            [scale * gx, scale * gy]
-        });
-        for (i, du) in corrections.into_iter().enumerate() {
+            .evaluate(&self.kernels, list, pos, kind, pressure, moment, surface),
+        };
+        let scale = -dt / self.params.density;
+        for (i, g) in gradients.into_iter().enumerate() {
             if self.particles.kind[i] == Kind::Water {
+                let du = [scale * g[0], scale * g[1]];
                 self.particles.velocity[i][0] += du[0];
                 self.particles.velocity[i][1] += du[1];
                 self.particles.position[i][0] += dt * du[0];
                 self.particles.position[i][1] += dt * du[1];
             }
+        }
+    }
+
+    /// Particle shifting ([`shifting`]) of the water particles.
+    fn shift(&mut self, list: &NeighbourList, surface: &[bool]) {
+        let shifts = shifting::shifts(
+            &self.kernels,
+            list,
+            &self.particles.position,
+            &self.particles.kind,
+            surface,
+            self.params.shifting_coefficient,
+        );
+        for (i, d) in shifts.into_iter().enumerate() {
+            self.particles.position[i][0] += d[0];
+            self.particles.position[i][1] += d[1];
         }
     }
 
@@ -558,5 +525,14 @@ impl Simulation {
             }
         }
         (kinetic, potential)
+    }
+}
+
+/// EXPERIMENT: the corrected gradient's reference pressure (to become a scene key or a constant).
+fn gradient_reference() -> Reference {
+    match std::env::var("WS_GRAD").as_deref() {
+        Ok("min") => Reference::NeighbourhoodMinimum,
+        Ok("dyn") => Reference::DynamicMinimum,
+        _ => Reference::Own,
     }
 }

@@ -101,7 +101,8 @@ impl Classifier {
             Model::Stabilised => {
                 // The buffers' open ends are not free surface: only the downward part of
                 // their neighbour vector counts.
-                let asymmetry = if kinematic { (-o.vector[1]).max(0.0) } else { o.vector[0].hypot(o.vector[1]) };
+                let asymmetry =
+                    if kinematic { (-o.vector[1]).max(0.0) } else { o.vector[0].hypot(o.vector[1]) };
                 let open = if kinematic {
                     asymmetry > self.test.asymmetry_above
                 } else {

@@ -2,15 +2,18 @@
 //!
 //! - **classic** (Koshizuka & Oka 1996): `∇p_i = d/n0 Σ_j (p_j − p̂_i) r_ij w_ij / |r_ij|²`
 //!   with the neighbourhood minimum `p̂_i = min(p_i, min_j p_j)`, so every pair repels.
-//! - **corrected** (Khayyer & Gotoh 2011, SPEC §2): `∇p_i = (1/n0) C_i Σ_j w_ij (p_j − p̂_i)
-//!   r_ij/|r_ij|²` with `C_i = M_i⁻¹` ([`super::neighbourhood`]). With `p̂_i = p_i` it is
-//!   exact for a linear pressure on any arrangement. Two amendments of the prototype make
-//!   it run: it applies at the free surface too (a flat top row has `det M ≈ 0.107` against
+//! - **corrected** (Khayyer & Gotoh 2011, SPEC §2): `∇p_i = (1/n0) C_i Σ_j w_ij (p_j − p_i)
+//!   r_ij/|r_ij|²` with `C_i = M_i⁻¹` ([`super::neighbourhood`]): exact for a linear
+//!   pressure on any arrangement, and without the neighbourhood minimum, whose repulsion
+//!   shears a square lattice in a hydrostatic field (docs/mps.md). Two amendments of the
+//!   prototype make it run: it applies at the free surface too (a flat top row has `det M ≈ 0.107` against
 //!   0.25 inside, so the fallback threshold is [`MIN_DETERMINANT`]); and each wall
 //!   neighbour takes the pressure `p_i + ρ g (y_i − y_j)`, a hydrostatic mirror of particle
 //!   `i`, instead of its own solved pressure, which (0 above the waterline, 40–60 Pa in the
 //!   outer layer) kicks corner particles sideways. Below the threshold (a few neighbours:
-//!   splash) the classic form is used.
+//!   splash) the classic form is used. Without a repulsive term the form is tensile
+//!   unstable at the particle scale; the stabilised model's damping ([`super::damping`])
+//!   takes that role.
 
 use super::kernels::Kernels;
 use super::neighbourhood::determinant;
@@ -20,18 +23,6 @@ use super::particles::Kind;
 /// `det M_i` below which the corrected gradient falls back to the classic form.
 pub const MIN_DETERMINANT: f64 = 0.05;
 
-/// Which reference pressure the corrected gradient subtracts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Reference {
-    /// `p_i`: exact for a linear field; no repulsion of its own.
-    Own,
-    /// `p̂_i = min(p_i, min_j p_j)`: adds the classic model's repulsion.
-    NeighbourhoodMinimum,
-    /// The neighbourhood minimum of the dynamic pressure `q = p + ρ g y`: repulsion where
-    /// the pressure departs from hydrostatic, none in water at rest.
-    DynamicMinimum,
-}
-
 /// Inputs of the corrected gradient besides the particles.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CorrectedGradient {
@@ -39,8 +30,6 @@ pub struct CorrectedGradient {
     pub density: f64,
     /// g, m/s².
     pub gravity: f64,
-    /// The reference pressure.
-    pub reference: Reference,
 }
 
 /// Classic gradient of every water particle (zero for the others), Pa/m.
@@ -58,9 +47,10 @@ pub fn classic(
         if kind[i] != Kind::Water {
             return [0.0, 0.0];
         }
-        let s = minimum_sum(pressure[i], pressure_neighbours(list, pos, kind, i, re).map(|(j, d, r2, w)| {
-            (pressure[j], d, w / r2)
-        }));
+        let s = minimum_sum(
+            pressure[i],
+            pressure_neighbours(list, pos, kind, i, re).map(|(j, d, r2, w)| (pressure[j], d, w / r2)),
+        );
         [c * s[0], c * s[1]]
     })
 }
@@ -92,7 +82,6 @@ impl CorrectedGradient {
         kind: &[Kind],
         pressure: &[f64],
         moment: &[[f64; 3]],
-        surface: &[bool],
     ) -> Vec<[f64; 2]> {
         let re = kernels.re_pnd;
         let rho_g = self.density * self.gravity;
@@ -103,7 +92,7 @@ impl CorrectedGradient {
             let p_i = pressure[i];
             let y_i = pos[i][1];
             let terms = pressure_neighbours(list, pos, kind, i, re).map(|(j, d, r2, w)| {
-                let p_j = if is_wall(kind[j]) && std::env::var("WS_NOMIRROR").is_err() { p_i + rho_g * (y_i - pos[j][1]) } else { pressure[j] };
+                let p_j = if is_wall(kind[j]) { p_i + rho_g * (y_i - pos[j][1]) } else { pressure[j] };
                 (p_j, d, w / r2)
             });
             let m = moment[i];
@@ -113,25 +102,9 @@ impl CorrectedGradient {
                 let c = kernels.gradient_coefficient();
                 return [c * s[0], c * s[1]];
             }
-            let reference = if surface[i] && std::env::var("WS_SURFOWN").is_ok() { Reference::Own } else { self.reference };
-            let s = match reference {
-                Reference::NeighbourhoodMinimum => minimum_sum(p_i, terms),
-                Reference::DynamicMinimum => {
-                    // Σ w (p_j − p_i) e d + (q_i − q̂_i) Σ w e d, with q = p + ρ g y.
-                    let q_i = p_i + rho_g * y_i;
-                    let (mut q_min, mut a, mut b) = (q_i, [0.0, 0.0], [0.0, 0.0]);
-                    for (p_j, d, e) in terms {
-                        q_min = q_min.min(p_j + rho_g * (y_i + d[1]));
-                        a = [a[0] + (p_j - p_i) * e * d[0], a[1] + (p_j - p_i) * e * d[1]];
-                        b = [b[0] + e * d[0], b[1] + e * d[1]];
-                    }
-                    let excess = q_i - q_min;
-                    [a[0] + excess * b[0], a[1] + excess * b[1]]
-                }
-                Reference::Own => terms.fold([0.0, 0.0], |a, (p_j, d, e)| {
-                    [a[0] + (p_j - p_i) * e * d[0], a[1] + (p_j - p_i) * e * d[1]]
-                }),
-            };
+            let s = terms.fold([0.0, 0.0], |a, (p_j, d, e)| {
+                [a[0] + (p_j - p_i) * e * d[0], a[1] + (p_j - p_i) * e * d[1]]
+            });
             // C = M⁻¹ = [yy, −xy; −xy, xx] / det, and ∇p = (1/n0) C s.
             let scale = 1.0 / (kernels.n0_pnd * det);
             [scale * (m[2] * s[0] - m[1] * s[1]), scale * (m[0] * s[1] - m[1] * s[0])]

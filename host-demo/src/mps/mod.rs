@@ -23,6 +23,7 @@
 //! fixed order, and every reduction over particles uses fixed chunks summed in order, so a
 //! scene gives the same frames on every run and every rayon thread count.
 pub mod classify;
+pub mod damping;
 pub mod gradient;
 pub mod guards;
 pub mod kernels;

@@ -45,13 +45,7 @@ pub struct Sums {
 
 /// The sums of particle `i` (the single-particle form, for tests and lattices).
 #[must_use]
-pub fn sums_of(
-    kernels: &Kernels,
-    list: &NeighbourList,
-    pos: &[[f64; 2]],
-    kind: &[Kind],
-    i: usize,
-) -> Sums {
+pub fn sums_of(kernels: &Kernels, list: &NeighbourList, pos: &[[f64; 2]], kind: &[Kind], i: usize) -> Sums {
     let re = kernels.re_pnd;
     let (mut n, mut vx, mut vy) = (0.0, 0.0, 0.0);
     let mut m = [0.0; 3];

@@ -101,8 +101,14 @@ pub struct SimulationParams {
     /// source alone did not.
     #[serde(default = "defaults::mixed_source")]
     pub mixed_source: bool,
+    /// Particle-scale damping β of the stabilised model: each step every water velocity
+    /// becomes `u − β S(S(u))` (a discrete hyperviscosity, `mps::damping`). Default
+    /// [`STABILISED_DAMPING`]. [0, 0.25]; 0 disables it (the corrected gradient then grows
+    /// a particle-scale instability within a second or two).
+    #[serde(default = "defaults::particle_damping")]
+    pub particle_damping: f64,
     /// Particle shifting coefficient α of the stabilised model: each step water particles
-    /// move by `δr = −α l0² ∇C` (tangentially only at the free surface). Default
+    /// move by `δr = −α l0² ∇C` (tangentially only near the free surface). Default
     /// [`STABILISED_SHIFTING`]. [0, 0.2]; 0 disables shifting.
     #[serde(default = "defaults::shifting_coefficient")]
     pub shifting_coefficient: f64,
@@ -178,8 +184,14 @@ impl<'de> Deserialize<'de> for Model {
 /// Default γ of the stabilised model's PND-deviation term (SPEC §2, amendment 3).
 pub const STABILISED_PND_WEIGHT: f64 = 0.01;
 
-/// Default shifting coefficient α of the stabilised model.
-pub const STABILISED_SHIFTING: f64 = 0.02;
+/// Default shifting coefficient α of the stabilised model. SPEC §2 suggests 0.01–0.05;
+/// measured in still water (docs/mps.md), shifting itself keeps the water moving in
+/// proportion to α (0.02: 2–3 mm/s rms; 0.002: 0.1 mm/s), while a little of it keeps the
+/// dam-break front closest to Koshizuka & Oka's.
+pub const STABILISED_SHIFTING: f64 = 0.002;
+
+/// Default particle-scale damping β of the stabilised model.
+pub const STABILISED_DAMPING: f64 = 0.02;
 
 impl SimulationParams {
     /// γ of the PND-deviation source for this model (the scene's value or the model's default).
@@ -228,6 +240,9 @@ mod defaults {
     }
     pub fn courant_limit() -> f64 {
         0.2
+    }
+    pub fn particle_damping() -> f64 {
+        super::STABILISED_DAMPING
     }
     pub fn shifting_coefficient() -> f64 {
         super::STABILISED_SHIFTING
@@ -639,6 +654,12 @@ impl Scene {
         )?;
         let gamma = s.pnd_source_weight();
         range("simulation.pnd_source_relaxation", gamma, gamma > 0.0 && gamma <= 1.0, "(0, 1]")?;
+        range(
+            "simulation.particle_damping",
+            s.particle_damping,
+            (0.0..=0.25).contains(&s.particle_damping),
+            "[0, 0.25] (0 disables the damping)",
+        )?;
         range(
             "simulation.shifting_coefficient",
             s.shifting_coefficient,

@@ -5,12 +5,16 @@
 //! concentration gradient `∇C_i = (d/n0) Σ_j w_ij r_ij/|r_ij|²` over every neighbour within
 //! the PND radius (walls and dummies included, so a wall does not push water away): away
 //! from crowded neighbourhoods, towards sparse ones, which keeps the arrangement from
-//! clumping under the corrected gradient. At a free-surface particle only the tangential
-//! part `(I − n nᵀ) δr` is kept, or the surface would rise; `n` is the outward normal of the
-//! neighbour vector, `−Σ w r̂/|Σ w r̂|` (SPEC's `−∇C/|∇C|` is parallel to `δr` itself, so
-//! with it nothing would remain). The
-//! shift is capped at [`MAX_SHIFT`]` · l0`. `α` is a constant: a scale tied to `|u|` (as in
-//! Xu et al.) would vanish in still water, where the regulariser is needed most.
+//! clumping under the corrected gradient. Near the free surface (a free-surface particle,
+//! or one with a free-surface neighbour) only the tangential part `(I − n nᵀ) δr` is kept,
+//! or the surface would rise; the outward normal `n` comes from a line fit through the
+//! free-surface particles around it ([`surface_normal`]), which is exact for a flat surface
+//! however disordered the water below is. (SPEC's `n = −∇C/|∇C|` is parallel to `δr`
+//! itself, so with it nothing would remain; the neighbour vector, tried next, tilts with
+//! the disorder below a flat surface and moved it by a quarter of the tangential shift.)
+//! The shift is capped at [`MAX_SHIFT`]` · l0`. `α` is a constant: a scale tied to `|u|`
+//! (as in Xu et al.) would vanish in still water. Measured in still water, though, the
+//! shift keeps the water moving in proportion to α, so the default is small (docs/mps.md).
 //! Velocities are not corrected for the shift.
 
 use super::kernels::Kernels;
@@ -47,22 +51,9 @@ pub fn shifts(
             near_surface |= surface[j];
         }
         let mut shift = [scale * gx, scale * gy];
-        if near_surface && mode() != 0 {
-            // The normal comes from the neighbour vector Σ w r̂ over the Laplacian radius
-            // rather than from ∇C itself: δr is parallel to ∇C, so projecting it on the
-            // plane normal to ∇C would always leave nothing.
-            let (mut vx, mut vy) = (0.0, 0.0);
-            for (_, d, r2, w) in neighbours_within(list, pos, kind, i, if mode() == 2 { re } else { kernels.re_laplacian }, any_kind) {
-                let r = r2.sqrt();
-                vx += w * d[0] / r;
-                vy += w * d[1] / r;
-            }
-            let norm = vx.hypot(vy);
-            if norm > 0.0 {
-                let n = [-vx / norm, -vy / norm];
-                let normal = shift[0] * n[0] + shift[1] * n[1];
-                shift = [shift[0] - normal * n[0], shift[1] - normal * n[1]];
-            }
+        if near_surface && let Some(n) = surface_normal(kernels, list, pos, kind, surface, i) {
+            let normal = shift[0] * n[0] + shift[1] * n[1];
+            shift = [shift[0] - normal * n[0], shift[1] - normal * n[1]];
         }
         let length = shift[0].hypot(shift[1]);
         if length > cap {
@@ -72,6 +63,76 @@ pub fn shifts(
     })
 }
 
-fn mode() -> u32 {
-    std::env::var("WS_SHIFT").ok().and_then(|v| v.parse().ok()).unwrap_or(1)
+/// The outward unit normal of the free surface near particle `i`: perpendicular to the
+/// principal direction of the free-surface particles within the Laplacian radius (a line
+/// fit, exact for a flat surface whatever the water below it does), pointing away from the
+/// water (against the neighbour vector `Σ w r̂`). `None` where the surface particles do not
+/// define a direction (fewer than three, or no dominant direction) and the neighbour vector
+/// vanishes.
+fn surface_normal(
+    kernels: &Kernels,
+    list: &NeighbourList,
+    pos: &[[f64; 2]],
+    kind: &[Kind],
+    surface: &[bool],
+    i: usize,
+) -> Option<[f64; 2]> {
+    let (mut vx, mut vy) = (0.0, 0.0);
+    let (mut count, mut mx, mut my) = (1.0, 0.0, 0.0);
+    let (mut cxx, mut cxy, mut cyy) = (0.0, 0.0, 0.0);
+    let mut offsets = Vec::with_capacity(16);
+    if surface[i] {
+        offsets.push([0.0, 0.0]);
+    } else {
+        count = 0.0;
+    }
+    for (j, d, r2, w) in neighbours_within(list, pos, kind, i, kernels.re_laplacian, any_kind) {
+        let r = r2.sqrt();
+        vx += w * d[0] / r;
+        vy += w * d[1] / r;
+        if surface[j] && kind[j].is_fluid() {
+            offsets.push(d);
+            count += 1.0;
+        }
+    }
+    let inward = vx.hypot(vy);
+    if inward == 0.0 {
+        return None;
+    }
+    let fallback = [-vx / inward, -vy / inward];
+    if offsets.len() < 3 {
+        return Some(fallback);
+    }
+    for d in &offsets {
+        mx += d[0];
+        my += d[1];
+    }
+    mx /= count;
+    my /= count;
+    for d in &offsets {
+        let (x, y) = (d[0] - mx, d[1] - my);
+        cxx += x * x;
+        cxy += x * y;
+        cyy += y * y;
+    }
+    // Eigenvalues of the 2×2 covariance; the tangent is the eigenvector of the larger one.
+    let half_trace = 0.5 * (cxx + cyy);
+    let root = (0.25 * (cxx - cyy).powi(2) + cxy * cxy).sqrt();
+    let (large, small) = (half_trace + root, half_trace - root);
+    if large <= 0.0 || small > 0.25 * large {
+        return Some(fallback);
+    }
+    let tangent = if cxy.abs() > 0.0 {
+        [large - cyy, cxy]
+    } else if cxx >= cyy {
+        [1.0, 0.0]
+    } else {
+        [0.0, 1.0]
+    };
+    let length = tangent[0].hypot(tangent[1]);
+    let mut n = [-tangent[1] / length, tangent[0] / length];
+    if n[0] * fallback[0] + n[1] * fallback[1] < 0.0 {
+        n = [-n[0], -n[1]];
+    }
+    Some(n)
 }

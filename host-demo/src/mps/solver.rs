@@ -13,7 +13,7 @@
 use crate::frames::SurfaceFrame;
 
 use super::classify::{Classifier, Thresholds, extract_frame};
-use super::gradient::{CorrectedGradient, Reference};
+use super::gradient::CorrectedGradient;
 use super::guards::{SimError, courant_number};
 use super::kernels::Kernels;
 use super::neighbourhood::Neighbourhood;
@@ -22,8 +22,8 @@ use super::particles::{Geometry, Kind, Particles, Rect};
 use super::pressure::{PressureSystem, SolveStats};
 use super::scene::{Model, Scene, SimulationParams};
 use super::surface::SurfaceTest;
-use super::{gradient, shifting, source};
 use super::walls::{InflowChannel, InflowState, PistonStroke};
+use super::{damping, gradient, shifting, source};
 
 /// Running totals of a simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -195,7 +195,8 @@ impl Simulation {
     pub fn frame(&mut self) -> SurfaceFrame {
         self.ensure_neighbours();
         let list = &self.neighbours.as_ref().unwrap_or_else(|| unreachable!()).list;
-        let hood = Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
+        let hood =
+            Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
         extract_frame(&self.particles, &hood, list, self.params.spacing, &self.classifier())
     }
 
@@ -309,11 +310,11 @@ impl Simulation {
         }
 
         // (3) PND and the free surface, (4) the pressure Poisson equation.
-        let hood = Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
+        let hood =
+            Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
         let test = SurfaceTest::new(&p, self.kernels.n0_pnd);
-        let surface: Vec<bool> = (0..self.particles.len())
-            .map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i]))
-            .collect();
+        let surface: Vec<bool> =
+            (0..self.particles.len()).map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i])).collect();
         let source = self.source(list, &hood.pnd, dt);
         lap(&mut self.times.particle_loops);
         let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
@@ -343,8 +344,11 @@ impl Simulation {
             self.particles.pressure[i as usize] = x[k].max(0.0);
         }
 
-        // (5) Pressure gradient and correction; (6) shifting (stabilised model).
-        self.correct(list, dt, &hood.moment, &surface);
+        // (5) Pressure gradient and correction; (6) damping and shifting (stabilised model).
+        self.correct(list, dt, &hood.moment);
+        if p.model == Model::Stabilised && p.particle_damping > 0.0 {
+            self.damp(list, dt, p.particle_damping);
+        }
         if p.model == Model::Stabilised && p.shifting_coefficient > 0.0 {
             self.shift(list, &surface);
         }
@@ -417,7 +421,8 @@ impl Simulation {
         let params = source::SourceParameters { density: p.density, dt, pnd_weight: p.pnd_source_weight() };
         match p.model {
             Model::Classic => {
-                let divergence = p.mixed_source.then(|| source::divergence(&self.kernels, list, pos, vel, kind));
+                let divergence =
+                    p.mixed_source.then(|| source::divergence(&self.kernels, list, pos, vel, kind));
                 source::classic(&self.kernels, &params, kind, pnd, divergence.as_deref())
             }
             Model::Stabilised => {
@@ -430,17 +435,21 @@ impl Simulation {
     /// Pressure gradient of the model ([`gradient`]) and the correction
     /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles; `moment` are the moment
     /// matrices of the current positions.
-    fn correct(&mut self, list: &NeighbourList, dt: f64, moment: &[[f64; 3]], surface: &[bool]) {
+    fn correct(&mut self, list: &NeighbourList, dt: f64, moment: &[[f64; 3]]) {
         let (pos, kind, pressure) =
             (&self.particles.position, &self.particles.kind, &self.particles.pressure);
         let gradients = match self.params.model {
             Model::Classic => gradient::classic(&self.kernels, list, pos, kind, pressure),
-            Model::Stabilised => CorrectedGradient {
-                density: self.params.density,
-                gravity: self.params.gravity,
-                reference: gradient_reference(),
+            Model::Stabilised => {
+                CorrectedGradient { density: self.params.density, gravity: self.params.gravity }.evaluate(
+                    &self.kernels,
+                    list,
+                    pos,
+                    kind,
+                    pressure,
+                    moment,
+                )
             }
-            .evaluate(&self.kernels, list, pos, kind, pressure, moment, surface),
         };
         let scale = -dt / self.params.density;
         for (i, g) in gradients.into_iter().enumerate() {
@@ -451,6 +460,24 @@ impl Simulation {
                 self.particles.position[i][0] += dt * du[0];
                 self.particles.position[i][1] += dt * du[1];
             }
+        }
+    }
+
+    /// Particle-scale damping ([`damping`]) of the water velocities.
+    fn damp(&mut self, list: &NeighbourList, dt: f64, beta: f64) {
+        let changes = damping::velocity_changes(
+            &self.kernels,
+            list,
+            &self.particles.position,
+            &self.particles.velocity,
+            &self.particles.kind,
+            beta,
+        );
+        for (i, du) in changes.into_iter().enumerate() {
+            self.particles.velocity[i][0] += du[0];
+            self.particles.velocity[i][1] += du[1];
+            self.particles.position[i][0] += dt * du[0];
+            self.particles.position[i][1] += dt * du[1];
         }
     }
 
@@ -525,14 +552,5 @@ impl Simulation {
             }
         }
         (kinetic, potential)
-    }
-}
-
-/// EXPERIMENT: the corrected gradient's reference pressure (to become a scene key or a constant).
-fn gradient_reference() -> Reference {
-    match std::env::var("WS_GRAD").as_deref() {
-        Ok("min") => Reference::NeighbourhoodMinimum,
-        Ok("dyn") => Reference::DynamicMinimum,
-        _ => Reference::Own,
     }
 }

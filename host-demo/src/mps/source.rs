@@ -124,8 +124,7 @@ pub fn stabilised(
             }
             let e = (pnd[i] - n0) / n0;
             let d = rate[i];
-            let ecs = std::env::var("WS_NOECS").is_err() as i32 as f64;
-            rate_scale * (d + ecs * (e.abs() * d + d.abs() * e)) + pnd_scale * e
+            rate_scale * (d + e.abs() * d + d.abs() * e) + pnd_scale * e
         })
         .collect()
 }

@@ -29,18 +29,24 @@ fn main() -> anyhow::Result<()> {
     let height = setup.height.unwrap_or(2.0 * setup.a);
     println!(
         "{path}: a = {} m, Δt/l0 = {:.4} s/m, to t = {end_time:.3} s; deviation from Martin & Moyce \
-         (a = 2.25 in) for T in [0.8, 2.8]",
+         (a = 2.25 in) for T in {:?} without a shift and after the fitted ΔT, and from Koshizuka & \
+         Oka's MPS (ko1996_mps) for T in {:?} without a shift",
         setup.a,
-        dt / l0
+        dt / l0,
+        validate::EXPERIMENT_WINDOW,
+        validate::MPS_WINDOW
     );
     // The experiment's first three points in the compared range, printed for every run.
     let reference: Vec<(f64, f64)> = validate::series("mm1952_a2.25in")
         .into_iter()
-        .filter(|&(t, _)| (0.8..=2.8).contains(&t))
+        .filter(|(t, _)| validate::EXPERIMENT_WINDOW.contains(t))
         .take(3)
         .collect();
     let columns: Vec<String> = reference.iter().map(|(t, _)| format!("Z(T={t:.2})")).collect();
-    println!("  a/l0  water   max |dev|  mean lead  {}  wall s", columns.join("  "));
+    println!(
+        "  a/l0  water   max |dev|  mean lead     ΔT  dev after ΔT  vs K&O MPS  {}  wall s",
+        columns.join("  ")
+    );
     let parsed: toml::Table = text.parse()?;
     for n in across {
         let spacing = setup.a / f64::from(n);
@@ -60,16 +66,21 @@ fn main() -> anyhow::Result<()> {
             .iter()
             .map(|&(t, _)| format!("{:9.3}", validate::interpolate(&result.front, t).unwrap_or(f64::NAN)))
             .collect();
+        let unshifted = result.vs_experiment_unshifted;
+        let nan = f64::NAN;
         println!(
-            "  {n:4}  {:5}   {:7.1} %  {:+7.1} %  {}  {:6.1}",
+            "  {n:4}  {:5}   {:7.1} %  {:+7.1} %  {:5.3}  {:10.1} %  {:8.1} %  {}  {:6.1}",
             u64::from(n) * (height / spacing).round() as u64,
-            100.0 * result.error_vs_experiment,
-            100.0 * result.lead_vs_experiment,
+            100.0 * unshifted.map_or(nan, |d| d.max),
+            100.0 * unshifted.map_or(nan, |d| d.mean),
+            result.vs_experiment.map_or(nan, |d| d.shift),
+            100.0 * result.vs_experiment.map_or(nan, |d| d.max),
+            100.0 * result.vs_mps.map_or(nan, |d| d.max),
             fronts.join("  "),
             result.wall_time_s
         );
     }
     let measured: Vec<String> = reference.iter().map(|&(_, z)| format!("{z:9.3}")).collect();
-    println!("{:<38}{}", "  Martin & Moyce:", measured.join("  "));
+    println!("{:<71}{}", "  Martin & Moyce:", measured.join("  "));
     Ok(())
 }

@@ -1,13 +1,14 @@
 //! Physical validation of the MPS simulator on the small scenes (SPEC §2, issue 3).
 
-use waveslice::mps::scene::Scene;
+use waveslice::mps::scene::{Model, Scene};
 use waveslice::validate;
 
 fn scene(text: &str, name: &str) -> Scene {
     Scene::from_toml_str(text, name).expect("bundled scene is valid")
 }
 
-/// Time-averaged bottom pressure within 5 % of ρ g d, height drift within 1 % over 2 s.
+/// Time-averaged bottom pressure within 5 % of ρ g d, height drift within 1 % over 2 s;
+/// the rms speed is sampled over the whole run.
 #[test]
 fn hydrostatic_small_holds_pressure_and_height() {
     let s = scene(validate::scenes::HYDROSTATIC_SMALL, "hydrostatic-small");
@@ -15,18 +16,29 @@ fn hydrostatic_small_holds_pressure_and_height() {
     let r = validate::hydrostatic(&s).expect("runs");
     assert_eq!(r.stopped, None);
     println!(
-        "bottom p {:.1} Pa vs {:.1} Pa ({:+.2} %), drift {:+.3} %, rms speed {:.1} mm/s",
+        "{} model: bottom p {:.1} Pa vs {:.1} Pa ({:+.2} %), drift {:+.3} %, rms speed {:.1} mm/s, \
+         max {:.1} mm/s after 1 s",
+        r.model.name(),
         r.bottom_pressure,
         r.expected_pressure,
         100.0 * r.pressure_error,
         100.0 * r.height_drift,
-        1e3 * r.rms_speed
+        1e3 * r.rms_speed,
+        1e3 * r.max_rms_speed_after_1s.unwrap_or(f64::NAN)
     );
     assert!(r.pressure_error.abs() <= 0.05, "bottom pressure off by {:.2} %", 100.0 * r.pressure_error);
     assert!(r.height_drift.abs() <= 0.01, "height drift {:.3} %", 100.0 * r.height_drift);
+    // The speed record covers the run: from the first step to the end, in time order.
+    let (first, last) = (r.speed.first().expect("sampled"), r.speed.last().expect("sampled"));
+    assert!(first.0 <= 2.0 * s.simulation.dt && last.0 >= r.duration - 1e-9, "{first:?} .. {last:?}");
+    assert!(r.speed.windows(2).all(|w| w[0].0 < w[1].0));
+    let late = r.max_rms_speed_after_1s.expect("the run passes 1 s");
+    let overall = r.speed.iter().map(|s| s.1).fold(0.0, f64::max);
+    assert!(late >= last.1 && late <= overall, "max after 1 s {late} outside [{}, {overall}]", last.1);
 }
 
-/// Front within 20 % of Martin & Moyce for T in [0.8, 2.8]; no particle escapes the tank.
+/// Against Martin & Moyce after the fitted time shift, the small front stays within 20 %
+/// for T in [0.8, 2.8] over all four points; no particle escapes the tank.
 #[test]
 fn dam_break_small_front_follows_martin_moyce() {
     let s = scene(validate::scenes::DAM_BREAK_SMALL, "dam-break-small");
@@ -35,15 +47,24 @@ fn dam_break_small_front_follows_martin_moyce() {
         println!("T {t:.3} Z {z:.3}");
     }
     println!(
-        "max dev vs M&M {:.1} % (mean {:+.1} %), vs K&O {:.1} %, collisions {}, max Courant {:.3}",
-        100.0 * r.error_vs_experiment,
-        100.0 * r.lead_vs_experiment,
-        100.0 * r.error_vs_mps,
+        "vs K&O MPS {:?}\nvs M&M {:?}\nvs M&M unshifted {:?}\nfront speed {:?} vs {:?} ({:?}), \
+         collisions {}, max Courant {:.3}",
+        r.vs_mps,
+        r.vs_experiment,
+        r.vs_experiment_unshifted,
+        r.front_speed,
+        r.experiment_front_speed,
+        r.front_speed_error,
         r.collisions,
         r.max_courant
     );
-    assert!(r.front.last().is_some_and(|f| f.0 >= 2.8), "run must reach T = 2.8");
-    assert!(r.error_vs_experiment <= 0.20, "front off by {:.1} %", 100.0 * r.error_vs_experiment);
+    assert!(r.front.last().is_some_and(|f| f.0 >= 2.9), "run must reach T = 2.9");
+    let fit = r.vs_experiment.expect("compared with Martin & Moyce");
+    assert_eq!(fit.points, fit.window_points, "every experiment point in the window compared");
+    assert!(fit.max <= 0.20, "front off by {:.1} % after ΔT = {:.3}", 100.0 * fit.max, fit.shift);
+    let mps = r.vs_mps.expect("compared with K&O's MPS");
+    assert_eq!(mps.points, mps.window_points, "every K&O MPS point in the window compared");
+    assert!(r.front_speed.is_some() && r.experiment_front_speed.is_some());
     assert_eq!(r.escapes, 0, "water particles escaped through the walls");
 }
 
@@ -55,22 +76,27 @@ fn paper_sized_dam_break_within_10_percent() {
     let s = scene(validate::scenes::DAM_BREAK, "dam-break");
     let r = validate::dam_break(&s, false).expect("runs");
     println!(
-        "dam break (a/l0 = 65): max dev vs M&M {:.1} % (mean {:+.1} %), vs K&O {:.1} %, \
-         escapes {}, max Courant {:.3}, {:.1} s",
-        100.0 * r.error_vs_experiment,
-        100.0 * r.lead_vs_experiment,
-        100.0 * r.error_vs_mps,
+        "dam break (a/l0 = 65): vs K&O MPS {:?}\nvs M&M {:?}\nvs M&M unshifted {:?}\n\
+         front speed {:?} vs {:?} ({:?}), escapes {}, max Courant {:.3}, {:.1} s",
+        r.vs_mps,
+        r.vs_experiment,
+        r.vs_experiment_unshifted,
+        r.front_speed,
+        r.experiment_front_speed,
+        r.front_speed_error,
         r.escapes,
         r.max_courant,
         r.wall_time_s
     );
+    let fit = r.vs_experiment.expect("compared with Martin & Moyce");
     for &(t, z) in &validate::series("mm1952_a2.25in") {
-        if let Some(zs) = validate::interpolate(&r.front, t) {
+        if let Some(zs) = validate::interpolate(&r.front, t - fit.shift) {
             println!("  T {t:.3}: Z {zs:.3} vs {z:.3} ({:+.1} %)", 100.0 * (zs / z - 1.0));
         }
     }
     assert_eq!(r.escapes, 0);
-    assert!(r.error_vs_experiment <= 0.10, "front off by {:.1} %", 100.0 * r.error_vs_experiment);
+    assert_eq!(fit.points, fit.window_points);
+    assert!(fit.max <= 0.10, "front off by {:.1} % after ΔT = {:.3}", 100.0 * fit.max, fit.shift);
 }
 
 #[test]
@@ -102,13 +128,19 @@ fn paper_sized_still_water_stays_still() {
     assert!(r.rms_speed <= 0.01, "still water moves at {:.1} mm/s rms", 1e3 * r.rms_speed);
 }
 
-/// `validate::run` on the small scenes prints its table and writes three PNG charts.
+/// `validate::run` on the small scenes prints its table, runs the still tank with both
+/// models and writes four PNG charts.
 #[test]
-fn validate_small_writes_the_three_charts() {
+fn validate_small_writes_the_four_charts() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = std::env::var_os("MPS_CHART_DIR").map_or_else(|| dir.path().to_path_buf(), Into::into);
     let report = validate::run(&out, true).expect("validation runs");
-    assert_eq!(report.charts.len(), 3);
+    let names: Vec<String> =
+        report.charts.iter().map(|c| c.file_name().expect("file").to_string_lossy().into_owned()).collect();
+    assert_eq!(
+        names,
+        ["surge_front.png", "hydrostatic_profile.png", "stability.png", "still_water_speed.png"]
+    );
     for chart in &report.charts {
         let file = std::fs::File::open(chart).expect("chart written");
         let decoder = png::Decoder::new(std::io::BufReader::new(file));
@@ -122,8 +154,10 @@ fn validate_small_writes_the_three_charts() {
             info.height
         );
     }
+    let models: Vec<Model> = report.hydrostatic.iter().map(|h| h.model).collect();
+    assert_eq!(models, validate::STILL_WATER_MODELS, "one still-tank run per model, forced");
     assert_eq!(report.stability.len(), validate::STABILITY_COURANT.len());
-    assert!(report.to_string().contains("Martin & Moyce"));
+    assert!(report.dam_break.vs_experiment.is_some() && report.dam_break.vs_mps.is_some());
 }
 
 /// The small piston and channel scenes (the demo's) run to their last step with no water

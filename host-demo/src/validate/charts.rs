@@ -6,9 +6,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use super::{DamBreakResult, HydrostaticResult, StabilityPoint, ValidateError, series};
+use super::{DamBreakResult, HydrostaticResult, SETTLE_TIME, StabilityPoint, ValidateError, series};
 use crate::mps::scene::Scene;
 
 /// DejaVu Sans 2.37.
@@ -51,12 +52,18 @@ const PALETTE: [RGBColor; 7] = [
     RGBColor(227, 119, 194),
 ];
 
-/// Surge front Z(T) of the simulation against Martin & Moyce and Koshizuka & Oka.
+/// Surge front Z(T) of the simulation against Martin & Moyce and Koshizuka & Oka: the
+/// simulation as run (compared with K&O's MPS curve) and drawn at `T + ΔT` with the fitted
+/// shift (compared with Martin & Moyce), K&O's MPS curve as a line and the experiment points
+/// shown by K&O as crosses.
 ///
 /// # Errors
 /// Drawing or writing failed.
 pub fn surge_front(path: &Path, result: &DamBreakResult) -> Result<PathBuf, ValidateError> {
     register_font();
+    let percent = |d: Option<super::Deviation>| {
+        d.map_or_else(|| "—".to_string(), |d| format!("{:.1} %", 100.0 * d.max))
+    };
     let mut buffer = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (WIDTH, HEIGHT)).into_drawing_area();
@@ -70,10 +77,37 @@ pub fn surge_front(path: &Path, result: &DamBreakResult) -> Result<PathBuf, Vali
             .map_err(|e| chart_error(path, e))?;
         chart.configure_mesh().x_desc("T").y_desc("Z").draw().map_err(|e| chart_error(path, e))?;
         chart
+            .draw_series(LineSeries::new(series("ko1996_mps"), PALETTE[1].stroke_width(2)))
+            .map_err(|e| chart_error(path, e))?
+            .label("Koshizuka & Oka 1996, their MPS")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[1].stroke_width(2)));
+        chart
             .draw_series(LineSeries::new(result.front.iter().copied(), PALETTE[0].stroke_width(2)))
             .map_err(|e| chart_error(path, e))?
-            .label(format!("this MPS (a = {} m)", result.a))
+            .label(format!(
+                "this MPS (a = {} m{}): {} from K&O's MPS, no shift",
+                result.a,
+                match (&result.stopped, result.front.last()) {
+                    (Some(_), Some(&(t, _))) => format!(", stopped at T = {t:.2}"),
+                    _ => String::new(),
+                },
+                percent(result.vs_mps)
+            ))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[0].stroke_width(2)));
+        if let Some(fit) = result.vs_experiment {
+            // Drawn at T + ΔT: the experiment at T is compared with the simulation at T − ΔT.
+            let shifted = result.front.iter().map(move |&(t, z)| (t + fit.shift, z));
+            let style = PALETTE[4].stroke_width(2);
+            chart
+                .draw_series(DashedLineSeries::new(shifted, 8, 5, style))
+                .map_err(|e| chart_error(path, e))?
+                .label(format!(
+                    "this MPS drawn at T + ΔT, ΔT = {:.3}: {} from Martin & Moyce",
+                    fit.shift,
+                    percent(Some(fit))
+                ))
+                .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 20, y)], 6, 3, style));
+        }
         chart
             .draw_series(series("mm1952_a2.25in").into_iter().map(|p| Circle::new(p, 5, PALETTE[3].filled())))
             .map_err(|e| chart_error(path, e))?
@@ -87,15 +121,94 @@ pub fn surge_front(path: &Path, result: &DamBreakResult) -> Result<PathBuf, Vali
             .label("Martin & Moyce 1952, a = 1.125 in")
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, PALETTE[2].filled()));
         chart
-            .draw_series(
-                series("ko1996_mps").into_iter().map(|p| Cross::new(p, 6, PALETTE[1].stroke_width(2))),
-            )
+            .draw_series(series("ko1996_exp").into_iter().map(|p| Cross::new(p, 6, BLACK.stroke_width(2))))
             .map_err(|e| chart_error(path, e))?
-            .label("Koshizuka & Oka 1996 (MPS)")
-            .legend(|(x, y)| Cross::new((x + 10, y), 6, PALETTE[1].stroke_width(2)));
+            .label("experiment points shown by Koshizuka & Oka 1996")
+            .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 16))
+            .draw()
+            .map_err(|e| chart_error(path, e))?;
+        root.present().map_err(|e| chart_error(path, e))?;
+    }
+    save_png(path, &buffer, WIDTH, HEIGHT)
+}
+
+/// Still-water speed target, mm/s: the threshold of the paper-sized still-tank test
+/// (`paper_sized_still_water_stays_still`), drawn so that a reader sees how far each model is.
+const STILL_TARGET_MM_S: f64 = 10.0;
+
+/// The rms water speed of the still tank against time, one curve per model, on a log axis
+/// (the models differ by orders of magnitude, and exponential growth is a straight line there).
+///
+/// # Errors
+/// Drawing or writing failed.
+pub fn still_water_speed(path: &Path, results: &[HydrostaticResult]) -> Result<PathBuf, ValidateError> {
+    register_font();
+    // A log axis cannot show 0 (the start at rest): only positive samples are drawn.
+    let positive = |r: &HydrostaticResult| -> Vec<(f64, f64)> {
+        r.speed.iter().map(|&(t, v)| (t, 1e3 * v)).filter(|&(_, v)| v > 0.0 && v.is_finite()).collect()
+    };
+    let all: Vec<f64> = results.iter().flat_map(|r| positive(r).into_iter().map(|p| p.1)).collect();
+    let (lo, hi) =
+        all.iter().fold((STILL_TARGET_MM_S, STILL_TARGET_MM_S), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    // Whole decades, at least one (all samples on one power of ten would give an empty range).
+    let (lo_decade, hi_decade) = (lo.log10().floor(), hi.log10().ceil());
+    let y_range = 10f64.powf(lo_decade)..10f64.powf(hi_decade.max(lo_decade + 1.0));
+    let duration = results.iter().map(|r| r.duration).fold(0.0f64, f64::max).max(SETTLE_TIME);
+    let mut buffer = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| chart_error(path, e))?;
+        let depth = results.first().map_or(f64::NAN, |r| r.depth);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("Still tank (H = {depth} m): rms water speed, which should be 0"),
+                ("sans-serif", 22),
+            )
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..duration, y_range.log_scale())
+            .map_err(|e| chart_error(path, e))?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc("rms speed of the water particles (mm/s)")
+            .y_label_formatter(&|v| format!("{v}"))
+            .draw()
+            .map_err(|e| chart_error(path, e))?;
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, STILL_TARGET_MM_S), (duration, STILL_TARGET_MM_S)],
+                6,
+                6,
+                BLACK.stroke_width(1),
+            ))
+            .map_err(|e| chart_error(path, e))?
+            .label(format!("{STILL_TARGET_MM_S} mm/s: target of the paper-sized still-tank test"))
+            .legend(|(x, y)| DashedPathElement::new(vec![(x, y), (x + 20, y)], 4, 3, BLACK.stroke_width(1)));
+        for (k, r) in results.iter().enumerate() {
+            let color = PALETTE[k % PALETTE.len()];
+            let after = r.max_rms_speed_after_1s.map_or_else(
+                || format!("ended before {SETTLE_TIME} s"),
+                |v| format!("max {:.1} mm/s after {SETTLE_TIME} s", 1e3 * v),
+            );
+            let stopped =
+                if r.stopped.is_some() { format!(", stopped at {:.2} s", r.duration) } else { String::new() };
+            chart
+                .draw_series(LineSeries::new(positive(r), color.stroke_width(2)))
+                .map_err(|e| chart_error(path, e))?
+                .label(format!("{} model: {after}{stopped}", r.model.name()))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
@@ -150,7 +263,8 @@ pub fn hydrostatic_profile(
             .draw_series(result.profile.iter().map(|&(d, p)| Circle::new((p, d), 4, PALETTE[0].filled())))
             .map_err(|e| chart_error(path, e))?
             .label(format!(
-                "MPS, mean over t in [{:.1}, {:.1}] s per particle row",
+                "{} MPS, mean over t in [{:.1}, {:.1}] s per particle row",
+                result.model.name(),
                 result.duration / 2.0,
                 result.duration
             ))
@@ -224,7 +338,7 @@ pub fn stability(path: &Path, points: &[StabilityPoint]) -> Result<PathBuf, Vali
         front
             .draw_series(series("mm1952_a2.25in").into_iter().map(|p| Circle::new(p, 5, BLACK.filled())))
             .map_err(|e| chart_error(path, e))?
-            .label("Martin & Moyce 1952")
+            .label("Martin & Moyce 1952, a = 2.25 in (no time shift)")
             .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
         energy
             .configure_series_labels()

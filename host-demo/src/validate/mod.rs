@@ -2,9 +2,13 @@
 //!
 //! - **Hydrostatic tank**: the time-averaged pressure of the bottom row must approach
 //!   `ρ g d` at its depth `d`, and the water height must not drift.
-//! - **Dam break**: the surge front `Z = z/a` against `T = t √(2g/a)`, compared with
-//!   Martin & Moyce (1952, `n² = 2`, `a = 2.25 in`) and the MPS result of Koshizuka & Oka
-//!   (1996), `data/dam_break_surge_front.csv`.
+//!   The rms speed of the water is recorded against time for both models
+//!   ([`STILL_WATER_MODELS`]): water at rest must stay at rest.
+//! - **Dam break**: the surge front `Z = z/a` against `T = t √(2g/a)`
+//!   (`data/dam_break_surge_front.csv`), compared as SPEC §2 "Dam-break comparison" says:
+//!   with Koshizuka & Oka's (1996) own MPS curve without a time shift; with Martin & Moyce
+//!   (1952, `n² = 2`, `a = 2.25 in`) after one fitted time shift ΔT, since their times have
+//!   no true zero; and by the late front speed dZ/dT.
 //! - **Stability**: the dam break past the Courant limit, showing the energy it silently loses.
 //!
 //! [`run`] does all three, prints a table and writes PNG charts.
@@ -12,11 +16,12 @@
 pub mod charts;
 
 use std::fmt;
+use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
 
 use crate::mps::guards::SimError;
 use crate::mps::particles::Kind;
-use crate::mps::scene::{Scene, SceneError, Setup};
+use crate::mps::scene::{Model, Scene, SceneError, Setup};
 use crate::mps::solver::Simulation;
 
 /// The reference data file, with its source lines.
@@ -37,7 +42,7 @@ pub mod scenes {
 /// One series of the reference file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// Series name (`mm1952_a2.25in`, `ko1996_mps`, …).
+    /// Series name (`mm1952_a2.25in`, `ko1996_exp`, `ko1996_mps`, …).
     pub name: String,
     /// `(T, Z)` points in file order.
     pub points: Vec<(f64, f64)>,
@@ -81,9 +86,23 @@ pub fn interpolate(points: &[(f64, f64)], x: f64) -> Option<f64> {
     Some(if x1 > x0 { y0 + (y1 - y0) * (x - x0) / (x1 - x0) } else { y0 })
 }
 
+/// The models whose still water [`run`] compares, in the order of the table and the chart.
+pub const STILL_WATER_MODELS: [Model; 2] = [Model::Classic, Model::Stabilised];
+
+/// Samples of the rms water speed per hydrostatic run ([`HydrostaticResult::speed`]): enough
+/// to show the growth and the level of spurious motion, for a pass over the particles every
+/// `steps / 200` steps.
+pub const SPEED_SAMPLES: usize = 200;
+
+/// Time after which the still tank is judged, s: past the start-up (in the small tank the
+/// classic model reaches its plateau by 0.4 s), so the figure measures motion that persists.
+pub const SETTLE_TIME: f64 = 1.0;
+
 /// Outcome of the hydrostatic case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HydrostaticResult {
+    /// The MPS variant that ran (`simulation.model`).
+    pub model: Model,
     /// Initial water depth `H`, m.
     pub depth: f64,
     /// Simulated time, s.
@@ -99,6 +118,12 @@ pub struct HydrostaticResult {
     /// Root-mean-square water speed over the second half of the run, m/s: 0 for water that
     /// is really still (the spurious motion of `docs/mps.md`, "Still water").
     pub rms_speed: f64,
+    /// `(t, rms speed of the water particles)`, s and m/s, every `steps / SPEED_SAMPLES`
+    /// steps from the first step on (the start, at rest, is 0 and left out).
+    pub speed: Vec<(f64, f64)>,
+    /// Largest sample of [`Self::speed`] at `t ≥ SETTLE_TIME`, m/s; None if the run ended
+    /// before [`SETTLE_TIME`].
+    pub max_rms_speed_after_1s: Option<f64>,
     /// Time-averaged `(depth, pressure)` per lattice row, m and Pa (second half of the run).
     pub profile: Vec<(f64, f64)>,
     /// `(t, height)` samples, s and m.
@@ -126,8 +151,23 @@ fn surface_height(sim: &Simulation, width: f64, spacing: f64) -> f64 {
     filled.iter().sum::<f64>() / filled.len().max(1) as f64 + 0.5 * spacing
 }
 
-/// Runs a hydrostatic scene and measures bottom pressure, profile and height drift. A guard
-/// that fires ends the run early and is recorded in [`HydrostaticResult::stopped`].
+/// Root-mean-square speed of the water particles, m/s (0 without water).
+fn water_rms_speed(sim: &Simulation) -> f64 {
+    let ps = sim.particles();
+    let (mut sum, mut n) = (0.0, 0usize);
+    for i in 0..ps.len() {
+        if ps.kind[i] == Kind::Water {
+            let [vx, vy] = ps.velocity[i];
+            sum += vx * vx + vy * vy;
+            n += 1;
+        }
+    }
+    (sum / n.max(1) as f64).sqrt()
+}
+
+/// Runs a hydrostatic scene with the scene's `simulation.model` and measures bottom
+/// pressure, profile, height drift and the rms water speed against time. A guard that fires
+/// ends the run early and is recorded in [`HydrostaticResult::stopped`].
 ///
 /// # Errors
 /// The scene is not a hydrostatic one.
@@ -142,6 +182,8 @@ pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
     let mut sums = vec![(0.0, 0.0, 0usize); rows + 2];
     let mut height = vec![(0.0, surface_height(&sim, setup.width, l0))];
     let half = p.steps / 2;
+    let speed_every = p.steps.div_ceil(SPEED_SAMPLES).max(1);
+    let mut speed = Vec::with_capacity(SPEED_SAMPLES + 1);
     let (mut speed2, mut speed_samples) = (0.0, 0usize);
     let mut stopped = None;
     for step in 1..=p.steps {
@@ -164,6 +206,9 @@ pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
                 }
             }
         }
+        if step == 1 || step % speed_every == 0 {
+            speed.push((sim.time(), water_rms_speed(&sim)));
+        }
         if step % p.stride == 0 {
             height.push((sim.time(), surface_height(&sim, setup.width, l0)));
         }
@@ -174,7 +219,14 @@ pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
     let expected_pressure = p.density * p.gravity * bottom_depth;
     let tail = (height.len() / 10).max(1);
     let end_height = height[height.len() - tail..].iter().map(|h| h.1).sum::<f64>() / tail as f64;
+    let max_rms_speed_after_1s = speed
+        .iter()
+        // Half a step of slack: the clock is a sum of Δt and may land just short of 1 s.
+        .filter(|(t, _)| *t >= SETTLE_TIME - 0.5 * p.dt)
+        .map(|s| s.1)
+        .reduce(f64::max);
     Ok(HydrostaticResult {
+        model: p.model,
         depth,
         duration: sim.time(),
         bottom_pressure,
@@ -182,10 +234,116 @@ pub fn hydrostatic(scene: &Scene) -> Result<HydrostaticResult, SimError> {
         pressure_error: bottom_pressure / expected_pressure - 1.0,
         height_drift: end_height / height[0].1 - 1.0,
         rms_speed: (speed2 / speed_samples.max(1) as f64).sqrt(),
+        speed,
+        max_rms_speed_after_1s,
         profile,
         height,
         stopped,
     })
+}
+
+/// Window of `T` over which the front is compared with Koshizuka & Oka's MPS curve (SPEC §2).
+pub const MPS_WINDOW: RangeInclusive<f64> = 0.4..=2.9;
+
+/// Window of the experiment's `T` over which the front is compared with Martin & Moyce.
+pub const EXPERIMENT_WINDOW: RangeInclusive<f64> = 0.8..=2.8;
+
+/// Range of the time shift ΔT fitted against Martin & Moyce (SPEC §2): their records have
+/// no true zero and their gate lags, so the experiment may run up to 0.3 behind.
+pub const SHIFT_RANGE: RangeInclusive<f64> = 0.0..=0.3;
+
+/// Grid step of the ΔT fit: finer than the front's own resolution (a frame of the small dam
+/// break is 0.02 in `T`), so the grid does not limit the fit.
+pub const SHIFT_STEP: f64 = 0.005;
+
+/// Window of `T` of the late front speed: past the collapse, where the front runs at about
+/// a constant speed, and before the far wall (T ≈ 3 in the K&O tank).
+pub const SPEED_WINDOW: RangeInclusive<f64> = 1.5..=2.8;
+
+/// How far a simulated curve lies from a reference one, from [`deviation`] or
+/// [`fit_time_shift`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deviation {
+    /// The time shift ΔT: the reference at `T` was compared with the simulation at `T − ΔT`
+    /// (the simulation drawn at `T + ΔT`).
+    pub shift: f64,
+    /// Largest `|Z_sim/Z_ref − 1|` over the compared points.
+    pub max: f64,
+    /// Mean signed `Z_sim/Z_ref − 1` (positive: the simulation leads).
+    pub mean: f64,
+    /// Reference points compared.
+    pub points: usize,
+    /// Reference points in the window; those the simulation does not cover at `T − ΔT` are
+    /// not compared, so `points < window_points` says the comparison is partial.
+    pub window_points: usize,
+}
+
+/// Relative deviation of `sim` from `reference` at the reference points with `T` in `window`,
+/// the reference at `T` against the simulation at `T − shift` (linear interpolation). Points
+/// where the simulation has no data are skipped, never extrapolated; None if none is left.
+/// Comparing at the reference's own points means a reference is never extrapolated either:
+/// only the part of the window where it has data counts.
+#[must_use]
+pub fn deviation(
+    sim: &[(f64, f64)],
+    reference: &[(f64, f64)],
+    window: RangeInclusive<f64>,
+    shift: f64,
+) -> Option<Deviation> {
+    let (mut max, mut sum, mut points, mut window_points) = (0.0f64, 0.0, 0usize, 0usize);
+    for &(t, z) in reference.iter().filter(|(t, _)| window.contains(t)) {
+        window_points += 1;
+        if let Some(zs) = interpolate(sim, t - shift) {
+            let e = zs / z - 1.0;
+            max = max.max(e.abs());
+            sum += e;
+            points += 1;
+        }
+    }
+    (points > 0).then(|| Deviation { shift, max, mean: sum / points as f64, points, window_points })
+}
+
+/// Fits one time shift ΔT in `shifts` on a grid of `step`: the ΔT that minimises the largest
+/// relative deviation [`deviation`] over `window` (the first such ΔT on ties). Only shifts at
+/// which the simulation covers as many reference points as the best-covered shift take part,
+/// so that no shift wins by moving a bad point out of the data. None if no shift compares
+/// anything (or `step` is not positive).
+#[must_use]
+pub fn fit_time_shift(
+    sim: &[(f64, f64)],
+    reference: &[(f64, f64)],
+    window: RangeInclusive<f64>,
+    shifts: RangeInclusive<f64>,
+    step: f64,
+) -> Option<Deviation> {
+    if !step.is_finite() || step <= 0.0 || shifts.is_empty() {
+        return None;
+    }
+    // Shifts from an integer index, so the grid has no accumulated rounding and ends on
+    // the range's upper bound when the range is a whole number of steps.
+    let n = ((shifts.end() - shifts.start()) / step + 1e-9).floor() as usize;
+    let fits: Vec<Deviation> = (0..=n)
+        .filter_map(|k| deviation(sim, reference, window.clone(), shifts.start() + k as f64 * step))
+        .collect();
+    let covered = fits.iter().map(|d| d.points).max()?;
+    fits.into_iter().filter(|d| d.points == covered).reduce(|best, d| if d.max < best.max { d } else { best })
+}
+
+/// Late front speed dZ/dT: the least-squares slope of the points with `T` in `window` (only
+/// those; nothing is extrapolated to the window's ends). None with fewer than two points or
+/// all at one `T`.
+#[must_use]
+pub fn front_speed(points: &[(f64, f64)], window: RangeInclusive<f64>) -> Option<f64> {
+    let inside: Vec<(f64, f64)> = points.iter().copied().filter(|(t, _)| window.contains(t)).collect();
+    if inside.len() < 2 {
+        return None;
+    }
+    let n = inside.len() as f64;
+    let mean_t = inside.iter().map(|p| p.0).sum::<f64>() / n;
+    let mean_z = inside.iter().map(|p| p.1).sum::<f64>() / n;
+    let stt: f64 = inside.iter().map(|p| (p.0 - mean_t).powi(2)).sum();
+    let stz: f64 = inside.iter().map(|p| (p.0 - mean_t) * (p.1 - mean_z)).sum();
+    (stt > 0.0).then(|| stz / stt)
 }
 
 /// Outcome of a dam-break run.
@@ -197,12 +355,23 @@ pub struct DamBreakResult {
     pub front: Vec<(f64, f64)>,
     /// `(T, E/E0)`: water energy (kinetic + potential) relative to the start.
     pub energy: Vec<(f64, f64)>,
-    /// Largest |Z_sim/Z_ref − 1| against Martin & Moyce (a = 2.25 in) for T in [0.8, 2.8].
-    pub error_vs_experiment: f64,
-    /// Mean signed Z_sim/Z_ref − 1 against Martin & Moyce for T in [0.8, 2.8].
-    pub lead_vs_experiment: f64,
-    /// Largest |Z_sim/Z_ref − 1| against Koshizuka & Oka's MPS for T in [0.8, 2.8].
-    pub error_vs_mps: f64,
+    /// Against Koshizuka & Oka's own MPS curve (`ko1996_mps`), no time shift, over
+    /// [`MPS_WINDOW`]; None if the run covers none of it.
+    pub vs_mps: Option<Deviation>,
+    /// Against Martin & Moyce (`mm1952_a2.25in`, a = 2.25 in) after the fitted time shift
+    /// ([`fit_time_shift`] over [`EXPERIMENT_WINDOW`], ΔT in [`SHIFT_RANGE`] by
+    /// [`SHIFT_STEP`]); `Deviation::shift` is ΔT.
+    pub vs_experiment: Option<Deviation>,
+    /// Against Martin & Moyce without a shift, over [`EXPERIMENT_WINDOW`]: the absolute-time
+    /// lead, which earlier figures in `docs/mps.md` quote.
+    pub vs_experiment_unshifted: Option<Deviation>,
+    /// Simulated late front speed dZ/dT over [`SPEED_WINDOW`] ([`front_speed`]); None if the
+    /// run did not get through the window.
+    pub front_speed: Option<f64>,
+    /// Martin & Moyce's front speed over [`SPEED_WINDOW`] of their `T`.
+    pub experiment_front_speed: Option<f64>,
+    /// `front_speed / experiment_front_speed − 1`.
+    pub front_speed_error: Option<f64>,
     /// Nominal Courant number `2√(g·2a) Δt / l0`.
     pub nominal_courant: f64,
     /// Largest Courant number seen.
@@ -223,24 +392,6 @@ pub struct DamBreakResult {
 #[must_use]
 pub fn front_position(frame: &crate::frames::SurfaceFrame, spacing: f64) -> f64 {
     frame.surface.iter().fold(0.0, |m: f64, p| m.max(p[0])) + 0.5 * spacing
-}
-
-/// Largest and mean signed relative deviation of `sim` from `reference` over T in [0.8, 2.8].
-#[must_use]
-pub fn deviation(sim: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64) {
-    let mut worst: f64 = 0.0;
-    let (mut sum, mut n) = (0.0, 0);
-    for &(t, z) in reference.iter().filter(|(t, _)| (0.8..=2.8).contains(t)) {
-        if let Some(zs) = interpolate(sim, t) {
-            let e = zs / z - 1.0;
-            worst = worst.max(e.abs());
-            sum += e;
-            n += 1;
-        } else {
-            worst = f64::INFINITY;
-        }
-    }
-    (worst, if n > 0 { sum / f64::from(n) } else { f64::NAN })
 }
 
 /// Runs a dam-break scene and measures the front and the energy. With `keep_going` a guard
@@ -281,15 +432,22 @@ pub fn dam_break(scene: &Scene, keep_going: bool) -> Result<DamBreakResult, SimE
             energy.push((t, (k + u) / e0));
         }
     }
-    let (error_vs_experiment, lead_vs_experiment) = deviation(&front, &series("mm1952_a2.25in"));
-    let (error_vs_mps, _) = deviation(&front, &series("ko1996_mps"));
+    let experiment = series("mm1952_a2.25in");
+    // A run that stopped inside the speed window would give the slope of its last few frames,
+    // not the late front speed: only a run through the whole window has one.
+    let through_window = front.last().is_some_and(|p| p.0 >= *SPEED_WINDOW.end());
+    let front_speed_sim = front_speed(&front, SPEED_WINDOW).filter(|_| through_window);
+    let experiment_front_speed = front_speed(&experiment, SPEED_WINDOW);
     Ok(DamBreakResult {
         a,
+        vs_mps: deviation(&front, &series("ko1996_mps"), MPS_WINDOW, 0.0),
+        vs_experiment: fit_time_shift(&front, &experiment, EXPERIMENT_WINDOW, SHIFT_RANGE, SHIFT_STEP),
+        vs_experiment_unshifted: deviation(&front, &experiment, EXPERIMENT_WINDOW, 0.0),
+        front_speed: front_speed_sim,
+        experiment_front_speed,
+        front_speed_error: front_speed_sim.zip(experiment_front_speed).map(|(s, e)| s / e - 1.0),
         front,
         energy,
-        error_vs_experiment,
-        lead_vs_experiment,
-        error_vs_mps,
         nominal_courant: 2.0 * (p.gravity * height).sqrt() * p.dt / p.spacing,
         max_courant: sim.counters.max_courant,
         collisions: sim.counters.collisions,
@@ -342,8 +500,8 @@ pub fn stability_study(base: &Scene) -> Result<Vec<StabilityPoint>, SimError> {
 /// Everything [`run`] measured.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidationReport {
-    /// Hydrostatic case.
-    pub hydrostatic: HydrostaticResult,
+    /// Hydrostatic case, one run per model of [`STILL_WATER_MODELS`], in that order.
+    pub hydrostatic: Vec<HydrostaticResult>,
     /// Dam break.
     pub dam_break: DamBreakResult,
     /// Stability study.
@@ -352,57 +510,162 @@ pub struct ValidationReport {
     pub charts: Vec<PathBuf>,
 }
 
+/// `value` as a signed percentage with `decimals`, or `—` when it was not measured.
+fn percent(value: Option<f64>, decimals: usize) -> String {
+    value.map_or_else(|| "—".to_string(), |v| format!("{:+.*} %", decimals, 100.0 * v))
+}
+
+/// The window as `[a, b]` for the table.
+fn window_text(w: &RangeInclusive<f64>) -> String {
+    format!("[{}, {}]", w.start(), w.end())
+}
+
+/// The point-by-point rows of one front comparison: the reference at `T` against the
+/// simulation at `T − shift`.
+fn comparison_rows(
+    f: &mut fmt::Formatter<'_>,
+    front: &[(f64, f64)],
+    reference: &[(f64, f64)],
+    window: &RangeInclusive<f64>,
+    shift: f64,
+) -> fmt::Result {
+    for &(t, z) in reference.iter().filter(|(t, _)| window.contains(t)) {
+        match interpolate(front, t - shift) {
+            Some(zs) => writeln!(
+                f,
+                "  T = {t:5.3}                Z = {zs:6.3}      Z = {z:6.3}      {:>+7.2} %",
+                100.0 * (zs / z - 1.0)
+            )?,
+            None => writeln!(f, "  T = {t:5.3}                (not simulated)  Z = {z:6.3}")?,
+        }
+    }
+    Ok(())
+}
+
 impl fmt::Display for ValidationReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let h = &self.hydrostatic;
         let d = &self.dam_break;
         writeln!(f, "case                      measured        reference       deviation")?;
-        writeln!(
-            f,
-            "hydrostatic bottom p      {:>10.1} Pa   {:>10.1} Pa   {:>+7.2} %",
-            h.bottom_pressure,
-            h.expected_pressure,
-            100.0 * h.pressure_error
-        )?;
-        writeln!(
-            f,
-            "hydrostatic height drift  over {:>5.2} s                     {:>+7.3} %",
-            h.duration,
-            100.0 * h.height_drift
-        )?;
-        writeln!(
-            f,
-            "hydrostatic rms speed     {:>10.1} mm/s        0.0 mm/s   (spurious motion)",
-            1e3 * h.rms_speed
-        )?;
-        if let Some(e) = &h.stopped {
-            writeln!(f, "hydrostatic run STOPPED: {e}")?;
-        }
-        for (name, label, e) in [
-            ("mm1952_a2.25in", "Martin & Moyce 1952", d.error_vs_experiment),
-            ("ko1996_mps", "Koshizuka & Oka 1996", d.error_vs_mps),
-        ] {
-            writeln!(f, "dam-break front vs {label} (max |dev| for T in [0.8, 2.8]: {:.1} %)", 100.0 * e)?;
-            for &(t, z) in series(name).iter().filter(|(t, _)| (0.8..=2.8).contains(t)) {
-                if let Some(zs) = interpolate(&d.front, t) {
-                    writeln!(
-                        f,
-                        "  T = {t:5.3}                Z = {zs:6.3}      Z = {z:6.3}      {:>+7.2} %",
-                        100.0 * (zs / z - 1.0)
-                    )?;
+        for h in &self.hydrostatic {
+            let model = h.model.name();
+            writeln!(f, "still tank, {model} model (H = {} m, {:.2} s)", h.depth, h.duration)?;
+            writeln!(
+                f,
+                "  bottom p              {:>10.1} Pa   {:>10.1} Pa   {:>+7.2} %",
+                h.bottom_pressure,
+                h.expected_pressure,
+                100.0 * h.pressure_error
+            )?;
+            writeln!(
+                f,
+                "  height drift                                            {:>+7.3} %",
+                100.0 * h.height_drift
+            )?;
+            writeln!(
+                f,
+                "  rms speed, 2nd half   {:>10.1} mm/s        0.0 mm/s   (spurious motion)",
+                1e3 * h.rms_speed
+            )?;
+            match h.max_rms_speed_after_1s {
+                Some(v) => {
+                    writeln!(f, "  max rms after {SETTLE_TIME} s     {:>10.1} mm/s        0.0 mm/s", 1e3 * v)?
                 }
+                None => writeln!(
+                    f,
+                    "  max rms after {SETTLE_TIME} s     — (the run ended before {SETTLE_TIME} s)"
+                )?,
+            }
+            if let Some(e) = &h.stopped {
+                writeln!(f, "  STOPPED: {e}")?;
             }
         }
-        writeln!(f, "stability (small dam break): Courant  E/E0 at end  front error vs M&M  stopped")?;
+        let reached = d.front.last().map_or(0.0, |p| p.0);
+        if let Some(e) = &d.stopped {
+            writeln!(f, "dam-break run STOPPED at T = {reached:.3}: {e}")?;
+        }
+        match d.vs_mps {
+            Some(m) => writeln!(
+                f,
+                "dam-break front vs Koshizuka & Oka 1996's MPS (ko1996_mps), no time shift: \
+                 max |dev| {:.1} % (mean {:+.1} %) over T in {}, {} of {} points",
+                100.0 * m.max,
+                100.0 * m.mean,
+                window_text(&MPS_WINDOW),
+                m.points,
+                m.window_points
+            )?,
+            None => writeln!(
+                f,
+                "dam-break front vs Koshizuka & Oka 1996's MPS: not simulated over T in {}",
+                window_text(&MPS_WINDOW)
+            )?,
+        }
+        comparison_rows(f, &d.front, &series("ko1996_mps"), &MPS_WINDOW, 0.0)?;
+        match (d.vs_experiment, d.vs_experiment_unshifted) {
+            (Some(e), unshifted) => {
+                writeln!(
+                    f,
+                    "dam-break front vs Martin & Moyce 1952 (a = 2.25 in) after the fitted shift \
+                     ΔT = {:.3}{} (ΔT in {} by {}): max |dev| {:.1} % (mean {:+.1} %) over T in {}, \
+                     {} of {} points; without the shift {}",
+                    e.shift,
+                    // A fit on the bound says the best shift lies outside the allowed range.
+                    if (e.shift - SHIFT_RANGE.end()).abs() < 0.5 * SHIFT_STEP {
+                        ", at the range's end"
+                    } else {
+                        ""
+                    },
+                    window_text(&SHIFT_RANGE),
+                    SHIFT_STEP,
+                    100.0 * e.max,
+                    100.0 * e.mean,
+                    window_text(&EXPERIMENT_WINDOW),
+                    e.points,
+                    e.window_points,
+                    unshifted.map_or_else(
+                        || "—".to_string(),
+                        |u| format!("{:.1} % (mean {:+.1} %)", 100.0 * u.max, 100.0 * u.mean)
+                    )
+                )?;
+                writeln!(f, "  (experiment at T against the simulation at T − ΔT)")?;
+                comparison_rows(f, &d.front, &series("mm1952_a2.25in"), &EXPERIMENT_WINDOW, e.shift)?;
+            }
+            (None, _) => writeln!(
+                f,
+                "dam-break front vs Martin & Moyce 1952: not simulated over T in {}",
+                window_text(&EXPERIMENT_WINDOW)
+            )?,
+        }
+        let speed = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.3}"));
+        writeln!(
+            f,
+            "dam-break front speed dZ/dT, T in {}  {:>10}      {:>10} (M&M)  {:>9}{}",
+            window_text(&SPEED_WINDOW),
+            speed(d.front_speed),
+            speed(d.experiment_front_speed),
+            percent(d.front_speed_error, 1),
+            if d.front_speed.is_none() {
+                format!("  (the run ended at T = {reached:.3})")
+            } else {
+                String::new()
+            }
+        )?;
+        writeln!(
+            f,
+            "stability (small dam break): Courant  E/E0 at end  ΔT     dev vs M&M after ΔT (points)  stopped"
+        )?;
         for s in &self.stability {
             let r = &s.result;
             writeln!(
                 f,
-                "  nominal {:>4.1} (max {:>5.2})   {:>6.3}      {:>7.1} %          {}",
+                "  nominal {:>4.1} (max {:>5.2})   {:>6.3}      {:>5}  {:>9} ({:>5})            {}",
                 r.nominal_courant,
                 r.max_courant,
                 r.energy.last().map_or(f64::NAN, |e| e.1),
-                100.0 * r.error_vs_experiment,
+                r.vs_experiment.map_or_else(|| "—".to_string(), |e| format!("{:.3}", e.shift)),
+                r.vs_experiment.map_or_else(|| "—".to_string(), |e| format!("{:.1} %", 100.0 * e.max)),
+                r.vs_experiment
+                    .map_or_else(|| "0".to_string(), |e| format!("{}/{}", e.points, e.window_points)),
                 r.stopped.as_deref().unwrap_or("no")
             )?;
         }
@@ -455,9 +718,12 @@ impl From<SceneError> for ValidateError {
     }
 }
 
-/// Runs the hydrostatic case, the dam break and the stability study (the `-small` scenes
-/// when `small`, the paper-sized ones otherwise; the stability study always uses the small
-/// dam break), prints the table to stdout and writes the charts into `out_dir`.
+/// Runs the hydrostatic case once per model of [`STILL_WATER_MODELS`] (the scene's
+/// `simulation.model` overridden), the dam break and the stability study (the `-small`
+/// scenes when `small`, the paper-sized ones otherwise; the stability study always uses the
+/// small dam break), prints the table to stdout and writes the charts into `out_dir`:
+/// `surge_front.png`, `hydrostatic_profile.png` (the stabilised run), `stability.png` and
+/// `still_water_speed.png` (both models).
 ///
 /// # Errors
 /// [`ValidateError`].
@@ -470,17 +736,135 @@ pub fn run(out_dir: &Path, small: bool) -> Result<ValidationReport, ValidateErro
     let h_scene = Scene::from_toml_str(h_text, "hydrostatic scene")?;
     let d_scene = Scene::from_toml_str(d_text, "dam-break scene")?;
     let small_dam = Scene::from_toml_str(scenes::DAM_BREAK_SMALL, "scenes/dam-break-small.toml")?;
-    let hydrostatic = hydrostatic(&h_scene)?;
+    let hydrostatic = STILL_WATER_MODELS
+        .iter()
+        .map(|&model| {
+            let mut scene = h_scene.clone();
+            scene.simulation.model = model;
+            self::hydrostatic(&scene)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let dam_break = dam_break(&d_scene, true)?;
     let stability = stability_study(&small_dam)?;
     std::fs::create_dir_all(out_dir)
         .map_err(|e| ValidateError::Chart { path: out_dir.to_path_buf(), message: e.to_string() })?;
+    let profiled = hydrostatic.iter().find(|h| h.model == Model::Stabilised).unwrap_or(&hydrostatic[0]);
     let charts = vec![
         charts::surge_front(&out_dir.join("surge_front.png"), &dam_break)?,
-        charts::hydrostatic_profile(&out_dir.join("hydrostatic_profile.png"), &hydrostatic, &h_scene)?,
+        charts::hydrostatic_profile(&out_dir.join("hydrostatic_profile.png"), profiled, &h_scene)?,
         charts::stability(&out_dir.join("stability.png"), &stability)?,
+        charts::still_water_speed(&out_dir.join("still_water_speed.png"), &hydrostatic)?,
     ];
     let report = ValidationReport { hydrostatic, dam_break, stability, charts };
     println!("{report}");
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A smooth, accelerating front like the dam break's, `Z(T)`.
+    fn curve(t: f64) -> f64 {
+        1.0 + 0.2 * t + 0.3 * t * t
+    }
+
+    /// `(T, curve(T + lead))` every 0.01 from 0 to `end`: a simulation that runs `lead` ahead.
+    fn simulated(lead: f64, end: f64) -> Vec<(f64, f64)> {
+        let n = (end / 0.01).round() as usize;
+        (0..=n).map(|k| k as f64 * 0.01).map(|t| (t, curve(t + lead))).collect()
+    }
+
+    /// Reference points at `ts`.
+    fn reference(ts: &[f64]) -> Vec<(f64, f64)> {
+        ts.iter().map(|&t| (t, curve(t))).collect()
+    }
+
+    #[test]
+    fn fit_time_shift_recovers_a_known_shift() {
+        let r = reference(&[0.83, 1.22, 1.6, 2.0, 2.55]);
+        for lead in [0.0, 0.137, 0.2, 0.3] {
+            let sim = simulated(lead, 3.0);
+            let fit = fit_time_shift(&sim, &r, 0.8..=2.8, 0.0..=0.3, 0.005).expect("fits");
+            assert!((fit.shift - lead).abs() <= 0.005, "lead {lead}: fitted {}", fit.shift);
+            assert_eq!((fit.points, fit.window_points), (5, 5));
+            // Within the grid step, the deviation left is what half a step of time makes.
+            assert!(fit.max < 0.005, "lead {lead}: {} left", fit.max);
+        }
+        // The unshifted comparison sees the lead: the fit is not trivially 0.
+        let unshifted = deviation(&simulated(0.137, 3.0), &r, 0.8..=2.8, 0.0).expect("compares");
+        assert!(unshifted.max > 0.03 && unshifted.mean > 0.0, "{unshifted:?}");
+    }
+
+    #[test]
+    fn fit_time_shift_stays_in_its_range() {
+        // A lead of 0.5 is outside [0, 0.3]: the fit stops at the bound, and says how far off
+        // the curves remain.
+        let r = reference(&[0.83, 1.22, 2.0, 2.55]);
+        let fit = fit_time_shift(&simulated(0.5, 3.0), &r, 0.8..=2.8, 0.0..=0.3, 0.005).expect("fits");
+        assert!((fit.shift - 0.3).abs() < 1e-12, "{fit:?}");
+        assert!(fit.max > 0.03, "{fit:?}");
+        assert_eq!(fit_time_shift(&simulated(0.0, 3.0), &r, 0.8..=2.8, 0.0..=0.3, 0.0), None);
+    }
+
+    #[test]
+    fn deviation_skips_reference_points_the_simulation_does_not_cover() {
+        // The simulation ends at T = 2; a reference point at 2.5 far off the curve must not
+        // be compared against an extrapolated simulation.
+        let sim = simulated(0.0, 2.0);
+        let mut r = reference(&[0.5, 1.0, 1.5]);
+        r.push((2.5, 100.0));
+        let d = deviation(&sim, &r, 0.0..=10.0, 0.0).expect("compares");
+        assert_eq!((d.points, d.window_points), (3, 4));
+        assert!(d.max < 1e-3, "{d:?}");
+        // Points outside the window do not count either, and nothing left is None.
+        assert_eq!(deviation(&sim, &r, 0.6..=0.9, 0.0), None);
+        assert_eq!(deviation(&sim, &r, 2.2..=3.0, 0.0), None);
+    }
+
+    #[test]
+    fn fit_time_shift_does_not_win_by_dropping_a_point() {
+        // The simulation starts at T = 1 and matches the reference unshifted, except that the
+        // reference point at T = 1.05 is 20 % off. Shifts above 0.05 move that point out of the
+        // simulation's data; such a fit would look better but compares less.
+        let sim: Vec<(f64, f64)> = (100..=300).map(|k| k as f64 * 0.01).map(|t| (t, curve(t))).collect();
+        let mut r = reference(&[1.05, 1.5, 2.0, 2.5]);
+        r[0].1 *= 1.2;
+        let fit = fit_time_shift(&sim, &r, 0.8..=2.8, 0.0..=0.3, 0.005).expect("fits");
+        assert_eq!((fit.points, fit.window_points), (4, 4), "{fit:?}");
+        assert!(fit.shift <= 0.05 + 1e-12, "{fit:?}");
+    }
+
+    #[test]
+    fn front_speed_recovers_a_slope_inside_its_window_only() {
+        // A line of slope 1.37 inside [1.5, 2.8], anything else outside it.
+        let points: Vec<(f64, f64)> = (0..=300)
+            .map(|k| k as f64 * 0.01)
+            .map(|t| {
+                let z = if (1.5..=2.8).contains(&t) { 0.2 + 1.37 * t } else { 50.0 - t * t };
+                (t, z)
+            })
+            .collect();
+        let slope = front_speed(&points, 1.5..=2.8).expect("enough points");
+        assert!((slope - 1.37).abs() < 1e-9, "{slope}");
+        // Two points give their secant; one point, or none, is no speed.
+        assert!((front_speed(&[(2.0, 2.292), (2.5, 2.995)], 1.5..=2.8).expect("two") - 1.406).abs() < 1e-9);
+        assert_eq!(front_speed(&[(2.0, 2.292), (3.0, 4.0)], 1.5..=2.8), None);
+        assert_eq!(front_speed(&points, 3.5..=4.0), None);
+        assert_eq!(front_speed(&[(2.0, 1.0), (2.0, 2.0)], 1.5..=2.8), None);
+    }
+
+    #[test]
+    fn reference_file_separates_ko_experiment_and_mps() {
+        let names: Vec<String> = reference_series().into_iter().map(|s| s.name).collect();
+        assert_eq!(names, ["mm1952_a1.125in", "mm1952_a2.25in", "ko1996_exp", "ko1996_mps"]);
+        let (exp, mps) = (series("ko1996_exp"), series("ko1996_mps"));
+        assert_eq!((exp.len(), mps.len()), (9, 18));
+        // The MPS curve leads the experiment points (the reason they must not be confused).
+        let at = interpolate(&mps, 1.537).expect("covered");
+        assert!(at > 2.0 && (exp[4].1 - 1.892).abs() < 1e-12, "{at}");
+        // Martin & Moyce over the speed window: the secant of their points at 1.997 and 2.547.
+        let speed = front_speed(&series("mm1952_a2.25in"), SPEED_WINDOW).expect("two points");
+        assert!((speed - (2.995 - 2.292) / (2.547 - 1.997)).abs() < 1e-12, "{speed}");
+    }
 }

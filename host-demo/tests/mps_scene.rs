@@ -180,3 +180,40 @@ fn load_reports_missing_file() {
     let e = Scene::load(std::path::Path::new("/nonexistent/scene.toml")).expect_err("no file");
     assert!(matches!(e, SceneError::Io { .. }));
 }
+
+/// The stabilised model's keys (issue 9, "Bad input"): an unknown model name, and a
+/// coefficient or threshold out of range, name the key and what is allowed.
+#[test]
+fn model_keys_are_checked_with_the_key_and_the_allowed_range() {
+    use waveslice::mps::scene::Model;
+    let with = |line: &str| GOOD.replace("steps = 100", &format!("steps = 100\n{line}"));
+    let s = parse(&with("model = \"classic\"")).expect("valid");
+    assert_eq!(s.simulation.model, Model::Classic);
+    assert_eq!(s.simulation.pnd_source_weight(), 1.0, "the classic default of γ");
+    let s = parse(GOOD).expect("valid");
+    assert_eq!(s.simulation.model, Model::Stabilised, "the default model");
+    assert!(s.simulation.pnd_source_weight() < 0.1, "the stabilised default of γ is small");
+
+    let message = error(&with("model = \"sph\"")).to_string();
+    for part in ["simulation.model", "sph", "stabilised", "classic"] {
+        assert!(message.contains(part), "{part} missing in: {message}");
+    }
+    for (line, key) in [
+        ("shifting_coefficient = 0.5", "simulation.shifting_coefficient"),
+        ("shifting_coefficient = -0.01", "simulation.shifting_coefficient"),
+        ("particle_damping = 0.3", "simulation.particle_damping"),
+        ("surface_vector_threshold = 0.0", "simulation.surface_vector_threshold"),
+        ("surface_vector_threshold = 1.0", "simulation.surface_vector_threshold"),
+        ("pnd_source_relaxation = 0.0", "simulation.pnd_source_relaxation"),
+        ("mixed_source = true", "simulation.mixed_source"),
+    ] {
+        match error(&with(line)) {
+            SceneError::OutOfRange { key: k, allowed, .. } => {
+                assert_eq!(k, key, "{line}");
+                assert!(!allowed.is_empty(), "{line}: no allowed range");
+            }
+            other => panic!("{line}: {other:?}"),
+        }
+    }
+    assert!(parse(&with("mixed_source = true\nmodel = \"classic\"")).is_ok(), "mixed source is classic-only");
+}

@@ -165,7 +165,7 @@ fn shifting_never_moves_a_flat_free_surface_normal_to_itself() {
     let test = still_test(Model::Stabilised);
     let surface: Vec<bool> =
         (0..pos.len()).map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i])).collect();
-    let d = shifts(&k, &list, &pos, &kinds, &surface, 0.05);
+    let d = shifts(&k, &list, &list, &pos, &kinds, &surface, 0.05);
     let mut tangential: f64 = 0.0;
     for i in
         (0..pos.len()).filter(|i| i % rows == rows - 1 && pos[*i][0] > 5.0 * L0 && pos[*i][0] < 15.0 * L0)

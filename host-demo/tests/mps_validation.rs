@@ -116,17 +116,46 @@ fn paper_sized_hydrostatic_within_2_percent() {
     assert!(r.height_drift.abs() <= 0.005);
 }
 
-/// Still water at the paper's resolution should stay still. It does not (docs/mps.md,
-/// "Still water": the square lattice is shear-unstable under the gradient model of SPEC §2),
-/// so this test fails today; it is the check for the model change that cures it.
+/// Issue 9 target: still water at the paper's resolution stays still, at most 5 mm/s rms
+/// after the first second (the classic model: 100–130 mm/s, docs/mps.md "Still water").
 #[test]
-#[ignore = "paper-sized: minutes, run in release; fails today (known spurious motion)"]
+#[ignore = "paper-sized: minutes, run in release"]
 fn paper_sized_still_water_stays_still() {
     let s = scene(validate::scenes::HYDROSTATIC, "hydrostatic");
     let r = validate::hydrostatic(&s).expect("runs");
-    println!("hydrostatic (349 x 24, l0 = 1 cm, 5 s): rms water speed {:.1} mm/s", 1e3 * r.rms_speed);
-    assert!(r.rms_speed <= 0.01, "still water moves at {:.1} mm/s rms", 1e3 * r.rms_speed);
+    let late = r.max_rms_speed_after_1s.expect("the run passes 1 s");
+    println!(
+        "hydrostatic (349 x 24, l0 = 1 cm, 5 s): rms water speed at most {:.2} mm/s after 1 s",
+        1e3 * late
+    );
+    assert!(late <= 0.005, "still water moves at {:.1} mm/s rms", 1e3 * late);
 }
+
+/// The small still tank stays calm in the stabilised model and boils in the classic one:
+/// the bound would catch a regression to the classic behaviour, and the classic run shows
+/// that it can fail.
+#[test]
+fn small_still_tank_is_calm_only_in_the_stabilised_model() {
+    let base = scene(validate::scenes::HYDROSTATIC_SMALL, "hydrostatic-small");
+    let mut late = Vec::new();
+    for model in validate::STILL_WATER_MODELS {
+        let mut s = base.clone();
+        s.simulation.model = model;
+        let r = validate::hydrostatic(&s).expect("runs");
+        let speed = r.max_rms_speed_after_1s.expect("the run passes 1 s");
+        println!("{}: rms speed at most {:.2} mm/s after 1 s", model.name(), 1e3 * speed);
+        late.push((model, speed));
+    }
+    for (model, speed) in late {
+        match model {
+            Model::Stabilised => assert!(speed <= CALM, "stabilised: {:.2} mm/s", 1e3 * speed),
+            Model::Classic => assert!(speed > CALM, "classic: {:.2} mm/s, expected to boil", 1e3 * speed),
+        }
+    }
+}
+
+/// The rms speed of calm water: the issue's 5 mm/s for the paper-sized tank.
+const CALM: f64 = 0.005;
 
 /// `validate::run` on the small scenes prints its table, runs the still tank with both
 /// models and writes four PNG charts.

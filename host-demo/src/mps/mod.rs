@@ -11,6 +11,7 @@
 //! - [`surface`]: the free-surface test (the Dirichlet set of the pressure solve).
 //! - [`source`]: the source term of the pressure Poisson equation (classic, stabilised).
 //! - [`pressure`]: the pressure Poisson equation in CSR form and its PCG solver.
+//! - [`coarse`]: the coarse level of the solver's two-level preconditioner.
 //! - [`gradient`]: the pressure gradient (classic, corrected).
 //! - [`shifting`]: particle shifting.
 //! - [`walls`]: moving boundaries (piston stroke, inflow/outflow with recycling).
@@ -23,6 +24,7 @@
 //! fixed order, and every reduction over particles uses fixed chunks summed in order, so a
 //! scene gives the same frames on every run and every rayon thread count.
 pub mod classify;
+pub mod coarse;
 pub mod damping;
 pub mod gradient;
 pub mod guards;

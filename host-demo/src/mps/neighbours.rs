@@ -226,6 +226,45 @@ impl NeighbourList {
         Self { offsets, indices }
     }
 
+    /// The sub-list of the pairs closer than `radius` at `positions` (for the loops with a
+    /// radius well below the list's): same order, so every sum over it equals the sum over
+    /// the full list when the loop tests a radius up to `radius`.
+    #[must_use]
+    pub fn restricted(&self, positions: &[[f64; 2]], radius: f64) -> Self {
+        let r2 = radius * radius;
+        let n = self.offsets.len().saturating_sub(1);
+        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n)
+            .collect::<Vec<_>>()
+            .par_chunks(CHUNK)
+            .map(|rows| {
+                let mut indices = Vec::with_capacity(rows.len() * 16);
+                let mut counts = Vec::with_capacity(rows.len());
+                for &i in rows {
+                    let before = indices.len();
+                    indices.extend(
+                        self.of(i)
+                            .iter()
+                            .copied()
+                            .filter(|&j| offset(positions[i], positions[j as usize]).1 < r2),
+                    );
+                    counts.push((indices.len() - before) as u32);
+                }
+                (indices, counts)
+            })
+            .collect();
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut indices = Vec::with_capacity(chunks.iter().map(|(ix, _)| ix.len()).sum());
+        offsets.push(0u32);
+        for (ix, counts) in chunks {
+            for c in counts {
+                let last = *offsets.last().unwrap_or(&0);
+                offsets.push(last + c);
+            }
+            indices.extend_from_slice(&ix);
+        }
+        Self { offsets, indices }
+    }
+
     /// Neighbours of particle `i`.
     #[inline]
     #[must_use]

@@ -19,6 +19,7 @@
 
 use rayon::prelude::*;
 
+use super::coarse::{AGGREGATE_SPACINGS, CoarseSpace};
 use super::kernels::{Kernels, weight};
 use super::neighbours::{CHUNK, NeighbourList};
 use super::particles::Kind;
@@ -46,6 +47,8 @@ pub struct PressureSystem {
     inverse_diagonal: Vec<f64>,
     /// Right-hand side, Pa (after dividing by the Laplacian coefficient: Pa × m⁰).
     pub rhs: Vec<f64>,
+    /// The coarse level of the preconditioner (None: Jacobi alone).
+    coarse: Option<CoarseSpace>,
 }
 
 /// What one solve took.
@@ -144,7 +147,52 @@ impl PressureSystem {
             system.inverse_diagonal.extend_from_slice(&inv_diag);
             system.rhs.extend_from_slice(&rhs);
         }
+        let (aggregate, size) = CoarseSpace::aggregates(
+            system.particle.iter().map(|&i| positions[i as usize]),
+            AGGREGATE_SPACINGS * kernels.spacing,
+        );
+        system.coarse = CoarseSpace::new(aggregate, size, &system.row_start, &system.column, &system.value);
         system
+    }
+
+    /// Aggregates of the coarse level (0 when the solve uses Jacobi alone).
+    #[must_use]
+    pub fn coarse_size(&self) -> usize {
+        self.coarse.as_ref().map_or(0, CoarseSpace::size)
+    }
+
+    /// `u = M⁻¹ r` with the two-level preconditioner, returning `r · u`.
+    fn precondition(&self, coarse: &CoarseSpace, r: &[f64], u: &mut [f64]) -> f64 {
+        let partial: Vec<Vec<f64>> = r
+            .par_chunks(SOLVE_CHUNK)
+            .enumerate()
+            .map(|(c, rs)| {
+                let mut sums = vec![0.0; coarse.size()];
+                coarse.restrict_into(c * SOLVE_CHUNK, rs, &mut sums);
+                sums
+            })
+            .collect();
+        let mut y = vec![0.0; coarse.size()];
+        for sums in &partial {
+            for (a, b) in y.iter_mut().zip(sums) {
+                *a += b;
+            }
+        }
+        coarse.solve_in_place(&mut y);
+        let dots: Vec<f64> = u
+            .par_chunks_mut(SOLVE_CHUNK)
+            .enumerate()
+            .map(|(c, us)| {
+                let mut ru = 0.0;
+                for (k, uk) in us.iter_mut().enumerate() {
+                    let row = c * SOLVE_CHUNK + k;
+                    *uk = self.inverse_diagonal[row] * r[row] + y[coarse.aggregate_of(row)];
+                    ru += r[row] * *uk;
+                }
+                ru
+            })
+            .collect();
+        dots.iter().sum()
     }
 
     /// Number of unknowns.
@@ -187,8 +235,9 @@ impl PressureSystem {
         });
     }
 
-    /// Solves `A x = b` by Jacobi-preconditioned conjugate gradients, starting from `x`
-    /// (the warm start), to `‖b − A x‖ ≤ tolerance ‖b‖`.
+    /// Solves `A x = b` by preconditioned conjugate gradients, starting from `x` (the warm
+    /// start), to `‖b − A x‖ ≤ tolerance ‖b‖`. The preconditioner is Jacobi plus the coarse
+    /// level of [`super::coarse`] when the assembly could build one.
     ///
     /// This is the Chronopoulos & Gear (1989) arrangement of CG: both inner products of an
     /// iteration come from the same two passes over the vectors, so each iteration has two
@@ -213,6 +262,9 @@ impl PressureSystem {
         r.par_iter_mut().zip(self.rhs.par_iter()).for_each(|(r, b)| *r = b - *r);
         let mut u: Vec<f64> =
             r.par_iter().zip(self.inverse_diagonal.par_iter()).map(|(r, d)| r * d).collect();
+        if let Some(coarse) = &self.coarse {
+            self.precondition(coarse, &r, &mut u);
+        }
         let mut w = vec![0.0; n];
         let mut delta = self.multiply_dot(&u, &mut w);
         let mut gamma = ordered_dot(&r, &u);
@@ -250,7 +302,11 @@ impl PressureSystem {
                     (rr, ru)
                 })
                 .collect();
-            let (rr, gamma_new) = sums.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0, a.1 + s.1));
+            let (rr, mut gamma_new) = sums.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0, a.1 + s.1));
+            if let Some(coarse) = &self.coarse {
+                // The fused pass gave u = D⁻¹ r; the coarse level needs all of r first.
+                gamma_new = self.precondition(coarse, &r, &mut u);
+            }
             r_norm = rr.sqrt();
             if r_norm <= tolerance * b_norm {
                 break;

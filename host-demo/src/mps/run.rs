@@ -63,6 +63,10 @@ pub struct RunSummary {
     pub particle_steps_per_s: f64,
     /// Mean number of surface + splash particles per stored frame.
     pub mean_kept_particles: f64,
+    /// Mean number of surface particles per stored frame.
+    pub mean_surface_particles: f64,
+    /// Mean number of splash particles per stored frame (0 in still water).
+    pub mean_splash_particles: f64,
     /// Mean water particles / mean kept particles (the paper's Table 3 "reduction").
     pub particle_reduction: f64,
     /// Times the collision model fired.
@@ -96,10 +100,12 @@ impl std::fmt::Display for RunSummary {
         }
         write!(
             f,
-            ", {:.0} particle-steps/s, {:.1} kept per frame ({:.1}x reduction), {} collisions, \
-             max Courant {:.3}",
+            ", {:.0} particle-steps/s, {:.1} kept per frame ({:.1} surface + {:.1} splash, \
+             {:.1}x reduction), {} collisions, max Courant {:.3}",
             self.particle_steps_per_s,
             self.mean_kept_particles,
+            self.mean_surface_particles,
+            self.mean_splash_particles,
             self.particle_reduction,
             self.collisions,
             self.max_courant
@@ -208,9 +214,10 @@ pub fn simulate(
     bar.finish_and_clear();
     let wall_time_s = started.elapsed().as_secs_f64();
     let steps_this_run = sim.step - start_step;
-    let kept: u64 = record.frames.iter().map(|f| (f.surface.len() + f.splash.len()) as u64).sum();
+    let surface: u64 = record.frames.iter().map(|f| f.surface.len() as u64).sum();
+    let splash: u64 = record.frames.iter().map(|f| f.splash.len() as u64).sum();
     let frames = record.frames.len().max(1) as f64;
-    let mean_kept = kept as f64 / frames;
+    let mean_kept = (surface + splash) as f64 / frames;
     let mean_fluid = record.fluid_counts.iter().sum::<u64>() as f64 / frames;
     let counters = sim.counters;
     let summary = RunSummary {
@@ -225,6 +232,8 @@ pub fn simulate(
             0.0
         },
         mean_kept_particles: mean_kept,
+        mean_surface_particles: surface as f64 / frames,
+        mean_splash_particles: splash as f64 / frames,
         particle_reduction: if mean_kept > 0.0 { mean_fluid / mean_kept } else { 0.0 },
         collisions: counters.collisions,
         escapes: counters.escapes,

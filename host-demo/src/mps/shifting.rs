@@ -25,11 +25,14 @@ use super::particles::Kind;
 pub const MAX_SHIFT: f64 = 0.1;
 
 /// The shift of every water particle (zero for the others), m, for the shifting
-/// coefficient `alpha` and the free-surface flags `surface`.
+/// coefficient `alpha` and the free-surface flags `surface`; `list` must hold the
+/// neighbours within the PND radius, `wide` those within the Laplacian radius.
 #[must_use]
+#[allow(clippy::too_many_arguments)] // the particle arrays, two lists and two settings
 pub fn shifts(
     kernels: &Kernels,
     list: &NeighbourList,
+    wide: &NeighbourList,
     pos: &[[f64; 2]],
     kind: &[Kind],
     surface: &[bool],
@@ -51,7 +54,7 @@ pub fn shifts(
             near_surface |= surface[j];
         }
         let mut shift = [scale * gx, scale * gy];
-        if near_surface && let Some(n) = surface_normal(kernels, list, pos, kind, surface, i) {
+        if near_surface && let Some(n) = surface_normal(kernels, wide, pos, kind, surface, i) {
             let normal = shift[0] * n[0] + shift[1] * n[1];
             shift = [shift[0] - normal * n[0], shift[1] - normal * n[1]];
         }
@@ -77,22 +80,21 @@ fn surface_normal(
     surface: &[bool],
     i: usize,
 ) -> Option<[f64; 2]> {
+    let re = kernels.re_laplacian;
+    let is_surface = |j: usize| surface[j] && kind[j].is_fluid();
+    // First pass: the neighbour vector and the centroid of the surface particles (offsets
+    // from particle i, which counts itself when it is one of them).
     let (mut vx, mut vy) = (0.0, 0.0);
-    let (mut count, mut mx, mut my) = (1.0, 0.0, 0.0);
-    let (mut cxx, mut cxy, mut cyy) = (0.0, 0.0, 0.0);
-    let mut offsets = Vec::with_capacity(16);
-    if surface[i] {
-        offsets.push([0.0, 0.0]);
-    } else {
-        count = 0.0;
-    }
-    for (j, d, r2, w) in neighbours_within(list, pos, kind, i, kernels.re_laplacian, any_kind) {
+    let mut count = usize::from(surface[i]);
+    let (mut mx, mut my) = (0.0, 0.0);
+    for (j, d, r2, w) in neighbours_within(list, pos, kind, i, re, any_kind) {
         let r = r2.sqrt();
         vx += w * d[0] / r;
         vy += w * d[1] / r;
-        if surface[j] && kind[j].is_fluid() {
-            offsets.push(d);
-            count += 1.0;
+        if is_surface(j) {
+            mx += d[0];
+            my += d[1];
+            count += 1;
         }
     }
     let inward = vx.hypot(vy);
@@ -100,20 +102,20 @@ fn surface_normal(
         return None;
     }
     let fallback = [-vx / inward, -vy / inward];
-    if offsets.len() < 3 {
+    if count < 3 {
         return Some(fallback);
     }
-    for d in &offsets {
-        mx += d[0];
-        my += d[1];
-    }
-    mx /= count;
-    my /= count;
-    for d in &offsets {
-        let (x, y) = (d[0] - mx, d[1] - my);
-        cxx += x * x;
-        cxy += x * y;
-        cyy += y * y;
+    mx /= count as f64;
+    my /= count as f64;
+    // Second pass: their covariance about the centroid.
+    let (mut cxx, mut cxy, mut cyy) = if surface[i] { (mx * mx, mx * my, my * my) } else { (0.0, 0.0, 0.0) };
+    for (j, d, _, _) in neighbours_within(list, pos, kind, i, re, any_kind) {
+        if is_surface(j) {
+            let (x, y) = (d[0] - mx, d[1] - my);
+            cxx += x * x;
+            cxy += x * y;
+            cyy += y * y;
+        }
     }
     // Eigenvalues of the 2×2 covariance; the tangent is the eigenvector of the larger one.
     let half_trace = 0.5 * (cxx + cyy);

@@ -309,13 +309,20 @@ impl Simulation {
             self.collide(list, dt);
         }
 
+        // The loops with the PND radius run over a shorter list: a third of the entries of
+        // the Laplacian-radius one. Its margin of SKIN covers the correction's moves while
+        // no particle has moved more than half of it; the loops test the true radius, so
+        // the sums are the same over either list.
+        let margin = SKIN * self.params.spacing;
+        let near = list.restricted(&self.particles.position, self.kernels.re_pnd + margin);
+
         // (3) PND and the free surface, (4) the pressure Poisson equation.
         let hood =
-            Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
+            Neighbourhood::measure(&self.kernels, &near, &self.particles.position, &self.particles.kind);
         let test = SurfaceTest::new(&p, self.kernels.n0_pnd);
         let surface: Vec<bool> =
             (0..self.particles.len()).map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i])).collect();
-        let source = self.source(list, &hood.pnd, dt);
+        let source = self.source(&near, &hood.pnd, dt);
         lap(&mut self.times.particle_loops);
         let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
         let system = PressureSystem::assemble(
@@ -345,12 +352,14 @@ impl Simulation {
         }
 
         // (5) Pressure gradient and correction; (6) damping and shifting (stabilised model).
-        self.correct(list, dt, &hood.moment);
+        let mut moved = self.correct(&near, dt, &hood.moment);
         if p.model == Model::Stabilised && p.particle_damping > 0.0 {
-            self.damp(list, dt, p.particle_damping);
+            let current = if 2.0 * moved <= margin { &near } else { list };
+            moved += self.damp(current, dt, p.particle_damping);
         }
         if p.model == Model::Stabilised && p.shifting_coefficient > 0.0 {
-            self.shift(list, &surface);
+            let current = if 2.0 * moved <= margin { &near } else { list };
+            self.shift(current, list, &surface);
         }
         lap(&mut self.times.particle_loops);
 
@@ -435,7 +444,7 @@ impl Simulation {
     /// Pressure gradient of the model ([`gradient`]) and the correction
     /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles; `moment` are the moment
     /// matrices of the current positions.
-    fn correct(&mut self, list: &NeighbourList, dt: f64, moment: &[[f64; 3]]) {
+    fn correct(&mut self, list: &NeighbourList, dt: f64, moment: &[[f64; 3]]) -> f64 {
         let (pos, kind, pressure) =
             (&self.particles.position, &self.particles.kind, &self.particles.pressure);
         let gradients = match self.params.model {
@@ -452,19 +461,29 @@ impl Simulation {
             }
         };
         let scale = -dt / self.params.density;
-        for (i, g) in gradients.into_iter().enumerate() {
+        let changes = gradients.into_iter().map(|g| [scale * g[0], scale * g[1]]);
+        self.apply_velocity_changes(changes, dt)
+    }
+
+    /// Adds the velocity changes `du` to the water particles and moves them by `Δt du`;
+    /// returns the largest move, m.
+    fn apply_velocity_changes(&mut self, changes: impl Iterator<Item = [f64; 2]>, dt: f64) -> f64 {
+        let mut largest: f64 = 0.0;
+        for (i, du) in changes.enumerate() {
             if self.particles.kind[i] == Kind::Water {
-                let du = [scale * g[0], scale * g[1]];
                 self.particles.velocity[i][0] += du[0];
                 self.particles.velocity[i][1] += du[1];
                 self.particles.position[i][0] += dt * du[0];
                 self.particles.position[i][1] += dt * du[1];
+                largest = largest.max(dt * du[0].hypot(du[1]));
             }
         }
+        largest
     }
 
-    /// Particle-scale damping ([`damping`]) of the water velocities.
-    fn damp(&mut self, list: &NeighbourList, dt: f64, beta: f64) {
+    /// Particle-scale damping ([`damping`]) of the water velocities; returns the largest
+    /// move, m.
+    fn damp(&mut self, list: &NeighbourList, dt: f64, beta: f64) -> f64 {
         let changes = damping::velocity_changes(
             &self.kernels,
             list,
@@ -473,19 +492,16 @@ impl Simulation {
             &self.particles.kind,
             beta,
         );
-        for (i, du) in changes.into_iter().enumerate() {
-            self.particles.velocity[i][0] += du[0];
-            self.particles.velocity[i][1] += du[1];
-            self.particles.position[i][0] += dt * du[0];
-            self.particles.position[i][1] += dt * du[1];
-        }
+        self.apply_velocity_changes(changes.into_iter(), dt)
     }
 
-    /// Particle shifting ([`shifting`]) of the water particles.
-    fn shift(&mut self, list: &NeighbourList, surface: &[bool]) {
+    /// Particle shifting ([`shifting`]) of the water particles, with the lists `near`
+    /// (valid for the PND radius) and `wide` (the Laplacian radius, for the surface normal).
+    fn shift(&mut self, near: &NeighbourList, wide: &NeighbourList, surface: &[bool]) {
         let shifts = shifting::shifts(
             &self.kernels,
-            list,
+            near,
+            wide,
             &self.particles.position,
             &self.particles.kind,
             surface,

@@ -138,9 +138,10 @@ pub fn surge_front(path: &Path, result: &DamBreakResult) -> Result<PathBuf, Vali
     save_png(path, &buffer, WIDTH, HEIGHT)
 }
 
-/// Still-water speed target, mm/s: the threshold of the paper-sized still-tank test
-/// (`paper_sized_still_water_stays_still`), drawn so that a reader sees how far each model is.
-const STILL_TARGET_MM_S: f64 = 10.0;
+/// Still-water speed target, mm/s: issue 9's bound after the first second, the threshold of
+/// the paper-sized still-tank test (`paper_sized_still_water_stays_still`), drawn so that a
+/// reader sees how far each model is.
+const STILL_TARGET_MM_S: f64 = 5.0;
 
 /// The rms water speed of the still tank against time, one curve per model, on a log axis
 /// (the models differ by orders of magnitude, and exponential growth is a straight line there).

@@ -10,6 +10,7 @@
 //! [`run`] does all three, prints a table and writes PNG charts.
 
 pub mod charts;
+pub mod wavemaker;
 
 use std::fmt;
 use std::path::{Path, PathBuf};

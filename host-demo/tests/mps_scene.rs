@@ -46,7 +46,7 @@ fn bundled_scenes_are_valid() {
             n += 1;
         }
     }
-    assert_eq!(n, 9, "four scenes, their -small twins and the deep hydrostatic tank");
+    assert_eq!(n, 11, "five scenes, their -small twins and the deep hydrostatic tank");
 }
 
 #[test]
@@ -173,6 +173,90 @@ fn surging_and_ripple_specific_ranges() {
     assert!(matches!(e, SceneError::OutOfRange { key: "ripple.obstacle_x", .. }), "{e:?}");
     let e = error(&ripple.replace("obstacle_height = 0.06", "obstacle_height = 0.2"));
     assert!(matches!(e, SceneError::OutOfRange { key: "ripple.obstacle_height", .. }), "{e:?}");
+}
+
+/// The small wavemaker: kh = 1.04, Biesel H = 35.5 mm, H/L = 0.029.
+const WAVEMAKER: &str = "[simulation]\nspacing = 0.02\ndt = 0.002\nsteps = 10\n[wavemaker]\ntank_length = 4.0\n\
+                         depth = 0.2\nwall_height = 0.4\nstroke = 0.035\nperiod = 1.0\n";
+
+fn out_of_range(text: &str, key: &str) -> String {
+    match error(text) {
+        e @ SceneError::OutOfRange { key: k, .. } if k == key => {
+            let message = e.to_string();
+            assert!(message.contains(key), "{message}");
+            message
+        }
+        other => panic!("expected {key} out of range, got {other:?}"),
+    }
+}
+
+#[test]
+fn wavemaker_parses_with_its_default_ramp_and_frames_start_at_the_rear_face() {
+    let s = parse(WAVEMAKER).expect("valid");
+    let Setup::Wavemaker(w) = &s.setup else { panic!("{:?}", s.setup) };
+    assert_eq!(w.ramp_periods, 2.0);
+    // The rearmost piston face is half the (peak-to-peak) stroke behind the rest face.
+    assert_eq!(s.frame_origin_x(), -0.0175);
+    assert_eq!(s.length_x(), 4.0175);
+    assert_eq!(s.rest_level(), 0.2);
+}
+
+#[test]
+fn wavemaker_stroke_period_and_ramp_ranges_name_the_key() {
+    for stroke in ["stroke = 0.0", "stroke = -0.01", "stroke = 1.5"] {
+        out_of_range(&WAVEMAKER.replace("stroke = 0.035", stroke), "wavemaker.stroke");
+    }
+    // 20 Δt = 0.04 s is the shortest period.
+    out_of_range(&WAVEMAKER.replace("period = 1.0", "period = 0.04"), "wavemaker.period");
+    out_of_range(&WAVEMAKER.replace("period = 1.0", "period = inf"), "wavemaker.period");
+    out_of_range(&format!("{WAVEMAKER}ramp_periods = 21\n"), "wavemaker.ramp_periods");
+    out_of_range(&format!("{WAVEMAKER}ramp_periods = -1\n"), "wavemaker.ramp_periods");
+    parse(&format!("{WAVEMAKER}ramp_periods = 0\n")).expect("no ramp is allowed");
+    let e = error(&WAVEMAKER.replace("stroke = 0.035", "stroke = 0.035\nseed = 3"));
+    assert!(matches!(&e, SceneError::UnknownKey { key, .. } if key == "seed"), "{e:?}");
+    let e = error(&WAVEMAKER.replace("wall_height = 0.4", "wall_height = 0.1"));
+    assert!(matches!(e, SceneError::OpenWalls { key: "wavemaker.wall_height", .. }), "{e:?}");
+    let e = error(&WAVEMAKER.replace("depth = 0.2", "depth = 0.21"));
+    assert!(matches!(e, SceneError::SpacingDoesNotFill { key: "wavemaker.depth", .. }), "{e:?}");
+}
+
+#[test]
+fn wavemaker_period_must_give_kh_between_shallow_and_deep_limits() {
+    // 0.2 s on 0.2 m: kh = 20 (deeper than the range); 20 s: kh = 0.045.
+    let message = out_of_range(&WAVEMAKER.replace("period = 1.0", "period = 0.2"), "wavemaker.period");
+    assert!(message.contains("k·h"), "{message}");
+    out_of_range(&WAVEMAKER.replace("period = 1.0", "period = 20.0"), "wavemaker.period");
+    // Without gravity there are no waves.
+    out_of_range(&WAVEMAKER.replace("steps = 10", "steps = 10\ngravity = 0"), "simulation.gravity");
+}
+
+#[test]
+fn wavemaker_steepness_guard_names_the_stroke_and_the_largest_allowed() {
+    // S = 0.5 m is below tank_length / 4 = 1 m, but Biesel's H = 0.51 m on L = 1.21 m breaks.
+    let message = out_of_range(&WAVEMAKER.replace("stroke = 0.035", "stroke = 0.5"), "wavemaker.stroke");
+    // The largest stroke: 0.1 L / (H/S) = 0.1 · 1.2124 / 1.0151 = 0.1194 m.
+    assert!(message.contains("0.1194"), "{message}");
+    parse(&WAVEMAKER.replace("stroke = 0.035", "stroke = 0.119")).expect("just below the limit");
+    out_of_range(&WAVEMAKER.replace("stroke = 0.035", "stroke = 0.12"), "wavemaker.stroke");
+}
+
+#[test]
+fn wavemaker_courant_estimate_is_the_peak_piston_speed() {
+    // π S / T = π · 0.18 / 1.2 = 0.471 m/s (H/L = 0.097); at l0 = 2 cm and Δt = 10 ms:
+    // Courant 0.236 > 0.2.
+    let text = WAVEMAKER
+        .replace("dt = 0.002", "dt = 0.01")
+        .replace("stroke = 0.035", "stroke = 0.18")
+        .replace("period = 1.0", "period = 1.2");
+    let e = error(&text);
+    match e {
+        SceneError::TimeStepBeyondGuard { number: "Courant", value, max_dt, .. } => {
+            let speed = std::f64::consts::PI * 0.18 / 1.2;
+            assert!((value - speed * 0.01 / 0.02).abs() < 1e-12, "{value}");
+            assert!((max_dt - 0.2 * 0.02 / speed).abs() < 1e-12, "{max_dt}");
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]

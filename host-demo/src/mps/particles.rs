@@ -313,6 +313,40 @@ impl Geometry {
             );
         };
         let half = 0.5 * l0;
+        // A tank whose wall at x = 0 is the piston (its face at x = 0 at rest), moved by `stroke`.
+        let piston_tank =
+            |mut particles: Particles, length: f64, depth: f64, wall_height: f64, stroke: PistonStroke| {
+                let back = stroke.max_excursion();
+                // Floor under the whole piston travel, and the far wall.
+                layers.fill_around(
+                    &mut particles,
+                    Rect { x0: -back - t - l0, y0: -t, x1: length + t, y1: wall_height },
+                    Rect { x0: -far, y0: 0.0, x1: length, y1: far },
+                    Kind::Wall,
+                    Kind::Dummy,
+                );
+                // The piston, its face at x = 0 at rest.
+                layers.fill_around(
+                    &mut particles,
+                    Rect { x0: -t, y0: 0.0, x1: 0.0, y1: wall_height },
+                    Rect { x0: 0.0, y0: -far, x1: far, y1: far },
+                    Kind::PistonWall,
+                    Kind::PistonDummy,
+                );
+                fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: length, y1: depth }, l0, |_| false);
+                Geometry {
+                    particles,
+                    domain: Rect {
+                        x0: -back - 2.0 * t - 2.0 * l0,
+                        y0: -t - l0,
+                        x1: length + t + l0,
+                        y1: 2.0 * wall_height,
+                    },
+                    water_bounds: Rect { x0: -back - half, y0: -half, x1: length + half, y1: far },
+                    stroke: Some(stroke),
+                    channel: None,
+                }
+            };
         match &scene.setup {
             Setup::DamBreak(d) => {
                 let height = d.height.unwrap_or(2.0 * d.a);
@@ -345,37 +379,11 @@ impl Geometry {
             Setup::Surging(w) => {
                 let duration = sim.steps as f64 * sim.dt;
                 let stroke = PistonStroke::new(w.stroke, w.stroke_period, w.seed, duration);
-                let back = stroke.max_excursion();
-                let length = w.tank_length;
-                // Floor under the whole piston travel, and the far wall.
-                layers.fill_around(
-                    &mut particles,
-                    Rect { x0: -back - t - l0, y0: -t, x1: length + t, y1: w.wall_height },
-                    Rect { x0: -far, y0: 0.0, x1: length, y1: far },
-                    Kind::Wall,
-                    Kind::Dummy,
-                );
-                // The piston, its face at x = 0 at rest.
-                layers.fill_around(
-                    &mut particles,
-                    Rect { x0: -t, y0: 0.0, x1: 0.0, y1: w.wall_height },
-                    Rect { x0: 0.0, y0: -far, x1: far, y1: far },
-                    Kind::PistonWall,
-                    Kind::PistonDummy,
-                );
-                fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: length, y1: w.depth }, l0, |_| false);
-                Geometry {
-                    particles,
-                    domain: Rect {
-                        x0: -back - 2.0 * t - 2.0 * l0,
-                        y0: -t - l0,
-                        x1: length + t + l0,
-                        y1: 2.0 * w.wall_height,
-                    },
-                    water_bounds: Rect { x0: -back - half, y0: -half, x1: length + half, y1: far },
-                    stroke: Some(stroke),
-                    channel: None,
-                }
+                piston_tank(particles, w.tank_length, w.depth, w.wall_height, stroke)
+            }
+            Setup::Wavemaker(w) => {
+                let stroke = PistonStroke::regular(w.stroke, w.period, w.ramp_periods);
+                piston_tank(particles, w.tank_length, w.depth, w.wall_height, stroke)
             }
             Setup::Ripple(r) => {
                 let length = r.channel_length;

@@ -1,8 +1,8 @@
 //! Scene files: the TOML description of one simulation, validated before anything runs.
 //!
 //! A scene file has a `[simulation]` table (numerics and physics, [`SimulationParams`]),
-//! exactly one setup table (`[dam_break]`, `[hydrostatic]`, `[surging]` or `[ripple]`, see
-//! [`Setup`]) and optionally the animation tables `[mesh]`, `[slices]`, `[noise]`,
+//! exactly one setup table (`[dam_break]`, `[hydrostatic]`, `[surging]`, `[wavemaker]` or
+//! `[ripple]`, see [`Setup`]) and optionally the animation tables `[mesh]`, `[slices]`, `[noise]`,
 //! `[sampling]`, `[filter]`, which this module keeps unparsed in [`Scene::animation`].
 //! Unknown keys and tables are errors. Every key, its default, unit and allowed range is
 //! listed in `docs/mps.md`.
@@ -259,6 +259,9 @@ mod defaults {
     pub fn seed() -> u64 {
         1
     }
+    pub fn ramp_periods() -> f64 {
+        2.0
+    }
 }
 
 /// `[dam_break]`: Martin & Moyce's collapsing column as computed by Koshizuka & Oka (1996).
@@ -312,6 +315,40 @@ pub struct SurgingSetup {
     pub seed: u64,
 }
 
+/// `[wavemaker]`: a regular piston wavemaker at `x = 0` making a train of linear waves in a
+/// tank of still water, to be compared with Biesel's transfer function
+/// ([`crate::validate::wavemaker`]).
+///
+/// The piston displacement is `X(t) = (S/2) r(t) sin(2π t / period)`, `S` = `stroke` the full
+/// stroke, `r` a smoothstep ramp from 0 to 1 over `ramp_periods` periods
+/// ([`super::walls::PistonStroke::regular`]). The tank is built like the surging tank.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WavemakerSetup {
+    /// Inner tank length from the piston's rest face to the far wall. Required. m, ≥ 4 `l0`.
+    pub tank_length: f64,
+    /// Still-water depth `h`. Required. m, ≥ 4 `l0`.
+    pub depth: f64,
+    /// Height of the tank walls and piston. Required. m, ≥ depth.
+    pub wall_height: f64,
+    /// Full (peak-to-peak) stroke `S` of Biesel's transfer function. Required. m,
+    /// (0, tank_length / 4], and small enough that Biesel's wave height `H` keeps the
+    /// steepness `H/L ≤ 0.1`.
+    pub stroke: f64,
+    /// Period of the stroke. Required. s, > 20 Δt, giving `k h` in [0.1, 10].
+    pub period: f64,
+    /// Periods over which the stroke amplitude ramps up from 0. Default 2. [0, 20].
+    #[serde(default = "defaults::ramp_periods")]
+    pub ramp_periods: f64,
+}
+
+/// Largest wave steepness `H/L` a `[wavemaker]` may ask for (steeper waves break; linear
+/// theory needs far less).
+pub const WAVEMAKER_MAX_STEEPNESS: f64 = 0.1;
+
+/// Range of `k h` a `[wavemaker]` period must give.
+pub const WAVEMAKER_KH_RANGE: (f64, f64) = (0.1, 10.0);
+
 /// `[ripple]`: an open channel with inflow at `x = 0`, a submerged obstacle, and outflow
 /// over the free end at `x = channel_length`; particles leaving the outlet are recycled
 /// into the inflow buffer.
@@ -339,8 +376,10 @@ pub enum Setup {
     DamBreak(DamBreakSetup),
     /// Still water.
     Hydrostatic(HydrostaticSetup),
-    /// Piston wavemaker.
+    /// Piston wavemaker with a seeded random stroke.
     Surging(SurgingSetup),
+    /// Regular (sinusoidal) piston wavemaker.
+    Wavemaker(WavemakerSetup),
     /// Inflow/outflow channel with recycling.
     Ripple(RippleSetup),
 }
@@ -354,6 +393,7 @@ struct SceneFile {
     dam_break: Option<DamBreakSetup>,
     hydrostatic: Option<HydrostaticSetup>,
     surging: Option<SurgingSetup>,
+    wavemaker: Option<WavemakerSetup>,
     ripple: Option<RippleSetup>,
     mesh: Option<toml::Table>,
     slices: Option<toml::Table>,
@@ -470,8 +510,8 @@ impl fmt::Display for SceneError {
             }
             SceneError::Setup { origin, found } => write!(
                 f,
-                "{origin}: exactly one of [dam_break], [hydrostatic], [surging], [ripple] \
-                 is required, found {found}"
+                "{origin}: exactly one of [dam_break], [hydrostatic], [surging], [wavemaker], \
+                 [ripple] is required, found {found}"
             ),
             SceneError::OutOfRange { key, value, allowed } => {
                 write!(f, "`{key}` = {value} is out of range: allowed {allowed}")
@@ -535,6 +575,9 @@ impl Scene {
         }
         if let Some(s) = file.surging {
             setups.push(Setup::Surging(s));
+        }
+        if let Some(s) = file.wavemaker {
+            setups.push(Setup::Wavemaker(s));
         }
         if let Some(s) = file.ripple {
             setups.push(Setup::Ripple(s));
@@ -790,6 +833,7 @@ impl Scene {
                 // Peak piston speed over the shortest knot interval (smoothstep slope 1.5).
                 Ok(1.5 * 2.0 * w.stroke / (0.75 * w.stroke_period))
             }
+            Setup::Wavemaker(w) => validate_wavemaker(w, s),
             Setup::Ripple(r) => {
                 fills("ripple.depth", r.depth)?;
                 range(
@@ -837,17 +881,19 @@ impl Scene {
             Setup::DamBreak(_) => 0.0,
             Setup::Hydrostatic(h) => h.depth,
             Setup::Surging(w) => w.depth,
+            Setup::Wavemaker(w) => w.depth,
             Setup::Ripple(r) => r.depth,
         }
     }
 
     /// Simulation x of the start of the frames' domain, m: the rearmost piston face
-    /// (`−stroke`) in a surging tank, whose water follows the piston behind its rest
-    /// position; 0 otherwise.
+    /// (`−stroke` in a surging tank, `−stroke/2` behind a wavemaker, whose stroke is
+    /// peak to peak), whose water follows the piston behind its rest position; 0 otherwise.
     #[must_use]
     pub fn frame_origin_x(&self) -> f64 {
         match &self.setup {
             Setup::Surging(w) => -w.stroke,
+            Setup::Wavemaker(w) => -0.5 * w.stroke,
             _ => 0.0,
         }
     }
@@ -859,9 +905,81 @@ impl Scene {
             Setup::DamBreak(d) => d.tank_length.unwrap_or(4.0 * d.a),
             Setup::Hydrostatic(h) => h.width,
             Setup::Surging(w) => w.tank_length + w.stroke,
+            Setup::Wavemaker(w) => w.tank_length + 0.5 * w.stroke,
             Setup::Ripple(r) => r.channel_length,
         }
     }
+}
+
+/// Validates a `[wavemaker]` table; returns the peak piston speed `π S / period` for the
+/// up-front Courant check.
+fn validate_wavemaker(w: &WavemakerSetup, s: &SimulationParams) -> Result<f64, SceneError> {
+    use crate::validate::wavemaker::theory::{angular_frequency, biesel_height_ratio, wavenumber};
+    let (l0, g) = (s.spacing, s.gravity);
+    fills("wavemaker.tank_length", w.tank_length, l0)?;
+    fills("wavemaker.depth", w.depth, l0)?;
+    if w.wall_height < w.depth {
+        return Err(SceneError::OpenWalls {
+            key: "wavemaker.wall_height",
+            reason: format!("{} m is below the water ({} m)", w.wall_height, w.depth),
+        });
+    }
+    range(
+        "wavemaker.stroke",
+        w.stroke,
+        w.stroke > 0.0 && w.stroke <= w.tank_length / 4.0,
+        "(0, tank_length / 4] m, the full (peak-to-peak) stroke",
+    )?;
+    range(
+        "wavemaker.period",
+        w.period,
+        w.period > 20.0 * s.dt && w.period.is_finite(),
+        "> 20 simulation.dt",
+    )?;
+    range(
+        "wavemaker.ramp_periods",
+        w.ramp_periods,
+        (0.0..=20.0).contains(&w.ramp_periods),
+        "[0, 20] periods",
+    )?;
+    range("simulation.gravity", g, g > 0.0, "> 0 m/s² for a wavemaker (no gravity, no waves)")?;
+    let h = w.depth;
+    let omega = std::f64::consts::TAU / w.period;
+    let kh = wavenumber(omega, h, g) * h;
+    let (kh_min, kh_max) = WAVEMAKER_KH_RANGE;
+    if !(kh_min..=kh_max).contains(&kh) {
+        // The periods of the kh bounds at this depth (ω falls with the period).
+        let period_at = |kh: f64| std::f64::consts::TAU / angular_frequency(kh / h, h, g);
+        return Err(SceneError::OutOfRange {
+            key: "wavemaker.period",
+            value: w.period,
+            allowed: format!(
+                "[{:.4}, {:.4}] s: k·h = {kh:.4} must lie in [{kh_min}, {kh_max}] at depth {h} m \
+                 (linear dispersion ω² = g k tanh(kh))",
+                period_at(kh_max),
+                period_at(kh_min)
+            ),
+        });
+    }
+    let wavelength = std::f64::consts::TAU * h / kh;
+    let ratio = biesel_height_ratio(kh);
+    let height = ratio * w.stroke;
+    if height / wavelength > WAVEMAKER_MAX_STEEPNESS {
+        let largest = WAVEMAKER_MAX_STEEPNESS * wavelength / ratio;
+        return Err(SceneError::OutOfRange {
+            key: "wavemaker.stroke",
+            value: w.stroke,
+            allowed: format!(
+                "(0, {largest:.4}] m: Biesel's wave height H = {height:.4} m gives the steepness \
+                 H/L = {:.3} with L = {wavelength:.4} m, beyond {WAVEMAKER_MAX_STEEPNESS} (the wave breaks)",
+                height / wavelength
+            ),
+        });
+    }
+    // The peak piston speed (S/2) ω once the ramp is over: a lower bound, as for the other
+    // setups (a ramp much shorter than a period adds its own term; the run-time guard checks
+    // the real water speeds).
+    Ok(std::f64::consts::PI * w.stroke / w.period)
 }
 
 fn range(key: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), SceneError> {

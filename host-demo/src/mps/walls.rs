@@ -1,5 +1,5 @@
-//! Moving boundaries: the piston wavemaker of the surging tank and the inflow/outflow
-//! channel of the ripple scene.
+//! Moving boundaries: the piston of the surging tank and of the regular wavemaker, and the
+//! inflow/outflow channel of the ripple scene.
 //!
 //! Fixed walls need no code here: they are wall and dummy particles that never move
 //! (see [`super::particles::WallLayers`]).
@@ -29,21 +29,31 @@ impl SplitMix64 {
     }
 }
 
-/// The piston's seeded smooth random stroke `S(t)` (displacement of the face from rest).
-///
-/// Knots `(t_k, S_k)`: `t_0 = 0, S_0 = 0`; intervals uniform in `[0.75, 1.25] · period`;
-/// displacements uniform in `[−amplitude, amplitude]`. Between knots
-/// `S = S_k + (S_{k+1} − S_k)(3s² − 2s³)`, `s = (t − t_k)/(t_{k+1} − t_k)`: continuous
-/// position and velocity, and the piston rests at every knot, so it moves "back and forth
-/// in a random manner" (the paper, §3.3) without jerks that would spray the water.
+/// The piston's stroke `S(t)` (displacement of the face from rest): the seeded smooth random
+/// stroke of the surging tank ([`PistonStroke::new`]) or the regular sinusoidal stroke of a
+/// wavemaker ([`PistonStroke::regular`]). Both move the same piston through
+/// [`PistonStroke::advance`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PistonStroke {
-    times: Vec<f64>,
-    displacements: Vec<f64>,
+    profile: Profile,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Profile {
+    /// Knots `(t_k, S_k)` joined by smoothsteps.
+    Random { times: Vec<f64>, displacements: Vec<f64> },
+    /// `X(t) = amplitude · r(t) · sin(ω t)`, `r` the ramp.
+    Regular { amplitude: f64, omega: f64, ramp: f64 },
 }
 
 impl PistonStroke {
-    /// The stroke for `duration` seconds (knots generated to cover it).
+    /// The seeded smooth random stroke for `duration` seconds (knots generated to cover it).
+    ///
+    /// Knots `(t_k, S_k)`: `t_0 = 0, S_0 = 0`; intervals uniform in `[0.75, 1.25] · period`;
+    /// displacements uniform in `[−amplitude, amplitude]`. Between knots
+    /// `S = S_k + (S_{k+1} − S_k)(3s² − 2s³)`, `s = (t − t_k)/(t_{k+1} − t_k)`: continuous
+    /// position and velocity, and the piston rests at every knot, so it moves "back and forth
+    /// in a random manner" (the paper, §3.3) without jerks that would spray the water.
     #[must_use]
     pub fn new(amplitude: f64, period: f64, seed: u64, duration: f64) -> Self {
         let mut rng = SplitMix64(seed);
@@ -54,37 +64,81 @@ impl PistonStroke {
             times.push(times.last().unwrap_or(&0.0) + dt);
             displacements.push(s);
         }
-        Self { times, displacements }
+        Self { profile: Profile::Random { times, displacements } }
     }
 
-    fn segment(&self, t: f64) -> (usize, f64, f64) {
-        let k = self.times.partition_point(|&tk| tk <= t).saturating_sub(1);
-        let k = k.min(self.times.len() - 2);
-        let span = self.times[k + 1] - self.times[k];
-        let s = ((t - self.times[k]) / span).clamp(0.0, 1.0);
+    /// The regular stroke of a piston wavemaker: `X(t) = (S/2) r(t) sin(ω t)`, `ω = 2π/period`,
+    /// with `S` = `stroke` the full (peak-to-peak) stroke of Biesel's transfer function and
+    /// the ramp `r(t) = 3s² − 2s³`, `s = t / (ramp_periods · period)` clamped to [0, 1]
+    /// (`r = 1` throughout when `ramp_periods` is 0). Position and velocity start at 0 and
+    /// are continuous, so the start does not shock the water.
+    #[must_use]
+    pub fn regular(stroke: f64, period: f64, ramp_periods: f64) -> Self {
+        Self {
+            profile: Profile::Regular {
+                amplitude: 0.5 * stroke,
+                omega: std::f64::consts::TAU / period,
+                ramp: ramp_periods * period,
+            },
+        }
+    }
+
+    fn segment(times: &[f64], t: f64) -> (usize, f64, f64) {
+        let k = times.partition_point(|&tk| tk <= t).saturating_sub(1);
+        let k = k.min(times.len() - 2);
+        let span = times[k + 1] - times[k];
+        let s = ((t - times[k]) / span).clamp(0.0, 1.0);
         (k, s, span)
+    }
+
+    /// The ramp `r(t)` of a regular stroke and its time derivative.
+    fn ramp(ramp: f64, t: f64) -> (f64, f64) {
+        if ramp > 0.0 {
+            let s = (t / ramp).clamp(0.0, 1.0);
+            (s * s * (3.0 - 2.0 * s), 6.0 * s * (1.0 - s) / ramp)
+        } else {
+            (1.0, 0.0)
+        }
     }
 
     /// Displacement `S(t)`, m.
     #[must_use]
     pub fn displacement(&self, t: f64) -> f64 {
-        let (k, s, _) = self.segment(t);
-        let (a, b) = (self.displacements[k], self.displacements[k + 1]);
-        a + (b - a) * s * s * (3.0 - 2.0 * s)
+        match &self.profile {
+            Profile::Random { times, displacements } => {
+                let (k, s, _) = Self::segment(times, t);
+                let (a, b) = (displacements[k], displacements[k + 1]);
+                a + (b - a) * s * s * (3.0 - 2.0 * s)
+            }
+            Profile::Regular { amplitude, omega, ramp } => {
+                amplitude * Self::ramp(*ramp, t).0 * (omega * t).sin()
+            }
+        }
     }
 
     /// Velocity `S'(t)`, m/s.
     #[must_use]
     pub fn velocity(&self, t: f64) -> f64 {
-        let (k, s, span) = self.segment(t);
-        let (a, b) = (self.displacements[k], self.displacements[k + 1]);
-        (b - a) * 6.0 * s * (1.0 - s) / span
+        match &self.profile {
+            Profile::Random { times, displacements } => {
+                let (k, s, span) = Self::segment(times, t);
+                let (a, b) = (displacements[k], displacements[k + 1]);
+                (b - a) * 6.0 * s * (1.0 - s) / span
+            }
+            Profile::Regular { amplitude, omega, ramp } => {
+                let (r, dr) = Self::ramp(*ramp, t);
+                amplitude * (dr * (omega * t).sin() + r * omega * (omega * t).cos())
+            }
+        }
     }
 
-    /// Largest `|S|` over the whole stroke, m.
+    /// Largest `|S|` over the whole stroke, m (half the full stroke of a regular one).
     #[must_use]
     pub fn max_excursion(&self) -> f64 {
-        self.displacements.iter().fold(0.0, |m, d| m.max(d.abs()))
+        match &self.profile {
+            Profile::Random { displacements, .. } => displacements.iter().fold(0.0, |m, d| m.max(d.abs())),
+            Profile::Regular { amplitude, .. } => *amplitude,
+        }
     }
 
     /// Moves the piston particles from time `t` to `t + dt`.
@@ -225,5 +279,30 @@ mod tests {
             assert!((fd - a.velocity(t)).abs() < 1e-6, "t = {t}");
             assert!(a.velocity(t).abs() <= 1.5 * 0.1 / 0.75 + 1e-12);
         }
+    }
+
+    #[test]
+    fn regular_stroke_ramps_up_to_the_sine() {
+        // S = 4 cm, T = 1 s, ramp over 2 periods.
+        let p = PistonStroke::regular(0.04, 1.0, 2.0);
+        assert_eq!(p.displacement(0.0), 0.0);
+        assert_eq!(p.velocity(0.0), 0.0);
+        assert_eq!(p.max_excursion(), 0.02);
+        for k in 0..6000 {
+            let t = f64::from(k) * 0.001;
+            let h = 1e-6;
+            let fd = (p.displacement(t + h) - p.displacement(t - h)) / (2.0 * h);
+            assert!((fd - p.velocity(t)).abs() < 1e-7, "t = {t}");
+            assert!(p.displacement(t).abs() <= 0.02);
+            if t >= 2.0 {
+                // Past the ramp: exactly (S/2) sin(ωt), peak speed π S / T.
+                let tau = std::f64::consts::TAU;
+                assert!((p.displacement(t) - 0.02 * (tau * t).sin()).abs() < 1e-15);
+                assert!(p.velocity(t).abs() <= std::f64::consts::PI * 0.04 + 1e-12);
+            }
+        }
+        // Without a ramp the sine starts at once.
+        let sudden = PistonStroke::regular(0.04, 1.0, 0.0);
+        assert!((sudden.displacement(0.25) - 0.02).abs() < 1e-15);
     }
 }

@@ -1,7 +1,9 @@
-//! Runs the validation case of one scene file (hydrostatic tank or dam break) and prints
-//! the figures `waveslice validate` reports, so that scene settings can be compared.
+//! Runs the validation case of one scene file (hydrostatic tank, dam break or regular piston
+//! wavemaker) and prints its figures (for the first two, those `waveslice validate` reports),
+//! so that scene settings can be compared.
 //!
 //! `cargo run --release -p waveslice --example validate_scene -- scenes/dam-break.toml`
+//! `cargo run --release -p waveslice --example validate_scene -- scenes/wavemaker-small.toml`
 
 use waveslice::mps::scene::{Scene, Setup};
 use waveslice::validate;
@@ -45,7 +47,42 @@ fn main() -> anyhow::Result<()> {
                 }
             }
         }
-        _ => anyhow::bail!("{path}: not a validation scene (hydrostatic or dam_break)"),
+        Setup::Wavemaker(_) => {
+            let r = validate::wavemaker::measure(&scene)?;
+            println!(
+                "{path}: kh {:.4}, T {:.3} s, L {:.3} m, S {:.4} m, Biesel H {:.2} mm, measured H {:.2} mm \
+                 ({:+.1} %; first harmonic {:.2} mm, {:+.1} %), H/L {:.4}, {} periods from {:.3} s (reflection at {:.3} s), max Courant {:.3}, \
+                 {} steps, {:.1} s",
+                r.kh,
+                r.period,
+                r.wavelength,
+                r.stroke,
+                1e3 * r.biesel_height,
+                1e3 * r.measured_height,
+                100.0 * r.relative_error,
+                1e3 * r.harmonic_height,
+                100.0 * (r.harmonic_height / r.biesel_height - 1.0),
+                r.biesel_height / r.wavelength,
+                r.periods,
+                r.window_start,
+                r.reflection_arrival,
+                r.max_courant,
+                r.steps,
+                r.wall_time_s
+            );
+            for probe in &r.probes {
+                let heights: Vec<String> = probe.heights.iter().map(|h| format!("{:.2}", 1e3 * h)).collect();
+                println!(
+                    "  probe x = {:.3} m: H {:.2} mm ({:+.1} %), first harmonic {:.2} mm, per period [{}] mm",
+                    probe.x,
+                    1e3 * probe.height,
+                    100.0 * (probe.height / r.biesel_height - 1.0),
+                    1e3 * probe.harmonic_height,
+                    heights.join(", ")
+                );
+            }
+        }
+        _ => anyhow::bail!("{path}: not a validation scene (hydrostatic, dam_break or wavemaker)"),
     }
     Ok(())
 }

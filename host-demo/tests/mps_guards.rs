@@ -3,12 +3,16 @@
 
 use waveslice::mps::guards::SimError;
 use waveslice::mps::run::{RunOptions, simulate};
-use waveslice::mps::scene::{Scene, SceneError};
+use waveslice::mps::scene::{Model, Scene, SceneError};
 use waveslice::mps::solver::Simulation;
 use waveslice::validate;
 
+/// The small dam break without sub-steps: these tests are about what one Δt does.
 fn small_dam_break() -> Scene {
-    Scene::from_toml_str(validate::scenes::DAM_BREAK_SMALL, "dam-break-small").expect("valid")
+    let mut scene =
+        Scene::from_toml_str(validate::scenes::DAM_BREAK_SMALL, "dam-break-small").expect("valid");
+    scene.simulation.max_substeps = 1;
+    scene
 }
 
 #[test]
@@ -59,39 +63,46 @@ fn pressure_solve_that_cannot_converge_is_an_error() {
 }
 
 /// Past the Courant limit this method does not quietly give a good answer. At nominal
-/// Courant 0.2 (the guard's limit) physics only removes energy (viscosity, collisions, the
-/// wall impact); the PND-source projection adds a little while the column first compresses
-/// (measured: peak E/E0 = 1.0097), so the bound is 1.02. At nominal Courant 1, with the
-/// guard raised out of the way, the pressure projection injects energy (E/E0 > 1) and
-/// particles are shot through the walls; the domain guard stops the run with an error.
-/// Either symptom is a failure the user sees, which is the point: "did not crash" is not a
-/// pass, and a result past the limit is not trusted.
+/// Courant 0.2 (the guard's limit) the classic model's physics only removes energy
+/// (viscosity, collisions, the wall impact); its PND-source projection adds a little while the
+/// column first compresses (measured: peak E/E0 = 1.0097), so the bound is 1.02. The
+/// stabilised model gains a little more within the limit (measured peak E/E0 1.035 at T ≈ 1.5):
+/// its corrected gradient is not conservative at the free surface, so its bound is 1.05.
+/// Without the Courant-scaled shifting it reached 1.27, or blew up (docs/mps.md). At nominal
+/// Courant 1, with the guard raised out of the way, the
+/// run either injects energy well past that or shoots particles through the walls, and the
+/// domain guard stops it. Either symptom is a failure the user sees, which is the point: "did
+/// not crash" is not a pass, and a result past the limit is not trusted.
 #[test]
 fn past_the_limit_the_method_fails_visibly() {
-    let base = small_dam_break();
-    let run = |courant: f64| {
-        let mut scene = base.clone();
-        let s = &mut scene.simulation;
-        let speed = 2.0 * (s.gravity * 0.292f64).sqrt();
-        s.dt = courant * s.spacing / speed;
-        s.steps = (0.2 / s.dt).round() as usize; // t = 0.2 s, T = 2.3
-        s.stride = 1;
-        s.courant_limit = 10.0;
-        validate::dam_break(&scene, true).expect("runs")
-    };
-    let within = run(0.2);
-    let peak = |r: &validate::DamBreakResult| r.energy.iter().fold(0.0f64, |m, e| m.max(e.1));
-    assert!(within.stopped.is_none(), "{:?}", within.stopped);
-    assert!(peak(&within) <= 1.02, "energy grew within the limit: {}", peak(&within));
-    let beyond = run(1.0);
-    println!(
-        "peak E/E0: Courant 0.2 → {:.4}, Courant 1 → {:.4} ({:?})",
-        peak(&within),
-        peak(&beyond),
-        beyond.stopped
-    );
-    assert!(
-        beyond.stopped.is_some() || peak(&beyond) > 1.05,
-        "past the limit the run looked fine: {beyond:?}"
-    );
+    for (model, bound) in [(Model::Classic, 1.02), (Model::Stabilised, 1.05)] {
+        let mut base = small_dam_break();
+        base.simulation.model = model;
+        let run = |courant: f64| {
+            let mut scene = base.clone();
+            let s = &mut scene.simulation;
+            let speed = 2.0 * (s.gravity * 0.292f64).sqrt();
+            s.dt = courant * s.spacing / speed;
+            s.steps = (0.2 / s.dt).round() as usize; // t = 0.2 s, T = 2.3
+            s.stride = 1;
+            s.courant_limit = 10.0;
+            validate::dam_break(&scene, true).expect("runs")
+        };
+        let within = run(0.2);
+        let peak = |r: &validate::DamBreakResult| r.energy.iter().fold(0.0f64, |m, e| m.max(e.1));
+        assert!(within.stopped.is_none(), "{model:?}: {:?}", within.stopped);
+        assert!(peak(&within) <= bound, "{model:?}: energy grew within the limit: {}", peak(&within));
+        let beyond = run(1.0);
+        println!(
+            "{}: peak E/E0: Courant 0.2 → {:.4}, Courant 1 → {:.4} ({:?})",
+            model.name(),
+            peak(&within),
+            peak(&beyond),
+            beyond.stopped
+        );
+        assert!(
+            beyond.stopped.is_some() || peak(&beyond) > bound + 0.03,
+            "{model:?}: past the limit the run looked fine: {beyond:?}"
+        );
+    }
 }

@@ -108,7 +108,8 @@ pub struct SimulationParams {
     #[serde(default = "defaults::particle_damping")]
     pub particle_damping: f64,
     /// Particle shifting coefficient α of the stabilised model: each step water particles
-    /// move by `δr = −α l0² ∇C` (tangentially only near the free surface). Default
+    /// move by `δr = −α' l0² ∇C` (tangentially only near the free surface), with α scaled by
+    /// the step's Courant number, `α' = α min(1, C / 0.1)`. Default
     /// [`STABILISED_SHIFTING`]. [0, 0.2]; 0 disables shifting.
     #[serde(default = "defaults::shifting_coefficient")]
     pub shifting_coefficient: f64,
@@ -184,11 +185,12 @@ impl<'de> Deserialize<'de> for Model {
 /// Default γ of the stabilised model's PND-deviation term (SPEC §2, amendment 3).
 pub const STABILISED_PND_WEIGHT: f64 = 0.01;
 
-/// Default shifting coefficient α of the stabilised model. SPEC §2 suggests 0.01–0.05;
-/// measured in still water (docs/mps.md), shifting itself keeps the water moving in
-/// proportion to α (0.02: 2–3 mm/s rms; 0.002: 0.1 mm/s), while a little of it keeps the
-/// dam-break front closest to Koshizuka & Oka's.
-pub const STABILISED_SHIFTING: f64 = 0.002;
+/// Default shifting coefficient α of the stabilised model, SPEC §2's value. Each step uses
+/// it scaled by the Courant number of the fastest water particle
+/// (`mps::shifting::coefficient`): violent flow needs it whole (the small dam break blows up at
+/// the Courant limit with α = 0.002), still water almost none (a constant 0.02 keeps the still
+/// tank moving at 2–3 mm/s rms, docs/mps.md).
+pub const STABILISED_SHIFTING: f64 = 0.02;
 
 /// Default particle-scale damping β of the stabilised model.
 pub const STABILISED_DAMPING: f64 = 0.02;

@@ -24,6 +24,20 @@ use super::particles::Kind;
 /// Largest shift per step, in spacings.
 pub const MAX_SHIFT: f64 = 0.1;
 
+/// Courant number of the fastest water particle at which shifting reaches its full
+/// coefficient: half the guard's limit.
+pub const FULL_SHIFTING_COURANT: f64 = 0.1;
+
+/// The step's shifting coefficient: `α · min(1, C / FULL_SHIFTING_COURANT)` for the Courant
+/// number `C` of the fastest water particle (after Xu et al. 2009, whose shift scales with
+/// `u_max Δt`). Violent flow needs the full α, or the dam break blows up at the guard's
+/// Courant limit; still water needs almost none, since the damping keeps it calm and
+/// shifting itself keeps it moving (2.7 mm/s rms at a constant α = 0.02, docs/mps.md).
+#[must_use]
+pub fn coefficient(alpha: f64, courant: f64) -> f64 {
+    alpha * (courant / FULL_SHIFTING_COURANT).clamp(0.0, 1.0)
+}
+
 /// The shift of every water particle (zero for the others), m, for the shifting
 /// coefficient `alpha` and the free-surface flags `surface`; `list` must hold the
 /// neighbours within the PND radius, `wide` those within the Laplacian radius.

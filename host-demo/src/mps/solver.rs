@@ -359,7 +359,7 @@ impl Simulation {
         }
         if p.model == Model::Stabilised && p.shifting_coefficient > 0.0 {
             let current = if 2.0 * moved <= margin { &near } else { list };
-            self.shift(current, list, &surface);
+            self.shift(current, list, &surface, dt);
         }
         lap(&mut self.times.particle_loops);
 
@@ -497,16 +497,15 @@ impl Simulation {
 
     /// Particle shifting ([`shifting`]) of the water particles, with the lists `near`
     /// (valid for the PND radius) and `wide` (the Laplacian radius, for the surface normal).
-    fn shift(&mut self, near: &NeighbourList, wide: &NeighbourList, surface: &[bool]) {
-        let shifts = shifting::shifts(
-            &self.kernels,
-            near,
-            wide,
-            &self.particles.position,
-            &self.particles.kind,
-            surface,
-            self.params.shifting_coefficient,
-        );
+    fn shift(&mut self, near: &NeighbourList, wide: &NeighbourList, surface: &[bool], dt: f64) {
+        let ps = &self.particles;
+        let fastest = (0..ps.len())
+            .filter(|&i| ps.kind[i] == Kind::Water)
+            .map(|i| ps.velocity[i][0].hypot(ps.velocity[i][1]))
+            .fold(0.0, f64::max);
+        let courant = courant_number(fastest, dt, self.params.spacing);
+        let alpha = shifting::coefficient(self.params.shifting_coefficient, courant);
+        let shifts = shifting::shifts(&self.kernels, near, wide, &ps.position, &ps.kind, surface, alpha);
         for (i, d) in shifts.into_iter().enumerate() {
             self.particles.position[i][0] += d[0];
             self.particles.position[i][1] += d[1];

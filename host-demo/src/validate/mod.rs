@@ -492,6 +492,8 @@ pub fn stability_study(base: &Scene) -> Result<Vec<StabilityPoint>, SimError> {
         s.steps = (duration / s.dt).ceil() as usize;
         s.stride = ((frame_dt / s.dt).round() as usize).max(1);
         s.courant_limit = 10.0;
+        // Each run must take the Δt it is given: sub-steps would hide what the study shows.
+        s.max_substeps = 1;
         let result = dam_break(&scene, true)?;
         out.push(StabilityPoint { dt: scene.simulation.dt, result });
     }

@@ -12,9 +12,11 @@
 //! however disordered the water below is. (SPEC's `n = −∇C/|∇C|` is parallel to `δr`
 //! itself, so with it nothing would remain; the neighbour vector, tried next, tilts with
 //! the disorder below a flat surface and moved it by a quarter of the tangential shift.)
-//! The shift is capped at [`MAX_SHIFT`]` · l0`. `α` is a constant: a scale tied to `|u|`
-//! (as in Xu et al.) would vanish in still water. Measured in still water, though, the
-//! shift keeps the water moving in proportion to α, so the default is small (docs/mps.md).
+//! The shift is capped at [`MAX_SHIFT`]` · l0`. SPEC §2 asks for a constant `α`, since a
+//! scale tied to `|u|` (as in Xu et al.) would vanish in still water. Measured, though, the
+//! shift keeps still water moving in proportion to `α`, while the particle-scale damping
+//! ([`super::damping`]) keeps it calm without shifting; and the dam break needs the full `α`.
+//! So each step uses [`coefficient`]: `α` scaled by the step's Courant number.
 //! Velocities are not corrected for the shift.
 
 use super::kernels::Kernels;

@@ -20,8 +20,8 @@
 use rayon::prelude::*;
 
 use super::coarse::{AGGREGATE_SPACINGS, CoarseSpace};
-use super::kernels::{Kernels, weight};
-use super::neighbours::{CHUNK, NeighbourList};
+use super::kernels::Kernels;
+use super::neighbours::{CHUNK, NeighbourList, offset, weight_squared};
 use super::particles::Kind;
 
 /// Rows per parallel task in the solver: small enough that the tasks of a pass spread evenly
@@ -115,9 +115,9 @@ impl PressureSystem {
                         if !kinds[j].in_pressure_solve() {
                             continue;
                         }
-                        let q = positions[j];
-                        let r = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
-                        let w = weight(r, re);
+                        // The square root only inside the support: most list entries of the
+                        // skinned Laplacian-radius list lie outside it.
+                        let w = weight_squared(offset(p, positions[j]).1, re);
                         if w == 0.0 {
                             continue;
                         }

@@ -192,8 +192,9 @@ pub const STABILISED_PND_WEIGHT: f64 = 0.01;
 /// tank moving at 2–3 mm/s rms, docs/mps.md).
 pub const STABILISED_SHIFTING: f64 = 0.02;
 
-/// Default particle-scale damping β of the stabilised model.
-pub const STABILISED_DAMPING: f64 = 0.02;
+/// Default particle-scale damping β of the stabilised model: 0.02 let a slow mode grow in
+/// still water after 3 s (3 mm/s rms at 6–8 s); 0.05 holds it at 0.03 mm/s (docs/mps.md).
+pub const STABILISED_DAMPING: f64 = 0.05;
 
 impl SimulationParams {
     /// γ of the PND-deviation source for this model (the scene's value or the model's default).

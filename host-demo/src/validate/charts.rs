@@ -197,7 +197,7 @@ pub fn still_water_speed(path: &Path, results: &[HydrostaticResult]) -> Result<P
             let color = PALETTE[k % PALETTE.len()];
             let after = r.max_rms_speed_after_1s.map_or_else(
                 || format!("ended before {SETTLE_TIME} s"),
-                |v| format!("max {:.1} mm/s after {SETTLE_TIME} s", 1e3 * v),
+                |v| format!("max {:.2} mm/s after {SETTLE_TIME} s", 1e3 * v),
             );
             let stopped =
                 if r.stopped.is_some() { format!(", stopped at {:.2} s", r.duration) } else { String::new() };

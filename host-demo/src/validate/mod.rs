@@ -566,12 +566,13 @@ impl fmt::Display for ValidationReport {
             )?;
             writeln!(
                 f,
-                "  rms speed, 2nd half   {:>10.1} mm/s        0.0 mm/s   (spurious motion)",
+                // Two decimals: calm water moves at hundredths of a mm/s.
+                "  rms speed, 2nd half   {:>10.2} mm/s        0.0 mm/s   (spurious motion)",
                 1e3 * h.rms_speed
             )?;
             match h.max_rms_speed_after_1s {
                 Some(v) => {
-                    writeln!(f, "  max rms after {SETTLE_TIME} s     {:>10.1} mm/s        0.0 mm/s", 1e3 * v)?
+                    writeln!(f, "  max rms after {SETTLE_TIME} s     {:>10.2} mm/s        0.0 mm/s", 1e3 * v)?
                 }
                 None => writeln!(
                     f,

@@ -187,9 +187,8 @@ fn a_flat_free_surface_is_surface_and_the_water_under_it_deep() {
     let list = lists(&pos, &kinds);
     let hood = Neighbourhood::measure(&k, &list, &pos, &kinds);
     let c = classifier(Model::Stabilised);
-    for i in 0..pos.len() {
-        let [x, y] = pos[i];
-        if x < 3.0 * L0 || x > 17.0 * L0 || y < 3.0 * L0 {
+    for (i, &[x, y]) in pos.iter().enumerate() {
+        if !(3.0 * L0..=17.0 * L0).contains(&x) || y < 3.0 * L0 {
             continue;
         }
         let class = c.classify(&Observation {

@@ -1,11 +1,14 @@
-//! The MPS time step: Koshizuka & Oka (1996), semi-implicit projection.
+//! The MPS time step: Koshizuka & Oka (1996), semi-implicit projection, in the model the
+//! scene chooses (`simulation.model`, SPEC §2).
 //!
-//! One step (SPEC §2): (1) viscosity `ν∇²u` and gravity explicitly, predicted velocity and
-//! position; the piston moves; (2) the collision model below `collision_distance · l0`;
-//! (3) the PND `n*`; (4) the pressure Poisson equation ([`super::pressure`]), negative
-//! pressure clamped to 0; (5) the pressure gradient with the neighbourhood minimum
-//! `p̂_i = min(p_i, min_j p_j)`, so that every pair repels, and the velocity and position
-//! correction. Then the inflow channel advances, and the guards check the new state.
+//! One step: (1) viscosity `ν∇²u` and gravity explicitly, predicted velocity and position;
+//! the piston moves; (2) the collision model below `collision_distance · l0`; (3) the PND
+//! `n*` and the free surface ([`super::surface`]); (4) the pressure Poisson equation with the
+//! model's source ([`super::source`], [`super::pressure`]), negative pressure clamped to 0;
+//! (5) the model's pressure gradient ([`super::gradient`]: the classic one with the
+//! neighbourhood minimum, or the corrected one) and the velocity and position correction;
+//! (6) in the stabilised model, the particle-scale damping ([`super::damping`]) and shifting
+//! ([`super::shifting`]). Then the inflow channel advances, and the guards check the state.
 //!
 //! Every per-particle quantity is computed by the particle itself from its own neighbour
 //! list in a fixed order, so results do not depend on how rayon splits the work.

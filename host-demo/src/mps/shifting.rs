@@ -8,7 +8,7 @@
 //! clumping under the corrected gradient. Near the free surface (a free-surface particle,
 //! or one with a free-surface neighbour) only the tangential part `(I − n nᵀ) δr` is kept,
 //! or the surface would rise; the outward normal `n` comes from a line fit through the
-//! free-surface particles around it ([`surface_normal`]), which is exact for a flat surface
+//! free-surface particles around it (`surface_normal`), which is exact for a flat surface
 //! however disordered the water below is. (SPEC's `n = −∇C/|∇C|` is parallel to `δr`
 //! itself, so with it nothing would remain; the neighbour vector, tried next, tilts with
 //! the disorder below a flat surface and moved it by a quarter of the tangential shift.)

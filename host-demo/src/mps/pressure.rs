@@ -13,7 +13,8 @@
 //! whose matrix (diagonal `Σ_j w_ij` over all pressure neighbours, off-diagonal `−w_ij` for
 //! unknown neighbours) is symmetric, and positive definite when every connected group of
 //! unknowns touches a Dirichlet particle. It is stored in CSR form and solved by conjugate
-//! gradients with a Jacobi preconditioner, warm-started from the last pressure. All
+//! gradients with a two-level preconditioner (Jacobi plus the coarse level of
+//! [`super::coarse`]), warm-started from the last pressure. All
 //! parallel reductions go through fixed-size chunks summed in order, so the solution is the
 //! same on any thread count.
 

@@ -212,9 +212,13 @@ impl NeighbourList {
                 (indices, counts)
             })
             .collect();
-        let total: usize = chunks.iter().map(|(ix, _)| ix.len()).sum();
-        let mut offsets = Vec::with_capacity(positions.len() + 1);
-        let mut indices = Vec::with_capacity(total);
+        Self::from_chunks(chunks, positions.len())
+    }
+
+    /// The list of `rows` particles from per-chunk `(indices, counts)` in chunk order.
+    fn from_chunks(chunks: Vec<(Vec<u32>, Vec<u32>)>, rows: usize) -> Self {
+        let mut offsets = Vec::with_capacity(rows + 1);
+        let mut indices = Vec::with_capacity(chunks.iter().map(|(ix, _)| ix.len()).sum());
         offsets.push(0u32);
         for (ix, counts) in chunks {
             for n in counts {
@@ -252,17 +256,7 @@ impl NeighbourList {
                 (indices, counts)
             })
             .collect();
-        let mut offsets = Vec::with_capacity(n + 1);
-        let mut indices = Vec::with_capacity(chunks.iter().map(|(ix, _)| ix.len()).sum());
-        offsets.push(0u32);
-        for (ix, counts) in chunks {
-            for c in counts {
-                let last = *offsets.last().unwrap_or(&0);
-                offsets.push(last + c);
-            }
-            indices.extend_from_slice(&ix);
-        }
-        Self { offsets, indices }
+        Self::from_chunks(chunks, n)
     }
 
     /// Neighbours of particle `i`.

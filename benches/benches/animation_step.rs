@@ -5,16 +5,16 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use waveslice::bake::bake_sequence;
-use waveslice::frames::FrameSequence;
-use waveslice::synthetic::SyntheticWave;
+use waveslice_bake::baker::bake_sequence;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, Blob, Settings};
+use waveslice_frames::FrameSequence;
+use waveslice_frames::synthetic::SyntheticWave;
 
 fn surging_blob(n: u32, k: u32) -> Vec<u8> {
     let wave = SyntheticWave::default();
     let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
-    let settings = waveslice::demo::surging_settings(n, k, sequence.frames.len());
+    let settings = waveslice_bake::presets::surging_settings(n, k, sequence.frames.len());
     bake_sequence(&sequence, &settings).expect("bake").0
 }
 

@@ -11,8 +11,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
-use waveslice::blob_info::reference_params;
-use waveslice::reference;
+use waveslice_bake::blob_info::reference_params;
+use waveslice_bake::reference;
 use waveslice_benches::{
     BakedProfiles, SIDE, ZWindows, bench_clock_step, core_frame, ghost_inserted_shortcut, ids,
     normalise_first_shortcut, parse, scene, separable, surging_blob,

@@ -19,13 +19,13 @@
 //! The two shortcuts exist only to be measured: they are what a reader of the paper might
 //! write, and SPEC §3 and §5 say why they are not eq. (7).
 
-use waveslice::animation::AnimationSettings;
-use waveslice::bake::bake_sequence;
-use waveslice::frames::{FrameSequence, SurfaceFrame};
-use waveslice::reference::{self, ReferenceParams};
-use waveslice::synthetic::SyntheticWave;
+use waveslice_bake::animation::AnimationSettings;
+use waveslice_bake::baker::bake_sequence;
+use waveslice_bake::reference::{self, ReferenceParams};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, Blob};
+use waveslice_frames::synthetic::SyntheticWave;
+use waveslice_frames::{FrameSequence, SurfaceFrame};
 
 /// Mesh side N = M of every benchmark here (the paper's 128 × 128).
 pub const SIDE: usize = 128;

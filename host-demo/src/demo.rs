@@ -8,32 +8,12 @@ use std::path::{Path, PathBuf};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
-use crate::animation::AnimationSettings;
-use crate::bake::{BakeReport, bake_sequence, write_atomically};
-use crate::frames::FrameSequence;
-use crate::mps::run::{RunOptions, simulate};
-use crate::mps::scene::Scene;
-use crate::playback::{QuantaField, player};
-use crate::synthetic::SyntheticWave;
-
-/// Animation settings of the built-in synthetic scene: the paper's surging parameters
-/// (Table 4: LPF, c = 128, β = 2, F = 0.3; Table 5: 128 × 128, K = 256), with the speed set
-/// so that the 16 noise rows span the baked frames.
-pub fn synthetic_settings(frames: usize) -> AnimationSettings {
-    surging_settings(128, 256, frames)
-}
-
-/// The paper's surging settings on an `n × n` mesh with `k` slices (LPF with c = K/2, β = 2,
-/// F = 0.3), the speed set so that the noise rows span `frames` stored frames.
-pub fn surging_settings(n: u32, k: u32, frames: usize) -> AnimationSettings {
-    let mut settings = AnimationSettings::default();
-    settings.mesh.columns = n;
-    settings.mesh.rows = n;
-    settings.slices.count = k;
-    settings.noise.cutoff = k as f64 / 2.0;
-    settings.sampling.speed = Some((frames as f64 - 1.0) / settings.noise.rows as f64);
-    settings
-}
+use waveslice_bake::animation::AnimationSettings;
+use waveslice_bake::baker::{BakeReport, bake_sequence, write_atomically};
+use waveslice_bake::playback::{QuantaField, player};
+use waveslice_frames::FrameSequence;
+use waveslice_mps::run::{RunOptions, simulate};
+use waveslice_mps::scene::Scene;
 
 /// The demo's scene file, built in so that `waveslice demo` works from any directory.
 pub const DEMO_SCENE: &str = include_str!("../../scenes/surging-small.toml");
@@ -50,16 +30,8 @@ pub fn demo_scene() -> Result<(FrameSequence, AnimationSettings, String), Box<dy
         scene.description.as_deref().unwrap_or("surging wave"),
         simulated.summary
     );
-    let sequence = FrameSequence::from_simulation(simulated);
+    let sequence = simulated.into_frame_sequence();
     Ok((sequence, settings, description))
-}
-
-/// The synthetic scene (an analytic travelling wave) with the paper's surging settings.
-pub fn synthetic_scene() -> (FrameSequence, AnimationSettings) {
-    let wave = SyntheticWave::default();
-    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
-    let settings = synthetic_settings(sequence.frames.len());
-    (sequence, settings)
 }
 
 /// Writes a height field as an 8-bit grayscale PNG, mapping `[low, high]` metres to 0..=255.

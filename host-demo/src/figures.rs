@@ -18,13 +18,13 @@ use embedded_graphics::prelude::*;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
-use crate::animation::{AnimationSettings, FilterKind};
-use crate::bake::bake_sequence;
-use crate::frames::{FrameSequence, SurfaceFrame};
-use crate::playback::player;
-use crate::render::{Camera, PngTarget, RenderOptions, contact_sheet, render_perspective};
 use crate::showcase::field_view;
 use crate::splashes::{ArtificialSplashes, sprites};
+use waveslice_bake::animation::{AnimationSettings, FilterKind};
+use waveslice_bake::baker::bake_sequence;
+use waveslice_bake::playback::player;
+use waveslice_frames::{FrameSequence, SurfaceFrame};
+use waveslice_render::{Camera, PngTarget, RenderOptions, contact_sheet, render_perspective};
 
 /// One sampling variant of a figure.
 #[derive(Debug, Clone, PartialEq)]

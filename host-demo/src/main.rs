@@ -7,20 +7,20 @@ use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use waveslice::animation::AnimationSettings;
+use waveslice_bake::animation::AnimationSettings;
 
-use waveslice::bake::{NoiseGrid, bake, bake_sequence, noise_params, write_atomically};
-use waveslice::blob_info::{describe, noise_table, reference_params};
-use waveslice::fbm::{self, NoiseParams, PassFilter};
-use waveslice::frames::read_frames_dir;
-use waveslice::frames::{FrameSequence, write_frames_dir};
-use waveslice::mps::run::{RunOptions, simulate};
-use waveslice::mps::scene::Scene;
-use waveslice::playback::player;
-use waveslice::reference;
 use waveslice::showcase::{ShowOptions, render_blob};
+use waveslice_bake::baker::{NoiseGrid, bake, bake_sequence, noise_params, write_atomically};
+use waveslice_bake::blob_info::{describe, noise_table, reference_params};
+use waveslice_bake::fbm::{self, NoiseParams, PassFilter};
+use waveslice_bake::playback::player;
+use waveslice_bake::reference;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
+use waveslice_frames::read_frames_dir;
+use waveslice_frames::write_frames_dir;
+use waveslice_mps::run::{RunOptions, simulate};
+use waveslice_mps::scene::Scene;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -151,7 +151,7 @@ enum Command {
     },
 }
 
-fn print_bake_report(output: &Path, report: &waveslice::bake::BakeReport) {
+fn print_bake_report(output: &Path, report: &waveslice_bake::baker::BakeReport) {
     println!(
         "baked {} frames, {} splash particles into {} ({} bytes); height quantum {:.3e} m, \
          x-weight bits {}; F * max drop {} 1: frames {}",
@@ -191,7 +191,7 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
     };
     let simulated = simulate(&scene, &options, |_| {}).map_err(|e| anyhow::anyhow!("{e}"))?;
     let summary = simulated.summary.clone();
-    let sequence = FrameSequence::from_simulation(simulated);
+    let sequence = simulated.into_frame_sequence();
     if let Some(dir) = frames_out {
         write_frames_dir(dir, &sequence)?;
     }

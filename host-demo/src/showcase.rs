@@ -9,12 +9,12 @@ use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
-use crate::playback::{PlayError, player};
-use crate::render::{
+use crate::splashes::{ArtificialSplashes, sprites};
+use waveslice_bake::playback::{PlayError, player};
+use waveslice_render::{
     Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, render_perspective, render_top_down,
     write_apng,
 };
-use crate::splashes::{ArtificialSplashes, sprites};
 
 /// Height of the tank floor below the surface, m: every scene's floor is at y = 0.
 pub const FLOOR: f64 = 0.0;

@@ -12,7 +12,7 @@ use rand_pcg::Pcg32;
 use waveslice_core::PlacedSplash;
 use waveslice_core::blob::HeaderFields;
 
-use crate::render::Splash;
+use waveslice_render::Splash;
 
 /// How artificial splashes are spawned.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -56,8 +56,8 @@ fn render_refuses_bad_sizes_missing_and_corrupt_blobs_before_writing_anything() 
     let r = run(&["render", blob.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("magic"));
     // Sizes of 0 or absurdly large, on a valid blob.
-    let (sequence, settings) = waveslice::demo::synthetic_scene();
-    let (bytes, _) = waveslice::bake::bake_sequence(&sequence, &settings).unwrap();
+    let (sequence, settings) = waveslice_bake::presets::synthetic_scene();
+    let (bytes, _) = waveslice_bake::baker::bake_sequence(&sequence, &settings).unwrap();
     std::fs::write(&blob, bytes).unwrap();
     for size in ["0x100", "100x0", "100000x100", "axb"] {
         let r = run(&["render", blob.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", size]);

@@ -5,8 +5,8 @@ use std::fs;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use waveslice::frames::{FrameSequence, read_frames_dir, write_frames_dir};
-use waveslice::synthetic::SyntheticWave;
+use waveslice_frames::synthetic::SyntheticWave;
+use waveslice_frames::{FrameSequence, read_frames_dir, write_frames_dir};
 
 fn waveslice(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_waveslice")).args(args).output().expect("run waveslice")

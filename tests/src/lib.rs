@@ -1,19 +1,19 @@
 //! Shared fixtures of the cross-crate integration tests in `tests/`.
 //!
 //! The tests compare the no_std fixed-point core against the independent float64 reference
-//! of `waveslice::reference` on scenes whose exact answer is known or bounded.
+//! of `waveslice_bake::reference` on scenes whose exact answer is known or bounded.
 
-use waveslice::animation::AnimationSettings;
-use waveslice::bake::{BakeReport, bake_sequence};
-use waveslice::frames::FrameSequence;
-use waveslice::synthetic::SyntheticWave;
+use waveslice_bake::animation::AnimationSettings;
+use waveslice_bake::baker::{BakeReport, bake_sequence};
+use waveslice_frames::FrameSequence;
+use waveslice_frames::synthetic::SyntheticWave;
 
 /// A small synthetic scene: the default wave with `frames` frames, on an `n × n` mesh with
 /// `k` slices and the paper's surging noise (LPF, c = K/2, β = 2, F = 0.3).
 pub fn small_scene(n: u32, k: u32, frames: usize) -> (SyntheticWave, FrameSequence, AnimationSettings) {
     let wave = SyntheticWave { frames, ..SyntheticWave::default() };
     let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
-    (wave, sequence, waveslice::demo::surging_settings(n, k, frames))
+    (wave, sequence, waveslice_bake::presets::surging_settings(n, k, frames))
 }
 
 /// Bakes a scene, panicking with the error's message on failure (tests only).

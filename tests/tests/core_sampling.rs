@@ -1,12 +1,12 @@
 //! SPEC §9 sampling oracles on the fixed-point core with real fBm tables: the offset bound
 //! and monotone frames in both directions (`F · max drop <= 1` iff no slice goes backwards).
 
-use waveslice::bake::{NoiseGrid, bake};
-use waveslice::fbm::{NoiseParams, PassFilter, synthesize};
-use waveslice::frames::{FrameScales, SurfaceFrame};
+use waveslice_bake::baker::{NoiseGrid, bake};
+use waveslice_bake::fbm::{NoiseParams, PassFilter, synthesize};
 use waveslice_core::fixed::types::{U2F14, U16F16};
 use waveslice_core::noise::NoiseLookup;
 use waveslice_core::{Animator, Blob, FramePolicy, Settings};
+use waveslice_frames::{FrameScales, SurfaceFrame};
 
 const K: usize = 32;
 
@@ -16,7 +16,7 @@ fn blob_with_noise(beta: f64, filter: PassFilter, seed: u64) -> Vec<u8> {
         synthesize(&NoiseParams { rows: 8, slices: K, beta, gamma: None, cutoff: 16.0, filter, seed })
             .unwrap();
     let frames = vec![SurfaceFrame { surface: vec![[0.5, 0.5]], splash: vec![] }; 60000];
-    let mut settings = waveslice::animation::AnimationSettings::default();
+    let mut settings = waveslice_bake::animation::AnimationSettings::default();
     settings.mesh.columns = 4;
     settings.mesh.rows = 4;
     settings.slices.count = K as u32;

@@ -19,8 +19,8 @@
 //! Total, per cell: `|Δ h_q − (h − rest)| <= Δ + ε_w · spread(window)`. With Δ ≈ H/32000 and
 //! q = 12 this stays below the target of `H / 2000` (asserted per cell).
 
-use waveslice::blob_info::{noise_table, reference_params};
-use waveslice::reference::{self, FramePolicy};
+use waveslice_bake::blob_info::{noise_table, reference_params};
+use waveslice_bake::reference::{self, FramePolicy};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, Blob, Settings};
 use waveslice_tests::{bake_or_panic, small_scene};

@@ -18,8 +18,8 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 use plotters::style::FontStyle;
-use waveslice::blob_info::reference_params;
-use waveslice::reference;
+use waveslice_bake::blob_info::reference_params;
+use waveslice_bake::reference;
 use waveslice_benches::{
     BakedProfiles, SIDE, ZWindows, accuracy_clocks, core_frame, core_heights_m, error_stats,
     ghost_inserted_shortcut, halved_line_frames, ids, normalise_first_shortcut, parse, scene, separable,

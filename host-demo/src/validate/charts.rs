@@ -9,8 +9,12 @@ use std::sync::Once;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use super::{DamBreakResult, HydrostaticResult, SETTLE_TIME, StabilityPoint, ValidateError, series};
-use crate::mps::scene::Scene;
+use waveslice_mps::validation::{
+    DamBreakResult, Deviation, HydrostaticResult, SETTLE_TIME, StabilityPoint, series,
+};
+
+use super::ValidateError;
+use waveslice_mps::scene::Scene;
 
 /// DejaVu Sans 2.37.
 const FONT: &[u8] = include_bytes!("DejaVuSans.ttf");
@@ -61,9 +65,8 @@ const PALETTE: [RGBColor; 7] = [
 /// Drawing or writing failed.
 pub fn surge_front(path: &Path, result: &DamBreakResult) -> Result<PathBuf, ValidateError> {
     register_font();
-    let percent = |d: Option<super::Deviation>| {
-        d.map_or_else(|| "—".to_string(), |d| format!("{:.1} %", 100.0 * d.max))
-    };
+    let percent =
+        |d: Option<Deviation>| d.map_or_else(|| "—".to_string(), |d| format!("{:.1} %", 100.0 * d.max));
     let mut buffer = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (WIDTH, HEIGHT)).into_drawing_area();

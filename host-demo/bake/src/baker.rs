@@ -1,0 +1,315 @@
+//! Baking: frames, animation settings and a noise table into a blob, through the core's emit.
+//!
+//! The baker chooses the two quantisation scales the format leaves open (and records them in
+//! the header): the height quantum, so that the largest surface deviation from the rest level
+//! uses 32 000 of the 32 767 available quanta, and the x-weight bits `q_x`, the largest
+//! (at most 14) for which no column's weight sum can exceed 65 535.
+
+use std::fmt;
+use std::fs;
+use std::io::{self, Write};
+use std::path::Path;
+
+use waveslice_core::blob::{BlobWriter, HeaderFields, blob_len};
+use waveslice_core::fixed_point::to_unsigned_fixed;
+use waveslice_core::noise::{Monotonicity, NoiseLookup, to_q14};
+use waveslice_core::profile::{ProfileBuilder, columns_in_window};
+use waveslice_core::{EmitError, ProfileError};
+
+use crate::animation::AnimationSettings;
+use waveslice_frames::{FrameScales, SurfaceFrame};
+
+/// Quanta the largest surface deviation maps to (of the 32 767 a height may use).
+const HEIGHT_QUANTA_USED: f64 = 32000.0;
+
+/// A float64 noise table, row-major `rows × slices`, peak-normalised.
+#[derive(Debug, Clone, Copy)]
+pub struct NoiseGrid<'a> {
+    /// T.
+    pub rows: usize,
+    /// K.
+    pub slices: usize,
+    /// `rows · slices` values in [-1, 1].
+    pub values: &'a [f64],
+}
+
+/// What went wrong while baking.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BakeError {
+    /// A frame's particles could not be profiled.
+    Profile {
+        /// The frame.
+        frame: usize,
+        /// Why.
+        source: ProfileError,
+    },
+    /// The core refused the blob.
+    Emit(EmitError),
+    /// More frames than the format holds, or none.
+    FrameCount {
+        /// Frames given.
+        frames: usize,
+    },
+    /// The noise table does not have `noise.rows × slices.count` entries.
+    NoiseShape {
+        /// Entries expected.
+        expected: usize,
+        /// Entries given.
+        got: usize,
+    },
+    /// Constraint (6) fails: `F · max|N| > 1` for the actual (quantised) table.
+    Constraint6 {
+        /// F.
+        fluctuation: f64,
+        /// max|N| of the table.
+        max_abs: f64,
+    },
+    /// An animation setting is out of range.
+    Settings(crate::animation::AnimationError),
+    /// The noise settings cannot make a table.
+    Noise(crate::fbm::NoiseError),
+    /// A setting that only the frames can check.
+    OutOfRange {
+        /// `table.key`.
+        key: &'static str,
+        /// The value.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+}
+
+impl fmt::Display for BakeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BakeError::Profile { frame, source } => write!(f, "frame {frame}: {source}"),
+            BakeError::Emit(e) => write!(f, "{e}"),
+            BakeError::FrameCount { frames } => {
+                write!(f, "{frames} frames: a blob holds 1..=65535 frames (raise the bake stride)")
+            }
+            BakeError::NoiseShape { expected, got } => {
+                write!(f, "noise table has {got} entries, expected noise.rows x slices.count = {expected}")
+            }
+            BakeError::Constraint6 { fluctuation, max_abs } => write!(
+                f,
+                "sampling.fluctuation = {fluctuation} times max|N| = {max_abs} exceeds 1 (constraint 6): lower F"
+            ),
+            BakeError::OutOfRange { key, value, allowed } => {
+                write!(f, "{key} = {value} is out of range (allowed: {allowed})")
+            }
+            BakeError::Noise(e) => write!(f, "[noise] settings: {e}"),
+            BakeError::Settings(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for BakeError {}
+
+/// What the baker chose and found, for the user.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BakeReport {
+    /// Metres per height quantum.
+    pub height_quantum: f64,
+    /// Fractional bits of the x weights.
+    pub weight_bits_x: u16,
+    /// Whether F keeps the frames monotone, against the stored table.
+    pub monotonicity: Monotonicity,
+    /// Frames stored.
+    pub frames: usize,
+    /// Splash particles stored.
+    pub splashes: usize,
+    /// Blob bytes.
+    pub bytes: usize,
+}
+
+/// The quantum for the largest surface deviation from the rest level.
+fn height_quantum(frames: &[SurfaceFrame], rest_level: f64) -> f64 {
+    let deviation = frames
+        .iter()
+        .flat_map(|f| f.surface.iter())
+        .map(|p| (p[1] - rest_level).abs())
+        .filter(|d| d.is_finite())
+        .fold(0.0f64, f64::max);
+    if deviation > 0.0 { deviation / HEIGHT_QUANTA_USED } else { 1e-6 }
+}
+
+/// The largest `q <= 14` for which every column's weight sum `Σ floor(2^q g + ½)` fits 65 535:
+/// that sum is at most `Σ (2^q g + ½)`, which [`column_bound`] computes.
+fn weight_bits(frames: &[SurfaceFrame], columns: usize, length_x: f64, sigma: f64, half_window: f64) -> u16 {
+    let cell = length_x / columns as f64;
+    (1..=14u16)
+        .rev()
+        .find(|&q| {
+            frames.iter().all(|frame| column_bound(frame, columns, cell, sigma, half_window, q) <= 65535.0)
+        })
+        .unwrap_or(1)
+}
+
+/// `max_n Σ_l (2^q g_x(u_l) + ½)` over the columns of one frame.
+fn column_bound(
+    frame: &SurfaceFrame,
+    columns: usize,
+    cell: f64,
+    sigma: f64,
+    half_window: f64,
+    q: u16,
+) -> f64 {
+    let mut bound = vec![0.0f64; columns];
+    for &[x, _] in &frame.surface {
+        for (n, u) in columns_in_window(x, cell, half_window, columns) {
+            bound[n] += libm::exp(-(u * u) / (2.0 * sigma * sigma)) * (1u32 << q) as f64 + 0.5;
+        }
+    }
+    bound.into_iter().fold(0.0, f64::max)
+}
+
+/// Bakes `frames` with `settings` and the float64 `noise` into blob bytes.
+pub fn bake(
+    frames: &[SurfaceFrame],
+    scales: &FrameScales,
+    settings: &AnimationSettings,
+    noise: NoiseGrid<'_>,
+) -> Result<(Vec<u8>, BakeReport), BakeError> {
+    settings.validate().map_err(BakeError::Settings)?;
+    if frames.is_empty() || frames.len() > 65535 {
+        return Err(BakeError::FrameCount { frames: frames.len() });
+    }
+    let (rows, slices) = (settings.noise.rows as usize, settings.slices.count as usize);
+    if noise.rows != rows || noise.slices != slices || noise.values.len() != rows * slices {
+        return Err(BakeError::NoiseShape { expected: rows * slices, got: noise.values.len() });
+    }
+    let noise_q14: Vec<i16> = noise.values.iter().map(|&v| to_q14(v)).collect();
+    let speed = settings.speed(scales.dt);
+    if !(speed > 0.0 && speed < 65536.0) {
+        return Err(BakeError::OutOfRange {
+            key: "sampling.speed",
+            value: speed,
+            allowed: "> 0 and < 65536 frames per noise row (the default is 4 / dt)",
+        });
+    }
+    let fluctuation_q14 = (settings.sampling.fluctuation * 16384.0).round() as u16;
+    let max_abs_q14 = noise_q14.iter().map(|v| v.unsigned_abs() as u64).max().unwrap_or(0);
+    if fluctuation_q14 as u64 * max_abs_q14 > 1 << 28 {
+        return Err(BakeError::Constraint6 {
+            fluctuation: settings.sampling.fluctuation,
+            max_abs: max_abs_q14 as f64 / 16384.0,
+        });
+    }
+    let columns = settings.mesh.columns as usize;
+    let f = &settings.filter;
+    let height_quantum = height_quantum(frames, scales.rest_level);
+    let weight_bits_x = weight_bits(frames, columns, scales.length_x, f.sigma, f.window_x / 2.0);
+    let splash_total: usize = frames.iter().map(|fr| fr.splash.len()).sum();
+    let fields = HeaderFields {
+        columns: columns as u16,
+        rows: settings.mesh.rows as u16,
+        slices: slices as u16,
+        noise_rows: rows as u16,
+        frames: frames.len() as u32,
+        splash_total: u32::try_from(splash_total).map_err(|_| BakeError::OutOfRange {
+            key: "splash particles",
+            value: splash_total as f64,
+            allowed: "< 2^32",
+        })?,
+        inserted: settings.slices.inserted,
+        weight_bits_x,
+        length_x: scales.length_x,
+        length_z: settings.mesh.length_z.unwrap_or(scales.length_x),
+        rest_level: scales.rest_level,
+        height_quantum,
+        frame_dt: scales.dt,
+        sigma_q16: to_unsigned_fixed(f.sigma, 16),
+        window_x_q16: to_unsigned_fixed(f.window_x, 16),
+        window_z_q16: to_unsigned_fixed(f.window_z, 16),
+        speed_q16: to_unsigned_fixed(speed, 16).max(1),
+        fluctuation_q14,
+        policy: settings.policy(),
+        noise_filter: settings.noise.filter.to_blob(),
+        noise_seed: settings.noise.seed,
+        noise_beta: settings.noise.beta,
+        noise_gamma: settings.gamma(),
+        noise_cutoff: settings.noise.cutoff,
+    };
+    let mut bytes = vec![0u8; blob_len(&fields).map_err(BakeError::Emit)?];
+    let builder = ProfileBuilder::new(&fields).map_err(|source| BakeError::Profile { frame: 0, source })?;
+    let mut writer = BlobWriter::new(&mut bytes, &fields).map_err(BakeError::Emit)?;
+    writer.set_noise(&noise_q14).map_err(BakeError::Emit)?;
+    let mut den = vec![0u16; columns];
+    let mut num = vec![0i32; columns];
+    for (index, frame) in frames.iter().enumerate() {
+        let profile_error = |source| BakeError::Profile { frame: index, source };
+        builder.build(&frame.surface, &mut den, &mut num).map_err(profile_error)?;
+        let splashes = frame
+            .splash
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| builder.splash(i as u32, p))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(profile_error)?;
+        writer.push_frame(&den, &num, &splashes).map_err(BakeError::Emit)?;
+    }
+    let blob = writer.finish().map_err(BakeError::Emit)?;
+    let lookup = NoiseLookup::new(blob.noise_values(), fields.noise_rows, fields.slices);
+    let monotonicity = lookup.map(|l| l.monotonicity(fluctuation_q14)).unwrap_or(Monotonicity {
+        max_drop_q15: 0,
+        max_abs_q14: 0,
+        monotone: true,
+        within_one_row: true,
+    });
+    let report = BakeReport {
+        height_quantum,
+        weight_bits_x,
+        monotonicity,
+        frames: frames.len(),
+        splashes: splash_total,
+        bytes: bytes.len(),
+    };
+    Ok((bytes, report))
+}
+
+/// The fBm parameters of an animation's `[noise]` table.
+pub fn noise_params(settings: &AnimationSettings) -> crate::fbm::NoiseParams {
+    use crate::animation::FilterKind;
+    use crate::fbm::PassFilter;
+    crate::fbm::NoiseParams {
+        rows: settings.noise.rows as usize,
+        slices: settings.slices.count as usize,
+        beta: settings.noise.beta,
+        gamma: settings.noise.gamma,
+        cutoff: settings.noise.cutoff,
+        filter: match settings.noise.filter {
+            FilterKind::LowPass => PassFilter::Low,
+            FilterKind::HighPass => PassFilter::High,
+            FilterKind::None => PassFilter::None,
+        },
+        seed: settings.noise.seed,
+    }
+}
+
+/// Synthesises the animation's noise table and bakes the frame sequence with it.
+pub fn bake_sequence(
+    sequence: &waveslice_frames::FrameSequence,
+    settings: &AnimationSettings,
+) -> Result<(Vec<u8>, BakeReport), BakeError> {
+    let table = crate::fbm::synthesize(&noise_params(settings)).map_err(BakeError::Noise)?;
+    let grid = NoiseGrid { rows: table.rows, slices: table.slices, values: &table.values };
+    bake(&sequence.frames, &sequence.scales, settings, grid)
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
+/// synced, then renamed over the target. A reader sees the old file or the new one, never half.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().ok_or_else(|| io::Error::other("output path has no file name"))?;
+    let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
+    let result = (|| {
+        let mut file = fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}

@@ -1,0 +1,17 @@
+//! From frames to a blob, and back to heights on the host (std, float64).
+//!
+//! - [`animation`]: the animation settings file (mesh, slices, noise, sampling, filter).
+//! - [`fbm`]: the float64 fBm noise table of SPEC §4 (Fourier filtering, pinned white noise).
+//! - [`baker`]: frames + settings + noise into a blob through the core's emit.
+//! - [`presets`]: the paper's surging settings at any size, and the synthetic scene.
+//! - [`mod@reference`]: an independent float64 literal implementation of eq. (5)–(7), for tests
+//!   and the speed/accuracy chart.
+//! - [`playback`]: the core's animator for any supported size, on the host.
+//! - [`blob_info`]: a blob's header in words, its memory budget and its float64 view.
+pub mod animation;
+pub mod baker;
+pub mod blob_info;
+pub mod fbm;
+pub mod playback;
+pub mod presets;
+pub mod reference;

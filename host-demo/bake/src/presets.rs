@@ -1,0 +1,34 @@
+//! Animation settings presets: the paper's surging parameters at any size, and the built-in
+//! synthetic scene with them.
+
+use waveslice_frames::FrameSequence;
+use waveslice_frames::synthetic::SyntheticWave;
+
+use crate::animation::AnimationSettings;
+
+/// Animation settings of the built-in synthetic scene: the paper's surging parameters
+/// (Table 4: LPF, c = 128, β = 2, F = 0.3; Table 5: 128 × 128, K = 256), with the speed set
+/// so that the 16 noise rows span the baked frames.
+pub fn synthetic_settings(frames: usize) -> AnimationSettings {
+    surging_settings(128, 256, frames)
+}
+
+/// The paper's surging settings on an `n × n` mesh with `k` slices (LPF with c = K/2, β = 2,
+/// F = 0.3), the speed set so that the noise rows span `frames` stored frames.
+pub fn surging_settings(n: u32, k: u32, frames: usize) -> AnimationSettings {
+    let mut settings = AnimationSettings::default();
+    settings.mesh.columns = n;
+    settings.mesh.rows = n;
+    settings.slices.count = k;
+    settings.noise.cutoff = k as f64 / 2.0;
+    settings.sampling.speed = Some((frames as f64 - 1.0) / settings.noise.rows as f64);
+    settings
+}
+
+/// The synthetic scene (an analytic travelling wave) with the paper's surging settings.
+pub fn synthetic_scene() -> (FrameSequence, AnimationSettings) {
+    let wave = SyntheticWave::default();
+    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let settings = synthetic_settings(sequence.frames.len());
+    (sequence, settings)
+}

@@ -1,0 +1,272 @@
+//! Frames: one stored simulation instant, and the external-frames directory format.
+//!
+//! The paper allows any 2D simulator, so frames can come from outside:
+//!
+//! ```text
+//! DIR/frames.toml     length_x = 4.0   # m, domain length along x
+//!                     dt = 0.01        # s between frames
+//!                     rest_level = 0.5 # m, still-water height
+//! DIR/00000.csv       x,y,kind,vx,vy   # kind: surface | splash; vx,vy may be empty for surface
+//! DIR/00001.csv       ...
+//! ```
+//!
+//! Frame files are numbered from 00000 without gaps; any other `.csv` name is an error, as
+//! are bad headers, unparsable or non-finite numbers and particles outside `0 <= x <= length_x`.
+//! Every error names the file and line.
+
+pub mod synthetic;
+
+use std::fmt;
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+/// One stored simulation instant (SPEC §3): surface particles `(x, y)` and splash particles
+/// `(x, y, vx, vy)`, in metres and metres per second, in the 2D simulation plane
+/// (x along the wave, y up).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SurfaceFrame {
+    /// Surface particles `[x, y]` in m.
+    pub surface: Vec<[f64; 2]>,
+    /// Splash particles `[x, y, vx, vy]` in m and m/s.
+    pub splash: Vec<[f64; 4]>,
+}
+
+/// `frames.toml`: the physical scales of a frame sequence.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameScales {
+    /// Domain length along x, m (> 0).
+    pub length_x: f64,
+    /// Time between consecutive frames, s (> 0).
+    pub dt: f64,
+    /// Still-water height y, m (finite).
+    pub rest_level: f64,
+}
+
+/// A frame sequence with its scales.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameSequence {
+    /// Scales from `frames.toml`.
+    pub scales: FrameScales,
+    /// Frames in time order.
+    pub frames: Vec<SurfaceFrame>,
+}
+
+/// What was wrong with a frames directory.
+#[derive(Debug)]
+pub enum FramesError {
+    /// The file could not be read or written.
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: io::Error,
+    },
+    /// `frames.toml` is not valid (unknown key, missing value, bad TOML).
+    Scales {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message (it names the key and the line).
+        message: String,
+    },
+    /// A value of `frames.toml` is out of range.
+    ScaleOutOfRange {
+        /// The key.
+        key: &'static str,
+        /// The value.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+    /// A `.csv` file that does not continue the sequence 00000.csv, 00001.csv, …
+    Misnumbered {
+        /// The unexpected file.
+        path: PathBuf,
+        /// The name expected at this position.
+        expected: String,
+    },
+    /// No frame files at all.
+    NoFrames {
+        /// The directory.
+        dir: PathBuf,
+    },
+    /// A line of a frame file is wrong.
+    Line {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: u64,
+        /// What was wrong.
+        message: String,
+    },
+}
+
+impl fmt::Display for FramesError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FramesError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            FramesError::Scales { path, message } => write!(f, "{}: {message}", path.display()),
+            FramesError::ScaleOutOfRange { key, value, allowed } => {
+                write!(f, "frames.toml: {key} = {value} is out of range (allowed: {allowed})")
+            }
+            FramesError::Misnumbered { path, expected } => write!(
+                f,
+                "{}: frame files must be numbered 00000.csv, 00001.csv, … without gaps; expected {expected} here",
+                path.display()
+            ),
+            FramesError::NoFrames { dir } => write!(f, "{}: no frame files (00000.csv, …)", dir.display()),
+            FramesError::Line { path, line, message } => write!(f, "{}:{line}: {message}", path.display()),
+        }
+    }
+}
+
+impl std::error::Error for FramesError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            FramesError::Io { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+fn io_error(path: &Path) -> impl FnOnce(io::Error) -> FramesError + '_ {
+    move |source| FramesError::Io { path: path.to_path_buf(), source }
+}
+
+/// The CSV header every frame file starts with.
+pub const CSV_HEADER: &str = "x,y,kind,vx,vy";
+
+/// The name of frame `index`: `00000.csv`, `00001.csv`, …
+pub fn frame_file_name(index: usize) -> String {
+    format!("{index:05}.csv")
+}
+
+impl FrameScales {
+    /// Checks the ranges of every field.
+    pub fn validate(&self) -> Result<(), FramesError> {
+        let positive = |key, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(FramesError::ScaleOutOfRange { key, value, allowed: "finite and > 0" })
+            }
+        };
+        positive("length_x", self.length_x)?;
+        positive("dt", self.dt)?;
+        if !self.rest_level.is_finite() {
+            return Err(FramesError::ScaleOutOfRange {
+                key: "rest_level",
+                value: self.rest_level,
+                allowed: "finite",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Reads a frames directory (see the module docs).
+pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
+    let toml_path = dir.join("frames.toml");
+    let text = fs::read_to_string(&toml_path).map_err(io_error(&toml_path))?;
+    let scales: FrameScales = toml::from_str(&text)
+        .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
+    scales.validate()?;
+
+    let mut names: Vec<PathBuf> = fs::read_dir(dir)
+        .map_err(io_error(dir))?
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    names.sort();
+    if names.is_empty() {
+        return Err(FramesError::NoFrames { dir: dir.to_path_buf() });
+    }
+    let mut frames = Vec::with_capacity(names.len());
+    for (index, path) in names.iter().enumerate() {
+        let expected = frame_file_name(index);
+        if path.file_name().and_then(|n| n.to_str()) != Some(expected.as_str()) {
+            return Err(FramesError::Misnumbered { path: path.clone(), expected });
+        }
+        frames.push(read_frame_csv(path, scales.length_x)?);
+    }
+    Ok(FrameSequence { scales, frames })
+}
+
+/// Reads one frame file; `length_x` bounds the particles' x.
+pub fn read_frame_csv(path: &Path, length_x: f64) -> Result<SurfaceFrame, FramesError> {
+    let bad = |line: u64, message: String| FramesError::Line { path: path.to_path_buf(), line, message };
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| bad(1, e.to_string()))?;
+    let header = reader.headers().map_err(|e| bad(1, e.to_string()))?.clone();
+    let header: Vec<&str> = header.iter().collect();
+    if header != CSV_HEADER.split(',').collect::<Vec<_>>() {
+        return Err(bad(1, format!("header must be `{CSV_HEADER}`, found `{}`", header.join(","))));
+    }
+    let mut frame = SurfaceFrame::default();
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            bad(line, e.to_string())
+        })?;
+        let line = record.position().map_or(0, |p| p.line());
+        let number = |i: usize, name: &str| -> Result<Option<f64>, FramesError> {
+            let field = record.get(i).unwrap_or("");
+            if field.is_empty() {
+                return Ok(None);
+            }
+            let v: f64 =
+                field.parse().map_err(|_| bad(line, format!("{name} = `{field}` is not a number")))?;
+            if !v.is_finite() {
+                return Err(bad(line, format!("{name} = {v} is not finite")));
+            }
+            Ok(Some(v))
+        };
+        let required = |i: usize, name: &str| -> Result<f64, FramesError> {
+            number(i, name)?.ok_or_else(|| bad(line, format!("{name} is missing")))
+        };
+        let x = required(0, "x")?;
+        let y = required(1, "y")?;
+        if !(0.0..=length_x).contains(&x) {
+            return Err(bad(line, format!("x = {x} m lies outside the domain [0, {length_x}] m")));
+        }
+        match record.get(2).unwrap_or("") {
+            "surface" => frame.surface.push([x, y]),
+            "splash" => {
+                let vx = required(3, "vx (required for splash particles)")?;
+                let vy = required(4, "vy (required for splash particles)")?;
+                frame.splash.push([x, y, vx, vy]);
+            }
+            other => return Err(bad(line, format!("kind = `{other}` must be `surface` or `splash`"))),
+        }
+    }
+    Ok(frame)
+}
+
+/// Writes a frame sequence as a frames directory (creating `dir`).
+pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), FramesError> {
+    fs::create_dir_all(dir).map_err(io_error(dir))?;
+    let toml_path = dir.join("frames.toml");
+    let text = toml::to_string(&sequence.scales)
+        .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
+    fs::write(&toml_path, text).map_err(io_error(&toml_path))?;
+    for (index, frame) in sequence.frames.iter().enumerate() {
+        let path = dir.join(frame_file_name(index));
+        let mut out = String::with_capacity(32 * (frame.surface.len() + frame.splash.len()) + 16);
+        out.push_str(CSV_HEADER);
+        out.push('\n');
+        for [x, y] in &frame.surface {
+            out.push_str(&format!("{x:?},{y:?},surface,,\n"));
+        }
+        for [x, y, vx, vy] in &frame.splash {
+            out.push_str(&format!("{x:?},{y:?},splash,{vx:?},{vy:?}\n"));
+        }
+        fs::write(&path, out).map_err(io_error(&path))?;
+    }
+    Ok(())
+}

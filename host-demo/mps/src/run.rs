@@ -1,0 +1,485 @@
+//! The driver: runs a scene, extracts frames, writes checkpoints, reports.
+//!
+//! Frames are taken at step 0 and after every `stride`-th step. With a checkpoint path the
+//! driver saves the whole state *and* the frames so far every `checkpoint_every` steps, on
+//! interrupt and at the end, each time atomically (a temporary file renamed over the old one),
+//! so a run killed at any moment leaves the previous checkpoint or the new one and
+//! `resume` loses no finished steps. A resumed run gives bit-identical frames to an
+//! uninterrupted one.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use waveslice_frames::{FrameScales, FrameSequence, SurfaceFrame};
+
+use super::guards::SimError;
+use super::particles::{Kind, Particles};
+use super::scene::Scene;
+use super::solver::{Counters, Simulation};
+use super::walls::InflowState;
+
+/// How to run.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Checkpoint file; None runs without checkpoints.
+    pub checkpoint: Option<PathBuf>,
+    /// Continue from the checkpoint instead of starting over.
+    pub resume: bool,
+    /// Show a progress bar with ETA on stderr (indicatif hides it when not a terminal).
+    pub progress_bar: bool,
+    /// When this flag becomes true the run saves a checkpoint and stops with
+    /// [`SimError::Interrupted`] (set it from a Ctrl-C handler).
+    pub interrupt: Option<Arc<AtomicBool>>,
+}
+
+/// Where a run is, passed to the progress callback after every step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Steps done.
+    pub step: u64,
+    /// Steps in the scene.
+    pub steps: u64,
+    /// Simulated time, s.
+    pub time: f64,
+}
+
+/// The summary line of a run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunSummary {
+    /// Water particles at step 0 (including the inflow buffer).
+    pub water: usize,
+    /// Wall, piston and dummy particles.
+    pub wall: usize,
+    /// Steps simulated in total (including those before a resume).
+    pub steps: u64,
+    /// Steps simulated by this call.
+    pub steps_this_run: u64,
+    /// Wall-clock time of this call, s.
+    pub wall_time_s: f64,
+    /// (water + wall particles) × steps of this call / wall time.
+    pub particle_steps_per_s: f64,
+    /// Mean number of surface + splash particles per stored frame.
+    pub mean_kept_particles: f64,
+    /// Mean number of surface particles per stored frame.
+    pub mean_surface_particles: f64,
+    /// Mean number of splash particles per stored frame (0 in still water).
+    pub mean_splash_particles: f64,
+    /// Mean water particles / mean kept particles (the paper's Table 3 "reduction").
+    pub particle_reduction: f64,
+    /// Times the collision model fired.
+    pub collisions: u64,
+    /// Water particles found outside the walls, summed over steps (0 in a sound run).
+    pub escapes: u64,
+    /// Largest Courant number seen.
+    pub max_courant: f64,
+    /// Mean pressure-solve iterations per step.
+    pub mean_ppe_iterations: f64,
+    /// Particles removed at the outlet and recycled into the inlet (ripple).
+    pub recycled: u64,
+    /// Extra sub-steps taken because the water was fast.
+    pub substeps: u64,
+    /// Step the run resumed from, if it did.
+    pub resumed_from: Option<u64>,
+}
+
+impl std::fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} water + {} wall particles, ", self.water, self.wall)?;
+        if let Some(step) = self.resumed_from {
+            // The wall time and rate cover only the steps of this run.
+            write!(
+                f,
+                "{} steps (resumed at step {step}: {} run now) in {:.1} s",
+                self.steps, self.steps_this_run, self.wall_time_s
+            )?;
+        } else {
+            write!(f, "{} steps in {:.1} s", self.steps, self.wall_time_s)?;
+        }
+        write!(
+            f,
+            ", {:.0} particle-steps/s, {:.1} kept per frame ({:.1} surface + {:.1} splash, \
+             {:.1}x reduction), {} collisions, max Courant {:.3}",
+            self.particle_steps_per_s,
+            self.mean_kept_particles,
+            self.mean_surface_particles,
+            self.mean_splash_particles,
+            self.particle_reduction,
+            self.collisions,
+            self.max_courant
+        )
+    }
+}
+
+/// What a finished run hands to the baker.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationOutput {
+    /// Frames at steps 0, stride, 2·stride, …
+    pub frames: Vec<SurfaceFrame>,
+    /// Time between stored frames, s (`stride · dt`).
+    pub frame_dt: f64,
+    /// Simulation x where the frames' domain starts, m (the frames themselves are in
+    /// simulation coordinates; [`SimulationOutput::into_frame_sequence`] shifts them).
+    pub origin_x: f64,
+    /// Domain extent along x from `origin_x`, m.
+    pub length_x: f64,
+    /// Still-water level, m.
+    pub rest_level: f64,
+    /// The summary.
+    pub summary: RunSummary,
+}
+
+impl SimulationOutput {
+    /// The frames with their scales, moved so that x = 0 is the start of the frames' domain
+    /// (the rearmost piston face of a surging tank).
+    #[must_use]
+    pub fn into_frame_sequence(self) -> FrameSequence {
+        let mut frames = self.frames;
+        if self.origin_x != 0.0 {
+            for frame in &mut frames {
+                frame.surface.iter_mut().for_each(|p| p[0] -= self.origin_x);
+                frame.splash.iter_mut().for_each(|p| p[0] -= self.origin_x);
+            }
+        }
+        FrameSequence {
+            scales: FrameScales { length_x: self.length_x, dt: self.frame_dt, rest_level: self.rest_level },
+            frames,
+        }
+    }
+}
+
+/// Everything a checkpoint holds besides the simulation state.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Record {
+    frames: Vec<SurfaceFrame>,
+    /// Fluid particles at each stored frame.
+    fluid_counts: Vec<u64>,
+}
+
+/// Runs `scene` to its last step.
+///
+/// # Errors
+/// A guard that fired, a checkpoint problem, or [`SimError::Interrupted`].
+pub fn simulate(
+    scene: &Scene,
+    options: &RunOptions,
+    mut on_progress: impl FnMut(&Progress),
+) -> Result<SimulationOutput, SimError> {
+    scene.validate()?;
+    let p = &scene.simulation;
+    let steps = p.steps as u64;
+    let stride = p.stride as u64;
+    let mut sim = Simulation::new(scene);
+    let water = sim.particles().count(Kind::is_fluid);
+    let wall = sim.particles().len() - water;
+    let mut record = Record::default();
+    let mut resumed_from = None;
+    match (&options.checkpoint, options.resume) {
+        (Some(path), true) => {
+            let (particles, step, counters, inflow, rec) = read_checkpoint(path, scene)?;
+            sim.restore(particles, step, counters, inflow);
+            record = rec;
+            resumed_from = Some(step);
+        }
+        (None, true) => {
+            return Err(SimError::Checkpoint {
+                path: PathBuf::new(),
+                message: "resume needs a checkpoint path".into(),
+            });
+        }
+        _ => {}
+    }
+    if sim.step == 0 && record.frames.is_empty() {
+        let frame = sim.frame();
+        record.frames.push(frame);
+        record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
+    }
+    let bar = if options.progress_bar {
+        let bar = indicatif::ProgressBar::new(steps);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {wide_bar} {pos}/{len} steps, {per_sec}, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_position(sim.step);
+    let start_step = sim.step;
+    let started = Instant::now();
+    while sim.step < steps {
+        sim.step()?;
+        if sim.step.is_multiple_of(stride) {
+            let frame = sim.frame();
+            record.frames.push(frame);
+            record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
+        }
+        bar.set_position(sim.step);
+        on_progress(&Progress { step: sim.step, steps, time: sim.time() });
+        let interrupted = options.interrupt.as_ref().is_some_and(|flag| flag.load(Ordering::SeqCst));
+        let due = interrupted || sim.step.is_multiple_of(p.checkpoint_every as u64) || sim.step == steps;
+        if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
+            write_checkpoint(path, scene, &sim, &record)?;
+        }
+        if interrupted && sim.step < steps {
+            bar.abandon();
+            return Err(SimError::Interrupted { step: sim.step, checkpoint: options.checkpoint.clone() });
+        }
+    }
+    bar.finish_and_clear();
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let steps_this_run = sim.step - start_step;
+    let surface: u64 = record.frames.iter().map(|f| f.surface.len() as u64).sum();
+    let splash: u64 = record.frames.iter().map(|f| f.splash.len() as u64).sum();
+    let frames = record.frames.len().max(1) as f64;
+    let mean_kept = (surface + splash) as f64 / frames;
+    let mean_fluid = record.fluid_counts.iter().sum::<u64>() as f64 / frames;
+    let counters = sim.counters;
+    let summary = RunSummary {
+        water,
+        wall,
+        steps: sim.step,
+        steps_this_run,
+        wall_time_s,
+        particle_steps_per_s: if wall_time_s > 0.0 {
+            (water + wall) as f64 * steps_this_run as f64 / wall_time_s
+        } else {
+            0.0
+        },
+        mean_kept_particles: mean_kept,
+        mean_surface_particles: surface as f64 / frames,
+        mean_splash_particles: splash as f64 / frames,
+        particle_reduction: if mean_kept > 0.0 { mean_fluid / mean_kept } else { 0.0 },
+        collisions: counters.collisions,
+        escapes: counters.escapes,
+        max_courant: counters.max_courant,
+        mean_ppe_iterations: if sim.step > 0 {
+            counters.ppe_iterations as f64 / sim.step as f64
+        } else {
+            0.0
+        },
+        recycled: sim.inflow.removed,
+        substeps: counters.substeps,
+        resumed_from,
+    };
+    Ok(SimulationOutput {
+        frames: record.frames,
+        frame_dt: p.stride as f64 * p.dt,
+        origin_x: scene.frame_origin_x(),
+        length_x: scene.length_x(),
+        rest_level: scene.rest_level(),
+        summary,
+    })
+}
+
+/// Result of [`measure_throughput`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Throughput {
+    /// Water + wall + dummy particles.
+    pub particles: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Wall-clock time of the timed steps, s.
+    pub wall_time_s: f64,
+    /// particles × steps / wall time.
+    pub particle_steps_per_s: f64,
+    /// Mean pressure-solve iterations per timed step.
+    pub mean_ppe_iterations: f64,
+}
+
+/// Times `steps` steps of `scene` (after `warmup` untimed ones), the benchmark of issue 3.
+/// Wire it into a criterion bench or an example; see `docs/mps.md`.
+///
+/// # Errors
+/// A guard that fired.
+pub fn measure_throughput(scene: &Scene, warmup: u64, steps: u64) -> Result<Throughput, SimError> {
+    let mut sim = Simulation::new(scene);
+    for _ in 0..warmup {
+        sim.step()?;
+    }
+    let iterations_before = sim.counters.ppe_iterations;
+    let started = Instant::now();
+    for _ in 0..steps {
+        sim.step()?;
+    }
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let particles = sim.particles().len();
+    Ok(Throughput {
+        particles,
+        steps,
+        wall_time_s,
+        particle_steps_per_s: particles as f64 * steps as f64 / wall_time_s,
+        mean_ppe_iterations: (sim.counters.ppe_iterations - iterations_before) as f64 / steps.max(1) as f64,
+    })
+}
+
+const MAGIC: &[u8; 8] = b"WSMPSCK1";
+
+fn put_u64(out: &mut Vec<u8>, v: u64) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+
+fn put_f64(out: &mut Vec<u8>, v: f64) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+
+fn write_checkpoint(path: &Path, scene: &Scene, sim: &Simulation, record: &Record) -> Result<(), SimError> {
+    let mut out = Vec::new();
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&scene.digest);
+    put_u64(&mut out, sim.step);
+    let c = sim.counters;
+    put_u64(&mut out, c.collisions);
+    put_u64(&mut out, c.escapes);
+    put_u64(&mut out, c.ppe_iterations);
+    put_f64(&mut out, c.max_courant);
+    put_u64(&mut out, c.substeps);
+    let f = sim.inflow;
+    put_f64(&mut out, f.rear_x);
+    put_u64(&mut out, f.reservoir);
+    put_u64(&mut out, f.removed);
+    put_u64(&mut out, f.added);
+    let ps = sim.particles();
+    put_u64(&mut out, ps.len() as u64);
+    for i in 0..ps.len() {
+        out.push(ps.kind[i].to_byte());
+        for v in [ps.position[i][0], ps.position[i][1], ps.velocity[i][0], ps.velocity[i][1], ps.pressure[i]]
+        {
+            put_f64(&mut out, v);
+        }
+    }
+    put_u64(&mut out, record.frames.len() as u64);
+    for (frame, count) in record.frames.iter().zip(&record.fluid_counts) {
+        put_u64(&mut out, *count);
+        put_u64(&mut out, frame.surface.len() as u64);
+        put_u64(&mut out, frame.splash.len() as u64);
+        for s in &frame.surface {
+            s.iter().for_each(|v| put_f64(&mut out, *v));
+        }
+        for s in &frame.splash {
+            s.iter().for_each(|v| put_f64(&mut out, *v));
+        }
+    }
+    let error = |e: std::io::Error| SimError::Checkpoint { path: path.to_path_buf(), message: e.to_string() };
+    let mut temp = path.as_os_str().to_owned();
+    temp.push(".tmp");
+    let temp = PathBuf::from(temp);
+    {
+        let mut file = std::fs::File::create(&temp).map_err(error)?;
+        file.write_all(&out).map_err(error)?;
+        file.sync_all().map_err(error)?;
+    }
+    std::fs::rename(&temp, path).map_err(error)
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Option<&[u8]> {
+        let end = self.at.checked_add(n)?;
+        let s = self.bytes.get(self.at..end)?;
+        self.at = end;
+        Some(s)
+    }
+    fn u64(&mut self) -> Option<u64> {
+        Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
+    }
+    fn f64(&mut self) -> Option<f64> {
+        Some(f64::from_le_bytes(self.take(8)?.try_into().ok()?))
+    }
+    fn len(&mut self) -> Option<usize> {
+        let n = usize::try_from(self.u64()?).ok()?;
+        // Every element takes at least 8 bytes: refuse lengths the file cannot hold.
+        (n <= self.bytes.len() / 8).then_some(n)
+    }
+}
+
+type Restored = (Particles, u64, Counters, InflowState, Record);
+
+fn read_checkpoint(path: &Path, scene: &Scene) -> Result<Restored, SimError> {
+    let fail = |message: &str| SimError::Checkpoint { path: path.to_path_buf(), message: message.into() };
+    let bytes = std::fs::read(path).map_err(|e| fail(&e.to_string()))?;
+    let mut r = Reader { bytes: &bytes, at: 0 };
+    let corrupt = || fail("truncated or corrupt checkpoint");
+    if r.take(8) != Some(MAGIC.as_slice()) {
+        return Err(fail("not a waveslice MPS checkpoint"));
+    }
+    if r.take(32) != Some(scene.digest.as_slice()) {
+        return Err(fail("checkpoint belongs to a different scene file (start without --resume)"));
+    }
+    let mut parse = || -> Option<Restored> {
+        let step = r.u64()?;
+        let counters = Counters {
+            collisions: r.u64()?,
+            escapes: r.u64()?,
+            ppe_iterations: r.u64()?,
+            max_courant: r.f64()?,
+            substeps: r.u64()?,
+        };
+        let inflow =
+            InflowState { rear_x: r.f64()?, reservoir: r.u64()?, removed: r.u64()?, added: r.u64()? };
+        let n = r.len()?;
+        let mut ps = Particles::default();
+        for _ in 0..n {
+            let kind = Kind::from_byte(*r.take(1)?.first()?)?;
+            let (x, y, vx, vy, p) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?, r.f64()?);
+            ps.push(kind, [x, y], [vx, vy]);
+            if let Some(last) = ps.pressure.last_mut() {
+                *last = p;
+            }
+        }
+        let frames = r.len()?;
+        let mut record = Record::default();
+        for _ in 0..frames {
+            record.fluid_counts.push(r.u64()?);
+            let (ns, nsp) = (r.len()?, r.len()?);
+            let mut frame = SurfaceFrame::default();
+            for _ in 0..ns {
+                frame.surface.push([r.f64()?, r.f64()?]);
+            }
+            for _ in 0..nsp {
+                frame.splash.push([r.f64()?, r.f64()?, r.f64()?, r.f64()?]);
+            }
+            record.frames.push(frame);
+        }
+        (r.at == r.bytes.len()).then_some((ps, step, counters, inflow, record))
+    };
+    parse().ok_or_else(corrupt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use waveslice_frames::SurfaceFrame;
+
+    /// Water that followed a piston behind its rest face (negative simulation x) lands
+    /// inside the frames' domain, at its distance from the rearmost piston face.
+    #[test]
+    fn simulation_frames_move_to_the_domain_start() {
+        let run = SimulationOutput {
+            frames: vec![SurfaceFrame {
+                surface: vec![[-0.02, 0.1], [3.0, 0.2]],
+                splash: vec![[-0.01, 0.3, 1.0, 2.0]],
+            }],
+            frame_dt: 0.01,
+            origin_x: -0.05,
+            length_x: 3.54,
+            rest_level: 0.24,
+            summary: RunSummary::default(),
+        };
+        let sequence = run.into_frame_sequence();
+        let frame = &sequence.frames[0];
+        assert!((frame.surface[0][0] - 0.03).abs() < 1e-12);
+        assert!((frame.surface[1][0] - 3.05).abs() < 1e-12);
+        assert!((frame.splash[0][0] - 0.04).abs() < 1e-12);
+        assert_eq!(frame.splash[0][1..], [0.3, 1.0, 2.0]);
+        assert_eq!(sequence.scales.length_x, 3.54);
+    }
+}

@@ -1,0 +1,574 @@
+//! The MPS time step: Koshizuka & Oka (1996), semi-implicit projection, in the model the
+//! scene chooses (`simulation.model`, SPEC §2).
+//!
+//! One step: (1) viscosity `ν∇²u` and gravity explicitly, predicted velocity and position;
+//! the piston moves; (2) the collision model below `collision_distance · l0`; (3) the PND
+//! `n*` and the free surface ([`super::surface`]); (4) the pressure Poisson equation with the
+//! model's source ([`super::source`], [`super::pressure`]), negative pressure clamped to 0;
+//! (5) the model's pressure gradient ([`super::gradient`]: the classic one with the
+//! neighbourhood minimum, or the corrected one) and the velocity and position correction;
+//! (6) in the stabilised model, the particle-scale damping ([`super::damping`]) and shifting
+//! ([`super::shifting`]). Then the inflow channel advances, and the guards check the state.
+//!
+//! Every per-particle quantity is computed by the particle itself from its own neighbour
+//! list in a fixed order, so results do not depend on how rayon splits the work.
+
+use waveslice_frames::SurfaceFrame;
+
+use super::classify::{Classifier, Thresholds, extract_frame};
+use super::gradient::CorrectedGradient;
+use super::guards::{SimError, courant_number};
+use super::kernels::Kernels;
+use super::neighbourhood::Neighbourhood;
+use super::neighbours::{CellBuckets, CellGrid, NeighbourList, map_particles, offset, pressure_neighbours};
+use super::particles::{Geometry, Kind, Particles, Rect};
+use super::pressure::{PressureSystem, SolveStats};
+use super::scene::{Model, Scene, SimulationParams};
+use super::surface::SurfaceTest;
+use super::walls::{InflowChannel, InflowState, PistonStroke};
+use super::{damping, gradient, shifting, source};
+
+/// Running totals of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Counters {
+    /// Times the collision model fired (particle pairs, each counted once).
+    pub collisions: u64,
+    /// Water particles found outside the tank (summed over steps).
+    pub escapes: u64,
+    /// Pressure-solve iterations, summed.
+    pub ppe_iterations: u64,
+    /// Largest Courant number seen.
+    pub max_courant: f64,
+    /// Extra sub-steps taken (0 when every step was one sub-step).
+    pub substeps: u64,
+}
+
+/// Wall-clock time spent per phase, s (for profiling; never feeds back into the numerics).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PhaseTimes {
+    /// Sorting and neighbour lists.
+    pub neighbours: f64,
+    /// Viscosity, collisions, PND and the correction.
+    pub particle_loops: f64,
+    /// PPE assembly.
+    pub assembly: f64,
+    /// PCG.
+    pub solve: f64,
+}
+
+/// A running MPS simulation.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    params: SimulationParams,
+    kernels: Kernels,
+    grid: CellGrid,
+    domain: Rect,
+    water_bounds: Rect,
+    stroke: Option<PistonStroke>,
+    channel: Option<InflowChannel>,
+    /// Inflow state of a ripple scene (recycling counters).
+    pub inflow: InflowState,
+    particles: Particles,
+    /// Steps done.
+    pub step: u64,
+    /// Running totals.
+    pub counters: Counters,
+    /// Statistics of the last pressure solve.
+    pub last_solve: SolveStats,
+    /// Neighbour lists with the search radius `re_laplacian + skin`, and the positions they
+    /// were built at (None when particles were added, removed or restored since).
+    neighbours: Option<CachedNeighbours>,
+    /// Time per phase.
+    pub times: PhaseTimes,
+}
+
+/// Extra search radius of the neighbour lists, in spacings. A list stays a superset of the
+/// true neighbours while no particle has moved more than half of it since the build, so the
+/// list built after the prediction of one step also serves the viscosity of the next.
+const SKIN: f64 = 0.2;
+
+/// Search radius of the neighbour lists (and cell size of the grid), m.
+fn search_radius(kernels: &Kernels) -> f64 {
+    kernels.re_laplacian + SKIN * kernels.spacing
+}
+
+/// Neighbour lists and the positions they were built at.
+#[derive(Debug, Clone)]
+struct CachedNeighbours {
+    list: NeighbourList,
+    built_at: Vec<[f64; 2]>,
+}
+
+impl Simulation {
+    /// The simulation of `scene` at step 0.
+    #[must_use]
+    pub fn new(scene: &Scene) -> Self {
+        let geometry = Geometry::build(scene);
+        let p = scene.simulation.clone();
+        let kernels = Kernels::new(p.spacing, p.re_pnd, p.re_laplacian);
+        let grid = CellGrid::new(geometry.domain, search_radius(&kernels));
+        let inflow = geometry.channel.as_ref().map(InflowChannel::initial_state).unwrap_or_default();
+        Simulation {
+            params: p,
+            kernels,
+            grid,
+            domain: geometry.domain,
+            water_bounds: geometry.water_bounds,
+            stroke: geometry.stroke,
+            channel: geometry.channel,
+            inflow,
+            particles: geometry.particles,
+            step: 0,
+            counters: Counters::default(),
+            last_solve: SolveStats::default(),
+            neighbours: None,
+            times: PhaseTimes::default(),
+        }
+    }
+
+    /// The particles (in the current, cell-sorted order).
+    #[must_use]
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Replaces the particle state (used when resuming from a checkpoint).
+    pub fn restore(&mut self, particles: Particles, step: u64, counters: Counters, inflow: InflowState) {
+        self.particles = particles;
+        self.step = step;
+        self.counters = counters;
+        self.inflow = inflow;
+        self.neighbours = None;
+    }
+
+    /// The kernel constants.
+    #[must_use]
+    pub fn kernels(&self) -> &Kernels {
+        &self.kernels
+    }
+
+    /// Simulated time, s.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.params.dt
+    }
+
+    /// Makes the neighbour lists valid for the current positions: keeps the lists while no
+    /// particle has moved more than half the skin since they were built, and otherwise
+    /// builds them again in the current particle order (no sort: every list is in ascending
+    /// particle index and every loop tests the true radius, so the sums do not depend on
+    /// where the lists were built, and a resumed run matches an uninterrupted one).
+    fn ensure_neighbours(&mut self) {
+        let limit = 0.5 * SKIN * self.params.spacing;
+        let valid = self.neighbours.as_ref().is_some_and(|cached| {
+            cached.built_at.len() == self.particles.len()
+                && cached.built_at.iter().zip(&self.particles.position).all(|(a, b)| {
+                    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                    dx * dx + dy * dy <= limit * limit
+                })
+        });
+        if !valid {
+            let clock = std::time::Instant::now();
+            self.neighbours = Some(self.build_neighbours());
+            self.times.neighbours += clock.elapsed().as_secs_f64();
+        }
+    }
+
+    /// Sorts the particles by cell (memory locality) and builds the lists for the current
+    /// positions: once per step, after the prediction.
+    fn sort_and_build_neighbours(&mut self) {
+        let order = CellBuckets::new(&self.grid, &self.particles.position).order().to_vec();
+        self.particles.permute(&order);
+        self.neighbours = Some(self.build_neighbours());
+    }
+
+    fn build_neighbours(&self) -> CachedNeighbours {
+        let list = NeighbourList::build(
+            &self.grid,
+            &self.particles.position,
+            &self.particles.kind,
+            search_radius(&self.kernels),
+            Kind::in_pressure_solve,
+        );
+        CachedNeighbours { list, built_at: self.particles.position.clone() }
+    }
+
+    /// Classifies the current state (eq. 4 with the model's geometric conditions) and
+    /// returns its frame.
+    pub fn frame(&mut self) -> SurfaceFrame {
+        self.ensure_neighbours();
+        let list = &self.neighbours.as_ref().unwrap_or_else(|| unreachable!()).list;
+        let hood =
+            Neighbourhood::measure(&self.kernels, list, &self.particles.position, &self.particles.kind);
+        extract_frame(&self.particles, &hood, list, self.params.spacing, &self.classifier())
+    }
+
+    /// The classifier of this run's model and thresholds.
+    #[must_use]
+    pub fn classifier(&self) -> Classifier {
+        Classifier {
+            thresholds: Thresholds {
+                splash_below: self.params.splash_below,
+                surface_up_to: self.params.surface_up_to,
+                n0: self.kernels.n0_pnd,
+            },
+            test: SurfaceTest::new(&self.params, self.kernels.n0_pnd),
+        }
+    }
+
+    /// Advances one step of `simulation.dt`, in sub-steps when the water is fast and the
+    /// scene allows it (`max_substeps`): the step is split into `n` equal sub-steps with
+    /// `n = ⌈C / (½ courant_limit)⌉` for the Courant number `C` of the current velocities
+    /// at the full Δt, at most `max_substeps`. The decision depends on the state only, so it
+    /// is deterministic.
+    ///
+    /// # Errors
+    /// A guard that fired ([`SimError`]), naming the step, the quantity and the remedy.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        // The whole step runs on a pool thread, so that its parallel loops (two per CG
+        // iteration, about 150 a step) fork from inside the pool. Called from outside, each
+        // loop would be injected into the pool and the caller put to sleep and woken again:
+        // that cost the paper-sized surging run about a fifth of its time (217 s against
+        // 177 s), most of it in the kernel.
+        rayon::scope(|_| self.step_on_pool())
+    }
+
+    fn step_on_pool(&mut self) -> Result<(), SimError> {
+        let dt = self.params.dt;
+        let t = self.time();
+        let step = self.step + 1;
+        let n = self.substeps(dt);
+        let sub = dt / n as f64;
+        for k in 0..n {
+            self.advance(t + k as f64 * sub, sub, step)?;
+        }
+        self.counters.substeps += (n - 1) as u64;
+        self.step = step;
+        Ok(())
+    }
+
+    fn substeps(&self, dt: f64) -> usize {
+        if self.params.max_substeps <= 1 {
+            return 1;
+        }
+        let ps = &self.particles;
+        let speed2 = (0..ps.len())
+            .filter(|&i| ps.kind[i].is_fluid())
+            .map(|i| ps.velocity[i][0].powi(2) + ps.velocity[i][1].powi(2))
+            .fold(0.0, f64::max);
+        let courant = courant_number(speed2.sqrt(), dt, self.params.spacing);
+        let n = (courant / (0.5 * self.params.courant_limit)).ceil().max(1.0);
+        (n as usize).min(self.params.max_substeps)
+    }
+
+    /// One (sub-)step of length `dt` from time `t`, part of step number `step`.
+    fn advance(&mut self, t: f64, dt: f64, step: u64) -> Result<(), SimError> {
+        let p = self.params.clone();
+        self.ensure_neighbours();
+        let list = self.neighbours.take().unwrap_or_else(|| unreachable!()).list;
+
+        let mut clock = std::time::Instant::now();
+        let mut lap = |slot: &mut f64| {
+            *slot += clock.elapsed().as_secs_f64();
+            clock = std::time::Instant::now();
+        };
+        // (1) Viscosity and gravity, explicit; prediction.
+        {
+            let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
+            let viscous = p.kinematic_viscosity * self.kernels.laplacian_coefficient();
+            let re = self.kernels.re_laplacian;
+            let g = p.gravity;
+            let predicted: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
+                if kind[i] != Kind::Water {
+                    return vel[i];
+                }
+                let (mut ax, mut ay) = (0.0, 0.0);
+                for (j, _, _, w) in pressure_neighbours(&list, pos, kind, i, re) {
+                    ax += (vel[j][0] - vel[i][0]) * w;
+                    ay += (vel[j][1] - vel[i][1]) * w;
+                }
+                [vel[i][0] + dt * viscous * ax, vel[i][1] + dt * (viscous * ay - g)]
+            });
+            for (i, u) in predicted.into_iter().enumerate() {
+                if self.particles.kind[i] == Kind::Water {
+                    self.particles.velocity[i] = u;
+                    self.particles.position[i][0] += dt * u[0];
+                    self.particles.position[i][1] += dt * u[1];
+                }
+            }
+        }
+        if let Some(stroke) = &self.stroke {
+            stroke.advance(&mut self.particles, t, dt);
+        }
+        drop(list);
+        lap(&mut self.times.particle_loops);
+        self.sort_and_build_neighbours();
+        let cached = self.neighbours.take().unwrap_or_else(|| unreachable!());
+        let list = &cached.list;
+        lap(&mut self.times.neighbours);
+
+        // (2) Collision model.
+        if p.collision_distance > 0.0 {
+            self.collide(list, dt);
+        }
+
+        // The loops with the PND radius run over a shorter list: a third of the entries of
+        // the Laplacian-radius one. Its margin of SKIN covers the correction's moves while
+        // no particle has moved more than half of it; the loops test the true radius, so
+        // the sums are the same over either list.
+        let margin = SKIN * self.params.spacing;
+        let near = list.restricted(&self.particles.position, self.kernels.re_pnd + margin);
+
+        // (3) PND and the free surface, (4) the pressure Poisson equation.
+        let hood =
+            Neighbourhood::measure(&self.kernels, &near, &self.particles.position, &self.particles.kind);
+        let test = SurfaceTest::new(&p, self.kernels.n0_pnd);
+        let surface: Vec<bool> =
+            (0..self.particles.len()).map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i])).collect();
+        let source = self.source(&near, &hood.pnd, dt);
+        lap(&mut self.times.particle_loops);
+        let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
+        let system = PressureSystem::assemble(
+            &self.kernels,
+            list,
+            &self.particles.position,
+            &self.particles.kind,
+            &is_unknown,
+            &source,
+        );
+        lap(&mut self.times.assembly);
+        let mut x: Vec<f64> = system.particle.iter().map(|&i| self.particles.pressure[i as usize]).collect();
+        let stats = system.solve(&mut x, p.ppe_tolerance, p.ppe_max_iterations).map_err(|e| {
+            SimError::PressureNotConverged {
+                step,
+                iterations: e.iterations,
+                residual: e.relative_residual,
+                tolerance: p.ppe_tolerance,
+            }
+        })?;
+        lap(&mut self.times.solve);
+        self.last_solve = stats;
+        self.counters.ppe_iterations += stats.iterations as u64;
+        self.particles.pressure.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &i) in system.particle.iter().enumerate() {
+            self.particles.pressure[i as usize] = x[k].max(0.0);
+        }
+
+        // (5) Pressure gradient and correction; (6) damping and shifting (stabilised model).
+        let mut moved = self.correct(&near, dt, &hood.moment);
+        if p.model == Model::Stabilised && p.particle_damping > 0.0 {
+            let current = if 2.0 * moved <= margin { &near } else { list };
+            moved += self.damp(current, dt, p.particle_damping);
+        }
+        if p.model == Model::Stabilised && p.shifting_coefficient > 0.0 {
+            let current = if 2.0 * moved <= margin { &near } else { list };
+            self.shift(current, list, &surface, dt);
+        }
+        lap(&mut self.times.particle_loops);
+
+        if let Some(channel) = &self.channel {
+            channel.advance(&mut self.particles, &mut self.inflow, dt);
+        }
+        // The lists stay for the next step's viscosity unless the channel added or removed
+        // particles.
+        self.neighbours = if self.channel.is_some() { None } else { Some(cached) };
+        self.check(step, dt)
+    }
+
+    /// Collision model (Koshizuka et al. 1998; Lee et al. 2011): an approaching pair closer
+    /// than `collision_distance · l0` loses the approaching part of its relative normal
+    /// velocity up to the restitution `e`. Against walls and inflow particles (prescribed
+    /// motion) the water particle takes the whole impulse.
+    fn collide(&mut self, list: &NeighbourList, dt: f64) {
+        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
+        let reach = self.params.collision_distance * self.kernels.spacing;
+        let e = self.params.collision_restitution;
+        let changes: Vec<([f64; 2], u64)> = map_particles(pos.len(), |i| {
+            let mut du = [0.0, 0.0];
+            let mut fired = 0u64;
+            if kind[i] != Kind::Water {
+                return (du, fired);
+            }
+            for &j in list.of(i) {
+                let j = j as usize;
+                if !kind[j].in_pressure_solve() {
+                    continue;
+                }
+                let (d, r2) = offset(pos[i], pos[j]);
+                if r2 >= reach * reach || r2 == 0.0 {
+                    continue;
+                }
+                let r = r2.sqrt();
+                let n = [d[0] / r, d[1] / r];
+                let approach = (vel[i][0] - vel[j][0]) * n[0] + (vel[i][1] - vel[j][1]) * n[1];
+                if approach <= 0.0 {
+                    continue;
+                }
+                let share = if kind[j] == Kind::Water { 0.5 } else { 1.0 };
+                let impulse = (1.0 + e) * share * approach;
+                du[0] -= impulse * n[0];
+                du[1] -= impulse * n[1];
+                if kind[j] != Kind::Water || i < j {
+                    fired += 1;
+                }
+            }
+            (du, fired)
+        });
+        for (i, (du, fired)) in changes.into_iter().enumerate() {
+            if fired > 0 {
+                self.counters.collisions += fired;
+                self.particles.velocity[i][0] += du[0];
+                self.particles.velocity[i][1] += du[1];
+                self.particles.position[i][0] += dt * du[0];
+                self.particles.position[i][1] += dt * du[1];
+            }
+        }
+    }
+
+    /// The right-hand side of the pressure solve for this step's model, from the predicted
+    /// positions and velocities and their PND `pnd`.
+    fn source(&self, list: &NeighbourList, pnd: &[f64], dt: f64) -> Vec<f64> {
+        let p = &self.params;
+        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
+        let params = source::SourceParameters { density: p.density, dt, pnd_weight: p.pnd_source_weight() };
+        match p.model {
+            Model::Classic => {
+                let divergence =
+                    p.mixed_source.then(|| source::divergence(&self.kernels, list, pos, vel, kind));
+                source::classic(&self.kernels, &params, kind, pnd, divergence.as_deref())
+            }
+            Model::Stabilised => {
+                let rate = source::pnd_rate(&self.kernels, list, pos, vel, kind);
+                source::stabilised(&self.kernels, &params, kind, pnd, &rate)
+            }
+        }
+    }
+
+    /// Pressure gradient of the model ([`gradient`]) and the correction
+    /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles; `moment` are the moment
+    /// matrices of the current positions.
+    fn correct(&mut self, list: &NeighbourList, dt: f64, moment: &[[f64; 3]]) -> f64 {
+        let (pos, kind, pressure) =
+            (&self.particles.position, &self.particles.kind, &self.particles.pressure);
+        let gradients = match self.params.model {
+            Model::Classic => gradient::classic(&self.kernels, list, pos, kind, pressure),
+            Model::Stabilised => {
+                CorrectedGradient { density: self.params.density, gravity: self.params.gravity }.evaluate(
+                    &self.kernels,
+                    list,
+                    pos,
+                    kind,
+                    pressure,
+                    moment,
+                )
+            }
+        };
+        let scale = -dt / self.params.density;
+        let changes = gradients.into_iter().map(|g| [scale * g[0], scale * g[1]]);
+        self.apply_velocity_changes(changes, dt)
+    }
+
+    /// Adds the velocity changes `du` to the water particles and moves them by `Δt du`;
+    /// returns the largest move, m.
+    fn apply_velocity_changes(&mut self, changes: impl Iterator<Item = [f64; 2]>, dt: f64) -> f64 {
+        let mut largest: f64 = 0.0;
+        for (i, du) in changes.enumerate() {
+            if self.particles.kind[i] == Kind::Water {
+                self.particles.velocity[i][0] += du[0];
+                self.particles.velocity[i][1] += du[1];
+                self.particles.position[i][0] += dt * du[0];
+                self.particles.position[i][1] += dt * du[1];
+                largest = largest.max(dt * du[0].hypot(du[1]));
+            }
+        }
+        largest
+    }
+
+    /// Particle-scale damping ([`damping`]) of the water velocities; returns the largest
+    /// move, m.
+    fn damp(&mut self, list: &NeighbourList, dt: f64, beta: f64) -> f64 {
+        let changes = damping::velocity_changes(
+            &self.kernels,
+            list,
+            &self.particles.position,
+            &self.particles.velocity,
+            &self.particles.kind,
+            beta,
+        );
+        self.apply_velocity_changes(changes.into_iter(), dt)
+    }
+
+    /// Particle shifting ([`shifting`]) of the water particles, with the lists `near`
+    /// (valid for the PND radius) and `wide` (the Laplacian radius, for the surface normal).
+    fn shift(&mut self, near: &NeighbourList, wide: &NeighbourList, surface: &[bool], dt: f64) {
+        let ps = &self.particles;
+        let fastest = (0..ps.len())
+            .filter(|&i| ps.kind[i] == Kind::Water)
+            .map(|i| ps.velocity[i][0].hypot(ps.velocity[i][1]))
+            .fold(0.0, f64::max);
+        let courant = courant_number(fastest, dt, self.params.spacing);
+        let alpha = shifting::coefficient(self.params.shifting_coefficient, courant);
+        let shifts = shifting::shifts(&self.kernels, near, wide, &ps.position, &ps.kind, surface, alpha);
+        for (i, d) in shifts.into_iter().enumerate() {
+            self.particles.position[i][0] += d[0];
+            self.particles.position[i][1] += d[1];
+        }
+    }
+
+    /// Guards after a step: non-finite values, domain, Courant; counts escapes.
+    fn check(&mut self, step: u64, dt: f64) -> Result<(), SimError> {
+        let ps = &self.particles;
+        let mut max_speed2: f64 = 0.0;
+        for i in 0..ps.len() {
+            let (x, v) = (ps.position[i], ps.velocity[i]);
+            if !(x[0].is_finite() && x[1].is_finite()) {
+                return Err(SimError::NonFinite { step, quantity: "position", particle: i });
+            }
+            if !(v[0].is_finite() && v[1].is_finite()) {
+                return Err(SimError::NonFinite { step, quantity: "velocity", particle: i });
+            }
+            if !ps.pressure[i].is_finite() {
+                return Err(SimError::NonFinite { step, quantity: "pressure", particle: i });
+            }
+            if !self.domain.contains(x) {
+                return Err(SimError::LeftDomain { step, particle: i, position: x });
+            }
+            if ps.kind[i].is_fluid() {
+                max_speed2 = max_speed2.max(v[0] * v[0] + v[1] * v[1]);
+                if ps.kind[i] == Kind::Water && !self.water_bounds.contains(x) {
+                    self.counters.escapes += 1;
+                }
+            }
+        }
+        let speed = max_speed2.sqrt();
+        let courant = courant_number(speed, dt, self.params.spacing);
+        self.counters.max_courant = self.counters.max_courant.max(courant);
+        if courant > self.params.courant_limit {
+            return Err(SimError::Courant {
+                step,
+                value: courant,
+                limit: self.params.courant_limit,
+                speed,
+                max_dt: self.params.courant_limit * self.params.spacing / speed,
+                substeps: self.params.max_substeps,
+            });
+        }
+        Ok(())
+    }
+
+    /// Kinetic and potential energy of the water per metre of depth, J/m
+    /// (mass per particle `ρ l0²`, potential from `y = 0`).
+    #[must_use]
+    pub fn energy(&self) -> (f64, f64) {
+        let m = self.params.density * self.params.spacing * self.params.spacing;
+        let (mut kinetic, mut potential) = (0.0, 0.0);
+        for i in 0..self.particles.len() {
+            if self.particles.kind[i].is_fluid() {
+                let [vx, vy] = self.particles.velocity[i];
+                kinetic += 0.5 * m * (vx * vx + vy * vy);
+                potential += m * self.params.gravity * self.particles.position[i][1];
+            }
+        }
+        (kinetic, potential)
+    }
+}

@@ -1,0 +1,296 @@
+//! The perspective pinhole camera: primary rays for pixels, and the inverse (projection) for
+//! point sprites.
+//!
+//! Image coordinates are continuous pixels: (0, 0) is the top-left corner of the image, pixel
+//! `(i, j)` covers `[i, i+1) × [j, j+1)` and its centre is `(i + ½, j + ½)`; y grows downwards.
+
+use super::height_field::HeightFieldView;
+use super::vector::Vec3;
+
+/// A perspective camera: a position, an orthonormal frame and a vertical field of view.
+///
+/// ```
+/// use waveslice_render::Camera;
+///
+/// // 2 m above the origin, looking straight down with a 90° field of view.
+/// let camera = Camera::look_at([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], 90.0);
+/// let centre = camera.ray_direction(50.0, 50.0, 100, 100);
+/// assert!((centre[1] + 1.0).abs() < 1e-12);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    position: Vec3,
+    /// Unit vector the camera looks along.
+    forward: Vec3,
+    /// Unit vector pointing to the right of the image.
+    right: Vec3,
+    /// Unit vector pointing to the top of the image.
+    up: Vec3,
+    /// `tan(vertical_fov / 2)`: the half-height of the image plane at unit distance.
+    tan_half_fov: f64,
+}
+
+/// Where a world point lands in the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Projection {
+    /// Continuous image column (pixel centres at `i + ½`).
+    pub x: f64,
+    /// Continuous image row, growing downwards.
+    pub y: f64,
+    /// Euclidean distance from the camera to the point, in metres.
+    pub distance: f64,
+    /// Image pixels per metre at the point's depth (for sizing sprites).
+    pub pixels_per_metre: f64,
+}
+
+impl Camera {
+    /// A camera at `eye` looking at `target`, with world up +y.
+    ///
+    /// When looking straight up or down, +y cannot be the up hint; −z is used instead, so that
+    /// a camera looking down sees x to the right and z growing down the image, like
+    /// [`render_top_down`](super::render_top_down).
+    ///
+    /// # Panics
+    /// If `eye == target`, a coordinate is not finite, or `vertical_fov_degrees` is not in
+    /// (0, 180).
+    pub fn look_at(eye: [f64; 3], target: [f64; 3], vertical_fov_degrees: f64) -> Self {
+        let forward = (Vec3::from_array(target) - Vec3::from_array(eye)).normalized();
+        let up_hint = if forward.cross(Vec3::new(0.0, 1.0, 0.0)).length() < 1e-9 {
+            [0.0, 0.0, -1.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        Self::look_at_with_up(eye, target, up_hint, vertical_fov_degrees)
+    }
+
+    /// A camera at `eye` looking at `target`; `up_hint` picks the roll (it need not be
+    /// perpendicular to the view direction, only not parallel to it).
+    ///
+    /// # Panics
+    /// If `eye == target`, `up_hint` is parallel to the view direction, a coordinate is not
+    /// finite, or `vertical_fov_degrees` is not in (0, 180).
+    pub fn look_at_with_up(
+        eye: [f64; 3],
+        target: [f64; 3],
+        up_hint: [f64; 3],
+        vertical_fov_degrees: f64,
+    ) -> Self {
+        assert!(
+            eye.iter().chain(&target).chain(&up_hint).all(|c| c.is_finite()),
+            "camera coordinates must be finite: eye {eye:?}, target {target:?}, up {up_hint:?}"
+        );
+        assert!(
+            vertical_fov_degrees > 0.0 && vertical_fov_degrees < 180.0,
+            "vertical field of view must be in (0°, 180°), got {vertical_fov_degrees}°"
+        );
+        let position = Vec3::from_array(eye);
+        let view = Vec3::from_array(target) - position;
+        assert!(view.length() > 0.0, "camera eye and target coincide at {eye:?}");
+        let forward = view.normalized();
+        let right = forward.cross(Vec3::from_array(up_hint));
+        assert!(right.length() > 1e-9, "camera up hint {up_hint:?} is parallel to the view direction");
+        let right = right.normalized();
+        let up = right.cross(forward);
+        Self { position, forward, right, up, tan_half_fov: (vertical_fov_degrees.to_radians() / 2.0).tan() }
+    }
+
+    /// A default view over the tank, framed for a 16:9 image: from the near long side
+    /// (z < 0), 20° round towards x = 0, seeing the tank centre 16° below the horizontal, with
+    /// a 40° vertical field of view. The pitch is then trimmed so that the tank's image is
+    /// centred a little below the middle of the frame (leaving room for sky above a flat
+    /// tank), and the camera placed as close as keeps the whole tank (floor to a quarter depth
+    /// above the rest level) inside the middle 94 % of the frame.
+    pub fn overview(field: &HeightFieldView) -> Self {
+        const ELEVATION_DEGREES: f64 = 16.0;
+        const AZIMUTH_DEGREES: f64 = 20.0;
+        const VERTICAL_FOV_DEGREES: f64 = 40.0;
+        /// Where the middle of the tank's image should sit, as a fraction of the image height.
+        const TANK_MIDDLE: f64 = 0.58;
+        let centre = Vec3::new(field.length_x / 2.0, field.rest_level, field.length_z / 2.0);
+        let (elevation, azimuth) = (ELEVATION_DEGREES.to_radians(), AZIMUTH_DEGREES.to_radians());
+        let towards_eye =
+            Vec3::new(-azimuth.sin() * elevation.cos(), elevation.sin(), -azimuth.cos() * elevation.cos());
+        let level_forward = Vec3::new(-towards_eye.x, 0.0, -towards_eye.z).normalized();
+        let depth = (field.rest_level - field.floor).abs();
+        let top = field.rest_level + 0.25 * depth;
+        let corners: Vec<[f64; 3]> = [0.0, field.length_x]
+            .into_iter()
+            .flat_map(|x| [field.floor, top].map(|y| (x, y)))
+            .flat_map(|(x, y)| [0.0, field.length_z].map(|z| [x, y, z]))
+            .collect();
+        let (width, height) = (1600, 900);
+        let camera_at = |pitch: f64, distance: f64| {
+            let eye = centre + towards_eye * distance;
+            let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
+            Self::look_at_with_up(
+                eye.to_array(),
+                (eye + forward).to_array(),
+                [0.0, 1.0, 0.0],
+                VERTICAL_FOV_DEGREES,
+            )
+        };
+        // The rows the tank's corners span, or `None` if one is behind the camera.
+        let vertical_extent = |camera: &Self| {
+            corners.iter().try_fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), &corner| {
+                let p = camera.project(corner, width, height)?;
+                Some((low.min(p.y), high.max(p.y)))
+            })
+        };
+        let fits = |camera: &Self| {
+            corners.iter().all(|&corner| {
+                camera.project(corner, width, height).is_some_and(|p| {
+                    (0.03..=0.97).contains(&(p.x / f64::from(width)))
+                        && (0.03..=0.97).contains(&(p.y / f64::from(height)))
+                })
+            })
+        };
+        // Fitting is monotone in the distance: bisect between "too close" and "fits".
+        let radius = 0.5 * field.length_x.hypot(field.length_z).hypot(depth);
+        let closest_fit = |pitch: f64| {
+            let (mut near, mut far) = (0.0, 100.0 * radius);
+            for _ in 0..48 {
+                let middle = 0.5 * (near + far);
+                if fits(&camera_at(pitch, middle)) {
+                    far = middle;
+                } else {
+                    near = middle;
+                }
+            }
+            camera_at(pitch, far)
+        };
+        // Start a few degrees above the tank centre, then trim: each pass moves the tank's
+        // image middle to TANK_MIDDLE (an angle per image fraction of about the field of view)
+        // and refits the distance. Three passes settle it to within a pixel or two.
+        let mut pitch = elevation - 3.0_f64.to_radians();
+        let mut camera = closest_fit(pitch);
+        for _ in 0..3 {
+            let Some((top_row, bottom_row)) = vertical_extent(&camera) else {
+                break;
+            };
+            let middle = 0.5 * (top_row + bottom_row) / f64::from(height);
+            pitch += (middle - TANK_MIDDLE) * VERTICAL_FOV_DEGREES.to_radians();
+            camera = closest_fit(pitch);
+        }
+        camera
+    }
+
+    /// The camera position, in metres.
+    pub const fn position(&self) -> [f64; 3] {
+        self.position.to_array()
+    }
+
+    /// The unit direction of the primary ray through image point (`pixel_x`, `pixel_y`) of a
+    /// `width × height` image (see the module doc for the coordinate convention).
+    pub fn ray_direction(&self, pixel_x: f64, pixel_y: f64, width: u32, height: u32) -> [f64; 3] {
+        self.ray_through(pixel_x, pixel_y, width, height).to_array()
+    }
+
+    /// Where `point` lands in a `width × height` image, or `None` if it is not in front of the
+    /// camera. The result may lie outside the image.
+    pub fn project(&self, point: [f64; 3], width: u32, height: u32) -> Option<Projection> {
+        let offset = Vec3::from_array(point) - self.position;
+        let depth = offset.dot(self.forward);
+        if depth <= 1e-9 {
+            return None;
+        }
+        let focal = self.focal_length_pixels(height);
+        Some(Projection {
+            x: f64::from(width) / 2.0 + focal * offset.dot(self.right) / depth,
+            y: f64::from(height) / 2.0 - focal * offset.dot(self.up) / depth,
+            distance: offset.length(),
+            pixels_per_metre: focal / depth,
+        })
+    }
+
+    pub(crate) fn origin(&self) -> Vec3 {
+        self.position
+    }
+
+    pub(crate) fn ray_through(&self, pixel_x: f64, pixel_y: f64, width: u32, height: u32) -> Vec3 {
+        let focal = self.focal_length_pixels(height);
+        let across = (pixel_x - f64::from(width) / 2.0) / focal;
+        let upwards = (f64::from(height) / 2.0 - pixel_y) / focal;
+        (self.forward + self.right * across + self.up * upwards).normalized()
+    }
+
+    /// The angle one pixel subtends near the image centre, radians, for an image `height`
+    /// pixels tall.
+    pub(crate) fn pixel_angle(&self, height: u32) -> f64 {
+        1.0 / self.focal_length_pixels(height)
+    }
+
+    /// Distance of the image plane, in pixels, for an image `height` pixels tall.
+    fn focal_length_pixels(&self, height: u32) -> f64 {
+        f64::from(height) / 2.0 / self.tan_half_fov
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn projection_inverts_the_primary_ray() {
+        let camera = Camera::look_at([0.3, 1.7, -2.0], [1.0, 0.2, 0.5], 50.0);
+        for (x, y) in [(0.5, 0.5), (319.5, 17.25), (100.0, 359.0)] {
+            let direction = Vec3::from_array(camera.ray_direction(x, y, 640, 360));
+            let point = camera.origin() + direction * 3.25;
+            let projected = camera.project(point.to_array(), 640, 360).unwrap();
+            assert!((projected.x - x).abs() < 1e-9 && (projected.y - y).abs() < 1e-9);
+            assert!((projected.distance - 3.25).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn looking_down_puts_x_right_and_z_down_the_image() {
+        let camera = Camera::look_at([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], 90.0);
+        let right_of_centre = camera.project([0.5, 0.0, 0.0], 10, 10).unwrap();
+        let below_centre = camera.project([0.0, 0.0, 0.5], 10, 10).unwrap();
+        assert!((right_of_centre.x - 7.5).abs() < 1e-12 && (right_of_centre.y - 5.0).abs() < 1e-12);
+        assert!((below_centre.x - 5.0).abs() < 1e-12 && (below_centre.y - 7.5).abs() < 1e-12);
+    }
+
+    /// The overview frames any tank shape: every corner of the water volume lands inside a
+    /// 16:9 image, and the tank is not a speck (it spans at least half the width or height).
+    #[test]
+    fn the_overview_frames_long_square_and_wide_tanks() {
+        for (length_x, length_z) in [(8.0, 0.5), (1.0, 1.0), (0.3, 2.0), (4.0, 2.0)] {
+            let heights = [0.4; 4];
+            let field = HeightFieldView {
+                columns: 2,
+                rows: 2,
+                length_x,
+                length_z,
+                heights: &heights,
+                rest_level: 0.4,
+                floor: 0.0,
+            };
+            let camera = Camera::overview(&field);
+            let (width, height) = (640, 360);
+            let (mut left, mut right, mut top, mut bottom) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for x in [0.0, length_x] {
+                for y in [0.0, 0.4] {
+                    for z in [0.0, length_z] {
+                        let p = camera.project([x, y, z], width, height).unwrap();
+                        assert!(
+                            p.x > 0.0 && p.x < 640.0 && p.y > 0.0 && p.y < 360.0,
+                            "{length_x}×{length_z}: {p:?}"
+                        );
+                        (left, right) = (left.min(p.x), right.max(p.x));
+                        (top, bottom) = (top.min(p.y), bottom.max(p.y));
+                    }
+                }
+            }
+            assert!(
+                right - left > 320.0 || bottom - top > 180.0,
+                "{length_x}×{length_z}: too small: x {left}..{right}, y {top}..{bottom}"
+            );
+        }
+    }
+
+    #[test]
+    fn points_behind_the_camera_do_not_project() {
+        let camera = Camera::look_at([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 60.0);
+        assert_eq!(camera.project([0.0, 0.0, -1.0], 8, 8), None);
+    }
+}

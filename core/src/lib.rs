@@ -19,6 +19,7 @@
 //! | [`kernel`] | the integer Gaussian weights |
 //! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice |
 //! | [`fixed_point`] | the documented integer helpers and formats |
+//! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) |
 //!
 //! ## Determinism
 //!
@@ -35,6 +36,7 @@ pub mod fixed_point;
 pub mod kernel;
 pub mod noise;
 pub mod profile;
+pub mod rng;
 pub mod sampler;
 
 pub use animator::{Animator, KERNEL_CAPACITY, PlacedSplash, RowOutOfRange, RowReport, Settings};

@@ -35,6 +35,7 @@ use std::path::Path;
 
 use rustfft::num_complex::Complex;
 use rustfft::{FftDirection, FftPlannerScalar};
+pub use waveslice_core::rng::SplitMix64;
 
 /// Smallest accepted table side: a periodic axis of one sample has no frequencies but DC,
 /// which `a(0) = 0` removes, so nothing would be left.
@@ -228,37 +229,6 @@ impl fmt::Display for NoiseError {
 }
 
 impl std::error::Error for NoiseError {}
-
-/// SplitMix64 (Steele, Lea & Flood 2014; Vigna's `splitmix64.c`), exactly as SPEC §4 pins it.
-#[derive(Debug, Clone)]
-pub struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    /// The golden-ratio increment `0x9E3779B97F4A7C15`.
-    pub const INCREMENT: u64 = 0x9E37_79B9_7F4A_7C15;
-
-    /// A generator whose state is the seed (the first output already adds the increment).
-    pub fn new(seed: u64) -> Self {
-        SplitMix64 { state: seed }
-    }
-
-    /// The next 64-bit output.
-    pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(Self::INCREMENT);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// The next uniform in `[0, 1)`: the top 53 bits times `2^−53` (exact in f64).
-    pub fn next_uniform(&mut self) -> f64 {
-        // 2^-53 as a literal: the product of a 53-bit integer and a power of two is exact.
-        (self.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
-    }
-}
 
 /// `rows · slices` independent standard normals, row-major, exactly as SPEC §4 pins them:
 /// SplitMix64 from `seed`; per pair two uniforms `u_a, u_b`; `u1 = 1 − u_a ∈ (0, 1]`,

@@ -4,30 +4,13 @@
 //! Fixed walls need no code here: they are wall and dummy particles that never move
 //! (see [`super::particles::WallLayers`]).
 
+use waveslice_core::rng::SplitMix64;
+
 use super::particles::{Kind, Particles, lattice_centre};
 
 /// Columns of inflow particles at the channel inlet (≥ `re_laplacian`, so that the water
 /// next to the buffer sees a full neighbourhood of prescribed-velocity particles).
 pub const INFLOW_BUFFER_COLUMNS: usize = 4;
-
-/// SplitMix64 (Steele, Lea & Flood 2014), the generator SPEC §4 pins; here it seeds the stroke.
-#[derive(Debug, Clone)]
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)` with 53 bits.
-    fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-}
 
 /// The piston's stroke `S(t)` (displacement of the face from rest): the seeded smooth random
 /// stroke of the surging tank ([`PistonStroke::new`]) or the regular sinusoidal stroke of a
@@ -56,11 +39,11 @@ impl PistonStroke {
     /// in a random manner" (the paper, §3.3) without jerks that would spray the water.
     #[must_use]
     pub fn new(amplitude: f64, period: f64, seed: u64, duration: f64) -> Self {
-        let mut rng = SplitMix64(seed);
+        let mut rng = SplitMix64::new(seed);
         let (mut times, mut displacements) = (vec![0.0], vec![0.0]);
         while *times.last().unwrap_or(&0.0) <= duration + period {
-            let dt = period * (0.75 + 0.5 * rng.next_f64());
-            let s = amplitude * (2.0 * rng.next_f64() - 1.0);
+            let dt = period * (0.75 + 0.5 * rng.next_uniform());
+            let s = amplitude * (2.0 * rng.next_uniform() - 1.0);
             times.push(times.last().unwrap_or(&0.0) + dt);
             displacements.push(s);
         }

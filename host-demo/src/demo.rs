@@ -8,30 +8,43 @@ use std::path::{Path, PathBuf};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
-use waveslice_bake::animation::AnimationSettings;
-use waveslice_bake::baker::{BakeReport, bake_sequence, write_atomically};
+use waveslice_bake::baker::{BakeReport, write_atomically};
 use waveslice_bake::playback::{QuantaField, player};
-use waveslice_frames::FrameSequence;
-use waveslice_mps::run::{RunOptions, simulate};
-use waveslice_mps::scene::Scene;
+use waveslice_mps::run::{RunOptions, RunSummary};
+use waveslice_mps::scene::{Scene, SceneError};
+
+use crate::pipeline::{PipelineOptions, SceneBake, scene_to_blob};
+use crate::showcase::frame_clocks;
 
 /// The demo's scene file, built in so that `waveslice demo` works from any directory.
 pub const DEMO_SCENE: &str = include_str!("../../scenes/surging-small.toml");
 
-/// The demo's scene: the small surging tank simulated with the 2D MPS solver (a few
-/// seconds), its frames and animation settings, and a one-line description.
-pub fn demo_scene() -> Result<(FrameSequence, AnimationSettings, String), Box<dyn std::error::Error>> {
-    let scene = Scene::from_toml_str(DEMO_SCENE, "scenes/surging-small.toml")?;
-    let settings = AnimationSettings::from_table(scene.animation.clone(), "scenes/surging-small.toml")?;
-    let options = RunOptions { progress_bar: true, ..RunOptions::default() };
-    let simulated = simulate(&scene, &options, |_| {})?;
-    let description = format!(
-        "{} (scenes/surging-small.toml), simulated with the 2D MPS solver: {}",
+/// The name [`DEMO_SCENE`] goes by in messages.
+const DEMO_SCENE_ORIGIN: &str = "scenes/surging-small.toml";
+
+/// The demo's scene: the small surging tank, simulated with the 2D MPS solver in a few
+/// seconds.
+pub fn demo_scene() -> Result<Scene, SceneError> {
+    Scene::from_toml_str(DEMO_SCENE, DEMO_SCENE_ORIGIN)
+}
+
+/// The demo scene baked through [`scene_to_blob`], with a progress bar.
+pub fn bake_demo_scene() -> Result<(Scene, SceneBake), Box<dyn std::error::Error>> {
+    let scene = demo_scene()?;
+    let options = PipelineOptions {
+        run: RunOptions { progress_bar: true, ..RunOptions::default() },
+        ..PipelineOptions::default()
+    };
+    let baked = scene_to_blob(&scene, &options, |_| {})?;
+    Ok((scene, baked))
+}
+
+/// One line on where the demo's frames came from.
+fn describe_scene(scene: &Scene, summary: &RunSummary) -> String {
+    format!(
+        "{} ({DEMO_SCENE_ORIGIN}), simulated with the 2D MPS solver: {summary}",
         scene.description.as_deref().unwrap_or("surging wave"),
-        simulated.summary
-    );
-    let sequence = simulated.into_frame_sequence();
-    Ok((sequence, settings, description))
+    )
 }
 
 /// Writes a height field as an 8-bit grayscale PNG, mapping `[low, high]` metres to 0..=255.
@@ -110,8 +123,8 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn st
     if index.exists() {
         fs::remove_file(&index)?;
     }
-    let (sequence, settings, scene) = demo_scene()?;
-    let (bytes, report) = bake_sequence(&sequence, &settings)?;
+    let (scene, SceneBake { blob: bytes, report, summary, sequence, .. }) = bake_demo_scene()?;
+    let scene = describe_scene(&scene, &summary);
     // Height maps span the surface's extremes, rest level mid-grey.
     let deviation = sequence
         .frames
@@ -125,10 +138,8 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn st
     let fields = *blob.fields();
     let mut animator = player(blob, Settings::from_blob(&blob))?;
     let (low, high) = (fields.rest_level - deviation, fields.rest_level + deviation);
-    let tau_end = fields.frames as f64 / (fields.speed_q16 as f64 / 65536.0);
     let mut height_maps = Vec::new();
-    for i in 0..frames_to_render {
-        let tau = tau_end * i as f64 / frames_to_render as f64;
+    for (i, tau) in frame_clocks(&blob, frames_to_render).into_iter().enumerate() {
         animator.set_clock(U16F16::from_num(tau));
         let field = animator.field();
         let metres = field.metres(fields.rest_level, fields.height_quantum);

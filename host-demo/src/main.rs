@@ -9,8 +9,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use waveslice_bake::animation::AnimationSettings;
 
+use waveslice::pipeline::{PipelineOptions, scene_to_blob};
 use waveslice::showcase::{ShowOptions, render_blob};
-use waveslice_bake::baker::{NoiseGrid, bake, bake_sequence, noise_params, write_atomically};
+use waveslice_bake::baker::{bake_sequence, write_atomically};
 use waveslice_bake::blob_info::{describe, noise_table, reference_params};
 use waveslice_bake::fbm::{self, NoiseParams, PassFilter};
 use waveslice_bake::playback::player;
@@ -18,8 +19,7 @@ use waveslice_bake::reference;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::read_frames_dir;
-use waveslice_frames::write_frames_dir;
-use waveslice_mps::run::{RunOptions, simulate};
+use waveslice_mps::run::RunOptions;
 use waveslice_mps::scene::Scene;
 
 #[derive(Parser, Debug)]
@@ -171,9 +171,6 @@ fn print_bake_report(output: &Path, report: &waveslice_bake::baker::BakeReport) 
 /// the blob is written atomically.
 fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Path) -> Result<()> {
     let scene = Scene::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let settings = AnimationSettings::from_table(scene.animation.clone(), &path.display().to_string())?;
-    let noise =
-        fbm::synthesize(&noise_params(&settings)).map_err(|e| anyhow::anyhow!("[noise] settings: {e}"))?;
     let checkpoint = PathBuf::from(format!("{}.checkpoint", output.display()));
     if resume && !checkpoint.exists() {
         bail!("--resume: no checkpoint {} to resume from", checkpoint.display());
@@ -183,25 +180,21 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
     // Ctrl-C asks the run to checkpoint and stop; checkpoints are written atomically, so even
     // a second Ctrl-C during the write leaves the previous one intact.
     let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
-    let options = RunOptions {
-        checkpoint: Some(checkpoint.clone()),
-        resume,
-        progress_bar: true,
-        interrupt: Some(interrupt),
+    let options = PipelineOptions {
+        run: RunOptions {
+            checkpoint: Some(checkpoint.clone()),
+            resume,
+            progress_bar: true,
+            interrupt: Some(interrupt),
+        },
+        frames_out: frames_out.map(Path::to_path_buf),
     };
-    let simulated = simulate(&scene, &options, |_| {}).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let summary = simulated.summary.clone();
-    let sequence = simulated.into_frame_sequence();
-    if let Some(dir) = frames_out {
-        write_frames_dir(dir, &sequence)?;
-    }
-    let grid = NoiseGrid { rows: noise.rows, slices: noise.slices, values: &noise.values };
-    let (bytes, report) = bake(&sequence.frames, &sequence.scales, &settings, grid)?;
-    write_atomically(output, &bytes).with_context(|| format!("cannot write {}", output.display()))?;
+    let baked = scene_to_blob(&scene, &options, |_| {}).map_err(|e| anyhow::anyhow!("{e}"))?;
+    write_atomically(output, &baked.blob).with_context(|| format!("cannot write {}", output.display()))?;
     // The blob now holds every finished step; the checkpoint is no longer needed.
     let _ = fs::remove_file(&checkpoint);
-    print_bake_report(output, &report);
-    println!("{summary}");
+    print_bake_report(output, &baked.report);
+    println!("{}", baked.summary);
     Ok(())
 }
 
@@ -339,11 +332,10 @@ fn run(command: Command) -> Result<()> {
         Command::Figures { output, tau, size } => {
             let size = parse_size(&size)?;
             tau_q16(tau)?;
-            let (sequence, settings, _) =
-                waveslice::demo::demo_scene().map_err(|e| anyhow::anyhow!("{e}"))?;
+            let (_, baked) = waveslice::demo::bake_demo_scene().map_err(|e| anyhow::anyhow!("{e}"))?;
             let written = waveslice::figures::write_figures(
-                &sequence,
-                &settings,
+                &baked.sequence,
+                &baked.settings,
                 &waveslice::figures::paper_figures(),
                 tau,
                 size,

@@ -125,10 +125,20 @@ pub fn check_output_dir(dir: &Path) -> Result<(), ShowError> {
     fs::remove_file(&probe).map_err(output)
 }
 
-/// The clock (noise rows) at which the last stored frame is reached at the blob's speed.
+/// The end of the clock range that shows new simulation frames: the clock, in noise rows, at
+/// which slice 0's centre frame reaches the last stored frame `S − 1` at the blob's speed `A`
+/// (frames per noise row), `(S − 1) / A`, within the clock's range `[0, 65535]`. Later clocks
+/// only show what the frame policy does past the end of the sequence.
 pub fn last_frame_clock<T: AsRef<[u8]>>(blob: &Blob<T>) -> f64 {
     let f = blob.fields();
     ((f.frames as f64 - 1.0) / (f.speed_q16 as f64 / 65536.0)).clamp(0.0, 65535.0)
+}
+
+/// `count` clocks evenly spread over `[0, last_frame_clock)`, the clocks every rendered
+/// animation and height-map series shows: clock `i` is `end · i / count`.
+pub fn frame_clocks<T: AsRef<[u8]>>(blob: &Blob<T>, count: usize) -> Vec<f64> {
+    let end = last_frame_clock(blob);
+    (0..count).map(|i| end * i as f64 / count as f64).collect()
 }
 
 /// Renders `frames` clocks evenly spread over `[0, last_frame_clock)` into `dir`.
@@ -141,7 +151,7 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
     check_output_dir(dir)?;
     let fields = *blob.fields();
     let mut animator = player(blob, Settings::from_blob(&blob)).map_err(ShowError::Play)?;
-    let end = last_frame_clock(&blob);
+    let clocks = frame_clocks(&blob, options.frames);
     let bar = if options.progress { ProgressBar::new(options.frames as u64) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("rendering {bar:40} {pos}/{len} frames, ETA {eta}")
@@ -150,8 +160,7 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
     let render_options = RenderOptions::default();
     let mut images = Vec::with_capacity(if options.animated { options.frames } else { 0 });
     let mut out = ShowOutput { frames: Vec::new(), animation: None, clocks: Vec::new() };
-    for i in 0..options.frames {
-        let tau = end * i as f64 / options.frames as f64;
+    for (i, &tau) in clocks.iter().enumerate() {
         animator.set_clock(U16F16::from_num(tau));
         let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
         let view = field_view(&fields, &metres);

@@ -1,20 +1,22 @@
 //! `waveslice demo`: bake a built-in scene, animate it with the paper's surging parameters and
 //! write viewable output under `out/`.
 
+use std::fmt;
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Blob, Settings};
+use waveslice_core::{Blob, BlobError, Settings};
 
 use waveslice_bake::baker::{BakeReport, write_atomically};
-use waveslice_bake::playback::{QuantaField, player};
+use waveslice_bake::playback::{PlayError, QuantaField, player};
+use waveslice_frames::FrameSequence;
 use waveslice_mps::run::{RunOptions, RunSummary};
 use waveslice_mps::scene::{Scene, SceneError};
 
-use crate::pipeline::{PipelineOptions, SceneBake, scene_to_blob};
-use crate::showcase::frame_clocks;
+use crate::pipeline::{PipelineError, PipelineOptions, SceneBake, scene_to_blob};
+use crate::showcase::{OutputDirError, ShowError, frame_clocks};
 
 /// The demo's scene file, built in so that `waveslice demo` works from any directory.
 pub const DEMO_SCENE: &str = include_str!("../../scenes/surging-small.toml");
@@ -29,14 +31,71 @@ pub fn demo_scene() -> Result<Scene, SceneError> {
 }
 
 /// The demo scene baked through [`scene_to_blob`], with a progress bar.
-pub fn bake_demo_scene() -> Result<(Scene, SceneBake), Box<dyn std::error::Error>> {
-    let scene = demo_scene()?;
+pub fn bake_demo_scene() -> Result<(Scene, SceneBake), DemoError> {
+    let scene = demo_scene().map_err(DemoError::Scene)?;
     let options = PipelineOptions {
         run: RunOptions { progress_bar: true, ..RunOptions::default() },
         ..PipelineOptions::default()
     };
-    let baked = scene_to_blob(&scene, &options, |_| {})?;
+    let baked = scene_to_blob(&scene, &options, |_| {}).map_err(DemoError::Pipeline)?;
     Ok((scene, baked))
+}
+
+/// Why the demo could not finish.
+#[derive(Debug)]
+pub enum DemoError {
+    /// The built-in scene does not load (a build with a broken `scenes/surging-small.toml`).
+    Scene(SceneError),
+    /// The scene could not be simulated or baked.
+    Pipeline(PipelineError),
+    /// The output directory cannot be created or written.
+    Output(OutputDirError),
+    /// A file of the output could not be written.
+    Write {
+        /// The file or directory.
+        path: PathBuf,
+        /// The OS error.
+        source: io::Error,
+    },
+    /// The freshly baked blob failed its own checks.
+    Blob(BlobError),
+    /// The blob cannot be played on this host.
+    Play(PlayError),
+    /// The shaded frames could not be rendered.
+    Show(ShowError),
+}
+
+impl fmt::Display for DemoError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DemoError::Scene(_) => write!(f, "the built-in demo scene {DEMO_SCENE_ORIGIN} is invalid"),
+            DemoError::Pipeline(_) => write!(f, "cannot bake the demo scene"),
+            // Already says what it is; its own source is the OS error.
+            DemoError::Output(e) => e.fmt(f),
+            DemoError::Write { path, .. } => write!(f, "cannot write {}", path.display()),
+            DemoError::Blob(_) => write!(f, "the baked demo blob fails its own checks"),
+            DemoError::Play(_) => write!(f, "cannot play the demo blob"),
+            DemoError::Show(_) => write!(f, "cannot render the demo's frames"),
+        }
+    }
+}
+
+impl std::error::Error for DemoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            DemoError::Scene(e) => Some(e),
+            DemoError::Pipeline(e) => Some(e),
+            DemoError::Output(e) => Some(&e.source),
+            DemoError::Write { source, .. } => Some(source),
+            DemoError::Blob(e) => Some(e),
+            DemoError::Play(e) => Some(e),
+            DemoError::Show(e) => Some(e),
+        }
+    }
+}
+
+fn write_error(path: &Path) -> impl FnOnce(io::Error) -> DemoError + '_ {
+    move |source| DemoError::Write { path: path.to_path_buf(), source }
 }
 
 /// One line on where the demo's frames came from.
@@ -117,40 +176,22 @@ fn index_html(
 
 /// Runs the demo into `out`: `scene.wsb`, `frames/` (shaded), `animation.png`, `heights/`
 /// (grayscale) and `index.html`, written last so that a page only exists for complete output.
-pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn std::error::Error>> {
-    crate::showcase::check_output_dir(out)?;
+pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, DemoError> {
+    crate::showcase::check_output_dir(out).map_err(DemoError::Output)?;
     let index = out.join("index.html");
     if index.exists() {
-        fs::remove_file(&index)?;
+        fs::remove_file(&index).map_err(write_error(&index))?;
     }
     let (scene, SceneBake { blob: bytes, report, summary, sequence, .. }) = bake_demo_scene()?;
     let scene = describe_scene(&scene, &summary);
-    // Height maps span the surface's extremes, rest level mid-grey.
-    let deviation = sequence
-        .frames
-        .iter()
-        .flat_map(|f| f.surface.iter().map(|p| (p[1] - sequence.scales.rest_level).abs()))
-        .fold(1e-6f64, f64::max);
-    fs::create_dir_all(out.join("heights"))?;
     let blob_path = out.join("scene.wsb");
-    write_atomically(&blob_path, &bytes)?;
-    let blob = Blob::new_checked(&bytes[..])?;
-    let fields = *blob.fields();
-    let mut animator = player(blob, Settings::from_blob(&blob))?;
-    let (low, high) = (fields.rest_level - deviation, fields.rest_level + deviation);
-    let mut height_maps = Vec::new();
-    for (i, tau) in frame_clocks(&blob, frames_to_render).into_iter().enumerate() {
-        animator.set_clock(U16F16::from_num(tau));
-        let field = animator.field();
-        let metres = field.metres(fields.rest_level, fields.height_quantum);
-        let path = out.join("heights").join(format!("frame_{i:03}.png"));
-        write_height_png(&path, &field, &metres, low, high)?;
-        height_maps.push(path);
-    }
+    write_atomically(&blob_path, &bytes).map_err(write_error(&blob_path))?;
+    let blob = Blob::new_checked(&bytes[..]).map_err(DemoError::Blob)?;
+    let height_maps = write_height_maps(blob, &sequence, &out.join("heights"), frames_to_render)?;
     let show = crate::showcase::ShowOptions { frames: frames_to_render, ..Default::default() };
-    let shaded = crate::showcase::render_blob(blob, &out.join("frames"), &show)?;
+    let shaded = crate::showcase::render_blob(blob, &out.join("frames"), &show).map_err(DemoError::Show)?;
     let html = index_html(&scene, shaded.animation.as_deref(), &shaded.frames, &height_maps, out);
-    write_atomically(&index, html.as_bytes())?;
+    write_atomically(&index, html.as_bytes()).map_err(write_error(&index))?;
     Ok(DemoOutput {
         blob: blob_path,
         height_maps,
@@ -160,4 +201,33 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, Box<dyn st
         bake: report,
         scene,
     })
+}
+
+/// Writes `count` grayscale height maps of `blob` into `dir`, at the clocks the shaded frames
+/// show, spanning the surface's extremes in `sequence` with the rest level mid-grey.
+fn write_height_maps(
+    blob: Blob<&[u8]>,
+    sequence: &FrameSequence,
+    dir: &Path,
+    count: usize,
+) -> Result<Vec<PathBuf>, DemoError> {
+    let deviation = sequence
+        .frames
+        .iter()
+        .flat_map(|f| f.surface.iter().map(|p| (p[1] - sequence.scales.rest_level).abs()))
+        .fold(1e-6f64, f64::max);
+    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    let fields = *blob.fields();
+    let mut animator = player(blob, Settings::from_blob(&blob)).map_err(DemoError::Play)?;
+    let (low, high) = (fields.rest_level - deviation, fields.rest_level + deviation);
+    let mut height_maps = Vec::new();
+    for (i, tau) in frame_clocks(&blob, count).into_iter().enumerate() {
+        animator.set_clock(U16F16::from_num(tau));
+        let field = animator.field();
+        let metres = field.metres(fields.rest_level, fields.height_quantum);
+        let path = dir.join(format!("frame_{i:03}.png"));
+        write_height_png(&path, &field, &metres, low, high).map_err(write_error(&path))?;
+        height_maps.push(path);
+    }
+    Ok(height_maps)
 }

@@ -10,21 +10,22 @@
 //! noise (a different β or filter is a different table). Figure 14 (ripple, whirlpool) can join
 //! as another [`Figure`] once those reconstructions exist.
 
+use std::fmt;
 use std::path::{Path, PathBuf};
 
 use embedded_graphics::Pixel;
 use embedded_graphics::pixelcolor::Rgb888;
 use embedded_graphics::prelude::*;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Blob, Settings};
+use waveslice_core::{Blob, BlobError, Settings};
 
-use crate::showcase::field_view;
+use crate::showcase::{OutputDirError, field_view};
 use crate::splashes::{ArtificialSplashes, sprites};
 use waveslice_bake::animation::{AnimationSettings, FilterKind};
-use waveslice_bake::baker::bake_sequence;
-use waveslice_bake::playback::player;
+use waveslice_bake::baker::{BakeError, bake_sequence};
+use waveslice_bake::playback::{PlayError, player};
 use waveslice_frames::{FrameSequence, SurfaceFrame};
-use waveslice_render::{Camera, PngTarget, RenderOptions, contact_sheet, render_perspective};
+use waveslice_render::{Camera, PngTarget, RenderError, RenderOptions, contact_sheet, render_perspective};
 
 /// One sampling variant of a figure.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,6 +145,135 @@ fn noise_view(values: &[i16], rows: usize, slices: usize, width: u32, height: u3
     image
 }
 
+/// Why a figure could not be made.
+#[derive(Debug)]
+pub enum FiguresError {
+    /// The output directory cannot be created or written.
+    Output(OutputDirError),
+    /// A tile's variant could not be baked.
+    Bake {
+        /// The tile's caption.
+        label: String,
+        /// Why.
+        source: BakeError,
+    },
+    /// A freshly baked blob failed its own checks.
+    Blob(BlobError),
+    /// A baked blob cannot be played on this host.
+    Play(PlayError),
+    /// A tile or sheet could not be drawn or saved.
+    Render {
+        /// The figure's file name stem.
+        figure: &'static str,
+        /// Why.
+        source: RenderError,
+    },
+}
+
+impl fmt::Display for FiguresError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            // Already says what it is; its own source is the OS error.
+            FiguresError::Output(e) => e.fmt(f),
+            FiguresError::Bake { label, .. } => write!(f, "cannot bake the tile \"{label}\""),
+            FiguresError::Blob(_) => write!(f, "a baked blob fails its own checks"),
+            FiguresError::Play(_) => write!(f, "cannot play a baked blob"),
+            FiguresError::Render { figure, .. } => write!(f, "cannot draw {figure}"),
+        }
+    }
+}
+
+impl std::error::Error for FiguresError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            FiguresError::Output(e) => Some(&e.source),
+            FiguresError::Bake { source, .. } => Some(source),
+            FiguresError::Blob(e) => Some(e),
+            FiguresError::Play(e) => Some(e),
+            FiguresError::Render { source, .. } => Some(source),
+        }
+    }
+}
+
+/// What every tile of one figure shares.
+struct TileContext<'a> {
+    sequence: &'a FrameSequence,
+    base: &'a AnimationSettings,
+    figure: &'static str,
+    tau: f64,
+    width: u32,
+    height: u32,
+}
+
+impl TileContext<'_> {
+    fn render_error(&self) -> impl FnOnce(RenderError) -> FiguresError {
+        let figure = self.figure;
+        move |source| FiguresError::Render { figure, source }
+    }
+
+    /// The variant's blob, baked from the figure's frames.
+    fn bake(&self, v: &Variant) -> Result<Vec<u8>, FiguresError> {
+        bake_sequence(self.sequence, &settings_for(self.base, v))
+            .map(|(bytes, _)| bytes)
+            .map_err(|source| FiguresError::Bake { label: v.label.clone(), source })
+    }
+
+    /// A tile's caption and image.
+    fn tile(&self, tile: &Tile) -> Result<(String, PngTarget), FiguresError> {
+        match tile {
+            Tile::Sampling(v) => Ok((v.label.clone(), self.sampling(v)?)),
+            Tile::Simulation => Ok(self.simulation()),
+            Tile::Noise(v) => Ok((v.label.clone(), self.noise(v)?)),
+        }
+    }
+
+    /// The reconstruction with this variant's sampling, in perspective, at the clock.
+    fn sampling(&self, v: &Variant) -> Result<PngTarget, FiguresError> {
+        let bytes = self.bake(v)?;
+        let blob = Blob::new_checked(&bytes[..]).map_err(FiguresError::Blob)?;
+        let fields = *blob.fields();
+        let mut animator = player(blob, Settings::from_blob(&blob)).map_err(FiguresError::Play)?;
+        animator.set_clock(U16F16::from_num(self.tau));
+        let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
+        let view = field_view(&fields, &metres);
+        view.validate().map_err(self.render_error())?;
+        let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());
+        let mut image = PngTarget::new(self.width, self.height).map_err(self.render_error())?;
+        let Ok(()) = render_perspective(
+            &mut image,
+            &view,
+            &splashes,
+            &Camera::overview(&view),
+            &RenderOptions::default(),
+        );
+        Ok(image)
+    }
+
+    /// The 2D frame the clock shows, from the side.
+    fn simulation(&self) -> (String, PngTarget) {
+        let sequence = self.sequence;
+        let speed = self.base.speed(sequence.scales.dt);
+        let frame = ((self.tau * speed).round() as usize).min(sequence.frames.len() - 1);
+        let image = side_view(
+            &sequence.frames[frame],
+            sequence.scales.length_x,
+            sequence.scales.rest_level,
+            self.width,
+            self.height,
+        );
+        (format!("2D simulation, frame {frame} (blue surface, yellow splash)"), image)
+    }
+
+    /// The variant's noise table, half a tile high.
+    fn noise(&self, v: &Variant) -> Result<PngTarget, FiguresError> {
+        let bytes = self.bake(v)?;
+        let blob = Blob::new_checked(&bytes[..]).map_err(FiguresError::Blob)?;
+        let f = blob.fields();
+        let values: Vec<i16> = blob.noise_values().iter().map(|v| v.get()).collect();
+        Ok(noise_view(&values, f.noise_rows as usize, f.slices as usize, self.width, self.height / 2))
+    }
+}
+
 /// Renders every figure of `figures` for `sequence` into `dir` (one PNG per figure).
 pub fn write_figures(
     sequence: &FrameSequence,
@@ -152,61 +282,16 @@ pub fn write_figures(
     tau: f64,
     (width, height): (u32, u32),
     dir: &Path,
-) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    crate::showcase::check_output_dir(dir)?;
+) -> Result<Vec<PathBuf>, FiguresError> {
+    crate::showcase::check_output_dir(dir).map_err(FiguresError::Output)?;
     let mut written = Vec::new();
     for figure in figures {
-        let mut tiles = Vec::new();
-        for tile in &figure.tiles {
-            match tile {
-                Tile::Sampling(v) => {
-                    let (bytes, _) = bake_sequence(sequence, &settings_for(base, v))?;
-                    let blob = Blob::new_checked(&bytes[..])?;
-                    let fields = *blob.fields();
-                    let mut animator = player(blob, Settings::from_blob(&blob))?;
-                    animator.set_clock(U16F16::from_num(tau));
-                    let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
-                    let view = field_view(&fields, &metres);
-                    view.validate()?;
-                    let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());
-                    let mut image = PngTarget::new(width, height)?;
-                    let Ok(()) = render_perspective(
-                        &mut image,
-                        &view,
-                        &splashes,
-                        &Camera::overview(&view),
-                        &RenderOptions::default(),
-                    );
-                    tiles.push((v.label.clone(), image));
-                }
-                Tile::Simulation => {
-                    let speed = base.speed(sequence.scales.dt);
-                    let frame = ((tau * speed).round() as usize).min(sequence.frames.len() - 1);
-                    let image = side_view(
-                        &sequence.frames[frame],
-                        sequence.scales.length_x,
-                        sequence.scales.rest_level,
-                        width,
-                        height,
-                    );
-                    tiles
-                        .push((format!("2D simulation, frame {frame} (blue surface, yellow splash)"), image));
-                }
-                Tile::Noise(v) => {
-                    let (bytes, _) = bake_sequence(sequence, &settings_for(base, v))?;
-                    let blob = Blob::new_checked(&bytes[..])?;
-                    let f = blob.fields();
-                    let values: Vec<i16> = blob.noise_values().iter().map(|v| v.get()).collect();
-                    tiles.push((
-                        v.label.clone(),
-                        noise_view(&values, f.noise_rows as usize, f.slices as usize, width, height / 2),
-                    ));
-                }
-            }
-        }
-        let sheet = contact_sheet(&tiles, tiles.len().min(4), figure.title)?;
+        let context = TileContext { sequence, base, figure: figure.name, tau, width, height };
+        let tiles = figure.tiles.iter().map(|tile| context.tile(tile)).collect::<Result<Vec<_>, _>>()?;
+        let sheet =
+            contact_sheet(&tiles, tiles.len().min(4), figure.title).map_err(context.render_error())?;
         let path = dir.join(format!("{}.png", figure.name));
-        sheet.save(&path)?;
+        sheet.save(&path).map_err(context.render_error())?;
         written.push(path);
     }
     Ok(written)

@@ -170,7 +170,7 @@ fn print_bake_report(output: &Path, report: &waveslice_bake::baker::BakeReport) 
 /// checkpoints next to the output (`OUT.wsb.checkpoint`), Ctrl-C leaves a resumable state, and
 /// the blob is written atomically.
 fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Path) -> Result<()> {
-    let scene = Scene::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let scene = Scene::load(path)?;
     let checkpoint = PathBuf::from(format!("{}.checkpoint", output.display()));
     if resume && !checkpoint.exists() {
         bail!("--resume: no checkpoint {} to resume from", checkpoint.display());
@@ -189,7 +189,7 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
         },
         frames_out: frames_out.map(Path::to_path_buf),
     };
-    let baked = scene_to_blob(&scene, &options, |_| {}).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let baked = scene_to_blob(&scene, &options, |_| {})?;
     write_atomically(output, &baked.blob).with_context(|| format!("cannot write {}", output.display()))?;
     // The blob now holds every finished step; the checkpoint is no longer needed.
     let _ = fs::remove_file(&checkpoint);
@@ -332,7 +332,7 @@ fn run(command: Command) -> Result<()> {
         Command::Figures { output, tau, size } => {
             let size = parse_size(&size)?;
             tau_q16(tau)?;
-            let (_, baked) = waveslice::demo::bake_demo_scene().map_err(|e| anyhow::anyhow!("{e}"))?;
+            let (_, baked) = waveslice::demo::bake_demo_scene()?;
             let written = waveslice::figures::write_figures(
                 &baked.sequence,
                 &baked.settings,
@@ -340,21 +340,20 @@ fn run(command: Command) -> Result<()> {
                 tau,
                 size,
                 &output,
-            )
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
+            )?;
             for path in written {
                 println!("wrote {}", path.display());
             }
         }
         Command::Validate { output, small } => {
-            let report = waveslice::validate::run(&output, small).map_err(|e| anyhow::anyhow!("{e}"))?;
+            let report = waveslice::validate::run(&output, small)?;
             for chart in &report.charts {
                 println!("wrote {}", chart.display());
             }
         }
         Command::Demo { out, frames } => {
             let started = std::time::Instant::now();
-            let result = waveslice::demo::run(&out, frames).map_err(|e| anyhow::anyhow!("{e}"))?;
+            let result = waveslice::demo::run(&out, frames)?;
             println!(
                 "demo: {} baked into {} ({} bytes)",
                 result.scene,

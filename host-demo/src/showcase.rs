@@ -54,6 +54,27 @@ impl Default for ShowOptions {
     }
 }
 
+/// An output directory that cannot be created or written.
+#[derive(Debug)]
+pub struct OutputDirError {
+    /// The directory.
+    pub dir: PathBuf,
+    /// The OS error.
+    pub source: std::io::Error,
+}
+
+impl fmt::Display for OutputDirError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "output directory {} is not writable", self.dir.display())
+    }
+}
+
+impl std::error::Error for OutputDirError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
+    }
+}
+
 /// What went wrong before or while rendering.
 #[derive(Debug)]
 pub enum ShowError {
@@ -67,30 +88,33 @@ pub enum ShowError {
         frames: usize,
     },
     /// The output directory cannot be created or written.
-    Output {
-        /// The directory.
-        dir: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
+    Output(OutputDirError),
 }
 
 impl fmt::Display for ShowError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ShowError::Play(e) => write!(f, "{e}"),
-            ShowError::Render(e) => write!(f, "{e}"),
+            ShowError::Play(_) => write!(f, "cannot play the blob"),
+            ShowError::Render(_) => write!(f, "cannot render the animation"),
             ShowError::Frames { frames } => {
                 write!(f, "--frames {frames} is out of range (allowed: 1..={MAX_FRAMES})")
             }
-            ShowError::Output { dir, source } => {
-                write!(f, "output directory {} is not writable: {source}", dir.display())
-            }
+            // Already says what it is; its own source is the OS error.
+            ShowError::Output(e) => e.fmt(f),
         }
     }
 }
 
-impl std::error::Error for ShowError {}
+impl std::error::Error for ShowError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ShowError::Play(e) => Some(e),
+            ShowError::Render(e) => Some(e),
+            ShowError::Frames { .. } => None,
+            ShowError::Output(e) => Some(&e.source),
+        }
+    }
+}
 
 /// What a render wrote.
 #[derive(Debug, Clone)]
@@ -117,8 +141,8 @@ pub fn field_view<'a>(fields: &HeaderFields, metres: &'a [f64]) -> HeightFieldVi
 }
 
 /// Checks that `dir` can be created and written, before any work starts.
-pub fn check_output_dir(dir: &Path) -> Result<(), ShowError> {
-    let output = |source| ShowError::Output { dir: dir.to_path_buf(), source };
+pub fn check_output_dir(dir: &Path) -> Result<(), OutputDirError> {
+    let output = |source| OutputDirError { dir: dir.to_path_buf(), source };
     fs::create_dir_all(dir).map_err(output)?;
     let probe = dir.join(".waveslice-write-probe");
     fs::write(&probe, b"").map_err(output)?;
@@ -148,7 +172,7 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
     }
     // Size errors before any work: one throw-away target of the requested size.
     PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
-    check_output_dir(dir)?;
+    check_output_dir(dir).map_err(ShowError::Output)?;
     let fields = *blob.fields();
     let mut animator = player(blob, Settings::from_blob(&blob)).map_err(ShowError::Play)?;
     let clocks = frame_clocks(&blob, options.frames);

@@ -58,9 +58,16 @@ pub struct FrameSequence {
 /// What was wrong with a frames directory.
 #[derive(Debug)]
 pub enum FramesError {
-    /// The file could not be read or written.
-    Io {
-        /// The file.
+    /// A file or directory could not be read.
+    Read {
+        /// The file or directory.
+        path: PathBuf,
+        /// The OS error.
+        source: io::Error,
+    },
+    /// A file or directory could not be created or written.
+    Write {
+        /// The file or directory.
         path: PathBuf,
         /// The OS error.
         source: io::Error,
@@ -107,7 +114,9 @@ pub enum FramesError {
 impl fmt::Display for FramesError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            FramesError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            // The OS error is the `source`: error reporters print it after this.
+            FramesError::Read { path, .. } => write!(f, "cannot read {}", path.display()),
+            FramesError::Write { path, .. } => write!(f, "cannot write {}", path.display()),
             FramesError::Scales { path, message } => write!(f, "{}: {message}", path.display()),
             FramesError::ScaleOutOfRange { key, value, allowed } => {
                 write!(f, "frames.toml: {key} = {value} is out of range (allowed: {allowed})")
@@ -126,14 +135,18 @@ impl fmt::Display for FramesError {
 impl std::error::Error for FramesError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            FramesError::Io { source, .. } => Some(source),
+            FramesError::Read { source, .. } | FramesError::Write { source, .. } => Some(source),
             _ => None,
         }
     }
 }
 
-fn io_error(path: &Path) -> impl FnOnce(io::Error) -> FramesError + '_ {
-    move |source| FramesError::Io { path: path.to_path_buf(), source }
+fn read_error(path: &Path) -> impl FnOnce(io::Error) -> FramesError + '_ {
+    move |source| FramesError::Read { path: path.to_path_buf(), source }
+}
+
+fn write_error(path: &Path) -> impl FnOnce(io::Error) -> FramesError + '_ {
+    move |source| FramesError::Write { path: path.to_path_buf(), source }
 }
 
 /// The CSV header every frame file starts with.
@@ -170,13 +183,13 @@ impl FrameScales {
 /// Reads a frames directory (see the module docs).
 pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
     let toml_path = dir.join("frames.toml");
-    let text = fs::read_to_string(&toml_path).map_err(io_error(&toml_path))?;
+    let text = fs::read_to_string(&toml_path).map_err(read_error(&toml_path))?;
     let scales: FrameScales = toml::from_str(&text)
         .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
     scales.validate()?;
 
     let mut names: Vec<PathBuf> = fs::read_dir(dir)
-        .map_err(io_error(dir))?
+        .map_err(read_error(dir))?
         .filter_map(|entry| entry.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect();
@@ -250,11 +263,11 @@ pub fn read_frame_csv(path: &Path, length_x: f64) -> Result<SurfaceFrame, Frames
 
 /// Writes a frame sequence as a frames directory (creating `dir`).
 pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), FramesError> {
-    fs::create_dir_all(dir).map_err(io_error(dir))?;
+    fs::create_dir_all(dir).map_err(write_error(dir))?;
     let toml_path = dir.join("frames.toml");
     let text = toml::to_string(&sequence.scales)
         .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
-    fs::write(&toml_path, text).map_err(io_error(&toml_path))?;
+    fs::write(&toml_path, text).map_err(write_error(&toml_path))?;
     for (index, frame) in sequence.frames.iter().enumerate() {
         let path = dir.join(frame_file_name(index));
         let mut out = String::with_capacity(32 * (frame.surface.len() + frame.splash.len()) + 16);
@@ -266,7 +279,7 @@ pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), Fram
         for [x, y, vx, vy] in &frame.splash {
             out.push_str(&format!("{x:?},{y:?},splash,{vx:?},{vy:?}\n"));
         }
-        fs::write(&path, out).map_err(io_error(&path))?;
+        fs::write(&path, out).map_err(write_error(&path))?;
     }
     Ok(())
 }

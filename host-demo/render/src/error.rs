@@ -76,12 +76,9 @@ impl fmt::Display for RenderError {
             }
             Self::NoTiles => write!(f, "a contact sheet needs at least one tile"),
             Self::ZeroColumns => write!(f, "a contact sheet needs at least one column"),
-            Self::Io { path, source } => {
-                write!(f, "cannot write {}: {source}", path.display())
-            }
-            Self::Png { path, source } => {
-                write!(f, "cannot encode PNG {}: {source}", path.display())
-            }
+            // The cause is the `source`: error reporters print it after this.
+            Self::Io { path, .. } => write!(f, "cannot write {}", path.display()),
+            Self::Png { path, .. } => write!(f, "cannot encode PNG {}", path.display()),
         }
     }
 }

@@ -202,11 +202,19 @@ pub enum ValidateError {
     Scene(SceneError),
     /// A simulation stopped.
     Simulation(SimError),
+    /// The chart directory cannot be created.
+    Output {
+        /// The directory.
+        dir: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
     /// A chart could not be drawn or written.
     Chart {
         /// The file.
         path: PathBuf,
-        /// What went wrong.
+        /// What went wrong (the plotting library's errors are generic over its backends,
+        /// so they are kept as text).
         message: String,
     },
 }
@@ -214,8 +222,11 @@ pub enum ValidateError {
 impl fmt::Display for ValidateError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ValidateError::Scene(e) => write!(f, "{e}"),
-            ValidateError::Simulation(e) => write!(f, "{e}"),
+            ValidateError::Scene(_) => write!(f, "a bundled validation scene is invalid"),
+            ValidateError::Simulation(_) => write!(f, "a validation run stopped"),
+            ValidateError::Output { dir, .. } => {
+                write!(f, "cannot create the chart directory {}", dir.display())
+            }
             ValidateError::Chart { path, message } => {
                 write!(f, "chart {}: {message}", path.display())
             }
@@ -223,7 +234,16 @@ impl fmt::Display for ValidateError {
     }
 }
 
-impl std::error::Error for ValidateError {}
+impl std::error::Error for ValidateError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ValidateError::Scene(e) => Some(e),
+            ValidateError::Simulation(e) => Some(e),
+            ValidateError::Output { source, .. } => Some(source),
+            ValidateError::Chart { .. } => None,
+        }
+    }
+}
 
 impl From<SimError> for ValidateError {
     fn from(e: SimError) -> Self {
@@ -266,7 +286,7 @@ pub fn run(out_dir: &Path, small: bool) -> Result<ValidationReport, ValidateErro
     let dam_break = dam_break(&d_scene, true)?;
     let stability = stability_study(&small_dam)?;
     std::fs::create_dir_all(out_dir)
-        .map_err(|e| ValidateError::Chart { path: out_dir.to_path_buf(), message: e.to_string() })?;
+        .map_err(|source| ValidateError::Output { dir: out_dir.to_path_buf(), source })?;
     let profiled = hydrostatic.iter().find(|h| h.model == Model::Stabilised).unwrap_or(&hydrostatic[0]);
     let charts = vec![
         charts::surge_front(&out_dir.join("surge_front.png"), &dam_break)?,

@@ -261,47 +261,10 @@ fn run(command: Command) -> Result<()> {
             if resume || frames_out.is_some() {
                 bail!("--resume and --frames-out apply to scene bakes only");
             }
-            let settings = match &animation {
-                Some(path) => {
-                    let text = fs::read_to_string(path)
-                        .with_context(|| format!("cannot read {}", path.display()))?;
-                    AnimationSettings::from_toml_str(&text, &path.display().to_string())?
-                }
-                None => AnimationSettings::default(),
-            };
-            let sequence = read_frames_dir(&dir)?;
-            let (bytes, report) = bake_sequence(&sequence, &settings)?;
-            write_atomically(&output, &bytes)
-                .with_context(|| format!("cannot write {}", output.display()))?;
-            print_bake_report(&output, &report);
+            bake_frames(&dir, animation.as_deref(), &output)?;
         }
         Command::Heights { blob, tau, reference: use_reference, frames, output } => {
-            let bytes = read_blob(&blob)?;
-            let view = parse_blob(&blob, &bytes)?;
-            let fields = *view.fields();
-            let clock = tau_q16(tau)?;
-            let metres = if use_reference {
-                let Some(dir) = frames else {
-                    bail!("--reference needs --frames DIR: the blob holds profiles, not particles")
-                };
-                let sequence = read_frames_dir(&dir)?;
-                if sequence.frames.len() != fields.frames as usize {
-                    bail!(
-                        "{} holds {} frames but the blob {}",
-                        dir.display(),
-                        sequence.frames.len(),
-                        fields.frames
-                    );
-                }
-                let params = reference_params(&fields);
-                reference::heights(&sequence.frames, &noise_table(&view), clock.to_num::<f64>(), &params)
-                    .heights
-            } else {
-                let mut animator = player(view, Settings::from_blob(&view))?;
-                animator.set_clock(clock);
-                animator.field().metres(fields.rest_level, fields.height_quantum)
-            };
-            write_csv_rows(&output, fields.columns as usize, &metres)?;
+            heights(&blob, tau, use_reference, frames.as_deref(), &output)?;
         }
         Command::Noise { seed, rows, slices, beta, gamma, cutoff, filter, output } => {
             let filter = match filter.as_str() {
@@ -319,58 +282,104 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Render { blob, output, frames, size, animated, top_down } => {
             let (width, height) = parse_size(&size)?;
-            let bytes = read_blob(&blob)?;
             let options = ShowOptions { width, height, frames, animated, top_down, ..ShowOptions::default() };
-            let result = render_blob(parse_blob(&blob, &bytes)?, &output, &options)?;
-            println!(
-                "rendered {} frames into {}{}",
-                result.frames.len(),
-                output.display(),
-                result.animation.map(|a| format!(", animation {}", a.display())).unwrap_or_default()
-            );
+            render(&blob, &output, &options)?;
         }
-        Command::Figures { output, tau, size } => {
-            let size = parse_size(&size)?;
-            tau_q16(tau)?;
-            let (_, baked) = waveslice::demo::bake_demo_scene()?;
-            let written = waveslice::figures::write_figures(
-                &baked.sequence,
-                &baked.settings,
-                &waveslice::figures::paper_figures(),
-                tau,
-                size,
-                &output,
-            )?;
-            for path in written {
-                println!("wrote {}", path.display());
-            }
-        }
+        Command::Figures { output, tau, size } => figures(&output, tau, &size)?,
         Command::Validate { output, small } => {
             let report = waveslice::validate::run(&output, small)?;
             for chart in &report.charts {
                 println!("wrote {}", chart.display());
             }
         }
-        Command::Demo { out, frames } => {
-            let started = std::time::Instant::now();
-            let result = waveslice::demo::run(&out, frames)?;
-            println!(
-                "demo: {} baked into {} ({} bytes)",
-                result.scene,
-                result.blob.display(),
-                result.bake.bytes
-            );
-            println!("  {} shaded frames in {}", result.frames.len(), out.join("frames").display());
-            if let Some(a) = &result.animation {
-                println!("  animation         {}", a.display());
-            }
-            println!("  {} height maps in {}", result.height_maps.len(), out.join("heights").display());
-            println!(
-                "  open              {}  ({:.1} s)",
-                result.index.display(),
-                started.elapsed().as_secs_f64()
-            );
-        }
+        Command::Demo { out, frames } => demo(&out, frames)?,
     }
+    Ok(())
+}
+
+/// `bake --frames DIR [--animation FILE]`: external frames to a blob.
+fn bake_frames(dir: &Path, animation: Option<&Path>, output: &Path) -> Result<()> {
+    let settings = match animation {
+        Some(path) => {
+            let text = fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            AnimationSettings::from_toml_str(&text, &path.display().to_string())?
+        }
+        None => AnimationSettings::default(),
+    };
+    let sequence = read_frames_dir(dir)?;
+    let (bytes, report) = bake_sequence(&sequence, &settings)?;
+    write_atomically(output, &bytes).with_context(|| format!("cannot write {}", output.display()))?;
+    print_bake_report(output, &report);
+    Ok(())
+}
+
+/// `heights BLOB --tau T`: the played field at `tau`, or with `use_reference` the float64
+/// reference over the particles of `frames` (which `--reference` requires).
+fn heights(blob: &Path, tau: f64, use_reference: bool, frames: Option<&Path>, output: &Path) -> Result<()> {
+    let bytes = read_blob(blob)?;
+    let view = parse_blob(blob, &bytes)?;
+    let fields = *view.fields();
+    let clock = tau_q16(tau)?;
+    let metres = if use_reference {
+        let Some(dir) = frames else {
+            bail!("--reference needs --frames DIR: the blob holds profiles, not particles")
+        };
+        let sequence = read_frames_dir(dir)?;
+        if sequence.frames.len() != fields.frames as usize {
+            bail!("{} holds {} frames but the blob {}", dir.display(), sequence.frames.len(), fields.frames);
+        }
+        let params = reference_params(&fields);
+        reference::heights(&sequence.frames, &noise_table(&view), clock.to_num::<f64>(), &params).heights
+    } else {
+        let mut animator = player(view, Settings::from_blob(&view))?;
+        animator.set_clock(clock);
+        animator.field().metres(fields.rest_level, fields.height_quantum)
+    };
+    write_csv_rows(output, fields.columns as usize, &metres)
+}
+
+/// `render BLOB -o DIR`.
+fn render(blob: &Path, output: &Path, options: &ShowOptions) -> Result<()> {
+    let bytes = read_blob(blob)?;
+    let result = render_blob(parse_blob(blob, &bytes)?, output, options)?;
+    println!(
+        "rendered {} frames into {}{}",
+        result.frames.len(),
+        output.display(),
+        result.animation.map(|a| format!(", animation {}", a.display())).unwrap_or_default()
+    );
+    Ok(())
+}
+
+/// `figures`: the paper's figures from the demo scene.
+fn figures(output: &Path, tau: f64, size: &str) -> Result<()> {
+    let size = parse_size(size)?;
+    tau_q16(tau)?;
+    let (_, baked) = waveslice::demo::bake_demo_scene()?;
+    let written = waveslice::figures::write_figures(
+        &baked.sequence,
+        &baked.settings,
+        &waveslice::figures::paper_figures(),
+        tau,
+        size,
+        output,
+    )?;
+    for path in written {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `demo`: bake, render and index the built-in scene under `out`.
+fn demo(out: &Path, frames: usize) -> Result<()> {
+    let started = std::time::Instant::now();
+    let result = waveslice::demo::run(out, frames)?;
+    println!("demo: {} baked into {} ({} bytes)", result.scene, result.blob.display(), result.bake.bytes);
+    println!("  {} shaded frames in {}", result.frames.len(), out.join("frames").display());
+    if let Some(a) = &result.animation {
+        println!("  animation         {}", a.display());
+    }
+    println!("  {} height maps in {}", result.height_maps.len(), out.join("heights").display());
+    println!("  open              {}  ({:.1} s)", result.index.display(), started.elapsed().as_secs_f64());
     Ok(())
 }

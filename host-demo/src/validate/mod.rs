@@ -62,137 +62,155 @@ fn comparison_rows(
 
 impl fmt::Display for ValidationReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let d = &self.dam_break;
         writeln!(f, "case                      measured        reference       deviation")?;
         for h in &self.hydrostatic {
-            let model = h.model.name();
-            writeln!(f, "still tank, {model} model (H = {} m, {:.2} s)", h.depth, h.duration)?;
-            writeln!(
-                f,
-                "  bottom p              {:>10.1} Pa   {:>10.1} Pa   {:>+7.2} %",
-                h.bottom_pressure,
-                h.expected_pressure,
-                100.0 * h.pressure_error
-            )?;
-            writeln!(
-                f,
-                "  height drift                                            {:>+7.3} %",
-                100.0 * h.height_drift
-            )?;
-            writeln!(
-                f,
-                // Two decimals: calm water moves at hundredths of a mm/s.
-                "  rms speed, 2nd half   {:>10.2} mm/s        0.0 mm/s   (spurious motion)",
-                1e3 * h.rms_speed
-            )?;
-            match h.max_rms_speed_after_1s {
-                Some(v) => {
-                    writeln!(f, "  max rms after {SETTLE_TIME} s     {:>10.2} mm/s        0.0 mm/s", 1e3 * v)?
-                }
-                None => writeln!(
-                    f,
-                    "  max rms after {SETTLE_TIME} s     — (the run ended before {SETTLE_TIME} s)"
-                )?,
-            }
-            if let Some(e) = &h.stopped {
-                writeln!(f, "  STOPPED: {e}")?;
-            }
+            hydrostatic_rows(f, h)?;
         }
-        let reached = d.front.last().map_or(0.0, |p| p.0);
-        if let Some(e) = &d.stopped {
-            writeln!(f, "dam-break run STOPPED at T = {reached:.3}: {e}")?;
-        }
-        match d.vs_mps {
-            Some(m) => writeln!(
-                f,
-                "dam-break front vs Koshizuka & Oka 1996's MPS (ko1996_mps), no time shift: \
-                 max |dev| {:.1} % (mean {:+.1} %) over T in {}, {} of {} points",
-                100.0 * m.max,
-                100.0 * m.mean,
-                window_text(&MPS_WINDOW),
-                m.points,
-                m.window_points
-            )?,
-            None => writeln!(
-                f,
-                "dam-break front vs Koshizuka & Oka 1996's MPS: not simulated over T in {}",
-                window_text(&MPS_WINDOW)
-            )?,
-        }
-        comparison_rows(f, &d.front, &series("ko1996_mps"), &MPS_WINDOW, 0.0)?;
-        match (d.vs_experiment, d.vs_experiment_unshifted) {
-            (Some(e), unshifted) => {
-                writeln!(
-                    f,
-                    "dam-break front vs Martin & Moyce 1952 (a = 2.25 in) after the fitted shift \
-                     ΔT = {:.3}{} (ΔT in {} by {}): max |dev| {:.1} % (mean {:+.1} %) over T in {}, \
-                     {} of {} points; without the shift {}",
-                    e.shift,
-                    // A fit on the bound says the best shift lies outside the allowed range.
-                    if (e.shift - SHIFT_RANGE.end()).abs() < 0.5 * SHIFT_STEP {
-                        ", at the range's end"
-                    } else {
-                        ""
-                    },
-                    window_text(&SHIFT_RANGE),
-                    SHIFT_STEP,
-                    100.0 * e.max,
-                    100.0 * e.mean,
-                    window_text(&EXPERIMENT_WINDOW),
-                    e.points,
-                    e.window_points,
-                    unshifted.map_or_else(
-                        || "—".to_string(),
-                        |u| format!("{:.1} % (mean {:+.1} %)", 100.0 * u.max, 100.0 * u.mean)
-                    )
-                )?;
-                writeln!(f, "  (experiment at T against the simulation at T − ΔT)")?;
-                comparison_rows(f, &d.front, &series("mm1952_a2.25in"), &EXPERIMENT_WINDOW, e.shift)?;
-            }
-            (None, _) => writeln!(
-                f,
-                "dam-break front vs Martin & Moyce 1952: not simulated over T in {}",
-                window_text(&EXPERIMENT_WINDOW)
-            )?,
-        }
-        let speed = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.3}"));
-        writeln!(
-            f,
-            "dam-break front speed dZ/dT, T in {}  {:>10}      {:>10} (M&M)  {:>9}{}",
-            window_text(&SPEED_WINDOW),
-            speed(d.front_speed),
-            speed(d.experiment_front_speed),
-            percent(d.front_speed_error, 1),
-            if d.front_speed.is_none() {
-                format!("  (the run ended at T = {reached:.3})")
-            } else {
-                String::new()
-            }
-        )?;
-        writeln!(
-            f,
-            "stability (small dam break): Courant  E/E0 at end  ΔT     dev vs M&M after ΔT (points)  stopped"
-        )?;
-        for s in &self.stability {
-            let r = &s.result;
-            writeln!(
-                f,
-                "  nominal {:>4.1} (max {:>5.2})   {:>6.3}      {:>5}  {:>9} ({:>5})            {}",
-                r.nominal_courant,
-                r.max_courant,
-                r.energy.last().map_or(f64::NAN, |e| e.1),
-                r.vs_experiment.map_or_else(|| "—".to_string(), |e| format!("{:.3}", e.shift)),
-                r.vs_experiment.map_or_else(|| "—".to_string(), |e| format!("{:.1} %", 100.0 * e.max)),
-                r.vs_experiment
-                    .map_or_else(|| "0".to_string(), |e| format!("{}/{}", e.points, e.window_points)),
-                r.stopped.as_deref().unwrap_or("no")
-            )?;
-        }
+        dam_break_rows(f, &self.dam_break)?;
+        stability_rows(f, &self.stability)?;
         for c in &self.charts {
             writeln!(f, "chart: {}", c.display())?;
         }
         Ok(())
     }
+}
+
+/// One still-tank run: bottom pressure, drift and spurious motion.
+fn hydrostatic_rows(f: &mut fmt::Formatter<'_>, h: &HydrostaticResult) -> fmt::Result {
+    let model = h.model.name();
+    writeln!(f, "still tank, {model} model (H = {} m, {:.2} s)", h.depth, h.duration)?;
+    writeln!(
+        f,
+        "  bottom p              {:>10.1} Pa   {:>10.1} Pa   {:>+7.2} %",
+        h.bottom_pressure,
+        h.expected_pressure,
+        100.0 * h.pressure_error
+    )?;
+    writeln!(
+        f,
+        "  height drift                                            {:>+7.3} %",
+        100.0 * h.height_drift
+    )?;
+    writeln!(
+        f,
+        // Two decimals: calm water moves at hundredths of a mm/s.
+        "  rms speed, 2nd half   {:>10.2} mm/s        0.0 mm/s   (spurious motion)",
+        1e3 * h.rms_speed
+    )?;
+    match h.max_rms_speed_after_1s {
+        Some(v) => writeln!(f, "  max rms after {SETTLE_TIME} s     {:>10.2} mm/s        0.0 mm/s", 1e3 * v)?,
+        None => writeln!(f, "  max rms after {SETTLE_TIME} s     — (the run ended before {SETTLE_TIME} s)")?,
+    }
+    if let Some(e) = &h.stopped {
+        writeln!(f, "  STOPPED: {e}")?;
+    }
+    Ok(())
+}
+
+/// The dam break's front against Koshizuka & Oka's MPS and Martin & Moyce's experiment, and
+/// its speed.
+fn dam_break_rows(f: &mut fmt::Formatter<'_>, d: &DamBreakResult) -> fmt::Result {
+    let reached = d.front.last().map_or(0.0, |p| p.0);
+    if let Some(e) = &d.stopped {
+        writeln!(f, "dam-break run STOPPED at T = {reached:.3}: {e}")?;
+    }
+    match d.vs_mps {
+        Some(m) => writeln!(
+            f,
+            "dam-break front vs Koshizuka & Oka 1996's MPS (ko1996_mps), no time shift: \
+             max |dev| {:.1} % (mean {:+.1} %) over T in {}, {} of {} points",
+            100.0 * m.max,
+            100.0 * m.mean,
+            window_text(&MPS_WINDOW),
+            m.points,
+            m.window_points
+        )?,
+        None => writeln!(
+            f,
+            "dam-break front vs Koshizuka & Oka 1996's MPS: not simulated over T in {}",
+            window_text(&MPS_WINDOW)
+        )?,
+    }
+    comparison_rows(f, &d.front, &series("ko1996_mps"), &MPS_WINDOW, 0.0)?;
+    experiment_rows(f, d)?;
+    let speed = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.3}"));
+    writeln!(
+        f,
+        "dam-break front speed dZ/dT, T in {}  {:>10}      {:>10} (M&M)  {:>9}{}",
+        window_text(&SPEED_WINDOW),
+        speed(d.front_speed),
+        speed(d.experiment_front_speed),
+        percent(d.front_speed_error, 1),
+        if d.front_speed.is_none() {
+            format!("  (the run ended at T = {reached:.3})")
+        } else {
+            String::new()
+        }
+    )?;
+    Ok(())
+}
+
+/// The dam break's front against Martin & Moyce after the fitted time shift.
+fn experiment_rows(f: &mut fmt::Formatter<'_>, d: &DamBreakResult) -> fmt::Result {
+    match (d.vs_experiment, d.vs_experiment_unshifted) {
+        (Some(e), unshifted) => {
+            writeln!(
+                f,
+                "dam-break front vs Martin & Moyce 1952 (a = 2.25 in) after the fitted shift \
+                 ΔT = {:.3}{} (ΔT in {} by {}): max |dev| {:.1} % (mean {:+.1} %) over T in {}, \
+                 {} of {} points; without the shift {}",
+                e.shift,
+                // A fit on the bound says the best shift lies outside the allowed range.
+                if (e.shift - SHIFT_RANGE.end()).abs() < 0.5 * SHIFT_STEP {
+                    ", at the range's end"
+                } else {
+                    ""
+                },
+                window_text(&SHIFT_RANGE),
+                SHIFT_STEP,
+                100.0 * e.max,
+                100.0 * e.mean,
+                window_text(&EXPERIMENT_WINDOW),
+                e.points,
+                e.window_points,
+                unshifted.map_or_else(
+                    || "—".to_string(),
+                    |u| format!("{:.1} % (mean {:+.1} %)", 100.0 * u.max, 100.0 * u.mean)
+                )
+            )?;
+            writeln!(f, "  (experiment at T against the simulation at T − ΔT)")?;
+            comparison_rows(f, &d.front, &series("mm1952_a2.25in"), &EXPERIMENT_WINDOW, e.shift)?;
+        }
+        (None, _) => writeln!(
+            f,
+            "dam-break front vs Martin & Moyce 1952: not simulated over T in {}",
+            window_text(&EXPERIMENT_WINDOW)
+        )?,
+    }
+    Ok(())
+}
+
+/// The stability study, one row per Courant number.
+fn stability_rows(f: &mut fmt::Formatter<'_>, stability: &[StabilityPoint]) -> fmt::Result {
+    writeln!(
+        f,
+        "stability (small dam break): Courant  E/E0 at end  ΔT     dev vs M&M after ΔT (points)  stopped"
+    )?;
+    for s in stability {
+        let r = &s.result;
+        writeln!(
+            f,
+            "  nominal {:>4.1} (max {:>5.2})   {:>6.3}      {:>5}  {:>9} ({:>5})            {}",
+            r.nominal_courant,
+            r.max_courant,
+            r.energy.last().map_or(f64::NAN, |e| e.1),
+            r.vs_experiment.map_or_else(|| "—".to_string(), |e| format!("{:.3}", e.shift)),
+            r.vs_experiment.map_or_else(|| "—".to_string(), |e| format!("{:.1} %", 100.0 * e.max)),
+            r.vs_experiment.map_or_else(|| "0".to_string(), |e| format!("{}/{}", e.points, e.window_points)),
+            r.stopped.as_deref().unwrap_or("no")
+        )?;
+    }
+    Ok(())
 }
 
 /// Why validation could not finish.

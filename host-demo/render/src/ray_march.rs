@@ -2,8 +2,11 @@
 //! per-block height ceilings (skipping blocks it passes above), marched in cell-sized steps
 //! where it may meet the water, refined by regula falsi.
 
+mod blocks;
+
 use super::height_field::{HeightFieldView, SurfaceSampler};
 use super::vector::Vec3;
+use blocks::{BlockCeilings, BlockWalk};
 
 /// Metres by which the march's vertical bounds clear the surface's height range, far above the
 /// rounding error of a ray position (about 1e-16 of the scene size) and far below a pixel.
@@ -121,17 +124,6 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             return RayHit::Miss;
         }
         let base_step = steps.step_cells * field.cell_x().min(field.cell_z());
-        let gap = |t: f64| {
-            let point = origin + direction * t;
-            point.y - surface.height(point.x, point.z)
-        };
-        let hit_at = |distance: f64| RayHit::Surface { distance, point: origin + direction * distance };
-        // The march keeps the last point known to be above the surface. Its gap is computed
-        // lazily: after passing over blocks it is not needed unless a fixed step follows.
-        let mut t_above = enter;
-        let mut gap_above = entry_gap;
-        // Where the current run of passes over blocks started (above the surface, gap unknown).
-        let mut pass_start = enter;
         // A sample's footprint is `cone_slope · t` across the ray; laid on the water at a
         // grazing angle it stretches by 1/|d_y| along the ray's horizontal direction (capped at
         // 8×, about 7°). Detail shorter than that footprint is below the sampling rate anyway.
@@ -142,13 +134,66 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
         } else {
             (f64::INFINITY, 0.0)
         };
-        let mut walk = BlockWalk::start(&self.ceilings, &ray, t_above);
+        let march = March { marcher: self, ray, end, closing_rate, fixed_step, step_per_distance };
+        march.run(enter, entry_gap)
+    }
+}
+
+/// One ray's march from where it enters the tank above the water, with the step sizes
+/// [`RayMarcher::intersect`] chose for it.
+struct March<'m, 's, 'a> {
+    marcher: &'m RayMarcher<'s, 'a>,
+    ray: Ray,
+    /// Ray distance at which the march stops: where it leaves the tank, or a hair below the
+    /// lowest trough.
+    end: f64,
+    /// The fastest the gap `y − h` can shrink per metre of ray.
+    closing_rate: f64,
+    /// The fixed step, metres of ray.
+    fixed_step: f64,
+    /// The step's growth with distance, metres of step per metre of ray.
+    step_per_distance: f64,
+}
+
+impl March<'_, '_, '_> {
+    /// `y − h(x, z)` at ray distance `t`: positive above the water.
+    fn gap(&self, t: f64) -> f64 {
+        let point = self.ray.origin + self.ray.direction * t;
+        point.y - self.marcher.surface.height(point.x, point.z)
+    }
+
+    fn hit_at(&self, distance: f64) -> RayHit {
+        RayHit::Surface { distance, point: self.ray.origin + self.ray.direction * distance }
+    }
+
+    /// The crossing bracketed by `above` (known above the water, gap not yet computed) and
+    /// `below` with its (negative) gap.
+    fn refine_from(&self, above: f64, below: (f64, f64)) -> RayHit {
+        let gap = |t: f64| self.gap(t);
+        self.hit_at(refine_crossing(&gap, (above, gap(above)), below))
+    }
+
+    /// Walks the blocks from `enter` (with its gap, if computed) to the first crossing.
+    fn run(&self, enter: f64, entry_gap: Option<f64>) -> RayHit {
+        let (ray, end) = (&self.ray, self.end);
+        let ceilings = &self.marcher.ceilings;
+        let gap = |t: f64| self.gap(t);
+        // The march keeps the last point known to be above the surface. Its gap is computed
+        // lazily: after passing over blocks it is not needed unless a fixed step follows.
+        let mut t_above = enter;
+        let mut gap_above = entry_gap;
+        // Where the current run of passes over blocks started (above the surface, gap unknown).
+        let mut pass_start = enter;
+        let mut walk = BlockWalk::start(ceilings, ray, t_above);
         'march: while t_above < end {
-            let ceiling = self.ceilings.ceiling(walk.block);
-            if origin.y + direction.y * t_above > ceiling {
+            let ceiling = ceilings.ceiling(walk.block);
+            if ray.origin.y + ray.direction.y * t_above > ceiling {
                 // Nothing in this block reaches the ray until it comes down to the ceiling.
-                let down_to_ceiling =
-                    if direction.y < 0.0 { (ceiling - origin.y) * ray.inverse.y } else { f64::INFINITY };
+                let down_to_ceiling = if ray.direction.y < 0.0 {
+                    (ceiling - ray.origin.y) * ray.inverse.y
+                } else {
+                    f64::INFINITY
+                };
                 if gap_above.is_some() {
                     pass_start = t_above;
                 }
@@ -171,17 +216,17 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
                     let landed = gap(t_above);
                     if landed < 0.0 {
                         // Only rounding at a ceiling can land below the surface.
-                        let start = (pass_start, gap(pass_start));
-                        return hit_at(refine_crossing(&gap, start, (t_above, landed)));
+                        return self.refine_from(pass_start, (t_above, landed));
                     }
                     landed
                 }
             };
-            let step = fixed_step.max(step_per_distance * t_above).max(gap_here / closing_rate);
+            let step =
+                self.fixed_step.max(self.step_per_distance * t_above).max(gap_here / self.closing_rate);
             let t_next = (t_above + step).min(end);
             let gap_next = gap(t_next);
             if gap_next < 0.0 {
-                return hit_at(refine_crossing(&gap, (t_above, gap_here), (t_next, gap_next)));
+                return self.hit_at(refine_crossing(&gap, (t_above, gap_here), (t_next, gap_next)));
             }
             t_above = t_next;
             gap_above = Some(gap_next);
@@ -196,8 +241,7 @@ impl<'s, 'a> RayMarcher<'s, 'a> {
             // is still over the tank there.
             let landed = gap(end);
             if landed < 0.0 {
-                let start = (pass_start, gap(pass_start));
-                return hit_at(refine_crossing(&gap, start, (end, landed)));
+                return self.refine_from(pass_start, (end, landed));
             }
         }
         RayHit::Miss
@@ -221,147 +265,6 @@ impl Ray {
             direction,
             inverse: Vec3::new(1.0 / direction.x, 1.0 / direction.y, 1.0 / direction.z),
         }
-    }
-}
-
-/// A ray's walk through the block grid (Amanatides and Woo, "A Fast Voxel Traversal Algorithm
-/// for Ray Tracing", 1987): the block it is in, and the distances at which it crosses the next
-/// block boundary along x and along z.
-#[derive(Clone, Copy, Debug)]
-struct BlockWalk {
-    block: (usize, usize),
-    /// Blocks in the grid along x and z.
-    blocks: (usize, usize),
-    /// +1, −1 or 0: which way the ray moves through columns and rows.
-    step: (isize, isize),
-    /// Ray distance at which it crosses the next column and row boundary (∞ if never).
-    next_crossing: (f64, f64),
-    /// Ray distance between successive column and row boundaries.
-    crossing_interval: (f64, f64),
-}
-
-impl BlockWalk {
-    /// Start the walk at ray distance `t` (the point is clamped into the grid).
-    fn start(ceilings: &BlockCeilings, ray: &Ray, t: f64) -> Self {
-        let point = ray.origin + ray.direction * t;
-        let block = ceilings.block_at(point.x, point.z);
-        // Along one axis: direction of travel, distance to the first boundary ahead, and the
-        // distance between boundaries.
-        let axis = |start: f64, step: f64, per_step: f64, index: usize, size: f64| {
-            if step > 0.0 {
-                (1, ((index + 1) as f64 * size - start) * per_step, size * per_step)
-            } else if step < 0.0 {
-                (-1, (index as f64 * size - start) * per_step, -size * per_step)
-            } else {
-                (0, f64::INFINITY, f64::INFINITY)
-            }
-        };
-        let (step_x, next_x, interval_x) =
-            axis(ray.origin.x, ray.direction.x, ray.inverse.x, block.0, ceilings.block_x);
-        let (step_z, next_z, interval_z) =
-            axis(ray.origin.z, ray.direction.z, ray.inverse.z, block.1, ceilings.block_z);
-        Self {
-            block,
-            blocks: (ceilings.blocks_x, ceilings.blocks_z),
-            step: (step_x, step_z),
-            next_crossing: (next_x, next_z),
-            crossing_interval: (interval_x, interval_z),
-        }
-    }
-
-    /// Ray distance at which the ray leaves the current block.
-    fn exit(&self) -> f64 {
-        self.next_crossing.0.min(self.next_crossing.1)
-    }
-
-    /// Move into the next block along the ray; `false` when that leaves the grid.
-    fn advance(&mut self) -> bool {
-        let (index, count, next, interval, step) = if self.next_crossing.0 < self.next_crossing.1 {
-            (
-                &mut self.block.0,
-                self.blocks.0,
-                &mut self.next_crossing.0,
-                self.crossing_interval.0,
-                self.step.0,
-            )
-        } else {
-            (
-                &mut self.block.1,
-                self.blocks.1,
-                &mut self.next_crossing.1,
-                self.crossing_interval.1,
-                self.step.1,
-            )
-        };
-        *next += interval;
-        match index.checked_add_signed(step) {
-            Some(moved) if moved < count => {
-                *index = moved;
-                true
-            }
-            _ => false,
-        }
-    }
-}
-
-/// The highest surface height over each square block of cells: one level of a maximum mipmap.
-#[derive(Clone, Debug)]
-struct BlockCeilings {
-    blocks_x: usize,
-    blocks_z: usize,
-    /// Block side, metres, along x and z.
-    block_x: f64,
-    block_z: f64,
-    /// Their inverses, 1/m: lookups multiply rather than divide.
-    inverse_block_x: f64,
-    inverse_block_z: f64,
-    /// Row-major, `blocks_x` per row.
-    ceilings: Vec<f64>,
-}
-
-impl BlockCeilings {
-    /// The bilinear surface over a block blends cell centres up to one cell beyond it, so each
-    /// ceiling is the maximum over the block and a one-cell border.
-    fn new(field: &HeightFieldView, block_cells: usize) -> Self {
-        let blocks_x = field.columns.div_ceil(block_cells);
-        let blocks_z = field.rows.div_ceil(block_cells);
-        let mut ceilings = Vec::with_capacity(blocks_x * blocks_z);
-        for block_row in 0..blocks_z {
-            let rows = (block_row * block_cells).saturating_sub(1)
-                ..((block_row + 1) * block_cells + 1).min(field.rows);
-            for block_column in 0..blocks_x {
-                let columns = (block_column * block_cells).saturating_sub(1)
-                    ..((block_column + 1) * block_cells + 1).min(field.columns);
-                let ceiling = rows
-                    .clone()
-                    .flat_map(|row| field.heights[row * field.columns..][columns.clone()].iter().copied())
-                    .fold(f64::NEG_INFINITY, f64::max);
-                ceilings.push(ceiling);
-            }
-        }
-        Self {
-            blocks_x,
-            blocks_z,
-            block_x: block_cells as f64 * field.cell_x(),
-            block_z: block_cells as f64 * field.cell_z(),
-            inverse_block_x: 1.0 / (block_cells as f64 * field.cell_x()),
-            inverse_block_z: 1.0 / (block_cells as f64 * field.cell_z()),
-            ceilings,
-        }
-    }
-
-    /// The block holding (`x`, `z`), clamped to the grid.
-    fn block_at(&self, x: f64, z: f64) -> (usize, usize) {
-        // Negative positions cast to 0 (the casts saturate) and truncation floors the rest; the
-        // `min` clamps the far side. Through i32, which holds any block count that fits in
-        // memory, because the float-to-u64 cast costs several instructions more.
-        let column = ((x * self.inverse_block_x) as i32).max(0) as usize;
-        let row = ((z * self.inverse_block_z) as i32).max(0) as usize;
-        (column.min(self.blocks_x - 1), row.min(self.blocks_z - 1))
-    }
-
-    fn ceiling(&self, (column, row): (usize, usize)) -> f64 {
-        self.ceilings[row * self.blocks_x + column]
     }
 }
 

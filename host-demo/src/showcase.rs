@@ -54,6 +54,27 @@ impl Default for ShowOptions {
     }
 }
 
+/// An output directory that cannot be created or written.
+#[derive(Debug)]
+pub struct OutputDirError {
+    /// The directory.
+    pub dir: PathBuf,
+    /// The OS error.
+    pub source: std::io::Error,
+}
+
+impl fmt::Display for OutputDirError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "output directory {} is not writable", self.dir.display())
+    }
+}
+
+impl std::error::Error for OutputDirError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
+    }
+}
+
 /// What went wrong before or while rendering.
 #[derive(Debug)]
 pub enum ShowError {
@@ -67,30 +88,33 @@ pub enum ShowError {
         frames: usize,
     },
     /// The output directory cannot be created or written.
-    Output {
-        /// The directory.
-        dir: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
+    Output(OutputDirError),
 }
 
 impl fmt::Display for ShowError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ShowError::Play(e) => write!(f, "{e}"),
-            ShowError::Render(e) => write!(f, "{e}"),
+            ShowError::Play(_) => write!(f, "cannot play the blob"),
+            ShowError::Render(_) => write!(f, "cannot render the animation"),
             ShowError::Frames { frames } => {
                 write!(f, "--frames {frames} is out of range (allowed: 1..={MAX_FRAMES})")
             }
-            ShowError::Output { dir, source } => {
-                write!(f, "output directory {} is not writable: {source}", dir.display())
-            }
+            // Already says what it is; its own source is the OS error.
+            ShowError::Output(e) => e.fmt(f),
         }
     }
 }
 
-impl std::error::Error for ShowError {}
+impl std::error::Error for ShowError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ShowError::Play(e) => Some(e),
+            ShowError::Render(e) => Some(e),
+            ShowError::Frames { .. } => None,
+            ShowError::Output(e) => Some(&e.source),
+        }
+    }
+}
 
 /// What a render wrote.
 #[derive(Debug, Clone)]
@@ -117,18 +141,28 @@ pub fn field_view<'a>(fields: &HeaderFields, metres: &'a [f64]) -> HeightFieldVi
 }
 
 /// Checks that `dir` can be created and written, before any work starts.
-pub fn check_output_dir(dir: &Path) -> Result<(), ShowError> {
-    let output = |source| ShowError::Output { dir: dir.to_path_buf(), source };
+pub fn check_output_dir(dir: &Path) -> Result<(), OutputDirError> {
+    let output = |source| OutputDirError { dir: dir.to_path_buf(), source };
     fs::create_dir_all(dir).map_err(output)?;
     let probe = dir.join(".waveslice-write-probe");
     fs::write(&probe, b"").map_err(output)?;
     fs::remove_file(&probe).map_err(output)
 }
 
-/// The clock (noise rows) at which the last stored frame is reached at the blob's speed.
+/// The end of the clock range that shows new simulation frames: the clock, in noise rows, at
+/// which slice 0's centre frame reaches the last stored frame `S − 1` at the blob's speed `A`
+/// (frames per noise row), `(S − 1) / A`, within the clock's range `[0, 65535]`. Later clocks
+/// only show what the frame policy does past the end of the sequence.
 pub fn last_frame_clock<T: AsRef<[u8]>>(blob: &Blob<T>) -> f64 {
     let f = blob.fields();
     ((f.frames as f64 - 1.0) / (f.speed_q16 as f64 / 65536.0)).clamp(0.0, 65535.0)
+}
+
+/// `count` clocks evenly spread over `[0, last_frame_clock)`, the clocks every rendered
+/// animation and height-map series shows: clock `i` is `end · i / count`.
+pub fn frame_clocks<T: AsRef<[u8]>>(blob: &Blob<T>, count: usize) -> Vec<f64> {
+    let end = last_frame_clock(blob);
+    (0..count).map(|i| end * i as f64 / count as f64).collect()
 }
 
 /// Renders `frames` clocks evenly spread over `[0, last_frame_clock)` into `dir`.
@@ -138,10 +172,10 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
     }
     // Size errors before any work: one throw-away target of the requested size.
     PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
-    check_output_dir(dir)?;
+    check_output_dir(dir).map_err(ShowError::Output)?;
     let fields = *blob.fields();
     let mut animator = player(blob, Settings::from_blob(&blob)).map_err(ShowError::Play)?;
-    let end = last_frame_clock(&blob);
+    let clocks = frame_clocks(&blob, options.frames);
     let bar = if options.progress { ProgressBar::new(options.frames as u64) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("rendering {bar:40} {pos}/{len} frames, ETA {eta}")
@@ -150,8 +184,7 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
     let render_options = RenderOptions::default();
     let mut images = Vec::with_capacity(if options.animated { options.frames } else { 0 });
     let mut out = ShowOutput { frames: Vec::new(), animation: None, clocks: Vec::new() };
-    for i in 0..options.frames {
-        let tau = end * i as f64 / options.frames as f64;
+    for (i, &tau) in clocks.iter().enumerate() {
         animator.set_clock(U16F16::from_num(tau));
         let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
         let view = field_view(&fields, &metres);

@@ -303,7 +303,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         if line + 1 >= 2 * K {
             return None;
         }
-        self.lines.get(line / 2).map(|pair| pair[line % 2])
+        self.lines.get(line / 2).and_then(|pair| pair.get(line % 2)).copied()
     }
 
     /// The splash particles of the frame real slice `k` shows, placed at that slice.
@@ -376,18 +376,18 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             let d = t * mm - centre;
             let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
             let w = self.kernel.get(e).copied().unwrap_or(0);
-            let frame = self.lines.get(j / 2).map_or(0, |pair| pair[j % 2]);
+            let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
             if let Some(slot) = batch.get_mut(len) {
                 *slot = (frame, w);
                 len += 1;
             }
             if len == LINE_BATCH || t == last {
-                self.add_lines(&batch[..len]);
+                self.add_lines(batch.get(..len).unwrap_or(&[]));
                 len = 0;
             }
         }
         if len > 0 {
-            self.add_lines(&batch[..len]);
+            self.add_lines(batch.get(..len).unwrap_or(&[]));
         }
     }
 
@@ -410,7 +410,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 ))
             });
         }
-        self.sum_planes(&planes[..count], &weights[..count]);
+        let (planes, weights) = (planes.get(..count).unwrap_or(&[]), weights.get(..count).unwrap_or(&[]));
+        self.sum_planes(planes, weights);
     }
 
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
@@ -418,7 +419,12 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     ///
     /// Integer sums are exact, so this loop order and the one for targets without SIMD give
     /// identical results (the Cortex-M4 replay checks the digest).
+    ///
+    /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
+    /// tail loop runs `n < N`, over `[_; N]` planes and accumulators. With `N` a constant the
+    /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
+    #[allow(clippy::indexing_slicing)]
     fn sum_planes(&mut self, planes: &[Option<Planes<'_, N>>], weights: &[u16]) {
         for c in 0..N / CHUNK {
             let n0 = c * CHUNK;

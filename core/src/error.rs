@@ -1,4 +1,7 @@
 //! Error types: small, `Copy`, one per operation, each naming what was wrong.
+//!
+//! The enums are `#[non_exhaustive]` so that a new check can add a variant without a breaking
+//! release; callers outside the crate match with a wildcard arm.
 
 use core::fmt;
 
@@ -22,6 +25,7 @@ impl fmt::Display for Found {
 
 /// Why [`Blob::new_checked`](crate::blob::Blob::new_checked) refused a byte slice.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum BlobError {
     /// The slice ends before the structure it must hold.
     Truncated {
@@ -140,6 +144,7 @@ impl core::error::Error for BlobError {}
 
 /// Why an [`Animator`](crate::Animator) could not be built from a blob and settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum SettingsError {
     /// A const-generic size of the animator disagrees with the blob.
     SizeMismatch {
@@ -200,6 +205,7 @@ impl core::error::Error for SettingsError {}
 
 /// Why [`BlobWriter`](crate::blob::BlobWriter) refused to emit.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum EmitError {
     /// The output buffer is not exactly [`blob_len`](crate::blob::blob_len) bytes.
     BufferSize {
@@ -261,6 +267,7 @@ impl core::error::Error for EmitError {}
 
 /// Why a frame's particles could not be turned into a column profile at bake time.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum ProfileError {
     /// A particle coordinate is NaN or infinite.
     NonFinite {

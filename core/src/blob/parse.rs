@@ -257,11 +257,12 @@ impl<T: AsRef<[u8]>> Blob<T> {
         let bytes =
             self.section(self.layout.splashes + first as u64 * SPLASH_RECORD_LEN, count * SPLASH_RECORD_LEN);
         let records = <[I32]>::ref_from_bytes(bytes).unwrap_or(&[]);
-        records.chunks_exact(4).map(|r| SplashParticle {
-            x: r[0].get(),
-            y: r[1].get(),
-            vx: r[2].get(),
-            vy: r[3].get(),
+        let (records, _) = records.as_chunks::<4>();
+        records.iter().map(|[x, y, vx, vy]| SplashParticle {
+            x: x.get(),
+            y: y.get(),
+            vx: vx.get(),
+            vy: vy.get(),
         })
     }
 

@@ -27,6 +27,7 @@ use crate::blob::{Blob, FramePolicy, SplashParticle};
 use crate::error::{Found, SettingsError};
 use crate::fixed_point::{div_round_mean_i16, from_unsigned_fixed, gcd};
 use crate::kernel::gaussian_weight;
+use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
 use crate::noise::NoiseLookup;
 use crate::sampler::SliceSampler;
 
@@ -38,6 +39,10 @@ const LINE_BATCH: usize = 16;
 
 /// One frame's three profile planes as fixed-size arrays.
 type Planes<'p, const N: usize> = (&'p [U16; N], &'p [U16; N], &'p [I16; N]);
+
+/// What a z window may hold: with at least one weight bit, `lines · 2 <= MAX_WEIGHT_SUM`.
+const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 32767 slice lines";
+const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 32767, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
 
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
@@ -150,8 +155,13 @@ pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
 
 impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     const SIZES_OK: () = assert!(
-        N >= 1 && N <= 4096 && M >= 1 && M <= 4096 && K >= 1 && K <= 8192,
-        "Animator sizes: 1 <= N, M <= 4096 and 1 <= K <= 8192"
+        N >= 1
+            && N <= MAX_COLUMNS as usize
+            && M >= 1
+            && M <= MAX_ROWS as usize
+            && K >= 1
+            && K <= MAX_SLICES as usize,
+        "Animator sizes: 1 <= N <= MAX_COLUMNS, 1 <= M <= MAX_ROWS, 1 <= K <= MAX_SLICES (waveslice_core::limits)"
     );
 
     /// Builds the animator: checks the sizes against the blob and the settings' ranges, and
@@ -183,15 +193,15 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         }
         // Lines per window: t = j + 1 runs over an interval of length 2·half_span / M.
         let max_lines = 2 * half_span / m + 1;
-        let mut bits = crate::kernel::MAX_WEIGHT_BITS;
-        while bits > 0 && (max_lines as u64) << bits > 65535 {
+        let mut bits = MAX_WEIGHT_BITS;
+        while bits > 0 && (max_lines as u64) << bits > MAX_WEIGHT_SUM as u64 {
             bits -= 1;
         }
         if bits == 0 {
             return Err(SettingsError::OutOfRange {
                 field: "window_z",
                 found: Found::Float(from_unsigned_fixed(fields.window_z_q16, 16)),
-                allowed: "a window holding at most 32767 slice lines",
+                allowed: MAX_SLICE_LINES_RANGE,
             });
         }
         let sigma = from_unsigned_fixed(fields.sigma_q16, 16);

@@ -5,6 +5,8 @@
 
 use core::fmt;
 
+use crate::limits::{MAX_HEIGHT_QUANTA, MAX_WEIGHT_SUM};
+
 /// A value that was out of range, as found in the input.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Found {
@@ -131,7 +133,7 @@ impl fmt::Display for BlobError {
             ),
             BlobError::ProfileOutOfRange { frame, column } => write!(
                 f,
-                "profile of frame {frame}, column {column}: |Num| exceeds 32767 * Den (not a mean of heights)"
+                "profile of frame {frame}, column {column}: |Num| exceeds {MAX_HEIGHT_QUANTA} * Den (not a mean of heights)"
             ),
             BlobError::BadSplashIndex { frame } => {
                 write!(f, "splash index of frame {frame} decreases or passes splash_total")
@@ -313,11 +315,11 @@ impl fmt::Display for ProfileError {
             }
             ProfileError::HeightOutOfRange { particle, y } => write!(
                 f,
-                "particle {particle} at y = {y} m is beyond 32767 height quanta from the rest level"
+                "particle {particle} at y = {y} m is beyond {MAX_HEIGHT_QUANTA} height quanta from the rest level"
             ),
             ProfileError::DenominatorOverflow { column } => write!(
                 f,
-                "column {column} holds more Gaussian weight than 65535 at these weight bits: \
+                "column {column} holds more Gaussian weight than {MAX_WEIGHT_SUM} at these weight bits: \
                  lower weight_bits_x"
             ),
             ProfileError::BadParameters { field, allowed } => {

@@ -5,8 +5,7 @@
 //! the z kernel at run time; both use this one function so they cannot drift.
 //! `libm` is software, so the weights are bit-identical on x86-64 and Cortex-M4.
 
-/// Largest number of fractional bits a weight may have (weights then fit 15 bits plus one).
-pub const MAX_WEIGHT_BITS: u32 = 14;
+pub use crate::limits::MAX_WEIGHT_BITS;
 
 /// `floor(2^bits · exp(-distance² / (2σ²)) + ½)` with `distance` and `sigma` in cells.
 ///

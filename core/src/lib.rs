@@ -17,6 +17,7 @@
 //! | [`noise`] | the Q1.14 fBm table: bilinear periodic lookup, monotonicity check |
 //! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ |
 //! | [`kernel`] | the integer Gaussian weights |
+//! | [`limits`] | every size and range limit, with the range texts errors quote |
 //! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice |
 //! | [`fixed_point`] | the documented integer helpers and formats |
 //! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) |
@@ -39,6 +40,7 @@ pub mod blob;
 pub mod error;
 pub mod fixed_point;
 pub mod kernel;
+pub mod limits;
 pub mod noise;
 pub mod profile;
 pub mod rng;

@@ -9,9 +9,10 @@ use crate::blob::{HeaderFields, SplashParticle};
 use crate::error::ProfileError;
 use crate::fixed_point::from_unsigned_fixed;
 use crate::kernel::gaussian_weight;
+use crate::limits::MAX_WEIGHT_SUM;
 
 /// Largest height magnitude in quanta (heights and `Num` halves are 16-bit).
-pub const MAX_HEIGHT_QUANTA: i32 = 32767;
+pub use crate::limits::MAX_HEIGHT_QUANTA;
 
 /// Turns particle frames into profiles and splash records for one blob's parameters.
 #[derive(Debug, Clone, Copy)]
@@ -103,7 +104,7 @@ impl ProfileBuilder {
                 let (Some(d), Some(v)) = (den.get_mut(n), num.get_mut(n)) else { continue };
                 *d = d
                     .checked_add(w as u16)
-                    .filter(|_| w <= u16::MAX as u32)
+                    .filter(|_| w <= MAX_WEIGHT_SUM)
                     .ok_or(ProfileError::DenominatorOverflow { column: n as u32 })?;
                 // |Num| <= Den · 32767 < 2^31, so this cannot overflow once Den fits.
                 *v += w as i32 * height;

@@ -4,6 +4,11 @@ use zerocopy::little_endian::{F64, U16, U32, U64};
 use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout, Unaligned};
 
 use crate::error::{BlobError, Found};
+use crate::limits::{
+    COLUMNS_RANGE, FRAMES_RANGE, MAX_COLUMNS, MAX_FRAMES, MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES,
+    MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE, WEIGHT_BITS_RANGE,
+    WINDOW_Q16_RANGE,
+};
 
 /// The four bytes every blob starts with.
 pub const MAGIC: [u8; 4] = *b"WSLB";
@@ -203,12 +208,12 @@ fn check_positive(field: &'static str, value: f64) -> Result<(), BlobError> {
 impl HeaderFields {
     /// Checks every range that does not need the rest of the blob.
     pub fn validate(&self) -> Result<(), BlobError> {
-        check_int("columns", self.columns as u64, 1, 4096, "1..=4096")?;
-        check_int("rows", self.rows as u64, 1, 4096, "1..=4096")?;
-        check_int("slices", self.slices as u64, 1, 8192, "1..=8192")?;
-        check_int("noise_rows", self.noise_rows as u64, 1, 4096, "1..=4096")?;
-        check_int("frames", self.frames as u64, 1, 65535, "1..=65535")?;
-        check_int("weight_bits_x", self.weight_bits_x as u64, 1, 14, "1..=14")?;
+        check_int("columns", self.columns as u64, 1, MAX_COLUMNS as u64, COLUMNS_RANGE)?;
+        check_int("rows", self.rows as u64, 1, MAX_ROWS as u64, ROWS_RANGE)?;
+        check_int("slices", self.slices as u64, 1, MAX_SLICES as u64, SLICES_RANGE)?;
+        check_int("noise_rows", self.noise_rows as u64, 1, MAX_NOISE_ROWS as u64, NOISE_ROWS_RANGE)?;
+        check_int("frames", self.frames as u64, 1, MAX_FRAMES as u64, FRAMES_RANGE)?;
+        check_int("weight_bits_x", self.weight_bits_x as u64, 1, MAX_WEIGHT_BITS as u64, WEIGHT_BITS_RANGE)?;
         check_positive("length_x", self.length_x)?;
         check_positive("length_z", self.length_z)?;
         if !self.rest_level.is_finite() {
@@ -217,8 +222,9 @@ impl HeaderFields {
         check_positive("height_quantum", self.height_quantum)?;
         check_positive("frame_dt", self.frame_dt)?;
         check_int("sigma", self.sigma_q16 as u64, 1, u32::MAX as u64, "> 0 cells (Q16.16)")?;
-        check_int("window_x", self.window_x_q16 as u64, 1 << 16, 64 << 16, "1..=64 cells (Q16.16)")?;
-        check_int("window_z", self.window_z_q16 as u64, 1 << 16, 64 << 16, "1..=64 cells (Q16.16)")?;
+        let max_window_q16 = (MAX_WINDOW_CELLS as u64) << 16;
+        check_int("window_x", self.window_x_q16 as u64, 1 << 16, max_window_q16, WINDOW_Q16_RANGE)?;
+        check_int("window_z", self.window_z_q16 as u64, 1 << 16, max_window_q16, WINDOW_Q16_RANGE)?;
         check_int("speed", self.speed_q16 as u64, 1, u32::MAX as u64, "> 0 frames per noise row (Q16.16)")?;
         check_int("fluctuation", self.fluctuation_q14 as u64, 0, 1 << 14, "0..=1 (Q2.14: 0..=16384)")?;
         for (field, v) in [

@@ -5,6 +5,7 @@ use zerocopy::little_endian::{I16, I32, U16, U32};
 
 use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN};
 use crate::error::{BlobError, Found};
+use crate::limits::MAX_HEIGHT_QUANTA;
 
 /// CRC-32/ISO-HDLC (the zlib/PNG CRC), byte-table variant: 1 KiB of flash, about 8× faster
 /// than the bitwise variant, which matters for a multi-megabyte blob on a Cortex-M4.
@@ -153,7 +154,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
             let Some(p) = self.profile(frame) else { continue };
             for n in 0..self.fields.columns as usize {
                 let (Some(den), Some(num)) = (p.den.get(n), p.num(n)) else { continue };
-                if (num as i64).abs() > 32767 * den.get() as i64 {
+                if (num as i64).abs() > MAX_HEIGHT_QUANTA as i64 * den.get() as i64 {
                     return Err(BlobError::ProfileOutOfRange { frame, column: n as u16 });
                 }
             }

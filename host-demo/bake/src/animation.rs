@@ -28,12 +28,19 @@
 //! Every key is optional and has the paper's default (SPEC, Table 4 surging column). Unknown
 //! keys are errors. Fixed-point settings are rounded to the blob's grids: F to 1/16384,
 //! A, σ and the windows to 1/65536.
+//!
+//! The count and window ranges are the core's ([`waveslice_core::limits`]); the checks here
+//! and their error texts use those constants, so a file this accepts the core accepts too.
 
 use std::fmt;
 
 use serde::Deserialize;
 use waveslice_core::FramePolicy;
 use waveslice_core::blob::NoiseFilter;
+use waveslice_core::limits::{
+    CLOCK_AND_SPEED_LIMIT, COLUMNS_RANGE, MAX_COLUMNS, MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES,
+    MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE, WINDOW_CELLS_RANGE,
+};
 
 /// The mesh table.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -199,8 +206,8 @@ pub enum AnimationError {
         key: &'static str,
         /// The value.
         value: f64,
-        /// The allowed range.
-        allowed: &'static str,
+        /// The allowed range, in words.
+        allowed: String,
     },
 }
 
@@ -217,8 +224,17 @@ impl fmt::Display for AnimationError {
 
 impl std::error::Error for AnimationError {}
 
-fn check(key: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<(), AnimationError> {
-    if ok && value.is_finite() { Ok(()) } else { Err(AnimationError::OutOfRange { key, value, allowed }) }
+fn check(key: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), AnimationError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(AnimationError::OutOfRange { key, value, allowed: allowed.to_string() })
+    }
+}
+
+/// `1 <= value <= max`, for the counts the core bounds.
+fn check_count(key: &'static str, value: u32, max: u16, allowed: &str) -> Result<(), AnimationError> {
+    check(key, value as f64, (1..=max as u32).contains(&value), allowed)
 }
 
 impl AnimationSettings {
@@ -252,28 +268,32 @@ impl AnimationSettings {
     /// Checks every range that does not depend on the frames.
     pub fn validate(&self) -> Result<(), AnimationError> {
         let m = &self.mesh;
-        check("mesh.columns", m.columns as f64, (1..=4096).contains(&m.columns), "1..=4096")?;
-        check("mesh.rows", m.rows as f64, (1..=4096).contains(&m.rows), "1..=4096")?;
+        check_count("mesh.columns", m.columns, MAX_COLUMNS, COLUMNS_RANGE)?;
+        check_count("mesh.rows", m.rows, MAX_ROWS, ROWS_RANGE)?;
         if let Some(lz) = m.length_z {
             check("mesh.length_z", lz, lz > 0.0, "> 0 m")?;
         }
         let k = self.slices.count;
-        check("slices.count", k as f64, (1..=8192).contains(&k), "1..=8192")?;
+        check_count("slices.count", k, MAX_SLICES, SLICES_RANGE)?;
         let n = &self.noise;
-        check("noise.rows", n.rows as f64, (1..=4096).contains(&n.rows), "1..=4096")?;
+        check_count("noise.rows", n.rows, MAX_NOISE_ROWS, NOISE_ROWS_RANGE)?;
         check("noise.beta", n.beta, (0.0..=6.0).contains(&n.beta), "0..=6")?;
         let gamma = self.gamma();
         check("noise.gamma", gamma, (0.0..=6.0).contains(&gamma), "0..=6")?;
         check("noise.cutoff", n.cutoff, n.cutoff > 0.0, "> 0 (fc = cutoff / K)")?;
         let s = &self.sampling;
         check("sampling.fluctuation", s.fluctuation, (0.0..=1.0).contains(&s.fluctuation), "0..=1")?;
+        // A, σ and the clock are U16F16 in the blob.
+        let q16_limit = CLOCK_AND_SPEED_LIMIT as f64;
         if let Some(a) = s.speed {
-            check("sampling.speed", a, a > 0.0 && a < 65536.0, "> 0 and < 65536 frames per noise row")?;
+            let allowed = format!("> 0 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row");
+            check("sampling.speed", a, a > 0.0 && a < q16_limit, &allowed)?;
         }
         let f = &self.filter;
-        check("filter.sigma", f.sigma, f.sigma > 0.0 && f.sigma < 65536.0, "> 0 cells")?;
-        check("filter.window_x", f.window_x, (1.0..=64.0).contains(&f.window_x), "1..=64 cells")?;
-        check("filter.window_z", f.window_z, (1.0..=64.0).contains(&f.window_z), "1..=64 cells")?;
+        check("filter.sigma", f.sigma, f.sigma > 0.0 && f.sigma < q16_limit, "> 0 cells")?;
+        let windows = 1.0..=MAX_WINDOW_CELLS as f64;
+        check("filter.window_x", f.window_x, windows.contains(&f.window_x), WINDOW_CELLS_RANGE)?;
+        check("filter.window_z", f.window_z, windows.contains(&f.window_z), WINDOW_CELLS_RANGE)?;
         Ok(())
     }
 

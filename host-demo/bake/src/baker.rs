@@ -12,6 +12,9 @@ use std::path::Path;
 
 use waveslice_core::blob::{BlobWriter, HeaderFields, blob_len};
 use waveslice_core::fixed_point::to_unsigned_fixed;
+use waveslice_core::limits::{
+    CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_FRAMES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM,
+};
 use waveslice_core::noise::{Monotonicity, NoiseLookup, to_q14};
 use waveslice_core::profile::{ProfileBuilder, columns_in_window};
 use waveslice_core::{EmitError, ProfileError};
@@ -74,8 +77,8 @@ pub enum BakeError {
         key: &'static str,
         /// The value.
         value: f64,
-        /// The allowed range.
-        allowed: &'static str,
+        /// The allowed range, in words.
+        allowed: String,
     },
 }
 
@@ -85,7 +88,7 @@ impl fmt::Display for BakeError {
             BakeError::Profile { frame, source } => write!(f, "frame {frame}: {source}"),
             BakeError::Emit(e) => write!(f, "{e}"),
             BakeError::FrameCount { frames } => {
-                write!(f, "{frames} frames: a blob holds 1..=65535 frames (raise the bake stride)")
+                write!(f, "{frames} frames: a blob holds {FRAMES_RANGE} frames (raise the bake stride)")
             }
             BakeError::NoiseShape { expected, got } => {
                 write!(f, "noise table has {got} entries, expected noise.rows x slices.count = {expected}")
@@ -137,10 +140,12 @@ fn height_quantum(frames: &[SurfaceFrame], rest_level: f64) -> f64 {
 /// that sum is at most `Σ (2^q g + ½)`, which [`column_bound`] computes.
 fn weight_bits(frames: &[SurfaceFrame], columns: usize, length_x: f64, sigma: f64, half_window: f64) -> u16 {
     let cell = length_x / columns as f64;
-    (1..=14u16)
+    (1..=MAX_WEIGHT_BITS as u16)
         .rev()
         .find(|&q| {
-            frames.iter().all(|frame| column_bound(frame, columns, cell, sigma, half_window, q) <= 65535.0)
+            frames.iter().all(|frame| {
+                column_bound(frame, columns, cell, sigma, half_window, q) <= MAX_WEIGHT_SUM as f64
+            })
         })
         .unwrap_or(1)
 }
@@ -171,7 +176,7 @@ pub fn bake(
     noise: NoiseGrid<'_>,
 ) -> Result<(Vec<u8>, BakeReport), BakeError> {
     settings.validate().map_err(BakeError::Settings)?;
-    if frames.is_empty() || frames.len() > 65535 {
+    if frames.is_empty() || frames.len() > MAX_FRAMES as usize {
         return Err(BakeError::FrameCount { frames: frames.len() });
     }
     let (rows, slices) = (settings.noise.rows as usize, settings.slices.count as usize);
@@ -180,11 +185,13 @@ pub fn bake(
     }
     let noise_q14: Vec<i16> = noise.values.iter().map(|&v| to_q14(v)).collect();
     let speed = settings.speed(scales.dt);
-    if !(speed > 0.0 && speed < 65536.0) {
+    if !(speed > 0.0 && speed < CLOCK_AND_SPEED_LIMIT as f64) {
         return Err(BakeError::OutOfRange {
             key: "sampling.speed",
             value: speed,
-            allowed: "> 0 and < 65536 frames per noise row (the default is 4 / dt)",
+            allowed: format!(
+                "> 0 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row (the default is 4 / dt)"
+            ),
         });
     }
     let fluctuation_q14 = (settings.sampling.fluctuation * 16384.0).round() as u16;
@@ -209,7 +216,7 @@ pub fn bake(
         splash_total: u32::try_from(splash_total).map_err(|_| BakeError::OutOfRange {
             key: "splash particles",
             value: splash_total as f64,
-            allowed: "< 2^32",
+            allowed: "< 2^32".to_string(),
         })?,
         inserted: settings.slices.inserted,
         weight_bits_x,

@@ -1,0 +1,77 @@
+//! Every size and range limit of the format and the animator, in one place.
+//!
+//! The blob header check, the animator's const-generic sizes and the host's animation settings
+//! and baker all test against these constants and quote the matching `*_RANGE` text in their
+//! errors, so a limit and its message cannot drift apart. Each range text is built from the
+//! same literal as its constant (by `range_limit!`), not typed twice.
+
+/// Defines `pub const $max: $ty = $value` and, for each `$range`, the text
+/// `"1..=$value"` followed by that range's suffix (its unit, as the message shows it).
+macro_rules! range_limit {
+    ($(#[$doc:meta])* $max:ident: $ty:ty = 1..=$value:literal; $($range:ident $(+ $suffix:literal)?),+) => {
+        $(#[$doc])*
+        pub const $max: $ty = $value;
+        $(
+            #[doc = concat!(
+                "[`", stringify!($max), "`] as an allowed range in error messages: `1..=",
+                stringify!($value), $($suffix,)? "`."
+            )]
+            pub const $range: &str = concat!("1..=", stringify!($value) $(, $suffix)?);
+        )+
+    };
+}
+
+range_limit!(
+    /// Mesh columns N (along x): the header field `columns` and the animator's `N`.
+    MAX_COLUMNS: u16 = 1..=4096; COLUMNS_RANGE
+);
+range_limit!(
+    /// Mesh rows M (along z): the header field `rows` and the animator's `M`.
+    MAX_ROWS: u16 = 1..=4096; ROWS_RANGE
+);
+range_limit!(
+    /// Real slices K: the header field `slices` and the animator's `K`.
+    MAX_SLICES: u16 = 1..=8192; SLICES_RANGE
+);
+range_limit!(
+    /// Noise table rows T (time).
+    MAX_NOISE_ROWS: u16 = 1..=4096; NOISE_ROWS_RANGE
+);
+range_limit!(
+    /// Stored frames S: each slice line holds its frame index as a `u16`.
+    MAX_FRAMES: u32 = 1..=65535; FRAMES_RANGE
+);
+range_limit!(
+    /// Fractional bits of a Gaussian weight (x and z): a weight then fits 15 bits.
+    MAX_WEIGHT_BITS: u32 = 1..=14; WEIGHT_BITS_RANGE
+);
+range_limit!(
+    /// Full window width along x or z, in cells (stored Q16.16).
+    MAX_WINDOW_CELLS: u32 = 1..=64; WINDOW_CELLS_RANGE + " cells", WINDOW_Q16_RANGE + " cells (Q16.16)"
+);
+
+/// Upper bound, exclusive, of every unsigned Q16.16 quantity: the clock τ in noise rows, the
+/// speed A in frames per noise row and σ in cells all have 16 integer bits.
+pub const CLOCK_AND_SPEED_LIMIT: u32 = 1 << 16;
+
+/// Largest weight sum of one column (the x weights of a profile's `Den`, a `u16`) and of one
+/// row window (the z weights, so that `S_den` and `S_lo` fit `u32`).
+pub const MAX_WEIGHT_SUM: u32 = u16::MAX as u32;
+
+/// Largest `|height|` in quanta from the rest level a particle or a reconstructed cell may have.
+pub const MAX_HEIGHT_QUANTA: i32 = i16::MAX as i32;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn range_texts_quote_their_constants() {
+        assert_eq!(COLUMNS_RANGE, "1..=4096");
+        assert_eq!(MAX_COLUMNS, 4096);
+        assert_eq!(FRAMES_RANGE, "1..=65535");
+        assert_eq!(WINDOW_CELLS_RANGE, "1..=64 cells");
+        assert_eq!(WINDOW_Q16_RANGE, "1..=64 cells (Q16.16)");
+        assert_eq!(MAX_FRAMES, u16::MAX as u32);
+    }
+}

@@ -26,6 +26,12 @@
 //!
 //! The core never reads a clock or an entropy source: the caller passes the time (τ, in noise
 //! rows) and the blob carries the noise. No cargo feature changes a numeric result.
+//!
+//! ## Features
+//!
+//! - `serde` (off): `Serialize`/`Deserialize` for [`FramePolicy`] and
+//!   [`NoiseFilter`](blob::NoiseFilter) by their names (`"clamp"`, `"lpf"`, …), without `std`,
+//!   for the host's animation files. The firmware builds without it.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -48,5 +54,5 @@ pub mod sampler;
 
 pub use animator::{Animator, KERNEL_CAPACITY, PlacedSplash, RowOutOfRange, RowReport, Settings};
 pub use blob::{Blob, FramePolicy};
-pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError};
+pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, UnknownName};
 pub use fixed;

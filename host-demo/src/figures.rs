@@ -20,7 +20,7 @@ use waveslice_core::{Blob, Settings};
 
 use crate::showcase::field_view;
 use crate::splashes::{ArtificialSplashes, sprites};
-use waveslice_bake::animation::{AnimationSettings, FilterKind};
+use waveslice_bake::animation::{AnimationSettings, NoiseFilter};
 use waveslice_bake::baker::bake_sequence;
 use waveslice_bake::playback::player;
 use waveslice_frames::{FrameSequence, SurfaceFrame};
@@ -36,7 +36,7 @@ pub struct Variant {
     /// β (γ = β).
     pub beta: f64,
     /// The noise filter.
-    pub filter: FilterKind,
+    pub filter: NoiseFilter,
 }
 
 /// A tile: a variant, or the 2D simulation frame itself, or the noise table.
@@ -61,13 +61,13 @@ pub struct Figure {
     pub tiles: Vec<Tile>,
 }
 
-fn variant(label: &str, fluctuation: f64, beta: f64, filter: FilterKind) -> Variant {
+fn variant(label: &str, fluctuation: f64, beta: f64, filter: NoiseFilter) -> Variant {
     Variant { label: label.to_string(), fluctuation, beta, filter }
 }
 
 /// The paper's figures 8, 9, 12 and 13 with the parameters of their captions.
 pub fn paper_figures() -> Vec<Figure> {
-    use FilterKind::{HighPass, LowPass};
+    use NoiseFilter::{HighPass, LowPass};
     vec![
         Figure {
             name: "figure08",

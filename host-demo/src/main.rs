@@ -4,6 +4,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -12,7 +13,7 @@ use waveslice_bake::animation::AnimationSettings;
 use waveslice::showcase::{ShowOptions, render_blob};
 use waveslice_bake::baker::{NoiseGrid, bake, bake_sequence, noise_params, write_atomically};
 use waveslice_bake::blob_info::{describe, noise_table, reference_params};
-use waveslice_bake::fbm::{self, NoiseParams, PassFilter};
+use waveslice_bake::fbm::{self, NoiseFilter, NoiseParams};
 use waveslice_bake::playback::player;
 use waveslice_bake::reference;
 use waveslice_core::fixed::types::U16F16;
@@ -87,9 +88,9 @@ enum Command {
         gamma: Option<f64>,
         #[arg(long)]
         cutoff: f64,
-        /// lpf | hpf | none
-        #[arg(long)]
-        filter: String,
+        /// The pass filter of the table.
+        #[arg(long, value_parser = PossibleValuesParser::new(NoiseFilter::NAMES).try_map(|name| name.parse::<NoiseFilter>()))]
+        filter: NoiseFilter,
         #[arg(short, long)]
         output: PathBuf,
     },
@@ -311,12 +312,6 @@ fn run(command: Command) -> Result<()> {
             write_csv_rows(&output, fields.columns as usize, &metres)?;
         }
         Command::Noise { seed, rows, slices, beta, gamma, cutoff, filter, output } => {
-            let filter = match filter.as_str() {
-                "lpf" => PassFilter::Low,
-                "hpf" => PassFilter::High,
-                "none" => PassFilter::None,
-                other => bail!("--filter {other} is not one of lpf, hpf, none"),
-            };
             let table = fbm::synthesize(&NoiseParams { rows, slices, beta, gamma, cutoff, filter, seed })?;
             fbm::write_csv(&table, &output).with_context(|| format!("cannot write {}", output.display()))?;
         }

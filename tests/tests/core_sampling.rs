@@ -2,7 +2,7 @@
 //! and monotone frames in both directions (`F · max drop <= 1` iff no slice goes backwards).
 
 use waveslice_bake::baker::{NoiseGrid, bake};
-use waveslice_bake::fbm::{NoiseParams, PassFilter, synthesize};
+use waveslice_bake::fbm::{NoiseFilter, NoiseParams, synthesize};
 use waveslice_core::fixed::types::{U2F14, U16F16};
 use waveslice_core::noise::NoiseLookup;
 use waveslice_core::{Animator, Blob, FramePolicy, Settings};
@@ -11,7 +11,7 @@ use waveslice_frames::{FrameScales, SurfaceFrame};
 const K: usize = 32;
 
 /// A blob with many (flat) frames, so frame indices are fine-grained, and the given table.
-fn blob_with_noise(beta: f64, filter: PassFilter, seed: u64) -> Vec<u8> {
+fn blob_with_noise(beta: f64, filter: NoiseFilter, seed: u64) -> Vec<u8> {
     let table =
         synthesize(&NoiseParams { rows: 8, slices: K, beta, gamma: None, cutoff: 16.0, filter, seed })
             .unwrap();
@@ -57,7 +57,7 @@ fn any_frame_decreases(a: &mut Animator<'_, 4, 4, K>) -> bool {
 fn frames_are_monotone_exactly_when_f_times_max_drop_is_at_most_one() {
     let (mut checked_monotone, mut checked_backwards) = (0, 0);
     for (beta, filter, seed) in
-        [(0.0, PassFilter::None, 1), (2.0, PassFilter::Low, 2), (1.0, PassFilter::High, 3)]
+        [(0.0, NoiseFilter::None, 1), (2.0, NoiseFilter::LowPass, 2), (1.0, NoiseFilter::HighPass, 3)]
     {
         let bytes = blob_with_noise(beta, filter, seed);
         let blob = Blob::new_checked(&bytes[..]).unwrap();
@@ -91,7 +91,7 @@ fn frames_are_monotone_exactly_when_f_times_max_drop_is_at_most_one() {
 
 #[test]
 fn offsets_obey_the_exact_bound_on_a_real_table() {
-    let bytes = blob_with_noise(2.0, PassFilter::Low, 9);
+    let bytes = blob_with_noise(2.0, NoiseFilter::LowPass, 9);
     let mut a = animator(&bytes, 4915);
     let max_abs = a.noise().max_abs_q14() as f64 / 16384.0;
     let (f, speed) = (4915.0 / 16384.0, 6000.0);

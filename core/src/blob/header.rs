@@ -3,7 +3,10 @@
 use zerocopy::little_endian::{F64, U16, U32, U64};
 use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout, Unaligned};
 
-use crate::error::{BlobError, Found};
+use core::fmt;
+use core::str::FromStr;
+
+use crate::error::{BlobError, Found, UnknownName};
 use crate::limits::{
     COLUMNS_RANGE, FRAMES_RANGE, MAX_COLUMNS, MAX_FRAMES, MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES,
     MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE, WEIGHT_BITS_RANGE,
@@ -60,23 +63,107 @@ pub struct Header {
 const _: () = assert!(core::mem::size_of::<Header>() == HEADER_LEN as usize);
 
 /// What happens when a slice's frame index leaves `[0, S − 1]` (SPEC §5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+///
+/// Named `"clamp"` and `"wrap"` in animation files and on the command line ([`Self::name`],
+/// [`FromStr`], and serde with the `serde` feature).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum FramePolicy {
     /// Clamp to the first or last frame (the default: simulations rarely loop).
+    #[default]
     Clamp,
     /// Wrap modulo S (for periodic simulation data).
     Wrap,
 }
 
+impl FramePolicy {
+    /// Every policy, in the order [`Self::NAMES`] lists them.
+    pub const ALL: [FramePolicy; 2] = [FramePolicy::Clamp, FramePolicy::Wrap];
+    /// The accepted names, for help texts and "expected one of" messages.
+    pub const NAMES: [&'static str; 2] = [FramePolicy::Clamp.name(), FramePolicy::Wrap.name()];
+
+    /// The policy's name in animation files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FramePolicy::Clamp => "clamp",
+            FramePolicy::Wrap => "wrap",
+        }
+    }
+}
+
 /// Which side of the cut-off the fBm table kept (metadata: the table is already filtered).
+///
+/// Named `"lpf"`, `"hpf"` and `"none"` in animation files and on the command line
+/// ([`Self::name`], [`FromStr`], and serde with the `serde` feature). The variants are
+/// declared in that order, which serde's "expected one of" message follows; the header codes
+/// are assigned explicitly (0 none, 1 low-pass, 2 high-pass), not by declaration order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum NoiseFilter {
-    /// No filter.
-    None,
-    /// Low-pass: `f <= fc` kept.
+    /// Low-pass: `f <= fc` kept (the paper's Table 4).
+    #[cfg_attr(feature = "serde", serde(rename = "lpf"))]
     LowPass,
     /// High-pass: `f > fc` kept.
+    #[cfg_attr(feature = "serde", serde(rename = "hpf"))]
     HighPass,
+    /// No filter: every frequency but DC kept.
+    #[cfg_attr(feature = "serde", serde(rename = "none"))]
+    None,
+}
+
+impl NoiseFilter {
+    /// Every filter, in the order [`Self::NAMES`] lists them.
+    pub const ALL: [NoiseFilter; 3] = [NoiseFilter::LowPass, NoiseFilter::HighPass, NoiseFilter::None];
+    /// The accepted names, for help texts and "expected one of" messages.
+    pub const NAMES: [&'static str; 3] =
+        [NoiseFilter::LowPass.name(), NoiseFilter::HighPass.name(), NoiseFilter::None.name()];
+
+    /// The filter's name in animation files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            NoiseFilter::LowPass => "lpf",
+            NoiseFilter::HighPass => "hpf",
+            NoiseFilter::None => "none",
+        }
+    }
+}
+
+/// Parses a name of [`FramePolicy::NAMES`] or [`NoiseFilter::NAMES`] (exact, lowercase).
+fn parse_name<T: Copy>(
+    s: &str,
+    all: &[T],
+    name: fn(T) -> &'static str,
+    what: &'static str,
+    allowed: &'static [&'static str],
+) -> Result<T, UnknownName> {
+    all.iter().copied().find(|&v| name(v) == s).ok_or(UnknownName { what, allowed })
+}
+
+impl FromStr for FramePolicy {
+    type Err = UnknownName;
+    fn from_str(s: &str) -> Result<Self, UnknownName> {
+        parse_name(s, &Self::ALL, Self::name, "frame policy", &Self::NAMES)
+    }
+}
+
+impl FromStr for NoiseFilter {
+    type Err = UnknownName;
+    fn from_str(s: &str) -> Result<Self, UnknownName> {
+        parse_name(s, &Self::ALL, Self::name, "noise filter", &Self::NAMES)
+    }
+}
+
+impl fmt::Display for FramePolicy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl fmt::Display for NoiseFilter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// The header's fields as plain values, for writing a blob (and for tests).
@@ -340,5 +427,42 @@ impl Header {
         };
         fields.validate()?;
         Ok(fields)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use std::string::ToString;
+
+    use super::*;
+
+    #[test]
+    fn every_name_parses_back_to_its_variant_and_nothing_else_parses() {
+        for policy in FramePolicy::ALL {
+            assert_eq!(policy.name().parse(), Ok(policy));
+        }
+        for filter in NoiseFilter::ALL {
+            assert_eq!(filter.name().parse(), Ok(filter));
+        }
+        let err = "LPF".parse::<NoiseFilter>().unwrap_err();
+        assert_eq!(err.to_string(), "not a noise filter: expected one of lpf, hpf, none");
+        assert!("".parse::<FramePolicy>().is_err());
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn serde_uses_the_same_names() {
+        use serde::Deserialize;
+        use serde::de::IntoDeserializer;
+        use serde::de::value::{Error, StrDeserializer};
+        for policy in FramePolicy::ALL {
+            let name: StrDeserializer<'_, Error> = policy.name().into_deserializer();
+            assert_eq!(FramePolicy::deserialize(name).ok(), Some(policy));
+        }
+        for filter in NoiseFilter::ALL {
+            let name: StrDeserializer<'_, Error> = filter.name().into_deserializer();
+            assert_eq!(NoiseFilter::deserialize(name).ok(), Some(filter));
+        }
     }
 }

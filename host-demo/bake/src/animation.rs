@@ -35,8 +35,9 @@
 use std::fmt;
 
 use serde::Deserialize;
-use waveslice_core::FramePolicy;
-use waveslice_core::blob::NoiseFilter;
+// The animation file names these by the core's names ("clamp", "lpf", …): one set of enums.
+pub use waveslice_core::FramePolicy;
+pub use waveslice_core::blob::NoiseFilter;
 use waveslice_core::limits::{
     CLOCK_AND_SPEED_LIMIT, COLUMNS_RANGE, MAX_COLUMNS, MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES,
     MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE, WINDOW_CELLS_RANGE,
@@ -64,31 +65,6 @@ pub struct SliceSettings {
     pub inserted: bool,
 }
 
-/// Which side of the cut-off the noise keeps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-pub enum FilterKind {
-    /// Low-pass.
-    #[serde(rename = "lpf")]
-    LowPass,
-    /// High-pass.
-    #[serde(rename = "hpf")]
-    HighPass,
-    /// No filter.
-    #[serde(rename = "none")]
-    None,
-}
-
-impl FilterKind {
-    /// As stored in the blob header.
-    pub fn to_blob(self) -> NoiseFilter {
-        match self {
-            FilterKind::LowPass => NoiseFilter::LowPass,
-            FilterKind::HighPass => NoiseFilter::HighPass,
-            FilterKind::None => NoiseFilter::None,
-        }
-    }
-}
-
 /// The noise table.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -102,19 +78,9 @@ pub struct NoiseSettings {
     /// c, default 128.
     pub cutoff: f64,
     /// Default low-pass.
-    pub filter: FilterKind,
+    pub filter: NoiseFilter,
     /// Default 1.
     pub seed: u64,
-}
-
-/// Frame policy names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PolicyName {
-    /// Clamp to the ends.
-    Clamp,
-    /// Wrap around.
-    Wrap,
 }
 
 /// The sampling table.
@@ -126,7 +92,7 @@ pub struct SamplingSettings {
     /// A in frames per noise row; `None` means 4 s of simulation per row (`4 / dt`).
     pub speed: Option<f64>,
     /// Default clamp.
-    pub policy: PolicyName,
+    pub policy: FramePolicy,
 }
 
 /// The filter table.
@@ -174,14 +140,14 @@ impl Default for NoiseSettings {
             beta: 2.0,
             gamma: None,
             cutoff: 128.0,
-            filter: FilterKind::LowPass,
+            filter: NoiseFilter::LowPass,
             seed: 1,
         }
     }
 }
 impl Default for SamplingSettings {
     fn default() -> Self {
-        SamplingSettings { fluctuation: 0.3, speed: None, policy: PolicyName::Clamp }
+        SamplingSettings { fluctuation: 0.3, speed: None, policy: FramePolicy::Clamp }
     }
 }
 impl Default for FilterSettings {
@@ -296,14 +262,6 @@ impl AnimationSettings {
         check("filter.window_z", f.window_z, windows.contains(&f.window_z), WINDOW_CELLS_RANGE)?;
         Ok(())
     }
-
-    /// The frame policy as the core names it.
-    pub fn policy(&self) -> FramePolicy {
-        match self.sampling.policy {
-            PolicyName::Clamp => FramePolicy::Clamp,
-            PolicyName::Wrap => FramePolicy::Wrap,
-        }
-    }
 }
 
 #[cfg(test)]
@@ -340,6 +298,23 @@ mod tests {
                 other => panic!("{text}: expected an out-of-range error for {key}, got {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn the_file_accepts_exactly_the_core_names() {
+        for filter in NoiseFilter::ALL {
+            let text = format!("[noise]\nfilter = \"{}\"", filter.name());
+            assert_eq!(AnimationSettings::from_toml_str(&text, "test").unwrap().noise.filter, filter);
+        }
+        for policy in FramePolicy::ALL {
+            let text = format!("[sampling]\npolicy = \"{}\"", policy.name());
+            assert_eq!(AnimationSettings::from_toml_str(&text, "test").unwrap().sampling.policy, policy);
+        }
+        let err =
+            AnimationSettings::from_toml_str("[sampling]\npolicy = \"Clamp\"", "anim.toml").unwrap_err();
+        assert!(err.to_string().contains("expected `clamp` or `wrap`"), "{err}");
+        let err = AnimationSettings::from_toml_str("[noise]\nfilter = \"band\"", "anim.toml").unwrap_err();
+        assert!(err.to_string().contains("expected one of `lpf`, `hpf`, `none`"), "{err}");
     }
 
     #[test]

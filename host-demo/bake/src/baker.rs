@@ -230,8 +230,8 @@ pub fn bake(
         window_z_q16: to_unsigned_fixed(f.window_z, 16),
         speed_q16: to_unsigned_fixed(speed, 16).max(1),
         fluctuation_q14,
-        policy: settings.policy(),
-        noise_filter: settings.noise.filter.to_blob(),
+        policy: settings.sampling.policy,
+        noise_filter: settings.noise.filter,
         noise_seed: settings.noise.seed,
         noise_beta: settings.noise.beta,
         noise_gamma: settings.gamma(),
@@ -276,19 +276,13 @@ pub fn bake(
 
 /// The fBm parameters of an animation's `[noise]` table.
 pub fn noise_params(settings: &AnimationSettings) -> crate::fbm::NoiseParams {
-    use crate::animation::FilterKind;
-    use crate::fbm::PassFilter;
     crate::fbm::NoiseParams {
         rows: settings.noise.rows as usize,
         slices: settings.slices.count as usize,
         beta: settings.noise.beta,
         gamma: settings.noise.gamma,
         cutoff: settings.noise.cutoff,
-        filter: match settings.noise.filter {
-            FilterKind::LowPass => PassFilter::Low,
-            FilterKind::HighPass => PassFilter::High,
-            FilterKind::None => PassFilter::None,
-        },
+        filter: settings.noise.filter,
         seed: settings.noise.seed,
     }
 }

@@ -3,13 +3,13 @@
 
 use std::fmt::Write as _;
 
-use waveslice_core::blob::{HeaderFields, NoiseFilter};
+use waveslice_core::Blob;
+use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed_point::from_unsigned_fixed;
 use waveslice_core::noise::NoiseLookup;
-use waveslice_core::{Blob, FramePolicy};
 
 use crate::fbm::NoiseTable;
-use crate::reference::{FramePolicy as ReferencePolicy, ReferenceParams};
+use crate::reference::ReferenceParams;
 
 /// The float64 reference's parameters for a blob's settings (the dyadic fixed-point values
 /// are exact in f64, so both paths see the same F, A, σ and windows).
@@ -26,10 +26,7 @@ pub fn reference_params(fields: &HeaderFields) -> ReferenceParams {
         window_z: from_unsigned_fixed(fields.window_z_q16, 16),
         fluctuation: fields.fluctuation_q14 as f64 / 16384.0,
         speed: from_unsigned_fixed(fields.speed_q16, 16),
-        policy: match fields.policy {
-            FramePolicy::Clamp => ReferencePolicy::Clamp,
-            FramePolicy::Wrap => ReferencePolicy::Wrap,
-        },
+        policy: fields.policy,
         rest_level: fields.rest_level,
     }
 }
@@ -82,11 +79,7 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
         "  rest level      {} m, height quantum {:.3e} m, x-weight bits {}",
         f.rest_level, f.height_quantum, f.weight_bits_x
     );
-    let filter = match f.noise_filter {
-        NoiseFilter::None => "none",
-        NoiseFilter::LowPass => "lpf",
-        NoiseFilter::HighPass => "hpf",
-    };
+    let filter = f.noise_filter.name();
     let _ = writeln!(
         s,
         "  noise           T x K = {} x {}, beta {}, gamma {}, cutoff {} ({filter}), seed {}",

@@ -20,9 +20,9 @@
 //! bit for bit, on every host.
 //!
 //! ```
-//! use waveslice_bake::fbm::{synthesize, NoiseParams, PassFilter};
+//! use waveslice_bake::fbm::{synthesize, NoiseParams, NoiseFilter};
 //! let params = NoiseParams { rows: 16, slices: 256, beta: 2.0, gamma: None, cutoff: 128.0,
-//!                            filter: PassFilter::Low, seed: 7 };
+//!                            filter: NoiseFilter::LowPass, seed: 7 };
 //! let table = synthesize(&params).unwrap();
 //! let peak = table.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
 //! assert_eq!(peak, 1.0);
@@ -49,27 +49,9 @@ pub const MAX_ENTRIES: usize = 1 << 26;
 /// table is a smooth bump dominated by the lowest frequency and nothing is gained.
 pub const EXPONENT_RANGE: (f64, f64) = (0.0, 6.0);
 
-/// The radial pass filter of SPEC §4 (sharp mask at `fc = c / K` cycles per sample).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum PassFilter {
-    /// No mask: every frequency except DC is kept.
-    None,
-    /// Low-pass: keeps `f ≤ fc` (Table 4 of the paper uses this one).
-    #[default]
-    Low,
-    /// High-pass: keeps `f > fc`.
-    High,
-}
-
-impl fmt::Display for PassFilter {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            PassFilter::None => "none",
-            PassFilter::Low => "lpf",
-            PassFilter::High => "hpf",
-        })
-    }
-}
+/// The radial pass filter of SPEC §4 (sharp mask at `fc = c / K` cycles per sample): the
+/// core's [`NoiseFilter`], which the blob header records, so the table and its metadata agree.
+pub use waveslice_core::blob::NoiseFilter;
 
 /// Parameters of the fBm table (SPEC §4). Defaults: the paper's surging wave (Table 4).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,10 +66,10 @@ pub struct NoiseParams {
     /// Peitgen & Saupe's 1D convention would be `Some(β + 1)`. Range `[0, 6]`.
     pub gamma: Option<f64>,
     /// Cut-off `c`, so that `fc = c / K` cycles per sample. Default 128; range `(0, ∞)`.
-    /// Ignored by [`PassFilter::None`] but still validated.
+    /// Ignored by [`NoiseFilter::None`] but still validated.
     pub cutoff: f64,
-    /// The pass filter. Default [`PassFilter::Low`].
-    pub filter: PassFilter,
+    /// The pass filter. Default [`NoiseFilter::LowPass`].
+    pub filter: NoiseFilter,
     /// Seed of the pinned white noise (SPEC §4). Default 0.
     pub seed: u64,
 }
@@ -100,7 +82,7 @@ impl Default for NoiseParams {
             beta: 2.0,
             gamma: None,
             cutoff: 128.0,
-            filter: PassFilter::Low,
+            filter: NoiseFilter::LowPass,
             seed: 0,
         }
     }
@@ -181,7 +163,7 @@ pub enum NoiseError {
     /// table would be all zeros and could not be peak-normalised.
     FilterRemovesEverything {
         /// The filter.
-        filter: PassFilter,
+        filter: NoiseFilter,
         /// The cut-off `c`.
         cutoff: f64,
         /// `fc = c / K` in cycles per sample.
@@ -269,15 +251,15 @@ pub fn radial_frequency(rows: usize, slices: usize, p: usize, q: usize) -> f64 {
 /// `P, Q` the signed integer bin indices (multiply `f² ≤ (c/K)²` by `T²K²`): the left side is
 /// an exact integer, so a bin exactly on the cut-off (e.g. `f = 0.5` for `c = 128, K = 256`)
 /// is classified exactly, not by the rounding of a square root.
-fn mask_keeps(filter: PassFilter, cutoff: f64, rows: usize, slices: usize, p: usize, q: usize) -> bool {
+fn mask_keeps(filter: NoiseFilter, cutoff: f64, rows: usize, slices: usize, p: usize, q: usize) -> bool {
     let signed =
         |n: usize, i: usize| -> f64 { if i < n.div_ceil(2) { i as f64 } else { i as f64 - n as f64 } };
     let lhs = (signed(rows, p) * slices as f64).powi(2) + (signed(slices, q) * rows as f64).powi(2);
     let rhs = (cutoff * rows as f64).powi(2);
     match filter {
-        PassFilter::None => true,
-        PassFilter::Low => lhs <= rhs,
-        PassFilter::High => lhs > rhs,
+        NoiseFilter::None => true,
+        NoiseFilter::LowPass => lhs <= rhs,
+        NoiseFilter::HighPass => lhs > rhs,
     }
 }
 

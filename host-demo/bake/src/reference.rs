@@ -45,15 +45,9 @@ use rayon::prelude::*;
 use crate::fbm::NoiseTable;
 use waveslice_frames::SurfaceFrame;
 
-/// What to do with a frame index outside `[0, S − 1]` (SPEC §5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum FramePolicy {
-    /// Clamp to the first or last frame (default: non-periodic data).
-    #[default]
-    Clamp,
-    /// Wrap modulo S (periodic data, e.g. a recycled ripple flow).
-    Wrap,
-}
+/// What to do with a frame index outside `[0, S − 1]` (SPEC §5): the core's policy, so the
+/// reference and the animator cannot disagree on its meaning or its names.
+pub use waveslice_core::FramePolicy;
 
 /// Largest accepted mesh or slice count per axis (keeps every integer z test inside `i64`).
 pub const MAX_SIDE: usize = 1 << 20;

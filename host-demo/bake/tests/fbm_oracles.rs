@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 use rustfft::num_complex::Complex;
 use waveslice_bake::fbm::{
-    NoiseError, NoiseParams, NoiseTable, PassFilter, SplitMix64, spectrum_slope, synthesize, white_noise,
+    NoiseError, NoiseFilter, NoiseParams, NoiseTable, SplitMix64, spectrum_slope, synthesize, white_noise,
     write_csv,
 };
 
@@ -25,13 +25,13 @@ fn signed_bin(n: usize, i: usize) -> i64 {
 
 /// Whether the SPEC §4 mask keeps bin (p, q) for an integer cut-off `c`: `f ≤ c/K` for the
 /// low-pass, `f > c/K` for the high-pass, decided exactly as `(P·K)² + (Q·T)² ≤ (c·T)²`.
-fn kept(filter: PassFilter, cutoff: i64, rows: usize, slices: usize, p: usize, q: usize) -> bool {
+fn kept(filter: NoiseFilter, cutoff: i64, rows: usize, slices: usize, p: usize, q: usize) -> bool {
     let lhs = (signed_bin(rows, p) * slices as i64).pow(2) + (signed_bin(slices, q) * rows as i64).pow(2);
     let rhs = (cutoff * rows as i64).pow(2);
     match filter {
-        PassFilter::None => true,
-        PassFilter::Low => lhs <= rhs,
-        PassFilter::High => lhs > rhs,
+        NoiseFilter::None => true,
+        NoiseFilter::LowPass => lhs <= rhs,
+        NoiseFilter::HighPass => lhs > rhs,
     }
 }
 
@@ -81,7 +81,7 @@ fn real_to_complex(values: &[f64]) -> Vec<Complex<f64>> {
     values.iter().map(|&v| Complex::new(v, 0.0)).collect()
 }
 
-fn params(rows: usize, slices: usize, beta: f64, filter: PassFilter, cutoff: f64, seed: u64) -> NoiseParams {
+fn params(rows: usize, slices: usize, beta: f64, filter: NoiseFilter, cutoff: f64, seed: u64) -> NoiseParams {
     NoiseParams { rows, slices, beta, gamma: None, cutoff, filter, seed }
 }
 
@@ -191,29 +191,29 @@ fn check_amplitude_law(params: &NoiseParams) {
 
 #[test]
 fn amplitude_law_paper_size_unfiltered() {
-    check_amplitude_law(&params(16, 256, 2.0, PassFilter::None, 128.0, 1));
+    check_amplitude_law(&params(16, 256, 2.0, NoiseFilter::None, 128.0, 1));
 }
 
 #[test]
 fn amplitude_law_paper_size_low_pass_with_bins_on_the_cutoff() {
     // fc = 0.5: every Nyquist bin of the K axis lies exactly on the cut-off.
-    check_amplitude_law(&params(16, 256, 2.0, PassFilter::Low, 128.0, 2));
+    check_amplitude_law(&params(16, 256, 2.0, NoiseFilter::LowPass, 128.0, 2));
     // fc = 100/256: (p, q) = (0, ±100) lies exactly on it.
-    check_amplitude_law(&params(16, 256, 2.5, PassFilter::Low, 100.0, 3));
+    check_amplitude_law(&params(16, 256, 2.5, NoiseFilter::LowPass, 100.0, 3));
 }
 
 #[test]
 fn amplitude_law_odd_sizes_high_pass_and_explicit_gamma() {
-    let mut odd = params(9, 15, 2.5, PassFilter::High, 4.0, 4);
+    let mut odd = params(9, 15, 2.5, NoiseFilter::HighPass, 4.0, 4);
     odd.gamma = Some(3.5);
     check_amplitude_law(&odd);
-    check_amplitude_law(&params(32, 32, 0.0, PassFilter::Low, 10.0, 5));
+    check_amplitude_law(&params(32, 32, 0.0, NoiseFilter::LowPass, 10.0, 5));
 }
 
 #[test]
 fn gamma_defaults_to_beta() {
-    let by_default = synthesize(&params(16, 64, 2.0, PassFilter::Low, 32.0, 9)).unwrap();
-    let mut explicit = params(16, 64, 2.0, PassFilter::Low, 32.0, 9);
+    let by_default = synthesize(&params(16, 64, 2.0, NoiseFilter::LowPass, 32.0, 9)).unwrap();
+    let mut explicit = params(16, 64, 2.0, NoiseFilter::LowPass, 32.0, 9);
     explicit.gamma = Some(2.0);
     assert_eq!(by_default, synthesize(&explicit).unwrap());
     explicit.gamma = Some(3.0); // Peitgen & Saupe's β + 1
@@ -231,7 +231,8 @@ fn gamma_defaults_to_beta() {
 /// 0.099, 0.051). The residual depends on the seed only, not on γ.
 fn check_slope(rows: usize, slices: usize, gamma: f64, tolerance: f64, seed: u64) {
     // The paper's low-pass at fc = 0.5 leaves the whole fitted band [2/min(T,K), 0.45] intact.
-    let table = synthesize(&params(rows, slices, gamma, PassFilter::Low, slices as f64 / 2.0, seed)).unwrap();
+    let table =
+        synthesize(&params(rows, slices, gamma, NoiseFilter::LowPass, slices as f64 / 2.0, seed)).unwrap();
     let slope = spectrum_slope(&table);
     assert!(
         (slope + gamma).abs() <= tolerance,
@@ -259,7 +260,7 @@ fn spectrum_slope_256_squared() {
 // ---------------------------------------------------------------------------------------------
 // Filters: removed-side energy ≤ 1e-20 of the total, mean ≤ 1e-15, max|N| = 1
 
-fn removed_energy_ratio(table: &NoiseTable, filter: PassFilter, cutoff: i64) -> f64 {
+fn removed_energy_ratio(table: &NoiseTable, filter: NoiseFilter, cutoff: i64) -> f64 {
     let (rows, slices) = (table.rows, table.slices);
     let spectrum = dft2(&real_to_complex(&table.values), rows, slices, -1.0);
     let mut removed = 0.0;
@@ -277,11 +278,11 @@ fn removed_energy_ratio(table: &NoiseTable, filter: PassFilter, cutoff: i64) -> 
 #[test]
 fn filters_remove_their_side_keep_zero_mean_and_unit_peak() {
     for (rows, slices, beta, filter, cutoff) in [
-        (16, 256, 2.0, PassFilter::Low, 128),
-        (16, 256, 2.0, PassFilter::High, 128),
-        (128, 128, 2.5, PassFilter::Low, 64),
-        (128, 128, 2.5, PassFilter::High, 32),
-        (16, 256, 0.0, PassFilter::Low, 40),
+        (16, 256, 2.0, NoiseFilter::LowPass, 128),
+        (16, 256, 2.0, NoiseFilter::HighPass, 128),
+        (128, 128, 2.5, NoiseFilter::LowPass, 64),
+        (128, 128, 2.5, NoiseFilter::HighPass, 32),
+        (16, 256, 0.0, NoiseFilter::LowPass, 40),
     ] {
         let label = format!("{rows}×{slices} β={beta} {filter} c={cutoff}");
         let table = synthesize(&params(rows, slices, beta, filter, cutoff as f64, 21)).unwrap();
@@ -294,7 +295,7 @@ fn filters_remove_their_side_keep_zero_mean_and_unit_peak() {
 
         // The same measure on the unfiltered table is far from zero: the check can fail.
         let unfiltered =
-            synthesize(&params(rows, slices, beta, PassFilter::None, cutoff as f64, 21)).unwrap();
+            synthesize(&params(rows, slices, beta, NoiseFilter::None, cutoff as f64, 21)).unwrap();
         let leak = removed_energy_ratio(&unfiltered, filter, cutoff);
         assert!(leak > 1e-4, "{label}: unfiltered removed-side ratio only {leak:e}");
     }
@@ -305,7 +306,7 @@ fn filters_remove_their_side_keep_zero_mean_and_unit_peak() {
 
 #[test]
 fn every_bad_parameter_is_a_typed_error_naming_its_field() {
-    let good = params(16, 256, 2.0, PassFilter::Low, 128.0, 0);
+    let good = params(16, 256, 2.0, NoiseFilter::LowPass, 128.0, 0);
     let cases: Vec<(NoiseParams, &str)> = vec![
         (NoiseParams { rows: 0, ..good }, "rows"),
         (NoiseParams { rows: 1, ..good }, "rows"),
@@ -324,7 +325,7 @@ fn every_bad_parameter_is_a_typed_error_naming_its_field() {
         // fc = 0.5/256 is below the lowest nonzero frequency 1/256: only DC would remain.
         (NoiseParams { cutoff: 0.5, ..good }, "removes every frequency"),
         // fc = 1000/256 is above the highest frequency √(½² + ½²).
-        (NoiseParams { cutoff: 1000.0, filter: PassFilter::High, ..good }, "removes every frequency"),
+        (NoiseParams { cutoff: 1000.0, filter: NoiseFilter::HighPass, ..good }, "removes every frequency"),
     ];
     for (bad, needle) in cases {
         let error = synthesize(&bad).expect_err(&format!("{bad:?} must be rejected"));
@@ -352,7 +353,7 @@ fn every_bad_parameter_is_a_typed_error_naming_its_field() {
 
 #[test]
 fn lookup_is_exact_on_the_grid_bilinear_between_and_periodic() {
-    let table = synthesize(&params(16, 64, 2.0, PassFilter::Low, 32.0, 31)).unwrap();
+    let table = synthesize(&params(16, 64, 2.0, NoiseFilter::LowPass, 32.0, 31)).unwrap();
     for (i, k) in [(0, 0), (3, 17), (15, 63)] {
         assert_eq!(table.at(i, k), table.values[i * 64 + k]);
         assert_eq!(table.bilinear(i as f64, k as f64), table.at(i, k));
@@ -375,7 +376,7 @@ fn lookup_is_exact_on_the_grid_bilinear_between_and_periodic() {
 #[test]
 fn max_drop_matches_a_brute_force_scan_and_drives_the_verdicts() {
     for beta in [0.0, 1.0, 2.0] {
-        let table = synthesize(&params(16, 32, beta, PassFilter::None, 16.0, 41)).unwrap();
+        let table = synthesize(&params(16, 32, beta, NoiseFilter::None, 16.0, 41)).unwrap();
         let (rows, slices) = (16, 32);
         let n = |i: usize, k: usize| table.values[(i % rows) * slices + (k % slices)];
         let mut expected = f64::NEG_INFINITY;
@@ -406,7 +407,7 @@ fn max_drop_matches_a_brute_force_scan_and_drives_the_verdicts() {
 
 #[test]
 fn csv_has_t_lines_of_k_values_that_round_trip_bit_exactly() {
-    let table = synthesize(&params(16, 256, 2.0, PassFilter::Low, 128.0, 51)).unwrap();
+    let table = synthesize(&params(16, 256, 2.0, NoiseFilter::LowPass, 128.0, 51)).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("noise.csv");
     write_csv(&table, &path).unwrap();

@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use waveslice_bake::fbm::{NoiseParams, NoiseTable, PassFilter, SplitMix64, synthesize};
+use waveslice_bake::fbm::{NoiseFilter, NoiseParams, NoiseTable, SplitMix64, synthesize};
 use waveslice_bake::reference::{
     FramePolicy, ReferenceField, ReferenceParams, frame_of_line, heights, heights_for_frames,
     heights_separable, line_frames, profiles, window_lines,
@@ -12,7 +12,7 @@ use waveslice_frames::SurfaceFrame;
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-fn table(rows: usize, slices: usize, beta: f64, filter: PassFilter, seed: u64) -> NoiseTable {
+fn table(rows: usize, slices: usize, beta: f64, filter: NoiseFilter, seed: u64) -> NoiseTable {
     synthesize(&NoiseParams { rows, slices, beta, gamma: None, cutoff: slices as f64 / 2.0, filter, seed })
         .unwrap()
 }
@@ -309,7 +309,7 @@ fn empty_windows_report_the_rest_level() {
 
 #[test]
 fn inserted_slices_get_their_own_frames() {
-    let noise = table(16, 32, 0.0, PassFilter::None, 606);
+    let noise = table(16, 32, 0.0, NoiseFilter::None, 606);
     let p = ReferenceParams { fluctuation: 0.5, speed: 8.0, ..mesh(16, 16, 32, true) };
     let frame_count = 200;
     // Every frame has the same particle x positions (4 per cell) and a flat height that names
@@ -372,7 +372,8 @@ fn inserted_slices_get_their_own_frames() {
 #[test]
 fn offset_is_bounded_by_f_a_peak_plus_half_exactly() {
     // Dyadic F, A and τ make τ·A and the bound exact, so the comparison needs no slack.
-    for noise in [table(16, 256, 2.0, PassFilter::Low, 707), table(16, 64, 0.0, PassFilter::None, 708)] {
+    for noise in [table(16, 256, 2.0, NoiseFilter::LowPass, 707), table(16, 64, 0.0, NoiseFilter::None, 708)]
+    {
         let peak = noise.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         assert_eq!(peak, 1.0);
         for fluctuation in [0.25, 0.5, 1.0] {
@@ -424,9 +425,9 @@ fn smallest_frame_step(noise: &NoiseTable, fluctuation: f64) -> i64 {
 fn frames_are_monotone_iff_f_times_max_drop_is_at_most_one() {
     let mut constraint6_not_enough = false;
     for noise in [
-        table(16, 32, 0.0, PassFilter::None, 801),
-        table(16, 64, 1.0, PassFilter::None, 802),
-        table(16, 256, 2.0, PassFilter::Low, 803),
+        table(16, 32, 0.0, NoiseFilter::None, 801),
+        table(16, 64, 1.0, NoiseFilter::None, 802),
+        table(16, 256, 2.0, NoiseFilter::LowPass, 803),
     ] {
         let drop = noise.max_drop();
         let below = 0.999 / drop;
@@ -447,7 +448,7 @@ fn frames_are_monotone_iff_f_times_max_drop_is_at_most_one() {
 
 #[test]
 fn clamp_and_wrap_policies_and_round_half_up() {
-    let noise = table(16, 64, 2.0, PassFilter::Low, 909);
+    let noise = table(16, 64, 2.0, NoiseFilter::LowPass, 909);
     let base = ReferenceParams { fluctuation: 0.3, speed: 10.0, ..mesh(8, 8, 64, true) };
     let frame_count = 50;
     let raw = |tau: f64, line: usize| -> i64 {
@@ -486,7 +487,7 @@ fn clamp_and_wrap_policies_and_round_half_up() {
 #[test]
 fn heights_composes_eq5_and_eq7() {
     let mut rng = SplitMix64::new(1001);
-    let noise = table(16, 32, 2.0, PassFilter::Low, 1002);
+    let noise = table(16, 32, 2.0, NoiseFilter::LowPass, 1002);
     let p = ReferenceParams { speed: 2.0, ..mesh(16, 16, 32, true) };
     let frames: Vec<SurfaceFrame> =
         (0..40).map(|_| random_frame(&mut rng, 60, (0.0, 1.0), (0.2, 0.8))).collect();
@@ -529,7 +530,7 @@ fn every_bad_parameter_is_named() {
 fn paper_size_field_is_complete_and_within_the_particle_heights() {
     // 128 × 128 mesh, K = 256 with inserted slices, 300 surface particles per frame.
     let mut rng = SplitMix64::new(1111);
-    let noise = table(16, 256, 2.0, PassFilter::Low, 1112);
+    let noise = table(16, 256, 2.0, NoiseFilter::LowPass, 1112);
     let p = ReferenceParams { speed: 4.0, ..ReferenceParams::default() };
     let frames: Vec<SurfaceFrame> =
         (0..80).map(|_| random_frame(&mut rng, 300, (0.0, 1.0), (0.2, 0.8))).collect();

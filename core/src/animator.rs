@@ -25,7 +25,7 @@ use zerocopy::little_endian::{I16, U16};
 
 use crate::blob::{Blob, FramePolicy, SplashParticle};
 use crate::error::{Found, SettingsError};
-use crate::fixed_point::{div_round_mean_i16, from_unsigned_fixed, gcd};
+use crate::fixed_point::{Q14_ONE, div_round_mean_i16, from_q16, gcd};
 use crate::kernel::gaussian_weight;
 use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
 use crate::noise::NoiseLookup;
@@ -200,11 +200,11 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         if bits == 0 {
             return Err(SettingsError::OutOfRange {
                 field: "window_z",
-                found: Found::Float(from_unsigned_fixed(fields.window_z_q16, 16)),
+                found: Found::Float(from_q16(fields.window_z_q16)),
                 allowed: MAX_SLICE_LINES_RANGE,
             });
         }
-        let sigma = from_unsigned_fixed(fields.sigma_q16, 16);
+        let sigma = from_q16(fields.sigma_q16);
         let mut kernel = [0u16; KERNEL_CAPACITY];
         for (e, w) in kernel.iter_mut().enumerate().take(needed as usize) {
             let d = (e as i64 - kernel_half as i64) * step as i64;
@@ -236,7 +236,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// Replaces F, A and the policy, checking their ranges and constraint (6) against the table.
     pub fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
         let f = settings.fluctuation.to_bits();
-        if f > 1 << 14 {
+        if f as i32 > Q14_ONE {
             return Err(SettingsError::OutOfRange {
                 field: "fluctuation",
                 found: Found::Float(settings.fluctuation.to_num::<f64>()),
@@ -251,7 +251,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             });
         }
         let f_times_max = f as u64 * self.noise().max_abs_q14() as u64;
-        if f_times_max > 1 << 28 {
+        // Both factors are Q14, so 1.0 is Q14_ONE² (Q28).
+        if f_times_max > (Q14_ONE as u64) << 14 {
             return Err(SettingsError::FluctuationTooLarge { f_times_max_q28: f_times_max });
         }
         self.sampler.fluctuation_q14 = f;

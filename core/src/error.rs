@@ -5,6 +5,7 @@
 
 use core::fmt;
 
+use crate::fixed_point::Q14_ONE;
 use crate::limits::{MAX_HEIGHT_QUANTA, MAX_WEIGHT_SUM};
 
 /// A value that was out of range, as found in the input.
@@ -129,7 +130,7 @@ impl fmt::Display for BlobError {
             ),
             BlobError::NoiseOutOfRange { row, slice, found } => write!(
                 f,
-                "noise table entry (row {row}, slice {slice}) = {found} exceeds |N| <= 1 (Q14: 16384)"
+                "noise table entry (row {row}, slice {slice}) = {found} exceeds |N| <= 1 (Q14: {Q14_ONE})"
             ),
             BlobError::ProfileOutOfRange { frame, column } => write!(
                 f,

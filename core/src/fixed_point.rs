@@ -10,6 +10,16 @@
 //! | noise entry N | `i16` | Q1.14 | 16 384 |
 //! | Gaussian weight | `u32` | Q`bits` | 2^bits |
 //! | heights | `i16` | height quanta relative to the rest level | — |
+//!
+//! # Conversions to and from `f64`
+//!
+//! The named conversions at the end of this module ([`from_q14`], [`from_q15`], [`from_q16`],
+//! [`to_q16`], [`fluctuation_to_q14`], and the general [`to_unsigned_fixed`] and
+//! [`from_unsigned_fixed`]) are the only place a format's scale is written out: the host's
+//! baker, reports and reference use them instead of dividing by `16384.0` by hand. They live
+//! here, next to the constants, because the core itself needs them when it builds an animator
+//! (σ and the window from Q16.16); they run at construction and bake time only and are never
+//! called on the per-frame path, which stays integer.
 
 /// `round(num / den)` with ties going up, i.e. `floor((2·num + den) / (2·den))`, for `den > 0`.
 ///
@@ -107,6 +117,44 @@ pub const fn div_16bit_quotient_narrow(a: u64, b: u64) -> u64 {
         steps += 1;
     }
     q
+}
+
+/// One (1.0) in Q1.14 and Q2.14: noise entries and the fluctuation F.
+pub const Q14_ONE: i32 = 1 << 14;
+/// One in Q1.15: a doubled Q1.14 difference (the monotonicity drop).
+pub const Q15_ONE: i32 = 1 << 15;
+/// One in Q16.16: clock τ, speed A, σ and the windows.
+pub const Q16_ONE: u32 = 1 << 16;
+
+/// The value of a Q1.14 or Q2.14 number (a noise entry or F).
+#[inline]
+pub const fn from_q14(raw: i32) -> f64 {
+    raw as f64 / Q14_ONE as f64
+}
+
+/// The value of a Q1.15 number (the monotonicity drop).
+#[inline]
+pub const fn from_q15(raw: i32) -> f64 {
+    raw as f64 / Q15_ONE as f64
+}
+
+/// The value of a Q16.16 number (τ, A, σ, a window).
+#[inline]
+pub const fn from_q16(raw: u32) -> f64 {
+    from_unsigned_fixed(raw, 16)
+}
+
+/// `x` in Q16.16, rounded half up and saturating ([`to_unsigned_fixed`] with 16 bits).
+#[inline]
+pub fn to_q16(x: f64) -> u32 {
+    to_unsigned_fixed(x, 16)
+}
+
+/// F in Q2.14 as the baker stores it: `round(F · 2^14)`, ties away from zero, for
+/// `0 <= F <= 1` (out-of-range values saturate to `0..=u16::MAX`).
+#[inline]
+pub fn fluctuation_to_q14(fluctuation: f64) -> u16 {
+    libm::round(fluctuation * Q14_ONE as f64) as u16
 }
 
 /// `floor(x · 2^frac + ½)` for a finite, non-negative `x`, saturating at `u32::MAX`.

@@ -8,8 +8,7 @@
 
 use zerocopy::little_endian::I16;
 
-/// One (`16384`) in Q1.14.
-pub const Q14_ONE: i32 = 1 << 14;
+pub use crate::fixed_point::Q14_ONE;
 
 /// `round(v · 2^14)` clamped to `[-16384, 16384]`: the stored form of a noise value.
 /// Bake-time only.

@@ -7,7 +7,7 @@
 
 use crate::blob::{HeaderFields, SplashParticle};
 use crate::error::ProfileError;
-use crate::fixed_point::from_unsigned_fixed;
+use crate::fixed_point::from_q16;
 use crate::kernel::gaussian_weight;
 use crate::limits::MAX_WEIGHT_SUM;
 
@@ -61,8 +61,8 @@ impl ProfileBuilder {
             columns: fields.columns as usize,
             cell: fields.length_x / fields.columns as f64,
             length_x: fields.length_x,
-            sigma: from_unsigned_fixed(fields.sigma_q16, 16),
-            half_window: from_unsigned_fixed(fields.window_x_q16, 16) / 2.0,
+            sigma: from_q16(fields.sigma_q16),
+            half_window: from_q16(fields.window_x_q16) / 2.0,
             rest_level: fields.rest_level,
             quantum: fields.height_quantum,
             bits: fields.weight_bits_x as u32,

@@ -7,6 +7,7 @@ use core::fmt;
 use core::str::FromStr;
 
 use crate::error::{BlobError, Found, UnknownName};
+use crate::fixed_point::{Q14_ONE, Q16_ONE};
 use crate::limits::{
     COLUMNS_RANGE, FRAMES_RANGE, MAX_COLUMNS, MAX_FRAMES, MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES,
     MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE, WEIGHT_BITS_RANGE,
@@ -309,11 +310,11 @@ impl HeaderFields {
         check_positive("height_quantum", self.height_quantum)?;
         check_positive("frame_dt", self.frame_dt)?;
         check_int("sigma", self.sigma_q16 as u64, 1, u32::MAX as u64, "> 0 cells (Q16.16)")?;
-        let max_window_q16 = (MAX_WINDOW_CELLS as u64) << 16;
-        check_int("window_x", self.window_x_q16 as u64, 1 << 16, max_window_q16, WINDOW_Q16_RANGE)?;
-        check_int("window_z", self.window_z_q16 as u64, 1 << 16, max_window_q16, WINDOW_Q16_RANGE)?;
+        let (min_window_q16, max_window_q16) = (Q16_ONE as u64, MAX_WINDOW_CELLS as u64 * Q16_ONE as u64);
+        check_int("window_x", self.window_x_q16 as u64, min_window_q16, max_window_q16, WINDOW_Q16_RANGE)?;
+        check_int("window_z", self.window_z_q16 as u64, min_window_q16, max_window_q16, WINDOW_Q16_RANGE)?;
         check_int("speed", self.speed_q16 as u64, 1, u32::MAX as u64, "> 0 frames per noise row (Q16.16)")?;
-        check_int("fluctuation", self.fluctuation_q14 as u64, 0, 1 << 14, "0..=1 (Q2.14: 0..=16384)")?;
+        check_int("fluctuation", self.fluctuation_q14 as u64, 0, Q14_ONE as u64, "0..=1 (Q2.14: 0..=16384)")?;
         for (field, v) in [
             ("noise_beta", self.noise_beta),
             ("noise_gamma", self.noise_gamma),

@@ -5,6 +5,7 @@ use zerocopy::little_endian::{I16, I32, U16, U32};
 
 use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN};
 use crate::error::{BlobError, Found};
+use crate::fixed_point::Q14_ONE;
 use crate::limits::MAX_HEIGHT_QUANTA;
 
 /// CRC-32/ISO-HDLC (the zlib/PNG CRC), byte-table variant: 1 KiB of flash, about 8× faster
@@ -135,7 +136,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
         let slices = self.fields.slices as usize;
         for (index, v) in self.noise_values().iter().enumerate() {
             let v = v.get();
-            if v.unsigned_abs() > 1 << 14 {
+            if v.unsigned_abs() as i32 > Q14_ONE {
                 return Err(BlobError::NoiseOutOfRange {
                     row: (index / slices) as u16,
                     slice: (index % slices) as u16,

@@ -11,7 +11,7 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use waveslice_core::blob::{BlobWriter, HeaderFields, blob_len};
-use waveslice_core::fixed_point::to_unsigned_fixed;
+use waveslice_core::fixed_point::{Q14_ONE, fluctuation_to_q14, from_q14, to_q16};
 use waveslice_core::limits::{
     CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_FRAMES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM,
 };
@@ -194,12 +194,13 @@ pub fn bake(
             ),
         });
     }
-    let fluctuation_q14 = (settings.sampling.fluctuation * 16384.0).round() as u16;
+    let fluctuation_q14 = fluctuation_to_q14(settings.sampling.fluctuation);
     let max_abs_q14 = noise_q14.iter().map(|v| v.unsigned_abs() as u64).max().unwrap_or(0);
-    if fluctuation_q14 as u64 * max_abs_q14 > 1 << 28 {
+    // Constraint (6) in Q28: both factors are Q14.
+    if fluctuation_q14 as u64 * max_abs_q14 > (Q14_ONE as u64) << 14 {
         return Err(BakeError::Constraint6 {
             fluctuation: settings.sampling.fluctuation,
-            max_abs: max_abs_q14 as f64 / 16384.0,
+            max_abs: from_q14(max_abs_q14 as i32),
         });
     }
     let columns = settings.mesh.columns as usize;
@@ -225,10 +226,10 @@ pub fn bake(
         rest_level: scales.rest_level,
         height_quantum,
         frame_dt: scales.dt,
-        sigma_q16: to_unsigned_fixed(f.sigma, 16),
-        window_x_q16: to_unsigned_fixed(f.window_x, 16),
-        window_z_q16: to_unsigned_fixed(f.window_z, 16),
-        speed_q16: to_unsigned_fixed(speed, 16).max(1),
+        sigma_q16: to_q16(f.sigma),
+        window_x_q16: to_q16(f.window_x),
+        window_z_q16: to_q16(f.window_z),
+        speed_q16: to_q16(speed).max(1),
         fluctuation_q14,
         policy: settings.sampling.policy,
         noise_filter: settings.noise.filter,

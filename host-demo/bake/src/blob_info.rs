@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use waveslice_core::Blob;
 use waveslice_core::blob::HeaderFields;
-use waveslice_core::fixed_point::from_unsigned_fixed;
+use waveslice_core::fixed_point::{from_q14, from_q15, from_q16};
 use waveslice_core::noise::NoiseLookup;
 
 use crate::fbm::NoiseTable;
@@ -21,11 +21,11 @@ pub fn reference_params(fields: &HeaderFields) -> ReferenceParams {
         inserted: fields.inserted,
         length_x: fields.length_x,
         length_z: fields.length_z,
-        sigma: from_unsigned_fixed(fields.sigma_q16, 16),
-        window_x: from_unsigned_fixed(fields.window_x_q16, 16),
-        window_z: from_unsigned_fixed(fields.window_z_q16, 16),
-        fluctuation: fields.fluctuation_q14 as f64 / 16384.0,
-        speed: from_unsigned_fixed(fields.speed_q16, 16),
+        sigma: from_q16(fields.sigma_q16),
+        window_x: from_q16(fields.window_x_q16),
+        window_z: from_q16(fields.window_z_q16),
+        fluctuation: from_q14(fields.fluctuation_q14.into()),
+        speed: from_q16(fields.speed_q16),
         policy: fields.policy,
         rest_level: fields.rest_level,
     }
@@ -37,7 +37,7 @@ pub fn noise_table<T: AsRef<[u8]>>(blob: &Blob<T>) -> NoiseTable {
     NoiseTable {
         rows: f.noise_rows as usize,
         slices: f.slices as usize,
-        values: blob.noise_values().iter().map(|v| v.get() as f64 / 16384.0).collect(),
+        values: blob.noise_values().iter().map(|v| from_q14(v.get().into())).collect(),
     }
 }
 
@@ -53,7 +53,6 @@ pub fn animator_ram_bytes(columns: usize, slices: usize) -> usize {
 pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
     let f = blob.fields();
     let mut s = String::new();
-    let q16 = |v| from_unsigned_fixed(v, 16);
     let _ = writeln!(s, "waveslice blob, format version {}", waveslice_core::blob::FORMAT_VERSION);
     let _ = writeln!(
         s,
@@ -88,15 +87,15 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
     let _ = writeln!(
         s,
         "  filter          sigma {} cells, window {} x {} cells",
-        q16(f.sigma_q16),
-        q16(f.window_x_q16),
-        q16(f.window_z_q16)
+        from_q16(f.sigma_q16),
+        from_q16(f.window_x_q16),
+        from_q16(f.window_z_q16)
     );
-    let speed = q16(f.speed_q16);
+    let speed = from_q16(f.speed_q16);
     let _ = writeln!(
         s,
         "  sampling        F = {}, A = {} frames per noise row, policy {:?}",
-        f.fluctuation_q14 as f64 / 16384.0,
+        from_q14(f.fluctuation_q14.into()),
         speed,
         f.policy
     );
@@ -105,8 +104,8 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
         let _ = writeln!(
             s,
             "  monotonicity    max drop {:.4}, F * max drop = {:.4}: frames {}",
-            m.max_drop_q15 as f64 / 32768.0,
-            f.fluctuation_q14 as f64 / 16384.0 * m.max_drop_q15 as f64 / 32768.0,
+            from_q15(m.max_drop_q15),
+            from_q14(f.fluctuation_q14.into()) * from_q15(m.max_drop_q15),
             if m.monotone { "never go backwards" } else { "can go backwards (F * max drop > 1)" }
         );
     }

@@ -85,7 +85,8 @@ pub enum BakeError {
 impl fmt::Display for BakeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            BakeError::Profile { frame, source } => write!(f, "frame {frame}: {source}"),
+            // The cause follows through `source()` (shown as "frame 3: …" by `{:#}` reporters).
+            BakeError::Profile { frame, .. } => write!(f, "frame {frame}"),
             BakeError::Emit(e) => write!(f, "{e}"),
             BakeError::FrameCount { frames } => {
                 write!(f, "{frames} frames: a blob holds {FRAMES_RANGE} frames (raise the bake stride)")
@@ -100,13 +101,27 @@ impl fmt::Display for BakeError {
             BakeError::OutOfRange { key, value, allowed } => {
                 write!(f, "{key} = {value} is out of range (allowed: {allowed})")
             }
-            BakeError::Noise(e) => write!(f, "[noise] settings: {e}"),
+            BakeError::Noise(_) => write!(f, "[noise] settings"),
             BakeError::Settings(e) => write!(f, "{e}"),
         }
     }
 }
 
-impl std::error::Error for BakeError {}
+impl std::error::Error for BakeError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            BakeError::Profile { source, .. } => Some(source),
+            BakeError::Noise(e) => Some(e),
+            // Shown as themselves (the Display above is theirs): their causes, if any.
+            BakeError::Emit(e) => e.source(),
+            BakeError::Settings(e) => e.source(),
+            BakeError::FrameCount { .. }
+            | BakeError::NoiseShape { .. }
+            | BakeError::Constraint6 { .. }
+            | BakeError::OutOfRange { .. } => None,
+        }
+    }
+}
 
 /// What the baker chose and found, for the user.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -179,12 +194,34 @@ pub fn bake(
     if frames.is_empty() || frames.len() > MAX_FRAMES as usize {
         return Err(BakeError::FrameCount { frames: frames.len() });
     }
+    let noise_q14 = quantised_noise(settings, noise)?;
+    let speed = checked_speed(settings, scales.dt)?;
+    let fluctuation_q14 = checked_fluctuation(settings, &noise_q14)?;
+    let fields = header_fields(frames, scales, settings, speed, fluctuation_q14)?;
+    let (bytes, monotonicity) = write_blob(frames, &fields, &noise_q14)?;
+    let report = BakeReport {
+        height_quantum: fields.height_quantum,
+        weight_bits_x: fields.weight_bits_x,
+        monotonicity,
+        frames: frames.len(),
+        splashes: fields.splash_total as usize,
+        bytes: bytes.len(),
+    };
+    Ok((bytes, report))
+}
+
+/// The noise table in Q1.14, after checking it has `noise.rows × slices.count` entries.
+fn quantised_noise(settings: &AnimationSettings, noise: NoiseGrid<'_>) -> Result<Vec<i16>, BakeError> {
     let (rows, slices) = (settings.noise.rows as usize, settings.slices.count as usize);
     if noise.rows != rows || noise.slices != slices || noise.values.len() != rows * slices {
         return Err(BakeError::NoiseShape { expected: rows * slices, got: noise.values.len() });
     }
-    let noise_q14: Vec<i16> = noise.values.iter().map(|&v| to_q14(v)).collect();
-    let speed = settings.speed(scales.dt);
+    Ok(noise.values.iter().map(|&v| to_q14(v)).collect())
+}
+
+/// A in frames per noise row for these frames (the default depends on their `dt`).
+fn checked_speed(settings: &AnimationSettings, dt: f64) -> Result<f64, BakeError> {
+    let speed = settings.speed(dt);
     if !(speed > 0.0 && speed < CLOCK_AND_SPEED_LIMIT as f64) {
         return Err(BakeError::OutOfRange {
             key: "sampling.speed",
@@ -194,6 +231,11 @@ pub fn bake(
             ),
         });
     }
+    Ok(speed)
+}
+
+/// F in Q2.14, after checking constraint (6) against the quantised table (as the core will).
+fn checked_fluctuation(settings: &AnimationSettings, noise_q14: &[i16]) -> Result<u16, BakeError> {
     let fluctuation_q14 = fluctuation_to_q14(settings.sampling.fluctuation);
     let max_abs_q14 = noise_q14.iter().map(|v| v.unsigned_abs() as u64).max().unwrap_or(0);
     // Constraint (6) in Q28: both factors are Q14.
@@ -203,16 +245,26 @@ pub fn bake(
             max_abs: from_q14(max_abs_q14 as i32),
         });
     }
-    let columns = settings.mesh.columns as usize;
+    Ok(fluctuation_q14)
+}
+
+/// The header: the settings in the blob's fixed-point formats, and the two scales the baker
+/// chooses from the frames (height quantum and x-weight bits).
+fn header_fields(
+    frames: &[SurfaceFrame],
+    scales: &FrameScales,
+    settings: &AnimationSettings,
+    speed: f64,
+    fluctuation_q14: u16,
+) -> Result<HeaderFields, BakeError> {
     let f = &settings.filter;
-    let height_quantum = height_quantum(frames, scales.rest_level);
-    let weight_bits_x = weight_bits(frames, columns, scales.length_x, f.sigma, f.window_x / 2.0);
+    let columns = settings.mesh.columns as usize;
     let splash_total: usize = frames.iter().map(|fr| fr.splash.len()).sum();
-    let fields = HeaderFields {
+    Ok(HeaderFields {
         columns: columns as u16,
         rows: settings.mesh.rows as u16,
-        slices: slices as u16,
-        noise_rows: rows as u16,
+        slices: settings.slices.count as u16,
+        noise_rows: settings.noise.rows as u16,
         frames: frames.len() as u32,
         splash_total: u32::try_from(splash_total).map_err(|_| BakeError::OutOfRange {
             key: "splash particles",
@@ -220,11 +272,11 @@ pub fn bake(
             allowed: "< 2^32".to_string(),
         })?,
         inserted: settings.slices.inserted,
-        weight_bits_x,
+        weight_bits_x: weight_bits(frames, columns, scales.length_x, f.sigma, f.window_x / 2.0),
         length_x: scales.length_x,
         length_z: settings.mesh.length_z.unwrap_or(scales.length_x),
         rest_level: scales.rest_level,
-        height_quantum,
+        height_quantum: height_quantum(frames, scales.rest_level),
         frame_dt: scales.dt,
         sigma_q16: to_q16(f.sigma),
         window_x_q16: to_q16(f.window_x),
@@ -237,11 +289,21 @@ pub fn bake(
         noise_beta: settings.noise.beta,
         noise_gamma: settings.gamma(),
         noise_cutoff: settings.noise.cutoff,
-    };
-    let mut bytes = vec![0u8; blob_len(&fields).map_err(BakeError::Emit)?];
-    let builder = ProfileBuilder::new(&fields).map_err(|source| BakeError::Profile { frame: 0, source })?;
-    let mut writer = BlobWriter::new(&mut bytes, &fields).map_err(BakeError::Emit)?;
-    writer.set_noise(&noise_q14).map_err(BakeError::Emit)?;
+    })
+}
+
+/// Emits the blob: noise, then each frame's profile and splashes. Returns the bytes and the
+/// monotonicity of F against the table as stored.
+fn write_blob(
+    frames: &[SurfaceFrame],
+    fields: &HeaderFields,
+    noise_q14: &[i16],
+) -> Result<(Vec<u8>, Monotonicity), BakeError> {
+    let mut bytes = vec![0u8; blob_len(fields).map_err(BakeError::Emit)?];
+    let builder = ProfileBuilder::new(fields).map_err(|source| BakeError::Profile { frame: 0, source })?;
+    let mut writer = BlobWriter::new(&mut bytes, fields).map_err(BakeError::Emit)?;
+    writer.set_noise(noise_q14).map_err(BakeError::Emit)?;
+    let columns = fields.columns as usize;
     let mut den = vec![0u16; columns];
     let mut num = vec![0i32; columns];
     for (index, frame) in frames.iter().enumerate() {
@@ -258,21 +320,13 @@ pub fn bake(
     }
     let blob = writer.finish().map_err(BakeError::Emit)?;
     let lookup = NoiseLookup::new(blob.noise_values(), fields.noise_rows, fields.slices);
-    let monotonicity = lookup.map(|l| l.monotonicity(fluctuation_q14)).unwrap_or(Monotonicity {
+    let monotonicity = lookup.map(|l| l.monotonicity(fields.fluctuation_q14)).unwrap_or(Monotonicity {
         max_drop_q15: 0,
         max_abs_q14: 0,
         monotone: true,
         within_one_row: true,
     });
-    let report = BakeReport {
-        height_quantum,
-        weight_bits_x,
-        monotonicity,
-        frames: frames.len(),
-        splashes: splash_total,
-        bytes: bytes.len(),
-    };
-    Ok((bytes, report))
+    Ok((bytes, monotonicity))
 }
 
 /// The fBm parameters of an animation's `[noise]` table.
@@ -314,4 +368,21 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
         let _ = fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use std::error::Error as _;
+
+    use super::*;
+
+    #[test]
+    fn a_profile_error_names_the_frame_and_chains_its_cause() {
+        let (mut sequence, settings) = crate::presets::synthetic_scene();
+        sequence.frames[2].surface[0][0] = f64::NAN;
+        let err = bake_sequence(&sequence, &settings).unwrap_err();
+        assert_eq!(err.to_string(), "frame 2");
+        let cause = err.source().expect("the profile error is the source");
+        assert_eq!(cause.to_string(), ProfileError::NonFinite { particle: 0 }.to_string());
+    }
 }

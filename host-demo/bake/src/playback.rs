@@ -135,7 +135,15 @@ impl fmt::Display for PlayError {
     }
 }
 
-impl std::error::Error for PlayError {}
+impl std::error::Error for PlayError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            // Shown as itself (the Display above is its own): its cause, if any.
+            PlayError::Settings(e) => e.source(),
+            PlayError::UnsupportedSize { .. } => None,
+        }
+    }
+}
 
 macro_rules! sizes {
     ($($n:literal x $m:literal x $k:literal),* $(,)?) => {

@@ -344,7 +344,7 @@ fn every_bad_parameter_is_a_typed_error_naming_its_field() {
     }
     assert!(matches!(
         synthesize(&NoiseParams { beta: -1.0, ..good }),
-        Err(NoiseError::Beta { got }) if got == -1.0
+        Err(NoiseError::OutOfRange { field: "beta", value, .. }) if value == -1.0
     ));
 }
 

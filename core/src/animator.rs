@@ -25,8 +25,9 @@ use zerocopy::little_endian::{I16, U16};
 
 use crate::blob::{Blob, FramePolicy, SplashParticle};
 use crate::error::{Found, SettingsError};
-use crate::fixed_point::{div_round_mean_i16, from_unsigned_fixed, gcd};
+use crate::fixed_point::{Q14_ONE, div_round_mean_i16, from_q16, gcd};
 use crate::kernel::gaussian_weight;
+use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
 use crate::noise::NoiseLookup;
 use crate::sampler::SliceSampler;
 
@@ -38,6 +39,10 @@ const LINE_BATCH: usize = 16;
 
 /// One frame's three profile planes as fixed-size arrays.
 type Planes<'p, const N: usize> = (&'p [U16; N], &'p [U16; N], &'p [I16; N]);
+
+/// What a z window may hold: with at least one weight bit, `lines · 2 <= MAX_WEIGHT_SUM`.
+const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 32767 slice lines";
+const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 32767, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
 
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
@@ -150,8 +155,13 @@ pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
 
 impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     const SIZES_OK: () = assert!(
-        N >= 1 && N <= 4096 && M >= 1 && M <= 4096 && K >= 1 && K <= 8192,
-        "Animator sizes: 1 <= N, M <= 4096 and 1 <= K <= 8192"
+        N >= 1
+            && N <= MAX_COLUMNS as usize
+            && M >= 1
+            && M <= MAX_ROWS as usize
+            && K >= 1
+            && K <= MAX_SLICES as usize,
+        "Animator sizes: 1 <= N <= MAX_COLUMNS, 1 <= M <= MAX_ROWS, 1 <= K <= MAX_SLICES (waveslice_core::limits)"
     );
 
     /// Builds the animator: checks the sizes against the blob and the settings' ranges, and
@@ -183,18 +193,18 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         }
         // Lines per window: t = j + 1 runs over an interval of length 2·half_span / M.
         let max_lines = 2 * half_span / m + 1;
-        let mut bits = crate::kernel::MAX_WEIGHT_BITS;
-        while bits > 0 && (max_lines as u64) << bits > 65535 {
+        let mut bits = MAX_WEIGHT_BITS;
+        while bits > 0 && (max_lines as u64) << bits > MAX_WEIGHT_SUM as u64 {
             bits -= 1;
         }
         if bits == 0 {
             return Err(SettingsError::OutOfRange {
                 field: "window_z",
-                found: Found::Float(from_unsigned_fixed(fields.window_z_q16, 16)),
-                allowed: "a window holding at most 32767 slice lines",
+                found: Found::Float(from_q16(fields.window_z_q16)),
+                allowed: MAX_SLICE_LINES_RANGE,
             });
         }
-        let sigma = from_unsigned_fixed(fields.sigma_q16, 16);
+        let sigma = from_q16(fields.sigma_q16);
         let mut kernel = [0u16; KERNEL_CAPACITY];
         for (e, w) in kernel.iter_mut().enumerate().take(needed as usize) {
             let d = (e as i64 - kernel_half as i64) * step as i64;
@@ -226,7 +236,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// Replaces F, A and the policy, checking their ranges and constraint (6) against the table.
     pub fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
         let f = settings.fluctuation.to_bits();
-        if f > 1 << 14 {
+        if f as i32 > Q14_ONE {
             return Err(SettingsError::OutOfRange {
                 field: "fluctuation",
                 found: Found::Float(settings.fluctuation.to_num::<f64>()),
@@ -241,7 +251,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             });
         }
         let f_times_max = f as u64 * self.noise().max_abs_q14() as u64;
-        if f_times_max > 1 << 28 {
+        // Both factors are Q14, so 1.0 is Q14_ONE² (Q28).
+        if f_times_max > (Q14_ONE as u64) << 14 {
             return Err(SettingsError::FluctuationTooLarge { f_times_max_q28: f_times_max });
         }
         self.sampler.fluctuation_q14 = f;
@@ -303,7 +314,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         if line + 1 >= 2 * K {
             return None;
         }
-        self.lines.get(line / 2).map(|pair| pair[line % 2])
+        self.lines.get(line / 2).and_then(|pair| pair.get(line % 2)).copied()
     }
 
     /// The splash particles of the frame real slice `k` shows, placed at that slice.
@@ -376,18 +387,18 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             let d = t * mm - centre;
             let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
             let w = self.kernel.get(e).copied().unwrap_or(0);
-            let frame = self.lines.get(j / 2).map_or(0, |pair| pair[j % 2]);
+            let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
             if let Some(slot) = batch.get_mut(len) {
                 *slot = (frame, w);
                 len += 1;
             }
             if len == LINE_BATCH || t == last {
-                self.add_lines(&batch[..len]);
+                self.add_lines(batch.get(..len).unwrap_or(&[]));
                 len = 0;
             }
         }
         if len > 0 {
-            self.add_lines(&batch[..len]);
+            self.add_lines(batch.get(..len).unwrap_or(&[]));
         }
     }
 
@@ -410,7 +421,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 ))
             });
         }
-        self.sum_planes(&planes[..count], &weights[..count]);
+        let (planes, weights) = (planes.get(..count).unwrap_or(&[]), weights.get(..count).unwrap_or(&[]));
+        self.sum_planes(planes, weights);
     }
 
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
@@ -418,7 +430,12 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     ///
     /// Integer sums are exact, so this loop order and the one for targets without SIMD give
     /// identical results (the Cortex-M4 replay checks the digest).
+    ///
+    /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
+    /// tail loop runs `n < N`, over `[_; N]` planes and accumulators. With `N` a constant the
+    /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
+    #[allow(clippy::indexing_slicing)]
     fn sum_planes(&mut self, planes: &[Option<Planes<'_, N>>], weights: &[u16]) {
         for c in 0..N / CHUNK {
             let n0 = c * CHUNK;

@@ -1,6 +1,12 @@
 //! Error types: small, `Copy`, one per operation, each naming what was wrong.
+//!
+//! The enums are `#[non_exhaustive]` so that a new check can add a variant without a breaking
+//! release; callers outside the crate match with a wildcard arm.
 
 use core::fmt;
+
+use crate::fixed_point::Q14_ONE;
+use crate::limits::{MAX_HEIGHT_QUANTA, MAX_WEIGHT_SUM};
 
 /// A value that was out of range, as found in the input.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +28,7 @@ impl fmt::Display for Found {
 
 /// Why [`Blob::new_checked`](crate::blob::Blob::new_checked) refused a byte slice.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum BlobError {
     /// The slice ends before the structure it must hold.
     Truncated {
@@ -123,11 +130,11 @@ impl fmt::Display for BlobError {
             ),
             BlobError::NoiseOutOfRange { row, slice, found } => write!(
                 f,
-                "noise table entry (row {row}, slice {slice}) = {found} exceeds |N| <= 1 (Q14: 16384)"
+                "noise table entry (row {row}, slice {slice}) = {found} exceeds |N| <= 1 (Q14: {Q14_ONE})"
             ),
             BlobError::ProfileOutOfRange { frame, column } => write!(
                 f,
-                "profile of frame {frame}, column {column}: |Num| exceeds 32767 * Den (not a mean of heights)"
+                "profile of frame {frame}, column {column}: |Num| exceeds {MAX_HEIGHT_QUANTA} * Den (not a mean of heights)"
             ),
             BlobError::BadSplashIndex { frame } => {
                 write!(f, "splash index of frame {frame} decreases or passes splash_total")
@@ -140,6 +147,7 @@ impl core::error::Error for BlobError {}
 
 /// Why an [`Animator`](crate::Animator) could not be built from a blob and settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum SettingsError {
     /// A const-generic size of the animator disagrees with the blob.
     SizeMismatch {
@@ -200,6 +208,7 @@ impl core::error::Error for SettingsError {}
 
 /// Why [`BlobWriter`](crate::blob::BlobWriter) refused to emit.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum EmitError {
     /// The output buffer is not exactly [`blob_len`](crate::blob::blob_len) bytes.
     BufferSize {
@@ -261,6 +270,7 @@ impl core::error::Error for EmitError {}
 
 /// Why a frame's particles could not be turned into a column profile at bake time.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum ProfileError {
     /// A particle coordinate is NaN or infinite.
     NonFinite {
@@ -306,11 +316,11 @@ impl fmt::Display for ProfileError {
             }
             ProfileError::HeightOutOfRange { particle, y } => write!(
                 f,
-                "particle {particle} at y = {y} m is beyond 32767 height quanta from the rest level"
+                "particle {particle} at y = {y} m is beyond {MAX_HEIGHT_QUANTA} height quanta from the rest level"
             ),
             ProfileError::DenominatorOverflow { column } => write!(
                 f,
-                "column {column} holds more Gaussian weight than 65535 at these weight bits: \
+                "column {column} holds more Gaussian weight than {MAX_WEIGHT_SUM} at these weight bits: \
                  lower weight_bits_x"
             ),
             ProfileError::BadParameters { field, allowed } => {
@@ -321,3 +331,25 @@ impl fmt::Display for ProfileError {
 }
 
 impl core::error::Error for ProfileError {}
+
+/// A name that is not one of a named enum's (such as [`FramePolicy`](crate::FramePolicy)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UnknownName {
+    /// What was being named, e.g. `"noise filter"`.
+    pub what: &'static str,
+    /// The names accepted.
+    pub allowed: &'static [&'static str],
+}
+
+impl fmt::Display for UnknownName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "not a {}: expected one of ", self.what)?;
+        for (i, name) in self.allowed.iter().enumerate() {
+            let separator = if i == 0 { "" } else { ", " };
+            write!(f, "{separator}{name}")?;
+        }
+        Ok(())
+    }
+}
+
+impl core::error::Error for UnknownName {}

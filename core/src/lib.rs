@@ -17,6 +17,7 @@
 //! | [`noise`] | the Q1.14 fBm table: bilinear periodic lookup, monotonicity check |
 //! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ |
 //! | [`kernel`] | the integer Gaussian weights |
+//! | [`limits`] | every size and range limit, with the range texts errors quote |
 //! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice |
 //! | [`fixed_point`] | the documented integer helpers and formats |
 //! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) |
@@ -25,15 +26,27 @@
 //!
 //! The core never reads a clock or an entropy source: the caller passes the time (τ, in noise
 //! rows) and the blob carries the noise. No cargo feature changes a numeric result.
+//!
+//! ## Features
+//!
+//! - `serde` (off): `Serialize`/`Deserialize` for [`FramePolicy`] and
+//!   [`NoiseFilter`](blob::NoiseFilter) by their names (`"clamp"`, `"lpf"`, …), without `std`,
+//!   for the host's animation files. The firmware builds without it.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// The panic-free claim above, enforced: tests may unwrap and index.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
+)]
 
 pub mod animator;
 pub mod blob;
 pub mod error;
 pub mod fixed_point;
 pub mod kernel;
+pub mod limits;
 pub mod noise;
 pub mod profile;
 pub mod rng;
@@ -41,5 +54,5 @@ pub mod sampler;
 
 pub use animator::{Animator, KERNEL_CAPACITY, PlacedSplash, RowOutOfRange, RowReport, Settings};
 pub use blob::{Blob, FramePolicy};
-pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError};
+pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, UnknownName};
 pub use fixed;

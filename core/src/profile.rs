@@ -7,11 +7,12 @@
 
 use crate::blob::{HeaderFields, SplashParticle};
 use crate::error::ProfileError;
-use crate::fixed_point::from_unsigned_fixed;
+use crate::fixed_point::from_q16;
 use crate::kernel::gaussian_weight;
+use crate::limits::MAX_WEIGHT_SUM;
 
 /// Largest height magnitude in quanta (heights and `Num` halves are 16-bit).
-pub const MAX_HEIGHT_QUANTA: i32 = 32767;
+pub use crate::limits::MAX_HEIGHT_QUANTA;
 
 /// Turns particle frames into profiles and splash records for one blob's parameters.
 #[derive(Debug, Clone, Copy)]
@@ -60,8 +61,8 @@ impl ProfileBuilder {
             columns: fields.columns as usize,
             cell: fields.length_x / fields.columns as f64,
             length_x: fields.length_x,
-            sigma: from_unsigned_fixed(fields.sigma_q16, 16),
-            half_window: from_unsigned_fixed(fields.window_x_q16, 16) / 2.0,
+            sigma: from_q16(fields.sigma_q16),
+            half_window: from_q16(fields.window_x_q16) / 2.0,
             rest_level: fields.rest_level,
             quantum: fields.height_quantum,
             bits: fields.weight_bits_x as u32,
@@ -103,7 +104,7 @@ impl ProfileBuilder {
                 let (Some(d), Some(v)) = (den.get_mut(n), num.get_mut(n)) else { continue };
                 *d = d
                     .checked_add(w as u16)
-                    .filter(|_| w <= u16::MAX as u32)
+                    .filter(|_| w <= MAX_WEIGHT_SUM)
                     .ok_or(ProfileError::DenominatorOverflow { column: n as u32 })?;
                 // |Num| <= Den · 32767 < 2^31, so this cannot overflow once Den fits.
                 *v += w as i32 * height;

@@ -5,6 +5,8 @@ use zerocopy::little_endian::{I16, I32, U16, U32};
 
 use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN};
 use crate::error::{BlobError, Found};
+use crate::fixed_point::Q14_ONE;
+use crate::limits::MAX_HEIGHT_QUANTA;
 
 /// CRC-32/ISO-HDLC (the zlib/PNG CRC), byte-table variant: 1 KiB of flash, about 8× faster
 /// than the bitwise variant, which matters for a multi-megabyte blob on a Cortex-M4.
@@ -134,7 +136,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
         let slices = self.fields.slices as usize;
         for (index, v) in self.noise_values().iter().enumerate() {
             let v = v.get();
-            if v.unsigned_abs() > 1 << 14 {
+            if v.unsigned_abs() as i32 > Q14_ONE {
                 return Err(BlobError::NoiseOutOfRange {
                     row: (index / slices) as u16,
                     slice: (index % slices) as u16,
@@ -153,7 +155,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
             let Some(p) = self.profile(frame) else { continue };
             for n in 0..self.fields.columns as usize {
                 let (Some(den), Some(num)) = (p.den.get(n), p.num(n)) else { continue };
-                if (num as i64).abs() > 32767 * den.get() as i64 {
+                if (num as i64).abs() > MAX_HEIGHT_QUANTA as i64 * den.get() as i64 {
                     return Err(BlobError::ProfileOutOfRange { frame, column: n as u16 });
                 }
             }
@@ -257,11 +259,12 @@ impl<T: AsRef<[u8]>> Blob<T> {
         let bytes =
             self.section(self.layout.splashes + first as u64 * SPLASH_RECORD_LEN, count * SPLASH_RECORD_LEN);
         let records = <[I32]>::ref_from_bytes(bytes).unwrap_or(&[]);
-        records.chunks_exact(4).map(|r| SplashParticle {
-            x: r[0].get(),
-            y: r[1].get(),
-            vx: r[2].get(),
-            vy: r[3].get(),
+        let (records, _) = records.as_chunks::<4>();
+        records.iter().map(|[x, y, vx, vy]| SplashParticle {
+            x: x.get(),
+            y: y.get(),
+            vx: vx.get(),
+            vy: vy.get(),
         })
     }
 

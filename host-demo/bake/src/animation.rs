@@ -28,12 +28,20 @@
 //! Every key is optional and has the paper's default (SPEC, Table 4 surging column). Unknown
 //! keys are errors. Fixed-point settings are rounded to the blob's grids: F to 1/16384,
 //! A, σ and the windows to 1/65536.
+//!
+//! The count and window ranges are the core's ([`waveslice_core::limits`]); the checks here
+//! and their error texts use those constants, so a file this accepts the core accepts too.
 
 use std::fmt;
 
 use serde::Deserialize;
-use waveslice_core::FramePolicy;
-use waveslice_core::blob::NoiseFilter;
+// The animation file names these by the core's names ("clamp", "lpf", …): one set of enums.
+pub use waveslice_core::FramePolicy;
+pub use waveslice_core::blob::NoiseFilter;
+use waveslice_core::limits::{
+    CLOCK_AND_SPEED_LIMIT, COLUMNS_RANGE, MAX_COLUMNS, MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES,
+    MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE, WINDOW_CELLS_RANGE,
+};
 
 /// The mesh table.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -57,31 +65,6 @@ pub struct SliceSettings {
     pub inserted: bool,
 }
 
-/// Which side of the cut-off the noise keeps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-pub enum FilterKind {
-    /// Low-pass.
-    #[serde(rename = "lpf")]
-    LowPass,
-    /// High-pass.
-    #[serde(rename = "hpf")]
-    HighPass,
-    /// No filter.
-    #[serde(rename = "none")]
-    None,
-}
-
-impl FilterKind {
-    /// As stored in the blob header.
-    pub fn to_blob(self) -> NoiseFilter {
-        match self {
-            FilterKind::LowPass => NoiseFilter::LowPass,
-            FilterKind::HighPass => NoiseFilter::HighPass,
-            FilterKind::None => NoiseFilter::None,
-        }
-    }
-}
-
 /// The noise table.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -95,19 +78,9 @@ pub struct NoiseSettings {
     /// c, default 128.
     pub cutoff: f64,
     /// Default low-pass.
-    pub filter: FilterKind,
+    pub filter: NoiseFilter,
     /// Default 1.
     pub seed: u64,
-}
-
-/// Frame policy names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PolicyName {
-    /// Clamp to the ends.
-    Clamp,
-    /// Wrap around.
-    Wrap,
 }
 
 /// The sampling table.
@@ -119,7 +92,7 @@ pub struct SamplingSettings {
     /// A in frames per noise row; `None` means 4 s of simulation per row (`4 / dt`).
     pub speed: Option<f64>,
     /// Default clamp.
-    pub policy: PolicyName,
+    pub policy: FramePolicy,
 }
 
 /// The filter table.
@@ -167,14 +140,14 @@ impl Default for NoiseSettings {
             beta: 2.0,
             gamma: None,
             cutoff: 128.0,
-            filter: FilterKind::LowPass,
+            filter: NoiseFilter::LowPass,
             seed: 1,
         }
     }
 }
 impl Default for SamplingSettings {
     fn default() -> Self {
-        SamplingSettings { fluctuation: 0.3, speed: None, policy: PolicyName::Clamp }
+        SamplingSettings { fluctuation: 0.3, speed: None, policy: FramePolicy::Clamp }
     }
 }
 impl Default for FilterSettings {
@@ -199,8 +172,8 @@ pub enum AnimationError {
         key: &'static str,
         /// The value.
         value: f64,
-        /// The allowed range.
-        allowed: &'static str,
+        /// The allowed range, in words.
+        allowed: String,
     },
 }
 
@@ -217,8 +190,17 @@ impl fmt::Display for AnimationError {
 
 impl std::error::Error for AnimationError {}
 
-fn check(key: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<(), AnimationError> {
-    if ok && value.is_finite() { Ok(()) } else { Err(AnimationError::OutOfRange { key, value, allowed }) }
+fn check(key: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), AnimationError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(AnimationError::OutOfRange { key, value, allowed: allowed.to_string() })
+    }
+}
+
+/// `1 <= value <= max`, for the counts the core bounds.
+fn check_count(key: &'static str, value: u32, max: u16, allowed: &str) -> Result<(), AnimationError> {
+    check(key, value as f64, (1..=max as u32).contains(&value), allowed)
 }
 
 impl AnimationSettings {
@@ -252,37 +234,33 @@ impl AnimationSettings {
     /// Checks every range that does not depend on the frames.
     pub fn validate(&self) -> Result<(), AnimationError> {
         let m = &self.mesh;
-        check("mesh.columns", m.columns as f64, (1..=4096).contains(&m.columns), "1..=4096")?;
-        check("mesh.rows", m.rows as f64, (1..=4096).contains(&m.rows), "1..=4096")?;
+        check_count("mesh.columns", m.columns, MAX_COLUMNS, COLUMNS_RANGE)?;
+        check_count("mesh.rows", m.rows, MAX_ROWS, ROWS_RANGE)?;
         if let Some(lz) = m.length_z {
             check("mesh.length_z", lz, lz > 0.0, "> 0 m")?;
         }
         let k = self.slices.count;
-        check("slices.count", k as f64, (1..=8192).contains(&k), "1..=8192")?;
+        check_count("slices.count", k, MAX_SLICES, SLICES_RANGE)?;
         let n = &self.noise;
-        check("noise.rows", n.rows as f64, (1..=4096).contains(&n.rows), "1..=4096")?;
+        check_count("noise.rows", n.rows, MAX_NOISE_ROWS, NOISE_ROWS_RANGE)?;
         check("noise.beta", n.beta, (0.0..=6.0).contains(&n.beta), "0..=6")?;
         let gamma = self.gamma();
         check("noise.gamma", gamma, (0.0..=6.0).contains(&gamma), "0..=6")?;
         check("noise.cutoff", n.cutoff, n.cutoff > 0.0, "> 0 (fc = cutoff / K)")?;
         let s = &self.sampling;
         check("sampling.fluctuation", s.fluctuation, (0.0..=1.0).contains(&s.fluctuation), "0..=1")?;
+        // A, σ and the clock are U16F16 in the blob.
+        let q16_limit = CLOCK_AND_SPEED_LIMIT as f64;
         if let Some(a) = s.speed {
-            check("sampling.speed", a, a > 0.0 && a < 65536.0, "> 0 and < 65536 frames per noise row")?;
+            let allowed = format!("> 0 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row");
+            check("sampling.speed", a, a > 0.0 && a < q16_limit, &allowed)?;
         }
         let f = &self.filter;
-        check("filter.sigma", f.sigma, f.sigma > 0.0 && f.sigma < 65536.0, "> 0 cells")?;
-        check("filter.window_x", f.window_x, (1.0..=64.0).contains(&f.window_x), "1..=64 cells")?;
-        check("filter.window_z", f.window_z, (1.0..=64.0).contains(&f.window_z), "1..=64 cells")?;
+        check("filter.sigma", f.sigma, f.sigma > 0.0 && f.sigma < q16_limit, "> 0 cells")?;
+        let windows = 1.0..=MAX_WINDOW_CELLS as f64;
+        check("filter.window_x", f.window_x, windows.contains(&f.window_x), WINDOW_CELLS_RANGE)?;
+        check("filter.window_z", f.window_z, windows.contains(&f.window_z), WINDOW_CELLS_RANGE)?;
         Ok(())
-    }
-
-    /// The frame policy as the core names it.
-    pub fn policy(&self) -> FramePolicy {
-        match self.sampling.policy {
-            PolicyName::Clamp => FramePolicy::Clamp,
-            PolicyName::Wrap => FramePolicy::Wrap,
-        }
     }
 }
 
@@ -320,6 +298,23 @@ mod tests {
                 other => panic!("{text}: expected an out-of-range error for {key}, got {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn the_file_accepts_exactly_the_core_names() {
+        for filter in NoiseFilter::ALL {
+            let text = format!("[noise]\nfilter = \"{}\"", filter.name());
+            assert_eq!(AnimationSettings::from_toml_str(&text, "test").unwrap().noise.filter, filter);
+        }
+        for policy in FramePolicy::ALL {
+            let text = format!("[sampling]\npolicy = \"{}\"", policy.name());
+            assert_eq!(AnimationSettings::from_toml_str(&text, "test").unwrap().sampling.policy, policy);
+        }
+        let err =
+            AnimationSettings::from_toml_str("[sampling]\npolicy = \"Clamp\"", "anim.toml").unwrap_err();
+        assert!(err.to_string().contains("expected `clamp` or `wrap`"), "{err}");
+        let err = AnimationSettings::from_toml_str("[noise]\nfilter = \"band\"", "anim.toml").unwrap_err();
+        assert!(err.to_string().contains("expected one of `lpf`, `hpf`, `none`"), "{err}");
     }
 
     #[test]

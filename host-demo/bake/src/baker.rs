@@ -11,7 +11,10 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use waveslice_core::blob::{BlobWriter, HeaderFields, blob_len};
-use waveslice_core::fixed_point::to_unsigned_fixed;
+use waveslice_core::fixed_point::{Q14_ONE, fluctuation_to_q14, from_q14, to_q16};
+use waveslice_core::limits::{
+    CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_FRAMES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM,
+};
 use waveslice_core::noise::{Monotonicity, NoiseLookup, to_q14};
 use waveslice_core::profile::{ProfileBuilder, columns_in_window};
 use waveslice_core::{EmitError, ProfileError};
@@ -74,18 +77,19 @@ pub enum BakeError {
         key: &'static str,
         /// The value.
         value: f64,
-        /// The allowed range.
-        allowed: &'static str,
+        /// The allowed range, in words.
+        allowed: String,
     },
 }
 
 impl fmt::Display for BakeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            BakeError::Profile { frame, source } => write!(f, "frame {frame}: {source}"),
+            // The cause follows through `source()` (shown as "frame 3: …" by `{:#}` reporters).
+            BakeError::Profile { frame, .. } => write!(f, "frame {frame}"),
             BakeError::Emit(e) => write!(f, "{e}"),
             BakeError::FrameCount { frames } => {
-                write!(f, "{frames} frames: a blob holds 1..=65535 frames (raise the bake stride)")
+                write!(f, "{frames} frames: a blob holds {FRAMES_RANGE} frames (raise the bake stride)")
             }
             BakeError::NoiseShape { expected, got } => {
                 write!(f, "noise table has {got} entries, expected noise.rows x slices.count = {expected}")
@@ -97,13 +101,27 @@ impl fmt::Display for BakeError {
             BakeError::OutOfRange { key, value, allowed } => {
                 write!(f, "{key} = {value} is out of range (allowed: {allowed})")
             }
-            BakeError::Noise(e) => write!(f, "[noise] settings: {e}"),
+            BakeError::Noise(_) => write!(f, "[noise] settings"),
             BakeError::Settings(e) => write!(f, "{e}"),
         }
     }
 }
 
-impl std::error::Error for BakeError {}
+impl std::error::Error for BakeError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            BakeError::Profile { source, .. } => Some(source),
+            BakeError::Noise(e) => Some(e),
+            // Shown as themselves (the Display above is theirs): their causes, if any.
+            BakeError::Emit(e) => e.source(),
+            BakeError::Settings(e) => e.source(),
+            BakeError::FrameCount { .. }
+            | BakeError::NoiseShape { .. }
+            | BakeError::Constraint6 { .. }
+            | BakeError::OutOfRange { .. } => None,
+        }
+    }
+}
 
 /// What the baker chose and found, for the user.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,10 +155,12 @@ fn height_quantum(frames: &[SurfaceFrame], rest_level: f64) -> f64 {
 /// that sum is at most `Σ (2^q g + ½)`, which [`column_bound`] computes.
 fn weight_bits(frames: &[SurfaceFrame], columns: usize, length_x: f64, sigma: f64, half_window: f64) -> u16 {
     let cell = length_x / columns as f64;
-    (1..=14u16)
+    (1..=MAX_WEIGHT_BITS as u16)
         .rev()
         .find(|&q| {
-            frames.iter().all(|frame| column_bound(frame, columns, cell, sigma, half_window, q) <= 65535.0)
+            frames.iter().all(|frame| {
+                column_bound(frame, columns, cell, sigma, half_window, q) <= MAX_WEIGHT_SUM as f64
+            })
         })
         .unwrap_or(1)
 }
@@ -171,69 +191,119 @@ pub fn bake(
     noise: NoiseGrid<'_>,
 ) -> Result<(Vec<u8>, BakeReport), BakeError> {
     settings.validate().map_err(BakeError::Settings)?;
-    if frames.is_empty() || frames.len() > 65535 {
+    if frames.is_empty() || frames.len() > MAX_FRAMES as usize {
         return Err(BakeError::FrameCount { frames: frames.len() });
     }
+    let noise_q14 = quantised_noise(settings, noise)?;
+    let speed = checked_speed(settings, scales.dt)?;
+    let fluctuation_q14 = checked_fluctuation(settings, &noise_q14)?;
+    let fields = header_fields(frames, scales, settings, speed, fluctuation_q14)?;
+    let (bytes, monotonicity) = write_blob(frames, &fields, &noise_q14)?;
+    let report = BakeReport {
+        height_quantum: fields.height_quantum,
+        weight_bits_x: fields.weight_bits_x,
+        monotonicity,
+        frames: frames.len(),
+        splashes: fields.splash_total as usize,
+        bytes: bytes.len(),
+    };
+    Ok((bytes, report))
+}
+
+/// The noise table in Q1.14, after checking it has `noise.rows × slices.count` entries.
+fn quantised_noise(settings: &AnimationSettings, noise: NoiseGrid<'_>) -> Result<Vec<i16>, BakeError> {
     let (rows, slices) = (settings.noise.rows as usize, settings.slices.count as usize);
     if noise.rows != rows || noise.slices != slices || noise.values.len() != rows * slices {
         return Err(BakeError::NoiseShape { expected: rows * slices, got: noise.values.len() });
     }
-    let noise_q14: Vec<i16> = noise.values.iter().map(|&v| to_q14(v)).collect();
-    let speed = settings.speed(scales.dt);
-    if !(speed > 0.0 && speed < 65536.0) {
+    Ok(noise.values.iter().map(|&v| to_q14(v)).collect())
+}
+
+/// A in frames per noise row for these frames (the default depends on their `dt`).
+fn checked_speed(settings: &AnimationSettings, dt: f64) -> Result<f64, BakeError> {
+    let speed = settings.speed(dt);
+    if !(speed > 0.0 && speed < CLOCK_AND_SPEED_LIMIT as f64) {
         return Err(BakeError::OutOfRange {
             key: "sampling.speed",
             value: speed,
-            allowed: "> 0 and < 65536 frames per noise row (the default is 4 / dt)",
+            allowed: format!(
+                "> 0 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row (the default is 4 / dt)"
+            ),
         });
     }
-    let fluctuation_q14 = (settings.sampling.fluctuation * 16384.0).round() as u16;
+    Ok(speed)
+}
+
+/// F in Q2.14, after checking constraint (6) against the quantised table (as the core will).
+fn checked_fluctuation(settings: &AnimationSettings, noise_q14: &[i16]) -> Result<u16, BakeError> {
+    let fluctuation_q14 = fluctuation_to_q14(settings.sampling.fluctuation);
     let max_abs_q14 = noise_q14.iter().map(|v| v.unsigned_abs() as u64).max().unwrap_or(0);
-    if fluctuation_q14 as u64 * max_abs_q14 > 1 << 28 {
+    // Constraint (6) in Q28: both factors are Q14.
+    if fluctuation_q14 as u64 * max_abs_q14 > (Q14_ONE as u64) << 14 {
         return Err(BakeError::Constraint6 {
             fluctuation: settings.sampling.fluctuation,
-            max_abs: max_abs_q14 as f64 / 16384.0,
+            max_abs: from_q14(max_abs_q14 as i32),
         });
     }
-    let columns = settings.mesh.columns as usize;
+    Ok(fluctuation_q14)
+}
+
+/// The header: the settings in the blob's fixed-point formats, and the two scales the baker
+/// chooses from the frames (height quantum and x-weight bits).
+fn header_fields(
+    frames: &[SurfaceFrame],
+    scales: &FrameScales,
+    settings: &AnimationSettings,
+    speed: f64,
+    fluctuation_q14: u16,
+) -> Result<HeaderFields, BakeError> {
     let f = &settings.filter;
-    let height_quantum = height_quantum(frames, scales.rest_level);
-    let weight_bits_x = weight_bits(frames, columns, scales.length_x, f.sigma, f.window_x / 2.0);
+    let columns = settings.mesh.columns as usize;
     let splash_total: usize = frames.iter().map(|fr| fr.splash.len()).sum();
-    let fields = HeaderFields {
+    Ok(HeaderFields {
         columns: columns as u16,
         rows: settings.mesh.rows as u16,
-        slices: slices as u16,
-        noise_rows: rows as u16,
+        slices: settings.slices.count as u16,
+        noise_rows: settings.noise.rows as u16,
         frames: frames.len() as u32,
         splash_total: u32::try_from(splash_total).map_err(|_| BakeError::OutOfRange {
             key: "splash particles",
             value: splash_total as f64,
-            allowed: "< 2^32",
+            allowed: "< 2^32".to_string(),
         })?,
         inserted: settings.slices.inserted,
-        weight_bits_x,
+        weight_bits_x: weight_bits(frames, columns, scales.length_x, f.sigma, f.window_x / 2.0),
         length_x: scales.length_x,
         length_z: settings.mesh.length_z.unwrap_or(scales.length_x),
         rest_level: scales.rest_level,
-        height_quantum,
+        height_quantum: height_quantum(frames, scales.rest_level),
         frame_dt: scales.dt,
-        sigma_q16: to_unsigned_fixed(f.sigma, 16),
-        window_x_q16: to_unsigned_fixed(f.window_x, 16),
-        window_z_q16: to_unsigned_fixed(f.window_z, 16),
-        speed_q16: to_unsigned_fixed(speed, 16).max(1),
+        sigma_q16: to_q16(f.sigma),
+        window_x_q16: to_q16(f.window_x),
+        window_z_q16: to_q16(f.window_z),
+        speed_q16: to_q16(speed).max(1),
         fluctuation_q14,
-        policy: settings.policy(),
-        noise_filter: settings.noise.filter.to_blob(),
+        policy: settings.sampling.policy,
+        noise_filter: settings.noise.filter,
         noise_seed: settings.noise.seed,
         noise_beta: settings.noise.beta,
         noise_gamma: settings.gamma(),
         noise_cutoff: settings.noise.cutoff,
-    };
-    let mut bytes = vec![0u8; blob_len(&fields).map_err(BakeError::Emit)?];
-    let builder = ProfileBuilder::new(&fields).map_err(|source| BakeError::Profile { frame: 0, source })?;
-    let mut writer = BlobWriter::new(&mut bytes, &fields).map_err(BakeError::Emit)?;
-    writer.set_noise(&noise_q14).map_err(BakeError::Emit)?;
+    })
+}
+
+/// Emits the blob: noise, then each frame's profile and splashes. Returns the bytes and the
+/// monotonicity of F against the table as stored.
+fn write_blob(
+    frames: &[SurfaceFrame],
+    fields: &HeaderFields,
+    noise_q14: &[i16],
+) -> Result<(Vec<u8>, Monotonicity), BakeError> {
+    let mut bytes = vec![0u8; blob_len(fields).map_err(BakeError::Emit)?];
+    let builder = ProfileBuilder::new(fields).map_err(|source| BakeError::Profile { frame: 0, source })?;
+    let mut writer = BlobWriter::new(&mut bytes, fields).map_err(BakeError::Emit)?;
+    writer.set_noise(noise_q14).map_err(BakeError::Emit)?;
+    let columns = fields.columns as usize;
     let mut den = vec![0u16; columns];
     let mut num = vec![0i32; columns];
     for (index, frame) in frames.iter().enumerate() {
@@ -250,38 +320,24 @@ pub fn bake(
     }
     let blob = writer.finish().map_err(BakeError::Emit)?;
     let lookup = NoiseLookup::new(blob.noise_values(), fields.noise_rows, fields.slices);
-    let monotonicity = lookup.map(|l| l.monotonicity(fluctuation_q14)).unwrap_or(Monotonicity {
+    let monotonicity = lookup.map(|l| l.monotonicity(fields.fluctuation_q14)).unwrap_or(Monotonicity {
         max_drop_q15: 0,
         max_abs_q14: 0,
         monotone: true,
         within_one_row: true,
     });
-    let report = BakeReport {
-        height_quantum,
-        weight_bits_x,
-        monotonicity,
-        frames: frames.len(),
-        splashes: splash_total,
-        bytes: bytes.len(),
-    };
-    Ok((bytes, report))
+    Ok((bytes, monotonicity))
 }
 
 /// The fBm parameters of an animation's `[noise]` table.
 pub fn noise_params(settings: &AnimationSettings) -> crate::fbm::NoiseParams {
-    use crate::animation::FilterKind;
-    use crate::fbm::PassFilter;
     crate::fbm::NoiseParams {
         rows: settings.noise.rows as usize,
         slices: settings.slices.count as usize,
         beta: settings.noise.beta,
         gamma: settings.noise.gamma,
         cutoff: settings.noise.cutoff,
-        filter: match settings.noise.filter {
-            FilterKind::LowPass => PassFilter::Low,
-            FilterKind::HighPass => PassFilter::High,
-            FilterKind::None => PassFilter::None,
-        },
+        filter: settings.noise.filter,
         seed: settings.noise.seed,
     }
 }
@@ -312,4 +368,21 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
         let _ = fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use std::error::Error as _;
+
+    use super::*;
+
+    #[test]
+    fn a_profile_error_names_the_frame_and_chains_its_cause() {
+        let (mut sequence, settings) = crate::presets::synthetic_scene();
+        sequence.frames[2].surface[0][0] = f64::NAN;
+        let err = bake_sequence(&sequence, &settings).unwrap_err();
+        assert_eq!(err.to_string(), "frame 2");
+        let cause = err.source().expect("the profile error is the source");
+        assert_eq!(cause.to_string(), ProfileError::NonFinite { particle: 0 }.to_string());
+    }
 }

@@ -23,6 +23,7 @@ use waveslice_bake::animation::AnimationSettings;
 use waveslice_bake::baker::bake_sequence;
 use waveslice_bake::reference::{self, ReferenceParams};
 use waveslice_core::fixed::types::U16F16;
+use waveslice_core::fixed_point::Q16_ONE;
 use waveslice_core::{Animator, Blob};
 use waveslice_frames::synthetic::SyntheticWave;
 use waveslice_frames::{FrameSequence, SurfaceFrame};
@@ -277,6 +278,6 @@ pub fn accuracy_clocks() -> Vec<U16F16> {
 
 /// Clocks the benchmarks cycle through (Q16.16 bits), as `animation_step.rs` steps them.
 pub fn bench_clock_step(clock: &mut u32) -> U16F16 {
-    *clock = clock.wrapping_add(40_503) % (16 << 16);
+    *clock = clock.wrapping_add(40_503) % (16 * Q16_ONE);
     U16F16::from_bits(*clock)
 }

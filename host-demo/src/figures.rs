@@ -17,6 +17,7 @@ use embedded_graphics::Pixel;
 use embedded_graphics::pixelcolor::Rgb888;
 use embedded_graphics::prelude::*;
 use waveslice_core::fixed::types::U16F16;
+use waveslice_core::fixed_point::from_q14;
 use waveslice_core::{Blob, BlobError, Settings};
 
 use crate::showcase::{OutputDirError, field_view};
@@ -136,7 +137,7 @@ fn noise_view(values: &[i16], rows: usize, slices: usize, width: u32, height: u3
     let pixels = (0..height).flat_map(|y| {
         (0..width).map(move |x| {
             let (i, k) = (y as usize * rows / height as usize, x as usize * slices / width as usize);
-            let v = values.get(i * slices + k).copied().unwrap_or(0) as f64 / 16384.0;
+            let v = from_q14(values.get(i * slices + k).copied().unwrap_or(0).into());
             let g = ((v + 1.0) / 2.0 * 255.0).round().clamp(0.0, 255.0) as u8;
             Pixel(Point::new(x as i32, y as i32), Rgb888::new(g, g, g))
         })

@@ -18,6 +18,7 @@ use waveslice_bake::fbm::{self, NoiseFilter, NoiseParams};
 use waveslice_bake::playback::player;
 use waveslice_bake::reference;
 use waveslice_core::fixed::types::U16F16;
+use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::read_frames_dir;
 use waveslice_mps::run::RunOptions;
@@ -229,8 +230,9 @@ fn parse_size(size: &str) -> Result<(u32, u32)> {
 }
 
 fn tau_q16(tau: f64) -> Result<U16F16> {
-    if !(tau.is_finite() && (0.0..65536.0).contains(&tau)) {
-        bail!("--tau {tau} is out of range (allowed: 0 <= tau < 65536 noise rows)");
+    let limit = f64::from(CLOCK_AND_SPEED_LIMIT);
+    if !(tau.is_finite() && (0.0..limit).contains(&tau)) {
+        bail!("--tau {tau} is out of range (allowed: 0 <= tau < {limit} noise rows)");
     }
     Ok(U16F16::from_num(tau))
 }

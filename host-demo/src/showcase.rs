@@ -10,6 +10,7 @@ use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
 use crate::splashes::{ArtificialSplashes, sprites};
+use waveslice_bake::blob_info::last_frame_clock;
 use waveslice_bake::playback::{PlayError, player};
 use waveslice_render::{
     Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, render_perspective, render_top_down,
@@ -147,15 +148,6 @@ pub fn check_output_dir(dir: &Path) -> Result<(), OutputDirError> {
     let probe = dir.join(".waveslice-write-probe");
     fs::write(&probe, b"").map_err(output)?;
     fs::remove_file(&probe).map_err(output)
-}
-
-/// The end of the clock range that shows new simulation frames: the clock, in noise rows, at
-/// which slice 0's centre frame reaches the last stored frame `S − 1` at the blob's speed `A`
-/// (frames per noise row), `(S − 1) / A`, within the clock's range `[0, 65535]`. Later clocks
-/// only show what the frame policy does past the end of the sequence.
-pub fn last_frame_clock<T: AsRef<[u8]>>(blob: &Blob<T>) -> f64 {
-    let f = blob.fields();
-    ((f.frames as f64 - 1.0) / (f.speed_q16 as f64 / 65536.0)).clamp(0.0, 65535.0)
 }
 
 /// `count` clocks evenly spread over `[0, last_frame_clock)`, the clocks every rendered

@@ -6,10 +6,22 @@ use std::fmt::Write as _;
 use waveslice_core::Blob;
 use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed_point::{from_q14, from_q15, from_q16};
+use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::noise::NoiseLookup;
 
 use crate::fbm::NoiseTable;
 use crate::reference::ReferenceParams;
+
+/// The end of the clock range that shows new simulation frames: the clock, in noise rows, at
+/// which slice 0's centre frame reaches the last stored frame `S − 1` at the blob's speed `A`
+/// (frames per noise row), `(S − 1) / A`, within the clock's range. Later clocks only show
+/// what the frame policy does past the end of the sequence.
+#[must_use]
+pub fn last_frame_clock<T: AsRef<[u8]>>(blob: &Blob<T>) -> f64 {
+    let f = blob.fields();
+    let clock_max = f64::from(CLOCK_AND_SPEED_LIMIT - 1);
+    ((f64::from(f.frames) - 1.0) / from_q16(f.speed_q16)).clamp(0.0, clock_max)
+}
 
 /// The float64 reference's parameters for a blob's settings (the dyadic fixed-point values
 /// are exact in f64, so both paths see the same F, A, σ and windows).
@@ -109,7 +121,7 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
             if m.monotone { "never go backwards" } else { "can go backwards (F * max drop > 1)" }
         );
     }
-    let end = f.frames as f64 / speed;
+    let end = last_frame_clock(blob);
     let _ = writeln!(s, "  playback        the last frame is reached at tau = {end:.2} noise rows");
     let _ = writeln!(s, "memory budget");
     let _ = writeln!(s, "  flash (blob)    {} bytes", blob.as_bytes().len());

@@ -74,9 +74,11 @@ pub trait Player {
     fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError>;
 }
 
-struct Sized<'a, const N: usize, const M: usize, const K: usize>(Box<Animator<'a, N, M, K>>);
+/// The core's animator at one compiled size `N × M × K`, boxed because its arrays are large;
+/// [`player`] picks the size that matches a blob.
+struct SizedAnimator<'a, const N: usize, const M: usize, const K: usize>(Box<Animator<'a, N, M, K>>);
 
-impl<const N: usize, const M: usize, const K: usize> Player for Sized<'_, N, M, K> {
+impl<const N: usize, const M: usize, const K: usize> Player for SizedAnimator<'_, N, M, K> {
     fn set_clock(&mut self, tau: U16F16) {
         self.0.set_clock(tau);
     }
@@ -154,7 +156,7 @@ macro_rules! sizes {
         pub fn player<'a>(blob: Blob<&'a [u8]>, settings: Settings) -> Result<Box<dyn Player + 'a>, PlayError> {
             let f = blob.fields();
             match (f.columns, f.rows, f.slices) {
-                $(($n, $m, $k) => Ok(Box::new(Sized(Box::new(
+                $(($n, $m, $k) => Ok(Box::new(SizedAnimator(Box::new(
                     Animator::<$n, $m, $k>::new(blob, settings).map_err(PlayError::Settings)?,
                 ))))),*,
                 size => Err(PlayError::UnsupportedSize { size }),

@@ -9,6 +9,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use super::checkpoint::CheckpointError;
 use super::scene::SceneError;
 
 /// Why a run stopped.
@@ -60,13 +61,16 @@ pub enum SimError {
         /// Tolerance asked for.
         tolerance: f64,
     },
-    /// Reading or writing a checkpoint failed, or it belongs to another scene.
+    /// Reading or writing a checkpoint failed, or the file is corrupt, truncated, of
+    /// another format version or of another scene.
     Checkpoint {
         /// The file.
         path: PathBuf,
         /// What went wrong.
-        message: String,
+        error: CheckpointError,
     },
+    /// Resuming was asked for without a checkpoint file to resume from.
+    ResumeWithoutCheckpoint,
     /// The interrupt flag was raised; the state is in the checkpoint.
     Interrupted {
         /// Steps finished.
@@ -104,9 +108,10 @@ impl fmt::Display for SimError {
                  simulation.ppe_max_iterations, loosen simulation.ppe_tolerance or reduce \
                  simulation.dt"
             ),
-            SimError::Checkpoint { path, message } => {
-                write!(f, "checkpoint {}: {message}", path.display())
+            SimError::Checkpoint { path, error } => {
+                write!(f, "checkpoint {}: {error}", path.display())
             }
+            SimError::ResumeWithoutCheckpoint => write!(f, "resume needs a checkpoint path"),
             SimError::Interrupted { step, checkpoint } => match checkpoint {
                 Some(p) => write!(
                     f,
@@ -119,7 +124,16 @@ impl fmt::Display for SimError {
     }
 }
 
-impl std::error::Error for SimError {}
+impl std::error::Error for SimError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            // Transparent: the scene error's message is this one's.
+            SimError::Scene(e) => e.source(),
+            SimError::Checkpoint { error, .. } => Some(error),
+            _ => None,
+        }
+    }
+}
 
 impl From<SceneError> for SimError {
     fn from(e: SceneError) -> Self {

@@ -17,7 +17,9 @@
 //! - [`walls`]: moving boundaries (piston stroke, inflow/outflow with recycling).
 //! - [`solver`]: one time step (viscosity, gravity, collisions, PND, pressure, correction).
 //! - [`guards`]: the stability guards and the run errors.
+//! - [`io_error`]: the shared I/O error the scene and run errors carry.
 //! - [`classify`]: eq. (4) of the paper and frame extraction.
+//! - [`checkpoint`]: the versioned, CRC-checked checkpoint file a run resumes from.
 //! - [`run`]: the driver with checkpoints, progress and the summary.
 //! - [`validation`]: the physical cases that check the simulator (still tank, dam break,
 //!   wavemaker, stability) and their reference data.
@@ -25,11 +27,13 @@
 //! Determinism: every quantity of a particle is computed from its own neighbour list in a
 //! fixed order, and every reduction over particles uses fixed chunks summed in order, so a
 //! scene gives the same frames on every run and every rayon thread count.
+pub mod checkpoint;
 pub mod classify;
 pub mod coarse;
 pub mod damping;
 pub mod gradient;
 pub mod guards;
+pub mod io_error;
 pub mod kernels;
 pub mod neighbourhood;
 pub mod neighbours;

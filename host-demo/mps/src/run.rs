@@ -7,19 +7,19 @@
 //! `resume` loses no finished steps. A resumed run gives bit-identical frames to an
 //! uninterrupted one.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::borrow::Cow;
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use waveslice_frames::{FrameScales, FrameSequence, SurfaceFrame};
 
+use super::checkpoint::{self, Record};
 use super::guards::SimError;
-use super::particles::{Kind, Particles};
+use super::particles::Kind;
 use super::scene::Scene;
-use super::solver::{Counters, Simulation};
-use super::walls::InflowState;
+use super::solver::Simulation;
 
 /// How to run.
 #[derive(Debug, Clone, Default)]
@@ -150,14 +150,6 @@ impl SimulationOutput {
     }
 }
 
-/// Everything a checkpoint holds besides the simulation state.
-#[derive(Debug, Clone, Default, PartialEq)]
-struct Record {
-    frames: Vec<SurfaceFrame>,
-    /// Fluid particles at each stored frame.
-    fluid_counts: Vec<u64>,
-}
-
 /// Runs `scene` to its last step.
 ///
 /// # Errors
@@ -178,17 +170,13 @@ pub fn simulate(
     let mut resumed_from = None;
     match (&options.checkpoint, options.resume) {
         (Some(path), true) => {
-            let (particles, step, counters, inflow, rec) = read_checkpoint(path, scene)?;
-            sim.restore(particles, step, counters, inflow);
-            record = rec;
-            resumed_from = Some(step);
+            let state = checkpoint::read(path, &scene.digest)
+                .map_err(|error| SimError::Checkpoint { path: path.clone(), error })?;
+            sim.restore(state.particles.into_owned(), state.steps_done, state.counters, state.inflow);
+            record = state.record.into_owned();
+            resumed_from = Some(state.steps_done);
         }
-        (None, true) => {
-            return Err(SimError::Checkpoint {
-                path: PathBuf::new(),
-                message: "resume needs a checkpoint path".into(),
-            });
-        }
+        (None, true) => return Err(SimError::ResumeWithoutCheckpoint),
         _ => {}
     }
     if sim.step == 0 && record.frames.is_empty() {
@@ -223,7 +211,15 @@ pub fn simulate(
         let interrupted = options.interrupt.as_ref().is_some_and(|flag| flag.load(Ordering::SeqCst));
         let due = interrupted || sim.step.is_multiple_of(p.checkpoint_every as u64) || sim.step == steps;
         if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
-            write_checkpoint(path, scene, &sim, &record)?;
+            let state = checkpoint::State {
+                steps_done: sim.step,
+                counters: sim.counters,
+                inflow: sim.inflow,
+                particles: Cow::Borrowed(sim.particles()),
+                record: Cow::Borrowed(&record),
+            };
+            checkpoint::write(path, &scene.digest, &state)
+                .map_err(|error| SimError::Checkpoint { path: path.clone(), error })?;
         }
         if interrupted && sim.step < steps {
             bar.abandon();
@@ -315,143 +311,6 @@ pub fn measure_throughput(scene: &Scene, warmup: u64, steps: u64) -> Result<Thro
         particle_steps_per_s: particles as f64 * steps as f64 / wall_time_s,
         mean_ppe_iterations: (sim.counters.ppe_iterations - iterations_before) as f64 / steps.max(1) as f64,
     })
-}
-
-const MAGIC: &[u8; 8] = b"WSMPSCK1";
-
-fn put_u64(out: &mut Vec<u8>, v: u64) {
-    out.extend_from_slice(&v.to_le_bytes());
-}
-
-fn put_f64(out: &mut Vec<u8>, v: f64) {
-    out.extend_from_slice(&v.to_le_bytes());
-}
-
-fn write_checkpoint(path: &Path, scene: &Scene, sim: &Simulation, record: &Record) -> Result<(), SimError> {
-    let mut out = Vec::new();
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&scene.digest);
-    put_u64(&mut out, sim.step);
-    let c = sim.counters;
-    put_u64(&mut out, c.collisions);
-    put_u64(&mut out, c.escapes);
-    put_u64(&mut out, c.ppe_iterations);
-    put_f64(&mut out, c.max_courant);
-    put_u64(&mut out, c.substeps);
-    let f = sim.inflow;
-    put_f64(&mut out, f.rear_x);
-    put_u64(&mut out, f.reservoir);
-    put_u64(&mut out, f.removed);
-    put_u64(&mut out, f.added);
-    let ps = sim.particles();
-    put_u64(&mut out, ps.len() as u64);
-    for i in 0..ps.len() {
-        out.push(ps.kind[i].to_byte());
-        for v in [ps.position[i][0], ps.position[i][1], ps.velocity[i][0], ps.velocity[i][1], ps.pressure[i]]
-        {
-            put_f64(&mut out, v);
-        }
-    }
-    put_u64(&mut out, record.frames.len() as u64);
-    for (frame, count) in record.frames.iter().zip(&record.fluid_counts) {
-        put_u64(&mut out, *count);
-        put_u64(&mut out, frame.surface.len() as u64);
-        put_u64(&mut out, frame.splash.len() as u64);
-        for s in &frame.surface {
-            s.iter().for_each(|v| put_f64(&mut out, *v));
-        }
-        for s in &frame.splash {
-            s.iter().for_each(|v| put_f64(&mut out, *v));
-        }
-    }
-    let error = |e: std::io::Error| SimError::Checkpoint { path: path.to_path_buf(), message: e.to_string() };
-    let mut temp = path.as_os_str().to_owned();
-    temp.push(".tmp");
-    let temp = PathBuf::from(temp);
-    {
-        let mut file = std::fs::File::create(&temp).map_err(error)?;
-        file.write_all(&out).map_err(error)?;
-        file.sync_all().map_err(error)?;
-    }
-    std::fs::rename(&temp, path).map_err(error)
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Option<&[u8]> {
-        let end = self.at.checked_add(n)?;
-        let s = self.bytes.get(self.at..end)?;
-        self.at = end;
-        Some(s)
-    }
-    fn u64(&mut self) -> Option<u64> {
-        Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
-    }
-    fn f64(&mut self) -> Option<f64> {
-        Some(f64::from_le_bytes(self.take(8)?.try_into().ok()?))
-    }
-    fn len(&mut self) -> Option<usize> {
-        let n = usize::try_from(self.u64()?).ok()?;
-        // Every element takes at least 8 bytes: refuse lengths the file cannot hold.
-        (n <= self.bytes.len() / 8).then_some(n)
-    }
-}
-
-type Restored = (Particles, u64, Counters, InflowState, Record);
-
-fn read_checkpoint(path: &Path, scene: &Scene) -> Result<Restored, SimError> {
-    let fail = |message: &str| SimError::Checkpoint { path: path.to_path_buf(), message: message.into() };
-    let bytes = std::fs::read(path).map_err(|e| fail(&e.to_string()))?;
-    let mut r = Reader { bytes: &bytes, at: 0 };
-    let corrupt = || fail("truncated or corrupt checkpoint");
-    if r.take(8) != Some(MAGIC.as_slice()) {
-        return Err(fail("not a waveslice MPS checkpoint"));
-    }
-    if r.take(32) != Some(scene.digest.as_slice()) {
-        return Err(fail("checkpoint belongs to a different scene file (start without --resume)"));
-    }
-    let mut parse = || -> Option<Restored> {
-        let step = r.u64()?;
-        let counters = Counters {
-            collisions: r.u64()?,
-            escapes: r.u64()?,
-            ppe_iterations: r.u64()?,
-            max_courant: r.f64()?,
-            substeps: r.u64()?,
-        };
-        let inflow =
-            InflowState { rear_x: r.f64()?, reservoir: r.u64()?, removed: r.u64()?, added: r.u64()? };
-        let n = r.len()?;
-        let mut ps = Particles::default();
-        for _ in 0..n {
-            let kind = Kind::from_byte(*r.take(1)?.first()?)?;
-            let (x, y, vx, vy, p) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?, r.f64()?);
-            ps.push(kind, [x, y], [vx, vy]);
-            if let Some(last) = ps.pressure.last_mut() {
-                *last = p;
-            }
-        }
-        let frames = r.len()?;
-        let mut record = Record::default();
-        for _ in 0..frames {
-            record.fluid_counts.push(r.u64()?);
-            let (ns, nsp) = (r.len()?, r.len()?);
-            let mut frame = SurfaceFrame::default();
-            for _ in 0..ns {
-                frame.surface.push([r.f64()?, r.f64()?]);
-            }
-            for _ in 0..nsp {
-                frame.splash.push([r.f64()?, r.f64()?, r.f64()?, r.f64()?]);
-            }
-            record.frames.push(frame);
-        }
-        (r.at == r.bytes.len()).then_some((ps, step, counters, inflow, record))
-    };
-    parse().ok_or_else(corrupt)
 }
 
 #[cfg(test)]

@@ -10,11 +10,12 @@
 //! `cargo run --release -p waveslice --example hexagonal_start -- [SCENE.toml] [steps] [every]`
 //! (default: `scenes/hydrostatic.toml`, 2 000 steps, every 250).
 
+use waveslice_mps::boundaries::InflowState;
+use waveslice_mps::counters::Counters;
 use waveslice_mps::kernels::weight;
 use waveslice_mps::particles::{Kind, Particles};
 use waveslice_mps::scene::Scene;
-use waveslice_mps::solver::{Counters, Simulation};
-use waveslice_mps::walls::InflowState;
+use waveslice_mps::solver::Simulation;
 
 /// PND of a hexagonal lattice of spacing `s` (in units of `l0`) with radius `re` (same unit).
 fn hexagonal_n0(s: f64, re: f64) -> f64 {

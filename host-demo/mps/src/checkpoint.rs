@@ -26,10 +26,10 @@ use std::path::{Path, PathBuf};
 
 use waveslice_frames::SurfaceFrame;
 
+use super::boundaries::InflowState;
+use super::counters::Counters;
 use super::io_error::IoError;
 use super::particles::{Kind, Particles};
-use super::solver::Counters;
-use super::walls::InflowState;
 
 /// First bytes of a checkpoint file.
 pub const MAGIC: [u8; 8] = *b"WSMPSCKP";

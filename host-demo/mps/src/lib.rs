@@ -3,8 +3,11 @@
 //!
 //! The module tree follows one step of the method and its surroundings:
 //!
-//! - [`scene`]: the TOML scene file, validated before anything runs.
-//! - [`particles`]: particle kinds and arrays, and the scene geometry on the lattice.
+//! - [`scene`]: the TOML scene file, validated before anything runs (pure data: every
+//!   other module may depend on it, it depends on none of them).
+//! - [`particles`]: particle kinds and arrays, the lattice, and the wall and water fills.
+//! - [`boundaries`]: moving boundaries (piston stroke, inflow/outflow with recycling).
+//! - [`geometry`]: a scene's particles at step 0 on the lattice, its boxes and boundaries.
 //! - [`kernels`]: the weight function and the lattice constants `n0`, `λ`.
 //! - [`neighbours`]: the cell-list neighbour search.
 //! - [`neighbourhood`]: per-particle PND, neighbour vector and moment matrix.
@@ -14,7 +17,7 @@
 //! - [`coarse`]: the coarse level of the solver's two-level preconditioner.
 //! - [`gradient`]: the pressure gradient (classic, corrected).
 //! - [`shifting`]: particle shifting.
-//! - [`walls`]: moving boundaries (piston stroke, inflow/outflow with recycling).
+//! - [`counters`]: the running totals of a run (collisions, escapes, Courant, iterations).
 //! - [`solver`]: one time step (viscosity, gravity, collisions, PND, pressure, correction).
 //! - [`guards`]: the stability guards and the run errors.
 //! - [`io_error`]: the shared I/O error the scene and run errors carry.
@@ -27,10 +30,13 @@
 //! Determinism: every quantity of a particle is computed from its own neighbour list in a
 //! fixed order, and every reduction over particles uses fixed chunks summed in order, so a
 //! scene gives the same frames on every run and every rayon thread count.
+pub mod boundaries;
 pub mod checkpoint;
 pub mod classify;
 pub mod coarse;
+pub mod counters;
 pub mod damping;
+pub mod geometry;
 pub mod gradient;
 pub mod guards;
 pub mod io_error;
@@ -46,4 +52,3 @@ pub mod solver;
 pub mod source;
 pub mod surface;
 pub mod validation;
-pub mod walls;

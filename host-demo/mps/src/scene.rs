@@ -32,6 +32,12 @@ pub const FILL_TOLERANCE: f64 = 0.02;
 /// Fewest particles a water or wall dimension may have.
 pub const MIN_PARTICLES_ACROSS: f64 = 4.0;
 
+/// Columns of inflow particles at the ripple channel's inlet, and of outflow particles at
+/// its outlet (≥ `re_laplacian`, so that the water next to a buffer sees a full
+/// neighbourhood of prescribed-velocity particles). A scene constant because the obstacle
+/// must stay clear of both buffers.
+pub const INFLOW_BUFFER_COLUMNS: usize = 4;
+
 /// The diffusion-number guard `ν Δt / l0² ≤ 0.1` of SPEC §2.
 pub const DIFFUSION_LIMIT: f64 = 0.1;
 
@@ -339,7 +345,7 @@ pub struct SurgingSetup {
 ///
 /// The piston displacement is `X(t) = (S/2) r(t) sin(2π t / period)`, `S` = `stroke` the full
 /// stroke, `r` a smoothstep ramp from 0 to 1 over `ramp_periods` periods
-/// ([`super::walls::PistonStroke::regular`]). The tank is built like the surging tank.
+/// ([`crate::boundaries::PistonStroke::regular`]). The tank is built like the surging tank.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WavemakerSetup {
@@ -885,7 +891,7 @@ impl Scene {
                     r.obstacle_width == 0.0 || r.obstacle_width >= 2.0 * l0,
                     "0 or ≥ 2 simulation.spacing",
                 )?;
-                let margin = super::walls::INFLOW_BUFFER_COLUMNS as f64 * l0;
+                let margin = INFLOW_BUFFER_COLUMNS as f64 * l0;
                 range(
                     "ripple.obstacle_x",
                     r.obstacle_x,

@@ -15,33 +15,20 @@
 
 use waveslice_frames::SurfaceFrame;
 
+use super::boundaries::{InflowChannel, InflowState, PistonStroke};
 use super::classify::{Classifier, Thresholds, extract_frame};
+use super::counters::Counters;
+use super::geometry::Geometry;
 use super::gradient::CorrectedGradient;
 use super::guards::{SimError, courant_number};
 use super::kernels::Kernels;
 use super::neighbourhood::Neighbourhood;
 use super::neighbours::{CellBuckets, CellGrid, NeighbourList, map_particles, offset, pressure_neighbours};
-use super::particles::{Geometry, Kind, Particles, Rect};
+use super::particles::{Kind, Particles, Rect};
 use super::pressure::{PressureSystem, SolveStats};
 use super::scene::{Model, Scene, SimulationParams};
 use super::surface::SurfaceTest;
-use super::walls::{InflowChannel, InflowState, PistonStroke};
 use super::{damping, gradient, shifting, source};
-
-/// Running totals of a simulation.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Counters {
-    /// Times the collision model fired (particle pairs, each counted once).
-    pub collisions: u64,
-    /// Water particles found outside the tank (summed over steps).
-    pub escapes: u64,
-    /// Pressure-solve iterations, summed.
-    pub ppe_iterations: u64,
-    /// Largest Courant number seen.
-    pub max_courant: f64,
-    /// Extra sub-steps taken (0 when every step was one sub-step).
-    pub substeps: u64,
-}
 
 /// Wall-clock time spent per phase, s (for profiling; never feeds back into the numerics).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -7,10 +7,7 @@
 use waveslice_core::rng::SplitMix64;
 
 use super::particles::{Kind, Particles, lattice_centre};
-
-/// Columns of inflow particles at the channel inlet (≥ `re_laplacian`, so that the water
-/// next to the buffer sees a full neighbourhood of prescribed-velocity particles).
-pub const INFLOW_BUFFER_COLUMNS: usize = 4;
+use super::scene::INFLOW_BUFFER_COLUMNS;
 
 /// The piston's stroke `S(t)` (displacement of the face from rest): the seeded smooth random
 /// stroke of the surging tank ([`PistonStroke::new`]) or the regular sinusoidal stroke of a

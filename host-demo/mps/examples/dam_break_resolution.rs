@@ -26,7 +26,7 @@ fn main() -> anyhow::Result<()> {
     };
     let (l0, dt, steps) = (scene.simulation.spacing, scene.simulation.dt, scene.simulation.steps);
     let end_time = dt * steps as f64;
-    let height = setup.height.unwrap_or(2.0 * setup.a);
+    let height = setup.height;
     println!(
         "{path}: a = {} m, Δt/l0 = {:.4} s/m, to t = {end_time:.3} s; deviation from Martin & Moyce \
          (a = 2.25 in) for T in {:?} without a shift and after the fitted ΔT, and from Koshizuka & \

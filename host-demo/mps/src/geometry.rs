@@ -63,9 +63,7 @@ fn closed_tank(layers: &WallLayers, particles: &mut Particles, length: f64, wall
 fn dam_break(layers: &WallLayers, d: &DamBreakSetup) -> Geometry {
     let (l0, t) = (layers.spacing, layers.thickness());
     let half = 0.5 * l0;
-    let height = d.height.unwrap_or(2.0 * d.a);
-    let length = d.tank_length.unwrap_or(4.0 * d.a);
-    let wall = d.wall_height.unwrap_or(height + d.a);
+    let (height, length, wall) = (d.height, d.tank_length, d.wall_height);
     let mut particles = Particles::default();
     closed_tank(layers, &mut particles, length, wall);
     fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: d.a, y1: height }, l0, |_| false);
@@ -81,7 +79,7 @@ fn dam_break(layers: &WallLayers, d: &DamBreakSetup) -> Geometry {
 fn hydrostatic(layers: &WallLayers, h: &HydrostaticSetup) -> Geometry {
     let (l0, t) = (layers.spacing, layers.thickness());
     let half = 0.5 * l0;
-    let wall = h.wall_height.unwrap_or(1.25 * h.depth);
+    let wall = h.wall_height;
     let mut particles = Particles::default();
     closed_tank(layers, &mut particles, h.width, wall);
     fill_water(&mut particles, Rect { x0: 0.0, y0: 0.0, x1: h.width, y1: h.depth }, l0, |_| false);

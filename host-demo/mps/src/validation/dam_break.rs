@@ -173,7 +173,7 @@ pub fn dam_break(scene: &Scene, keep_going: bool) -> Result<DamBreakResult, SimE
     };
     let p = &scene.simulation;
     let a = setup.a;
-    let height = setup.height.unwrap_or(2.0 * a);
+    let height = setup.height;
     let t_scale = (2.0 * p.gravity / a).sqrt();
     let started = std::time::Instant::now();
     let mut sim = Simulation::new(scene);

@@ -28,7 +28,7 @@ pub fn stability_study(base: &Scene) -> Result<Vec<StabilityPoint>, SimError> {
         return Err(SimError::Scene(SceneError::Setup { origin: base.origin.clone(), found: 0 }));
     };
     let p = &base.simulation;
-    let height = setup.height.unwrap_or(2.0 * setup.a);
+    let height = setup.height;
     let speed = 2.0 * (p.gravity * height).sqrt();
     let duration = p.steps as f64 * p.dt;
     let frame_dt = p.stride as f64 * p.dt;

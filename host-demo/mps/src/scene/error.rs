@@ -1,0 +1,136 @@
+//! Why a scene file was rejected.
+
+use std::fmt;
+
+use super::{FILL_TOLERANCE, MIN_PARTICLES_ACROSS};
+use crate::io_error::IoError;
+
+/// Why a scene file was rejected.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SceneError {
+    /// The file could not be read.
+    Io {
+        /// Path.
+        path: String,
+        /// The OS error.
+        source: IoError,
+    },
+    /// Not TOML, or a value of the wrong type.
+    Syntax {
+        /// File.
+        origin: String,
+        /// The parser's error (its message has the line and column).
+        source: toml::de::Error,
+    },
+    /// A key or table this format does not have.
+    UnknownKey {
+        /// File.
+        origin: String,
+        /// The key.
+        key: String,
+        /// The parser's message (lists the allowed keys).
+        message: String,
+    },
+    /// A required key is absent.
+    MissingKey {
+        /// File.
+        origin: String,
+        /// The key.
+        key: String,
+    },
+    /// None or several of the setup tables.
+    Setup {
+        /// File.
+        origin: String,
+        /// How many setup tables there were.
+        found: usize,
+    },
+    /// A value outside its range.
+    OutOfRange {
+        /// Dotted key, e.g. `simulation.dt`.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: String,
+    },
+    /// A length that the particle spacing cannot fill with whole particles.
+    SpacingDoesNotFill {
+        /// Dotted key of the length.
+        key: &'static str,
+        /// The length, m.
+        length: f64,
+        /// The spacing, m.
+        spacing: f64,
+    },
+    /// Walls that leave the water open, or too thin to complete the PND.
+    OpenWalls {
+        /// Dotted key at fault.
+        key: &'static str,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
+    /// Δt beyond a stability guard before the run starts.
+    TimeStepBeyondGuard {
+        /// `"Courant"` or `"diffusion"`.
+        number: &'static str,
+        /// The number this Δt gives.
+        value: f64,
+        /// The limit.
+        limit: f64,
+        /// The largest Δt that passes, s.
+        max_dt: f64,
+    },
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SceneError::Io { path, source } => write!(f, "cannot read scene {path}: {source}"),
+            SceneError::Syntax { origin, source } => write!(f, "{origin}: {source}"),
+            SceneError::UnknownKey { origin, key, message } => {
+                write!(f, "{origin}: unknown key `{key}`: {message}")
+            }
+            SceneError::MissingKey { origin, key } => {
+                write!(f, "{origin}: missing required key `{key}` (see docs/mps.md)")
+            }
+            SceneError::Setup { origin, found } => write!(
+                f,
+                "{origin}: exactly one of [dam_break], [hydrostatic], [surging], [wavemaker], \
+                 [ripple] is required, found {found}"
+            ),
+            SceneError::OutOfRange { key, value, allowed } => {
+                write!(f, "`{key}` = {value} is out of range: allowed {allowed}")
+            }
+            SceneError::SpacingDoesNotFill { key, length, spacing } => write!(
+                f,
+                "`{key}` = {length} m is not a whole number of particles at \
+                 `simulation.spacing` = {spacing} m ({:.3} spacings): make it a multiple of \
+                 the spacing (within {:.0} %) and at least {MIN_PARTICLES_ACROSS} spacings",
+                length / spacing,
+                FILL_TOLERANCE * 100.0
+            ),
+            SceneError::OpenWalls { key, reason } => write!(f, "`{key}`: {reason}"),
+            SceneError::TimeStepBeyondGuard { number, value, limit, max_dt } => write!(
+                f,
+                "`simulation.dt` gives a {number} number of {value:.4}, beyond the limit \
+                 {limit}: use dt ≤ {max_dt:.3e} s (or a coarser spacing)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SceneError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            SceneError::Io { source, .. } => Some(source),
+            SceneError::Syntax { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+/// The first `quoted` word of a parser message: the key it is about.
+pub(super) fn backticked(message: &str) -> String {
+    message.split('`').nth(1).unwrap_or("?").to_string()
+}

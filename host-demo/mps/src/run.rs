@@ -179,7 +179,7 @@ pub fn simulate(
         (None, true) => return Err(SimError::ResumeWithoutCheckpoint),
         _ => {}
     }
-    if sim.step == 0 && record.frames.is_empty() {
+    if sim.steps_done == 0 && record.frames.is_empty() {
         let frame = sim.frame();
         record.frames.push(frame);
         record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
@@ -196,23 +196,25 @@ pub fn simulate(
     } else {
         indicatif::ProgressBar::hidden()
     };
-    bar.set_position(sim.step);
-    let start_step = sim.step;
+    bar.set_position(sim.steps_done);
+    let start_step = sim.steps_done;
     let started = Instant::now();
-    while sim.step < steps {
+    while sim.steps_done < steps {
         sim.step()?;
-        if sim.step.is_multiple_of(stride) {
+        if sim.steps_done.is_multiple_of(stride) {
             let frame = sim.frame();
             record.frames.push(frame);
             record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
         }
-        bar.set_position(sim.step);
-        on_progress(&Progress { step: sim.step, steps, time: sim.time() });
+        bar.set_position(sim.steps_done);
+        on_progress(&Progress { step: sim.steps_done, steps, time: sim.time() });
         let interrupted = options.interrupt.as_ref().is_some_and(|flag| flag.load(Ordering::SeqCst));
-        let due = interrupted || sim.step.is_multiple_of(p.checkpoint_every as u64) || sim.step == steps;
+        let due = interrupted
+            || sim.steps_done.is_multiple_of(p.checkpoint_every as u64)
+            || sim.steps_done == steps;
         if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
             let state = checkpoint::State {
-                steps_done: sim.step,
+                steps_done: sim.steps_done,
                 counters: sim.counters,
                 inflow: sim.inflow,
                 particles: Cow::Borrowed(sim.particles()),
@@ -221,14 +223,17 @@ pub fn simulate(
             checkpoint::write(path, &scene.digest, &state)
                 .map_err(|error| SimError::Checkpoint { path: path.clone(), error })?;
         }
-        if interrupted && sim.step < steps {
+        if interrupted && sim.steps_done < steps {
             bar.abandon();
-            return Err(SimError::Interrupted { step: sim.step, checkpoint: options.checkpoint.clone() });
+            return Err(SimError::Interrupted {
+                step: sim.steps_done,
+                checkpoint: options.checkpoint.clone(),
+            });
         }
     }
     bar.finish_and_clear();
     let wall_time_s = started.elapsed().as_secs_f64();
-    let steps_this_run = sim.step - start_step;
+    let steps_this_run = sim.steps_done - start_step;
     let surface: u64 = record.frames.iter().map(|f| f.surface.len() as u64).sum();
     let splash: u64 = record.frames.iter().map(|f| f.splash.len() as u64).sum();
     let frames = record.frames.len().max(1) as f64;
@@ -238,7 +243,7 @@ pub fn simulate(
     let summary = RunSummary {
         water,
         wall,
-        steps: sim.step,
+        steps: sim.steps_done,
         steps_this_run,
         wall_time_s,
         particle_steps_per_s: if wall_time_s > 0.0 {
@@ -253,8 +258,8 @@ pub fn simulate(
         collisions: counters.collisions,
         escapes: counters.escapes,
         max_courant: counters.max_courant,
-        mean_ppe_iterations: if sim.step > 0 {
-            counters.ppe_iterations as f64 / sim.step as f64
+        mean_ppe_iterations: if sim.steps_done > 0 {
+            counters.ppe_iterations as f64 / sim.steps_done as f64
         } else {
             0.0
         },

@@ -56,8 +56,8 @@ pub struct Simulation {
     /// Inflow state of a ripple scene (recycling counters).
     pub inflow: InflowState,
     particles: Particles,
-    /// Steps done.
-    pub step: u64,
+    /// Steps finished (the method [`Simulation::step`] advances it by one).
+    pub steps_done: u64,
     /// Running totals.
     pub counters: Counters,
     /// Statistics of the last pressure solve.
@@ -105,7 +105,7 @@ impl Simulation {
             channel: geometry.channel,
             inflow,
             particles: geometry.particles,
-            step: 0,
+            steps_done: 0,
             counters: Counters::default(),
             last_solve: SolveStats::default(),
             neighbours: None,
@@ -120,9 +120,15 @@ impl Simulation {
     }
 
     /// Replaces the particle state (used when resuming from a checkpoint).
-    pub fn restore(&mut self, particles: Particles, step: u64, counters: Counters, inflow: InflowState) {
+    pub fn restore(
+        &mut self,
+        particles: Particles,
+        steps_done: u64,
+        counters: Counters,
+        inflow: InflowState,
+    ) {
         self.particles = particles;
-        self.step = step;
+        self.steps_done = steps_done;
         self.counters = counters;
         self.inflow = inflow;
         self.neighbours = None;
@@ -137,7 +143,7 @@ impl Simulation {
     /// Simulated time, s.
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.step as f64 * self.params.dt
+        self.steps_done as f64 * self.params.dt
     }
 
     /// Makes the neighbour lists valid for the current positions: keeps the lists while no
@@ -223,14 +229,14 @@ impl Simulation {
     fn step_on_pool(&mut self) -> Result<(), SimError> {
         let dt = self.params.dt;
         let t = self.time();
-        let step = self.step + 1;
+        let step = self.steps_done + 1;
         let n = self.substeps(dt);
         let sub = dt / n as f64;
         for k in 0..n {
             self.advance(t + k as f64 * sub, sub, step)?;
         }
         self.counters.substeps += (n - 1) as u64;
-        self.step = step;
+        self.steps_done = step;
         Ok(())
     }
 

@@ -35,7 +35,7 @@ fn courant_guard_fires_during_the_run() {
         if let Err(e) = sim.step() {
             break e;
         }
-        assert!(sim.step < 400, "the guard never fired");
+        assert!(sim.steps_done < 400, "the guard never fired");
     };
     match err {
         SimError::Courant { step, value, limit, max_dt, .. } => {

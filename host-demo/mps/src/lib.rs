@@ -11,11 +11,14 @@
 //! - [`kernels`]: the weight function and the lattice constants `n0`, `λ`.
 //! - [`neighbours`]: the cell-list neighbour search.
 //! - [`neighbourhood`]: per-particle PND, neighbour vector and moment matrix.
+//! - [`viscosity`]: the explicit viscosity and gravity of the prediction.
+//! - [`collision`]: the collision model.
 //! - [`surface`]: the free-surface test (the Dirichlet set of the pressure solve).
 //! - [`source`]: the source term of the pressure Poisson equation (classic, stabilised).
 //! - [`pressure`]: the pressure Poisson equation in CSR form and its PCG solver.
 //! - [`coarse`]: the coarse level of the solver's two-level preconditioner.
 //! - [`gradient`]: the pressure gradient (classic, corrected).
+//! - [`damping`]: the particle-scale damping of the stabilised model.
 //! - [`shifting`]: particle shifting.
 //! - [`counters`]: the running totals of a run (collisions, escapes, Courant, iterations).
 //! - [`solver`]: one time step (viscosity, gravity, collisions, PND, pressure, correction).
@@ -34,6 +37,7 @@ pub mod boundaries;
 pub mod checkpoint;
 pub mod classify;
 pub mod coarse;
+pub mod collision;
 pub mod counters;
 pub mod damping;
 pub mod geometry;
@@ -52,3 +56,4 @@ pub mod solver;
 pub mod source;
 pub mod surface;
 pub mod validation;
+pub mod viscosity;

@@ -17,17 +17,19 @@ use waveslice_frames::SurfaceFrame;
 
 use super::boundaries::{InflowChannel, InflowState, PistonStroke};
 use super::classify::{Classifier, Thresholds, extract_frame};
+use super::collision::Collisions;
 use super::counters::Counters;
 use super::geometry::Geometry;
 use super::gradient::CorrectedGradient;
 use super::guards::{SimError, courant_number};
 use super::kernels::Kernels;
 use super::neighbourhood::Neighbourhood;
-use super::neighbours::{CellBuckets, CellGrid, NeighbourList, map_particles, offset, pressure_neighbours};
+use super::neighbours::{CellBuckets, CellGrid, NeighbourList};
 use super::particles::{Kind, Particles, Rect};
 use super::pressure::{PressureSystem, SolveStats};
 use super::scene::{Model, Scene, SimulationParams};
 use super::surface::SurfaceTest;
+use super::viscosity::ExplicitForces;
 use super::{damping, gradient, shifting, source};
 
 /// Wall-clock time spent per phase, s (for profiling; never feeds back into the numerics).
@@ -67,6 +69,23 @@ pub struct Simulation {
     neighbours: Option<CachedNeighbours>,
     /// Time per phase.
     pub times: PhaseTimes,
+}
+
+/// Wall-clock laps of a step's phases, for [`PhaseTimes`].
+struct Stopwatch {
+    clock: std::time::Instant,
+}
+
+impl Stopwatch {
+    fn start() -> Self {
+        Stopwatch { clock: std::time::Instant::now() }
+    }
+
+    /// Adds the time since the last lap to `slot` and starts the next lap.
+    fn lap(&mut self, slot: &mut f64) {
+        *slot += self.clock.elapsed().as_secs_f64();
+        self.clock = std::time::Instant::now();
+    }
 }
 
 /// Extra search radius of the neighbour lists, in spacings. A list stays a superset of the
@@ -256,52 +275,18 @@ impl Simulation {
 
     /// One (sub-)step of length `dt` from time `t`, part of step number `step`.
     fn advance(&mut self, t: f64, dt: f64, step: u64) -> Result<(), SimError> {
-        let p = self.params.clone();
         self.ensure_neighbours();
-        let list = self.neighbours.take().unwrap_or_else(|| unreachable!()).list;
-
-        let mut clock = std::time::Instant::now();
-        let mut lap = |slot: &mut f64| {
-            *slot += clock.elapsed().as_secs_f64();
-            clock = std::time::Instant::now();
-        };
-        // (1) Viscosity and gravity, explicit; prediction.
-        {
-            let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
-            let viscous = p.kinematic_viscosity * self.kernels.laplacian_coefficient();
-            let re = self.kernels.re_laplacian;
-            let g = p.gravity;
-            let predicted: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
-                if kind[i] != Kind::Water {
-                    return vel[i];
-                }
-                let (mut ax, mut ay) = (0.0, 0.0);
-                for (j, _, _, w) in pressure_neighbours(&list, pos, kind, i, re) {
-                    ax += (vel[j][0] - vel[i][0]) * w;
-                    ay += (vel[j][1] - vel[i][1]) * w;
-                }
-                [vel[i][0] + dt * viscous * ax, vel[i][1] + dt * (viscous * ay - g)]
-            });
-            for (i, u) in predicted.into_iter().enumerate() {
-                if self.particles.kind[i] == Kind::Water {
-                    self.particles.velocity[i] = u;
-                    self.particles.position[i][0] += dt * u[0];
-                    self.particles.position[i][1] += dt * u[1];
-                }
-            }
-        }
-        if let Some(stroke) = &self.stroke {
-            stroke.advance(&mut self.particles, t, dt);
-        }
-        drop(list);
-        lap(&mut self.times.particle_loops);
+        let mut watch = Stopwatch::start();
+        // (1) Viscosity and gravity, explicit; prediction; the piston moves.
+        self.predict(t, dt);
+        watch.lap(&mut self.times.particle_loops);
         self.sort_and_build_neighbours();
         let cached = self.neighbours.take().unwrap_or_else(|| unreachable!());
         let list = &cached.list;
-        lap(&mut self.times.neighbours);
+        watch.lap(&mut self.times.neighbours);
 
         // (2) Collision model.
-        if p.collision_distance > 0.0 {
+        if self.params.collision_distance > 0.0 {
             self.collide(list, dt);
         }
 
@@ -315,49 +300,16 @@ impl Simulation {
         // (3) PND and the free surface, (4) the pressure Poisson equation.
         let hood =
             Neighbourhood::measure(&self.kernels, &near, &self.particles.position, &self.particles.kind);
-        let test = SurfaceTest::new(&p, self.kernels.n0_pnd);
+        let test = SurfaceTest::new(&self.params, self.kernels.n0_pnd);
         let surface: Vec<bool> =
             (0..self.particles.len()).map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i])).collect();
         let source = self.source(&near, &hood.pnd, dt);
-        lap(&mut self.times.particle_loops);
-        let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
-        let system = PressureSystem::assemble(
-            &self.kernels,
-            list,
-            &self.particles.position,
-            &self.particles.kind,
-            &is_unknown,
-            &source,
-        );
-        lap(&mut self.times.assembly);
-        let mut x: Vec<f64> = system.particle.iter().map(|&i| self.particles.pressure[i as usize]).collect();
-        let stats = system.solve(&mut x, p.ppe_tolerance, p.ppe_max_iterations).map_err(|e| {
-            SimError::PressureNotConverged {
-                step,
-                iterations: e.iterations,
-                residual: e.relative_residual,
-                tolerance: p.ppe_tolerance,
-            }
-        })?;
-        lap(&mut self.times.solve);
-        self.last_solve = stats;
-        self.counters.ppe_iterations += stats.iterations as u64;
-        self.particles.pressure.iter_mut().for_each(|v| *v = 0.0);
-        for (k, &i) in system.particle.iter().enumerate() {
-            self.particles.pressure[i as usize] = x[k].max(0.0);
-        }
+        watch.lap(&mut self.times.particle_loops);
+        self.solve_pressure(list, &surface, &source, step, &mut watch)?;
 
         // (5) Pressure gradient and correction; (6) damping and shifting (stabilised model).
-        let mut moved = self.correct(&near, dt, &hood.moment);
-        if p.model == Model::Stabilised && p.particle_damping > 0.0 {
-            let current = if 2.0 * moved <= margin { &near } else { list };
-            moved += self.damp(current, dt, p.particle_damping);
-        }
-        if p.model == Model::Stabilised && p.shifting_coefficient > 0.0 {
-            let current = if 2.0 * moved <= margin { &near } else { list };
-            self.shift(current, list, &surface, dt);
-        }
-        lap(&mut self.times.particle_loops);
+        self.correct_and_stabilise(list, &near, &hood.moment, &surface, dt);
+        watch.lap(&mut self.times.particle_loops);
 
         if let Some(channel) = &self.channel {
             channel.advance(&mut self.particles, &mut self.inflow, dt);
@@ -368,45 +320,100 @@ impl Simulation {
         self.check(step, dt)
     }
 
-    /// Collision model (Koshizuka et al. 1998; Lee et al. 2011): an approaching pair closer
-    /// than `collision_distance · l0` loses the approaching part of its relative normal
-    /// velocity up to the restitution `e`. Against walls and inflow particles (prescribed
-    /// motion) the water particle takes the whole impulse.
-    fn collide(&mut self, list: &NeighbourList, dt: f64) {
+    /// Viscosity and gravity, explicit, over the lists valid for the current positions;
+    /// the predicted velocity and position of the water, and the piston's move.
+    fn predict(&mut self, t: f64, dt: f64) {
+        let list = self.neighbours.take().unwrap_or_else(|| unreachable!()).list;
+        let forces = ExplicitForces {
+            kinematic_viscosity: self.params.kinematic_viscosity,
+            gravity: self.params.gravity,
+        };
         let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
-        let reach = self.params.collision_distance * self.kernels.spacing;
-        let e = self.params.collision_restitution;
-        let changes: Vec<([f64; 2], u64)> = map_particles(pos.len(), |i| {
-            let mut du = [0.0, 0.0];
-            let mut fired = 0u64;
-            if kind[i] != Kind::Water {
-                return (du, fired);
+        let predicted = forces.predicted_velocities(&self.kernels, &list, pos, vel, kind, dt);
+        for (i, u) in predicted.into_iter().enumerate() {
+            if self.particles.kind[i] == Kind::Water {
+                self.particles.velocity[i] = u;
+                self.particles.position[i][0] += dt * u[0];
+                self.particles.position[i][1] += dt * u[1];
             }
-            for &j in list.of(i) {
-                let j = j as usize;
-                if !kind[j].in_pressure_solve() {
-                    continue;
-                }
-                let (d, r2) = offset(pos[i], pos[j]);
-                if r2 >= reach * reach || r2 == 0.0 {
-                    continue;
-                }
-                let r = r2.sqrt();
-                let n = [d[0] / r, d[1] / r];
-                let approach = (vel[i][0] - vel[j][0]) * n[0] + (vel[i][1] - vel[j][1]) * n[1];
-                if approach <= 0.0 {
-                    continue;
-                }
-                let share = if kind[j] == Kind::Water { 0.5 } else { 1.0 };
-                let impulse = (1.0 + e) * share * approach;
-                du[0] -= impulse * n[0];
-                du[1] -= impulse * n[1];
-                if kind[j] != Kind::Water || i < j {
-                    fired += 1;
-                }
-            }
-            (du, fired)
-        });
+        }
+        if let Some(stroke) = &self.stroke {
+            stroke.advance(&mut self.particles, t, dt);
+        }
+    }
+
+    /// Assembles and solves the pressure Poisson equation (the free-surface particles are
+    /// its Dirichlet set, `p = 0`) warm-started from the last pressures, and stores the
+    /// solution with negative pressure clamped to 0.
+    fn solve_pressure(
+        &mut self,
+        list: &NeighbourList,
+        surface: &[bool],
+        source: &[f64],
+        step: u64,
+        watch: &mut Stopwatch,
+    ) -> Result<(), SimError> {
+        let (tolerance, max_iterations) = (self.params.ppe_tolerance, self.params.ppe_max_iterations);
+        let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
+        let system = PressureSystem::assemble(
+            &self.kernels,
+            list,
+            &self.particles.position,
+            &self.particles.kind,
+            &is_unknown,
+            source,
+        );
+        watch.lap(&mut self.times.assembly);
+        let mut x: Vec<f64> = system.particle.iter().map(|&i| self.particles.pressure[i as usize]).collect();
+        let stats =
+            system.solve(&mut x, tolerance, max_iterations).map_err(|e| SimError::PressureNotConverged {
+                step,
+                iterations: e.iterations,
+                residual: e.relative_residual,
+                tolerance,
+            })?;
+        watch.lap(&mut self.times.solve);
+        self.last_solve = stats;
+        self.counters.ppe_iterations += stats.iterations as u64;
+        self.particles.pressure.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &i) in system.particle.iter().enumerate() {
+            self.particles.pressure[i as usize] = x[k].max(0.0);
+        }
+        Ok(())
+    }
+
+    /// The model's pressure gradient and correction, then in the stabilised model the
+    /// damping and the shifting, each over the short list `near` while the moves so far
+    /// stay within half its margin and over the full `list` after.
+    fn correct_and_stabilise(
+        &mut self,
+        list: &NeighbourList,
+        near: &NeighbourList,
+        moment: &[[f64; 3]],
+        surface: &[bool],
+        dt: f64,
+    ) {
+        let margin = SKIN * self.params.spacing;
+        let stabilised = self.params.model == Model::Stabilised;
+        let mut moved = self.correct(near, dt, moment);
+        if stabilised && self.params.particle_damping > 0.0 {
+            let current = if 2.0 * moved <= margin { near } else { list };
+            moved += self.damp(current, dt, self.params.particle_damping);
+        }
+        if stabilised && self.params.shifting_coefficient > 0.0 {
+            let current = if 2.0 * moved <= margin { near } else { list };
+            self.shift(current, list, surface, dt);
+        }
+    }
+
+    /// The collision model ([`super::collision`]); counts the collisions.
+    fn collide(&mut self, list: &NeighbourList, dt: f64) {
+        let collisions = Collisions {
+            reach: self.params.collision_distance * self.kernels.spacing,
+            restitution: self.params.collision_restitution,
+        };
+        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
+        let changes = collisions.velocity_changes(list, pos, vel, kind);
         for (i, (du, fired)) in changes.into_iter().enumerate() {
             if fired > 0 {
                 self.counters.collisions += fired;

@@ -25,7 +25,7 @@ use waveslice_frames::SurfaceFrame;
 use super::neighbourhood::Neighbourhood;
 use super::neighbours::{NeighbourList, offset};
 use super::particles::{Kind, Particles};
-use super::scene::Model;
+use super::scene::{Model, SimulationParams};
 use super::surface::SurfaceTest;
 
 /// Distance within which another water particle makes a particle not detached, in spacings.
@@ -91,6 +91,19 @@ pub struct Classifier {
 }
 
 impl Classifier {
+    /// The classifier of a run's model and thresholds, `n0` the PND of a full neighbourhood.
+    #[must_use]
+    pub fn new(params: &SimulationParams, n0: f64) -> Self {
+        Classifier {
+            thresholds: Thresholds {
+                splash_below: params.splash_below,
+                surface_up_to: params.surface_up_to,
+                n0,
+            },
+            test: SurfaceTest::new(params, n0),
+        }
+    }
+
     /// The class of one fluid particle.
     #[must_use]
     pub fn classify(&self, o: &Observation) -> Class {

@@ -10,6 +10,8 @@ use std::fmt;
 use std::path::PathBuf;
 
 use super::checkpoint::CheckpointError;
+use super::counters::Counters;
+use super::particles::{Kind, Particles, Rect};
 use super::scene::SceneError;
 
 /// Why a run stopped.
@@ -146,4 +148,65 @@ impl From<SceneError> for SimError {
 #[must_use]
 pub fn courant_number(speed: f64, dt: f64, spacing: f64) -> f64 {
     speed * dt / spacing
+}
+
+/// The boxes and limits the state is checked against after every step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateGuards {
+    /// The box of the neighbour grid; a particle outside it is an error.
+    pub domain: Rect,
+    /// The box water must stay in; water outside it is counted as escaped.
+    pub water_bounds: Rect,
+    /// Spacing `l0`, m.
+    pub spacing: f64,
+    /// `simulation.courant_limit`.
+    pub courant_limit: f64,
+    /// `simulation.max_substeps`, for the message.
+    pub max_substeps: usize,
+}
+
+impl StateGuards {
+    /// Guards after a (sub-)step of `dt` in step number `step`: non-finite values, the
+    /// domain, the Courant number; counts escapes and the largest Courant number.
+    ///
+    /// # Errors
+    /// The first guard that fired.
+    pub fn check(&self, ps: &Particles, step: u64, dt: f64, counters: &mut Counters) -> Result<(), SimError> {
+        let mut max_speed2: f64 = 0.0;
+        for i in 0..ps.len() {
+            let (x, v) = (ps.position[i], ps.velocity[i]);
+            if !(x[0].is_finite() && x[1].is_finite()) {
+                return Err(SimError::NonFinite { step, quantity: "position", particle: i });
+            }
+            if !(v[0].is_finite() && v[1].is_finite()) {
+                return Err(SimError::NonFinite { step, quantity: "velocity", particle: i });
+            }
+            if !ps.pressure[i].is_finite() {
+                return Err(SimError::NonFinite { step, quantity: "pressure", particle: i });
+            }
+            if !self.domain.contains(x) {
+                return Err(SimError::LeftDomain { step, particle: i, position: x });
+            }
+            if ps.kind[i].is_fluid() {
+                max_speed2 = max_speed2.max(v[0] * v[0] + v[1] * v[1]);
+                if ps.kind[i] == Kind::Water && !self.water_bounds.contains(x) {
+                    counters.escapes += 1;
+                }
+            }
+        }
+        let speed = max_speed2.sqrt();
+        let courant = courant_number(speed, dt, self.spacing);
+        counters.max_courant = counters.max_courant.max(courant);
+        if courant > self.courant_limit {
+            return Err(SimError::Courant {
+                step,
+                value: courant,
+                limit: self.courant_limit,
+                speed,
+                max_dt: self.courant_limit * self.spacing / speed,
+                substeps: self.max_substeps,
+            });
+        }
+        Ok(())
+    }
 }

@@ -164,6 +164,36 @@ pub struct NeighbourList {
     indices: Vec<u32>,
 }
 
+/// Neighbour lists of the particles in the pressure solve and the positions they were
+/// built at, to be kept while the particles stay close to those positions.
+#[derive(Debug, Clone)]
+pub struct CachedNeighbours {
+    /// The lists.
+    pub list: NeighbourList,
+    built_at: Vec<[f64; 2]>,
+}
+
+impl CachedNeighbours {
+    /// The lists of every particle in the pressure solve within `radius`
+    /// ([`NeighbourList::build`]) at `positions`.
+    #[must_use]
+    pub fn build(grid: &CellGrid, positions: &[[f64; 2]], kinds: &[Kind], radius: f64) -> Self {
+        let list = NeighbourList::build(grid, positions, kinds, radius, Kind::in_pressure_solve);
+        CachedNeighbours { list, built_at: positions.to_vec() }
+    }
+
+    /// True while the particles are the same ones and none has moved more than `limit`
+    /// since the build.
+    #[must_use]
+    pub fn still_valid(&self, positions: &[[f64; 2]], limit: f64) -> bool {
+        self.built_at.len() == positions.len()
+            && self.built_at.iter().zip(positions).all(|(a, b)| {
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                dx * dx + dy * dy <= limit * limit
+            })
+    }
+}
+
 impl NeighbourList {
     /// Builds the list of all `j ≠ i` with `|r_j − r_i| < radius`, in ascending `j`, for the
     /// particles whose kind satisfies `wanted` (others get an empty list). `radius` must not

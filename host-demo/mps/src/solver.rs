@@ -16,16 +16,16 @@
 use waveslice_frames::SurfaceFrame;
 
 use super::boundaries::{InflowChannel, InflowState, PistonStroke};
-use super::classify::{Classifier, Thresholds, extract_frame};
+use super::classify::{Classifier, extract_frame};
 use super::collision::Collisions;
 use super::counters::Counters;
 use super::geometry::Geometry;
 use super::gradient::CorrectedGradient;
-use super::guards::{SimError, courant_number};
+use super::guards::{SimError, StateGuards, courant_number};
 use super::kernels::Kernels;
 use super::neighbourhood::Neighbourhood;
-use super::neighbours::{CellBuckets, CellGrid, NeighbourList};
-use super::particles::{Kind, Particles, Rect};
+use super::neighbours::{CachedNeighbours, CellBuckets, CellGrid, NeighbourList};
+use super::particles::{Kind, Particles};
 use super::pressure::{PressureSystem, SolveStats};
 use super::scene::{Model, Scene, SimulationParams};
 use super::surface::SurfaceTest;
@@ -51,8 +51,7 @@ pub struct Simulation {
     params: SimulationParams,
     kernels: Kernels,
     grid: CellGrid,
-    domain: Rect,
-    water_bounds: Rect,
+    guards: StateGuards,
     stroke: Option<PistonStroke>,
     channel: Option<InflowChannel>,
     /// Inflow state of a ripple scene (recycling counters).
@@ -98,13 +97,6 @@ fn search_radius(kernels: &Kernels) -> f64 {
     kernels.re_laplacian + SKIN * kernels.spacing
 }
 
-/// Neighbour lists and the positions they were built at.
-#[derive(Debug, Clone)]
-struct CachedNeighbours {
-    list: NeighbourList,
-    built_at: Vec<[f64; 2]>,
-}
-
 impl Simulation {
     /// The simulation of `scene` at step 0.
     #[must_use]
@@ -114,12 +106,18 @@ impl Simulation {
         let kernels = Kernels::new(p.spacing, p.re_pnd, p.re_laplacian);
         let grid = CellGrid::new(geometry.domain, search_radius(&kernels));
         let inflow = geometry.channel.as_ref().map(InflowChannel::initial_state).unwrap_or_default();
+        let guards = StateGuards {
+            domain: geometry.domain,
+            water_bounds: geometry.water_bounds,
+            spacing: p.spacing,
+            courant_limit: p.courant_limit,
+            max_substeps: p.max_substeps,
+        };
         Simulation {
             params: p,
             kernels,
             grid,
-            domain: geometry.domain,
-            water_bounds: geometry.water_bounds,
+            guards,
             stroke: geometry.stroke,
             channel: geometry.channel,
             inflow,
@@ -172,13 +170,7 @@ impl Simulation {
     /// where the lists were built, and a resumed run matches an uninterrupted one).
     fn ensure_neighbours(&mut self) {
         let limit = 0.5 * SKIN * self.params.spacing;
-        let valid = self.neighbours.as_ref().is_some_and(|cached| {
-            cached.built_at.len() == self.particles.len()
-                && cached.built_at.iter().zip(&self.particles.position).all(|(a, b)| {
-                    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                    dx * dx + dy * dy <= limit * limit
-                })
-        });
+        let valid = self.neighbours.as_ref().is_some_and(|c| c.still_valid(&self.particles.position, limit));
         if !valid {
             let clock = std::time::Instant::now();
             self.neighbours = Some(self.build_neighbours());
@@ -195,14 +187,8 @@ impl Simulation {
     }
 
     fn build_neighbours(&self) -> CachedNeighbours {
-        let list = NeighbourList::build(
-            &self.grid,
-            &self.particles.position,
-            &self.particles.kind,
-            search_radius(&self.kernels),
-            Kind::in_pressure_solve,
-        );
-        CachedNeighbours { list, built_at: self.particles.position.clone() }
+        let (pos, kind) = (&self.particles.position, &self.particles.kind);
+        CachedNeighbours::build(&self.grid, pos, kind, search_radius(&self.kernels))
     }
 
     /// Classifies the current state (eq. 4 with the model's geometric conditions) and
@@ -218,14 +204,7 @@ impl Simulation {
     /// The classifier of this run's model and thresholds.
     #[must_use]
     pub fn classifier(&self) -> Classifier {
-        Classifier {
-            thresholds: Thresholds {
-                splash_below: self.params.splash_below,
-                surface_up_to: self.params.surface_up_to,
-                n0: self.kernels.n0_pnd,
-            },
-            test: SurfaceTest::new(&self.params, self.kernels.n0_pnd),
-        }
+        Classifier::new(&self.params, self.kernels.n0_pnd)
     }
 
     /// Advances one step of `simulation.dt`, in sub-steps when the water is fast and the
@@ -303,7 +282,7 @@ impl Simulation {
         let test = SurfaceTest::new(&self.params, self.kernels.n0_pnd);
         let surface: Vec<bool> =
             (0..self.particles.len()).map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i])).collect();
-        let source = self.source(&near, &hood.pnd, dt);
+        let source = source::of_model(&self.kernels, &self.params, &near, &self.particles, &hood.pnd, dt);
         watch.lap(&mut self.times.particle_loops);
         self.solve_pressure(list, &surface, &source, step, &mut watch)?;
 
@@ -317,7 +296,7 @@ impl Simulation {
         // The lists stay for the next step's viscosity unless the channel added or removed
         // particles.
         self.neighbours = if self.channel.is_some() { None } else { Some(cached) };
-        self.check(step, dt)
+        self.guards.check(&self.particles, step, dt, &mut self.counters)
     }
 
     /// Viscosity and gravity, explicit, over the lists valid for the current positions;
@@ -425,25 +404,6 @@ impl Simulation {
         }
     }
 
-    /// The right-hand side of the pressure solve for this step's model, from the predicted
-    /// positions and velocities and their PND `pnd`.
-    fn source(&self, list: &NeighbourList, pnd: &[f64], dt: f64) -> Vec<f64> {
-        let p = &self.params;
-        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
-        let params = source::SourceParameters { density: p.density, dt, pnd_weight: p.pnd_source_weight() };
-        match p.model {
-            Model::Classic => {
-                let divergence =
-                    p.mixed_source.then(|| source::divergence(&self.kernels, list, pos, vel, kind));
-                source::classic(&self.kernels, &params, kind, pnd, divergence.as_deref())
-            }
-            Model::Stabilised => {
-                let rate = source::pnd_rate(&self.kernels, list, pos, vel, kind);
-                source::stabilised(&self.kernels, &params, kind, pnd, &rate)
-            }
-        }
-    }
-
     /// Pressure gradient of the model ([`gradient`]) and the correction
     /// `u' = −Δt/ρ ∇p`, `r += Δt u'`, for water particles; `moment` are the moment
     /// matrices of the current positions.
@@ -513,47 +473,6 @@ impl Simulation {
             self.particles.position[i][0] += d[0];
             self.particles.position[i][1] += d[1];
         }
-    }
-
-    /// Guards after a step: non-finite values, domain, Courant; counts escapes.
-    fn check(&mut self, step: u64, dt: f64) -> Result<(), SimError> {
-        let ps = &self.particles;
-        let mut max_speed2: f64 = 0.0;
-        for i in 0..ps.len() {
-            let (x, v) = (ps.position[i], ps.velocity[i]);
-            if !(x[0].is_finite() && x[1].is_finite()) {
-                return Err(SimError::NonFinite { step, quantity: "position", particle: i });
-            }
-            if !(v[0].is_finite() && v[1].is_finite()) {
-                return Err(SimError::NonFinite { step, quantity: "velocity", particle: i });
-            }
-            if !ps.pressure[i].is_finite() {
-                return Err(SimError::NonFinite { step, quantity: "pressure", particle: i });
-            }
-            if !self.domain.contains(x) {
-                return Err(SimError::LeftDomain { step, particle: i, position: x });
-            }
-            if ps.kind[i].is_fluid() {
-                max_speed2 = max_speed2.max(v[0] * v[0] + v[1] * v[1]);
-                if ps.kind[i] == Kind::Water && !self.water_bounds.contains(x) {
-                    self.counters.escapes += 1;
-                }
-            }
-        }
-        let speed = max_speed2.sqrt();
-        let courant = courant_number(speed, dt, self.params.spacing);
-        self.counters.max_courant = self.counters.max_courant.max(courant);
-        if courant > self.params.courant_limit {
-            return Err(SimError::Courant {
-                step,
-                value: courant,
-                limit: self.params.courant_limit,
-                speed,
-                max_dt: self.params.courant_limit * self.params.spacing / speed,
-                substeps: self.params.max_substeps,
-            });
-        }
-        Ok(())
     }
 
     /// Kinetic and potential energy of the water per metre of depth, J/m

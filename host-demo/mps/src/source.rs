@@ -15,7 +15,8 @@
 
 use super::kernels::Kernels;
 use super::neighbours::{NeighbourList, any_kind, map_particles, neighbours_within, pressure_neighbours};
-use super::particles::Kind;
+use super::particles::{Kind, Particles};
+use super::scene::{Model, SimulationParams};
 
 /// What the source needs besides the particles.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +27,32 @@ pub struct SourceParameters {
     pub dt: f64,
     /// γ of the PND-deviation term.
     pub pnd_weight: f64,
+}
+
+/// `b_i` of the model `params.model` for every particle, from the predicted positions and
+/// velocities and their PND `pnd`.
+#[must_use]
+pub fn of_model(
+    kernels: &Kernels,
+    params: &SimulationParams,
+    list: &NeighbourList,
+    particles: &Particles,
+    pnd: &[f64],
+    dt: f64,
+) -> Vec<f64> {
+    let p = params;
+    let (pos, vel, kind) = (&particles.position, &particles.velocity, &particles.kind);
+    let params = SourceParameters { density: p.density, dt, pnd_weight: p.pnd_source_weight() };
+    match p.model {
+        Model::Classic => {
+            let divergence = p.mixed_source.then(|| divergence(kernels, list, pos, vel, kind));
+            classic(kernels, &params, kind, pnd, divergence.as_deref())
+        }
+        Model::Stabilised => {
+            let rate = pnd_rate(kernels, list, pos, vel, kind);
+            stabilised(kernels, &params, kind, pnd, &rate)
+        }
+    }
 }
 
 /// `b_i` of the classic model for every particle in the pressure solve (0 for dummies):

@@ -8,7 +8,7 @@
 //! uninterrupted one.
 
 use std::borrow::Cow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -166,6 +166,54 @@ pub fn simulate(
     let mut sim = Simulation::new(scene);
     let water = sim.particles().count(Kind::is_fluid);
     let wall = sim.particles().len() - water;
+    let (mut record, resumed_from) = start_or_resume(scene, options, &mut sim)?;
+    let bar = progress_bar(steps, options.progress_bar);
+    bar.set_position(sim.steps_done);
+    let start_step = sim.steps_done;
+    let started = Instant::now();
+    while sim.steps_done < steps {
+        sim.step()?;
+        if sim.steps_done.is_multiple_of(stride) {
+            store_frame(&mut sim, &mut record);
+        }
+        bar.set_position(sim.steps_done);
+        on_progress(&Progress { step: sim.steps_done, steps, time: sim.time() });
+        let interrupted = options.interrupt.as_ref().is_some_and(|flag| flag.load(Ordering::SeqCst));
+        let due = interrupted
+            || sim.steps_done.is_multiple_of(p.checkpoint_every as u64)
+            || sim.steps_done == steps;
+        if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
+            save_checkpoint(path, scene, &sim, &record)?;
+        }
+        if interrupted && sim.steps_done < steps {
+            bar.abandon();
+            return Err(SimError::Interrupted {
+                step: sim.steps_done,
+                checkpoint: options.checkpoint.clone(),
+            });
+        }
+    }
+    bar.finish_and_clear();
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let mut summary = summarize(&sim, &record, water, wall, sim.steps_done - start_step, wall_time_s);
+    summary.resumed_from = resumed_from;
+    Ok(SimulationOutput {
+        frames: record.frames,
+        frame_dt: p.stride as f64 * p.dt,
+        origin_x: scene.frame_origin_x(),
+        length_x: scene.length_x(),
+        rest_level: scene.rest_level(),
+        summary,
+    })
+}
+
+/// Restores the checkpoint when resuming, and stores the frame of step 0 when starting;
+/// returns the frames so far and the step resumed from.
+fn start_or_resume(
+    scene: &Scene,
+    options: &RunOptions,
+    sim: &mut Simulation,
+) -> Result<(Record, Option<u64>), SimError> {
     let mut record = Record::default();
     let mut resumed_from = None;
     match (&options.checkpoint, options.resume) {
@@ -180,67 +228,62 @@ pub fn simulate(
         _ => {}
     }
     if sim.steps_done == 0 && record.frames.is_empty() {
-        let frame = sim.frame();
-        record.frames.push(frame);
-        record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
+        store_frame(sim, &mut record);
     }
-    let bar = if options.progress_bar {
-        let bar = indicatif::ProgressBar::new(steps);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {wide_bar} {pos}/{len} steps, {per_sec}, ETA {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
+    Ok((record, resumed_from))
+}
+
+/// Appends the frame of the current state and its fluid particle count.
+fn store_frame(sim: &mut Simulation, record: &mut Record) {
+    let frame = sim.frame();
+    record.frames.push(frame);
+    record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
+}
+
+/// Writes the state and the frames so far to the checkpoint at `path`.
+fn save_checkpoint(path: &Path, scene: &Scene, sim: &Simulation, record: &Record) -> Result<(), SimError> {
+    let state = checkpoint::State {
+        steps_done: sim.steps_done,
+        counters: sim.counters,
+        inflow: sim.inflow,
+        particles: Cow::Borrowed(sim.particles()),
+        record: Cow::Borrowed(record),
     };
-    bar.set_position(sim.steps_done);
-    let start_step = sim.steps_done;
-    let started = Instant::now();
-    while sim.steps_done < steps {
-        sim.step()?;
-        if sim.steps_done.is_multiple_of(stride) {
-            let frame = sim.frame();
-            record.frames.push(frame);
-            record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
-        }
-        bar.set_position(sim.steps_done);
-        on_progress(&Progress { step: sim.steps_done, steps, time: sim.time() });
-        let interrupted = options.interrupt.as_ref().is_some_and(|flag| flag.load(Ordering::SeqCst));
-        let due = interrupted
-            || sim.steps_done.is_multiple_of(p.checkpoint_every as u64)
-            || sim.steps_done == steps;
-        if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
-            let state = checkpoint::State {
-                steps_done: sim.steps_done,
-                counters: sim.counters,
-                inflow: sim.inflow,
-                particles: Cow::Borrowed(sim.particles()),
-                record: Cow::Borrowed(&record),
-            };
-            checkpoint::write(path, &scene.digest, &state)
-                .map_err(|error| SimError::Checkpoint { path: path.clone(), error })?;
-        }
-        if interrupted && sim.steps_done < steps {
-            bar.abandon();
-            return Err(SimError::Interrupted {
-                step: sim.steps_done,
-                checkpoint: options.checkpoint.clone(),
-            });
-        }
+    checkpoint::write(path, &scene.digest, &state)
+        .map_err(|error| SimError::Checkpoint { path: path.to_path_buf(), error })
+}
+
+/// A progress bar with ETA on stderr, or a hidden one.
+fn progress_bar(steps: u64, shown: bool) -> indicatif::ProgressBar {
+    if !shown {
+        return indicatif::ProgressBar::hidden();
     }
-    bar.finish_and_clear();
-    let wall_time_s = started.elapsed().as_secs_f64();
-    let steps_this_run = sim.steps_done - start_step;
+    let bar = indicatif::ProgressBar::new(steps);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} {wide_bar} {pos}/{len} steps, {per_sec}, ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The summary of a finished run (`resumed_from` left for the caller).
+fn summarize(
+    sim: &Simulation,
+    record: &Record,
+    water: usize,
+    wall: usize,
+    steps_this_run: u64,
+    wall_time_s: f64,
+) -> RunSummary {
     let surface: u64 = record.frames.iter().map(|f| f.surface.len() as u64).sum();
     let splash: u64 = record.frames.iter().map(|f| f.splash.len() as u64).sum();
     let frames = record.frames.len().max(1) as f64;
     let mean_kept = (surface + splash) as f64 / frames;
     let mean_fluid = record.fluid_counts.iter().sum::<u64>() as f64 / frames;
     let counters = sim.counters;
-    let summary = RunSummary {
+    RunSummary {
         water,
         wall,
         steps: sim.steps_done,
@@ -265,16 +308,8 @@ pub fn simulate(
         },
         recycled: sim.inflow.removed,
         substeps: counters.substeps,
-        resumed_from,
-    };
-    Ok(SimulationOutput {
-        frames: record.frames,
-        frame_dt: p.stride as f64 * p.dt,
-        origin_x: scene.frame_origin_x(),
-        length_x: scene.length_x(),
-        rest_level: scene.rest_level(),
-        summary,
-    })
+        resumed_from: None,
+    }
 }
 
 /// Result of [`measure_throughput`].

@@ -16,7 +16,7 @@ use std::f64::consts::TAU;
 
 use crate::guards::SimError;
 use crate::particles::Kind;
-use crate::scene::{Scene, SceneError, Setup};
+use crate::scene::{Scene, SceneError, Setup, SimulationParams, WavemakerSetup};
 use crate::solver::Simulation;
 
 /// Probe positions, in depths from the paddle's rest face.
@@ -151,27 +151,8 @@ pub fn measure(scene: &Scene) -> Result<WavemakerResult, SimError> {
     let window_end = run_end.min(reflection_arrival);
     let periods = ((window_end - window_start) / w.period + 1e-9).floor().max(0.0) as usize;
     if periods == 0 {
-        let need = window_start + w.period;
-        return Err(SimError::Scene(if reflection_arrival < need {
-            SceneError::OutOfRange {
-                key: "wavemaker.tank_length",
-                value: w.tank_length,
-                allowed: format!(
-                    "≥ {:.3} m for one period before the reflection returns to the probe at {farthest:.3} m \
-                     (group speed {cg:.3} m/s, spin-up until {window_start:.3} s)",
-                    0.5 * (need * cg + farthest)
-                ),
-            }
-        } else {
-            SceneError::OutOfRange {
-                key: "simulation.steps",
-                value: p.steps as f64,
-                allowed: format!(
-                    "≥ {} to measure one period after the spin-up ({window_start:.3} s)",
-                    (need / p.dt).ceil()
-                ),
-            }
-        }));
+        let window = Window { start: window_start, reflection_arrival, farthest, group_speed: cg };
+        return Err(SimError::Scene(no_full_period(w, p, &window)));
     }
     let measured_until = window_start + periods as f64 * w.period;
     let steps = ((measured_until / p.dt).ceil() as usize + 1).min(p.steps);
@@ -217,6 +198,45 @@ pub fn measure(scene: &Scene) -> Result<WavemakerResult, SimError> {
         steps,
         wall_time_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// Where the measurement window of a wavemaker run starts and what ends it.
+struct Window {
+    /// Start of the window, s (ramp, travel to the farthest probe, one period).
+    start: f64,
+    /// When the wave reflected at the far wall reaches the farthest probe, s.
+    reflection_arrival: f64,
+    /// The farthest probe from the piston, m.
+    farthest: f64,
+    /// Group speed, m/s.
+    group_speed: f64,
+}
+
+/// The error of a run that leaves no full period to measure: the tank when the reflection
+/// comes back first, else the number of steps.
+fn no_full_period(w: &WavemakerSetup, p: &SimulationParams, window: &Window) -> SceneError {
+    let Window { start: window_start, reflection_arrival, farthest, group_speed: cg } = *window;
+    let need = window_start + w.period;
+    if reflection_arrival < need {
+        SceneError::OutOfRange {
+            key: "wavemaker.tank_length",
+            value: w.tank_length,
+            allowed: format!(
+                "≥ {:.3} m for one period before the reflection returns to the probe at {farthest:.3} m \
+                 (group speed {cg:.3} m/s, spin-up until {window_start:.3} s)",
+                0.5 * (need * cg + farthest)
+            ),
+        }
+    } else {
+        SceneError::OutOfRange {
+            key: "simulation.steps",
+            value: p.steps as f64,
+            allowed: format!(
+                "≥ {} to measure one period after the spin-up ({window_start:.3} s)",
+                (need / p.dt).ceil()
+            ),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@ use crate::particles::Kind;
 use crate::scene::{Model, Scene, SceneError, Setup};
 use crate::solver::Simulation;
 
-/// The models whose still water [`run`] compares, in the order of the table and the chart.
+/// The models whose still water `waveslice validate` compares (`waveslice::validate::run`,
+/// in the CLI crate), in the order of its table and chart.
 pub const STILL_WATER_MODELS: [Model; 2] = [Model::Classic, Model::Stabilised];
 
 /// Samples of the rms water speed per hydrostatic run ([`HydrostaticResult::speed`]): enough

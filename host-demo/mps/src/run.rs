@@ -7,7 +7,7 @@
 //! `resume` loses no finished steps. A resumed run gives bit-identical frames to an
 //! uninterrupted one.
 
-use std::io::Write;
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -15,11 +15,11 @@ use std::time::Instant;
 
 use waveslice_frames::{FrameScales, FrameSequence, SurfaceFrame};
 
+use super::checkpoint::{self, Record};
 use super::guards::SimError;
-use super::particles::{Kind, Particles};
+use super::particles::Kind;
 use super::scene::Scene;
-use super::solver::{Counters, Simulation};
-use super::walls::InflowState;
+use super::solver::Simulation;
 
 /// How to run.
 #[derive(Debug, Clone, Default)]
@@ -150,14 +150,6 @@ impl SimulationOutput {
     }
 }
 
-/// Everything a checkpoint holds besides the simulation state.
-#[derive(Debug, Clone, Default, PartialEq)]
-struct Record {
-    frames: Vec<SurfaceFrame>,
-    /// Fluid particles at each stored frame.
-    fluid_counts: Vec<u64>,
-}
-
 /// Runs `scene` to its last step.
 ///
 /// # Errors
@@ -174,75 +166,127 @@ pub fn simulate(
     let mut sim = Simulation::new(scene);
     let water = sim.particles().count(Kind::is_fluid);
     let wall = sim.particles().len() - water;
-    let mut record = Record::default();
-    let mut resumed_from = None;
-    match (&options.checkpoint, options.resume) {
-        (Some(path), true) => {
-            let (particles, step, counters, inflow, rec) = read_checkpoint(path, scene)?;
-            sim.restore(particles, step, counters, inflow);
-            record = rec;
-            resumed_from = Some(step);
-        }
-        (None, true) => {
-            return Err(SimError::Checkpoint {
-                path: PathBuf::new(),
-                message: "resume needs a checkpoint path".into(),
-            });
-        }
-        _ => {}
-    }
-    if sim.step == 0 && record.frames.is_empty() {
-        let frame = sim.frame();
-        record.frames.push(frame);
-        record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
-    }
-    let bar = if options.progress_bar {
-        let bar = indicatif::ProgressBar::new(steps);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {wide_bar} {pos}/{len} steps, {per_sec}, ETA {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    bar.set_position(sim.step);
-    let start_step = sim.step;
+    let (mut record, resumed_from) = start_or_resume(scene, options, &mut sim)?;
+    let bar = progress_bar(steps, options.progress_bar);
+    bar.set_position(sim.steps_done);
+    let start_step = sim.steps_done;
     let started = Instant::now();
-    while sim.step < steps {
+    while sim.steps_done < steps {
         sim.step()?;
-        if sim.step.is_multiple_of(stride) {
-            let frame = sim.frame();
-            record.frames.push(frame);
-            record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
+        if sim.steps_done.is_multiple_of(stride) {
+            store_frame(&mut sim, &mut record);
         }
-        bar.set_position(sim.step);
-        on_progress(&Progress { step: sim.step, steps, time: sim.time() });
+        bar.set_position(sim.steps_done);
+        on_progress(&Progress { step: sim.steps_done, steps, time: sim.time() });
         let interrupted = options.interrupt.as_ref().is_some_and(|flag| flag.load(Ordering::SeqCst));
-        let due = interrupted || sim.step.is_multiple_of(p.checkpoint_every as u64) || sim.step == steps;
+        let due = interrupted
+            || sim.steps_done.is_multiple_of(p.checkpoint_every as u64)
+            || sim.steps_done == steps;
         if let Some(path) = options.checkpoint.as_ref().filter(|_| due) {
-            write_checkpoint(path, scene, &sim, &record)?;
+            save_checkpoint(path, scene, &sim, &record)?;
         }
-        if interrupted && sim.step < steps {
+        if interrupted && sim.steps_done < steps {
             bar.abandon();
-            return Err(SimError::Interrupted { step: sim.step, checkpoint: options.checkpoint.clone() });
+            return Err(SimError::Interrupted {
+                step: sim.steps_done,
+                checkpoint: options.checkpoint.clone(),
+            });
         }
     }
     bar.finish_and_clear();
     let wall_time_s = started.elapsed().as_secs_f64();
-    let steps_this_run = sim.step - start_step;
+    let mut summary = summarize(&sim, &record, water, wall, sim.steps_done - start_step, wall_time_s);
+    summary.resumed_from = resumed_from;
+    Ok(SimulationOutput {
+        frames: record.frames,
+        frame_dt: p.stride as f64 * p.dt,
+        origin_x: scene.frame_origin_x(),
+        length_x: scene.length_x(),
+        rest_level: scene.rest_level(),
+        summary,
+    })
+}
+
+/// Restores the checkpoint when resuming, and stores the frame of step 0 when starting;
+/// returns the frames so far and the step resumed from.
+fn start_or_resume(
+    scene: &Scene,
+    options: &RunOptions,
+    sim: &mut Simulation,
+) -> Result<(Record, Option<u64>), SimError> {
+    let mut record = Record::default();
+    let mut resumed_from = None;
+    match (&options.checkpoint, options.resume) {
+        (Some(path), true) => {
+            let state = checkpoint::read(path, &scene.digest)
+                .map_err(|error| SimError::Checkpoint { path: path.clone(), error })?;
+            sim.restore(state.particles.into_owned(), state.steps_done, state.counters, state.inflow);
+            record = state.record.into_owned();
+            resumed_from = Some(state.steps_done);
+        }
+        (None, true) => return Err(SimError::ResumeWithoutCheckpoint),
+        _ => {}
+    }
+    if sim.steps_done == 0 && record.frames.is_empty() {
+        store_frame(sim, &mut record);
+    }
+    Ok((record, resumed_from))
+}
+
+/// Appends the frame of the current state and its fluid particle count.
+fn store_frame(sim: &mut Simulation, record: &mut Record) {
+    let frame = sim.frame();
+    record.frames.push(frame);
+    record.fluid_counts.push(sim.particles().count(Kind::is_fluid) as u64);
+}
+
+/// Writes the state and the frames so far to the checkpoint at `path`.
+fn save_checkpoint(path: &Path, scene: &Scene, sim: &Simulation, record: &Record) -> Result<(), SimError> {
+    let state = checkpoint::State {
+        steps_done: sim.steps_done,
+        counters: sim.counters,
+        inflow: sim.inflow,
+        particles: Cow::Borrowed(sim.particles()),
+        record: Cow::Borrowed(record),
+    };
+    checkpoint::write(path, &scene.digest, &state)
+        .map_err(|error| SimError::Checkpoint { path: path.to_path_buf(), error })
+}
+
+/// A progress bar with ETA on stderr, or a hidden one.
+fn progress_bar(steps: u64, shown: bool) -> indicatif::ProgressBar {
+    if !shown {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(steps);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} {wide_bar} {pos}/{len} steps, {per_sec}, ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The summary of a finished run (`resumed_from` left for the caller).
+fn summarize(
+    sim: &Simulation,
+    record: &Record,
+    water: usize,
+    wall: usize,
+    steps_this_run: u64,
+    wall_time_s: f64,
+) -> RunSummary {
     let surface: u64 = record.frames.iter().map(|f| f.surface.len() as u64).sum();
     let splash: u64 = record.frames.iter().map(|f| f.splash.len() as u64).sum();
     let frames = record.frames.len().max(1) as f64;
     let mean_kept = (surface + splash) as f64 / frames;
     let mean_fluid = record.fluid_counts.iter().sum::<u64>() as f64 / frames;
     let counters = sim.counters;
-    let summary = RunSummary {
+    RunSummary {
         water,
         wall,
-        steps: sim.step,
+        steps: sim.steps_done,
         steps_this_run,
         wall_time_s,
         particle_steps_per_s: if wall_time_s > 0.0 {
@@ -257,23 +301,15 @@ pub fn simulate(
         collisions: counters.collisions,
         escapes: counters.escapes,
         max_courant: counters.max_courant,
-        mean_ppe_iterations: if sim.step > 0 {
-            counters.ppe_iterations as f64 / sim.step as f64
+        mean_ppe_iterations: if sim.steps_done > 0 {
+            counters.ppe_iterations as f64 / sim.steps_done as f64
         } else {
             0.0
         },
         recycled: sim.inflow.removed,
         substeps: counters.substeps,
-        resumed_from,
-    };
-    Ok(SimulationOutput {
-        frames: record.frames,
-        frame_dt: p.stride as f64 * p.dt,
-        origin_x: scene.frame_origin_x(),
-        length_x: scene.length_x(),
-        rest_level: scene.rest_level(),
-        summary,
-    })
+        resumed_from: None,
+    }
 }
 
 /// Result of [`measure_throughput`].
@@ -315,143 +351,6 @@ pub fn measure_throughput(scene: &Scene, warmup: u64, steps: u64) -> Result<Thro
         particle_steps_per_s: particles as f64 * steps as f64 / wall_time_s,
         mean_ppe_iterations: (sim.counters.ppe_iterations - iterations_before) as f64 / steps.max(1) as f64,
     })
-}
-
-const MAGIC: &[u8; 8] = b"WSMPSCK1";
-
-fn put_u64(out: &mut Vec<u8>, v: u64) {
-    out.extend_from_slice(&v.to_le_bytes());
-}
-
-fn put_f64(out: &mut Vec<u8>, v: f64) {
-    out.extend_from_slice(&v.to_le_bytes());
-}
-
-fn write_checkpoint(path: &Path, scene: &Scene, sim: &Simulation, record: &Record) -> Result<(), SimError> {
-    let mut out = Vec::new();
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&scene.digest);
-    put_u64(&mut out, sim.step);
-    let c = sim.counters;
-    put_u64(&mut out, c.collisions);
-    put_u64(&mut out, c.escapes);
-    put_u64(&mut out, c.ppe_iterations);
-    put_f64(&mut out, c.max_courant);
-    put_u64(&mut out, c.substeps);
-    let f = sim.inflow;
-    put_f64(&mut out, f.rear_x);
-    put_u64(&mut out, f.reservoir);
-    put_u64(&mut out, f.removed);
-    put_u64(&mut out, f.added);
-    let ps = sim.particles();
-    put_u64(&mut out, ps.len() as u64);
-    for i in 0..ps.len() {
-        out.push(ps.kind[i].to_byte());
-        for v in [ps.position[i][0], ps.position[i][1], ps.velocity[i][0], ps.velocity[i][1], ps.pressure[i]]
-        {
-            put_f64(&mut out, v);
-        }
-    }
-    put_u64(&mut out, record.frames.len() as u64);
-    for (frame, count) in record.frames.iter().zip(&record.fluid_counts) {
-        put_u64(&mut out, *count);
-        put_u64(&mut out, frame.surface.len() as u64);
-        put_u64(&mut out, frame.splash.len() as u64);
-        for s in &frame.surface {
-            s.iter().for_each(|v| put_f64(&mut out, *v));
-        }
-        for s in &frame.splash {
-            s.iter().for_each(|v| put_f64(&mut out, *v));
-        }
-    }
-    let error = |e: std::io::Error| SimError::Checkpoint { path: path.to_path_buf(), message: e.to_string() };
-    let mut temp = path.as_os_str().to_owned();
-    temp.push(".tmp");
-    let temp = PathBuf::from(temp);
-    {
-        let mut file = std::fs::File::create(&temp).map_err(error)?;
-        file.write_all(&out).map_err(error)?;
-        file.sync_all().map_err(error)?;
-    }
-    std::fs::rename(&temp, path).map_err(error)
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Option<&[u8]> {
-        let end = self.at.checked_add(n)?;
-        let s = self.bytes.get(self.at..end)?;
-        self.at = end;
-        Some(s)
-    }
-    fn u64(&mut self) -> Option<u64> {
-        Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
-    }
-    fn f64(&mut self) -> Option<f64> {
-        Some(f64::from_le_bytes(self.take(8)?.try_into().ok()?))
-    }
-    fn len(&mut self) -> Option<usize> {
-        let n = usize::try_from(self.u64()?).ok()?;
-        // Every element takes at least 8 bytes: refuse lengths the file cannot hold.
-        (n <= self.bytes.len() / 8).then_some(n)
-    }
-}
-
-type Restored = (Particles, u64, Counters, InflowState, Record);
-
-fn read_checkpoint(path: &Path, scene: &Scene) -> Result<Restored, SimError> {
-    let fail = |message: &str| SimError::Checkpoint { path: path.to_path_buf(), message: message.into() };
-    let bytes = std::fs::read(path).map_err(|e| fail(&e.to_string()))?;
-    let mut r = Reader { bytes: &bytes, at: 0 };
-    let corrupt = || fail("truncated or corrupt checkpoint");
-    if r.take(8) != Some(MAGIC.as_slice()) {
-        return Err(fail("not a waveslice MPS checkpoint"));
-    }
-    if r.take(32) != Some(scene.digest.as_slice()) {
-        return Err(fail("checkpoint belongs to a different scene file (start without --resume)"));
-    }
-    let mut parse = || -> Option<Restored> {
-        let step = r.u64()?;
-        let counters = Counters {
-            collisions: r.u64()?,
-            escapes: r.u64()?,
-            ppe_iterations: r.u64()?,
-            max_courant: r.f64()?,
-            substeps: r.u64()?,
-        };
-        let inflow =
-            InflowState { rear_x: r.f64()?, reservoir: r.u64()?, removed: r.u64()?, added: r.u64()? };
-        let n = r.len()?;
-        let mut ps = Particles::default();
-        for _ in 0..n {
-            let kind = Kind::from_byte(*r.take(1)?.first()?)?;
-            let (x, y, vx, vy, p) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?, r.f64()?);
-            ps.push(kind, [x, y], [vx, vy]);
-            if let Some(last) = ps.pressure.last_mut() {
-                *last = p;
-            }
-        }
-        let frames = r.len()?;
-        let mut record = Record::default();
-        for _ in 0..frames {
-            record.fluid_counts.push(r.u64()?);
-            let (ns, nsp) = (r.len()?, r.len()?);
-            let mut frame = SurfaceFrame::default();
-            for _ in 0..ns {
-                frame.surface.push([r.f64()?, r.f64()?]);
-            }
-            for _ in 0..nsp {
-                frame.splash.push([r.f64()?, r.f64()?, r.f64()?, r.f64()?]);
-            }
-            record.frames.push(frame);
-        }
-        (r.at == r.bytes.len()).then_some((ps, step, counters, inflow, record))
-    };
-    parse().ok_or_else(corrupt)
 }
 
 #[cfg(test)]

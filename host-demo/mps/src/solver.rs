@@ -15,33 +15,22 @@
 
 use waveslice_frames::SurfaceFrame;
 
-use super::classify::{Classifier, Thresholds, extract_frame};
+use super::boundaries::{InflowChannel, InflowState, PistonStroke};
+use super::classify::{Classifier, extract_frame};
+use super::collision::Collisions;
+use super::counters::Counters;
+use super::geometry::Geometry;
 use super::gradient::CorrectedGradient;
-use super::guards::{SimError, courant_number};
+use super::guards::{SimError, StateGuards, courant_number};
 use super::kernels::Kernels;
 use super::neighbourhood::Neighbourhood;
-use super::neighbours::{CellBuckets, CellGrid, NeighbourList, map_particles, offset, pressure_neighbours};
-use super::particles::{Geometry, Kind, Particles, Rect};
+use super::neighbours::{CachedNeighbours, CellBuckets, CellGrid, NeighbourList};
+use super::particles::{Kind, Particles};
 use super::pressure::{PressureSystem, SolveStats};
 use super::scene::{Model, Scene, SimulationParams};
 use super::surface::SurfaceTest;
-use super::walls::{InflowChannel, InflowState, PistonStroke};
+use super::viscosity::ExplicitForces;
 use super::{damping, gradient, shifting, source};
-
-/// Running totals of a simulation.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Counters {
-    /// Times the collision model fired (particle pairs, each counted once).
-    pub collisions: u64,
-    /// Water particles found outside the tank (summed over steps).
-    pub escapes: u64,
-    /// Pressure-solve iterations, summed.
-    pub ppe_iterations: u64,
-    /// Largest Courant number seen.
-    pub max_courant: f64,
-    /// Extra sub-steps taken (0 when every step was one sub-step).
-    pub substeps: u64,
-}
 
 /// Wall-clock time spent per phase, s (for profiling; never feeds back into the numerics).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -62,15 +51,14 @@ pub struct Simulation {
     params: SimulationParams,
     kernels: Kernels,
     grid: CellGrid,
-    domain: Rect,
-    water_bounds: Rect,
+    guards: StateGuards,
     stroke: Option<PistonStroke>,
     channel: Option<InflowChannel>,
     /// Inflow state of a ripple scene (recycling counters).
     pub inflow: InflowState,
     particles: Particles,
-    /// Steps done.
-    pub step: u64,
+    /// Steps finished (the method [`Simulation::step`] advances it by one).
+    pub steps_done: u64,
     /// Running totals.
     pub counters: Counters,
     /// Statistics of the last pressure solve.
@@ -80,6 +68,23 @@ pub struct Simulation {
     neighbours: Option<CachedNeighbours>,
     /// Time per phase.
     pub times: PhaseTimes,
+}
+
+/// Wall-clock laps of a step's phases, for [`PhaseTimes`].
+struct Stopwatch {
+    clock: std::time::Instant,
+}
+
+impl Stopwatch {
+    fn start() -> Self {
+        Stopwatch { clock: std::time::Instant::now() }
+    }
+
+    /// Adds the time since the last lap to `slot` and starts the next lap.
+    fn lap(&mut self, slot: &mut f64) {
+        *slot += self.clock.elapsed().as_secs_f64();
+        self.clock = std::time::Instant::now();
+    }
 }
 
 /// Extra search radius of the neighbour lists, in spacings. A list stays a superset of the
@@ -92,13 +97,6 @@ fn search_radius(kernels: &Kernels) -> f64 {
     kernels.re_laplacian + SKIN * kernels.spacing
 }
 
-/// Neighbour lists and the positions they were built at.
-#[derive(Debug, Clone)]
-struct CachedNeighbours {
-    list: NeighbourList,
-    built_at: Vec<[f64; 2]>,
-}
-
 impl Simulation {
     /// The simulation of `scene` at step 0.
     #[must_use]
@@ -108,17 +106,23 @@ impl Simulation {
         let kernels = Kernels::new(p.spacing, p.re_pnd, p.re_laplacian);
         let grid = CellGrid::new(geometry.domain, search_radius(&kernels));
         let inflow = geometry.channel.as_ref().map(InflowChannel::initial_state).unwrap_or_default();
+        let guards = StateGuards {
+            domain: geometry.domain,
+            water_bounds: geometry.water_bounds,
+            spacing: p.spacing,
+            courant_limit: p.courant_limit,
+            max_substeps: p.max_substeps,
+        };
         Simulation {
             params: p,
             kernels,
             grid,
-            domain: geometry.domain,
-            water_bounds: geometry.water_bounds,
+            guards,
             stroke: geometry.stroke,
             channel: geometry.channel,
             inflow,
             particles: geometry.particles,
-            step: 0,
+            steps_done: 0,
             counters: Counters::default(),
             last_solve: SolveStats::default(),
             neighbours: None,
@@ -133,9 +137,15 @@ impl Simulation {
     }
 
     /// Replaces the particle state (used when resuming from a checkpoint).
-    pub fn restore(&mut self, particles: Particles, step: u64, counters: Counters, inflow: InflowState) {
+    pub fn restore(
+        &mut self,
+        particles: Particles,
+        steps_done: u64,
+        counters: Counters,
+        inflow: InflowState,
+    ) {
         self.particles = particles;
-        self.step = step;
+        self.steps_done = steps_done;
         self.counters = counters;
         self.inflow = inflow;
         self.neighbours = None;
@@ -150,7 +160,7 @@ impl Simulation {
     /// Simulated time, s.
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.step as f64 * self.params.dt
+        self.steps_done as f64 * self.params.dt
     }
 
     /// Makes the neighbour lists valid for the current positions: keeps the lists while no
@@ -160,13 +170,7 @@ impl Simulation {
     /// where the lists were built, and a resumed run matches an uninterrupted one).
     fn ensure_neighbours(&mut self) {
         let limit = 0.5 * SKIN * self.params.spacing;
-        let valid = self.neighbours.as_ref().is_some_and(|cached| {
-            cached.built_at.len() == self.particles.len()
-                && cached.built_at.iter().zip(&self.particles.position).all(|(a, b)| {
-                    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                    dx * dx + dy * dy <= limit * limit
-                })
-        });
+        let valid = self.neighbours.as_ref().is_some_and(|c| c.still_valid(&self.particles.position, limit));
         if !valid {
             let clock = std::time::Instant::now();
             self.neighbours = Some(self.build_neighbours());
@@ -183,14 +187,8 @@ impl Simulation {
     }
 
     fn build_neighbours(&self) -> CachedNeighbours {
-        let list = NeighbourList::build(
-            &self.grid,
-            &self.particles.position,
-            &self.particles.kind,
-            search_radius(&self.kernels),
-            Kind::in_pressure_solve,
-        );
-        CachedNeighbours { list, built_at: self.particles.position.clone() }
+        let (pos, kind) = (&self.particles.position, &self.particles.kind);
+        CachedNeighbours::build(&self.grid, pos, kind, search_radius(&self.kernels))
     }
 
     /// Classifies the current state (eq. 4 with the model's geometric conditions) and
@@ -206,14 +204,7 @@ impl Simulation {
     /// The classifier of this run's model and thresholds.
     #[must_use]
     pub fn classifier(&self) -> Classifier {
-        Classifier {
-            thresholds: Thresholds {
-                splash_below: self.params.splash_below,
-                surface_up_to: self.params.surface_up_to,
-                n0: self.kernels.n0_pnd,
-            },
-            test: SurfaceTest::new(&self.params, self.kernels.n0_pnd),
-        }
+        Classifier::new(&self.params, self.kernels.n0_pnd)
     }
 
     /// Advances one step of `simulation.dt`, in sub-steps when the water is fast and the
@@ -236,14 +227,14 @@ impl Simulation {
     fn step_on_pool(&mut self) -> Result<(), SimError> {
         let dt = self.params.dt;
         let t = self.time();
-        let step = self.step + 1;
+        let step = self.steps_done + 1;
         let n = self.substeps(dt);
         let sub = dt / n as f64;
         for k in 0..n {
             self.advance(t + k as f64 * sub, sub, step)?;
         }
         self.counters.substeps += (n - 1) as u64;
-        self.step = step;
+        self.steps_done = step;
         Ok(())
     }
 
@@ -263,52 +254,18 @@ impl Simulation {
 
     /// One (sub-)step of length `dt` from time `t`, part of step number `step`.
     fn advance(&mut self, t: f64, dt: f64, step: u64) -> Result<(), SimError> {
-        let p = self.params.clone();
         self.ensure_neighbours();
-        let list = self.neighbours.take().unwrap_or_else(|| unreachable!()).list;
-
-        let mut clock = std::time::Instant::now();
-        let mut lap = |slot: &mut f64| {
-            *slot += clock.elapsed().as_secs_f64();
-            clock = std::time::Instant::now();
-        };
-        // (1) Viscosity and gravity, explicit; prediction.
-        {
-            let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
-            let viscous = p.kinematic_viscosity * self.kernels.laplacian_coefficient();
-            let re = self.kernels.re_laplacian;
-            let g = p.gravity;
-            let predicted: Vec<[f64; 2]> = map_particles(pos.len(), |i| {
-                if kind[i] != Kind::Water {
-                    return vel[i];
-                }
-                let (mut ax, mut ay) = (0.0, 0.0);
-                for (j, _, _, w) in pressure_neighbours(&list, pos, kind, i, re) {
-                    ax += (vel[j][0] - vel[i][0]) * w;
-                    ay += (vel[j][1] - vel[i][1]) * w;
-                }
-                [vel[i][0] + dt * viscous * ax, vel[i][1] + dt * (viscous * ay - g)]
-            });
-            for (i, u) in predicted.into_iter().enumerate() {
-                if self.particles.kind[i] == Kind::Water {
-                    self.particles.velocity[i] = u;
-                    self.particles.position[i][0] += dt * u[0];
-                    self.particles.position[i][1] += dt * u[1];
-                }
-            }
-        }
-        if let Some(stroke) = &self.stroke {
-            stroke.advance(&mut self.particles, t, dt);
-        }
-        drop(list);
-        lap(&mut self.times.particle_loops);
+        let mut watch = Stopwatch::start();
+        // (1) Viscosity and gravity, explicit; prediction; the piston moves.
+        self.predict(t, dt);
+        watch.lap(&mut self.times.particle_loops);
         self.sort_and_build_neighbours();
         let cached = self.neighbours.take().unwrap_or_else(|| unreachable!());
         let list = &cached.list;
-        lap(&mut self.times.neighbours);
+        watch.lap(&mut self.times.neighbours);
 
         // (2) Collision model.
-        if p.collision_distance > 0.0 {
+        if self.params.collision_distance > 0.0 {
             self.collide(list, dt);
         }
 
@@ -322,49 +279,16 @@ impl Simulation {
         // (3) PND and the free surface, (4) the pressure Poisson equation.
         let hood =
             Neighbourhood::measure(&self.kernels, &near, &self.particles.position, &self.particles.kind);
-        let test = SurfaceTest::new(&p, self.kernels.n0_pnd);
+        let test = SurfaceTest::new(&self.params, self.kernels.n0_pnd);
         let surface: Vec<bool> =
             (0..self.particles.len()).map(|i| test.is_free_surface(hood.pnd[i], hood.asymmetry[i])).collect();
-        let source = self.source(&near, &hood.pnd, dt);
-        lap(&mut self.times.particle_loops);
-        let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
-        let system = PressureSystem::assemble(
-            &self.kernels,
-            list,
-            &self.particles.position,
-            &self.particles.kind,
-            &is_unknown,
-            &source,
-        );
-        lap(&mut self.times.assembly);
-        let mut x: Vec<f64> = system.particle.iter().map(|&i| self.particles.pressure[i as usize]).collect();
-        let stats = system.solve(&mut x, p.ppe_tolerance, p.ppe_max_iterations).map_err(|e| {
-            SimError::PressureNotConverged {
-                step,
-                iterations: e.iterations,
-                residual: e.relative_residual,
-                tolerance: p.ppe_tolerance,
-            }
-        })?;
-        lap(&mut self.times.solve);
-        self.last_solve = stats;
-        self.counters.ppe_iterations += stats.iterations as u64;
-        self.particles.pressure.iter_mut().for_each(|v| *v = 0.0);
-        for (k, &i) in system.particle.iter().enumerate() {
-            self.particles.pressure[i as usize] = x[k].max(0.0);
-        }
+        let source = source::of_model(&self.kernels, &self.params, &near, &self.particles, &hood.pnd, dt);
+        watch.lap(&mut self.times.particle_loops);
+        self.solve_pressure(list, &surface, &source, step, &mut watch)?;
 
         // (5) Pressure gradient and correction; (6) damping and shifting (stabilised model).
-        let mut moved = self.correct(&near, dt, &hood.moment);
-        if p.model == Model::Stabilised && p.particle_damping > 0.0 {
-            let current = if 2.0 * moved <= margin { &near } else { list };
-            moved += self.damp(current, dt, p.particle_damping);
-        }
-        if p.model == Model::Stabilised && p.shifting_coefficient > 0.0 {
-            let current = if 2.0 * moved <= margin { &near } else { list };
-            self.shift(current, list, &surface, dt);
-        }
-        lap(&mut self.times.particle_loops);
+        self.correct_and_stabilise(list, &near, &hood.moment, &surface, dt);
+        watch.lap(&mut self.times.particle_loops);
 
         if let Some(channel) = &self.channel {
             channel.advance(&mut self.particles, &mut self.inflow, dt);
@@ -372,48 +296,103 @@ impl Simulation {
         // The lists stay for the next step's viscosity unless the channel added or removed
         // particles.
         self.neighbours = if self.channel.is_some() { None } else { Some(cached) };
-        self.check(step, dt)
+        self.guards.check(&self.particles, step, dt, &mut self.counters)
     }
 
-    /// Collision model (Koshizuka et al. 1998; Lee et al. 2011): an approaching pair closer
-    /// than `collision_distance · l0` loses the approaching part of its relative normal
-    /// velocity up to the restitution `e`. Against walls and inflow particles (prescribed
-    /// motion) the water particle takes the whole impulse.
-    fn collide(&mut self, list: &NeighbourList, dt: f64) {
+    /// Viscosity and gravity, explicit, over the lists valid for the current positions;
+    /// the predicted velocity and position of the water, and the piston's move.
+    fn predict(&mut self, t: f64, dt: f64) {
+        let list = self.neighbours.take().unwrap_or_else(|| unreachable!()).list;
+        let forces = ExplicitForces {
+            kinematic_viscosity: self.params.kinematic_viscosity,
+            gravity: self.params.gravity,
+        };
         let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
-        let reach = self.params.collision_distance * self.kernels.spacing;
-        let e = self.params.collision_restitution;
-        let changes: Vec<([f64; 2], u64)> = map_particles(pos.len(), |i| {
-            let mut du = [0.0, 0.0];
-            let mut fired = 0u64;
-            if kind[i] != Kind::Water {
-                return (du, fired);
+        let predicted = forces.predicted_velocities(&self.kernels, &list, pos, vel, kind, dt);
+        for (i, u) in predicted.into_iter().enumerate() {
+            if self.particles.kind[i] == Kind::Water {
+                self.particles.velocity[i] = u;
+                self.particles.position[i][0] += dt * u[0];
+                self.particles.position[i][1] += dt * u[1];
             }
-            for &j in list.of(i) {
-                let j = j as usize;
-                if !kind[j].in_pressure_solve() {
-                    continue;
-                }
-                let (d, r2) = offset(pos[i], pos[j]);
-                if r2 >= reach * reach || r2 == 0.0 {
-                    continue;
-                }
-                let r = r2.sqrt();
-                let n = [d[0] / r, d[1] / r];
-                let approach = (vel[i][0] - vel[j][0]) * n[0] + (vel[i][1] - vel[j][1]) * n[1];
-                if approach <= 0.0 {
-                    continue;
-                }
-                let share = if kind[j] == Kind::Water { 0.5 } else { 1.0 };
-                let impulse = (1.0 + e) * share * approach;
-                du[0] -= impulse * n[0];
-                du[1] -= impulse * n[1];
-                if kind[j] != Kind::Water || i < j {
-                    fired += 1;
-                }
-            }
-            (du, fired)
-        });
+        }
+        if let Some(stroke) = &self.stroke {
+            stroke.advance(&mut self.particles, t, dt);
+        }
+    }
+
+    /// Assembles and solves the pressure Poisson equation (the free-surface particles are
+    /// its Dirichlet set, `p = 0`) warm-started from the last pressures, and stores the
+    /// solution with negative pressure clamped to 0.
+    fn solve_pressure(
+        &mut self,
+        list: &NeighbourList,
+        surface: &[bool],
+        source: &[f64],
+        step: u64,
+        watch: &mut Stopwatch,
+    ) -> Result<(), SimError> {
+        let (tolerance, max_iterations) = (self.params.ppe_tolerance, self.params.ppe_max_iterations);
+        let is_unknown: Vec<bool> = surface.iter().map(|s| !s).collect();
+        let system = PressureSystem::assemble(
+            &self.kernels,
+            list,
+            &self.particles.position,
+            &self.particles.kind,
+            &is_unknown,
+            source,
+        );
+        watch.lap(&mut self.times.assembly);
+        let mut x: Vec<f64> = system.particle.iter().map(|&i| self.particles.pressure[i as usize]).collect();
+        let stats =
+            system.solve(&mut x, tolerance, max_iterations).map_err(|e| SimError::PressureNotConverged {
+                step,
+                iterations: e.iterations,
+                residual: e.relative_residual,
+                tolerance,
+            })?;
+        watch.lap(&mut self.times.solve);
+        self.last_solve = stats;
+        self.counters.ppe_iterations += stats.iterations as u64;
+        self.particles.pressure.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &i) in system.particle.iter().enumerate() {
+            self.particles.pressure[i as usize] = x[k].max(0.0);
+        }
+        Ok(())
+    }
+
+    /// The model's pressure gradient and correction, then in the stabilised model the
+    /// damping and the shifting, each over the short list `near` while the moves so far
+    /// stay within half its margin and over the full `list` after.
+    fn correct_and_stabilise(
+        &mut self,
+        list: &NeighbourList,
+        near: &NeighbourList,
+        moment: &[[f64; 3]],
+        surface: &[bool],
+        dt: f64,
+    ) {
+        let margin = SKIN * self.params.spacing;
+        let stabilised = self.params.model == Model::Stabilised;
+        let mut moved = self.correct(near, dt, moment);
+        if stabilised && self.params.particle_damping > 0.0 {
+            let current = if 2.0 * moved <= margin { near } else { list };
+            moved += self.damp(current, dt, self.params.particle_damping);
+        }
+        if stabilised && self.params.shifting_coefficient > 0.0 {
+            let current = if 2.0 * moved <= margin { near } else { list };
+            self.shift(current, list, surface, dt);
+        }
+    }
+
+    /// The collision model ([`super::collision`]); counts the collisions.
+    fn collide(&mut self, list: &NeighbourList, dt: f64) {
+        let collisions = Collisions {
+            reach: self.params.collision_distance * self.kernels.spacing,
+            restitution: self.params.collision_restitution,
+        };
+        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
+        let changes = collisions.velocity_changes(list, pos, vel, kind);
         for (i, (du, fired)) in changes.into_iter().enumerate() {
             if fired > 0 {
                 self.counters.collisions += fired;
@@ -421,25 +400,6 @@ impl Simulation {
                 self.particles.velocity[i][1] += du[1];
                 self.particles.position[i][0] += dt * du[0];
                 self.particles.position[i][1] += dt * du[1];
-            }
-        }
-    }
-
-    /// The right-hand side of the pressure solve for this step's model, from the predicted
-    /// positions and velocities and their PND `pnd`.
-    fn source(&self, list: &NeighbourList, pnd: &[f64], dt: f64) -> Vec<f64> {
-        let p = &self.params;
-        let (pos, vel, kind) = (&self.particles.position, &self.particles.velocity, &self.particles.kind);
-        let params = source::SourceParameters { density: p.density, dt, pnd_weight: p.pnd_source_weight() };
-        match p.model {
-            Model::Classic => {
-                let divergence =
-                    p.mixed_source.then(|| source::divergence(&self.kernels, list, pos, vel, kind));
-                source::classic(&self.kernels, &params, kind, pnd, divergence.as_deref())
-            }
-            Model::Stabilised => {
-                let rate = source::pnd_rate(&self.kernels, list, pos, vel, kind);
-                source::stabilised(&self.kernels, &params, kind, pnd, &rate)
             }
         }
     }
@@ -513,47 +473,6 @@ impl Simulation {
             self.particles.position[i][0] += d[0];
             self.particles.position[i][1] += d[1];
         }
-    }
-
-    /// Guards after a step: non-finite values, domain, Courant; counts escapes.
-    fn check(&mut self, step: u64, dt: f64) -> Result<(), SimError> {
-        let ps = &self.particles;
-        let mut max_speed2: f64 = 0.0;
-        for i in 0..ps.len() {
-            let (x, v) = (ps.position[i], ps.velocity[i]);
-            if !(x[0].is_finite() && x[1].is_finite()) {
-                return Err(SimError::NonFinite { step, quantity: "position", particle: i });
-            }
-            if !(v[0].is_finite() && v[1].is_finite()) {
-                return Err(SimError::NonFinite { step, quantity: "velocity", particle: i });
-            }
-            if !ps.pressure[i].is_finite() {
-                return Err(SimError::NonFinite { step, quantity: "pressure", particle: i });
-            }
-            if !self.domain.contains(x) {
-                return Err(SimError::LeftDomain { step, particle: i, position: x });
-            }
-            if ps.kind[i].is_fluid() {
-                max_speed2 = max_speed2.max(v[0] * v[0] + v[1] * v[1]);
-                if ps.kind[i] == Kind::Water && !self.water_bounds.contains(x) {
-                    self.counters.escapes += 1;
-                }
-            }
-        }
-        let speed = max_speed2.sqrt();
-        let courant = courant_number(speed, dt, self.params.spacing);
-        self.counters.max_courant = self.counters.max_courant.max(courant);
-        if courant > self.params.courant_limit {
-            return Err(SimError::Courant {
-                step,
-                value: courant,
-                limit: self.params.courant_limit,
-                speed,
-                max_dt: self.params.courant_limit * self.params.spacing / speed,
-                substeps: self.params.max_substeps,
-            });
-        }
-        Ok(())
     }
 
     /// Kinetic and potential energy of the water per metre of depth, J/m

@@ -110,9 +110,8 @@ impl fmt::Display for SimError {
                  simulation.ppe_max_iterations, loosen simulation.ppe_tolerance or reduce \
                  simulation.dt"
             ),
-            SimError::Checkpoint { path, error } => {
-                write!(f, "checkpoint {}: {error}", path.display())
-            }
+            // The cause follows through `source()`.
+            SimError::Checkpoint { path, .. } => write!(f, "checkpoint {}", path.display()),
             SimError::ResumeWithoutCheckpoint => write!(f, "resume needs a checkpoint path"),
             SimError::Interrupted { step, checkpoint } => match checkpoint {
                 Some(p) => write!(

@@ -86,8 +86,9 @@ pub enum SceneError {
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SceneError::Io { path, source } => write!(f, "cannot read scene {path}: {source}"),
-            SceneError::Syntax { origin, source } => write!(f, "{origin}: {source}"),
+            // The cause follows through `source()` (`{:#}` reporters print "context: cause").
+            SceneError::Io { path, .. } => write!(f, "cannot read scene {path}"),
+            SceneError::Syntax { origin, .. } => write!(f, "{origin}"),
             SceneError::UnknownKey { origin, key, message } => {
                 write!(f, "{origin}: unknown key `{key}`: {message}")
             }

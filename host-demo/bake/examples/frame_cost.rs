@@ -1,7 +1,7 @@
 //! Instruction-count probe of the animation step, for `valgrind --tool=callgrind`, which counts
 //! instructions deterministically even on a busy machine (criterion measures time).
 //!
-//! `cargo build --release -p waveslice --example frame_cost &&
+//! `cargo build --release -p waveslice-bake --example frame_cost &&
 //!  valgrind --tool=callgrind --toggle-collect='*Animator*fill*' target/release/examples/frame_cost 50`
 use waveslice_bake::baker::bake_sequence;
 use waveslice_bake::presets::synthetic_settings;

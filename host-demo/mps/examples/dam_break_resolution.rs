@@ -6,7 +6,7 @@
 //! spacings, Δt scaled with the spacing (the same Courant number) and the steps scaled so
 //! that every run reaches the scene's end time.
 //!
-//! `cargo run --release -p waveslice --example dam_break_resolution -- [SCENE.toml] [n ...]`
+//! `cargo run --release -p waveslice-mps --example dam_break_resolution -- [SCENE.toml] [n ...]`
 //! (default: `scenes/dam-break.toml` at 20 30 40 50 65 spacings across the column).
 
 use waveslice_mps::scene::{Scene, Setup};

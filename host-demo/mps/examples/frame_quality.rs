@@ -10,7 +10,7 @@
 //!
 //! Frames before `--skip-seconds` (default 1) are left out, so the start-up is not counted.
 //!
-//! `cargo run --release -p waveslice --example frame_quality -- FRAMES_DIR SPACING [SKIP_S]`
+//! `cargo run --release -p waveslice-mps --example frame_quality -- FRAMES_DIR SPACING [SKIP_S]`
 
 use std::path::Path;
 

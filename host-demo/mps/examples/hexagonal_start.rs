@@ -7,7 +7,7 @@
 //! `re_pnd` equals the square lattice's `n0` (the PPE's reference), and prints the rms water
 //! speed over time next to the square start.
 //!
-//! `cargo run --release -p waveslice --example hexagonal_start -- [SCENE.toml] [steps] [every]`
+//! `cargo run --release -p waveslice-mps --example hexagonal_start -- [SCENE.toml] [steps] [every]`
 //! (default: `scenes/hydrostatic.toml`, 2 000 steps, every 250).
 
 use waveslice_mps::boundaries::InflowState;

@@ -12,7 +12,7 @@
 //! A negative slope (acceleration per unit `δ`, in `g / l0`) means the displaced column is
 //! pushed further: the lattice is unstable to shear with growth rate `√(−slope · g / l0)`.
 //!
-//! `cargo run --release -p waveslice --example lattice_shear`
+//! `cargo run --release -p waveslice-mps --example lattice_shear`
 
 use waveslice_mps::kernels::{lattice_n0, weight};
 

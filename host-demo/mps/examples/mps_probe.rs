@@ -5,7 +5,7 @@
 //! a 10 × 10 grid of the water. The diagnosis aid behind the "still water" section of
 //! `docs/mps.md`.
 //!
-//! `cargo run --release -p waveslice --example mps_probe -- scenes/hydrostatic.toml [steps] [every]`
+//! `cargo run --release -p waveslice-mps --example mps_probe -- scenes/hydrostatic.toml [steps] [every]`
 
 use waveslice_mps::particles::{Kind, Particles};
 use waveslice_mps::scene::Scene;

@@ -1,7 +1,7 @@
 //! Particle-steps per second of a scene (default: the paper-sized dam break), with the
 //! share of each phase of the step.
 //!
-//! `cargo run --release -p waveslice --example mps_throughput -- [SCENE.toml] [steps]`
+//! `cargo run --release -p waveslice-mps --example mps_throughput -- [SCENE.toml] [steps]`
 
 use waveslice_mps::particles::Kind;
 use waveslice_mps::scene::Scene;

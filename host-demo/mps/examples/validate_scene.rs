@@ -2,8 +2,8 @@
 //! wavemaker) and prints its figures (for the first two, those `waveslice validate` reports),
 //! so that scene settings can be compared.
 //!
-//! `cargo run --release -p waveslice --example validate_scene -- scenes/dam-break.toml`
-//! `cargo run --release -p waveslice --example validate_scene -- scenes/wavemaker-small.toml`
+//! `cargo run --release -p waveslice-mps --example validate_scene -- scenes/dam-break.toml`
+//! `cargo run --release -p waveslice-mps --example validate_scene -- scenes/wavemaker-small.toml`
 
 use waveslice_mps::scene::{Scene, Setup};
 use waveslice_mps::validation as validate;

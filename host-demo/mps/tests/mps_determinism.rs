@@ -37,7 +37,7 @@ fn run_with_threads(threads: usize) -> SimulationOutput {
 }
 
 /// Golden digest of the frames of `scene()`. A change here means the numerics changed:
-/// if that was intended, re-derive it with `cargo test -p waveslice --test mps_determinism
+/// if that was intended, re-derive it with `cargo test -p waveslice-mps --test mps_determinism
 /// -- --nocapture` and say why in the commit.
 const GOLDEN: &str = "05150955da8a7e4b2e0049e7e65866415078a50731dc215837f12f2655207728";
 

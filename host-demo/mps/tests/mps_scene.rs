@@ -18,10 +18,21 @@ fn parse(text: &str) -> Result<Scene, SceneError> {
     Scene::from_toml_str(text, "test.toml")
 }
 
+/// The error as the CLI prints it: its own message, then each cause from `source()`.
+fn message(e: &SceneError) -> String {
+    let mut text = e.to_string();
+    let mut cause = std::error::Error::source(e);
+    while let Some(c) = cause {
+        text = format!("{text}: {c}");
+        cause = c.source();
+    }
+    text
+}
+
 fn error(text: &str) -> SceneError {
     let e = parse(text).expect_err("must be rejected");
     // Every message names the file or the key.
-    let message = e.to_string();
+    let message = message(&e);
     assert!(message.contains("test.toml") || message.contains('`'), "vague message: {message}");
     e
 }
@@ -150,7 +161,7 @@ fn values_out_of_range_name_key_and_range() {
             SceneError::OutOfRange { key: k, allowed, .. } => {
                 assert_eq!(*k, key);
                 assert!(!allowed.is_empty());
-                assert!(e.to_string().contains(key));
+                assert!(message(&e).contains(key));
             }
             other => panic!("{line}: {other:?}"),
         }
@@ -278,7 +289,7 @@ fn model_keys_are_checked_with_the_key_and_the_allowed_range() {
     assert_eq!(s.simulation.model, Model::Stabilised, "the default model");
     assert!(s.simulation.pnd_source_weight() < 0.1, "the stabilised default of γ is small");
 
-    let message = error(&with("model = \"sph\"")).to_string();
+    let message = message(&error(&with("model = \"sph\"")));
     for part in ["simulation.model", "sph", "stabilised", "classic"] {
         assert!(message.contains(part), "{part} missing in: {message}");
     }

@@ -1,6 +1,6 @@
 //! The regular piston wavemaker against Biesel's transfer function (SPEC §2, issue 9).
 //!
-//! `cargo test -p waveslice --test mps_wavemaker -- --nocapture` (the test profile is
+//! `cargo test -p waveslice-mps --test mps_wavemaker -- --nocapture` (the test profile is
 //! optimised; the small scene runs about 3 850 steps of 3 000 particles).
 
 use waveslice_mps::scene::Scene;

@@ -2,7 +2,7 @@
 //! on one rayon thread and on the whole pool, for 1 and 2 samples per axis (2 is the default:
 //! adaptive, see `RenderOptions::antialias`).
 //!
-//! `cargo run --release -p waveslice --example render_timing [OUTPUT_DIR]`: with a directory,
+//! `cargo run --release -p waveslice-render --example render_timing [OUTPUT_DIR]`: with a directory,
 //! also writes the perspective and top-down frames there as PNGs to look at.
 //!
 //! `… render_timing --single-frame [ANTIALIAS]` renders one perspective frame and exits: on a

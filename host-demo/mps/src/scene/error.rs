@@ -19,8 +19,9 @@ pub enum SceneError {
     Syntax {
         /// File.
         origin: String,
-        /// The parser's error (its message has the line and column).
-        source: toml::de::Error,
+        /// The parser's error (its message has the line and column), boxed: it is large, and every
+        /// error that carries a scene error would grow with it.
+        source: Box<toml::de::Error>,
     },
     /// A key or table this format does not have.
     UnknownKey {

@@ -117,7 +117,7 @@ impl Scene {
             } else if message.starts_with("missing field") {
                 SceneError::MissingKey { origin: origin.into(), key: backticked(&message) }
             } else {
-                SceneError::Syntax { origin: origin.into(), source: e }
+                SceneError::Syntax { origin: origin.into(), source: Box::new(e) }
             }
         })?;
         let mut setups = file.setups();

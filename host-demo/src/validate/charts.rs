@@ -34,6 +34,26 @@ fn chart_error(path: &Path, e: impl std::fmt::Debug) -> ValidateError {
     ValidateError::Chart { path: path.to_path_buf(), message: format!("{e:?}") }
 }
 
+/// The legend every chart draws: the series labels on a white box at `position`.
+fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    path: &Path,
+) -> Result<(), ValidateError>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()
+        .map_err(|e| chart_error(path, e))
+}
+
 /// Writes an RGB8 buffer as PNG.
 fn save_png(path: &Path, buffer: &[u8], width: u32, height: u32) -> Result<PathBuf, ValidateError> {
     let file = std::fs::File::create(path).map_err(|e| chart_error(path, e))?;
@@ -128,14 +148,7 @@ pub fn surge_front(path: &Path, result: &DamBreakResult) -> Result<PathBuf, Vali
             .map_err(|e| chart_error(path, e))?
             .label("experiment points shown by Koshizuka & Oka 1996")
             .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .draw()
-            .map_err(|e| chart_error(path, e))?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, path)?;
         root.present().map_err(|e| chart_error(path, e))?;
     }
     save_png(path, &buffer, WIDTH, HEIGHT)
@@ -210,14 +223,7 @@ pub fn still_water_speed(path: &Path, results: &[HydrostaticResult]) -> Result<P
                 .label(format!("{} model: {after}{stopped}", r.model.name()))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .draw()
-            .map_err(|e| chart_error(path, e))?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, path)?;
         root.present().map_err(|e| chart_error(path, e))?;
     }
     save_png(path, &buffer, WIDTH, HEIGHT)
@@ -273,14 +279,7 @@ pub fn hydrostatic_profile(
                 result.duration
             ))
             .legend(|(x, y)| Circle::new((x + 10, y), 4, PALETTE[0].filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .draw()
-            .map_err(|e| chart_error(path, e))?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, path)?;
         root.present().map_err(|e| chart_error(path, e))?;
     }
     save_png(path, &buffer, WIDTH, HEIGHT)

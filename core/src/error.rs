@@ -21,6 +21,9 @@ impl fmt::Display for Found {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Found::Int(v) => write!(f, "{v}"),
+            // Far from 1, a float prints in scientific notation: `{}` writes 5.36e159 out as a
+            // 160-digit number.
+            Found::Float(v) if *v != 0.0 && !(1e-4..1e6).contains(&v.abs()) => write!(f, "{v:e}"),
             Found::Float(v) => write!(f, "{v}"),
         }
     }

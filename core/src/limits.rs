@@ -61,6 +61,24 @@ pub const MAX_WEIGHT_SUM: u32 = u16::MAX as u32;
 /// Largest `|height|` in quanta from the rest level a particle or a reconstructed cell may have.
 pub const MAX_HEIGHT_QUANTA: i32 = i16::MAX as i32;
 
+/// Largest domain length along x or z a blob may state, metres (100 km: far beyond any tank or
+/// bay the method animates). With [`MAX_LEVEL_M`] and [`MAX_HEIGHT_QUANTUM_M`] it bounds every
+/// coordinate a host forms from a header (`rest_level + quantum · height`, camera distances of a
+/// few lengths) well inside f64, so no product of header values overflows or loses all
+/// precision.
+pub const MAX_LENGTH_M: f64 = 1e5;
+
+/// Largest `|rest_level|` a blob may state, metres.
+pub const MAX_LEVEL_M: f64 = 1e5;
+
+/// Largest height quantum a blob may state, metres: the whole `i16` range then spans ±32.8 km.
+/// A real surface is quantised in micrometres to millimetres; a quantum near this bound means
+/// the baker met an outlier particle, not water.
+pub const MAX_HEIGHT_QUANTUM_M: f64 = 1.0;
+
+/// Largest time between stored frames a blob may state, seconds (one hour).
+pub const MAX_FRAME_DT_S: f64 = 3600.0;
+
 #[cfg(test)]
 mod tests {
     use super::*;

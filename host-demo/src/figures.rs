@@ -240,13 +240,8 @@ impl TileContext<'_> {
         view.validate().map_err(self.render_error())?;
         let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());
         let mut image = PngTarget::new(self.width, self.height).map_err(self.render_error())?;
-        let Ok(()) = render_perspective(
-            &mut image,
-            &view,
-            &splashes,
-            &Camera::overview(&view),
-            &RenderOptions::default(),
-        );
+        let camera = Camera::overview(&view).map_err(self.render_error())?;
+        let Ok(()) = render_perspective(&mut image, &view, &splashes, &camera, &RenderOptions::default());
         Ok(image)
     }
 

@@ -187,7 +187,8 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
         let drawn = if options.top_down {
             render_top_down(&mut image, &view, &splashes, &render_options)
         } else {
-            render_perspective(&mut image, &view, &splashes, &Camera::overview(&view), &render_options)
+            let camera = Camera::overview(&view).map_err(ShowError::Render)?;
+            render_perspective(&mut image, &view, &splashes, &camera, &render_options)
         };
         // Drawing into a PngTarget cannot fail (its error type is Infallible).
         let Ok(()) = drawn;

@@ -196,6 +196,23 @@ fn each_bad_header_field_gets_its_own_error() {
             other => panic!("{name}: expected OutOfRange, got {other:?}"),
         }
     }
+    // Implausible physical scales (issue 13: one flipped bit of byte 39 made length_x 5.36e159,
+    // which then overflowed the renderer's camera): refused at parse, naming the field.
+    for (at, value, name) in [
+        (32, 5.36e159f64, "length_x"),
+        (40, 1e6, "length_z"),
+        (48, -2e5, "rest_level"),
+        (56, 31.0, "height_quantum"),
+        (56, f64::MAX, "height_quantum"),
+        (64, 1e4, "frame_dt"),
+    ] {
+        match Blob::new_checked(&patched(at, &value.to_le_bytes())[..]) {
+            Err(BlobError::OutOfRange { field, found: Found::Float(v), .. }) => {
+                assert_eq!((field, v), (name, value));
+            }
+            other => panic!("{name} = {value}: expected OutOfRange, got {other:?}"),
+        }
+    }
     // NaN lengths are named too.
     match Blob::new_checked(&patched(32, &f64::NAN.to_le_bytes())[..]) {
         Err(BlobError::OutOfRange { field: "length_x", found: Found::Float(v), .. }) => assert!(v.is_nan()),

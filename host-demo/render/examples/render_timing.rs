@@ -111,7 +111,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     field.validate()?;
     let splashes = splashes();
-    let camera = Camera::overview(&field);
+    let camera = Camera::overview(&field).expect("valid camera");
     let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let mut image = PngTarget::new(640, 360)?;
     if single_frame {

@@ -4,6 +4,7 @@
 //! Image coordinates are continuous pixels: (0, 0) is the top-left corner of the image, pixel
 //! `(i, j)` covers `[i, i+1) × [j, j+1)` and its centre is `(i + ½, j + ½)`; y grows downwards.
 
+use super::error::RenderError;
 use super::height_field::HeightFieldView;
 use super::vector::Vec3;
 
@@ -13,9 +14,10 @@ use super::vector::Vec3;
 /// use waveslice_render::Camera;
 ///
 /// // 2 m above the origin, looking straight down with a 90° field of view.
-/// let camera = Camera::look_at([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], 90.0);
+/// let camera = Camera::look_at([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], 90.0)?;
 /// let centre = camera.ray_direction(50.0, 50.0, 100, 100);
 /// assert!((centre[1] + 1.0).abs() < 1e-12);
+/// # Ok::<(), waveslice_render::RenderError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
@@ -50,10 +52,10 @@ impl Camera {
     /// a camera looking down sees x to the right and z growing down the image, like
     /// [`render_top_down`](super::render_top_down).
     ///
-    /// # Panics
-    /// If `eye == target`, a coordinate is not finite, or `vertical_fov_degrees` is not in
-    /// (0, 180).
-    pub fn look_at(eye: [f64; 3], target: [f64; 3], vertical_fov_degrees: f64) -> Self {
+    /// # Errors
+    /// [`RenderError::InvalidCamera`] if `eye == target`, a coordinate is not finite, or
+    /// `vertical_fov_degrees` is not in (0, 180).
+    pub fn look_at(eye: [f64; 3], target: [f64; 3], vertical_fov_degrees: f64) -> Result<Self, RenderError> {
         let forward = (Vec3::from_array(target) - Vec3::from_array(eye)).normalized();
         let up_hint = if forward.cross(Vec3::new(0.0, 1.0, 0.0)).length() < 1e-9 {
             [0.0, 0.0, -1.0]
@@ -66,32 +68,47 @@ impl Camera {
     /// A camera at `eye` looking at `target`; `up_hint` picks the roll (it need not be
     /// perpendicular to the view direction, only not parallel to it).
     ///
-    /// # Panics
-    /// If `eye == target`, `up_hint` is parallel to the view direction, a coordinate is not
-    /// finite, or `vertical_fov_degrees` is not in (0, 180).
+    /// # Errors
+    /// [`RenderError::InvalidCamera`] if `eye == target`, `up_hint` is parallel to the view
+    /// direction, a coordinate is not finite, or `vertical_fov_degrees` is not in (0, 180).
     pub fn look_at_with_up(
         eye: [f64; 3],
         target: [f64; 3],
         up_hint: [f64; 3],
         vertical_fov_degrees: f64,
-    ) -> Self {
-        assert!(
-            eye.iter().chain(&target).chain(&up_hint).all(|c| c.is_finite()),
-            "camera coordinates must be finite: eye {eye:?}, target {target:?}, up {up_hint:?}"
-        );
-        assert!(
-            vertical_fov_degrees > 0.0 && vertical_fov_degrees < 180.0,
-            "vertical field of view must be in (0°, 180°), got {vertical_fov_degrees}°"
-        );
+    ) -> Result<Self, RenderError> {
+        let invalid = |reason: String| Err(RenderError::InvalidCamera { reason });
+        if !eye.iter().chain(&target).chain(&up_hint).all(|c| c.is_finite()) {
+            return invalid(format!(
+                "coordinates must be finite: eye {eye:?}, target {target:?}, up {up_hint:?}"
+            ));
+        }
+        if !(vertical_fov_degrees > 0.0 && vertical_fov_degrees < 180.0) {
+            return invalid(format!(
+                "vertical field of view must be in (0°, 180°), got {vertical_fov_degrees}°"
+            ));
+        }
         let position = Vec3::from_array(eye);
         let view = Vec3::from_array(target) - position;
-        assert!(view.length() > 0.0, "camera eye and target coincide at {eye:?}");
+        // Finite inputs can still give an infinite difference (±f64::MAX): the length test
+        // catches that as well as a zero view.
+        if !(view.length() > 0.0 && view.length().is_finite()) {
+            return invalid(format!("eye {eye:?} and target {target:?} coincide or are too far apart"));
+        }
         let forward = view.normalized();
         let right = forward.cross(Vec3::from_array(up_hint));
-        assert!(right.length() > 1e-9, "camera up hint {up_hint:?} is parallel to the view direction");
+        if !(right.length() > 1e-9 && right.length().is_finite()) {
+            return invalid(format!("up hint {up_hint:?} is parallel to the view direction"));
+        }
         let right = right.normalized();
         let up = right.cross(forward);
-        Self { position, forward, right, up, tan_half_fov: (vertical_fov_degrees.to_radians() / 2.0).tan() }
+        Ok(Self {
+            position,
+            forward,
+            right,
+            up,
+            tan_half_fov: (vertical_fov_degrees.to_radians() / 2.0).tan(),
+        })
     }
 
     /// A default view over the tank, framed for a 16:9 image: from the near long side
@@ -100,7 +117,12 @@ impl Camera {
     /// centred a little below the middle of the frame (leaving room for sky above a flat
     /// tank), and the camera placed as close as keeps the whole tank (floor to a quarter depth
     /// above the rest level) inside the middle 94 % of the frame.
-    pub fn overview(field: &HeightFieldView) -> Self {
+    ///
+    /// # Errors
+    /// [`RenderError::InvalidHeightField`] if the field does not pass
+    /// [`HeightFieldView::validate`] (its bounds keep every camera distance finite).
+    pub fn overview(field: &HeightFieldView) -> Result<Self, RenderError> {
+        field.validate()?;
         const ELEVATION_DEGREES: f64 = 16.0;
         const AZIMUTH_DEGREES: f64 = 20.0;
         const VERTICAL_FOV_DEGREES: f64 = 40.0;
@@ -119,7 +141,7 @@ impl Camera {
             .flat_map(|(x, y)| [0.0, field.length_z].map(|z| [x, y, z]))
             .collect();
         let (width, height) = (1600, 900);
-        let camera_at = |pitch: f64, distance: f64| {
+        let camera_at = |pitch: f64, distance: f64| -> Result<Self, RenderError> {
             let eye = centre + towards_eye * distance;
             let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
             Self::look_at_with_up(
@@ -146,11 +168,11 @@ impl Camera {
         };
         // Fitting is monotone in the distance: bisect between "too close" and "fits".
         let radius = 0.5 * field.length_x.hypot(field.length_z).hypot(depth);
-        let closest_fit = |pitch: f64| {
+        let closest_fit = |pitch: f64| -> Result<Self, RenderError> {
             let (mut near, mut far) = (0.0, 100.0 * radius);
             for _ in 0..48 {
                 let middle = 0.5 * (near + far);
-                if fits(&camera_at(pitch, middle)) {
+                if fits(&camera_at(pitch, middle)?) {
                     far = middle;
                 } else {
                     near = middle;
@@ -162,16 +184,16 @@ impl Camera {
         // image middle to TANK_MIDDLE (an angle per image fraction of about the field of view)
         // and refits the distance. Three passes settle it to within a pixel or two.
         let mut pitch = elevation - 3.0_f64.to_radians();
-        let mut camera = closest_fit(pitch);
+        let mut camera = closest_fit(pitch)?;
         for _ in 0..3 {
             let Some((top_row, bottom_row)) = vertical_extent(&camera) else {
                 break;
             };
             let middle = 0.5 * (top_row + bottom_row) / f64::from(height);
             pitch += (middle - TANK_MIDDLE) * VERTICAL_FOV_DEGREES.to_radians();
-            camera = closest_fit(pitch);
+            camera = closest_fit(pitch)?;
         }
-        camera
+        Ok(camera)
     }
 
     /// The camera position, in metres.
@@ -231,7 +253,7 @@ mod tests {
 
     #[test]
     fn projection_inverts_the_primary_ray() {
-        let camera = Camera::look_at([0.3, 1.7, -2.0], [1.0, 0.2, 0.5], 50.0);
+        let camera = Camera::look_at([0.3, 1.7, -2.0], [1.0, 0.2, 0.5], 50.0).expect("valid camera");
         for (x, y) in [(0.5, 0.5), (319.5, 17.25), (100.0, 359.0)] {
             let direction = Vec3::from_array(camera.ray_direction(x, y, 640, 360));
             let point = camera.origin() + direction * 3.25;
@@ -243,7 +265,7 @@ mod tests {
 
     #[test]
     fn looking_down_puts_x_right_and_z_down_the_image() {
-        let camera = Camera::look_at([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], 90.0);
+        let camera = Camera::look_at([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], 90.0).expect("valid camera");
         let right_of_centre = camera.project([0.5, 0.0, 0.0], 10, 10).unwrap();
         let below_centre = camera.project([0.0, 0.0, 0.5], 10, 10).unwrap();
         assert!((right_of_centre.x - 7.5).abs() < 1e-12 && (right_of_centre.y - 5.0).abs() < 1e-12);
@@ -265,7 +287,7 @@ mod tests {
                 rest_level: 0.4,
                 floor: 0.0,
             };
-            let camera = Camera::overview(&field);
+            let camera = Camera::overview(&field).expect("valid camera");
             let (width, height) = (640, 360);
             let (mut left, mut right, mut top, mut bottom) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
             for x in [0.0, length_x] {
@@ -290,7 +312,7 @@ mod tests {
 
     #[test]
     fn points_behind_the_camera_do_not_project() {
-        let camera = Camera::look_at([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 60.0);
+        let camera = Camera::look_at([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 60.0).expect("valid camera");
         assert_eq!(camera.project([0.0, 0.0, -1.0], 8, 8), None);
     }
 }

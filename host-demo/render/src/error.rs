@@ -8,6 +8,11 @@ use std::path::PathBuf;
 /// 8192 × 8192 RGB is 192 MiB: beyond that a size is a typo, not a wish.
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 
+/// The largest coordinate, in metres, a height field may place anything at: lengths, rest
+/// level, floor and heights. The core refuses blobs beyond 1e5 m (`waveslice_core::limits`);
+/// this bound leaves the camera, which stands a few domain lengths away, far inside f64.
+pub const MAX_EXTENT_M: f64 = 1e6;
+
 /// What went wrong while creating, composing or saving images.
 #[derive(Debug)]
 #[non_exhaustive]
@@ -21,8 +26,14 @@ pub enum RenderError {
     },
     /// A height field view is inconsistent (wrong buffer length, zero cells, non-finite values…).
     InvalidHeightField {
-        /// What is wrong, in words.
-        reason: &'static str,
+        /// What is wrong, in words, naming the field or cell.
+        reason: String,
+    },
+    /// A camera cannot be built (eye on the target, an up hint along the view, a coordinate
+    /// that is not finite, a field of view outside (0°, 180°)).
+    InvalidCamera {
+        /// What is wrong, in words, with the values.
+        reason: String,
     },
     /// An animation was asked for with no frames.
     NoFrames,
@@ -65,6 +76,7 @@ impl fmt::Display for RenderError {
                 "image size {width}×{height} is invalid: each side must be 1..={MAX_IMAGE_SIDE} pixels"
             ),
             Self::InvalidHeightField { reason } => write!(f, "invalid height field: {reason}"),
+            Self::InvalidCamera { reason } => write!(f, "invalid camera: {reason}"),
             Self::NoFrames => write!(f, "an animation needs at least one frame"),
             Self::FrameSizeMismatch { index, expected, found } => write!(
                 f,

@@ -1,7 +1,7 @@
 //! The water surface as the renderer sees it: a borrowed grid of heights, sampled bilinearly,
 //! with normals from central differences. Finding where a ray meets it is `ray_march`'s job.
 
-use super::error::RenderError;
+use super::error::{MAX_EXTENT_M, RenderError};
 use super::vector::Vec3;
 
 /// A height field in metres, row-major: `heights[m * columns + n]` is the absolute water
@@ -32,25 +32,46 @@ impl HeightFieldView<'_> {
     /// The render functions panic with this message on an invalid view; call this first to
     /// turn bad input into an error before any work starts.
     pub fn validate(&self) -> Result<(), RenderError> {
-        let invalid = |reason| Err(RenderError::InvalidHeightField { reason });
+        let invalid = |reason: String| Err(RenderError::InvalidHeightField { reason });
         if self.columns == 0 || self.rows == 0 {
-            return invalid("it has no cells (columns and rows must both be at least 1)");
+            return invalid("it has no cells (columns and rows must both be at least 1)".into());
         }
         if self.columns.checked_mul(self.rows) != Some(self.heights.len()) {
-            return invalid("heights.len() is not columns × rows");
+            return invalid(format!(
+                "heights.len() = {} is not columns × rows = {} × {}",
+                self.heights.len(),
+                self.columns,
+                self.rows
+            ));
         }
-        let positive = |length: f64| length.is_finite() && length > 0.0;
-        if !positive(self.length_x) || !positive(self.length_z) {
-            return invalid("length_x and length_z must be finite and positive");
+        let length = |length: f64| length > 0.0 && length <= MAX_EXTENT_M;
+        if !length(self.length_x) || !length(self.length_z) {
+            return invalid(format!(
+                "length_x = {:e} m and length_z = {:e} m must be in (0, {MAX_EXTENT_M:e}] m",
+                self.length_x, self.length_z
+            ));
         }
-        if !self.rest_level.is_finite() || !self.floor.is_finite() {
-            return invalid("rest_level and floor must be finite");
+        let level = |y: f64| y.abs() <= MAX_EXTENT_M;
+        if !level(self.rest_level) || !level(self.floor) {
+            return invalid(format!(
+                "rest_level = {:e} m and floor = {:e} m must be within ±{MAX_EXTENT_M:e} m",
+                self.rest_level, self.floor
+            ));
         }
-        if self.heights.iter().any(|h| !h.is_finite()) {
-            return invalid("a height is not finite");
+        let at = |i: usize| (i % self.columns, i / self.columns);
+        if let Some((i, h)) = self.heights.iter().enumerate().find(|(_, h)| !level(**h)) {
+            let (column, row) = at(i);
+            return invalid(format!(
+                "the height at column {column}, row {row} is {h:e} m: heights must be finite and within ±{MAX_EXTENT_M:e} m"
+            ));
         }
-        if self.heights.iter().any(|&h| h <= self.floor) {
-            return invalid("a height lies at or below the floor");
+        if let Some((i, h)) = self.heights.iter().enumerate().find(|(_, h)| **h <= self.floor) {
+            let (column, row) = at(i);
+            return invalid(format!(
+                "the height at column {column}, row {row} is {h} m, at or below the floor {} m \
+                 (the water would have no depth there)",
+                self.floor
+            ));
         }
         Ok(())
     }

@@ -47,7 +47,7 @@
 //!     heights: &heights, rest_level: 0.5, floor: 0.0,
 //! };
 //! let mut image = PngTarget::new(64, 36)?;
-//! render_perspective(&mut image, &field, &[], &Camera::overview(&field), &RenderOptions::default())?;
+//! render_perspective(&mut image, &field, &[], &Camera::overview(&field)?, &RenderOptions::default())?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -73,7 +73,7 @@ pub use animation::write_apng;
 pub use camera::{Camera, Projection};
 pub use color::LinearRgb;
 pub use environment::Environment;
-pub use error::{MAX_IMAGE_SIDE, RenderError};
+pub use error::{MAX_EXTENT_M, MAX_IMAGE_SIDE, RenderError};
 pub use height_field::HeightFieldView;
 pub use options::{MAX_ANTIALIAS, RenderOptions};
 pub use perspective::render_perspective;

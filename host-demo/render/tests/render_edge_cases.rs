@@ -32,7 +32,7 @@ fn single_cell_and_single_row_fields_render() {
     for (columns, rows) in [(1, 1), (1, 7), (7, 1), (2, 2)] {
         let heights = vec![0.3; columns * rows];
         let field = field(&heights, columns, rows);
-        render_both(&field, &Camera::overview(&field), &[], 12);
+        render_both(&field, &Camera::overview(&field).expect("valid camera"), &[], 12);
     }
 }
 
@@ -41,10 +41,10 @@ fn cameras_inside_the_water_below_the_floor_and_looking_up_render() {
     let heights: Vec<f64> = (0..16 * 8).map(|i| 0.3 + 0.05 * f64::from(i % 5)).collect();
     let field = field(&heights, 16, 8);
     for camera in [
-        Camera::look_at([0.7, 0.1, 0.25], [1.2, 0.2, 0.3], 60.0),
-        Camera::look_at([0.7, -1.0, 0.25], [0.7, 0.3, 0.3], 60.0),
-        Camera::look_at([0.7, 0.6, 0.25], [0.7, 3.0, 0.26], 90.0),
-        Camera::look_at([-5.0, 0.32, 0.25], [5.0, 0.32, 0.25], 10.0),
+        Camera::look_at([0.7, 0.1, 0.25], [1.2, 0.2, 0.3], 60.0).expect("valid camera"),
+        Camera::look_at([0.7, -1.0, 0.25], [0.7, 0.3, 0.3], 60.0).expect("valid camera"),
+        Camera::look_at([0.7, 0.6, 0.25], [0.7, 3.0, 0.26], 90.0).expect("valid camera"),
+        Camera::look_at([-5.0, 0.32, 0.25], [5.0, 0.32, 0.25], 10.0).expect("valid camera"),
     ] {
         render_both(&field, &camera, &[], 10);
     }
@@ -60,14 +60,57 @@ fn spiky_fields_and_wild_splashes_render() {
         Splash { position: [0.5, f64::INFINITY, 0.2] },
         Splash { position: [0.7, 0.9, 0.25] },
         Splash { position: [1e9, 1e9, -1e9] },
-        Splash { position: Camera::overview(&field).position() },
+        Splash { position: Camera::overview(&field).expect("valid camera").position() },
     ];
-    render_both(&field, &Camera::overview(&field), &splashes, 16);
+    render_both(&field, &Camera::overview(&field).expect("valid camera"), &splashes, 16);
 }
 
 #[test]
 fn a_one_pixel_target_renders() {
     let heights = vec![0.3; 4];
     let field = field(&heights, 2, 2);
-    render_both(&field, &Camera::overview(&field), &[Splash { position: [0.75, 0.35, 0.25] }], 1);
+    render_both(
+        &field,
+        &Camera::overview(&field).expect("valid camera"),
+        &[Splash { position: [0.75, 0.35, 0.25] }],
+        1,
+    );
+}
+
+/// Input that cannot be drawn is an error naming what is wrong, never a panic (issue 13: a
+/// blob with `length_x` = 5.36e159 m reached the camera and panicked there).
+#[test]
+fn implausible_fields_and_degenerate_cameras_are_errors() {
+    use waveslice_render::{MAX_EXTENT_M, RenderError};
+    let heights = vec![0.3; 4];
+    let base = field(&heights, 2, 2);
+    let too_long = HeightFieldView { length_x: 5.36e159, ..base };
+    let too_high = HeightFieldView { rest_level: 2.0 * MAX_EXTENT_M, ..base };
+    for (view, named) in [(too_long, "length_x"), (too_high, "rest_level")] {
+        match Camera::overview(&view) {
+            Err(RenderError::InvalidHeightField { reason }) => assert!(reason.contains(named), "{reason}"),
+            other => panic!("{named}: expected InvalidHeightField, got {other:?}"),
+        }
+    }
+    // The cell below the floor is named by column and row.
+    let mut low = heights.clone();
+    low[3] = -0.1;
+    match field(&low, 2, 2).validate() {
+        Err(RenderError::InvalidHeightField { reason }) => {
+            assert!(reason.contains("column 1, row 1") && reason.contains("floor"), "{reason}");
+        }
+        other => panic!("expected InvalidHeightField, got {other:?}"),
+    }
+    for (camera, named) in [
+        (Camera::look_at([1.0, 1.0, 1.0], [1.0, 1.0, 1.0], 60.0), "coincide"),
+        (Camera::look_at([0.0, 0.0, 0.0], [f64::MAX, 0.0, -f64::MAX], 60.0), "too far apart"),
+        (Camera::look_at([0.0, f64::NAN, 0.0], [1.0, 0.0, 0.0], 60.0), "finite"),
+        (Camera::look_at([0.0, 1.0, 0.0], [1.0, 0.0, 0.0], 180.0), "field of view"),
+        (Camera::look_at_with_up([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 2.0, 0.0], 60.0), "parallel"),
+    ] {
+        match camera {
+            Err(RenderError::InvalidCamera { reason }) => assert!(reason.contains(named), "{reason}"),
+            other => panic!("{named}: expected InvalidCamera, got {other:?}"),
+        }
+    }
 }

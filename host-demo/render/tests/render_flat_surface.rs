@@ -59,7 +59,7 @@ fn channel_difference(a: Rgb888, b: Rgb888) -> u8 {
 fn compare_water_pixels(options: &RenderOptions, expected: impl Fn([f64; 3]) -> LinearRgb) -> usize {
     let heights = flat_heights();
     let field = field(&heights);
-    let camera = Camera::overview(&field);
+    let camera = Camera::overview(&field).expect("valid camera");
     let mut image = PngTarget::new(WIDTH, HEIGHT).unwrap();
     let Ok(()) = render_perspective(&mut image, &field, &[], &camera, options);
     let mut compared = 0;
@@ -157,7 +157,7 @@ fn misses_the_tank(origin: [f64; 3], direction: [f64; 3]) -> bool {
 fn rays_past_the_tank_see_the_environment_unmirrored() {
     let heights = flat_heights();
     let field = field(&heights);
-    let camera = Camera::overview(&field);
+    let camera = Camera::overview(&field).expect("valid camera");
     let options = one_sample(WaterOptics::default());
     let mut image = PngTarget::new(WIDTH, HEIGHT).unwrap();
     let Ok(()) = render_perspective(&mut image, &field, &[], &camera, &options);

@@ -30,7 +30,7 @@ fn flat_tank(heights: &[f64]) -> HeightFieldView<'_> {
 }
 
 fn camera_above() -> Camera {
-    Camera::look_at([0.5, WATER_LEVEL + 1.0, 0.5], [0.5, 0.0, 0.5], 90.0)
+    Camera::look_at([0.5, WATER_LEVEL + 1.0, 0.5], [0.5, 0.0, 0.5], 90.0).expect("valid camera")
 }
 
 /// One sample per pixel, and an environment that is black below the horizon, so that a pixel

@@ -320,3 +320,22 @@ proptest! {
         }
     }
 }
+
+/// The header alone decides whether a file can be a blob of its length (issue 13: a 3 GB file
+/// was read whole before its magic was checked): `check_header` on the first 128 bytes agrees
+/// with `new_checked` on the whole blob.
+#[test]
+fn the_header_alone_is_checked_against_the_file_length() {
+    use waveslice_core::blob::{HEADER_LEN, check_header};
+    let blob = tiny_blob();
+    let head = &blob[..usize::from(HEADER_LEN)];
+    let fields = check_header(head, blob.len() as u64).expect("the header of a valid blob");
+    assert_eq!(&fields, Blob::new_checked(&blob[..]).expect("valid").fields());
+    assert!(matches!(
+        check_header(head, blob.len() as u64 + 1),
+        Err(BlobError::LengthMismatch { got, .. }) if got == blob.len() as u64 + 1
+    ));
+    assert!(matches!(check_header(head, 3 << 30), Err(BlobError::LengthMismatch { .. })));
+    assert!(matches!(check_header(&[0u8; 128], 3 << 30), Err(BlobError::BadMagic { .. })));
+    assert!(matches!(check_header(&head[..100], blob.len() as u64), Err(BlobError::Truncated { .. })));
+}

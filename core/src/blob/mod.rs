@@ -66,4 +66,4 @@ mod parse;
 
 pub use emit::{BlobWriter, blob_len};
 pub use header::{FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter};
-pub use parse::{Blob, FrameProfile, SplashParticle, crc32};
+pub use parse::{Blob, FrameProfile, SplashParticle, check_header, crc32};

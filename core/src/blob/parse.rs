@@ -75,49 +75,63 @@ pub struct SplashParticle {
     pub vy: i32,
 }
 
+/// Checks a blob's header alone against the length of the whole blob: magic, version, every
+/// header range and the section sizes. A reader can call it on the first [`HEADER_LEN`] bytes
+/// of a file before reading the rest, so that a file that is not a blob, or whose length
+/// disagrees with its header, is refused without reading it whole.
+///
+/// # Errors
+/// The first problem found, as [`Blob::new_checked`] would report it.
+pub fn check_header(header_bytes: &[u8], blob_len: u64) -> Result<HeaderFields, BlobError> {
+    check_header_of(header_bytes, blob_len).map(|(fields, _)| fields)
+}
+
+/// [`check_header`] with the layout, for [`Blob::new_checked`].
+fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layout), BlobError> {
+    let header = header_bytes
+        .get(..HEADER_LEN as usize)
+        .and_then(|h| Header::read_from_bytes(h).ok())
+        .ok_or(BlobError::Truncated { section: "header", needed: HEADER_LEN as u64, got })?;
+    if header.magic != MAGIC {
+        return Err(BlobError::BadMagic { found: header.magic });
+    }
+    if header.version.get() != FORMAT_VERSION {
+        return Err(BlobError::UnsupportedVersion { found: header.version.get(), supported: FORMAT_VERSION });
+    }
+    if header.header_len.get() != HEADER_LEN {
+        return Err(BlobError::OutOfRange {
+            field: "header_len",
+            found: Found::Int(header.header_len.get() as i64),
+            allowed: "128",
+        });
+    }
+    let fields = header.fields()?;
+    let layout = fields.layout()?;
+    let sections = [
+        ("noise table", layout.profiles),
+        ("frame profiles", layout.splash_index),
+        ("splash index", layout.splashes),
+        ("splash particles", layout.crc),
+        ("CRC", layout.total),
+    ];
+    for (section, end) in sections {
+        if got < end {
+            return Err(BlobError::Truncated { section, needed: end, got });
+        }
+    }
+    if header.total_len.get() as u64 != got || layout.total != got {
+        return Err(BlobError::LengthMismatch { header_says: header.total_len.get() as u64, got });
+    }
+    Ok((fields, layout))
+}
+
 impl<T: AsRef<[u8]>> Blob<T> {
     /// Validates `bytes` as a blob: length, magic, version, every header range, the section
     /// sizes, the CRC-32, the noise magnitudes and the splash index.
     pub fn new_checked(bytes: T) -> Result<Self, BlobError> {
         let data = bytes.as_ref();
         let got = data.len() as u64;
-        let header = data
-            .get(..HEADER_LEN as usize)
-            .and_then(|h| Header::read_from_bytes(h).ok())
-            .ok_or(BlobError::Truncated { section: "header", needed: HEADER_LEN as u64, got })?;
-        if header.magic != MAGIC {
-            return Err(BlobError::BadMagic { found: header.magic });
-        }
-        if header.version.get() != FORMAT_VERSION {
-            return Err(BlobError::UnsupportedVersion {
-                found: header.version.get(),
-                supported: FORMAT_VERSION,
-            });
-        }
-        if header.header_len.get() != HEADER_LEN {
-            return Err(BlobError::OutOfRange {
-                field: "header_len",
-                found: Found::Int(header.header_len.get() as i64),
-                allowed: "128",
-            });
-        }
-        let fields = header.fields()?;
-        let layout = fields.layout()?;
-        let sections = [
-            ("noise table", layout.profiles),
-            ("frame profiles", layout.splash_index),
-            ("splash index", layout.splashes),
-            ("splash particles", layout.crc),
-            ("CRC", layout.total),
-        ];
-        for (section, end) in sections {
-            if got < end {
-                return Err(BlobError::Truncated { section, needed: end, got });
-            }
-        }
-        if header.total_len.get() as u64 != got || layout.total != got {
-            return Err(BlobError::LengthMismatch { header_says: header.total_len.get() as u64, got });
-        }
+        let (fields, layout) = check_header_of(data, got)?;
         let crc_at = layout.crc as usize;
         let (content, stored) = data.split_at(crc_at);
         let stored = U32::read_from_bytes(stored).map(|v| v.get()).unwrap_or(0);

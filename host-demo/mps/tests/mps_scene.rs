@@ -312,3 +312,35 @@ fn model_keys_are_checked_with_the_key_and_the_allowed_range() {
     }
     assert!(parse(&with("mixed_source = true\nmodel = \"classic\"")).is_ok(), "mixed source is classic-only");
 }
+
+/// Budgets are checked before the work (issue 13): a run whose frames cannot fit a blob is
+/// refused at parse, naming the stride it needs, and a spacing far too fine is refused before
+/// anything is allocated, with the particle estimate and the key that raises the budget.
+#[test]
+fn frame_and_particle_budgets_are_checked_before_the_run() {
+    let long = GOOD.replace("steps = 100", "steps = 70000\nstride = 1");
+    let stride = out_of_range(&long, "simulation.stride");
+    assert!(stride.contains("65535"), "{stride}");
+    // The smallest stride that fits passes.
+    parse(&GOOD.replace("steps = 100", "steps = 70000\nstride = 2")).expect("35 001 frames fit");
+
+    for spacing in ["0.0001", "0.00002", "1e-300"] {
+        let fine = GOOD.replace("spacing = 0.01", &format!("spacing = {spacing}"));
+        match error(&fine) {
+            SceneError::TooManyParticles { estimate, limit } => {
+                assert!(estimate > limit as f64 && limit == 1_000_000, "{spacing}: {estimate}");
+                let text = message(&SceneError::TooManyParticles { estimate, limit });
+                assert!(
+                    text.contains("simulation.max_particles") && text.contains("simulation.spacing"),
+                    "{text}"
+                );
+            }
+            other => panic!("spacing {spacing}: expected TooManyParticles, got {other:?}"),
+        }
+    }
+    // The budget is the scene's to raise.
+    let raised = GOOD
+        .replace("spacing = 0.01", "spacing = 0.0001")
+        .replace("steps = 100", "steps = 100\nmax_particles = 10000000");
+    assert!(!matches!(parse(&raised), Err(SceneError::TooManyParticles { .. })));
+}

@@ -71,6 +71,14 @@ pub enum SceneError {
         /// What is wrong and what is allowed.
         reason: String,
     },
+    /// The scene's lattice could hold more particles than `simulation.max_particles` allows.
+    TooManyParticles {
+        /// Lattice sites in the scene's bounding box (walls included): an upper bound of the
+        /// particle count.
+        estimate: f64,
+        /// `simulation.max_particles`.
+        limit: usize,
+    },
     /// Δt beyond a stability guard before the run starts.
     TimeStepBeyondGuard {
         /// `"Courant"` or `"diffusion"`.
@@ -90,6 +98,12 @@ impl fmt::Display for SceneError {
             // The cause follows through `source()` (`{:#}` reporters print "context: cause").
             SceneError::Io { path, .. } => write!(f, "cannot read scene {path}"),
             SceneError::Syntax { origin, .. } => write!(f, "{origin}"),
+            SceneError::TooManyParticles { estimate, limit } => write!(
+                f,
+                "the scene's box holds up to {estimate:.3e} particles at this `simulation.spacing`, \
+                 more than `simulation.max_particles` = {limit}: coarsen the spacing, or raise \
+                 max_particles if the machine has the memory (about 1 kB per particle)"
+            ),
             SceneError::UnknownKey { origin, key, message } => {
                 write!(f, "{origin}: unknown key `{key}`: {message}")
             }

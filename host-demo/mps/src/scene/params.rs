@@ -106,6 +106,11 @@ pub struct SimulationParams {
     /// Steps between checkpoints when a checkpoint file is given. Default 500. ≥ 1.
     #[serde(default = "defaults::checkpoint_every")]
     pub checkpoint_every: usize,
+    /// The particle budget: a scene whose lattice could hold more particles (its bounding box,
+    /// walls included, over `spacing²`) is refused before anything is allocated. Default
+    /// 1 000 000 (about 1 GB of simulator state); raise it for a larger scene. ≥ 1.
+    #[serde(default = "defaults::max_particles")]
+    pub max_particles: usize,
 }
 
 /// The MPS variant of a run (`simulation.model`).
@@ -243,5 +248,8 @@ mod defaults {
     }
     pub fn checkpoint_every() -> usize {
         500
+    }
+    pub fn max_particles() -> usize {
+        1_000_000
     }
 }

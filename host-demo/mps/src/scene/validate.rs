@@ -4,6 +4,8 @@
 //! The ranges of `[simulation]` are one table, [`SIMULATION_RANGES`], checked in order in
 //! one loop; the setups' checks mix ranges with fill and wall checks and are written out.
 
+use waveslice_core::limits::MAX_FRAMES;
+
 use super::{
     DIFFUSION_LIMIT, DamBreakSetup, FILL_TOLERANCE, HydrostaticSetup, INFLOW_BUFFER_COLUMNS,
     MIN_PARTICLES_ACROSS, Model, RippleSetup, Scene, SceneError, Setup, SimulationParams, SurgingSetup,
@@ -80,7 +82,7 @@ struct RangeRule {
 }
 
 /// The range checks of `[simulation]`, in the order they are reported.
-const SIMULATION_RANGES: [RangeRule; 24] = [
+const SIMULATION_RANGES: [RangeRule; 25] = [
     RangeRule {
         key: "simulation.spacing",
         value: |s| s.spacing,
@@ -102,8 +104,10 @@ const SIMULATION_RANGES: [RangeRule; 24] = [
     RangeRule {
         key: "simulation.stride",
         value: |s| s.stride as f64,
-        range: |s| Range::closed(1.0, s.steps as f64),
-        allowed: "1 ..= simulation.steps",
+        // A blob holds at most MAX_FRAMES frames: steps / stride + 1 of them are stored.
+        range: |s| Range::closed((s.steps / MAX_FRAMES as usize + 1) as f64, s.steps as f64),
+        allowed: "1 ..= simulation.steps, and at least steps / 65535 + 1 so that the \
+                  steps / stride + 1 stored frames fit a blob (≤ 65535)",
     },
     RangeRule {
         key: "simulation.gravity",
@@ -227,6 +231,12 @@ const SIMULATION_RANGES: [RangeRule; 24] = [
         range: |_| Range::at_least(1.0),
         allowed: "≥ 1 step",
     },
+    RangeRule {
+        key: "simulation.max_particles",
+        value: |s| s.max_particles as f64,
+        range: |_| Range::at_least(1.0),
+        allowed: "≥ 1",
+    },
 ];
 
 impl Scene {
@@ -240,6 +250,7 @@ impl Scene {
             check(rule.key, (rule.value)(s), (rule.range)(s), rule.allowed)?;
         }
         validate_layers(s)?;
+        self.check_particle_budget()?;
         let l0 = s.spacing;
         let diffusion = s.kinematic_viscosity * s.dt / (l0 * l0);
         if diffusion > DIFFUSION_LIMIT {
@@ -267,6 +278,29 @@ impl Scene {
                 limit: s.courant_limit,
                 max_dt: s.courant_limit * l0 / speed,
             });
+        }
+        Ok(())
+    }
+}
+
+impl Scene {
+    /// [`SceneError::TooManyParticles`] if the lattice of the scene's bounding box (walls and
+    /// dummy layers included) holds more sites than `simulation.max_particles`: checked before
+    /// the geometry is filled, so that a spacing far too fine is refused without allocating.
+    fn check_particle_budget(&self) -> Result<(), SceneError> {
+        let s = &self.simulation;
+        let walls = (s.wall_layers + s.dummy_layers) as f64 * s.spacing;
+        let height = match &self.setup {
+            Setup::DamBreak(d) => d.wall_height,
+            Setup::Hydrostatic(h) => h.wall_height,
+            Setup::Surging(w) => w.wall_height,
+            Setup::Wavemaker(w) => w.wall_height,
+            Setup::Ripple(r) => r.depth.max(r.obstacle_height),
+        };
+        let estimate = (self.length_x() + 2.0 * walls) * (height + walls) / (s.spacing * s.spacing);
+        // Written so that a NaN or infinite estimate is refused too.
+        if !(estimate <= s.max_particles as f64) {
+            return Err(SceneError::TooManyParticles { estimate, limit: s.max_particles });
         }
         Ok(())
     }

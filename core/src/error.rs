@@ -332,6 +332,38 @@ impl fmt::Display for ProfileError {
 
 impl core::error::Error for ProfileError {}
 
+/// Why an [`ArtificialSplashes`](crate::splashes::ArtificialSplashes) store could not be built.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum SplashError {
+    /// The const-generic capacity is 0: the store could never hold a particle.
+    ZeroCapacity,
+    /// A splash setting outside its allowed range.
+    OutOfRange {
+        /// Setting name (as in [`SplashSettings`](crate::splashes::SplashSettings)).
+        field: &'static str,
+        /// The value found.
+        found: Found,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+}
+
+impl fmt::Display for SplashError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            SplashError::ZeroCapacity => {
+                write!(f, "an artificial splash store of capacity 0 cannot hold any particle")
+            }
+            SplashError::OutOfRange { field, found, allowed } => {
+                write!(f, "splash setting {field} = {found} is out of range (allowed: {allowed})")
+            }
+        }
+    }
+}
+
+impl core::error::Error for SplashError {}
+
 /// A name that is not one of a named enum's (such as [`FramePolicy`](crate::FramePolicy)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct UnknownName {

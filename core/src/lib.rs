@@ -19,6 +19,7 @@
 //! | [`kernel`] | the integer Gaussian weights |
 //! | [`limits`] | every size and range limit, with the range texts errors quote |
 //! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice |
+//! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime |
 //! | [`fixed_point`] | the documented integer helpers and formats |
 //! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) |
 //!
@@ -51,8 +52,10 @@ pub mod noise;
 pub mod profile;
 pub mod rng;
 pub mod sampler;
+pub mod splashes;
 
 pub use animator::{Animator, KERNEL_CAPACITY, PlacedSplash, RowOutOfRange, RowReport, Settings};
 pub use blob::{Blob, FramePolicy};
-pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, UnknownName};
+pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, SplashError, UnknownName};
 pub use fixed;
+pub use splashes::{ArtificialSplash, ArtificialSplashes, SpawnReport, SplashSettings};

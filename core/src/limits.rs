@@ -19,6 +19,18 @@ macro_rules! range_limit {
             pub const $range: &str = concat!("1..=", stringify!($value) $(, $suffix)?);
         )+
     };
+    // The same for a limit whose range starts at zero.
+    ($(#[$doc:meta])* $max:ident: $ty:ty = 0..=$value:literal; $($range:ident $(+ $suffix:literal)?),+) => {
+        $(#[$doc])*
+        pub const $max: $ty = $value;
+        $(
+            #[doc = concat!(
+                "[`", stringify!($max), "`] as an allowed range in error messages: `0..=",
+                stringify!($value), $($suffix,)? "`."
+            )]
+            pub const $range: &str = concat!("0..=", stringify!($value) $(, $suffix)?);
+        )+
+    };
 }
 
 range_limit!(
@@ -60,6 +72,17 @@ pub const MAX_WEIGHT_SUM: u32 = u16::MAX as u32;
 
 /// Largest `|height|` in quanta from the rest level a particle or a reconstructed cell may have.
 pub const MAX_HEIGHT_QUANTA: i32 = i16::MAX as i32;
+
+range_limit!(
+    /// Spawn radius of artificial splashes, height quanta (2^20): an offset, a real particle's
+    /// coordinate plus it, and the squared distance stay far inside `i32`/`i64`.
+    MAX_SPLASH_RADIUS: u32 = 0..=1048576; SPLASH_RADIUS_RANGE + " height quanta"
+);
+range_limit!(
+    /// Velocity jitter of artificial splashes, height quanta per second (2^30), so a real
+    /// velocity plus the jitter saturates rather than wraps.
+    MAX_SPLASH_JITTER: u32 = 0..=1073741824; SPLASH_JITTER_RANGE + " height quanta per second"
+);
 
 #[cfg(test)]
 mod tests {

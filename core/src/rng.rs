@@ -35,6 +35,25 @@ impl SplitMix64 {
     }
 }
 
+/// `rand_core`'s generator interface, so code written against [`rand_core::Rng`] (such as the
+/// [artificial splashes](crate::splashes)) draws the same SplitMix64 stream. SplitMix64 cannot
+/// fail, hence `Infallible`; `next_u32` keeps the high half of a 64-bit output (its better bits).
+impl rand_core::TryRng for SplitMix64 {
+    type Error = core::convert::Infallible;
+
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        Ok((SplitMix64::next_u64(self) >> 32) as u32)
+    }
+
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        Ok(SplitMix64::next_u64(self))
+    }
+
+    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Self::Error> {
+        rand_core::utils::fill_bytes_via_next_word(dst, || Ok(SplitMix64::next_u64(self)))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::SplitMix64;
@@ -46,5 +65,18 @@ mod tests {
         assert_eq!(g.next_u64(), 0xE220_A839_7B1D_CDAF);
         assert_eq!(g.next_u64(), 0x6E78_9E6A_A1B9_65F4);
         assert_eq!(g.next_u64(), 0x06C4_5D18_8009_454F);
+    }
+
+    /// Through `rand_core::Rng` the stream is the same: `next_u64` is the inherent step,
+    /// `next_u32` its high half, `fill_bytes` its little-endian bytes.
+    #[test]
+    fn rand_core_interface_draws_the_same_stream() {
+        use rand_core::Rng;
+        let mut g = SplitMix64::new(0);
+        assert_eq!(Rng::next_u64(&mut g), 0xE220_A839_7B1D_CDAF);
+        assert_eq!(Rng::next_u32(&mut g), 0x6E78_9E6A);
+        let mut bytes = [0u8; 10];
+        g.fill_bytes(&mut bytes);
+        assert_eq!(bytes[..8], 0x06C4_5D18_8009_454Fu64.to_le_bytes());
     }
 }

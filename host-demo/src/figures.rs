@@ -238,7 +238,7 @@ impl TileContext<'_> {
         let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
         let view = field_view(&fields, &metres);
         view.validate().map_err(self.render_error())?;
-        let splashes = sprites(&fields, &animator.splashes(), &ArtificialSplashes::default());
+        let splashes = sprites(&fields, &mut *animator, self.tau, &ArtificialSplashes::default());
         let mut image = PngTarget::new(self.width, self.height).map_err(self.render_error())?;
         let Ok(()) = render_perspective(
             &mut image,

@@ -182,7 +182,7 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
         let view = field_view(&fields, &metres);
         // The renderer panics on an invalid field; a validated blob gives a valid one, but check.
         view.validate().map_err(ShowError::Render)?;
-        let splashes = sprites(&fields, &animator.splashes(), &options.splashes);
+        let splashes = sprites(&fields, &mut *animator, tau, &options.splashes);
         let mut image = PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
         let drawn = if options.top_down {
             render_top_down(&mut image, &view, &splashes, &render_options)

@@ -1,29 +1,38 @@
-//! Splashes for rendering: the core's per-slice splash particles placed in 3D, plus the
-//! paper's artificial splashes (§5, SPEC §7) spawned around each real one.
+//! Splashes for rendering: the core's per-slice splash particles and its artificial splashes
+//! ([`waveslice_core::splashes`], paper §5, SPEC §7), converted to sprites in metres.
 //!
-//! Every real splash particle of a slice spawns `per_real` artificial ones inside a sphere of
-//! `radius` around it, with a velocity perturbed from the real one and a lifetime; each then
-//! moves ballistically under gravity for its age. Everything is seeded: the generator of each
-//! real particle is a PCG32 stream keyed by (seed, slice, index), so a frame never depends on
-//! the others or on thread count.
+//! The core spawns artificial particles around the real ones at spawn ticks and flies them
+//! ballistically until their lifetimes end. A rendered frame at clock τ replays the ticks whose
+//! particles can still be alive at τ (the last `lifetime` seconds) from an empty store, so a
+//! frame depends on no other rendered frame, and equals what a device stepping the same tick
+//! grid would show.
 
-use rand_core::Rng;
-use rand_pcg::Pcg32;
-use waveslice_core::PlacedSplash;
 use waveslice_core::blob::HeaderFields;
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::fixed_point::from_q16;
+use waveslice_core::limits::{MAX_SPLASH_JITTER, MAX_SPLASH_RADIUS};
+use waveslice_core::{ArtificialSplashes as CoreSplashes, PlacedSplash, SplashSettings};
 
+use waveslice_bake::playback::Player;
 use waveslice_render::Splash;
 
-/// How artificial splashes are spawned.
+/// Gravity, m/s².
+const GRAVITY: f64 = 9.81;
+
+/// Artificial particles the store holds at most; spawns beyond it are dropped (the core counts
+/// them). About 590 KiB, on the heap.
+const CAPACITY: usize = 16_384;
+
+/// How artificial splashes are spawned, in metres and seconds (converted to the blob's units).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArtificialSplashes {
-    /// Artificial particles per real one (0 disables them).
+    /// Artificial particles alive per real one, on average (0 disables them).
     pub per_real: usize,
     /// Radius of the spawning sphere, m.
     pub radius: f64,
     /// Largest velocity perturbation per axis, m/s.
     pub velocity_jitter: f64,
-    /// Largest lifetime, s (ages are uniform in it).
+    /// Longest lifetime, s (each particle's is uniform in half of it to all of it).
     pub lifetime: f64,
     /// Seed of the generators.
     pub seed: u64,
@@ -35,65 +44,85 @@ impl Default for ArtificialSplashes {
     }
 }
 
-/// Uniform in [-1, 1).
-fn symmetric(rng: &mut Pcg32) -> f64 {
-    (rng.next_u32() as f64 / (1u64 << 31) as f64) - 1.0
+impl ArtificialSplashes {
+    /// The core's settings in the blob's height quanta; radius and jitter are clamped to the
+    /// core's limits and the lifetime to at least one Q16.16 step, so they are always valid.
+    /// Each tick spawns one particle per real one.
+    pub fn core_settings(&self, fields: &HeaderFields) -> SplashSettings {
+        let quanta = |metres: f64| (metres / fields.height_quantum).round();
+        SplashSettings {
+            per_spawn: 1,
+            radius: quanta(self.radius).clamp(0.0, f64::from(MAX_SPLASH_RADIUS)) as u32,
+            velocity_jitter: quanta(self.velocity_jitter).clamp(0.0, f64::from(MAX_SPLASH_JITTER)) as u32,
+            lifetime: U16F16::saturating_from_num(self.lifetime).max(U16F16::DELTA),
+            gravity: quanta(GRAVITY).clamp(0.0, f64::from(u32::MAX)) as u32,
+            seed: self.seed,
+        }
+    }
+
+    /// Seconds between spawn ticks: with one spawn per real particle per tick and lifetimes
+    /// averaging ¾ of the longest, `per_real` are alive per real particle on average.
+    fn tick_period(&self) -> f64 {
+        0.75 * self.lifetime / self.per_real as f64
+    }
 }
 
-/// The real splash particles in 3D (x, y, z in m), from the core's per-slice placement.
-pub fn place(fields: &HeaderFields, placed: &[PlacedSplash]) -> Vec<[f64; 6]> {
+/// The real splash particles as sprites (x, y, z in m).
+fn real_sprites(fields: &HeaderFields, placed: &[PlacedSplash]) -> impl Iterator<Item = Splash> {
     let q = fields.height_quantum;
-    let dz = fields.length_z / fields.slices as f64;
-    placed
-        .iter()
-        .map(|s| {
-            let p = s.particle;
-            let z = (s.slice as f64 + 0.5) * dz;
-            [
-                p.x as f64 * q,
-                fields.rest_level + p.y as f64 * q,
-                z,
-                p.vx as f64 * q,
-                p.vy as f64 * q,
-                s.slice as f64,
-            ]
-        })
-        .collect()
+    let dz = fields.length_z / f64::from(fields.slices);
+    placed.iter().map(move |s| Splash {
+        position: [
+            f64::from(s.particle.x) * q,
+            fields.rest_level + f64::from(s.particle.y) * q,
+            (f64::from(s.slice) + 0.5) * dz,
+        ],
+    })
 }
 
-/// Real and artificial splashes as sprites.
-pub fn sprites(
-    fields: &HeaderFields,
-    placed: &[PlacedSplash],
-    artificial: &ArtificialSplashes,
-) -> Vec<Splash> {
-    const G: f64 = 9.81;
-    let real = place(fields, placed);
-    let mut out: Vec<Splash> = real.iter().map(|r| Splash { position: [r[0], r[1], r[2]] }).collect();
-    for (index, r) in real.iter().enumerate() {
-        let mut rng = Pcg32::new(artificial.seed ^ ((r[5] as u64) << 32), index as u64);
-        for _ in 0..artificial.per_real {
-            // A point inside the sphere by rejection (bounded: falls back to the centre).
-            let mut offset = [0.0; 3];
-            for _ in 0..8 {
-                let c = [symmetric(&mut rng), symmetric(&mut rng), symmetric(&mut rng)];
-                if c[0] * c[0] + c[1] * c[1] + c[2] * c[2] <= 1.0 {
-                    offset = c;
-                    break;
-                }
-            }
-            let v = [
-                r[3] + artificial.velocity_jitter * symmetric(&mut rng),
-                r[4] + artificial.velocity_jitter * symmetric(&mut rng),
-                artificial.velocity_jitter * symmetric(&mut rng),
-            ];
-            let age = artificial.lifetime * (symmetric(&mut rng) + 1.0) / 2.0;
-            let x = r[0] + artificial.radius * offset[0] + v[0] * age;
-            let y = r[1] + artificial.radius * offset[1] + v[1] * age - 0.5 * G * age * age;
-            let z = r[2] + artificial.radius * offset[2] + v[2] * age;
-            if (0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z) && y > 0.0 {
-                out.push(Splash { position: [x, y, z] });
-            }
+/// Real and artificial splashes at clock `tau` (noise rows) as sprites; leaves `player` at
+/// `tau`. Artificial sprites outside the domain or below the floor are not drawn.
+pub fn sprites(fields: &HeaderFields, player: &mut dyn Player, tau: f64, artificial: &ArtificialSplashes) -> Vec<Splash> {
+    player.set_clock(U16F16::saturating_from_num(tau));
+    let mut out: Vec<Splash> = real_sprites(fields, &player.splashes()).collect();
+    if artificial.per_real == 0 || artificial.lifetime <= 0.0 {
+        return out;
+    }
+    let settings = artificial.core_settings(fields);
+    let mut store = Box::new(
+        CoreSplashes::<CAPACITY>::new(settings).expect("core_settings clamps into range and CAPACITY > 0"),
+    );
+    // Seconds per noise row: A frames per row, frame_dt seconds per frame.
+    let seconds_per_row = from_q16(fields.speed_q16) * fields.frame_dt;
+    let now = tau * seconds_per_row;
+    let period = artificial.tick_period();
+    let last_tick = (now / period).floor().max(0.0);
+    let first_tick = ((now - artificial.lifetime) / period).floor().max(-1.0) + 1.0;
+    // Ages advance by differences of rounded absolute times, so Q16.16 rounding cannot drift.
+    let mut previous = None;
+    let mut tick = first_tick;
+    while tick <= last_tick {
+        let spawn_time = tick * period;
+        if let Some(previous) = previous {
+            store.advance(U16F16::saturating_from_num(spawn_time) - U16F16::saturating_from_num(previous));
+        }
+        player.set_clock(U16F16::saturating_from_num(spawn_time / seconds_per_row));
+        store.spawn(player.splashes(), tick as u32);
+        previous = Some(spawn_time);
+        tick += 1.0;
+    }
+    if let Some(previous) = previous {
+        store.advance(U16F16::saturating_from_num(now) - U16F16::saturating_from_num(previous));
+    }
+    player.set_clock(U16F16::saturating_from_num(tau));
+    let q = fields.height_quantum;
+    let dz = fields.length_z / f64::from(fields.slices);
+    for (slice, [x, y, z]) in store.positions() {
+        let x = f64::from(x) * q;
+        let y = fields.rest_level + f64::from(y) * q;
+        let z = (f64::from(slice) + 0.5) * dz + f64::from(z) * q;
+        if (0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z) && y > 0.0 {
+            out.push(Splash { position: [x, y, z] });
         }
     }
     out

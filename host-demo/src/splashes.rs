@@ -127,3 +127,49 @@ pub fn sprites(fields: &HeaderFields, player: &mut dyn Player, tau: f64, artific
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use waveslice_bake::playback::player;
+    use waveslice_core::{Blob, Settings};
+
+    const TINY: &[u8] = include_bytes!("../../tests/fixtures/tiny.wsb");
+
+    /// At each clock: the real sprites come first and the rest is about `per_real` artificial
+    /// ones per real particle (the tick period's promise), all inside the domain and above the
+    /// floor; the same clock gives the same sprites.
+    #[test]
+    fn artificial_sprites_are_comparable_to_the_settings_and_deterministic() {
+        let blob = Blob::new_checked(TINY).unwrap();
+        let fields = *blob.fields();
+        let mut animator = player(blob, Settings::from_blob(&blob)).unwrap();
+        let artificial = ArtificialSplashes::default();
+        let (mut reals, mut extras) = (0, 0);
+        for tau in [4.0, 6.0, 9.5, 12.0] {
+            let drawn = sprites(&fields, &mut *animator, tau, &artificial);
+            // sprites leaves the player at tau.
+            let real = animator.splashes().len();
+            assert_eq!(drawn, sprites(&fields, &mut *animator, tau, &artificial), "tau {tau}");
+            assert!(drawn.len() > real, "tau {tau}: no artificial sprites");
+            reals += real;
+            extras += drawn.len() - real;
+            for s in &drawn[real..] {
+                let [x, y, z] = s.position;
+                assert!((0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z) && y > 0.0);
+            }
+        }
+        let per_real = extras as f64 / reals as f64;
+        assert!((2.0..=6.0).contains(&per_real), "{per_real} artificial sprites per real one");
+    }
+
+    #[test]
+    fn per_real_zero_draws_only_the_real_ones() {
+        let blob = Blob::new_checked(TINY).unwrap();
+        let fields = *blob.fields();
+        let mut animator = player(blob, Settings::from_blob(&blob)).unwrap();
+        let none = ArtificialSplashes { per_real: 0, ..ArtificialSplashes::default() };
+        let drawn = sprites(&fields, &mut *animator, 6.0, &none);
+        assert_eq!(drawn.len(), animator.splashes().len());
+    }
+}

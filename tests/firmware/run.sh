@@ -34,6 +34,9 @@ determinism="$here/../tests/determinism.rs"
 golden="$(sed -n 's/.*GOLDEN_HEIGHTS: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/p' "$determinism" | tr -d _ | tr A-F a-f)"
 [[ -n "$golden" ]] || die "could not read GOLDEN_HEIGHTS from $determinism"
 golden="0x$golden"
+golden_splashes="$(sed -n 's/.*GOLDEN_SPLASHES: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/p' "$determinism" | tr -d _ | tr A-F a-f)"
+[[ -n "$golden_splashes" ]] || die "could not read GOLDEN_SPLASHES from $determinism"
+golden_splashes="0x$golden_splashes"
 
 cd "$here"
 cargo build --release || die "cargo build --release failed"
@@ -52,6 +55,10 @@ printf '%s\n' "$output"
 digest="$(printf '%s\n' "$output" | sed -n 's/^digest=\(0x[0-9a-f]*\)$/\1/p')"
 [[ -n "$digest" ]] || die "firmware printed no digest= line"
 [[ "$digest" == "$golden" ]] || die "digest $digest differs from golden $golden (tests/tests/determinism.rs)"
+splash_digest="$(printf '%s\n' "$output" | sed -n 's/^splash_digest=\(0x[0-9a-f]*\)$/\1/p')"
+[[ -n "$splash_digest" ]] || die "firmware printed no splash_digest= line"
+[[ "$splash_digest" == "$golden_splashes" ]] ||
+    die "splash digest $splash_digest differs from golden $golden_splashes (tests/tests/determinism.rs)"
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
     echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
-echo "firmware: OK: digest $digest matches the host's golden digest"
+echo "firmware: OK: digests $digest and $splash_digest match the host's golden digests"

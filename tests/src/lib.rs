@@ -32,6 +32,25 @@ pub fn tiny_scene() -> (FrameSequence, AnimationSettings) {
 /// Clocks (Q16.16 noise rows) at which the determinism digest samples the tiny fixture.
 pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
 
+/// Settings of the artificial splashes the splash digest replays on the tiny fixture (integers
+/// in its height quanta): two per real particle per tick, lifetimes of 1/8 to 1/4 s.
+pub const DIGEST_SPLASHES: waveslice_core::SplashSettings = waveslice_core::SplashSettings {
+    per_spawn: 2,
+    radius: 200,
+    velocity_jitter: 5_000,
+    lifetime: waveslice_core::fixed::types::U16F16::from_bits(1 << 14),
+    gravity: 98_100,
+    seed: 7,
+};
+
+/// Seconds (Q16.16) the splash digest advances between its `DIGEST_CLOCKS` ticks: 1/8 s, so
+/// some particles expire at every tick and the rest fly on.
+pub const DIGEST_SPLASH_STEP_Q16: u32 = 1 << 13;
+
+/// Capacity of the splash digest's store: smaller than three ticks of spawns (2 × 64 each),
+/// so the digest also pins what a full store drops.
+pub const DIGEST_SPLASH_CAPACITY: usize = 256;
+
 /// FNV-1a 64 over bytes: a tiny digest both the host and the firmware can compute.
 pub fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(state, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3))

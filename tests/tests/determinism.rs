@@ -1,10 +1,14 @@
 //! Determinism: a small bake and its height fields reproduce bit for bit, pinned by golden
-//! digests. The same digests are checked on a Cortex-M4 (QEMU) by `tests/firmware`.
+//! digests, and so do the core's artificial splashes on it. The same digests are checked on a
+//! Cortex-M4 (QEMU) by `tests/firmware`.
 
 use sha2::{Digest, Sha256};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, Settings};
-use waveslice_tests::{DIGEST_CLOCKS, FNV_OFFSET, bake_or_panic, fnv1a64, tiny_scene};
+use waveslice_core::{Animator, ArtificialSplashes, Blob, Settings};
+use waveslice_tests::{
+    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, bake_or_panic,
+    fnv1a64, tiny_scene,
+};
 
 const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
 
@@ -12,6 +16,8 @@ const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
 const GOLDEN_BLOB: (usize, &str) = (4328, "11a41b0d4d7c0ff1a536de4238fb0533d1ffe06ae0dc7e1e336e5ae7ef3f2c4e");
 /// FNV-1a 64 of the fixture's heights (i16 LE, row-major) at every `DIGEST_CLOCKS` clock.
 const GOLDEN_HEIGHTS: u64 = 0x30b1_ce9c_5b7b_3271;
+/// FNV-1a 64 of the fixture's artificial splashes (`splashes_digest`).
+const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
 
 fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
@@ -29,6 +35,30 @@ pub fn heights_digest(bytes: &[u8]) -> u64 {
         for row in &field {
             for v in row {
                 h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+    h
+}
+
+/// The splash digest the firmware prints: at each `DIGEST_CLOCKS` clock (tick i), advance the
+/// store by `DIGEST_SPLASH_STEP_Q16`, spawn around every slice's real splashes, then hash the
+/// live count, the dropped count and every particle's slice and position (LE).
+pub fn splashes_digest(bytes: &[u8]) -> u64 {
+    let blob = Blob::new_checked(bytes).unwrap();
+    let mut animator = Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut splashes = ArtificialSplashes::<DIGEST_SPLASH_CAPACITY>::new(DIGEST_SPLASHES).unwrap();
+    let mut h = FNV_OFFSET;
+    for (tick, tau) in DIGEST_CLOCKS.into_iter().enumerate() {
+        animator.set_clock(U16F16::from_bits(tau));
+        splashes.advance(U16F16::from_bits(DIGEST_SPLASH_STEP_Q16));
+        splashes.spawn_from_animator(&animator, tick as u32);
+        h = fnv1a64(h, &(splashes.particles().len() as u32).to_le_bytes());
+        h = fnv1a64(h, &splashes.dropped().to_le_bytes());
+        for (slice, position) in splashes.positions() {
+            h = fnv1a64(h, &slice.to_le_bytes());
+            for c in position {
+                h = fnv1a64(h, &c.to_le_bytes());
             }
         }
     }
@@ -64,4 +94,9 @@ fn golden_digest_of_the_small_bake() {
 #[test]
 fn golden_digest_of_its_height_fields() {
     assert_eq!(heights_digest(FIXTURE), GOLDEN_HEIGHTS, "got {:#018x}", heights_digest(FIXTURE));
+}
+
+#[test]
+fn golden_digest_of_its_artificial_splashes() {
+    assert_eq!(splashes_digest(FIXTURE), GOLDEN_SPLASHES, "got {:#018x}", splashes_digest(FIXTURE));
 }

@@ -3,13 +3,15 @@
 //! Plays the committed fixture `tests/fixtures/tiny.wsb` with `Animator::<16, 16, 32>` at the
 //! `DIGEST_CLOCKS` of `tests/src/lib.rs`, hashes the heights exactly as `heights_digest` in
 //! `tests/tests/determinism.rs` does (FNV-1a 64 over i16 LE, row-major), and compares with
-//! the golden digest the host test pins. It also counts the instructions of one frame
+//! the golden digest the host test pins. It then replays the core's artificial splashes on the
+//! same clocks and hashes them as `splashes_digest` there does, against `GOLDEN_SPLASHES`.
+//! It also counts the instructions of one frame
 //! (`set_clock` + `fill`) with SysTick, which under `qemu -icount shift=0` advances one tick
 //! per 40 executed instructions (25 MHz processor clock, 1 ns of virtual time per
 //! instruction); the ratio is measured at start-up on a loop of known length, not assumed.
 //!
-//! Output (semihosting): `digest=0x…`, `instructions_per_frame=…` and details; exit status
-//! success only if the digest matches.
+//! Output (semihosting): `digest=0x…`, `splash_digest=0x…`, `instructions_per_frame=…` and
+//! details; exit status success only if both digests match.
 #![no_std]
 #![no_main]
 
@@ -23,7 +25,7 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, Settings};
+use waveslice_core::{Animator, ArtificialSplashes, Blob, Settings, SplashSettings};
 
 /// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
 static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
@@ -32,6 +34,21 @@ static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
 const GOLDEN_BLOB_LEN: usize = 4328;
 /// `GOLDEN_HEIGHTS` of `tests/tests/determinism.rs`.
 const GOLDEN_HEIGHTS: u64 = 0x30b1_ce9c_5b7b_3271;
+/// `GOLDEN_SPLASHES` of `tests/tests/determinism.rs`.
+const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
+/// `DIGEST_SPLASHES` of `tests/src/lib.rs`: keep the two in step.
+const DIGEST_SPLASHES: SplashSettings = SplashSettings {
+    per_spawn: 2,
+    radius: 200,
+    velocity_jitter: 5_000,
+    lifetime: U16F16::from_bits(1 << 14),
+    gravity: 98_100,
+    seed: 7,
+};
+/// `DIGEST_SPLASH_STEP_Q16` of `tests/src/lib.rs`.
+const DIGEST_SPLASH_STEP_Q16: u32 = 1 << 13;
+/// `DIGEST_SPLASH_CAPACITY` of `tests/src/lib.rs`.
+const DIGEST_SPLASH_CAPACITY: usize = 256;
 /// `DIGEST_CLOCKS` of `tests/src/lib.rs` (Q16.16 noise rows): keep the two in step.
 const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
 /// `FNV_OFFSET` of `tests/src/lib.rs`.
@@ -158,16 +175,50 @@ fn main() -> ! {
     // The figure reported: the slowest of the six frames (resolution: one tick).
     hprintln!("instructions_per_frame={}", max * per_tick);
     hprintln!("digest={:#018x}", h);
-    if h == GOLDEN_HEIGHTS {
-        hprintln!("OK: digest matches the host's golden {:#018x}", GOLDEN_HEIGHTS);
+    let splash = splashes_digest(&mut animator);
+    hprintln!("splash_digest={:#018x}", splash);
+    if h == GOLDEN_HEIGHTS && splash == GOLDEN_SPLASHES {
+        hprintln!(
+            "OK: digests match the host's golden {:#018x} and {:#018x}",
+            GOLDEN_HEIGHTS,
+            GOLDEN_SPLASHES
+        );
         debug::exit(debug::EXIT_SUCCESS);
     } else {
-        hprintln!("FAIL: digest differs from the host's golden {:#018x}", GOLDEN_HEIGHTS);
+        hprintln!(
+            "FAIL: digests differ from the host's golden {:#018x} (heights) or {:#018x} (splashes)",
+            GOLDEN_HEIGHTS,
+            GOLDEN_SPLASHES
+        );
         debug::exit(debug::EXIT_FAILURE);
     }
     loop {
         cortex_m::asm::bkpt();
     }
+}
+
+/// `splashes_digest` of `tests/tests/determinism.rs`: at each clock (tick i) advance, spawn
+/// around every slice's real splashes, hash live and dropped counts and every position.
+fn splashes_digest(animator: &mut Animator<'_, 16, 16, 32>) -> u64 {
+    let mut splashes = match ArtificialSplashes::<DIGEST_SPLASH_CAPACITY>::new(DIGEST_SPLASHES) {
+        Ok(s) => s,
+        Err(e) => fail(format_args!("ArtificialSplashes::new: {:?}", e)),
+    };
+    let mut h = FNV_OFFSET;
+    for (tick, &tau) in DIGEST_CLOCKS.iter().enumerate() {
+        animator.set_clock(U16F16::from_bits(black_box(tau)));
+        splashes.advance(U16F16::from_bits(DIGEST_SPLASH_STEP_Q16));
+        splashes.spawn_from_animator(animator, tick as u32);
+        h = fnv1a64(h, &(splashes.particles().len() as u32).to_le_bytes());
+        h = fnv1a64(h, &splashes.dropped().to_le_bytes());
+        for (slice, position) in splashes.positions() {
+            h = fnv1a64(h, &slice.to_le_bytes());
+            for c in position {
+                h = fnv1a64(h, &c.to_le_bytes());
+            }
+        }
+    }
+    h
 }
 
 #[panic_handler]

@@ -516,7 +516,10 @@ mod tests {
             seed: u64::MAX,
         };
         let mut store = ArtificialSplashes::<600>::new(s).unwrap();
-        let edge = [real(u16::MAX, i32::MAX, i32::MAX, i32::MAX, i32::MAX), real(0, i32::MIN, i32::MIN, i32::MIN, i32::MIN)];
+        let edge = [
+            real(u16::MAX, i32::MAX, i32::MAX, i32::MAX, i32::MAX),
+            real(0, i32::MIN, i32::MIN, i32::MIN, i32::MIN),
+        ];
         assert_eq!(store.spawn(edge, u32::MAX).spawned, 510);
         // Younger than the shortest lifetime (half of 65 536 s): every particle still flies.
         store.advance(U16F16::from_num(30_000));

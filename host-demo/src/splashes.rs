@@ -82,7 +82,12 @@ fn real_sprites(fields: &HeaderFields, placed: &[PlacedSplash]) -> impl Iterator
 
 /// Real and artificial splashes at clock `tau` (noise rows) as sprites; leaves `player` at
 /// `tau`. Artificial sprites outside the domain or below the floor are not drawn.
-pub fn sprites(fields: &HeaderFields, player: &mut dyn Player, tau: f64, artificial: &ArtificialSplashes) -> Vec<Splash> {
+pub fn sprites(
+    fields: &HeaderFields,
+    player: &mut dyn Player,
+    tau: f64,
+    artificial: &ArtificialSplashes,
+) -> Vec<Splash> {
     player.set_clock(U16F16::saturating_from_num(tau));
     let mut out: Vec<Splash> = real_sprites(fields, &player.splashes()).collect();
     if artificial.per_real == 0 || artificial.lifetime <= 0.0 {
@@ -156,7 +161,9 @@ mod tests {
             extras += drawn.len() - real;
             for s in &drawn[real..] {
                 let [x, y, z] = s.position;
-                assert!((0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z) && y > 0.0);
+                assert!(
+                    (0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z) && y > 0.0
+                );
             }
         }
         let per_real = extras as f64 / reals as f64;

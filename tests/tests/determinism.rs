@@ -6,8 +6,8 @@ use sha2::{Digest, Sha256};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, ArtificialSplashes, Blob, Settings};
 use waveslice_tests::{
-    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, bake_or_panic,
-    fnv1a64, tiny_scene,
+    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
+    bake_or_panic, fnv1a64, tiny_scene,
 };
 
 const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");

@@ -464,6 +464,21 @@ mod tests {
         assert_eq!(expired_total, 16);
     }
 
+    /// The boundary: alive one Q16.16 step before its lifetime, gone at exactly it.
+    #[test]
+    fn a_particle_leaves_at_exactly_its_lifetime() {
+        let mut store = spawned::<64>(settings(), 0);
+        let shortest = store.particles().iter().map(|p| p.lifetime).min().unwrap();
+        let count = |store: &ArtificialSplashes<64>| {
+            store.particles().iter().filter(|p| p.lifetime == shortest).count()
+        };
+        let with_shortest = count(&store);
+        store.advance(shortest - U16F16::DELTA);
+        assert_eq!(count(&store), with_shortest);
+        assert_eq!(store.advance(U16F16::DELTA) as usize, with_shortest);
+        assert_eq!(count(&store), 0);
+    }
+
     /// A full store drops new spawns, counts them, and keeps the particles it has: the kept
     /// ones are the first of the spawn order.
     #[test]

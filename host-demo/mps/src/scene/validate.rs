@@ -298,8 +298,8 @@ impl Scene {
             Setup::Ripple(r) => r.depth.max(r.obstacle_height),
         };
         let estimate = (self.length_x() + 2.0 * walls) * (height + walls) / (s.spacing * s.spacing);
-        // Written so that a NaN or infinite estimate is refused too.
-        if !(estimate <= s.max_particles as f64) {
+        // `is_finite` first: a NaN estimate compares false with everything.
+        if !estimate.is_finite() || estimate > s.max_particles as f64 {
             return Err(SceneError::TooManyParticles { estimate, limit: s.max_particles });
         }
         Ok(())

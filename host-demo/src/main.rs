@@ -125,12 +125,17 @@ enum Command {
         /// Output directory.
         #[arg(short, long, default_value = "out/figures")]
         output: PathBuf,
-        /// Clock (noise rows) at which every tile is shown.
-        #[arg(long, default_value_t = 6.0)]
-        tau: f64,
+        /// Clock (noise rows) at which every tile is shown [default: the middle of the clocks
+        /// at which every slice's frame is stored].
+        #[arg(long)]
+        tau: Option<f64>,
         /// Tile size, WIDTHxHEIGHT.
         #[arg(long, default_value = "480x270")]
         size: String,
+        /// Use the paper-sized scenes/surging.toml (about 3 minutes of simulation) instead of
+        /// scenes/surging-figures.toml (about half a minute).
+        #[arg(long)]
+        paper: bool,
     },
     /// Run the MPS validation cases (hydrostatic tank, dam break, stability over Courant
     /// numbers): a table against the references and PNG charts.
@@ -282,7 +287,7 @@ fn run(command: Command) -> Result<()> {
             let options = ShowOptions { width, height, frames, animated, top_down, ..ShowOptions::default() };
             render(&blob, &output, &options)?;
         }
-        Command::Figures { output, tau, size } => figures(&output, tau, &size)?,
+        Command::Figures { output, tau, size, paper } => figures(&output, tau, &size, paper)?,
         Command::Validate { output, small } => {
             let report = waveslice::validate::run(&output, small)?;
             for chart in &report.charts {
@@ -348,21 +353,30 @@ fn render(blob: &Path, output: &Path, options: &ShowOptions) -> Result<()> {
     Ok(())
 }
 
-/// `figures`: the paper's figures from the demo scene.
-fn figures(output: &Path, tau: f64, size: &str) -> Result<()> {
+/// `figures [--paper]`: the paper's figures from the figures scene (or the paper-sized one).
+fn figures(output: &Path, tau: Option<f64>, size: &str, paper: bool) -> Result<()> {
+    use waveslice::figures::{FigureInput, Tank, figures_scene, paper_figures, write_figures};
     let size = parse_size(size)?;
-    tau_q16(tau)?;
-    let (_, baked) = waveslice::demo::bake_demo_scene()?;
-    let written = waveslice::figures::write_figures(
-        &baked.sequence,
-        &baked.settings,
-        &waveslice::figures::paper_figures(),
-        tau,
-        size,
-        output,
-    )?;
-    for path in written {
-        println!("wrote {}", path.display());
+    if let Some(tau) = tau {
+        tau_q16(tau)?;
+    }
+    let scene = figures_scene(paper)?;
+    let options = PipelineOptions {
+        run: RunOptions { progress_bar: true, ..RunOptions::default() },
+        ..PipelineOptions::default()
+    };
+    let baked = scene_to_blob(&scene, &options, |_| {})?;
+    let input = FigureInput {
+        origin: &scene.origin,
+        sequence: &baked.sequence,
+        settings: &baked.settings,
+        tank: Tank::of_scene(&scene, &baked.sequence.scales),
+    };
+    for figure in write_figures(&input, &paper_figures(), tau, size, output)? {
+        println!("wrote {} and {}", figure.image.display(), figure.text.display());
+        for line in &figure.lines {
+            println!("  {line}");
+        }
     }
     Ok(())
 }

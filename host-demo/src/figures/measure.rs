@@ -13,9 +13,12 @@ pub fn transverse_variation_mm(heights: &[f64], columns: usize) -> f64 {
         return 0.0;
     }
     let column_sd = |n: usize| {
-        let column = || heights.iter().skip(n).step_by(columns).take(rows);
-        let mean = column().sum::<f64>() / rows as f64;
-        (column().map(|h| (h - mean).powi(2)).sum::<f64>() / rows as f64).sqrt()
+        // Deviations from the column's first height: exactly 0 for a copied profile, where the
+        // mean of equal values need not round back to the value itself.
+        let first = heights[n];
+        let deviations = || heights.iter().skip(n).step_by(columns).take(rows).map(move |h| h - first);
+        let mean = deviations().sum::<f64>() / rows as f64;
+        (deviations().map(|d| (d - mean).powi(2)).sum::<f64>() / rows as f64).sqrt()
     };
     (0..columns).map(column_sd).sum::<f64>() / columns as f64 * 1000.0
 }

@@ -67,7 +67,6 @@ pub fn figures_scene(paper: bool) -> Result<Scene, SceneError> {
     }
 }
 
-
 /// One sampling variant of a figure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variant {
@@ -214,13 +213,21 @@ pub struct SampledField {
 ///
 /// # Errors
 /// [`FiguresError`] if the variant cannot be baked or played.
-pub fn sampled_field(input: &FigureInput<'_>, variant: &Variant, tau: f64) -> Result<SampledField, FiguresError> {
+pub fn sampled_field(
+    input: &FigureInput<'_>,
+    variant: &Variant,
+    tau: f64,
+) -> Result<SampledField, FiguresError> {
     let (field, _) = sampled(input, variant, tau)?;
     Ok(field)
 }
 
 /// [`sampled_field`] and the splash sprites its slices place.
-fn sampled(input: &FigureInput<'_>, v: &Variant, tau: f64) -> Result<(SampledField, Vec<Splash>), FiguresError> {
+fn sampled(
+    input: &FigureInput<'_>,
+    v: &Variant,
+    tau: f64,
+) -> Result<(SampledField, Vec<Splash>), FiguresError> {
     let bytes = bake_variant(input, v)?;
     let blob = Blob::new_checked(&bytes[..]).map_err(FiguresError::Blob)?;
     let fields = *blob.fields();
@@ -358,7 +365,11 @@ fn largest_fluctuation(figures: &[Figure]) -> f64 {
 ///
 /// # Errors
 /// [`FiguresError::ClockNotCovered`] if `tau` (or, without it, any clock) is not covered.
-pub fn figure_clock(input: &FigureInput<'_>, figures: &[Figure], tau: Option<f64>) -> Result<f64, FiguresError> {
+pub fn figure_clock(
+    input: &FigureInput<'_>,
+    figures: &[Figure],
+    tau: Option<f64>,
+) -> Result<f64, FiguresError> {
     let fluctuation = largest_fluctuation(figures);
     let covered = covered_clocks(input.sequence.frames.len(), input.speed(), fluctuation);
     match (tau, covered) {
@@ -476,8 +487,8 @@ pub fn write_figures(
         let (notes, images): (Vec<TileNote>, Vec<PngTarget>) = tiles.into_iter().unzip();
         let captioned: Vec<(String, PngTarget)> =
             notes.iter().map(|note| caption(note, dt)).zip(images).collect();
-        let sheet =
-            contact_sheet(&captioned, captioned.len().min(4), figure.title).map_err(context.render_error())?;
+        let sheet = contact_sheet(&captioned, captioned.len().min(4), figure.title)
+            .map_err(context.render_error())?;
         let image = dir.join(format!("{}.png", figure.name));
         sheet.save(&image).map_err(context.render_error())?;
         let mut lines = vec![

@@ -54,7 +54,12 @@ const MARGIN: i32 = 8;
 ///
 /// # Errors
 /// [`RenderError`] if the tile size is not a valid image size.
-pub fn side_view(frame: &SurfaceFrame, tank: &Tank, width: u32, height: u32) -> Result<PngTarget, RenderError> {
+pub fn side_view(
+    frame: &SurfaceFrame,
+    tank: &Tank,
+    width: u32,
+    height: u32,
+) -> Result<PngTarget, RenderError> {
     let mut image = PngTarget::new(width, height)?;
     let Ok(()) = Rectangle::new(Point::zero(), Size::new(width, height))
         .into_styled(PrimitiveStyle::with_fill(BACKGROUND))
@@ -67,11 +72,14 @@ pub fn side_view(frame: &SurfaceFrame, tank: &Tank, width: u32, height: u32) -> 
     let usable_w = (width as i32 - 2 * MARGIN).max(1) as f64;
     let usable_h = (height as i32 - 2 * MARGIN - legend_height).max(1) as f64;
     let scale = (usable_w / (view_x.1 - view_x.0)).min(usable_h / (view_y.1 - view_y.0));
-    // Centred horizontally, sitting on the bottom margin.
+    // Centred in the space below the legend.
     let left = MARGIN as f64 + (usable_w - scale * (view_x.1 - view_x.0)) / 2.0;
-    let bottom = (height as i32 - MARGIN) as f64;
+    let bottom = (MARGIN + legend_height) as f64 + (usable_h + scale * (view_y.1 - view_y.0)) / 2.0;
     let to_pixel = |x: f64, y: f64| {
-        Point::new((left + (x - view_x.0) * scale).round() as i32, (bottom - (y - view_y.0) * scale).round() as i32)
+        Point::new(
+            (left + (x - view_x.0) * scale).round() as i32,
+            (bottom - (y - view_y.0) * scale).round() as i32,
+        )
     };
 
     let wall = PrimitiveStyle::with_stroke(TANK, 2);
@@ -87,8 +95,8 @@ pub fn side_view(frame: &SurfaceFrame, tank: &Tank, width: u32, height: u32) -> 
         let Ok(()) = Line::new(Point::new(x, rest), Point::new(end, rest)).into_styled(dash).draw(&mut image);
     }
 
-    // Particles a little over one spacing wide at the paper's tile size, never below 3 px.
-    let diameter = ((width as f64 / 160.0).round() as u32).max(3);
+    // Dots large enough to tell the colours apart at the default 480-pixel tile, growing with it.
+    let diameter = ((width as f64 / 120.0).round() as u32).max(3);
     let dot = |(x, y): (f64, f64), colour| {
         let centre = to_pixel(x, y);
         Circle::with_center(centre, diameter).into_styled(PrimitiveStyle::with_fill(colour))
@@ -125,7 +133,8 @@ mod tests {
         let tank = Tank { length_x: 1.6, rest_level: 0.16, wall_height: 0.32 };
         let surface = SurfaceFrame { surface: vec![[0.8, 0.16]], splash: vec![] };
         let both = SurfaceFrame { surface: vec![[0.8, 0.16]], splash: vec![[0.4, 0.25, 0.0, 0.0]] };
-        let (one, two) = (side_view(&surface, &tank, 480, 270).unwrap(), side_view(&both, &tank, 480, 270).unwrap());
+        let (one, two) =
+            (side_view(&surface, &tank, 480, 270).unwrap(), side_view(&both, &tank, 480, 270).unwrap());
         assert!(count(&one, BACKGROUND) > 480 * 270 / 2, "the background dominates");
         // The splash particle adds its own colour and leaves the surface particle's alone.
         assert_eq!(count(&one, SURFACE), count(&two, SURFACE));

@@ -22,6 +22,7 @@ use waveslice_core::fixed::types::U16F16;
 use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::read_frames_dir;
+use waveslice_mps::guards::SimError;
 use waveslice_mps::run::RunOptions;
 use waveslice_mps::scene::Scene;
 
@@ -64,7 +65,9 @@ enum Command {
         /// The blob.
         blob: PathBuf,
         /// Clock in noise rows (>= 0).
-        #[arg(long)]
+        // Negative values reach tau_q16's range message; without this clap reads `-1` as a
+        // flag and suggests `-- -1`, which does not work here.
+        #[arg(long, allow_negative_numbers = true)]
         tau: f64,
         /// Use the float64 literal reference over the particles (needs --frames).
         #[arg(long)]
@@ -128,7 +131,7 @@ enum Command {
         output: PathBuf,
         /// Clock (noise rows) at which every tile is shown [default: the middle of the clocks
         /// at which every slice's frame is stored].
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         tau: Option<f64>,
         /// Tile size, WIDTHxHEIGHT.
         #[arg(long, default_value = "480x270")]
@@ -179,6 +182,7 @@ fn print_bake_report(output: &Path, report: &waveslice_bake::baker::BakeReport) 
 /// the blob is written atomically.
 fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Path) -> Result<()> {
     let scene = Scene::load(path)?;
+    check_output_file(output)?;
     let checkpoint = PathBuf::from(format!("{}.checkpoint", output.display()));
     if resume && !checkpoint.exists() {
         bail!("--resume: no checkpoint {} to resume from", checkpoint.display());
@@ -255,6 +259,22 @@ fn tau_q16(tau: f64) -> Result<U16F16> {
     Ok(U16F16::from_num(tau))
 }
 
+/// The blob is written at the end of a bake, possibly after hours of simulation: a path that
+/// cannot take it is refused before the simulation starts.
+fn check_output_file(output: &Path) -> Result<()> {
+    if output.is_dir() {
+        bail!("-o {}: is a directory; give the blob's file name", output.display());
+    }
+    let parent = output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        bail!("-o {}: the directory {} does not exist", output.display(), parent.display());
+    }
+    Ok(())
+}
+
+/// The exit code of a run stopped by Ctrl-C: 128 + SIGINT, as shells report it.
+const INTERRUPTED_EXIT: u8 = 130;
+
 fn main() -> std::process::ExitCode {
     // Print the error chain as one message (no backtrace even with RUST_BACKTRACE set):
     // every error here names what was wrong and the remedy.
@@ -262,7 +282,14 @@ fn main() -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            std::process::ExitCode::FAILURE
+            let interrupted = e
+                .chain()
+                .any(|cause| matches!(cause.downcast_ref::<SimError>(), Some(SimError::Interrupted { .. })));
+            if interrupted {
+                std::process::ExitCode::from(INTERRUPTED_EXIT)
+            } else {
+                std::process::ExitCode::FAILURE
+            }
         }
     }
 }

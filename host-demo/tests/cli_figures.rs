@@ -23,6 +23,16 @@ fn short_figures_scene() -> &'static SceneBake {
     })
 }
 
+/// The figure input of [`short_figures_scene`], with the small tank's walls.
+fn short_input(baked: &SceneBake) -> FigureInput<'_> {
+    FigureInput {
+        origin: "short figures scene",
+        sequence: &baked.sequence,
+        settings: &baked.settings,
+        tank: Tank { length_x: 1.6, rest_level: 0.16, wall_height: 0.32 },
+    }
+}
+
 fn variant(fluctuation: f64) -> Variant {
     Variant { label: format!("LPF, F = {fluctuation}"), fluctuation, beta: 2.0, filter: NoiseFilter::LowPass }
 }
@@ -39,12 +49,7 @@ fn longitudinal_variation_mm(heights: &[f64], columns: usize) -> f64 {
 #[test]
 fn duplication_has_no_transverse_variation_and_sampling_has_a_clear_one() {
     let baked = short_figures_scene();
-    let input = FigureInput {
-        origin: "short figures scene",
-        sequence: &baked.sequence,
-        settings: &baked.settings,
-        tank: Tank { length_x: 1.6, rest_level: 0.16, wall_height: 0.32 },
-    };
+    let input = short_input(baked);
     // The paper's speed: 4 s of frames per noise row.
     assert!((input.speed() * baked.sequence.scales.dt - 4.0).abs() < 1e-9);
     let figure13 = paper_figures().into_iter().find(|f| f.name == "figure13").unwrap();
@@ -79,12 +84,7 @@ fn duplication_has_no_transverse_variation_and_sampling_has_a_clear_one() {
 #[test]
 fn a_clock_that_would_clamp_some_slice_is_refused() {
     let baked = short_figures_scene();
-    let input = FigureInput {
-        origin: "short figures scene",
-        sequence: &baked.sequence,
-        settings: &baked.settings,
-        tank: Tank { length_x: 1.6, rest_level: 0.16, wall_height: 0.32 },
-    };
+    let input = short_input(baked);
     let sampling_only: Vec<_> = paper_figures()
         .into_iter()
         .filter(|f| f.tiles.iter().any(|t| matches!(t, Tile::Sampling(v) if v.fluctuation == 0.3)))

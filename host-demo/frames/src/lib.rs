@@ -191,7 +191,9 @@ pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
     let mut names: Vec<PathBuf> = fs::read_dir(dir)
         .map_err(read_error(dir))?
         .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        // `.CSV` counts as a frame file too (and then must be named like one), rather than
+        // being skipped without a word.
+        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")))
         .collect();
     names.sort();
     if names.is_empty() {

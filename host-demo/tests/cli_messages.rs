@@ -1,0 +1,86 @@
+//! Messages and exit codes of the command line for mistakes a user makes (issue 13): each
+//! names the thing that was wrong, and none costs the work it could have saved.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::Duration;
+
+fn waveslice(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_waveslice")).args(args).output().expect("runs")
+}
+
+fn scene(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes").join(name).to_string_lossy().into_owned()
+}
+
+fn fixture() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/tiny.wsb").to_string_lossy().into_owned()
+}
+
+/// A negative clock gets the range message, not clap's `-- -1` tip (which does not work).
+#[test]
+fn a_negative_tau_is_a_range_error() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("h.csv");
+    let run = waveslice(&["heights", &fixture(), "--tau", "-1", "-o", out.to_str().expect("utf-8")]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("--tau -1 is out of range") && !stderr.contains("-- -1"), "{stderr}");
+}
+
+/// An output the blob cannot be written to is refused before the simulation: no checkpoint
+/// (which the first simulated steps would leave) appears.
+#[test]
+fn an_unusable_output_is_refused_before_the_simulation() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let missing = dir.path().join("no-such-dir").join("x.wsb");
+    for (output, named) in [(dir.path().to_path_buf(), "is a directory"), (missing, "does not exist")] {
+        let run = waveslice(&["bake", &scene("surging-small.toml"), "-o", output.to_str().expect("utf-8")]);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains(named), "{stderr}");
+        let checkpoint = format!("{}.checkpoint", output.display());
+        assert!(!Path::new(&checkpoint).exists(), "{checkpoint} written: the simulation ran");
+    }
+}
+
+/// A frame file spelt `.CSV` is not skipped without a word: it must be named like a frame.
+#[test]
+fn upper_case_csv_files_are_not_ignored() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("frames.toml"), "length_x = 1.0\ndt = 0.01\nrest_level = 0.5\n")
+        .expect("write");
+    std::fs::write(dir.path().join("00000.csv"), "x,y,kind,vx,vy\n0.5,0.5,surface,,\n").expect("write");
+    std::fs::write(dir.path().join("00001.CSV"), "x,y,kind,vx,vy\n0.5,0.5,surface,,\n").expect("write");
+    match waveslice_frames::read_frames_dir(dir.path()) {
+        Err(e) => assert!(e.to_string().contains("00001.CSV") || e.to_string().contains("numbered"), "{e}"),
+        Ok(sequence) => panic!("00001.CSV was skipped: {} frames read", sequence.frames.len()),
+    }
+}
+
+/// Ctrl-C (SIGINT) stops a bake with a resumable checkpoint and exit code 130, as shells
+/// report an interrupted command, not 1.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_bake_exits_130_with_a_checkpoint() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    // The small surging tank run for long enough (minutes) that the signal lands mid-run.
+    let text = std::fs::read_to_string(scene("surging-small.toml")).expect("scene");
+    let long = text.replace("steps = 1500", "steps = 150000").replace("stride = 5", "stride = 500");
+    let scene_path = dir.path().join("long.toml");
+    std::fs::write(&scene_path, long).expect("write");
+    let output = dir.path().join("long.wsb");
+    let child = Command::new(env!("CARGO_BIN_EXE_waveslice"))
+        .args(["bake", scene_path.to_str().expect("utf-8"), "-o", output.to_str().expect("utf-8")])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(Duration::from_secs(2));
+    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill runs");
+    assert!(killed.success());
+    let run = child.wait_with_output().expect("exits");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("--resume"), "{stderr}");
+    assert!(Path::new(&format!("{}.checkpoint", output.display())).exists());
+}

@@ -118,6 +118,9 @@ pub struct ArtificialSplash {
     pub lifetime: U16F16,
 }
 
+// The README's memory table quotes this size: the store of capacity C takes 36 C bytes.
+const _: () = assert!(core::mem::size_of::<ArtificialSplash>() == 36);
+
 impl ArtificialSplash {
     /// Position now (x, y, z in height quanta, as [`origin`](Self::origin)) under `gravity`
     /// (quanta per second², along −y): the closed form within ½ quantum (module docs).

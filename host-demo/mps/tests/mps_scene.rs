@@ -57,7 +57,10 @@ fn bundled_scenes_are_valid() {
             n += 1;
         }
     }
-    assert_eq!(n, 11, "five scenes, their -small twins and the deep hydrostatic tank");
+    assert_eq!(
+        n, 12,
+        "five scenes, their -small twins, the deep hydrostatic tank and the figures' long surging tank"
+    );
 }
 
 #[test]

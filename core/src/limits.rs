@@ -73,23 +73,46 @@ pub const MAX_WEIGHT_SUM: u32 = u16::MAX as u32;
 /// Largest `|height|` in quanta from the rest level a particle or a reconstructed cell may have.
 pub const MAX_HEIGHT_QUANTA: i32 = i16::MAX as i32;
 
-/// Largest domain length along x or z a blob may state, metres (100 km: far beyond any tank or
-/// bay the method animates). With [`MAX_LEVEL_M`] and [`MAX_HEIGHT_QUANTUM_M`] it bounds every
-/// coordinate a host forms from a header (`rest_level + quantum · height`, camera distances of a
-/// few lengths) well inside f64, so no product of header values overflows or loses all
-/// precision.
-pub const MAX_LENGTH_M: f64 = 1e5;
+/// Defines `pub const $max: f64 = $value` and the range text `$range` quoted by the header
+/// check, built from the same literal: `(0, $value] unit` for a positive scale, or
+/// `[-$value, $value] unit` for a signed one.
+macro_rules! scale_limit {
+    ($(#[$doc:meta])* $max:ident = $value:literal; positive $range:ident + $unit:literal) => {
+        $(#[$doc])*
+        pub const $max: f64 = $value;
+        #[doc = concat!("[`", stringify!($max), "`] as an allowed range in error messages.")]
+        pub const $range: &str = concat!("(0, ", stringify!($value), "] ", $unit);
+    };
+    ($(#[$doc:meta])* $max:ident = $value:literal; signed $range:ident + $unit:literal) => {
+        $(#[$doc])*
+        pub const $max: f64 = $value;
+        #[doc = concat!("[`", stringify!($max), "`] as an allowed range in error messages.")]
+        pub const $range: &str = concat!("[-", stringify!($value), ", ", stringify!($value), "] ", $unit);
+    };
+}
 
-/// Largest `|rest_level|` a blob may state, metres.
-pub const MAX_LEVEL_M: f64 = 1e5;
-
-/// Largest height quantum a blob may state, metres: the whole `i16` range then spans ±32.8 km.
-/// A real surface is quantised in micrometres to millimetres; a quantum near this bound means
-/// the baker met an outlier particle, not water.
-pub const MAX_HEIGHT_QUANTUM_M: f64 = 1.0;
-
-/// Largest time between stored frames a blob may state, seconds (one hour).
-pub const MAX_FRAME_DT_S: f64 = 3600.0;
+scale_limit!(
+    /// Largest domain length along x or z a blob may state, metres (100 km: far beyond any tank
+    /// or bay the method animates). With [`MAX_LEVEL_M`] and [`MAX_HEIGHT_QUANTUM_M`] it bounds
+    /// every coordinate a host forms from a header (`rest_level + quantum · height`, camera
+    /// distances of a few lengths) well inside f64, so no product of header values overflows or
+    /// loses all precision.
+    MAX_LENGTH_M = 1e5; positive LENGTH_RANGE + "m"
+);
+scale_limit!(
+    /// Largest `|rest_level|` a blob may state, metres.
+    MAX_LEVEL_M = 1e5; signed LEVEL_RANGE + "m"
+);
+scale_limit!(
+    /// Largest height quantum a blob may state, metres: the whole `i16` range then spans
+    /// ±32.8 km. A real surface is quantised in micrometres to millimetres; a quantum near this
+    /// bound means the baker met an outlier particle, not water.
+    MAX_HEIGHT_QUANTUM_M = 1.0; positive HEIGHT_QUANTUM_RANGE + "m"
+);
+scale_limit!(
+    /// Largest time between stored frames a blob may state, seconds (one hour).
+    MAX_FRAME_DT_S = 3600.0; positive FRAME_DT_RANGE + "s"
+);
 
 range_limit!(
     /// Spawn radius of artificial splashes, height quanta (2^20): an offset, a real particle's
@@ -114,5 +137,8 @@ mod tests {
         assert_eq!(WINDOW_CELLS_RANGE, "1..=64 cells");
         assert_eq!(WINDOW_Q16_RANGE, "1..=64 cells (Q16.16)");
         assert_eq!(MAX_FRAMES, u16::MAX as u32);
+        assert_eq!(LENGTH_RANGE, "(0, 1e5] m");
+        assert_eq!(LEVEL_RANGE, "[-1e5, 1e5] m");
+        assert_eq!(MAX_LENGTH_M, 1e5);
     }
 }

@@ -9,9 +9,10 @@ use core::str::FromStr;
 use crate::error::{BlobError, Found, UnknownName};
 use crate::fixed_point::{Q14_ONE, Q16_ONE};
 use crate::limits::{
-    COLUMNS_RANGE, FRAMES_RANGE, MAX_COLUMNS, MAX_FRAME_DT_S, MAX_FRAMES, MAX_HEIGHT_QUANTUM_M, MAX_LENGTH_M,
-    MAX_LEVEL_M, MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE,
-    ROWS_RANGE, SLICES_RANGE, WEIGHT_BITS_RANGE, WINDOW_Q16_RANGE,
+    COLUMNS_RANGE, FRAME_DT_RANGE, FRAMES_RANGE, HEIGHT_QUANTUM_RANGE, LENGTH_RANGE, LEVEL_RANGE,
+    MAX_COLUMNS, MAX_FRAME_DT_S, MAX_FRAMES, MAX_HEIGHT_QUANTUM_M, MAX_LENGTH_M, MAX_LEVEL_M, MAX_NOISE_ROWS,
+    MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE,
+    WEIGHT_BITS_RANGE, WINDOW_Q16_RANGE,
 };
 
 /// The four bytes every blob starts with.
@@ -311,14 +312,19 @@ impl HeaderFields {
         check_int("weight_bits_x", self.weight_bits_x as u64, 1, MAX_WEIGHT_BITS as u64, WEIGHT_BITS_RANGE)?;
         // Physical plausibility (`limits::MAX_LENGTH_M` and its neighbours): every product a
         // host forms from these stays finite.
-        check_positive_up_to("length_x", self.length_x, MAX_LENGTH_M, "(0, 1e5] m")?;
-        check_positive_up_to("length_z", self.length_z, MAX_LENGTH_M, "(0, 1e5] m")?;
+        check_positive_up_to("length_x", self.length_x, MAX_LENGTH_M, LENGTH_RANGE)?;
+        check_positive_up_to("length_z", self.length_z, MAX_LENGTH_M, LENGTH_RANGE)?;
         // `is_finite` first: NaN compares false with everything.
         if !self.rest_level.is_finite() || self.rest_level.abs() > MAX_LEVEL_M {
-            return Err(out_of_range("rest_level", Found::Float(self.rest_level), "[-1e5, 1e5] m"));
+            return Err(out_of_range("rest_level", Found::Float(self.rest_level), LEVEL_RANGE));
         }
-        check_positive_up_to("height_quantum", self.height_quantum, MAX_HEIGHT_QUANTUM_M, "(0, 1] m")?;
-        check_positive_up_to("frame_dt", self.frame_dt, MAX_FRAME_DT_S, "(0, 3600] s")?;
+        check_positive_up_to(
+            "height_quantum",
+            self.height_quantum,
+            MAX_HEIGHT_QUANTUM_M,
+            HEIGHT_QUANTUM_RANGE,
+        )?;
+        check_positive_up_to("frame_dt", self.frame_dt, MAX_FRAME_DT_S, FRAME_DT_RANGE)?;
         check_int("sigma", self.sigma_q16 as u64, 1, u32::MAX as u64, "> 0 cells (Q16.16)")?;
         let (min_window_q16, max_window_q16) = (Q16_ONE as u64, MAX_WINDOW_CELLS as u64 * Q16_ONE as u64);
         check_int("window_x", self.window_x_q16 as u64, min_window_q16, max_window_q16, WINDOW_Q16_RANGE)?;

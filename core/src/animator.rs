@@ -118,7 +118,7 @@ pub struct PlacedSplash {
 /// #     rest_level: 0.5, height_quantum: 1e-3, frame_dt: 0.01, sigma_q16: 2 << 16,
 /// #     window_x_q16: 3 << 16, window_z_q16: 2 << 16, speed_q16: 1 << 16, fluctuation_q14: 0,
 /// #     policy: FramePolicy::Clamp, noise_filter: NoiseFilter::None, noise_seed: 0,
-/// #     noise_beta: 2.0, noise_gamma: 2.0, noise_cutoff: 128.0 };
+/// #     noise_beta: 2.0, noise_gamma: 2.0, noise_cutoff: 128.0, scene: Scene::Surge };
 /// # let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
 /// # let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
 /// # w.set_noise(&[0, 0]).unwrap();

@@ -62,6 +62,15 @@ range_limit!(
     MAX_WINDOW_CELLS: u32 = 1..=64; WINDOW_CELLS_RANGE + " cells", WINDOW_Q16_RANGE + " cells (Q16.16)"
 );
 
+range_limit!(
+    /// Ripple directions D a blob may hold (each has its own noise table and rotated grid).
+    MAX_DIRECTIONS: usize = 1..=8; DIRECTIONS_RANGE
+);
+
+/// Smallest output side a ripple's rotations may leave, relative to the local grids' side
+/// ([`crate::blob::ripple_scale`]): below it most of each reconstruction would be thrown away.
+pub const MIN_RIPPLE_SCALE: f64 = 0.5;
+
 /// Upper bound, exclusive, of every unsigned Q16.16 quantity: the clock τ in noise rows, the
 /// speed A in frames per noise row and σ in cells all have 16 integer bits.
 pub const CLOCK_AND_SPEED_LIMIT: u32 = 1 << 16;

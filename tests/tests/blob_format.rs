@@ -33,6 +33,7 @@ fn tiny_fields() -> HeaderFields {
         noise_beta: 1.5,
         noise_gamma: 2.5,
         noise_cutoff: 64.0,
+        scene: waveslice_core::blob::Scene::Surge,
     }
 }
 

@@ -2,7 +2,8 @@
 
 use zerocopy::IntoBytes;
 
-use super::header::{HeaderFields, Layout, SPLASH_RECORD_LEN};
+use super::header::{HEADER_LEN, HeaderFields, Layout, SPLASH_RECORD_LEN};
+use super::scene::{Scene, SceneBlock};
 use super::parse::{Blob, CRC32, SplashParticle};
 use crate::error::{BlobError, EmitError};
 
@@ -15,7 +16,9 @@ pub fn blob_len(fields: &HeaderFields) -> Result<usize, EmitError> {
 
 /// Writes a blob into a caller-provided buffer of exactly [`blob_len`] bytes.
 ///
-/// Order: [`new`](Self::new) (header), [`set_noise`](Self::set_noise), one
+/// Order: [`new`](Self::new) (header and scene block), [`set_noise`](Self::set_noise) (or
+/// [`set_noise_table`](Self::set_noise_table) per ripple direction), the whirlpool's
+/// [`set_whirlpool_map`](Self::set_whirlpool_map), one
 /// [`push_frame`](Self::push_frame) per declared frame, [`finish`](Self::finish) (CRC, then
 /// the same checks as [`Blob::new_checked`]). Nothing allocates, so a `no_std` device could
 /// write blobs too.
@@ -46,12 +49,23 @@ impl<'b> BlobWriter<'b> {
         }
         buf.fill(0);
         put(buf, 0, header.as_bytes());
+        if fields.scene != Scene::Surge {
+            put(buf, HEADER_LEN as u64, SceneBlock::encode(&fields.scene).as_bytes());
+        }
         put(buf, layout.splash_index, &0u32.to_le_bytes());
         Ok(BlobWriter { buf, fields: *fields, layout, frames_pushed: 0, splashes_pushed: 0 })
     }
 
-    /// Writes the noise table: `T · K` values in Q1.14, row-major.
+    /// Writes the (first) noise table: `T · K` values in Q1.14, row-major.
     pub fn set_noise(&mut self, noise_q14: &[i16]) -> Result<(), EmitError> {
+        self.set_noise_table(0, noise_q14)
+    }
+
+    /// Writes noise table `d` (ripple direction d; other scenes have table 0 only).
+    pub fn set_noise_table(&mut self, d: u16, noise_q14: &[i16]) -> Result<(), EmitError> {
+        if d >= self.layout.noise_tables {
+            return Err(EmitError::TooMany { what: "noise tables", declared: self.layout.noise_tables as u32 });
+        }
         let expected = self.fields.noise_rows as u32 * self.fields.slices as u32;
         if noise_q14.len() as u64 != expected as u64 {
             return Err(EmitError::WrongLength {
@@ -60,8 +74,24 @@ impl<'b> BlobWriter<'b> {
                 got: noise_q14.len() as u32,
             });
         }
+        let start = self.layout.noise + 2 * d as u64 * expected as u64;
         for (i, v) in noise_q14.iter().enumerate() {
-            put(self.buf, self.layout.noise + 2 * i as u64, &v.to_le_bytes());
+            put(self.buf, start + 2 * i as u64, &v.to_le_bytes());
+        }
+        Ok(())
+    }
+
+    /// Writes the whirlpool's per-cell map: per output cell (row-major `M × N`) the
+    /// parameter-plane `[column, slice]` coordinates in Q16.16, or [`OUTSIDE_ANNULUS`](super::OUTSIDE_ANNULUS) twice
+    /// (checked by [`finish`](Self::finish) like every other section).
+    pub fn set_whirlpool_map(&mut self, map: &[[u32; 2]]) -> Result<(), EmitError> {
+        let expected = ((self.layout.profiles - self.layout.map) / 8) as u32;
+        if map.len() as u64 != expected as u64 || expected == 0 {
+            return Err(EmitError::WrongLength { what: "whirlpool map", expected, got: map.len() as u32 });
+        }
+        for (i, [x, kappa]) in map.iter().enumerate() {
+            put(self.buf, self.layout.map + 8 * i as u64, &x.to_le_bytes());
+            put(self.buf, self.layout.map + 8 * i as u64 + 4, &kappa.to_le_bytes());
         }
         Ok(())
     }

@@ -6,6 +6,7 @@ use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout, Unaligned};
 use core::fmt;
 use core::str::FromStr;
 
+use super::scene::{SCENE_BLOCK_LEN, Scene};
 use crate::error::{BlobError, Found, UnknownName};
 use crate::fixed_point::{Q14_ONE, Q16_ONE};
 use crate::limits::{
@@ -17,8 +18,12 @@ use crate::limits::{
 
 /// The four bytes every blob starts with.
 pub const MAGIC: [u8; 4] = *b"WSLB";
-/// The format version this build reads and writes.
-pub const FORMAT_VERSION: u16 = 1;
+/// The newest format version this build reads and writes: version 2 adds the scene block of
+/// ripple and whirlpool blobs ([`super::scene`]). Surging blobs are still written as version 1,
+/// unchanged, and both versions are read.
+pub const FORMAT_VERSION: u16 = 2;
+/// The version of a surging blob (no scene block).
+pub const SURGE_FORMAT_VERSION: u16 = 1;
 /// Header size in bytes.
 pub const HEADER_LEN: u16 = 128;
 
@@ -55,7 +60,8 @@ pub struct Header {
     pub(crate) fluctuation: U16,
     pub(crate) policy: U16,
     pub(crate) noise_filter: U16,
-    pub(crate) reserved: U16,
+    /// Version 1: reserved, 0. Version 2: the scene kind ([`Scene::code`]).
+    pub(crate) scene_kind: U16,
     pub(crate) noise_seed: U64,
     pub(crate) noise_beta: F64,
     pub(crate) noise_gamma: F64,
@@ -221,13 +227,19 @@ pub struct HeaderFields {
     pub noise_gamma: f64,
     /// Cut-off c (metadata).
     pub noise_cutoff: f64,
+    /// The flow this blob animates and its parameters.
+    pub scene: Scene,
 }
 
 /// Byte offsets of every section, derived from the header's counts with checked arithmetic.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Layout {
-    /// Start of the noise table.
+    /// Start of the noise tables.
     pub noise: u64,
+    /// Noise tables (one per ripple direction, otherwise one), `T · K` entries each.
+    pub noise_tables: u16,
+    /// Start of the whirlpool's per-cell map (equal to `profiles` for other scenes).
+    pub map: u64,
     /// Start of the profiles.
     pub profiles: u64,
     /// Bytes per frame profile (`6 N`).
@@ -244,17 +256,19 @@ pub struct Layout {
 
 impl Layout {
     /// Section offsets for the given counts; `CountsOverflow` names the count that overflows.
-    pub fn of(
-        columns: u16,
-        slices: u16,
-        noise_rows: u16,
-        frames: u32,
-        splash_total: u32,
-    ) -> Result<Layout, BlobError> {
+    pub fn of(fields: &HeaderFields) -> Result<Layout, BlobError> {
+        let HeaderFields { columns, rows, slices, noise_rows, frames, splash_total, .. } = *fields;
         let overflow = |field| BlobError::CountsOverflow { field };
-        let noise = HEADER_LEN as u64;
-        let noise_len = 2 * noise_rows as u64 * slices as u64;
-        let profiles = noise + noise_len;
+        let scene_block = if fields.scene == Scene::Surge { 0 } else { SCENE_BLOCK_LEN as u64 };
+        let noise = HEADER_LEN as u64 + scene_block;
+        let noise_tables = fields.scene.noise_tables();
+        let noise_len = 2 * noise_rows as u64 * slices as u64 * noise_tables as u64;
+        let map = noise + noise_len;
+        let map_len = match fields.scene {
+            Scene::Whirlpool { .. } => 8 * columns as u64 * rows as u64,
+            _ => 0,
+        };
+        let profiles = map + map_len;
         let profile_len = 6 * columns as u64;
         let profiles_len = profile_len.checked_mul(frames as u64).ok_or(overflow("frames"))?;
         let splash_index = profiles.checked_add(profiles_len).ok_or(overflow("frames"))?;
@@ -266,7 +280,7 @@ impl Layout {
         if total > u32::MAX as u64 {
             return Err(overflow(if splashes_len > profiles_len { "splash_total" } else { "frames" }));
         }
-        Ok(Layout { noise, profiles, profile_len, splash_index, splashes, crc, total })
+        Ok(Layout { noise, noise_tables, map, profiles, profile_len, splash_index, splashes, crc, total })
     }
 }
 
@@ -340,12 +354,18 @@ impl HeaderFields {
                 return Err(out_of_range(field, Found::Float(v), "finite"));
             }
         }
-        Layout::of(self.columns, self.slices, self.noise_rows, self.frames, self.splash_total).map(|_| ())
+        self.scene.validate(self.length_x, self.length_z)?;
+        Layout::of(self).map(|_| ())
     }
 
     /// The layout of a blob with these counts.
     pub fn layout(&self) -> Result<Layout, BlobError> {
-        Layout::of(self.columns, self.slices, self.noise_rows, self.frames, self.splash_total)
+        Layout::of(self)
+    }
+
+    /// The format version a blob with these fields is written as.
+    pub fn version(&self) -> u16 {
+        if self.scene == Scene::Surge { SURGE_FORMAT_VERSION } else { FORMAT_VERSION }
     }
 
     /// The stored header for these fields (`total_len` from the layout).
@@ -354,7 +374,7 @@ impl HeaderFields {
         let layout = self.layout()?;
         Ok(Header {
             magic: MAGIC,
-            version: FORMAT_VERSION.into(),
+            version: self.version().into(),
             header_len: HEADER_LEN.into(),
             total_len: (layout.total as u32).into(),
             columns: self.columns.into(),
@@ -386,7 +406,7 @@ impl HeaderFields {
                 NoiseFilter::HighPass => 2,
             }
             .into(),
-            reserved: 0.into(),
+            scene_kind: self.scene.code().into(),
             noise_seed: self.noise_seed.into(),
             noise_beta: self.noise_beta.into(),
             noise_gamma: self.noise_gamma.into(),
@@ -397,13 +417,17 @@ impl HeaderFields {
 
 impl Header {
     /// Decodes the stored header into plain fields, checking the enums, flags and reserved bits.
-    pub(crate) fn fields(&self) -> Result<HeaderFields, BlobError> {
+    ///
+    /// `scene` is the scene the block after the header describes (version 2), or
+    /// [`Scene::Surge`] for version 1, whose `scene_kind` must be 0.
+    pub(crate) fn fields(&self, scene: Scene) -> Result<HeaderFields, BlobError> {
         let flags = self.flags.get();
         if flags & !1 != 0 {
             return Err(out_of_range("flags", Found::Int(flags as i64), "bit 0 only"));
         }
-        if self.reserved.get() != 0 {
-            return Err(out_of_range("reserved", Found::Int(self.reserved.get() as i64), "0"));
+        if self.scene_kind.get() != scene.code() {
+            let allowed = if scene == Scene::Surge { "0 in a version-1 blob" } else { "1 or 2 in a version-2 blob" };
+            return Err(out_of_range("scene_kind", Found::Int(self.scene_kind.get() as i64), allowed));
         }
         let policy = match self.policy.get() {
             0 => FramePolicy::Clamp,
@@ -441,6 +465,7 @@ impl Header {
             noise_beta: self.noise_beta.get(),
             noise_gamma: self.noise_gamma.get(),
             noise_cutoff: self.noise_cutoff.get(),
+            scene,
         };
         fields.validate()?;
         Ok(fields)

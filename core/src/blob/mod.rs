@@ -12,14 +12,14 @@
 //! and works on any alignment (fields are read as little-endian byte arrays), so
 //! `include_bytes!` data can be used directly.
 //!
-//! # Format, version 1
+//! # Format, versions 1 and 2
 //!
 //! All fields little-endian, fixed width; no `usize` anywhere. Offsets in bytes.
 //!
 //! | offset | type | field | unit / meaning |
 //! |---|---|---|---|
 //! | 0 | `[u8; 4]` | `magic` | `"WSLB"` |
-//! | 4 | `u16` | `version` | 1 |
+//! | 4 | `u16` | `version` | 1 (surge), 2 (ripple, whirlpool: see [`Scene`] for the scene block) |
 //! | 6 | `u16` | `header_len` | 128 |
 //! | 8 | `u32` | `total_len` | bytes of the whole blob, CRC included |
 //! | 12 | `u16` | `columns` | mesh columns N (along x), 1..=4096 |
@@ -42,12 +42,14 @@
 //! | 88 | `u16` | `fluctuation` | default F, Q2.14, F·max\|N\| <= 1 |
 //! | 90 | `u16` | `policy` | 0 clamp, 1 wrap |
 //! | 92 | `u16` | `noise_filter` | 0 none, 1 low-pass, 2 high-pass (metadata) |
-//! | 94 | `u16` | reserved | 0 |
+//! | 94 | `u16` | `scene_kind` | version 1: 0; version 2: 1 ripple, 2 whirlpool |
 //! | 96 | `u64` | `noise_seed` | white-noise seed (metadata) |
 //! | 104 | `f64` | `noise_beta` | β (metadata) |
 //! | 112 | `f64` | `noise_gamma` | γ (metadata) |
 //! | 120 | `f64` | `noise_cutoff` | c, with fc = c / K (metadata) |
-//! | 128 | `i16[T·K]` | noise | N(i, k) in Q1.14, row-major, \|N\| <= 1 |
+//! | 128 | scene block | | version 2 only: [`SCENE_BLOCK_LEN`] bytes ([`Scene`]) |
+//! | … | `i16[T·K]` per table | noise | N(i, k) in Q1.14, row-major, \|N\| <= 1; one table per ripple direction |
+//! | … | `u32[2·N·M]` | map | whirlpool only: the per-cell map ([`Scene`]) |
 //! | … | `[u16; 3N]` per frame, S frames | profiles | per frame: `Den[N]`, `Num_lo[N]`, `Num_hi[N]` |
 //! | … | `u32[S + 1]` | splash index | first splash of each frame; last = `splash_total` |
 //! | … | `i32[4]` per splash | splashes | x (quanta from x = 0), y (quanta from the rest level), vx, vy (quanta/s) |
@@ -63,7 +65,11 @@
 mod emit;
 mod header;
 mod parse;
+mod scene;
 
 pub use emit::{BlobWriter, blob_len};
-pub use header::{FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter};
-pub use parse::{Blob, FrameProfile, SplashParticle, check_header, crc32};
+pub use header::{
+    FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter, SURGE_FORMAT_VERSION,
+};
+pub use scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, ripple_scale};
+pub use parse::{Blob, FrameProfile, HEADER_READ_LEN, SplashParticle, check_header, crc32};

@@ -3,7 +3,10 @@
 use zerocopy::FromBytes;
 use zerocopy::little_endian::{I16, I32, U16, U32};
 
-use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN};
+use super::header::{
+    FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN, SURGE_FORMAT_VERSION,
+};
+use super::scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, SceneBlock};
 use crate::error::{BlobError, Found};
 use crate::fixed_point::Q14_ONE;
 use crate::limits::MAX_HEIGHT_QUANTA;
@@ -20,13 +23,13 @@ pub fn crc32(bytes: &[u8]) -> u32 {
 /// A checked view over blob bytes (see the module docs for the contract).
 ///
 /// ```
-/// # use waveslice_core::blob::{Blob, BlobWriter, HeaderFields, FramePolicy, NoiseFilter, blob_len};
+/// # use waveslice_core::blob::{Blob, BlobWriter, HeaderFields, FramePolicy, NoiseFilter, Scene, blob_len};
 /// # let fields = HeaderFields { columns: 2, rows: 2, slices: 1, noise_rows: 1, frames: 1,
 /// #     splash_total: 0, inserted: true, weight_bits_x: 12, length_x: 1.0, length_z: 1.0,
 /// #     rest_level: 0.0, height_quantum: 1e-3, frame_dt: 0.01, sigma_q16: 2 << 16,
 /// #     window_x_q16: 3 << 16, window_z_q16: 2 << 16, speed_q16: 1 << 16, fluctuation_q14: 0,
 /// #     policy: FramePolicy::Clamp, noise_filter: NoiseFilter::None, noise_seed: 0,
-/// #     noise_beta: 2.0, noise_gamma: 2.0, noise_cutoff: 128.0 };
+/// #     noise_beta: 2.0, noise_gamma: 2.0, noise_cutoff: 128.0, scene: Scene::Surge };
 /// # let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
 /// # let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
 /// # w.set_noise(&[0]).unwrap();
@@ -75,10 +78,13 @@ pub struct SplashParticle {
     pub vy: i32,
 }
 
+/// The bytes [`check_header`] needs at most: the header and a version-2 scene block.
+pub const HEADER_READ_LEN: u16 = HEADER_LEN + SCENE_BLOCK_LEN;
+
 /// Checks a blob's header alone against the length of the whole blob: magic, version, every
-/// header range and the section sizes. A reader can call it on the first [`HEADER_LEN`] bytes
-/// of a file before reading the rest, so that a file that is not a blob, or whose length
-/// disagrees with its header, is refused without reading it whole.
+/// header range and the section sizes. A reader can call it on the first [`HEADER_READ_LEN`]
+/// bytes of a file (or all of a shorter file) before reading the rest, so that a file that is
+/// not a blob, or whose length disagrees with its header, is refused without reading it whole.
 ///
 /// # Errors
 /// The first problem found, as [`Blob::new_checked`] would report it.
@@ -95,9 +101,15 @@ fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layou
     if header.magic != MAGIC {
         return Err(BlobError::BadMagic { found: header.magic });
     }
-    if header.version.get() != FORMAT_VERSION {
-        return Err(BlobError::UnsupportedVersion { found: header.version.get(), supported: FORMAT_VERSION });
-    }
+    let scene = match header.version.get() {
+        SURGE_FORMAT_VERSION => Scene::Surge,
+        FORMAT_VERSION => header_bytes
+            .get(HEADER_LEN as usize..HEADER_READ_LEN as usize)
+            .and_then(|b| SceneBlock::read_from_bytes(b).ok())
+            .ok_or(BlobError::Truncated { section: "scene block", needed: HEADER_READ_LEN as u64, got })?
+            .decode(header.scene_kind.get())?,
+        found => return Err(BlobError::UnsupportedVersion { found, supported: FORMAT_VERSION }),
+    };
     if header.header_len.get() != HEADER_LEN {
         return Err(BlobError::OutOfRange {
             field: "header_len",
@@ -105,10 +117,11 @@ fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layou
             allowed: "128",
         });
     }
-    let fields = header.fields()?;
+    let fields = header.fields(scene)?;
     let layout = fields.layout()?;
     let sections = [
-        ("noise table", layout.profiles),
+        ("noise table", layout.map),
+        ("whirlpool map", layout.profiles),
         ("frame profiles", layout.splash_index),
         ("splash index", layout.splashes),
         ("splash particles", layout.crc),
@@ -141,6 +154,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
         }
         let blob = Blob { bytes, fields, layout };
         blob.check_noise()?;
+        blob.check_map()?;
         blob.check_profiles()?;
         blob.check_splash_index()?;
         Ok(blob)
@@ -148,13 +162,35 @@ impl<T: AsRef<[u8]>> Blob<T> {
 
     fn check_noise(&self) -> Result<(), BlobError> {
         let slices = self.fields.slices as usize;
-        for (index, v) in self.noise_values().iter().enumerate() {
+        let rows = self.fields.noise_rows as usize;
+        for (index, v) in self.all_noise_values().iter().enumerate() {
+            let index = index % (rows * slices);
             let v = v.get();
             if v.unsigned_abs() as i32 > Q14_ONE {
                 return Err(BlobError::NoiseOutOfRange {
                     row: (index / slices) as u16,
                     slice: (index % slices) as u16,
                     found: v,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Every whirlpool map entry is a point of the parameter plane (column coordinate at most
+    /// `N − 1`, slice coordinate below `K`) or marks a cell outside the annulus.
+    fn check_map(&self) -> Result<(), BlobError> {
+        let (n, k) = (self.fields.columns as u32, self.fields.slices as u32);
+        let (max_x, max_kappa) = ((n - 1) << 16, k << 16);
+        let (entries, _) = self.whirlpool_map().as_chunks::<2>();
+        for (cell, [x, kappa]) in entries.iter().enumerate() {
+            let (x, kappa) = (x.get(), kappa.get());
+            let outside = x == OUTSIDE_ANNULUS && kappa == OUTSIDE_ANNULUS;
+            if !outside && (x > max_x || kappa >= max_kappa) {
+                return Err(BlobError::OutOfRange {
+                    field: "whirlpool map",
+                    found: Found::Int(cell as i64),
+                    allowed: "column coordinates <= N - 1 and slice coordinates < K (Q16.16), or both u32::MAX",
                 });
             }
         }
@@ -220,10 +256,36 @@ impl<T: AsRef<[u8]>> Blob<T> {
         U32::read_from_bytes(self.section(self.layout.crc, 4)).map(|v| v.get()).unwrap_or(0)
     }
 
-    /// The noise table, `T · K` entries in Q1.14, row-major.
+    /// The (first) noise table, `T · K` entries in Q1.14, row-major.
     pub fn noise_values(&self) -> &[I16] {
-        let len = self.layout.profiles - self.layout.noise;
+        self.noise_table(0).unwrap_or(&[])
+    }
+
+    /// Noise table `d` (ripple direction d; only table 0 exists for other scenes), or `None`.
+    pub fn noise_table(&self, d: u16) -> Option<&[I16]> {
+        if d >= self.layout.noise_tables {
+            return None;
+        }
+        let len = 2 * self.fields.noise_rows as u64 * self.fields.slices as u64;
+        <[I16]>::ref_from_bytes(self.section(self.layout.noise + d as u64 * len, len)).ok()
+    }
+
+    fn all_noise_values(&self) -> &[I16] {
+        let len = self.layout.map - self.layout.noise;
         <[I16]>::ref_from_bytes(self.section(self.layout.noise, len)).unwrap_or(&[])
+    }
+
+    /// The whirlpool's per-cell map, two entries per output cell (row-major `M × N`): the
+    /// parameter-plane column and slice coordinates in Q16.16, or [`OUTSIDE_ANNULUS`] twice.
+    /// Empty for other scenes.
+    pub fn whirlpool_map(&self) -> &[U32] {
+        let len = self.layout.profiles - self.layout.map;
+        <[U32]>::ref_from_bytes(self.section(self.layout.map, len)).unwrap_or(&[])
+    }
+
+    /// The scene this blob animates.
+    pub fn scene(&self) -> &Scene {
+        &self.fields.scene
     }
 
     /// Noise entry `N(row, slice)` in Q1.14, or `None` out of range.

@@ -289,6 +289,7 @@ fn header_fields(
         noise_beta: settings.noise.beta,
         noise_gamma: settings.gamma(),
         noise_cutoff: settings.noise.cutoff,
+        scene: waveslice_core::blob::Scene::Surge,
     })
 }
 

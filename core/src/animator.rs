@@ -23,7 +23,7 @@
 use fixed::types::{U2F14, U16F16};
 use zerocopy::little_endian::{I16, U16};
 
-use crate::blob::{Blob, FramePolicy, SplashParticle};
+use crate::blob::{Blob, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
 use crate::fixed_point::{Q14_ONE, div_round_mean_i16, from_q16, gcd};
 use crate::kernel::gaussian_weight;
@@ -135,6 +135,8 @@ pub struct PlacedSplash {
 #[derive(Debug, Clone)]
 pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
     blob: Blob<&'a [u8]>,
+    /// Which of the blob's noise tables drives the sampling (a ripple direction; else 0).
+    noise_table: u16,
     sampler: SliceSampler,
     inserted: bool,
     /// Largest `|d|` in the z window: `floor(window_z · K)`.
@@ -164,9 +166,25 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         "Animator sizes: 1 <= N <= MAX_COLUMNS, 1 <= M <= MAX_ROWS, 1 <= K <= MAX_SLICES (waveslice_core::limits)"
     );
 
-    /// Builds the animator: checks the sizes against the blob and the settings' ranges, and
-    /// precomputes the z kernel (the only floating-point step, via `libm`).
+    /// Builds the animator for a surging blob: checks the scene and the sizes against the
+    /// blob and the settings' ranges, and precomputes the z kernel (the only floating-point
+    /// step, via `libm`). Ripple and whirlpool blobs are played by
+    /// [`Ripple`](crate::ripple::Ripple) and [`Whirlpool`](crate::whirlpool::Whirlpool).
     pub fn new(blob: Blob<&'a [u8]>, settings: Settings) -> Result<Self, SettingsError> {
+        let scene = blob.scene();
+        if *scene != Scene::Surge {
+            return Err(SettingsError::SceneMismatch { blob: scene.name(), animator: Scene::Surge.name() });
+        }
+        Self::with_noise_table(blob, settings, 0)
+    }
+
+    /// The surging reconstruction of `blob` with noise table `table` (a ripple direction),
+    /// whatever the blob's scene: the building block of the other scenes' animators.
+    pub(crate) fn with_noise_table(
+        blob: Blob<&'a [u8]>,
+        settings: Settings,
+        table: u16,
+    ) -> Result<Self, SettingsError> {
         let () = Self::SIZES_OK;
         let fields = *blob.fields();
         for (what, in_blob, here) in
@@ -176,7 +194,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 return Err(SettingsError::SizeMismatch { what, blob: in_blob, animator: here });
             }
         }
-        if NoiseLookup::new(blob.noise_values(), fields.noise_rows, fields.slices).is_none() {
+        let noise = blob.noise_table(table).unwrap_or(&[]);
+        if NoiseLookup::new(noise, fields.noise_rows, fields.slices).is_none() {
             return Err(SettingsError::OutOfRange {
                 field: "noise",
                 found: Found::Int(0),
@@ -212,6 +231,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         }
         let mut animator = Animator {
             blob,
+            noise_table: table,
             sampler: SliceSampler {
                 fluctuation_q14: 0,
                 speed_q16: 1,
@@ -292,15 +312,17 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// The noise table view (always present: checked at construction).
     pub fn noise(&self) -> NoiseLookup<'_> {
         let f = self.blob.fields();
+        let values = self.blob.noise_table(self.noise_table).unwrap_or(&[]);
         // `new` returned an error if this were None; the empty fallback cannot be reached.
-        NoiseLookup::new(self.blob.noise_values(), f.noise_rows, f.slices).unwrap_or(NoiseLookup::EMPTY)
+        NoiseLookup::new(values, f.noise_rows, f.slices).unwrap_or(NoiseLookup::EMPTY)
     }
 
     /// Slice sampling (eq. 5, 6) at clock τ (in noise rows): picks every line's frame.
     pub fn set_clock(&mut self, tau: U16F16) {
         let tau = tau.to_bits();
         let f = self.blob.fields();
-        let Some(noise) = NoiseLookup::new(self.blob.noise_values(), f.noise_rows, f.slices) else { return };
+        let values = self.blob.noise_table(self.noise_table).unwrap_or(&[]);
+        let Some(noise) = NoiseLookup::new(values, f.noise_rows, f.slices) else { return };
         for (k, pair) in self.lines.iter_mut().enumerate() {
             let kappa2 = 2 * k as u32;
             pair[0] = self.sampler.frame(&noise, tau, kappa2) as u16;
@@ -488,5 +510,28 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 *acc += w_signed * v.get() as i32;
             }
         }
+    }
+}
+
+impl<const N: usize, const M: usize, const K: usize> crate::height_field::HeightField<N>
+    for Animator<'_, N, M, K>
+{
+    fn rows(&self) -> usize {
+        M
+    }
+    fn set_clock(&mut self, tau: U16F16) {
+        Animator::set_clock(self, tau);
+    }
+    fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
+        Animator::set_settings(self, settings)
+    }
+    fn settings(&self) -> Settings {
+        Animator::settings(self)
+    }
+    fn row(&mut self, m: usize, heights: &mut [i16; N]) -> Result<RowReport, RowOutOfRange> {
+        Animator::row(self, m, heights)
+    }
+    fn last_row_empty(&self, n: usize) -> bool {
+        Animator::last_row_empty(self, n)
     }
 }

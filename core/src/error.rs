@@ -182,6 +182,22 @@ pub enum SettingsError {
         /// [`KERNEL_CAPACITY`](crate::KERNEL_CAPACITY).
         capacity: u32,
     },
+    /// The blob animates another scene than the animator type was built for.
+    SceneMismatch {
+        /// The blob's scene (`"surge"`, `"ripple"`, `"whirlpool"`).
+        blob: &'static str,
+        /// The animator's.
+        animator: &'static str,
+    },
+    /// A const-generic capacity of a ripple animator is too small for the blob.
+    CapacityTooSmall {
+        /// `"directions"` (D) or `"ring rows"` (R).
+        what: &'static str,
+        /// What the blob needs.
+        needed: u32,
+        /// What the animator type holds.
+        capacity: u32,
+    },
 }
 
 impl fmt::Display for SettingsError {
@@ -203,6 +219,12 @@ impl fmt::Display for SettingsError {
                 "the z window needs a {needed}-entry kernel but the animator holds {capacity}: \
                  choose M and K with a larger common divisor or a narrower window_z"
             ),
+            SettingsError::SceneMismatch { blob, animator } => {
+                write!(f, "the blob animates a {blob} scene but this is a {animator} animator")
+            }
+            SettingsError::CapacityTooSmall { what, needed, capacity } => {
+                write!(f, "the blob needs {needed} {what} but the animator type holds {capacity}")
+            }
         }
     }
 }

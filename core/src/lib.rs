@@ -18,7 +18,10 @@
 //! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ |
 //! | [`kernel`] | the integer Gaussian weights |
 //! | [`limits`] | every size and range limit, with the range texts errors quote |
-//! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice |
+//! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice (the surging wave) |
+//! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged |
+//! | [`whirlpool`] | log-spiral slices: the parameter plane, sampled through the baked per-cell map |
+//! | [`height_field`] | the one interface of the three scenes' animators |
 //! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime |
 //! | [`fixed_point`] | the documented integer helpers and formats |
 //! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) |
@@ -46,16 +49,22 @@ pub mod animator;
 pub mod blob;
 pub mod error;
 pub mod fixed_point;
+pub mod height_field;
 pub mod kernel;
 pub mod limits;
 pub mod noise;
 pub mod profile;
+pub mod ripple;
 pub mod rng;
 pub mod sampler;
 pub mod splashes;
+pub mod whirlpool;
 
 pub use animator::{Animator, KERNEL_CAPACITY, PlacedSplash, RowOutOfRange, RowReport, Settings};
 pub use blob::{Blob, FramePolicy};
 pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, SplashError, UnknownName};
 pub use fixed;
+pub use height_field::HeightField;
+pub use ripple::Ripple;
 pub use splashes::{ArtificialSplash, ArtificialSplashes, SpawnReport, SplashSettings};
+pub use whirlpool::Whirlpool;

@@ -58,3 +58,45 @@ pub fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
 
 /// The FNV-1a offset basis.
 pub const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
+
+/// A ripple or whirlpool blob made from a baked surging blob: the same header, profiles and
+/// splashes, with `scene`, one noise table per entry of `noise_tables` (table 0 of the surging
+/// blob when empty), the whirlpool's `map` and, if given, other domain lengths. Lets the core's
+/// scene animators be tested against the surging one on identical frames, independently of
+/// how the baker builds scenes.
+pub fn rescene(
+    surge: &[u8],
+    scene: waveslice_core::blob::Scene,
+    noise_tables: &[Vec<i16>],
+    map: Option<&[[u32; 2]]>,
+    lengths: Option<(f64, f64)>,
+) -> Vec<u8> {
+    use waveslice_core::blob::{Blob, BlobWriter, blob_len};
+    let blob = Blob::new_checked(surge).expect("a valid surging blob");
+    let mut fields = *blob.fields();
+    fields.scene = scene;
+    if let Some((lx, lz)) = lengths {
+        fields.length_x = lx;
+        fields.length_z = lz;
+    }
+    let mut bytes = vec![0u8; blob_len(&fields).expect("valid fields")];
+    let mut writer = BlobWriter::new(&mut bytes, &fields).expect("a writer");
+    let own: Vec<i16> = blob.noise_values().iter().map(|v| v.get()).collect();
+    let tables: Vec<&[i16]> =
+        if noise_tables.is_empty() { vec![&own[..]] } else { noise_tables.iter().map(|t| &t[..]).collect() };
+    for (d, table) in tables.iter().enumerate() {
+        writer.set_noise_table(d as u16, table).expect("a noise table");
+    }
+    if let Some(map) = map {
+        writer.set_whirlpool_map(map).expect("a map");
+    }
+    for frame in 0..fields.frames {
+        let p = blob.profile(frame).expect("a frame");
+        let den: Vec<u16> = p.den.iter().map(|v| v.get()).collect();
+        let num: Vec<i32> = (0..den.len()).map(|n| p.num(n).expect("a column")).collect();
+        let splashes: Vec<_> = blob.splashes(frame).collect();
+        writer.push_frame(&den, &num, &splashes).expect("a frame");
+    }
+    writer.finish().expect("a valid blob");
+    bytes
+}

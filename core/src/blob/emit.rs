@@ -3,8 +3,8 @@
 use zerocopy::IntoBytes;
 
 use super::header::{HEADER_LEN, HeaderFields, Layout, SPLASH_RECORD_LEN};
-use super::scene::{Scene, SceneBlock};
 use super::parse::{Blob, CRC32, SplashParticle};
+use super::scene::{Scene, SceneBlock};
 use crate::error::{BlobError, EmitError};
 
 /// Bytes a blob with these header fields occupies (the buffer [`BlobWriter::new`] needs).
@@ -64,7 +64,10 @@ impl<'b> BlobWriter<'b> {
     /// Writes noise table `d` (ripple direction d; other scenes have table 0 only).
     pub fn set_noise_table(&mut self, d: u16, noise_q14: &[i16]) -> Result<(), EmitError> {
         if d >= self.layout.noise_tables {
-            return Err(EmitError::TooMany { what: "noise tables", declared: self.layout.noise_tables as u32 });
+            return Err(EmitError::TooMany {
+                what: "noise tables",
+                declared: self.layout.noise_tables as u32,
+            });
         }
         let expected = self.fields.noise_rows as u32 * self.fields.slices as u32;
         if noise_q14.len() as u64 != expected as u64 {

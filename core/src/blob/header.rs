@@ -426,7 +426,8 @@ impl Header {
             return Err(out_of_range("flags", Found::Int(flags as i64), "bit 0 only"));
         }
         if self.scene_kind.get() != scene.code() {
-            let allowed = if scene == Scene::Surge { "0 in a version-1 blob" } else { "1 or 2 in a version-2 blob" };
+            let allowed =
+                if scene == Scene::Surge { "0 in a version-1 blob" } else { "1 or 2 in a version-2 blob" };
             return Err(out_of_range("scene_kind", Found::Int(self.scene_kind.get() as i64), allowed));
         }
         let policy = match self.policy.get() {

@@ -69,7 +69,8 @@ mod scene;
 
 pub use emit::{BlobWriter, blob_len};
 pub use header::{
-    FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter, SURGE_FORMAT_VERSION,
+    FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter,
+    SURGE_FORMAT_VERSION,
 };
-pub use scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, ripple_scale};
 pub use parse::{Blob, FrameProfile, HEADER_READ_LEN, SplashParticle, check_header, crc32};
+pub use scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, ripple_scale};

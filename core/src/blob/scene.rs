@@ -117,7 +117,7 @@ impl Scene {
                     }
                 }
                 let scale = ripple_scale(self.angles_deg(), length_x, length_z);
-                if !(scale >= MIN_RIPPLE_SCALE) {
+                if scale.is_nan() || scale < MIN_RIPPLE_SCALE {
                     return bad(
                         "angles_deg",
                         Found::Float(scale),
@@ -134,7 +134,7 @@ impl Scene {
                     return bad("spiral_b", Found::Float(spiral_b), "(0, 1] per radian");
                 }
                 let outer = self.outer_radius().unwrap_or(f64::INFINITY);
-                if !(outer <= 0.5) {
+                if outer.is_nan() || outer > 0.5 {
                     return bad(
                         "spiral_b",
                         Found::Float(outer),
@@ -209,7 +209,9 @@ impl SceneBlock {
 
     /// The scene of kind `code` this block describes (ranges are checked by [`Scene::validate`]).
     pub(crate) fn decode(&self, code: u16) -> Result<Scene, BlobError> {
-        let bad = |field, found: u64, allowed| Err(BlobError::OutOfRange { field, found: Found::Int(found as i64), allowed });
+        let bad = |field, found: u64, allowed| {
+            Err(BlobError::OutOfRange { field, found: Found::Int(found as i64), allowed })
+        };
         if self.reserved16.get() != 0 || self.reserved32.get() != 0 {
             return bad("scene reserved", (self.reserved16.get() as u64) | self.reserved32.get() as u64, "0");
         }
@@ -262,13 +264,13 @@ mod tests {
         assert_eq!(field(ripple(1, [f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])), "angles_deg");
         assert!(ripple(2, [15.0, -15.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).validate(1.0, 1.0).is_ok());
         // 90° on a 3:1 domain leaves a third of the grid: too small.
-        assert_eq!(
-            ripple(1, [90.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).validate(3.0, 1.0).map_err(|e| e.to_string()).err().is_some(),
-            true
-        );
+        let tall = ripple(1, [90.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).validate(3.0, 1.0);
+        assert!(matches!(tall, Err(BlobError::OutOfRange { field: "angles_deg", .. })), "{tall:?}");
         assert_eq!(field(Scene::Whirlpool { spiral_a: 0.0, spiral_b: 0.2 }), "spiral_a");
         assert_eq!(field(Scene::Whirlpool { spiral_a: 0.2, spiral_b: 0.5 }), "spiral_b");
-        assert!(Scene::Whirlpool { spiral_a: 15.0 / 128.0, spiral_b: 25.0 / 128.0 }.validate(1.0, 1.0).is_ok());
+        assert!(
+            Scene::Whirlpool { spiral_a: 15.0 / 128.0, spiral_b: 25.0 / 128.0 }.validate(1.0, 1.0).is_ok()
+        );
     }
 
     #[test]

@@ -82,6 +82,8 @@ pub struct Ripple<'a, const N: usize, const M: usize, const K: usize, const D: u
     ring: [[[i16; N]; R]; D],
     /// Local row + 1 each ring slot holds; 0 for none (after `set_clock`).
     tags: [[u16; R]; D],
+    /// Whether a ring slot's row has an empty window (then its taps check for [`EMPTY`]).
+    has_empty: [[bool; R]; D],
     /// Which cells of the row last computed had no particle in any sampled window.
     last_empty: [bool; N],
 }
@@ -124,6 +126,7 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
             maps,
             ring: [[[0; N]; R]; D],
             tags: [[0; R]; D],
+            has_empty: [[false; R]; D],
             last_empty: [false; N],
         })
     }
@@ -147,21 +150,31 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
     fn fill_band(&mut self, d: usize, v2: i64) {
         let Some(map) = self.maps.get(d).copied() else { return };
         let (lo, hi) = band::<N, M>(&map, v2);
-        let (Some(animator), Some(ring), Some(tags)) =
-            (self.directions.get_mut(d), self.ring.get_mut(d), self.tags.get_mut(d))
-        else {
+        let (Some(animator), Some(ring), Some(tags), Some(has_empty)) = (
+            self.directions.get_mut(d),
+            self.ring.get_mut(d),
+            self.tags.get_mut(d),
+            self.has_empty.get_mut(d),
+        ) else {
             return;
         };
         for j in lo..=hi {
             let slot = j % R;
-            let (Some(tag), Some(row)) = (tags.get_mut(slot), ring.get_mut(slot)) else { continue };
+            let (Some(tag), Some(row), Some(empty)) =
+                (tags.get_mut(slot), ring.get_mut(slot), has_empty.get_mut(slot))
+            else {
+                continue;
+            };
             if *tag == j as u16 + 1 {
                 continue;
             }
-            if animator.row(j, row).is_ok() {
-                for (n, h) in row.iter_mut().enumerate() {
-                    if animator.last_row_empty(n) {
-                        *h = EMPTY;
+            if let Ok(report) = animator.row(j, row) {
+                *empty = report.empty_cells > 0;
+                if *empty {
+                    for (n, h) in row.iter_mut().enumerate() {
+                        if animator.last_row_empty(n) {
+                            *h = EMPTY;
+                        }
                     }
                 }
                 *tag = j as u16 + 1;
@@ -212,6 +225,52 @@ fn widest_band<const N: usize, const M: usize>(maps: &[LocalMap]) -> usize {
     widest
 }
 
+/// Adds one direction's bilinear samples of output row `v2` to `total` (Q32 weights).
+///
+/// The local coordinates advance by a constant per column, so they are stepped, not
+/// recomputed. A cell whose two ring rows hold no empty window takes the branch-free
+/// four-tap sum; otherwise each tap checks for [`EMPTY`] (which counts as the rest level).
+fn sample_direction<const N: usize, const M: usize, const R: usize>(
+    map: &LocalMap,
+    v2: i64,
+    ring: &[[i16; N]; R],
+    has_empty: &[bool; R],
+    total: &mut [i64; N],
+    filled: &mut [bool; N],
+) {
+    let q = Q16_ONE as i64;
+    let first = 1 - N as i64;
+    let mut i2 = map.xx * first + map.xz * v2 + ((N as i64 - 1) << 16);
+    let mut j2 = map.zx * first + map.zz * v2 + ((M as i64 - 1) << 16);
+    let (di, dj) = (2 * map.xx, 2 * map.zx);
+    for (t, f) in total.iter_mut().zip(filled.iter_mut()) {
+        let (i0, i1, fi) = split(i2 >> 1, N);
+        let (j0, j1, fj) = split(j2 >> 1, M);
+        i2 += di;
+        j2 += dj;
+        let (s0, s1) = (j0 % R, j1 % R);
+        let (Some(r0), Some(r1)) = (ring.get(s0), ring.get(s1)) else { continue };
+        let clean =
+            !has_empty.get(s0).copied().unwrap_or(true) && !has_empty.get(s1).copied().unwrap_or(true);
+        let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
+        let (h00, h01, h10, h11) = (tap(r0, i0), tap(r0, i1), tap(r1, i0), tap(r1, i1));
+        if clean {
+            let a0 = h00 as i64 * (q - fi) + h01 as i64 * fi;
+            let a1 = h10 as i64 * (q - fi) + h11 as i64 * fi;
+            *t += a0 * (q - fj) + a1 * fj;
+            *f = true;
+            continue;
+        }
+        for (h, w) in [(h00, (q - fi) * (q - fj)), (h01, fi * (q - fj)), (h10, (q - fi) * fj), (h11, fi * fj)]
+        {
+            if w != 0 && h != EMPTY {
+                *t += w * h as i64;
+                *f = true;
+            }
+        }
+    }
+}
+
 impl<const N: usize, const M: usize, const K: usize, const D: usize, const R: usize> HeightField<N>
     for Ripple<'_, N, M, K, D, R>
 {
@@ -255,38 +314,22 @@ impl<const N: usize, const M: usize, const K: usize, const D: usize, const R: us
         for d in 0..self.used {
             self.fill_band(d, v2);
         }
+        // Per cell, the sum over directions of the Q32-weighted samples, and whether any
+        // sample with a non-zero weight came from a non-empty local cell.
+        let mut total = [0i64; N];
+        let mut filled = [false; N];
+        let rings = self.ring.iter().zip(&self.has_empty);
+        for (map, (ring, has_empty)) in self.maps.iter().zip(rings).take(self.used) {
+            sample_direction::<N, M, R>(map, v2, ring, has_empty, &mut total, &mut filled);
+        }
         let mut report = RowReport::default();
         let used = self.used.max(1) as i64;
-        for (n, (h, empty)) in heights.iter_mut().zip(self.last_empty.iter_mut()).enumerate() {
-            let u2 = 2 * n as i64 + 1 - N as i64;
-            let mut total = 0i64;
-            let mut filled = false;
-            for (map, ring) in self.maps.iter().zip(&self.ring).take(self.used) {
-                let (i_q16, j_q16) = map.local_q16::<N, M>(u2, v2);
-                let (i0, i1, fi) = split(i_q16, N);
-                let (j0, j1, fj) = split(j_q16, M);
-                for (j, wj) in [(j0, Q16_ONE as i64 - fj), (j1, fj)] {
-                    let Some(row) = ring.get(j % R) else { continue };
-                    for (i, wi) in [(i0, Q16_ONE as i64 - fi), (i1, fi)] {
-                        let w = wi * wj;
-                        match row.get(i) {
-                            Some(&v) if w != 0 && v != EMPTY => {
-                                filled = true;
-                                total += w * v as i64;
-                            }
-                            _ => {}
-                        }
-                    }
-                }
-            }
-            // floor((total + D·2^31) / (D·2^32)) as two floors: the shift, then a small division.
-            let per_direction = (total + (used << 31)) >> 32;
-            *h = per_direction.div_euclid(used).clamp(-32767, 32767) as i16;
-            *empty = !filled;
-            if !filled {
-                *h = 0;
-                report.empty_cells += 1;
-            }
+        let cells = heights.iter_mut().zip(self.last_empty.iter_mut());
+        for ((h, empty), (&t, &f)) in cells.zip(total.iter().zip(&filled)) {
+            // floor((t + D·2^31) / (D·2^32)) as two floors: the shift, then a small division.
+            *h = if f { ((t + (used << 31)) >> 32).div_euclid(used).clamp(-32767, 32767) as i16 } else { 0 };
+            *empty = !f;
+            report.empty_cells += !f as u32;
         }
         Ok(report)
     }

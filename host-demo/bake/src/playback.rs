@@ -6,8 +6,9 @@
 
 use std::fmt;
 
+use waveslice_core::blob::Scene;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, PlacedSplash, Settings, SettingsError};
+use waveslice_core::{Animator, Blob, HeightField, PlacedSplash, Ripple, Settings, SettingsError, Whirlpool};
 
 /// A played height field in height quanta, row-major `rows × columns`.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -74,17 +75,70 @@ pub trait Player {
     fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError>;
 }
 
-/// The core's animator at one compiled size `N × M × K`, boxed because its arrays are large;
-/// [`player`] picks the size that matches a blob.
-struct SizedAnimator<'a, const N: usize, const M: usize, const K: usize>(Box<Animator<'a, N, M, K>>);
+/// What the host asks of each scene's animator beyond the core's [`HeightField`].
+trait SceneExtras {
+    /// The frame of every slice line of the first (or only) surging reconstruction.
+    fn line_frames(&self) -> Vec<u16>;
+    /// Splash particles placed at their slices (the surge only; see `docs/decisions.md`).
+    fn splashes(&self) -> Vec<PlacedSplash>;
+    /// Fractional bits of the z weights.
+    fn z_weight_bits(&self) -> u32;
+}
 
-impl<const N: usize, const M: usize, const K: usize> Player for SizedAnimator<'_, N, M, K> {
+fn lines_of<const N: usize, const M: usize, const K: usize>(a: &Animator<'_, N, M, K>) -> Vec<u16> {
+    (0..2 * K - 1).filter_map(|j| a.line_frame(j)).collect()
+}
+
+impl<const N: usize, const M: usize, const K: usize> SceneExtras for Animator<'_, N, M, K> {
+    fn line_frames(&self) -> Vec<u16> {
+        lines_of(self)
+    }
+    fn splashes(&self) -> Vec<PlacedSplash> {
+        (0..K as u16).flat_map(|k| self.slice_splashes(k).collect::<Vec<_>>()).collect()
+    }
+    fn z_weight_bits(&self) -> u32 {
+        Animator::z_weight_bits(self)
+    }
+}
+
+impl<const N: usize, const M: usize, const K: usize, const D: usize, const R: usize> SceneExtras
+    for Ripple<'_, N, M, K, D, R>
+{
+    fn line_frames(&self) -> Vec<u16> {
+        self.direction(0).map(lines_of).unwrap_or_default()
+    }
+    fn splashes(&self) -> Vec<PlacedSplash> {
+        Vec::new()
+    }
+    fn z_weight_bits(&self) -> u32 {
+        self.direction(0).map_or(0, |a| a.z_weight_bits())
+    }
+}
+
+impl<const N: usize, const M: usize, const K: usize> SceneExtras for Whirlpool<'_, N, M, K> {
+    fn line_frames(&self) -> Vec<u16> {
+        lines_of(self.plane_animator())
+    }
+    fn splashes(&self) -> Vec<PlacedSplash> {
+        Vec::new()
+    }
+    fn z_weight_bits(&self) -> u32 {
+        self.plane_animator().z_weight_bits()
+    }
+}
+
+/// One of the core's animators at a compiled size, boxed because its arrays are large;
+/// [`player`] picks the scene and size that match a blob.
+struct Sized<const N: usize, H>(Box<H>);
+
+impl<const N: usize, H: HeightField<N> + SceneExtras> Player for Sized<N, H> {
     fn set_clock(&mut self, tau: U16F16) {
         self.0.set_clock(tau);
     }
     fn field(&mut self) -> QuantaField {
-        let mut quanta = vec![0i16; N * M];
-        let mut empty = vec![false; N * M];
+        let rows = self.0.rows();
+        let mut quanta = vec![0i16; N * rows];
+        let mut empty = vec![false; N * rows];
         let mut empty_cells = 0;
         for (m, (chunk, mask)) in quanta.chunks_exact_mut(N).zip(empty.chunks_exact_mut(N)).enumerate() {
             let row: &mut [i16; N] = chunk.try_into().expect("chunks_exact gives N entries");
@@ -93,16 +147,16 @@ impl<const N: usize, const M: usize, const K: usize> Player for SizedAnimator<'_
                 *e = self.0.last_row_empty(n);
             }
         }
-        QuantaField { columns: N, rows: M, quanta, empty_cells, empty }
+        QuantaField { columns: N, rows, quanta, empty_cells, empty }
     }
     fn line_frames(&self) -> Vec<u16> {
-        (0..2 * K - 1).filter_map(|j| self.0.line_frame(j)).collect()
+        self.0.line_frames()
     }
     fn splashes(&self) -> Vec<PlacedSplash> {
-        (0..K as u16).flat_map(|k| self.0.slice_splashes(k).collect::<Vec<_>>()).collect()
+        self.0.splashes()
     }
     fn ram_bytes(&self) -> usize {
-        std::mem::size_of::<Animator<'static, N, M, K>>()
+        std::mem::size_of::<H>()
     }
     fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
         self.0.set_settings(settings)
@@ -110,6 +164,36 @@ impl<const N: usize, const M: usize, const K: usize> Player for SizedAnimator<'_
     fn z_weight_bits(&self) -> u32 {
         self.0.z_weight_bits()
     }
+}
+
+/// Ring rows of the host's ripple animators for an N-column square mesh: the band of the
+/// paper's ±15° (`0.211 N + 2` rows) with a margin. Blobs whose angles need a wider band, or
+/// more than two directions, play on a variant with 8 directions and a ring of M rows.
+pub const fn ripple_ring_rows(n: usize) -> usize {
+    n / 4 + 4
+}
+
+/// A boxed player for `blob`'s scene at the compiled size `N × M × K`.
+fn scene_player<'a, const N: usize, const M: usize, const K: usize, const R: usize>(
+    blob: Blob<&'a [u8]>,
+    settings: Settings,
+) -> Result<Box<dyn Player + 'a>, PlayError> {
+    let boxed = |e: SettingsError| PlayError::Settings(e);
+    Ok(match blob.scene() {
+        Scene::Surge => {
+            Box::new(Sized::<N, _>(Box::new(Animator::<N, M, K>::new(blob, settings).map_err(boxed)?)))
+        }
+        Scene::Ripple { .. } => match Ripple::<N, M, K, 2, R>::new(blob, settings) {
+            Ok(r) => Box::new(Sized::<N, _>(Box::new(r))),
+            Err(SettingsError::CapacityTooSmall { .. }) => Box::new(Sized::<N, _>(Box::new(
+                Ripple::<N, M, K, 8, M>::new(blob, settings).map_err(boxed)?,
+            ))),
+            Err(e) => return Err(boxed(e)),
+        },
+        Scene::Whirlpool { .. } => {
+            Box::new(Sized::<N, _>(Box::new(Whirlpool::<N, M, K>::new(blob, settings).map_err(boxed)?)))
+        }
+    })
 }
 
 /// Why a blob cannot be played on the host.
@@ -156,9 +240,7 @@ macro_rules! sizes {
         pub fn player<'a>(blob: Blob<&'a [u8]>, settings: Settings) -> Result<Box<dyn Player + 'a>, PlayError> {
             let f = blob.fields();
             match (f.columns, f.rows, f.slices) {
-                $(($n, $m, $k) => Ok(Box::new(SizedAnimator(Box::new(
-                    Animator::<$n, $m, $k>::new(blob, settings).map_err(PlayError::Settings)?,
-                ))))),*,
+                $(($n, $m, $k) => scene_player::<$n, $m, $k, { ripple_ring_rows($n) }>(blob, settings)),*,
                 size => Err(PlayError::UnsupportedSize { size }),
             }
         }

@@ -12,6 +12,8 @@
 //!   `G = exp(−((Δx_l/Δx)² + (Δz_l/Δz)²) / (2σ²))`, and `h(P) = Σ G·y_l / Σ G`.
 //! - [`profiles`] / [`heights_separable`]: the separable form of SPEC §3 (per-frame
 //!   `Num`/`Den` column profiles, then the weighted z sum), for the separability oracle.
+//! - [`scenes`]: the ripple and the whirlpool (SPEC §7) on top of [`heights`], with the
+//!   coordinates of `docs/decisions.md` computed in float64 here, not by the core.
 //!
 //! Geometry (SPEC §6). Slice lines use the doubled index `j = 2κ`: with inserted slices there
 //! are `2K − 1` lines, `j = 0 ..= 2K − 2` (even `j` real slice `k = j/2`, odd `j` the inserted
@@ -44,6 +46,12 @@ use rayon::prelude::*;
 
 use crate::fbm::NoiseTable;
 use waveslice_frames::SurfaceFrame;
+
+pub mod scenes;
+
+pub use scenes::{
+    ripple_cover_scale, ripple_heights, spiral_forward, spiral_inverse, spiral_jacobian, whirlpool_heights,
+};
 
 /// What to do with a frame index outside `[0, S − 1]` (SPEC §5): the core's policy, so the
 /// reference and the animator cannot disagree on its meaning or its names.

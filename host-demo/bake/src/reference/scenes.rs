@@ -422,21 +422,20 @@ mod tests {
     }
 
     #[test]
-    fn ripple_of_a_wave_along_x_follows_each_rotated_local_x() {
-        // With F = 0 every slice shows one frame, so each local field is a column profile
-        // h(i), the same in every row. The expected sample point is derived from physical
-        // positions, not from the cell formula: the output cell centre (X, Z) from the domain
-        // centre, the local x' = cos θ·X + sin θ·Z, the local column x'/Δx_local + (N − 1)/2.
-        // A non-square mesh over a non-square domain, so that ρ ≠ 1 and s < 1 both matter.
+    fn ripple_samples_each_local_field_at_the_rotated_physical_position() {
+        // The expected sample point is derived from physical positions, not from the cell
+        // formula: the output cell centre (X, Z) in m from the domain centre, rotated into the
+        // local frame, x' = cos θ·X + sin θ·Z, z' = −sin θ·X + cos θ·Z, then local cells
+        // i = x'/Δx_local + (N − 1)/2, j = z'/Δz_local + (M − 1)/2. A non-square mesh over
+        // a non-square domain, so that ρ ≠ 1 and s < 1 both matter.
         let frames = wave_frames();
-        let angles = [15.0, -15.0];
+        let angles = [15.0, -20.0];
         let (simulated_x, simulated_z) = (4.0, 2.0);
         let scale = ripple_cover_scale(&angles, simulated_x, simulated_z);
         assert!(scale < 0.9);
         let p = ReferenceParams {
             columns: 16,
             rows: 12,
-            fluctuation: 0.0,
             length_x: scale * simulated_x,
             length_z: scale * simulated_z,
             ..small(1.0, frames.len())
@@ -444,13 +443,18 @@ mod tests {
         let tables = [noise(32, 0), noise(32, 1)];
         let field = ripple_heights(&frames, &tables, &angles, TAU_CLOCK, &p);
         let local = ReferenceParams { length_x: simulated_x, length_z: simulated_z, ..p };
-        let profile = heights(&frames, &tables[0], TAU_CLOCK, &local);
-        assert_not_trivial(&profile);
-        let column = |i: f64| {
-            let i = i.clamp(0.0, 15.0);
-            let (lower, fraction) = (i.floor() as usize, i - i.floor());
-            let upper = (lower + 1).min(15);
-            profile.height(lower, 0) * (1.0 - fraction) + profile.height(upper, 0) * fraction
+        let locals: Vec<ReferenceField> =
+            tables.iter().map(|table| heights(&frames, table, TAU_CLOCK, &local)).collect();
+        for local_field in &locals {
+            assert_not_trivial(local_field);
+        }
+        let bilinear = |f: &ReferenceField, i: f64, j: f64| {
+            let (i, j) = (i.clamp(0.0, 15.0), j.clamp(0.0, 11.0));
+            let (i0, j0) = (i.floor() as usize, j.floor() as usize);
+            let (i1, j1) = ((i0 + 1).min(15), (j0 + 1).min(11));
+            let (fi, fj) = (i - i0 as f64, j - j0 as f64);
+            (f.height(i0, j0) * (1.0 - fi) + f.height(i1, j0) * fi) * (1.0 - fj)
+                + (f.height(i0, j1) * (1.0 - fi) + f.height(i1, j1) * fi) * fj
         };
         for m in 0..p.rows {
             for n in 0..p.columns {
@@ -458,9 +462,12 @@ mod tests {
                 let z = (m as f64 + 0.5) * p.cell_z() - p.length_z / 2.0;
                 let expected = angles
                     .iter()
-                    .map(|&angle: &f64| {
+                    .zip(&locals)
+                    .map(|(&angle, local_field): (&f64, _)| {
                         let (sin, cos) = angle.to_radians().sin_cos();
-                        column((cos * x + sin * z) / local.cell_x() + 7.5)
+                        let i = (cos * x + sin * z) / local.cell_x() + 7.5;
+                        let j = (-sin * x + cos * z) / local.cell_z() + 5.5;
+                        bilinear(local_field, i, j)
                     })
                     .sum::<f64>()
                     / 2.0;
@@ -468,6 +475,39 @@ mod tests {
                 assert!(error <= 1e-12, "cell ({n}, {m}): {} vs {expected}: {error:e}", field.height(n, m));
             }
         }
+    }
+
+    #[test]
+    fn ripple_empty_cells_follow_the_non_zero_weight_corners() {
+        // Particles only over the right half: the left half's windows are empty. With D = 1,
+        // θ = 0 every sample is on a cell centre, so the flags are the surging ones; an empty
+        // cell next to a non-empty one stays empty (its neighbour has zero weight).
+        let frames: Vec<SurfaceFrame> = wave_frames()
+            .into_iter()
+            .map(|frame| SurfaceFrame {
+                surface: frame.surface.into_iter().filter(|&[x, _]| x > 2.0).collect(),
+                splash: vec![],
+            })
+            .collect();
+        let p = small(4.0, frames.len());
+        let table = noise(32, 7);
+        let surging = heights(&frames, &table, TAU_CLOCK, &p);
+        assert!(surging.empty_at(0, 0) && !surging.empty_at(15, 0), "test needs both kinds of cell");
+        let ripple = ripple_heights(&frames, std::slice::from_ref(&table), &[0.0], TAU_CLOCK, &p);
+        assert_eq!(ripple, surging);
+        // Rotated, a sample between an empty and a filled cell is not empty.
+        let turned = ripple_heights(&frames, std::slice::from_ref(&table), &[10.0], TAU_CLOCK, &p);
+        let scale = ripple_cover_scale(&[10.0], 4.0, 4.0);
+        let local = heights(&frames, &table, TAU_CLOCK, &ReferenceParams { length_x: 4.0 / scale, length_z: 4.0 / scale, ..p });
+        let empty_local = local.empty.iter().filter(|&&e| e).count();
+        let empty_turned = turned.empty.iter().filter(|&&e| e).count();
+        assert!(empty_turned > 0 && empty_turned < 256);
+        for (&h, &e) in turned.heights.iter().zip(&turned.empty) {
+            if e {
+                assert_eq!(h, p.rest_level);
+            }
+        }
+        assert!(empty_local > 0);
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! - [`baker`]: frames + settings + noise into a blob through the core's emit.
 //! - [`presets`]: the paper's surging settings at any size, and the synthetic scene.
 //! - [`mod@reference`]: an independent float64 literal implementation of eq. (5)–(7), for tests
-//!   and the speed/accuracy chart.
+//!   and the speed/accuracy chart, and of the ripple and the whirlpool (SPEC §7) on top of it.
 //! - [`playback`]: the core's animator for any supported size, on the host.
 //! - [`blob_info`]: a blob's header in words, its memory budget and its float64 view.
 pub mod animation;

@@ -50,7 +50,8 @@ use waveslice_frames::SurfaceFrame;
 pub mod scenes;
 
 pub use scenes::{
-    ripple_cover_scale, ripple_heights, spiral_forward, spiral_inverse, spiral_jacobian, whirlpool_heights,
+    ripple_cover_scale, ripple_heights, spiral_forward, spiral_inverse, spiral_jacobian, spiral_outer_radius,
+    whirlpool_heights,
 };
 
 /// What to do with a frame index outside `[0, S − 1]` (SPEC §5): the core's policy, so the

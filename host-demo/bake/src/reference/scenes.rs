@@ -145,11 +145,8 @@ pub fn ripple_heights(
     assert!(!angles_deg.is_empty(), "ripple_heights: no directions");
     assert_eq!(noise_tables.len(), angles_deg.len(), "ripple_heights: need one noise table per direction");
     let scale = ripple_cover_scale(angles_deg, params.length_x, params.length_z);
-    let local = ReferenceParams {
-        length_x: params.length_x / scale,
-        length_z: params.length_z / scale,
-        ..*params
-    };
+    let local =
+        ReferenceParams { length_x: params.length_x / scale, length_z: params.length_z / scale, ..*params };
     let (columns, rows) = (params.columns, params.rows);
     let rho = params.cell_z() / params.cell_x();
     let mut sums = vec![0.0; columns * rows];
@@ -271,7 +268,7 @@ impl Spiral {
 /// # Panics
 /// If `params_plane` is invalid, its `rows` differs from its `slices`, `columns` or `rows` is
 /// outside `1 ..= 2^20`, the spiral is not positive and finite, or as [`heights`].
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments, reason = "the plane, the spiral and the output mesh are separate inputs")]
 pub fn whirlpool_heights(
     frames: &[SurfaceFrame],
     noise: &NoiseTable,
@@ -321,8 +318,14 @@ mod tests {
     const SPIRAL_B: f64 = 25.0 / 128.0;
 
     fn noise(slices: usize, seed: u64) -> NoiseTable {
-        synthesize(&NoiseParams { rows: 16, slices, cutoff: slices as f64 / 2.0, seed, ..NoiseParams::default() })
-            .unwrap()
+        synthesize(&NoiseParams {
+            rows: 16,
+            slices,
+            cutoff: slices as f64 / 2.0,
+            seed,
+            ..NoiseParams::default()
+        })
+        .unwrap()
     }
 
     /// The synthetic wave (4 m tank), 32 frames.
@@ -371,7 +374,9 @@ mod tests {
         let paper = 1.0 / (15f64.to_radians().cos() + 15f64.to_radians().sin());
         assert!(relative(ripple_cover_scale(&[15.0, -15.0], 1.0, 1.0), paper) <= 1e-15);
         assert!((paper - 0.8165).abs() < 1e-4);
-        for (angles, lx, lz) in [(&[15.0, -15.0][..], 1.0, 1.0), (&[10.0, 35.0], 2.0, 0.7), (&[-60.0], 0.5, 3.0)] {
+        for (angles, lx, lz) in
+            [(&[15.0, -15.0][..], 1.0, 1.0), (&[10.0, 35.0], 2.0, 0.7), (&[-60.0], 0.5, 3.0)]
+        {
             let ours = ripple_cover_scale(angles, lx, lz);
             let core = waveslice_core::blob::ripple_scale(angles, lx, lz);
             assert!(relative(ours, core) <= 1e-15, "{angles:?} {lx}×{lz}: {ours} vs core {core}");
@@ -395,6 +400,9 @@ mod tests {
         assert_eq!(twice.heights, surging.heights);
     }
 
+    /// The local cell `(n, m, M − 1) ↦ (n_local, m_local)` an output cell must equal.
+    type SourceCell = fn(usize, usize, usize) -> (usize, usize);
+
     #[test]
     fn ripple_quarter_turn_on_square_mesh_is_the_rotated_surging_field() {
         // SPEC §9: θ = 90° on a square mesh is the surging field rotated:
@@ -406,7 +414,7 @@ mod tests {
         let local = heights(&frames, &table, TAU_CLOCK, &p);
         assert_not_trivial(&local);
         let last = p.rows - 1;
-        let cases: [(f64, fn(usize, usize, usize) -> (usize, usize)); 2] =
+        let cases: [(f64, SourceCell); 2] =
             [(90.0, |n, m, last| (m, last - n)), (-90.0, |n, m, last| (last - m, n))];
         for (angle, source) in cases {
             let turned = ripple_heights(&frames, std::slice::from_ref(&table), &[angle], TAU_CLOCK, &p);
@@ -495,10 +503,31 @@ mod tests {
         assert!(surging.empty_at(0, 0) && !surging.empty_at(15, 0), "test needs both kinds of cell");
         let ripple = ripple_heights(&frames, std::slice::from_ref(&table), &[0.0], TAU_CLOCK, &p);
         assert_eq!(ripple, surging);
+        // Two directions, 0° and 180°: a cell is empty only if it is empty in both, and the
+        // empty side enters the mean at the rest level.
+        let both = ripple_heights(&frames, &[table.clone(), table.clone()], &[0.0, 180.0], TAU_CLOCK, &p);
+        for m in 0..16 {
+            for n in 0..16 {
+                let (here, opposite) = ((n, m), (15 - n, 15 - m));
+                assert_eq!(
+                    both.empty_at(n, m),
+                    surging.empty_at(here.0, here.1) && surging.empty_at(opposite.0, opposite.1)
+                );
+                let expected =
+                    (surging.height(here.0, here.1) + surging.height(opposite.0, opposite.1)) / 2.0;
+                assert!(relative(both.height(n, m), expected) <= 1e-12, "cell ({n}, {m})");
+            }
+        }
+        assert!(both.empty.iter().any(|&e| !e) && surging.empty_at(0, 8) && !both.empty_at(0, 8));
         // Rotated, a sample between an empty and a filled cell is not empty.
         let turned = ripple_heights(&frames, std::slice::from_ref(&table), &[10.0], TAU_CLOCK, &p);
         let scale = ripple_cover_scale(&[10.0], 4.0, 4.0);
-        let local = heights(&frames, &table, TAU_CLOCK, &ReferenceParams { length_x: 4.0 / scale, length_z: 4.0 / scale, ..p });
+        let local = heights(
+            &frames,
+            &table,
+            TAU_CLOCK,
+            &ReferenceParams { length_x: 4.0 / scale, length_z: 4.0 / scale, ..p },
+        );
         let empty_local = local.empty.iter().filter(|&&e| e).count();
         let empty_turned = turned.empty.iter().filter(|&&e| e).count();
         assert!(empty_turned > 0 && empty_turned < 256);
@@ -586,13 +615,17 @@ mod tests {
     fn whirlpool_plane_point_lies_on_its_spiral() {
         // Back from (c, κ): t = 2π (1 − (c + ½)/N) (simulation x → t = 2π(1 − x/Lx)) and the
         // slice angle φ = 2πκ/K; the forward spiral map must land on the cell centre.
-        let spiral = Spiral { a: SPIRAL_A, b: SPIRAL_B, plane_columns: 24, slices: 32, columns: 40, rows: 36 };
+        let spiral =
+            Spiral { a: SPIRAL_A, b: SPIRAL_B, plane_columns: 24, slices: 32, columns: 40, rows: 36 };
         let mut inside = 0;
         for m in 0..36 {
             for n in 0..40 {
                 let Some((c, kappa)) = spiral.plane_point(n, m) else { continue };
                 inside += 1;
-                assert!((-0.5..=23.5).contains(&c) && (0.0..32.0).contains(&kappa), "({n}, {m}): ({c}, {kappa})");
+                assert!(
+                    (-0.5..=23.5).contains(&c) && (0.0..32.0).contains(&kappa),
+                    "({n}, {m}): ({c}, {kappa})"
+                );
                 let t = TAU * (1.0 - (c + 0.5) / 24.0);
                 let (x, z) = spiral_forward(SPIRAL_A, SPIRAL_B, t, TAU * kappa / 32.0);
                 let (x0, z0) = ((n as f64 + 0.5) / 40.0 - 0.5, (m as f64 + 0.5) / 36.0 - 0.5);
@@ -624,7 +657,8 @@ mod tests {
                 let c = (16.0 * (1.0 - t / TAU) - 0.5).clamp(0.0, 15.0);
                 let (lower, fraction) = (c.floor() as usize, c - c.floor());
                 let upper = (lower + 1).min(15);
-                let expected = profile.height(lower, 0) * (1.0 - fraction) + profile.height(upper, 0) * fraction;
+                let expected =
+                    profile.height(lower, 0) * (1.0 - fraction) + profile.height(upper, 0) * fraction;
                 let error = relative(field.height(n, m), expected);
                 assert!(error <= 1e-12, "cell ({n}, {m}): {} vs {expected}", field.height(n, m));
             }
@@ -675,7 +709,10 @@ mod tests {
                         inside += 1;
                         assert!((0.0..=TAU).contains(&t));
                         let (x2, z2) = spiral_forward(SPIRAL_A, SPIRAL_B, t, phi);
-                        assert!((x2 - x).abs() <= 1e-12 && (z2 - z).abs() <= 1e-12, "({x}, {z}) → ({x2}, {z2})");
+                        assert!(
+                            (x2 - x).abs() <= 1e-12 && (z2 - z).abs() <= 1e-12,
+                            "({x}, {z}) → ({x2}, {z2})"
+                        );
                     }
                     None => {
                         outside += 1;

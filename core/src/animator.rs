@@ -37,6 +37,18 @@ const CHUNK: usize = 8;
 /// Lines added per pass over the columns (the largest window at the defaults holds 9).
 const LINE_BATCH: usize = 16;
 
+/// `span` within `0..N`, widened to the whole [`CHUNK`]s the register-blocked sums work on
+/// (so that every accumulator they add to was cleared).
+fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Range<usize> {
+    #[cfg(not(target_arch = "arm"))]
+    let span = {
+        let blocked = (N / CHUNK) * CHUNK;
+        let end = if span.end > blocked { span.end } else { span.end.div_ceil(CHUNK) * CHUNK };
+        (span.start / CHUNK) * CHUNK..end
+    };
+    span.start.min(N)..span.end.min(N).max(span.start.min(N))
+}
+
 /// One frame's three profile planes as fixed-size arrays.
 type Planes<'p, const N: usize> = (&'p [U16; N], &'p [U16; N], &'p [I16; N]);
 
@@ -347,14 +359,33 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// Reconstructs mesh row `m` into `heights` (height quanta from the rest level).
     pub fn row(&mut self, m: usize, heights: &mut [i16; N]) -> Result<RowReport, RowOutOfRange> {
+        self.row_span(m, 0..N, heights)
+    }
+
+    /// [`row`](Self::row) for the columns `span` only (the ripple's local rows, whose ends
+    /// no output cell samples); the other entries of `heights` and of the emptiness the
+    /// animator reports are left as they were.
+    pub(crate) fn row_span(
+        &mut self,
+        m: usize,
+        span: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) -> Result<RowReport, RowOutOfRange> {
         if m >= M {
             return Err(RowOutOfRange { row: m as u32, rows: M as u32 });
         }
-        self.accumulate(m as u32);
+        let span = whole_chunks::<N>(span);
+        self.accumulate(m as u32, span.clone());
         let mut report = RowReport::default();
-        for (((h, &den), &lo), &hi) in
-            heights.iter_mut().zip(&self.acc_den).zip(&self.acc_lo).zip(&self.acc_hi)
-        {
+        let (Some(heights), Some(den), Some(lo), Some(hi)) = (
+            heights.get_mut(span.clone()),
+            self.acc_den.get(span.clone()),
+            self.acc_lo.get(span.clone()),
+            self.acc_hi.get(span),
+        ) else {
+            return Ok(report);
+        };
+        for (((h, &den), &lo), &hi) in heights.iter_mut().zip(den).zip(lo).zip(hi) {
             if den == 0 {
                 *h = 0;
                 report.empty_cells += 1;
@@ -389,10 +420,11 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// [`CHUNK`] columns stay in registers across all lines, so each multiply–add costs one
     /// load instead of a load, a store and a reload of the accumulator (this loop is the
     /// whole cost of a frame; it auto-vectorises to 16-bit multiplies).
-    fn accumulate(&mut self, m: u32) {
-        self.acc_den.fill(0);
-        self.acc_lo.fill(0);
-        self.acc_hi.fill(0);
+    fn accumulate(&mut self, m: u32, columns: core::ops::Range<usize>) {
+        for acc in [&mut self.acc_den[..], &mut self.acc_lo[..]] {
+            acc.get_mut(columns.clone()).unwrap_or(&mut []).fill(0);
+        }
+        self.acc_hi.get_mut(columns.clone()).unwrap_or(&mut []).fill(0);
         let (mm, k) = (M as i64, K as i64);
         let centre = (2 * m as i64 + 1) * k;
         let span = self.half_span as i64;
@@ -415,17 +447,17 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 len += 1;
             }
             if len == LINE_BATCH || t == last {
-                self.add_lines(batch.get(..len).unwrap_or(&[]));
+                self.add_lines(batch.get(..len).unwrap_or(&[]), columns.clone());
                 len = 0;
             }
         }
         if len > 0 {
-            self.add_lines(batch.get(..len).unwrap_or(&[]));
+            self.add_lines(batch.get(..len).unwrap_or(&[]), columns);
         }
     }
 
     /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
-    fn add_lines(&mut self, lines: &[(u16, u16)]) {
+    fn add_lines(&mut self, lines: &[(u16, u16)], span: core::ops::Range<usize>) {
         // Resolve each line's three planes once, as fixed-size arrays: with N a constant the
         // column indices below need no bounds checks.
         let mut planes: [Option<Planes<'_, N>>; LINE_BATCH] = [None; LINE_BATCH];
@@ -444,7 +476,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             });
         }
         let (planes, weights) = (planes.get(..count).unwrap_or(&[]), weights.get(..count).unwrap_or(&[]));
-        self.sum_planes(planes, weights);
+        self.sum_planes(planes, weights, span);
     }
 
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
@@ -458,8 +490,15 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
     #[allow(clippy::indexing_slicing)]
-    fn sum_planes(&mut self, planes: &[Option<Planes<'_, N>>], weights: &[u16]) {
-        for c in 0..N / CHUNK {
+    fn sum_planes(
+        &mut self,
+        planes: &[Option<Planes<'_, N>>],
+        weights: &[u16],
+        span: core::ops::Range<usize>,
+    ) {
+        // The chunks that overlap `span` (whole chunks: the extra columns are harmless).
+        let chunks = span.start / CHUNK..span.end.div_ceil(CHUNK).min(N / CHUNK);
+        for c in chunks {
             let n0 = c * CHUNK;
             let mut den = [0u32; CHUNK];
             let mut lo = [0u32; CHUNK];
@@ -483,7 +522,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             }
         }
         // The last columns when N is not a multiple of CHUNK.
-        for n in (N / CHUNK) * CHUNK..N {
+        for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
             for (p, &w) in planes.iter().zip(weights) {
                 let Some((d, l, h)) = p else { continue };
                 self.acc_den[n] += w as u32 * d[n].get() as u32;
@@ -496,17 +535,23 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// Line-by-line sums for targets without SIMD (Cortex-M4: 13 registers, so register
     /// blocking spills; streaming each plane through the accumulators is 15 % fewer instructions).
     #[cfg(target_arch = "arm")]
-    fn sum_planes(&mut self, planes: &[Option<Planes<'_, N>>], weights: &[u16]) {
+    fn sum_planes(
+        &mut self,
+        planes: &[Option<Planes<'_, N>>],
+        weights: &[u16],
+        span: core::ops::Range<usize>,
+    ) {
+        let (skip, take) = (span.start, span.len());
         for (p, &w) in planes.iter().zip(weights) {
             let Some((d, l, h)) = p else { continue };
             let (w32, w_signed) = (w as u32, w as i16 as i32);
-            for (acc, v) in self.acc_den.iter_mut().zip(d.iter()) {
+            for (acc, v) in self.acc_den.iter_mut().zip(d.iter()).skip(skip).take(take) {
                 *acc += w32 * v.get() as u32;
             }
-            for (acc, v) in self.acc_lo.iter_mut().zip(l.iter()) {
+            for (acc, v) in self.acc_lo.iter_mut().zip(l.iter()).skip(skip).take(take) {
                 *acc += w32 * v.get() as u32;
             }
-            for (acc, v) in self.acc_hi.iter_mut().zip(h.iter()) {
+            for (acc, v) in self.acc_hi.iter_mut().zip(h.iter()).skip(skip).take(take) {
                 *acc += w_signed * v.get() as i32;
             }
         }

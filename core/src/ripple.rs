@@ -84,6 +84,10 @@ pub struct Ripple<'a, const N: usize, const M: usize, const K: usize, const D: u
     tags: [[u16; R]; D],
     /// Whether a ring slot's row has an empty window (then its taps check for [`EMPTY`]).
     has_empty: [[bool; R]; D],
+    /// Per direction and local row, the columns `lo..hi` some output cell samples: the
+    /// local grid's corners outside the rotated output domain (a third of it at ±15°) are
+    /// never reconstructed.
+    spans: [[(u16, u16); M]; D],
     /// Which cells of the row last computed had no particle in any sampled window.
     last_empty: [bool; N],
 }
@@ -120,7 +124,12 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
                 capacity: R as u32,
             });
         }
+        let mut spans = [[(0u16, 0u16); M]; D];
+        for (map, rows) in maps.iter().zip(spans.iter_mut()).take(used) {
+            *rows = sampled_spans::<N, M>(map);
+        }
         Ok(Ripple {
+            spans,
             directions: animators,
             used,
             maps,
@@ -150,11 +159,12 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
     fn fill_band(&mut self, d: usize, v2: i64) {
         let Some(map) = self.maps.get(d).copied() else { return };
         let (lo, hi) = band::<N, M>(&map, v2);
-        let (Some(animator), Some(ring), Some(tags), Some(has_empty)) = (
+        let (Some(animator), Some(ring), Some(tags), Some(has_empty), Some(spans)) = (
             self.directions.get_mut(d),
             self.ring.get_mut(d),
             self.tags.get_mut(d),
             self.has_empty.get_mut(d),
+            self.spans.get(d),
         ) else {
             return;
         };
@@ -168,10 +178,11 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
             if *tag == j as u16 + 1 {
                 continue;
             }
-            if let Ok(report) = animator.row(j, row) {
+            let (lo, hi) = spans.get(j).map_or((0, 0), |&(lo, hi)| (lo as usize, hi as usize));
+            if let Ok(report) = animator.row_span(j, lo..hi, row) {
                 *empty = report.empty_cells > 0;
                 if *empty {
-                    for (n, h) in row.iter_mut().enumerate() {
+                    for (n, h) in row.iter_mut().enumerate().take(hi).skip(lo) {
                         if animator.last_row_empty(n) {
                             *h = EMPTY;
                         }
@@ -213,6 +224,31 @@ fn band<const N: usize, const M: usize>(map: &LocalMap, v2: i64) -> (usize, usiz
     (lo, hi)
 }
 
+/// Per local row, the columns `lo..hi` the output cells sample through `map` (with exactly
+/// the coordinates and clamping of [`sample_direction`]); `(0, 0)` for rows none samples.
+fn sampled_spans<const N: usize, const M: usize>(map: &LocalMap) -> [(u16, u16); M] {
+    let mut spans = [(u16::MAX, 0u16); M];
+    for m in 0..M {
+        let v2 = 2 * m as i64 + 1 - M as i64;
+        for n in 0..N {
+            let (i_q16, j_q16) = map.local_q16::<N, M>(2 * n as i64 + 1 - N as i64, v2);
+            let (i0, i1, _) = split(i_q16, N);
+            let (j0, j1, _) = split(j_q16, M);
+            for j in [j0, j1] {
+                if let Some(span) = spans.get_mut(j) {
+                    *span = (span.0.min(i0 as u16), span.1.max(i1 as u16 + 1));
+                }
+            }
+        }
+    }
+    for span in spans.iter_mut() {
+        if span.0 >= span.1 {
+            *span = (0, 0);
+        }
+    }
+    spans
+}
+
 /// The widest band over all output rows and the given directions.
 fn widest_band<const N: usize, const M: usize>(maps: &[LocalMap]) -> usize {
     let mut widest = 0;
@@ -238,31 +274,57 @@ fn sample_direction<const N: usize, const M: usize, const R: usize>(
     total: &mut [i64; N],
     filled: &mut [bool; N],
 ) {
-    let q = Q16_ONE as i64;
     let first = 1 - N as i64;
     let mut i2 = map.xx * first + map.xz * v2 + ((N as i64 - 1) << 16);
     let mut j2 = map.zx * first + map.zz * v2 + ((M as i64 - 1) << 16);
     let (di, dj) = (2 * map.xx, 2 * map.zx);
+    // The two ring rows of the current local row pair, refetched only when the local row
+    // changes (every few cells: the rows advance by s·sin θ / ρ per column).
+    let empty_row = [EMPTY; N];
+    let mut current = i64::MIN;
+    let (mut r0, mut r1, mut clean, mut j_clamped) = (&empty_row, &empty_row, false, true);
     for (t, f) in total.iter_mut().zip(filled.iter_mut()) {
-        let (i0, i1, fi) = split(i2 >> 1, N);
-        let (j0, j1, fj) = split(j2 >> 1, M);
+        let (i_q16, j_q16) = (i2 >> 1, j2 >> 1);
         i2 += di;
         j2 += dj;
-        let (s0, s1) = (j0 % R, j1 % R);
-        let (Some(r0), Some(r1)) = (ring.get(s0), ring.get(s1)) else { continue };
-        let clean =
-            !has_empty.get(s0).copied().unwrap_or(true) && !has_empty.get(s1).copied().unwrap_or(true);
-        let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
-        let (h00, h01, h10, h11) = (tap(r0, i0), tap(r0, i1), tap(r1, i0), tap(r1, i1));
-        if clean {
-            let a0 = h00 as i64 * (q - fi) + h01 as i64 * fi;
-            let a1 = h10 as i64 * (q - fi) + h11 as i64 * fi;
-            *t += a0 * (q - fj) + a1 * fj;
-            *f = true;
-            continue;
+        if j_q16 >> 16 != current {
+            current = j_q16 >> 16;
+            let (j0, j1, _) = split(j_q16, M);
+            j_clamped = j0 == j1;
+            let (s0, s1) = (j0 % R, j1 % R);
+            r0 = ring.get(s0).unwrap_or(&empty_row);
+            r1 = ring.get(s1).unwrap_or(&empty_row);
+            clean =
+                !has_empty.get(s0).copied().unwrap_or(true) && !has_empty.get(s1).copied().unwrap_or(true);
         }
-        for (h, w) in [(h00, (q - fi) * (q - fj)), (h01, fi * (q - fj)), (h10, (q - fi) * fj), (h11, fi * fj)]
-        {
+        let fj = if j_clamped { 0 } else { j_q16 & 0xFFFF };
+        let i_raw = i_q16 >> 16;
+        let inside = (i_raw as u64) < (N as u64).saturating_sub(1);
+        if clean && inside {
+            // Interior columns: the two taps of each row are adjacent, one bounds check each.
+            let pair = |row: &[i16; N]| {
+                row.get(i_raw as usize..i_raw as usize + 2).and_then(|p| <[i16; 2]>::try_from(p).ok())
+            };
+            if let (Some([h00, h01]), Some([h10, h11])) = (pair(r0), pair(r1)) {
+                let fi = i_q16 & 0xFFFF;
+                // (1 − f)·a + f·b as a·2^16 + (b − a)·f: exact, three multiplies.
+                let a0 = ((h00 as i64) << 16) + (h01 as i64 - h00 as i64) * fi;
+                let a1 = ((h10 as i64) << 16) + (h11 as i64 - h10 as i64) * fi;
+                *t += (a0 << 16) + (a1 - a0) * fj;
+                *f = true;
+                continue;
+            }
+        }
+        let (i0, i1, fi) = split(i_q16, N);
+        let q = Q16_ONE as i64;
+        let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
+        let taps = [
+            (tap(r0, i0), (q - fi) * (q - fj)),
+            (tap(r0, i1), fi * (q - fj)),
+            (tap(r1, i0), (q - fi) * fj),
+            (tap(r1, i1), fi * fj),
+        ];
+        for (h, w) in taps {
             if w != 0 && h != EMPTY {
                 *t += w * h as i64;
                 *f = true;

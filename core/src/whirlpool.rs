@@ -29,6 +29,8 @@ pub struct Whirlpool<'a, const N: usize, const M: usize, const K: usize> {
     plane_animator: Animator<'a, N, K, K>,
     /// The parameter plane at the current clock, `EMPTY` where its window was empty.
     plane: [[i16; N]; K],
+    /// Whether a plane row has an empty window (then its taps check for [`EMPTY`]).
+    has_empty: [bool; K],
     /// Which cells of the row last computed sampled only empty plane cells.
     last_empty: [bool; N],
 }
@@ -52,6 +54,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
         Ok(Whirlpool {
             plane_animator: Animator::with_noise_table(blob, settings, 0)?,
             plane: [[0; N]; K],
+            has_empty: [false; K],
             last_empty: [false; N],
         })
     }
@@ -74,11 +77,13 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
         M
     }
 
-    /// Slice sampling, then the whole parameter plane (the frame's cost is here).
+    /// Slice sampling, then the whole parameter plane (most of the frame's cost is here).
     fn set_clock(&mut self, tau: U16F16) {
         self.plane_animator.set_clock(tau);
-        for (r, row) in self.plane.iter_mut().enumerate() {
-            if self.plane_animator.row(r, row).is_ok() {
+        for (r, (row, has_empty)) in self.plane.iter_mut().zip(self.has_empty.iter_mut()).enumerate() {
+            let empty_cells = self.plane_animator.row(r, row).map_or(0, |report| report.empty_cells);
+            *has_empty = empty_cells > 0;
+            if *has_empty {
                 for (n, h) in row.iter_mut().enumerate() {
                     if self.plane_animator.last_row_empty(n) {
                         *h = EMPTY;
@@ -106,44 +111,50 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
         let map = blob.whirlpool_map();
         let entries = map.get(2 * m * N..2 * (m + 1) * N).unwrap_or(&[]);
         let (entries, _) = entries.as_chunks::<2>();
+        let q = Q16_ONE as i64;
         let mut report = RowReport::default();
-        for (n, (h, empty)) in heights.iter_mut().zip(self.last_empty.iter_mut()).enumerate() {
-            let Some([c, kappa]) = entries.get(n) else {
-                *h = 0;
-                continue;
-            };
+        let cells = heights.iter_mut().zip(self.last_empty.iter_mut());
+        for ((h, empty), [c, kappa]) in cells.zip(entries) {
             let (c, kappa) = (c.get(), kappa.get());
+            *h = 0;
             *empty = false;
             if c == OUTSIDE_ANNULUS {
-                *h = 0;
                 continue;
             }
             let (i0, i1, fi) = column_pair::<N>(c);
-            let k0 = (kappa >> 16) as usize % K;
-            let k1 = (k0 + 1) % K;
+            // The map was checked at parse: κ < K, so k0 < K; row K wraps to row 0.
+            let k0 = (kappa >> 16) as usize;
+            let k1 = if k0 + 1 >= K { 0 } else { k0 + 1 };
             let fk = (kappa & 0xFFFF) as i64;
-            let mut total = 0i64;
-            let mut filled = false;
-            for (k, wk) in [(k0, Q16_ONE as i64 - fk), (k1, fk)] {
-                let Some(row) = self.plane.get(k) else { continue };
-                for (i, wi) in [(i0, Q16_ONE as i64 - fi), (i1, fi)] {
-                    let w = wi * wk;
-                    match row.get(i) {
-                        Some(&v) if w != 0 && v != EMPTY => {
-                            filled = true;
-                            total += w * v as i64;
-                        }
-                        _ => {}
+            let (Some(r0), Some(r1)) = (self.plane.get(k0), self.plane.get(k1)) else { continue };
+            let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
+            let (h00, h01, h10, h11) = (tap(r0, i0), tap(r0, i1), tap(r1, i0), tap(r1, i1));
+            let clean = !self.has_empty.get(k0).copied().unwrap_or(true)
+                && !self.has_empty.get(k1).copied().unwrap_or(true);
+            let total = if clean {
+                let a0 = h00 as i64 * (q - fi) + h01 as i64 * fi;
+                let a1 = h10 as i64 * (q - fi) + h11 as i64 * fi;
+                a0 * (q - fk) + a1 * fk
+            } else {
+                let mut total = 0i64;
+                let mut filled = false;
+                for (v, w) in
+                    [(h00, (q - fi) * (q - fk)), (h01, fi * (q - fk)), (h10, (q - fi) * fk), (h11, fi * fk)]
+                {
+                    if w != 0 && v != EMPTY {
+                        total += w * v as i64;
+                        filled = true;
                     }
                 }
-            }
+                if !filled {
+                    *empty = true;
+                    report.empty_cells += 1;
+                    continue;
+                }
+                total
+            };
             // Weights sum to 2^32: one rounded shift (ties up).
             *h = ((total + (1 << 31)) >> 32).clamp(-32767, 32767) as i16;
-            if !filled {
-                *h = 0;
-                *empty = true;
-                report.empty_cells += 1;
-            }
         }
         Ok(report)
     }

@@ -177,10 +177,15 @@ fn each_bad_header_field_gets_its_own_error() {
         matches!(Blob::new_checked(&patched(0, b"WSLC")[..]), Err(BlobError::BadMagic { found }) if &found == b"WSLC")
     );
     assert!(matches!(
-        Blob::new_checked(&patched(4, &2u16.to_le_bytes())[..]),
-        Err(BlobError::UnsupportedVersion { found: 2, supported: 1 })
+        Blob::new_checked(&patched(4, &3u16.to_le_bytes())[..]),
+        Err(BlobError::UnsupportedVersion { found: 3, supported: 2 })
     ));
-    let field_errors: [(usize, Vec<u8>, &str); 9] = [
+    // A surging blob relabelled version 2 lacks the scene block's kind: refused by name.
+    match Blob::new_checked(&patched(4, &2u16.to_le_bytes())[..]) {
+        Err(BlobError::OutOfRange { field: "scene_kind", .. }) => {}
+        other => panic!("version 2 without a scene: expected scene_kind, got {other:?}"),
+    }
+    let field_errors: [(usize, Vec<u8>, &str); 10] = [
         (6, 64u16.to_le_bytes().to_vec(), "header_len"),
         (12, 0u16.to_le_bytes().to_vec(), "columns"),
         (16, 0u16.to_le_bytes().to_vec(), "slices"),
@@ -190,6 +195,7 @@ fn each_bad_header_field_gets_its_own_error() {
         (76, 0x8000u32.to_le_bytes().to_vec(), "window_x"),
         (88, 16385u16.to_le_bytes().to_vec(), "fluctuation"),
         (90, 7u16.to_le_bytes().to_vec(), "policy"),
+        (94, 1u16.to_le_bytes().to_vec(), "scene_kind"),
     ];
     for (at, value, name) in field_errors {
         match Blob::new_checked(&patched(at, &value)[..]) {

@@ -1,14 +1,14 @@
 //! Scene file to blob, the one orchestration of the pipeline stages: the scene's animation
-//! settings and noise table, the MPS simulation, its frames and the bake. `waveslice bake`,
+//! settings and noise tables, the MPS simulation, its frames and the bake. `waveslice bake`,
 //! `waveslice demo` and `waveslice figures` all go through [`scene_to_blob`], so they cannot
-//! drift apart (which settings are checked first, which noise table a scene bakes with).
+//! drift apart (which settings are checked first, which noise tables a scene bakes with).
 
 use std::fmt;
 use std::path::PathBuf;
 
 use waveslice_bake::animation::{AnimationError, AnimationSettings};
-use waveslice_bake::baker::{BakeError, BakeReport, NoiseGrid, bake, noise_params};
-use waveslice_bake::fbm::{self, NoiseError};
+use waveslice_bake::baker::{BakeError, BakeReport, bake, noise_grids, noise_tables};
+use waveslice_bake::fbm::NoiseError;
 use waveslice_frames::{FrameSequence, FramesError, write_frames_dir};
 use waveslice_mps::guards::SimError;
 use waveslice_mps::run::{Progress, RunOptions, RunSummary, simulate};
@@ -45,7 +45,7 @@ pub struct SceneBake {
 pub enum PipelineError {
     /// The scene's animation tables are not valid animation settings.
     Settings(AnimationError),
-    /// The `[noise]` settings cannot make a noise table.
+    /// The `[noise]` settings cannot make the noise tables.
     Noise(NoiseError),
     /// The simulation was refused or stopped (a guard fired, or it was interrupted).
     Simulation {
@@ -91,7 +91,7 @@ impl std::error::Error for PipelineError {
 
 /// Simulates `scene` and bakes its frames with the scene's animation settings.
 ///
-/// The animation settings and the noise table are made before the simulation starts, so a
+/// The animation settings and the noise tables (one per ripple direction) are made before the simulation starts, so a
 /// bad `[noise]` or `[sampling]` value fails in milliseconds rather than after the run.
 /// `progress` is called after every simulation step.
 ///
@@ -104,7 +104,7 @@ pub fn scene_to_blob(
 ) -> Result<SceneBake, PipelineError> {
     let settings = AnimationSettings::from_table(scene.animation.clone(), &scene.origin)
         .map_err(PipelineError::Settings)?;
-    let noise = fbm::synthesize(&noise_params(&settings)).map_err(PipelineError::Noise)?;
+    let noise = noise_tables(&settings).map_err(PipelineError::Noise)?;
     let simulated = simulate(scene, &options.run, progress)
         .map_err(|source| PipelineError::Simulation { origin: scene.origin.clone(), source })?;
     let summary = simulated.summary.clone();
@@ -112,8 +112,7 @@ pub fn scene_to_blob(
     if let Some(dir) = &options.frames_out {
         write_frames_dir(dir, &sequence).map_err(PipelineError::FramesOut)?;
     }
-    let grid = NoiseGrid { rows: noise.rows, slices: noise.slices, values: &noise.values };
-    let (blob, report) = bake(&sequence.frames, &sequence.scales, &settings, grid)
+    let (blob, report) = bake(&sequence.frames, &sequence.scales, &settings, &noise_grids(&noise))
         .map_err(|source| PipelineError::Bake { origin: scene.origin.clone(), source })?;
     Ok(SceneBake { blob, report, summary, sequence, settings })
 }

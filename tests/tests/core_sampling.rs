@@ -24,7 +24,7 @@ fn blob_with_noise(beta: f64, filter: NoiseFilter, seed: u64) -> Vec<u8> {
     settings.sampling.speed = Some(6000.0);
     settings.sampling.fluctuation = 0.0;
     let scales = FrameScales { length_x: 1.0, dt: 0.01, rest_level: 0.5 };
-    bake(&frames, &scales, &settings, NoiseGrid { rows: 8, slices: K, values: &table.values }).unwrap().0
+    bake(&frames, &scales, &settings, &[NoiseGrid { rows: 8, slices: K, values: &table.values }]).unwrap().0
 }
 
 fn animator(bytes: &[u8], f_q14: u16) -> Animator<'_, 4, 4, K> {

@@ -4,13 +4,24 @@
 //! the header): the height quantum, so that the largest surface deviation from the rest level
 //! uses 32 000 of the 32 767 available quanta, and the x-weight bits `q_x`, the largest
 //! (at most 14) for which no column's weight sum can exceed 65 535.
+//!
+//! The scene (`[scene]`, SPEC §7, `docs/decisions.md`) decides the rest:
+//!
+//! - surge: one noise table, the blob's lengths are the simulated `Lx` and `Lz`;
+//! - ripple: one noise table per direction (direction d's white-noise seed is
+//!   `noise.seed + d`, [`noise_tables`]), and the blob's lengths are the *output* lengths
+//!   `s · Lx × s · Lz` with `s =` [`ripple_scale`] (the profiles are still built over the
+//!   simulated `Lx`: each direction's local grid is the simulated one);
+//! - whirlpool: one noise table and the per-cell map of [`crate::whirlpool_map`].
+//!
+//! Constraint (6) and the monotonicity report are checked against every table.
 
 use std::fmt;
 use std::fs;
 use std::io::{self, Write};
 use std::path::Path;
 
-use waveslice_core::blob::{BlobWriter, HeaderFields, blob_len};
+use waveslice_core::blob::{BlobWriter, HeaderFields, Scene, blob_len, ripple_scale};
 use waveslice_core::fixed_point::{Q14_ONE, fluctuation_to_q14, from_q14, to_q16};
 use waveslice_core::limits::{
     CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_FRAMES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM,
@@ -20,6 +31,8 @@ use waveslice_core::profile::{ProfileBuilder, columns_in_window};
 use waveslice_core::{EmitError, ProfileError};
 
 use crate::animation::AnimationSettings;
+use crate::fbm::{NoiseError, NoiseTable};
+use crate::whirlpool_map::WhirlpoolGeometry;
 use waveslice_frames::{FrameScales, SurfaceFrame};
 
 /// Quanta the largest surface deviation maps to (of the 32 767 a height may use).
@@ -53,7 +66,14 @@ pub enum BakeError {
         /// Frames given.
         frames: usize,
     },
-    /// The noise table does not have `noise.rows × slices.count` entries.
+    /// Not one noise table per ripple direction (or one for the other scenes).
+    NoiseTables {
+        /// Tables the scene needs.
+        expected: usize,
+        /// Tables given.
+        got: usize,
+    },
+    /// A noise table does not have `noise.rows × slices.count` entries.
     NoiseShape {
         /// Entries expected.
         expected: usize,
@@ -62,6 +82,8 @@ pub enum BakeError {
     },
     /// Constraint (6) fails: `F · max|N| > 1` for the actual (quantised) table.
     Constraint6 {
+        /// The table (ripple direction) that fails.
+        table: usize,
         /// F.
         fluctuation: f64,
         /// max|N| of the table.
@@ -71,6 +93,9 @@ pub enum BakeError {
     Settings(crate::animation::AnimationError),
     /// The noise settings cannot make a table.
     Noise(crate::fbm::NoiseError),
+    /// The core refuses the scene for the frames' lengths ([`waveslice_core::blob::Scene::validate`]):
+    /// a ripple whose angles leave too small an output domain.
+    Scene(waveslice_core::BlobError),
     /// A setting that only the frames can check.
     OutOfRange {
         /// `table.key`.
@@ -91,12 +116,16 @@ impl fmt::Display for BakeError {
             BakeError::FrameCount { frames } => {
                 write!(f, "{frames} frames: a blob holds {FRAMES_RANGE} frames (raise the bake stride)")
             }
+            BakeError::NoiseTables { expected, got } => {
+                write!(f, "{got} noise tables given, the scene needs {expected} (one per ripple direction)")
+            }
+            BakeError::Scene(e) => write!(f, "[scene] settings for these frames: {e}"),
             BakeError::NoiseShape { expected, got } => {
                 write!(f, "noise table has {got} entries, expected noise.rows x slices.count = {expected}")
             }
-            BakeError::Constraint6 { fluctuation, max_abs } => write!(
+            BakeError::Constraint6 { table, fluctuation, max_abs } => write!(
                 f,
-                "sampling.fluctuation = {fluctuation} times max|N| = {max_abs} exceeds 1 (constraint 6): lower F"
+                "sampling.fluctuation = {fluctuation} times max|N| = {max_abs} of noise table {table} exceeds 1 (constraint 6): lower F"
             ),
             BakeError::OutOfRange { key, value, allowed } => {
                 write!(f, "{key} = {value} is out of range (allowed: {allowed})")
@@ -115,7 +144,9 @@ impl std::error::Error for BakeError {
             // Shown as themselves (the Display above is theirs): their causes, if any.
             BakeError::Emit(e) => e.source(),
             BakeError::Settings(e) => e.source(),
-            BakeError::FrameCount { .. }
+            BakeError::Scene(_)
+            | BakeError::FrameCount { .. }
+            | BakeError::NoiseTables { .. }
             | BakeError::NoiseShape { .. }
             | BakeError::Constraint6 { .. }
             | BakeError::OutOfRange { .. } => None,
@@ -130,7 +161,9 @@ pub struct BakeReport {
     pub height_quantum: f64,
     /// Fractional bits of the x weights.
     pub weight_bits_x: u16,
-    /// Whether F keeps the frames monotone, against the stored table.
+    /// Whether F keeps the frames monotone, against the stored tables: the worst over a
+    /// ripple's tables (largest drop and `max|N|`, monotone and within one row only if every
+    /// table is).
     pub monotonicity: Monotonicity,
     /// Frames stored.
     pub frames: usize,
@@ -183,22 +216,30 @@ fn column_bound(
     bound.into_iter().fold(0.0, f64::max)
 }
 
-/// Bakes `frames` with `settings` and the float64 `noise` into blob bytes.
+/// Bakes `frames` with `settings` and the float64 `noise` tables into blob bytes: one table
+/// per ripple direction (direction d's is `noise[d]`), one for the other scenes.
 pub fn bake(
     frames: &[SurfaceFrame],
     scales: &FrameScales,
     settings: &AnimationSettings,
-    noise: NoiseGrid<'_>,
+    noise: &[NoiseGrid<'_>],
 ) -> Result<(Vec<u8>, BakeReport), BakeError> {
     settings.validate().map_err(BakeError::Settings)?;
     if frames.is_empty() || frames.len() > MAX_FRAMES as usize {
         return Err(BakeError::FrameCount { frames: frames.len() });
     }
-    let noise_q14 = quantised_noise(settings, noise)?;
+    let expected = settings.scene.noise_tables() as usize;
+    if noise.len() != expected {
+        return Err(BakeError::NoiseTables { expected, got: noise.len() });
+    }
+    let noise_q14 =
+        noise.iter().map(|&grid| quantised_noise(settings, grid)).collect::<Result<Vec<_>, _>>()?;
     let speed = checked_speed(settings, scales.dt)?;
     let fluctuation_q14 = checked_fluctuation(settings, &noise_q14)?;
+    let local = local_lengths(scales, settings);
+    settings.validate_scene_lengths(local.0, local.1).map_err(BakeError::Scene)?;
     let fields = header_fields(frames, scales, settings, speed, fluctuation_q14)?;
-    let (bytes, monotonicity) = write_blob(frames, &fields, &noise_q14)?;
+    let (bytes, monotonicity) = write_blob(frames, &fields, local, &noise_q14)?;
     let report = BakeReport {
         height_quantum: fields.height_quantum,
         weight_bits_x: fields.weight_bits_x,
@@ -234,18 +275,39 @@ fn checked_speed(settings: &AnimationSettings, dt: f64) -> Result<f64, BakeError
     Ok(speed)
 }
 
-/// F in Q2.14, after checking constraint (6) against the quantised table (as the core will).
-fn checked_fluctuation(settings: &AnimationSettings, noise_q14: &[i16]) -> Result<u16, BakeError> {
+/// F in Q2.14, after checking constraint (6) against every quantised table (as the core will).
+fn checked_fluctuation(settings: &AnimationSettings, noise_q14: &[Vec<i16>]) -> Result<u16, BakeError> {
     let fluctuation_q14 = fluctuation_to_q14(settings.sampling.fluctuation);
-    let max_abs_q14 = noise_q14.iter().map(|v| v.unsigned_abs() as u64).max().unwrap_or(0);
-    // Constraint (6) in Q28: both factors are Q14.
-    if fluctuation_q14 as u64 * max_abs_q14 > (Q14_ONE as u64) << 14 {
-        return Err(BakeError::Constraint6 {
-            fluctuation: settings.sampling.fluctuation,
-            max_abs: from_q14(max_abs_q14 as i32),
-        });
+    for (table, values) in noise_q14.iter().enumerate() {
+        let max_abs_q14 = values.iter().map(|v| v.unsigned_abs() as u64).max().unwrap_or(0);
+        // Constraint (6) in Q28: both factors are Q14.
+        if fluctuation_q14 as u64 * max_abs_q14 > (Q14_ONE as u64) << 14 {
+            return Err(BakeError::Constraint6 {
+                table,
+                fluctuation: settings.sampling.fluctuation,
+                max_abs: from_q14(max_abs_q14 as i32),
+            });
+        }
     }
     Ok(fluctuation_q14)
+}
+
+/// The simulated domain's lengths `(Lx, Lz)`: each ripple direction's local grid, and the
+/// blob's lengths for the other scenes.
+fn local_lengths(scales: &FrameScales, settings: &AnimationSettings) -> (f64, f64) {
+    (scales.length_x, settings.mesh.length_z.unwrap_or(scales.length_x))
+}
+
+/// The blob's lengths: the output domain, `s` times the local grid's for a ripple
+/// ([`ripple_scale`]), the local grid's otherwise.
+pub fn output_lengths(scene: &Scene, local_x: f64, local_z: f64) -> (f64, f64) {
+    match scene {
+        Scene::Ripple { .. } => {
+            let s = ripple_scale(scene.angles_deg(), local_x, local_z);
+            (s * local_x, s * local_z)
+        }
+        _ => (local_x, local_z),
+    }
 }
 
 /// The header: the settings in the blob's fixed-point formats, and the two scales the baker
@@ -260,6 +322,9 @@ fn header_fields(
     let f = &settings.filter;
     let columns = settings.mesh.columns as usize;
     let splash_total: usize = frames.iter().map(|fr| fr.splash.len()).sum();
+    let scene = settings.scene.scene();
+    let (local_x, local_z) = local_lengths(scales, settings);
+    let (length_x, length_z) = output_lengths(&scene, local_x, local_z);
     Ok(HeaderFields {
         columns: columns as u16,
         rows: settings.mesh.rows as u16,
@@ -273,8 +338,8 @@ fn header_fields(
         })?,
         inserted: settings.slices.inserted,
         weight_bits_x: weight_bits(frames, columns, scales.length_x, f.sigma, f.window_x / 2.0),
-        length_x: scales.length_x,
-        length_z: settings.mesh.length_z.unwrap_or(scales.length_x),
+        length_x,
+        length_z,
         rest_level: scales.rest_level,
         height_quantum: height_quantum(frames, scales.rest_level),
         frame_dt: scales.dt,
@@ -289,21 +354,41 @@ fn header_fields(
         noise_beta: settings.noise.beta,
         noise_gamma: settings.gamma(),
         noise_cutoff: settings.noise.cutoff,
-        scene: waveslice_core::blob::Scene::Surge,
+        scene,
     })
 }
 
-/// Emits the blob: noise, then each frame's profile and splashes. Returns the bytes and the
-/// monotonicity of F against the table as stored.
+/// Emits the blob: noise tables, the whirlpool's map, then each frame's profile and
+/// splashes. The profiles are built over the simulated domain `local` (a ripple's local
+/// grid; the blob's own lengths otherwise). Returns the bytes and the monotonicity of F
+/// against the tables as stored (the worst of them).
 fn write_blob(
     frames: &[SurfaceFrame],
     fields: &HeaderFields,
-    noise_q14: &[i16],
+    (local_x, local_z): (f64, f64),
+    noise_q14: &[Vec<i16>],
 ) -> Result<(Vec<u8>, Monotonicity), BakeError> {
     let mut bytes = vec![0u8; blob_len(fields).map_err(BakeError::Emit)?];
-    let builder = ProfileBuilder::new(fields).map_err(|source| BakeError::Profile { frame: 0, source })?;
+    let local = HeaderFields { length_x: local_x, length_z: local_z, ..*fields };
+    let builder = ProfileBuilder::new(&local).map_err(|source| BakeError::Profile { frame: 0, source })?;
     let mut writer = BlobWriter::new(&mut bytes, fields).map_err(BakeError::Emit)?;
-    writer.set_noise(noise_q14).map_err(BakeError::Emit)?;
+    for (d, table) in noise_q14.iter().enumerate() {
+        let d = u16::try_from(d).map_err(|_| BakeError::NoiseTables {
+            expected: fields.scene.noise_tables() as usize,
+            got: noise_q14.len(),
+        })?;
+        writer.set_noise_table(d, table).map_err(BakeError::Emit)?;
+    }
+    if let Scene::Whirlpool { spiral_a, spiral_b } = fields.scene {
+        let geometry = WhirlpoolGeometry {
+            columns: fields.columns,
+            rows: fields.rows,
+            slices: fields.slices,
+            spiral_a,
+            spiral_b,
+        };
+        writer.set_whirlpool_map(&geometry.map()).map_err(BakeError::Emit)?;
+    }
     let columns = fields.columns as usize;
     let mut den = vec![0u16; columns];
     let mut num = vec![0i32; columns];
@@ -320,14 +405,25 @@ fn write_blob(
         writer.push_frame(&den, &num, &splashes).map_err(BakeError::Emit)?;
     }
     let blob = writer.finish().map_err(BakeError::Emit)?;
-    let lookup = NoiseLookup::new(blob.noise_values(), fields.noise_rows, fields.slices);
-    let monotonicity = lookup.map(|l| l.monotonicity(fields.fluctuation_q14)).unwrap_or(Monotonicity {
-        max_drop_q15: 0,
-        max_abs_q14: 0,
-        monotone: true,
-        within_one_row: true,
-    });
+    let mut monotonicity =
+        Monotonicity { max_drop_q15: 0, max_abs_q14: 0, monotone: true, within_one_row: true };
+    for d in 0..fields.scene.noise_tables() {
+        let table = blob.noise_table(d).and_then(|v| NoiseLookup::new(v, fields.noise_rows, fields.slices));
+        if let Some(m) = table.map(|l| l.monotonicity(fields.fluctuation_q14)) {
+            monotonicity = worst(monotonicity, m);
+        }
+    }
     Ok((bytes, monotonicity))
+}
+
+/// The worse of two tables' monotonicity reports.
+fn worst(a: Monotonicity, b: Monotonicity) -> Monotonicity {
+    Monotonicity {
+        max_drop_q15: a.max_drop_q15.max(b.max_drop_q15),
+        max_abs_q14: a.max_abs_q14.max(b.max_abs_q14),
+        monotone: a.monotone && b.monotone,
+        within_one_row: a.within_one_row && b.within_one_row,
+    }
 }
 
 /// The fBm parameters of an animation's `[noise]` table.
@@ -343,14 +439,29 @@ pub fn noise_params(settings: &AnimationSettings) -> crate::fbm::NoiseParams {
     }
 }
 
-/// Synthesises the animation's noise table and bakes the frame sequence with it.
+/// The animation's noise tables: one per ripple direction, direction d's white noise seeded
+/// with `noise.seed + d` (wrapping), otherwise the one table of `noise.seed`.
+pub fn noise_tables(settings: &AnimationSettings) -> Result<Vec<NoiseTable>, NoiseError> {
+    let params = noise_params(settings);
+    (0..u64::from(settings.scene.noise_tables()))
+        .map(|d| {
+            crate::fbm::synthesize(&crate::fbm::NoiseParams { seed: params.seed.wrapping_add(d), ..params })
+        })
+        .collect()
+}
+
+/// The baker's views of `tables`.
+pub fn noise_grids(tables: &[NoiseTable]) -> Vec<NoiseGrid<'_>> {
+    tables.iter().map(|t| NoiseGrid { rows: t.rows, slices: t.slices, values: &t.values }).collect()
+}
+
+/// Synthesises the animation's noise tables and bakes the frame sequence with them.
 pub fn bake_sequence(
     sequence: &waveslice_frames::FrameSequence,
     settings: &AnimationSettings,
 ) -> Result<(Vec<u8>, BakeReport), BakeError> {
-    let table = crate::fbm::synthesize(&noise_params(settings)).map_err(BakeError::Noise)?;
-    let grid = NoiseGrid { rows: table.rows, slices: table.slices, values: &table.values };
-    bake(&sequence.frames, &sequence.scales, settings, grid)
+    let tables = noise_tables(settings).map_err(BakeError::Noise)?;
+    bake(&sequence.frames, &sequence.scales, settings, &noise_grids(&tables))
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and

@@ -8,6 +8,7 @@
 //!   and the speed/accuracy chart.
 //! - [`playback`]: the core's animator for any supported size, on the host.
 //! - [`blob_info`]: a blob's header in words, its memory budget and its float64 view.
+//! - [`whirlpool_map`]: the whirlpool's per-cell parameter-plane map, in float64.
 pub mod animation;
 pub mod baker;
 pub mod blob_info;
@@ -15,3 +16,4 @@ pub mod fbm;
 pub mod playback;
 pub mod presets;
 pub mod reference;
+pub mod whirlpool_map;

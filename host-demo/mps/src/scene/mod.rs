@@ -3,7 +3,7 @@
 //! A scene file has a `[simulation]` table (numerics and physics, [`SimulationParams`]),
 //! exactly one setup table (`[dam_break]`, `[hydrostatic]`, `[surging]`, `[wavemaker]` or
 //! `[ripple]`, see [`Setup`]) and optionally the animation tables `[mesh]`, `[slices]`, `[noise]`,
-//! `[sampling]`, `[filter]`, which this module keeps unparsed in [`Scene::animation`].
+//! `[sampling]`, `[filter]`, `[scene]`, which this module keeps unparsed in [`Scene::animation`].
 //! Unknown keys and tables are errors. Every key, its default, unit and allowed range is
 //! listed in `docs/mps.md`.
 //!
@@ -42,7 +42,7 @@ use error::backticked;
 use setups::{DamBreakTable, HydrostaticTable};
 
 /// Names of the animation tables a scene file may carry (parsed by the animation code).
-pub const ANIMATION_TABLES: [&str; 5] = ["mesh", "slices", "noise", "sampling", "filter"];
+pub const ANIMATION_TABLES: [&str; 6] = ["mesh", "slices", "noise", "sampling", "filter", "scene"];
 
 /// Relative mismatch allowed between a length and a whole number of spacings.
 pub const FILL_TOLERANCE: f64 = 0.02;
@@ -75,6 +75,7 @@ struct SceneFile {
     noise: Option<toml::Table>,
     sampling: Option<toml::Table>,
     filter: Option<toml::Table>,
+    scene: Option<toml::Table>,
 }
 
 /// A validated scene.
@@ -195,7 +196,7 @@ impl SceneFile {
 
     /// The animation tables present, keyed by name.
     fn animation(&self) -> toml::Table {
-        let tables = [&self.mesh, &self.slices, &self.noise, &self.sampling, &self.filter];
+        let tables = [&self.mesh, &self.slices, &self.noise, &self.sampling, &self.filter, &self.scene];
         let mut animation = toml::Table::new();
         for (name, table) in ANIMATION_TABLES.iter().zip(tables) {
             if let Some(t) = table {

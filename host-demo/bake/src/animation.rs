@@ -571,6 +571,97 @@ mod tests {
     }
 
     #[test]
+    fn scene_settings_out_of_range_are_named() {
+        let cases = [
+            ("kind = \"ripple\"\ndirections = 0\nangles_deg = []", "scene.directions"),
+            (
+                "kind = \"ripple\"\ndirections = 9\nangles_deg = [0, 0, 0, 0, 0, 0, 0, 0, 0]",
+                "scene.directions",
+            ),
+            ("kind = \"ripple\"\ndirections = 3", "scene.angles_deg"),
+            ("kind = \"ripple\"\nangles_deg = [15.0]", "scene.angles_deg"),
+            ("kind = \"ripple\"\nangles_deg = [15.0, 90.5]", "scene.angles_deg"),
+            ("kind = \"ripple\"\nangles_deg = [15.0, nan]", "scene.angles_deg"),
+            ("kind = \"whirlpool\"\nspiral_a = 0.0", "scene.spiral_a"),
+            ("kind = \"whirlpool\"\nspiral_a = 0.5", "scene.spiral_a"),
+            ("kind = \"whirlpool\"\nspiral_b = 0.0", "scene.spiral_b"),
+            // a e^(2πb) = 0.117 · e^(3.14) = 2.7 leaves the domain.
+            ("kind = \"whirlpool\"\nspiral_b = 0.5", "scene.spiral_b"),
+        ];
+        for (text, key) in cases {
+            let text = format!("[scene]\n{text}");
+            match AnimationSettings::from_toml_str(&text, "test") {
+                Err(AnimationError::OutOfRange { key: k, allowed, .. }) => {
+                    assert_eq!(k, key, "{text}");
+                    assert!(!allowed.is_empty());
+                }
+                other => panic!("{text}: expected an out-of-range error for {key}, got {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn the_cover_condition_waits_for_the_frames_when_length_z_is_set() {
+        // On a square domain every angle leaves s >= 1/√2 (45°: 1 / (cos 45° + sin 45°)).
+        let ok = "[scene]\nkind = \"ripple\"\ndirections = 1\nangles_deg = [45.0]";
+        assert!(AnimationSettings::from_toml_str(ok, "test").is_ok());
+        // 90° with Lz = Lx / 4 leaves s = 1/4: the ratio is unknown until the frames give Lx,
+        // so this passes here and the baker refuses it.
+        let later = "[mesh]\nlength_z = 1.0\n[scene]\nkind = \"ripple\"\ndirections = 1\nangles_deg = [90.0]";
+        assert!(AnimationSettings::from_toml_str(later, "test").is_ok());
+        assert!(
+            AnimationSettings::from_toml_str(later, "test")
+                .unwrap()
+                .validate_scene_lengths(4.0, 1.0)
+                .is_err()
+        );
+    }
+
+    #[test]
+    fn scene_keys_of_another_kind_are_refused() {
+        let cases = [
+            ("kind = \"whirlpool\"\ndirections = 2", "scene.directions"),
+            ("kind = \"whirlpool\"\nangles_deg = [15.0, -15.0]", "scene.angles_deg"),
+            ("kind = \"ripple\"\nspiral_a = 0.1", "scene.spiral_a"),
+            ("spiral_b = 0.1", "scene.spiral_b"),
+            ("directions = 1", "scene.directions"),
+        ];
+        for (text, key) in cases {
+            let text = format!("[scene]\n{text}");
+            match AnimationSettings::from_toml_str(&text, "test") {
+                Err(e @ AnimationError::NotForKind { key: k, .. }) => {
+                    assert_eq!(k, key, "{text}");
+                    assert!(e.to_string().contains(key), "{e}");
+                }
+                other => panic!("{text}: expected {key} refused for its kind, got {other:?}"),
+            }
+        }
+        let err = AnimationSettings::from_toml_str("[scene]\nkind = \"spiral\"", "anim.toml").unwrap_err();
+        assert!(err.to_string().contains("`surge`, `ripple`, `whirlpool`"), "{err}");
+        let err = AnimationSettings::from_toml_str("[scene]\nangle = 3", "anim.toml").unwrap_err();
+        assert!(err.to_string().contains("angle"), "{err}");
+    }
+
+    #[test]
+    fn scene_defaults_are_the_papers() {
+        let s = AnimationSettings::from_toml_str("", "test").unwrap();
+        assert_eq!(s.scene.scene(), Scene::Surge);
+        let ripple = AnimationSettings::from_toml_str("[scene]\nkind = \"ripple\"", "test").unwrap();
+        assert_eq!(ripple.scene.scene().angles_deg(), &DEFAULT_ANGLES_DEG);
+        let whirlpool = AnimationSettings::from_toml_str("[scene]\nkind = \"whirlpool\"", "test").unwrap();
+        assert_eq!(
+            whirlpool.scene.scene(),
+            Scene::Whirlpool { spiral_a: 15.0 / 128.0, spiral_b: 25.0 / 128.0 }
+        );
+        for kind in SceneKind::ALL {
+            let text = format!("[scene]\nkind = \"{}\"", kind.name());
+            let s = AnimationSettings::from_toml_str(&text, "test").unwrap();
+            assert_eq!(s.scene.kind, kind);
+            assert_eq!(s.scene.scene().name(), kind.name());
+        }
+    }
+
+    #[test]
     fn the_file_accepts_exactly_the_core_names() {
         for filter in NoiseFilter::ALL {
             let text = format!("[noise]\nfilter = \"{}\"", filter.name());

@@ -58,8 +58,9 @@ fn bundled_scenes_are_valid() {
         }
     }
     assert_eq!(
-        n, 12,
-        "five scenes, their -small twins, the deep hydrostatic tank and the figures' long surging tank"
+        n, 14,
+        "six scenes (the whirlpool reuses the ripple's simulation), their -small twins, the deep \
+         hydrostatic tank and the figures' long surging tank"
     );
 }
 
@@ -69,6 +70,14 @@ fn animation_tables_are_kept_unparsed() {
     let s = parse(&text).expect("valid");
     assert_eq!(s.animation["mesh"]["anything"].as_str(), Some("kept"));
     assert_eq!(s.animation["noise"]["beta"].as_float(), Some(2.0));
+}
+
+#[test]
+fn the_scene_table_is_kept_unparsed_with_the_animation_tables() {
+    let text = format!("{GOOD}\n[scene]\nkind = \"ripple\"\nangles_deg = [15.0, -15.0]\n");
+    let s = parse(&text).expect("valid");
+    assert_eq!(s.animation["scene"]["kind"].as_str(), Some("ripple"));
+    assert_eq!(s.animation["scene"]["angles_deg"].as_array().map(Vec::len), Some(2));
 }
 
 #[test]

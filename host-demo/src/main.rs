@@ -17,7 +17,7 @@ use waveslice_bake::blob_info::{describe, noise_table, reference_params};
 use waveslice_bake::fbm::{self, NoiseFilter, NoiseParams};
 use waveslice_bake::playback::player;
 use waveslice_bake::reference;
-use waveslice_core::blob::{HEADER_LEN, check_header};
+use waveslice_core::blob::{HEADER_READ_LEN, check_header};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::{Blob, Settings};
@@ -210,15 +210,17 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
     Ok(())
 }
 
-/// Reads a blob file: its header first, checked against the file's length, and only then the
-/// rest, so that a large file that is not a blob is refused after 128 bytes, not read whole.
+/// Reads a blob file: its header first (the first [`HEADER_READ_LEN`] bytes: a version-2
+/// blob's scene block follows the 128-byte header), checked against the file's length, and
+/// only then the rest, so that a large file that is not a blob is refused without being read
+/// whole.
 fn read_blob(path: &Path) -> Result<Vec<u8>> {
     use std::io::Read;
     let context = || format!("cannot read blob {}", path.display());
     let mut file = fs::File::open(path).with_context(context)?;
     let length = file.metadata().with_context(context)?.len();
-    let mut header = Vec::with_capacity(usize::from(HEADER_LEN));
-    file.by_ref().take(u64::from(HEADER_LEN)).read_to_end(&mut header).with_context(context)?;
+    let mut header = Vec::with_capacity(usize::from(HEADER_READ_LEN));
+    file.by_ref().take(u64::from(HEADER_READ_LEN)).read_to_end(&mut header).with_context(context)?;
     check_header(&header, length).with_context(|| format!("{} is not a valid blob", path.display()))?;
     let mut bytes = header;
     bytes.try_reserve_exact(usize::try_from(length)?.saturating_sub(bytes.len())).with_context(context)?;

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use waveslice_core::Blob;
-use waveslice_core::blob::HeaderFields;
+use waveslice_core::blob::{HeaderFields, Scene, ripple_scale};
 use waveslice_core::fixed_point::{from_q14, from_q15, from_q16};
 use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::noise::NoiseLookup;
@@ -61,11 +61,55 @@ pub fn animator_ram_bytes(columns: usize, slices: usize) -> usize {
     fixed + 12 * columns + 4 * slices
 }
 
+/// The whirlpool's annulus in output cells from the domain centre, `(a · N, a e^{2πb} · N)`
+/// (the unit domain spans N cells along x), or `None` for other scenes.
+pub fn annulus_cells(scene: &Scene, columns: u16) -> Option<(f64, f64)> {
+    match *scene {
+        Scene::Whirlpool { spiral_a, .. } => {
+            let outer = scene.outer_radius()?;
+            Some((spiral_a * f64::from(columns), outer * f64::from(columns)))
+        }
+        _ => None,
+    }
+}
+
+/// The scene and its parameters, in words (one line, no newline).
+pub fn describe_scene(fields: &HeaderFields) -> String {
+    let scene = &fields.scene;
+    match *scene {
+        Scene::Surge => "surge (straight slices along x)".to_string(),
+        Scene::Ripple { directions, .. } => {
+            let angles: Vec<String> = scene.angles_deg().iter().map(|a| format!("{a} deg")).collect();
+            // The blob's lengths are the output domain, s times each local grid's (the ratio
+            // Lz / Lx, and so s, is the same for both).
+            let s = ripple_scale(scene.angles_deg(), fields.length_x, fields.length_z);
+            format!(
+                "ripple, D = {directions} directions at {}; output domain s = {s:.4} of each local grid ({} m x {} m)",
+                angles.join(", "),
+                fields.length_x / s,
+                fields.length_z / s
+            )
+        }
+        Scene::Whirlpool { spiral_a, spiral_b } => {
+            let (inner, outer) = annulus_cells(scene, fields.columns).unwrap_or((0.0, 0.0));
+            let mut line = format!(
+                "whirlpool, r = a e^(bt) with a = {spiral_a}, b = {spiral_b} (unit domain): annulus {inner:.2} to {outer:.2} cells from the centre"
+            );
+            if fields.rows != fields.columns {
+                let rows = f64::from(fields.rows) / f64::from(fields.columns);
+                let _ = write!(line, " along x, {:.2} to {:.2} along z", inner * rows, outer * rows);
+            }
+            line
+        }
+    }
+}
+
 /// A human-readable description of a blob's header and memory budget.
 pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
     let f = blob.fields();
     let mut s = String::new();
-    let _ = writeln!(s, "waveslice blob, format version {}", waveslice_core::blob::FORMAT_VERSION);
+    let _ = writeln!(s, "waveslice blob, format version {}", f.version());
+    let _ = writeln!(s, "  scene           {}", describe_scene(f));
     let _ = writeln!(
         s,
         "  mesh            N x M = {} x {} over {} m x {} m",
@@ -91,10 +135,20 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
         f.rest_level, f.height_quantum, f.weight_bits_x
     );
     let filter = f.noise_filter.name();
+    let tables = f.scene.noise_tables();
+    let seeds = if tables > 1 {
+        format!(
+            "seeds {} to {} (one table per direction)",
+            f.noise_seed,
+            f.noise_seed.wrapping_add(u64::from(tables) - 1)
+        )
+    } else {
+        format!("seed {}", f.noise_seed)
+    };
     let _ = writeln!(
         s,
-        "  noise           T x K = {} x {}, beta {}, gamma {}, cutoff {} ({filter}), seed {}",
-        f.noise_rows, f.slices, f.noise_beta, f.noise_gamma, f.noise_cutoff, f.noise_seed
+        "  noise           T x K = {} x {}, beta {}, gamma {}, cutoff {} ({filter}), {seeds}",
+        f.noise_rows, f.slices, f.noise_beta, f.noise_gamma, f.noise_cutoff
     );
     let _ = writeln!(
         s,
@@ -111,11 +165,17 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
         speed,
         f.policy
     );
-    if let Some(lookup) = NoiseLookup::new(blob.noise_values(), f.noise_rows, f.slices) {
+    for d in 0..tables {
+        let Some(lookup) = blob.noise_table(d).and_then(|v| NoiseLookup::new(v, f.noise_rows, f.slices))
+        else {
+            continue;
+        };
         let m = lookup.monotonicity(f.fluctuation_q14);
+        let label =
+            if tables > 1 { format!("  monotonicity {d}  ") } else { "  monotonicity    ".to_string() };
         let _ = writeln!(
             s,
-            "  monotonicity    max drop {:.4}, F * max drop = {:.4}: frames {}",
+            "{label}max drop {:.4}, F * max drop = {:.4}: frames {}",
             from_q15(m.max_drop_q15),
             from_q14(f.fluctuation_q14.into()) * from_q15(m.max_drop_q15),
             if m.monotone { "never go backwards" } else { "can go backwards (F * max drop > 1)" }
@@ -133,4 +193,20 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
         2 * f.columns as usize * f.rows as usize
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_papers_annulus_spans_15_to_51_cells() {
+        let scene = Scene::Whirlpool { spiral_a: 15.0 / 128.0, spiral_b: 25.0 / 128.0 };
+        let (inner, outer) = annulus_cells(&scene, 128).unwrap();
+        assert!((inner - 15.0).abs() < 1e-12, "{inner}");
+        // 15 e^(2π · 25/128) = 51.19 cells (SPEC §7: "15 to 51.2 cells").
+        assert!((outer - 15.0 * (std::f64::consts::TAU * 25.0 / 128.0).exp()).abs() < 1e-9, "{outer}");
+        assert!((outer - 51.2).abs() < 0.05, "{outer}");
+        assert_eq!(annulus_cells(&Scene::Surge, 128), None);
+    }
 }

@@ -56,9 +56,13 @@ impl LocalMap {
 
 /// The two neighbouring indices and the Q16 fraction towards the second, for a Q16.16
 /// coordinate on `0..len`, clamped at the edges (an index past an edge takes the edge cell).
+///
+/// Everything below 0 clamps and 0 itself does not (it is row 0 with a zero fraction), so
+/// two coordinates with the same integer part `q16 >> 16` always split alike: the sampler
+/// refetches its rows only when that integer part changes.
 #[inline]
 fn split(q16: i64, len: usize) -> (usize, usize, i64) {
-    if q16 <= 0 {
+    if q16 < 0 {
         return (0, 0, 0);
     }
     let i0 = (q16 >> 16) as usize;
@@ -408,6 +412,8 @@ mod tests {
     #[test]
     fn split_clamps_at_both_edges_and_keeps_the_fraction_inside() {
         assert_eq!(split(-5, 8), (0, 0, 0));
+        assert_eq!(split(0, 8), (0, 1, 0));
+        assert_eq!(split(0, 1), (0, 0, 0));
         assert_eq!(split(3 << 16, 8), (3, 4, 0));
         assert_eq!(split((3 << 16) + 0x8000, 8), (3, 4, 0x8000));
         assert_eq!(split(7 << 16, 8), (7, 7, 0));

@@ -13,10 +13,9 @@ use waveslice_bake::animation::AnimationSettings;
 use waveslice::pipeline::{PipelineOptions, scene_to_blob};
 use waveslice::showcase::{ShowOptions, render_blob};
 use waveslice_bake::baker::{bake_sequence, write_atomically};
-use waveslice_bake::blob_info::{describe, noise_table, reference_params};
+use waveslice_bake::blob_info::{describe, reference_heights};
 use waveslice_bake::fbm::{self, NoiseFilter, NoiseParams};
 use waveslice_bake::playback::player;
-use waveslice_bake::reference;
 use waveslice_core::blob::{HEADER_READ_LEN, check_header};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
@@ -372,8 +371,7 @@ fn heights(blob: &Path, tau: f64, use_reference: bool, frames: Option<&Path>, ou
         if sequence.frames.len() != fields.frames as usize {
             bail!("{} holds {} frames but the blob {}", dir.display(), sequence.frames.len(), fields.frames);
         }
-        let params = reference_params(&fields);
-        reference::heights(&sequence.frames, &noise_table(&view), clock.to_num::<f64>(), &params).heights
+        reference_heights(&view, &sequence.frames, clock.to_num::<f64>()).heights
     } else {
         let mut animator = player(view, Settings::from_blob(&view))?;
         animator.set_clock(clock);

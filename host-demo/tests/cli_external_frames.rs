@@ -227,3 +227,52 @@ fn a_corrupt_blob_is_refused_by_every_command() {
         assert!(!out.status.success() && stderr.contains("truncated"), "{args:?}: {stderr}");
     }
 }
+
+/// `heights` and `heights --reference` agree for the ripple and the whirlpool too (issue 11:
+/// the float64 reference of every scene, from the command line), within the H/2000 target.
+#[test]
+fn heights_of_ripple_and_whirlpool_bakes_agree_with_their_float64_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let frames = dir.path().join("frames");
+    let (wave, sequence) = small_sequence();
+    write_frames_dir(&frames, &sequence).unwrap();
+    for (kind, scene) in
+        [("ripple", "[scene]\nkind = \"ripple\"\n"), ("whirlpool", "[scene]\nkind = \"whirlpool\"\n")]
+    {
+        let animation = dir.path().join(format!("{kind}.toml"));
+        fs::write(&animation, format!("{ANIMATION}{scene}")).unwrap();
+        let blob = dir.path().join(format!("{kind}.wsb"));
+        let baked = bake(&frames, &animation, &blob);
+        assert!(baked.status.success(), "{kind}: {}", String::from_utf8_lossy(&baked.stderr));
+        let inspect = waveslice(&["inspect", blob.to_str().unwrap()]);
+        assert!(
+            String::from_utf8_lossy(&inspect.stdout).contains(&format!("scene           {kind}")),
+            "{kind}"
+        );
+        let (core, reference) =
+            (dir.path().join(format!("{kind}-core.csv")), dir.path().join(format!("{kind}-ref.csv")));
+        let b = blob.to_str().unwrap();
+        assert!(waveslice(&["heights", b, "--tau", "0.7", "-o", core.to_str().unwrap()]).status.success());
+        let referenced = waveslice(&[
+            "heights",
+            b,
+            "--tau",
+            "0.7",
+            "--reference",
+            "--frames",
+            frames.to_str().unwrap(),
+            "-o",
+            reference.to_str().unwrap(),
+        ]);
+        assert!(referenced.status.success(), "{kind}: {}", String::from_utf8_lossy(&referenced.stderr));
+        let (core, reference) = (read_csv(&core), read_csv(&reference));
+        assert_eq!((core.len(), core[0].len()), (32, 32), "{kind}");
+        let worst = core
+            .iter()
+            .flatten()
+            .zip(reference.iter().flatten())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst > 0.0 && worst <= wave.wave_height() / 2000.0, "{kind}: worst {worst}");
+    }
+}

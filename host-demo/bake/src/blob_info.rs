@@ -9,8 +9,10 @@ use waveslice_core::fixed_point::{from_q14, from_q15, from_q16};
 use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::noise::NoiseLookup;
 
+use waveslice_frames::SurfaceFrame;
+
 use crate::fbm::NoiseTable;
-use crate::reference::ReferenceParams;
+use crate::reference::{self, ReferenceField, ReferenceParams};
 
 /// The end of the clock range that shows new simulation frames: the clock, in noise rows, at
 /// which slice 0's centre frame reaches the last stored frame `S − 1` at the blob's speed `A`
@@ -51,6 +53,63 @@ pub fn noise_table<T: AsRef<[u8]>>(blob: &Blob<T>) -> NoiseTable {
         slices: f.slices as usize,
         values: blob.noise_values().iter().map(|v| from_q14(v.get().into())).collect(),
     }
+}
+
+/// Every noise table of the blob (one per ripple direction, otherwise one) as float64.
+pub fn noise_tables<T: AsRef<[u8]>>(blob: &Blob<T>) -> Vec<NoiseTable> {
+    let f = blob.fields();
+    (0..f.scene.noise_tables())
+        .filter_map(|d| blob.noise_table(d))
+        .map(|values| NoiseTable {
+            rows: f.noise_rows as usize,
+            slices: f.slices as usize,
+            values: values.iter().map(|v| from_q14(v.get().into())).collect(),
+        })
+        .collect()
+}
+
+/// The float64 reference of `blob`'s scene over the particles of `frames` at clock `tau`
+/// (noise rows): the literal eq. (7) for a surge, [`reference::ripple_heights`] or
+/// [`reference::whirlpool_heights`] for the other scenes, with the blob's settings and noise
+/// tables (not its whirlpool map: the reference computes its own).
+pub fn reference_heights<T: AsRef<[u8]>>(
+    blob: &Blob<T>,
+    frames: &[SurfaceFrame],
+    tau: f64,
+) -> ReferenceField {
+    let fields = blob.fields();
+    let params = reference_params(fields);
+    let tables = noise_tables(blob);
+    match fields.scene {
+        Scene::Surge => reference::heights(frames, &noise_table(blob), tau, &params),
+        Scene::Ripple { .. } => {
+            reference::ripple_heights(frames, &tables, fields.scene.angles_deg(), tau, &params)
+        }
+        Scene::Whirlpool { spiral_a, spiral_b } => {
+            let plane = ReferenceParams { rows: params.slices, ..params };
+            reference::whirlpool_heights(
+                frames,
+                &noise_table(blob),
+                tau,
+                &plane,
+                spiral_a,
+                spiral_b,
+                params.columns,
+                params.rows,
+            )
+        }
+    }
+}
+
+/// Bytes of RAM the host's player for `blob` takes (`size_of` the core animator it plays the
+/// blob with), or for a size the host does not play, the surging animator's
+/// [`animator_ram_bytes`].
+pub fn player_ram_bytes<T: AsRef<[u8]>>(blob: &Blob<T>) -> usize {
+    let f = blob.fields();
+    Blob::new_checked(blob.as_bytes())
+        .ok()
+        .and_then(|view| crate::playback::player(view, waveslice_core::Settings::from_blob(&view)).ok())
+        .map_or_else(|| animator_ram_bytes(f.columns as usize, f.slices as usize), |p| p.ram_bytes())
 }
 
 /// Bytes of RAM the core's animator takes for `(N, K)`: its accumulators (`12 N`), line
@@ -123,7 +182,7 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
     );
     let _ = writeln!(
         s,
-        "  frames          S = {} every {} s ({} s of simulation)",
+        "  frames          S = {} every {} s ({:.3} s of simulation)",
         f.frames,
         f.frame_dt,
         f.frames as f64 * f.frame_dt
@@ -187,8 +246,9 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
     let _ = writeln!(s, "  flash (blob)    {} bytes", blob.as_bytes().len());
     let _ = writeln!(
         s,
-        "  RAM (animator)  {} bytes, plus the caller's row buffer of {} bytes (or {} bytes for a whole field)",
-        animator_ram_bytes(f.columns as usize, f.slices as usize),
+        "  RAM (animator)  {} bytes for the {} animator, plus the caller's row buffer of {} bytes (or {} bytes for a whole field)",
+        player_ram_bytes(blob),
+        f.scene.name(),
         2 * f.columns as usize,
         2 * f.columns as usize * f.rows as usize
     );

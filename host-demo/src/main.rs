@@ -123,7 +123,7 @@ enum Command {
         #[arg(long)]
         top_down: bool,
     },
-    /// Reproduce the paper's Figures 8, 9, 12 and 13 as labelled contact sheets.
+    /// Reproduce the paper's Figures 8, 9, 12, 13 and 14 as labelled contact sheets.
     Figures {
         /// Output directory.
         #[arg(short, long, default_value = "out/figures")]
@@ -135,8 +135,9 @@ enum Command {
         /// Tile size, WIDTHxHEIGHT.
         #[arg(long, default_value = "480x270")]
         size: String,
-        /// Use the paper-sized scenes/surging.toml (about 3 minutes of simulation) instead of
-        /// scenes/surging-figures.toml (about half a minute).
+        /// Use the paper-sized scenes/surging.toml and scenes/ripple.toml (minutes of
+        /// simulation) instead of scenes/surging-figures.toml and scenes/ripple-figures.toml
+        /// (about half a minute together).
         #[arg(long)]
         paper: bool,
     },
@@ -395,24 +396,37 @@ fn render(blob: &Path, output: &Path, options: &ShowOptions) -> Result<()> {
 
 /// `figures [--paper]`: the paper's figures from the figures scene (or the paper-sized one).
 fn figures(output: &Path, tau: Option<f64>, size: &str, paper: bool) -> Result<()> {
-    use waveslice::figures::{FigureInput, Tank, figures_scene, paper_figures, write_figures};
+    use waveslice::figures::{figures_scene, paper_figures, ripple_figures, ripple_figures_scene};
     let size = parse_size(size)?;
     if let Some(tau) = tau {
         tau_q16(tau)?;
     }
-    let scene = figures_scene(paper)?;
+    waveslice::showcase::check_output_dir(output)?;
+    figure_set(&figures_scene(paper)?, &paper_figures(), tau, size, output)?;
+    figure_set(&ripple_figures_scene(paper)?, &ripple_figures(), tau, size, output)
+}
+
+/// Simulates `scene` once and writes `figures` from its frames.
+fn figure_set(
+    scene: &waveslice_mps::scene::Scene,
+    figures: &[waveslice::figures::Figure],
+    tau: Option<f64>,
+    size: (u32, u32),
+    output: &Path,
+) -> Result<()> {
+    use waveslice::figures::{FigureInput, Tank, write_figures};
     let options = PipelineOptions {
         run: RunOptions { progress_bar: true, ..RunOptions::default() },
         ..PipelineOptions::default()
     };
-    let baked = scene_to_blob(&scene, &options, |_| {})?;
+    let baked = scene_to_blob(scene, &options, |_| {})?;
     let input = FigureInput {
         origin: &scene.origin,
         sequence: &baked.sequence,
         settings: &baked.settings,
-        tank: Tank::of_scene(&scene, &baked.sequence.scales),
+        tank: Tank::of_scene(scene, &baked.sequence.scales),
     };
-    for figure in write_figures(&input, &paper_figures(), tau, size, output)? {
+    for figure in write_figures(&input, figures, tau, size, output)? {
         println!("wrote {} and {}", figure.image.display(), figure.text.display());
         for line in &figure.lines {
             println!("  {line}");

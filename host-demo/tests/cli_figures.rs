@@ -5,11 +5,11 @@
 use std::sync::OnceLock;
 use waveslice::figures::{
     FigureInput, FiguresError, Tank, Tile, Variant, figure_clock, figures_scene, paper_figures,
-    sampled_field, transverse_variation_mm,
+    ripple_figures, ripple_figures_scene, sampled_field, transverse_variation_mm,
 };
 
 use waveslice::pipeline::{PipelineOptions, SceneBake, scene_to_blob};
-use waveslice_bake::animation::NoiseFilter;
+use waveslice_bake::animation::{NoiseFilter, SceneKind};
 
 /// The figures scene cut to its first 4 s (one noise row at A = 4/Δt), so that the tests
 /// simulate in seconds, once for both; everything else (tank, spacing, mesh, noise) is the
@@ -34,7 +34,14 @@ fn short_input(baked: &SceneBake) -> FigureInput<'_> {
 }
 
 fn variant(fluctuation: f64) -> Variant {
-    Variant { label: format!("LPF, F = {fluctuation}"), fluctuation, beta: 2.0, filter: NoiseFilter::LowPass }
+    Variant {
+        label: format!("LPF, F = {fluctuation}"),
+        fluctuation,
+        beta: 2.0,
+        filter: NoiseFilter::LowPass,
+        kind: SceneKind::Surge,
+        slices_and_cutoff: None,
+    }
 }
 
 /// The longitudinal variation: per mesh row, the standard deviation of the heights along x,
@@ -95,4 +102,43 @@ fn a_clock_that_would_clamp_some_slice_is_refused() {
     assert!(figure_clock(&input, &sampling_only, Some(0.5)).is_ok());
     // Figures 8 and 9 sample at F = 0.5 and beyond the row on both sides for any clock but 0.5.
     assert!(figure_clock(&input, &paper_figures(), Some(0.6)).is_err());
+}
+
+/// Figure 14 on the ripple channel's first 4 s: the ripple and the whirlpool tiles are baked
+/// as their scenes (two noise tables, a per-cell map), their slices show frames spread over
+/// the paper's F · A, and their surfaces vary across z (sampling, not duplication).
+#[test]
+fn figure_14_tiles_are_the_ripple_and_the_whirlpool_sampled_at_the_papers_speed() {
+    let mut scene = ripple_figures_scene(false).unwrap();
+    scene.simulation.steps = (4.0 / scene.simulation.dt).round() as usize;
+    let baked = scene_to_blob(&scene, &PipelineOptions::default(), |_| {}).unwrap();
+    let input = FigureInput {
+        origin: "short ripple figures scene",
+        sequence: &baked.sequence,
+        settings: &baked.settings,
+        tank: Tank { length_x: 1.6, rest_level: 0.12, wall_height: 0.24 },
+    };
+    let figure14 = ripple_figures().into_iter().find(|f| f.name == "figure14").unwrap();
+    let tau = figure_clock(&input, std::slice::from_ref(&figure14), None).unwrap();
+    let variants: Vec<&Variant> = figure14
+        .tiles
+        .iter()
+        .filter_map(|t| match t {
+            Tile::Sampling(v) => Some(v),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        variants.iter().map(|v| v.kind).collect::<Vec<_>>(),
+        [SceneKind::Ripple, SceneKind::Whirlpool]
+    );
+    for v in variants {
+        let field = sampled_field(&input, v, tau).unwrap();
+        assert_eq!(field.fields.scene.name(), v.kind.name(), "{}", v.label);
+        let (first, last) =
+            (field.line_frames.iter().min().unwrap(), field.line_frames.iter().max().unwrap());
+        // F = 0.4 at A = 4/Δt: slices several frames apart (the paper's up to 1.6 s).
+        assert!(last - first > 20, "{}: frames {first}..{last}", v.label);
+        assert!(field.transverse_mm > 0.1, "{}: transverse sd {} mm", v.label, field.transverse_mm);
+    }
 }

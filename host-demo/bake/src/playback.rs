@@ -278,6 +278,30 @@ mod tests {
     }
 }
 
+/// The RAM of the scenes' animators at the paper's sizes, as the README's memory table states
+/// them (`cargo test -p waveslice-bake scene_animator_ram -- --nocapture` prints them).
+#[cfg(test)]
+mod ram_tests {
+    use std::mem::size_of;
+    use waveslice_core::{Animator, Ripple, Whirlpool};
+
+    #[test]
+    fn scene_animator_ram_at_the_papers_sizes() {
+        let surge = size_of::<Animator<'static, 128, 128, 256>>();
+        // The ring the ±15° band needs (29 local rows at 128 × 128), and the host's margin.
+        let ripple = size_of::<Ripple<'static, 128, 128, 256, 2, 29>>();
+        let ripple_host = size_of::<Ripple<'static, 128, 128, 256, 2, { super::ripple_ring_rows(128) }>>();
+        let whirlpool = size_of::<Whirlpool<'static, 128, 128, 128>>();
+        println!(
+            "surge {surge} B, ripple (R = 29) {ripple} B, ripple (R = 36) {ripple_host} B, whirlpool {whirlpool} B"
+        );
+        // The ring dominates the ripple: two directions' animators plus 2 · R rows of 256 B.
+        assert!(ripple >= 2 * surge + 2 * 29 * 256 && ripple <= 2 * surge + 2 * 29 * 256 + 2048, "{ripple}");
+        // The whirlpool holds its whole parameter plane, K rows of 2N bytes.
+        assert!(whirlpool >= 128 * 256 && whirlpool <= 128 * 256 + surge + 1024, "{whirlpool}");
+    }
+}
+
 #[cfg(test)]
 mod fill_tests {
     use super::QuantaField;

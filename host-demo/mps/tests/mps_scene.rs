@@ -58,9 +58,9 @@ fn bundled_scenes_are_valid() {
         }
     }
     assert_eq!(
-        n, 14,
+        n, 15,
         "six scenes (the whirlpool reuses the ripple's simulation), their -small twins, the deep \
-         hydrostatic tank and the figures' long surging tank"
+         hydrostatic tank and the figures' long surging and ripple scenes"
     );
 }
 

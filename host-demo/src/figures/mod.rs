@@ -12,8 +12,9 @@
 //! frames up to 1.2 s apart). The default scene, [`FIGURES_SCENE`], is the small surging tank
 //! simulated long enough for that speed; [`PAPER_SCENE`] is the paper-sized tank. Each sheet
 //! also states its tiles' [transverse variation](transverse_variation_mm), the number that
-//! tells plain duplication (0 mm) from sampling. Figure 14 (ripple, whirlpool) can join as
-//! another [`Figure`] once those reconstructions exist.
+//! tells plain duplication (0 mm) from sampling.
+//! - Figure 14 ([`ripple_figures`]): the ripple and the whirlpool, on the ripple simulation's
+//!   frames ([`RIPPLE_FIGURES_SCENE`], or [`PAPER_RIPPLE_SCENE`] with `--paper`).
 
 mod error;
 mod measure;
@@ -34,7 +35,7 @@ use waveslice_core::{Blob, Settings};
 
 use crate::showcase::field_view;
 use crate::splashes::{ArtificialSplashes, sprites};
-use waveslice_bake::animation::{AnimationSettings, NoiseFilter};
+use waveslice_bake::animation::{AnimationSettings, NoiseFilter, SceneKind, SceneSettings};
 use waveslice_bake::baker::bake_sequence;
 use waveslice_bake::playback::player;
 use waveslice_frames::FrameSequence;
@@ -55,6 +56,28 @@ pub const FIGURES_SCENE_ORIGIN: &str = "scenes/surging-figures.toml";
 pub const PAPER_SCENE: &str = include_str!("../../../scenes/surging.toml");
 /// The name [`PAPER_SCENE`] goes by in messages.
 pub const PAPER_SCENE_ORIGIN: &str = "scenes/surging.toml";
+
+/// Figure 14's default scene: the small ripple channel, 16 s of frames (4 noise rows at
+/// A = 4/Δt).
+pub const RIPPLE_FIGURES_SCENE: &str = include_str!("../../../scenes/ripple-figures.toml");
+/// The name [`RIPPLE_FIGURES_SCENE`] goes by in messages.
+pub const RIPPLE_FIGURES_SCENE_ORIGIN: &str = "scenes/ripple-figures.toml";
+/// The paper-sized ripple channel (`--paper`): 10 s of frames, 2.5 noise rows at A = 4/Δt.
+pub const PAPER_RIPPLE_SCENE: &str = include_str!("../../../scenes/ripple.toml");
+/// The name [`PAPER_RIPPLE_SCENE`] goes by in messages.
+pub const PAPER_RIPPLE_SCENE_ORIGIN: &str = "scenes/ripple.toml";
+
+/// Figure 14's scene: [`PAPER_RIPPLE_SCENE`] if `paper`, else [`RIPPLE_FIGURES_SCENE`].
+///
+/// # Errors
+/// [`SceneError`] for a build whose built-in scene file is broken.
+pub fn ripple_figures_scene(paper: bool) -> Result<Scene, SceneError> {
+    if paper {
+        Scene::from_toml_str(PAPER_RIPPLE_SCENE, PAPER_RIPPLE_SCENE_ORIGIN)
+    } else {
+        Scene::from_toml_str(RIPPLE_FIGURES_SCENE, RIPPLE_FIGURES_SCENE_ORIGIN)
+    }
+}
 
 /// The figures scene: [`PAPER_SCENE`] if `paper`, else [`FIGURES_SCENE`].
 ///
@@ -79,6 +102,10 @@ pub struct Variant {
     pub beta: f64,
     /// The noise filter.
     pub filter: NoiseFilter,
+    /// The scene the tile reconstructs (its paper parameters: Sec. 4.4, 4.5, SPEC §7).
+    pub kind: SceneKind,
+    /// K and c (fc = c / K) if the tile sets its own (Figure 14), else the scene file's.
+    pub slices_and_cutoff: Option<(u32, f64)>,
 }
 
 /// A tile: a variant, or the 2D simulation frame itself, or the noise table.
@@ -104,10 +131,49 @@ pub struct Figure {
 }
 
 fn variant(label: &str, fluctuation: f64, beta: f64, filter: NoiseFilter) -> Variant {
-    Variant { label: label.to_string(), fluctuation, beta, filter }
+    Variant {
+        label: label.to_string(),
+        fluctuation,
+        beta,
+        filter,
+        kind: SceneKind::Surge,
+        slices_and_cutoff: None,
+    }
 }
 
-/// The paper's figures 8, 9, 12 and 13 with the parameters of their captions.
+/// Figure 14 on the ripple simulation's frames (the paper reuses them for the whirlpool):
+/// the 2D channel, the ripple (LPF, F = 0.4, β = 2.5, c = 128 at K = 256, two directions at
+/// ±15°) and the whirlpool (c = 64 at K = 128, a = 15/128, b = 25/128).
+pub fn ripple_figures() -> Vec<Figure> {
+    let ripple = Variant {
+        kind: SceneKind::Ripple,
+        slices_and_cutoff: Some((256, 128.0)),
+        ..variant(
+            "a) ripple: 2 directions at +-15 deg, LPF, F = 0.4, beta = 2.5, c = 128, K = 256",
+            0.4,
+            2.5,
+            NoiseFilter::LowPass,
+        )
+    };
+    let whirlpool = Variant {
+        kind: SceneKind::Whirlpool,
+        slices_and_cutoff: Some((128, 64.0)),
+        ..variant(
+            "b) whirlpool: log spirals, LPF, F = 0.4, beta = 2.5, c = 64, K = 128",
+            0.4,
+            2.5,
+            NoiseFilter::LowPass,
+        )
+    };
+    vec![Figure {
+        name: "figure14",
+        title: "Figure 14: ripple and whirlpool from the 2D ripple simulation",
+        tiles: vec![Tile::Simulation, Tile::Sampling(ripple), Tile::Sampling(whirlpool)],
+    }]
+}
+
+/// The paper's figures 8, 9, 12 and 13 with the parameters of their captions (Figure 14 is
+/// [`ripple_figures`], on other frames).
 pub fn paper_figures() -> Vec<Figure> {
     use NoiseFilter::{HighPass, LowPass};
     vec![
@@ -155,6 +221,16 @@ fn settings_for(base: &AnimationSettings, v: &Variant) -> AnimationSettings {
     s.noise.beta = v.beta;
     s.noise.gamma = None;
     s.noise.filter = v.filter;
+    s.scene = SceneSettings { kind: v.kind, ..SceneSettings::default() };
+    if let Some((slices, cutoff)) = v.slices_and_cutoff {
+        s.slices.count = slices;
+        s.noise.cutoff = cutoff;
+    }
+    if v.kind == SceneKind::Whirlpool {
+        // The whirlpool reads the domain as the unit square: a square one keeps it round.
+        s.mesh.length_z = None;
+        s.mesh.rows = s.mesh.columns;
+    }
     s
 }
 

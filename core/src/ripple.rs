@@ -390,10 +390,15 @@ impl<const N: usize, const M: usize, const K: usize, const D: usize, const R: us
         }
         let mut report = RowReport::default();
         let used = self.used.max(1) as i64;
+        // floor((t + D·2^31) / (D·2^32)): one shift when D is a power of two (the paper's 2),
+        // else the shift by 32 and then a division by D (nested floors are the same floor).
+        let (shift, divisor) =
+            if used.count_ones() == 1 { (32 + used.trailing_zeros(), 1) } else { (32, used) };
         let cells = heights.iter_mut().zip(self.last_empty.iter_mut());
         for ((h, empty), (&t, &f)) in cells.zip(total.iter().zip(&filled)) {
-            // floor((t + D·2^31) / (D·2^32)) as two floors: the shift, then a small division.
-            *h = if f { ((t + (used << 31)) >> 32).div_euclid(used).clamp(-32767, 32767) as i16 } else { 0 };
+            let shifted = (t + (used << 31)) >> shift;
+            let mean = if divisor == 1 { shifted } else { shifted.div_euclid(divisor) };
+            *h = if f { mean.clamp(-32767, 32767) as i16 } else { 0 };
             *empty = !f;
             report.empty_cells += !f as u32;
         }

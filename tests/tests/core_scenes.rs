@@ -154,8 +154,16 @@ fn a_flat_surface_stays_flat_in_every_scene() {
     let spiral_blob = Blob::new_checked(&spiral[..]).unwrap();
     let mut whirlpool =
         Box::new(Whirlpool::<N, N, K>::new(spiral_blob, Settings::from_blob(&spiral_blob)).unwrap());
+    // Three directions: the mean divides by 3, not a shift.
+    let own: Vec<i16> = blob.noise_values().iter().map(|v| v.get()).collect();
+    let three =
+        rescene(&surge, ripple_scene(&[10.0, -20.0, 35.0]), &[own.clone(), own.clone(), own], None, None);
+    let three_blob = Blob::new_checked(&three[..]).unwrap();
+    let mut three =
+        Box::new(Ripple::<N, N, K, 3, 16>::new(three_blob, Settings::from_blob(&three_blob)).unwrap());
     for tau in CLOCKS {
         assert!(field(&mut *ripple, tau).iter().flatten().all(|&h| h == level), "ripple at tau = {tau}");
+        assert!(field(&mut *three, tau).iter().flatten().all(|&h| h == level), "3 directions at tau = {tau}");
         let turned = field(&mut *whirlpool, tau);
         for (cell, &h) in turned.iter().flatten().enumerate() {
             let expected = if map[cell][0] == OUTSIDE_ANNULUS { 0 } else { level };

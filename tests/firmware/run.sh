@@ -38,6 +38,15 @@ golden_splashes="$(sed -n 's/.*GOLDEN_SPLASHES: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/
 [[ -n "$golden_splashes" ]] || die "could not read GOLDEN_SPLASHES from $determinism"
 golden_splashes="0x$golden_splashes"
 
+golden_of() {
+    local value
+    value="$(sed -n "s/.*const $1: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/p" "$determinism" | tr -d _ | tr A-F a-f)"
+    [[ -n "$value" ]] || die "could not read $1 from $determinism"
+    echo "0x$value"
+}
+golden_ripple="$(golden_of GOLDEN_RIPPLE)"
+golden_whirlpool="$(golden_of GOLDEN_WHIRLPOOL)"
+
 cd "$here"
 cargo build --release || die "cargo build --release failed"
 elf="$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/waveslice-firmware"
@@ -59,6 +68,12 @@ splash_digest="$(printf '%s\n' "$output" | sed -n 's/^splash_digest=\(0x[0-9a-f]
 [[ -n "$splash_digest" ]] || die "firmware printed no splash_digest= line"
 [[ "$splash_digest" == "$golden_splashes" ]] ||
     die "splash digest $splash_digest differs from golden $golden_splashes (tests/tests/determinism.rs)"
+for scene in ripple whirlpool; do
+    want="golden_$scene"
+    got="$(printf '%s\n' "$output" | sed -n "s/^${scene}_digest=\(0x[0-9a-f]*\)$/\1/p")"
+    [[ -n "$got" ]] || die "firmware printed no ${scene}_digest= line"
+    [[ "$got" == "${!want}" ]] || die "$scene digest $got differs from golden ${!want} (tests/tests/determinism.rs)"
+done
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
     echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
-echo "firmware: OK: digests $digest and $splash_digest match the host's golden digests"
+echo "firmware: OK: digests $digest and $splash_digest, and the ripple's and whirlpool's $golden_ripple and $golden_whirlpool, match the host's golden digests"

@@ -29,6 +29,43 @@ pub fn tiny_scene() -> (FrameSequence, AnimationSettings) {
     (sequence, settings)
 }
 
+/// The tiny fixture's frames baked as a ripple (two directions at ±15°, the paper's ripple
+/// noise): `tests/fixtures/tiny-ripple.wsb`, which the firmware plays with
+/// `Ripple<16, 16, 32, 2, TINY_RIPPLE_RING>`.
+pub fn tiny_ripple_scene() -> (FrameSequence, AnimationSettings) {
+    let (sequence, _) = tiny_scene();
+    let settings = waveslice_bake::presets::ripple_settings(16, 32, sequence.frames.len());
+    (sequence, settings)
+}
+
+/// Ring rows of the tiny ripple on the firmware (its ±15° band is 6 local rows).
+pub const TINY_RIPPLE_RING: usize = 8;
+
+/// The tiny fixture's frames baked as a whirlpool (K = 32 spirals, the paper's a and b):
+/// `tests/fixtures/tiny-whirlpool.wsb`, played with `Whirlpool<16, 16, 32>`.
+pub fn tiny_whirlpool_scene() -> (FrameSequence, AnimationSettings) {
+    let (sequence, _) = tiny_scene();
+    let settings = waveslice_bake::presets::whirlpool_settings(16, 32, sequence.frames.len());
+    (sequence, settings)
+}
+
+/// FNV-1a 64 of every height of every row of `animator` at each `DIGEST_CLOCKS` clock (i16 LE,
+/// row-major): the digest the firmware prints for each scene.
+pub fn field_digest<const N: usize>(animator: &mut impl waveslice_core::HeightField<N>) -> u64 {
+    let mut h = FNV_OFFSET;
+    for tau in DIGEST_CLOCKS {
+        animator.set_clock(waveslice_core::fixed::types::U16F16::from_bits(tau));
+        for m in 0..animator.rows() {
+            let mut row = [0i16; N];
+            let _ = animator.row(m, &mut row);
+            for v in row {
+                h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+    h
+}
+
 /// Clocks (Q16.16 noise rows) at which the determinism digest samples the tiny fixture.
 pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
 

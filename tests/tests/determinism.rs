@@ -100,3 +100,57 @@ fn golden_digest_of_its_height_fields() {
 fn golden_digest_of_its_artificial_splashes() {
     assert_eq!(splashes_digest(FIXTURE), GOLDEN_SPLASHES, "got {:#018x}", splashes_digest(FIXTURE));
 }
+
+/// The ripple and whirlpool fixtures: what the baker produces today (bless with
+/// `WAVESLICE_BLESS=1`), and the digests the firmware must reproduce on the Cortex-M4.
+mod scenes {
+    use super::*;
+    use waveslice_core::{Ripple, Whirlpool};
+    use waveslice_tests::{TINY_RIPPLE_RING, field_digest, tiny_ripple_scene, tiny_whirlpool_scene};
+
+    const RIPPLE_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-ripple.wsb");
+    const WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-whirlpool.wsb");
+    /// FNV-1a 64 of the ripple fixture's fields at every `DIGEST_CLOCKS` clock.
+    const GOLDEN_RIPPLE: u64 = 0x32ae_77ac_c2a7_f115;
+    /// FNV-1a 64 of the whirlpool fixture's fields at every `DIGEST_CLOCKS` clock.
+    const GOLDEN_WHIRLPOOL: u64 = 0x67a6_2619_b019_dfab;
+
+    pub fn ripple_digest(bytes: &[u8]) -> u64 {
+        let blob = Blob::new_checked(bytes).unwrap();
+        let mut ripple =
+            Ripple::<16, 16, 32, 2, TINY_RIPPLE_RING>::new(blob, Settings::from_blob(&blob)).unwrap();
+        field_digest(&mut ripple)
+    }
+
+    pub fn whirlpool_digest(bytes: &[u8]) -> u64 {
+        let blob = Blob::new_checked(bytes).unwrap();
+        let mut whirlpool = Whirlpool::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+        field_digest(&mut whirlpool)
+    }
+
+    #[test]
+    fn the_committed_scene_fixtures_are_what_the_baker_produces_today() {
+        for (name, (sequence, settings), committed) in [
+            ("tiny-ripple.wsb", tiny_ripple_scene(), RIPPLE_FIXTURE),
+            ("tiny-whirlpool.wsb", tiny_whirlpool_scene(), WHIRLPOOL_FIXTURE),
+        ] {
+            let (bytes, _) = bake_or_panic(&sequence, &settings);
+            if std::env::var_os("WAVESLICE_BLESS").is_some() {
+                std::fs::write(format!("{}/fixtures/{name}", env!("CARGO_MANIFEST_DIR")), &bytes).unwrap();
+                println!("blessed {name}: {} bytes", bytes.len());
+            }
+            assert!(
+                bytes == committed,
+                "tests/fixtures/{name} is stale (rerun with WAVESLICE_BLESS=1 if intended)"
+            );
+        }
+    }
+
+    #[test]
+    fn golden_digests_of_the_scene_fixtures() {
+        let (ripple, whirlpool) = (ripple_digest(RIPPLE_FIXTURE), whirlpool_digest(WHIRLPOOL_FIXTURE));
+        println!("ripple {ripple:#018x}, whirlpool {whirlpool:#018x}");
+        assert_eq!(ripple, GOLDEN_RIPPLE, "ripple: got {ripple:#018x}");
+        assert_eq!(whirlpool, GOLDEN_WHIRLPOOL, "whirlpool: got {whirlpool:#018x}");
+    }
+}

@@ -25,10 +25,17 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, ArtificialSplashes, Blob, Settings, SplashSettings};
+use waveslice_core::{Animator, ArtificialSplashes, Blob, HeightField, Ripple, Settings, SplashSettings, Whirlpool};
 
 /// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
 static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
+static RIPPLE_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-ripple.wsb");
+static WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-whirlpool.wsb");
+/// `GOLDEN_RIPPLE` and `GOLDEN_WHIRLPOOL` of `tests/tests/determinism.rs`.
+const GOLDEN_RIPPLE: u64 = 0x32ae_77ac_c2a7_f115;
+const GOLDEN_WHIRLPOOL: u64 = 0x67a6_2619_b019_dfab;
+/// `waveslice_tests::TINY_RIPPLE_RING`.
+const TINY_RIPPLE_RING: usize = 8;
 
 /// Size of the fixture (`GOLDEN_BLOB.0` in `tests/tests/determinism.rs`).
 const GOLDEN_BLOB_LEN: usize = 4328;
@@ -177,6 +184,18 @@ fn main() -> ! {
     hprintln!("digest={:#018x}", h);
     let splash = splashes_digest(&mut animator);
     hprintln!("splash_digest={:#018x}", splash);
+    let ripple = scene_digest(syst, empty, per_tick, "ripple", RIPPLE_FIXTURE, |blob| {
+        Ripple::<16, 16, 32, 2, TINY_RIPPLE_RING>::new(blob, Settings::from_blob(&blob))
+    });
+    let whirlpool = scene_digest(syst, empty, per_tick, "whirlpool", WHIRLPOOL_FIXTURE, |blob| {
+        Whirlpool::<16, 16, 32>::new(blob, Settings::from_blob(&blob))
+    });
+    if ripple != GOLDEN_RIPPLE || whirlpool != GOLDEN_WHIRLPOOL {
+        fail(format_args!(
+            "scene digests {:#018x} (ripple) and {:#018x} (whirlpool) differ from the host's {:#018x} and {:#018x}",
+            ripple, whirlpool, GOLDEN_RIPPLE, GOLDEN_WHIRLPOOL
+        ));
+    }
     if h == GOLDEN_HEIGHTS && splash == GOLDEN_SPLASHES {
         hprintln!(
             "OK: digests match the host's golden {:#018x} and {:#018x}",
@@ -195,6 +214,58 @@ fn main() -> ! {
     loop {
         cortex_m::asm::bkpt();
     }
+}
+
+/// `field_digest` of `tests/src/lib.rs` for one scene fixture: every height of every row at
+/// each clock, FNV-1a 64; prints `{name}_digest=`, the animator's size and the slowest frame's
+/// instructions.
+fn scene_digest<H: HeightField<16>, E: core::fmt::Debug>(
+    syst: &mut SYST,
+    empty: u32,
+    per_tick: u32,
+    name: &str,
+    fixture: &'static [u8],
+    build: impl FnOnce(Blob<&'static [u8]>) -> Result<H, E>,
+) -> u64 {
+    let blob = match Blob::new_checked(black_box(fixture)) {
+        Ok(b) => b,
+        Err(e) => fail(format_args!("{} fixture: Blob::new_checked: {:?}", name, e)),
+    };
+    let mut animator = match build(blob) {
+        Ok(a) => a,
+        Err(e) => fail(format_args!("{} animator: {:?}", name, e)),
+    };
+    let mut h = FNV_OFFSET;
+    let mut slowest = 0;
+    let mut row = [0i16; 16];
+    for &tau in DIGEST_CLOCKS.iter() {
+        let (t, ()) = ticks(syst, || {
+            let a = black_box(&mut animator);
+            a.set_clock(U16F16::from_bits(black_box(tau)));
+            for m in 0..a.rows() {
+                let _ = a.row(m, black_box(&mut row));
+            }
+        });
+        slowest = slowest.max(t.saturating_sub(empty));
+        // The digest recomputes the rows outside the timed window (the timed loop overwrote them).
+        animator.set_clock(U16F16::from_bits(tau));
+        for m in 0..animator.rows() {
+            let _ = animator.row(m, &mut row);
+            for v in row {
+                h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+    hprintln!(
+        "{}: {} bytes of blob, animator {} bytes; {}_instructions_per_frame={}",
+        name,
+        fixture.len(),
+        core::mem::size_of::<H>(),
+        name,
+        slowest * per_tick
+    );
+    hprintln!("{}_digest={:#018x}", name, h);
+    h
 }
 
 /// `splashes_digest` of `tests/tests/determinism.rs`: at each clock (tick i) advance, spawn

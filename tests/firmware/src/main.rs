@@ -25,7 +25,9 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, ArtificialSplashes, Blob, HeightField, Ripple, Settings, SplashSettings, Whirlpool};
+use waveslice_core::{
+    Animator, ArtificialSplashes, Blob, HeightField, Ripple, Settings, SplashSettings, Whirlpool,
+};
 
 /// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
 static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");

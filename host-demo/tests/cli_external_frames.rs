@@ -183,6 +183,11 @@ fn every_malformed_frames_directory_is_named_by_file_and_line() {
     assert!(e.contains("00004.csv:5") && e.contains("not finite"), "{e}");
     let e = bake_error(|d| replace_line(&d.join("00004.csv"), 6, "2.5,0.5,surface,,"));
     assert!(e.contains("00004.csv:6") && e.contains("outside the domain"), "{e}");
+    // Issue 13: one particle at y = 1e6 m set a 31 m height quantum and flattened every frame.
+    let e = bake_error(|d| replace_line(&d.join("00004.csv"), 7, "0.5,1000000,surface,,"));
+    assert!(e.contains("00004.csv:7") && e.contains("y = 1000000 m") && e.contains("[-1.5, 2.5] m"), "{e}");
+    let e = bake_error(|d| replace_line(&d.join("00004.csv"), 7, "0.5,-2,splash,0,0"));
+    assert!(e.contains("00004.csv:7") && e.contains("y = -2 m"), "a splash below the tank: {e}");
     let e = bake_error(|d| replace_line(&d.join("00001.csv"), 3, "0.5,0.5,foam,,"));
     assert!(e.contains("00001.csv:3") && e.contains("kind"), "{e}");
     let e = bake_error(|d| replace_line(&d.join("00001.csv"), 3, "0.5,0.5,splash,,"));

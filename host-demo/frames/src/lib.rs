@@ -11,8 +11,11 @@
 //! ```
 //!
 //! Frame files are numbered from 00000 without gaps; any other `.csv` name is an error, as
-//! are bad headers, unparsable or non-finite numbers and particles outside `0 <= x <= length_x`.
-//! Every error names the file and line.
+//! are bad headers, unparsable or non-finite numbers, particles outside `0 <= x <= length_x`
+//! and particles farther than `length_x` from the rest level (`|y − rest_level| <= length_x`:
+//! no water in a tank rises or sinks by more than the tank's length; such a value is a unit or
+//! export mistake, and one of them would set the blob's height quantum and flatten every
+//! other height). Every error names the file and line.
 
 pub mod synthetic;
 
@@ -205,13 +208,15 @@ pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
         if path.file_name().and_then(|n| n.to_str()) != Some(expected.as_str()) {
             return Err(FramesError::Misnumbered { path: path.clone(), expected });
         }
-        frames.push(read_frame_csv(path, scales.length_x)?);
+        frames.push(read_frame_csv(path, &scales)?);
     }
     Ok(FrameSequence { scales, frames })
 }
 
-/// Reads one frame file; `length_x` bounds the particles' x.
-pub fn read_frame_csv(path: &Path, length_x: f64) -> Result<SurfaceFrame, FramesError> {
+/// Reads one frame file; `scales` bound the particles' x (`[0, length_x]`) and y (within
+/// `length_x` of the rest level).
+pub fn read_frame_csv(path: &Path, scales: &FrameScales) -> Result<SurfaceFrame, FramesError> {
+    let FrameScales { length_x, rest_level, .. } = *scales;
     let bad = |line: u64, message: String| FramesError::Line { path: path.to_path_buf(), line, message };
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -249,6 +254,16 @@ pub fn read_frame_csv(path: &Path, length_x: f64) -> Result<SurfaceFrame, Frames
         let y = required(1, "y")?;
         if !(0.0..=length_x).contains(&x) {
             return Err(bad(line, format!("x = {x} m lies outside the domain [0, {length_x}] m")));
+        }
+        if (y - rest_level).abs() > length_x {
+            let (low, high) = (rest_level - length_x, rest_level + length_x);
+            return Err(bad(
+                line,
+                format!(
+                    "y = {y} m lies more than length_x = {length_x} m from the rest level {rest_level} m \
+                     (allowed: [{low}, {high}] m)"
+                ),
+            ));
         }
         match record.get(2).unwrap_or("") {
             "surface" => frame.surface.push([x, y]),

@@ -13,8 +13,8 @@ use crate::splashes::{ArtificialSplashes, sprites};
 use waveslice_bake::blob_info::last_frame_clock;
 use waveslice_bake::playback::{PlayError, player};
 use waveslice_render::{
-    Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, render_perspective, render_top_down,
-    write_apng,
+    ApngWriter, Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, render_perspective,
+    render_top_down,
 };
 
 /// Height of the tank floor below the surface, m: every scene's floor is at y = 0.
@@ -174,7 +174,18 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let render_options = RenderOptions::default();
-    let mut images = Vec::with_capacity(if options.animated { options.frames } else { 0 });
+    // The animation is streamed: each frame goes into the file as it is rendered.
+    let animation_path = dir.join("animation.png");
+    let mut animation = if options.animated {
+        let frames =
+            u32::try_from(options.frames).map_err(|_| ShowError::Frames { frames: options.frames })?;
+        Some(
+            ApngWriter::create(&animation_path, (options.width, options.height), frames, 50)
+                .map_err(ShowError::Render)?,
+        )
+    } else {
+        None
+    };
     let mut out = ShowOutput { frames: Vec::new(), animation: None, clocks: Vec::new() };
     for (i, &tau) in clocks.iter().enumerate() {
         animator.set_clock(U16F16::from_num(tau));
@@ -196,16 +207,15 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
         image.save(&path).map_err(ShowError::Render)?;
         out.frames.push(path);
         out.clocks.push(tau);
-        if options.animated {
-            images.push(image);
+        if let Some(animation) = animation.as_mut() {
+            animation.push(&image).map_err(ShowError::Render)?;
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    if options.animated {
-        let path = dir.join("animation.png");
-        write_apng(&path, &images, 50).map_err(ShowError::Render)?;
-        out.animation = Some(path);
+    if let Some(animation) = animation {
+        animation.finish().map_err(ShowError::Render)?;
+        out.animation = Some(animation_path);
     }
     Ok(out)
 }

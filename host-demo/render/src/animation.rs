@@ -1,12 +1,98 @@
 //! Animated PNG (APNG) output through the `png` crate, which writes the `acTL`/`fcTL`/`fdAT`
 //! chunks itself: viewers without APNG support show the first frame.
+//!
+//! [`ApngWriter`] streams: each frame is compressed into the file as it is pushed, so an
+//! animation of any length holds one frame in memory, not all of them (issue 13: `render
+//! --animated` kept every frame, 1 GB after 299 frames at 1024 × 1024).
 
 use std::fs::File;
 use std::io::BufWriter;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::error::RenderError;
 use super::png_target::PngTarget;
+
+/// An animated PNG being written frame by frame: [`create`](Self::create) with the frame
+/// count and size, one [`push`](Self::push) per frame, then [`finish`](Self::finish).
+pub struct ApngWriter {
+    path: PathBuf,
+    size: (u32, u32),
+    frames: u32,
+    pushed: u32,
+    writer: png::Writer<BufWriter<File>>,
+}
+
+impl std::fmt::Debug for ApngWriter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ApngWriter")
+            .field("path", &self.path)
+            .field("size", &self.size)
+            .field("frames", &self.frames)
+            .field("pushed", &self.pushed)
+            .finish_non_exhaustive()
+    }
+}
+
+impl ApngWriter {
+    /// Creates `path` for an endlessly looping animation of `frames` frames of
+    /// `width × height` pixels, each shown for `delay_ms` milliseconds. The arguments are
+    /// checked before the file is created.
+    pub fn create(
+        path: &Path,
+        (width, height): (u32, u32),
+        frames: u32,
+        delay_ms: u16,
+    ) -> Result<Self, RenderError> {
+        // The size rules of every image (sides 1..=MAX_IMAGE_SIDE), without allocating one.
+        PngTarget::check_size(width, height)?;
+        if frames == 0 {
+            return Err(RenderError::NoFrames);
+        }
+        if delay_ms == 0 {
+            return Err(RenderError::ZeroFrameDelay);
+        }
+        let png_error = |error| RenderError::from_png(path, error);
+        let file =
+            File::create(path).map_err(|source| RenderError::Io { path: path.to_path_buf(), source })?;
+        let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        // 0 plays: loop forever.
+        encoder.set_animated(frames, 0).map_err(png_error)?;
+        encoder.set_frame_delay(delay_ms, 1000).map_err(png_error)?;
+        let writer = encoder.write_header().map_err(png_error)?;
+        Ok(ApngWriter { path: path.to_path_buf(), size: (width, height), frames, pushed: 0, writer })
+    }
+
+    /// Compresses the next frame into the file; it must have the animation's size.
+    pub fn push(&mut self, frame: &PngTarget) -> Result<(), RenderError> {
+        let found = (frame.width(), frame.height());
+        if found != self.size {
+            return Err(RenderError::FrameSizeMismatch {
+                index: self.pushed as usize,
+                expected: self.size,
+                found,
+            });
+        }
+        if self.pushed == self.frames {
+            return Err(RenderError::TooManyFrames { declared: self.frames });
+        }
+        self.writer
+            .write_image_data(frame.as_rgb_bytes())
+            .map_err(|e| RenderError::from_png(&self.path, e))?;
+        self.pushed += 1;
+        Ok(())
+    }
+
+    /// Ends the file; every declared frame must have been pushed.
+    pub fn finish(self) -> Result<(), RenderError> {
+        if self.pushed != self.frames {
+            return Err(RenderError::MissingFrames { declared: self.frames, pushed: self.pushed });
+        }
+        let path = self.path;
+        self.writer.finish().map_err(|e| RenderError::from_png(&path, e))
+    }
+}
 
 /// Write `frames` as an endlessly looping animated PNG at `path`, each frame shown for
 /// `delay_ms` milliseconds.
@@ -25,25 +111,13 @@ pub fn write_apng(path: &Path, frames: &[PngTarget], delay_ms: u16) -> Result<()
             found: (frame.width(), frame.height()),
         });
     }
-    if delay_ms == 0 {
-        return Err(RenderError::ZeroFrameDelay);
-    }
     // A slice of frames that fills memory cannot exceed u32::MAX entries in practice; say so
     // rather than truncate.
     let frame_count = u32::try_from(frames.len())
         .map_err(|_| RenderError::InvalidSize { width: expected.0, height: expected.1 })?;
-
-    let png_error = |error| RenderError::from_png(path, error);
-    let file = File::create(path).map_err(|source| RenderError::Io { path: path.to_path_buf(), source })?;
-    let mut encoder = png::Encoder::new(BufWriter::new(file), expected.0, expected.1);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    // 0 plays: loop forever.
-    encoder.set_animated(frame_count, 0).map_err(png_error)?;
-    encoder.set_frame_delay(delay_ms, 1000).map_err(png_error)?;
-    let mut writer = encoder.write_header().map_err(png_error)?;
+    let mut writer = ApngWriter::create(path, expected, frame_count, delay_ms)?;
     for frame in frames {
-        writer.write_image_data(frame.as_rgb_bytes()).map_err(png_error)?;
+        writer.push(frame)?;
     }
-    writer.finish().map_err(png_error)
+    writer.finish()
 }

@@ -48,6 +48,18 @@ pub enum RenderError {
     },
     /// A frame delay of 0 ms: APNG viewers disagree on what that means.
     ZeroFrameDelay,
+    /// More frames were pushed into an animation than it declared.
+    TooManyFrames {
+        /// The frame count the animation declared.
+        declared: u32,
+    },
+    /// An animation was finished before all its declared frames were pushed.
+    MissingFrames {
+        /// The frame count the animation declared.
+        declared: u32,
+        /// Frames pushed.
+        pushed: u32,
+    },
     /// A contact sheet was asked for with no tiles.
     NoTiles,
     /// A contact sheet was asked for with 0 columns.
@@ -85,6 +97,12 @@ impl fmt::Display for RenderError {
             ),
             Self::ZeroFrameDelay => {
                 write!(f, "a frame delay of 0 ms is not allowed: give at least 1 ms")
+            }
+            Self::TooManyFrames { declared } => {
+                write!(f, "the animation declared {declared} frames and got more")
+            }
+            Self::MissingFrames { declared, pushed } => {
+                write!(f, "the animation declared {declared} frames but was finished after {pushed}")
             }
             Self::NoTiles => write!(f, "a contact sheet needs at least one tile"),
             Self::ZeroColumns => write!(f, "a contact sheet needs at least one column"),

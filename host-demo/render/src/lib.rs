@@ -69,7 +69,7 @@ mod sprites;
 mod top_down;
 mod vector;
 
-pub use animation::write_apng;
+pub use animation::{ApngWriter, write_apng};
 pub use camera::{Camera, Projection};
 pub use color::LinearRgb;
 pub use environment::Environment;

@@ -36,13 +36,20 @@ pub struct PngTarget {
 impl PngTarget {
     /// A black image of `width × height` pixels; each side must be in `1..=8192`.
     pub fn new(width: u32, height: u32) -> Result<Self, RenderError> {
+        Self::check_size(width, height)?;
+        // Both sides ≤ 8192, so 3·w·h ≤ 2^27.6 fits any usize of 32 bits or more.
+        let byte_count = 3 * width as usize * height as usize;
+        Ok(Self { width, height, rgb: vec![0; byte_count] })
+    }
+
+    /// Whether `width × height` is a size [`new`](Self::new) accepts (each side in
+    /// `1..=MAX_IMAGE_SIDE`), without allocating.
+    pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
         let valid = |side: u32| (1..=MAX_IMAGE_SIDE).contains(&side);
         if !valid(width) || !valid(height) {
             return Err(RenderError::InvalidSize { width, height });
         }
-        // Both sides ≤ 8192, so 3·w·h ≤ 2^27.6 fits any usize of 32 bits or more.
-        let byte_count = 3 * width as usize * height as usize;
-        Ok(Self { width, height, rgb: vec![0; byte_count] })
+        Ok(())
     }
 
     /// Width in pixels.

@@ -8,7 +8,7 @@ use std::path::Path;
 use embedded_graphics::pixelcolor::Rgb888;
 use embedded_graphics::prelude::*;
 use embedded_graphics::primitives::{PrimitiveStyle, Rectangle};
-use waveslice_render::{PngTarget, RenderError, caption, contact_sheet, write_apng};
+use waveslice_render::{ApngWriter, PngTarget, RenderError, caption, contact_sheet, write_apng};
 
 /// A `width × height` image whose pixel (x, y) is (x, y, seed), so any mix-up shows.
 fn gradient(width: u32, height: u32, seed: u8) -> PngTarget {
@@ -86,6 +86,37 @@ fn an_apng_decodes_to_its_frames_in_order() {
     for (decoded, frame) in data.iter().zip(&frames) {
         assert_eq!(decoded.as_slice(), frame.as_rgb_bytes());
     }
+}
+
+/// The streaming writer (one frame in memory at a time) writes what `write_apng` writes, and
+/// refuses a frame of another size, a frame past the declared count and an early finish.
+#[test]
+fn a_streamed_apng_decodes_to_its_frames_and_counts_are_enforced() {
+    let directory = tempfile::tempdir().unwrap();
+    let path = directory.path().join("streamed.png");
+    let frames: Vec<PngTarget> = (0..4).map(|seed| gradient(12, 7, seed * 40)).collect();
+    let mut writer = ApngWriter::create(&path, (12, 7), 4, 40).unwrap();
+    assert!(matches!(
+        writer.push(&gradient(7, 12, 0)),
+        Err(RenderError::FrameSizeMismatch { index: 0, expected: (12, 7), found: (7, 12) })
+    ));
+    for frame in &frames {
+        writer.push(frame).unwrap();
+    }
+    assert!(matches!(writer.push(&frames[0]), Err(RenderError::TooManyFrames { declared: 4 })));
+    writer.finish().unwrap();
+    let (width, height, count, data) = decode(&path);
+    assert_eq!((width, height, count), (12, 7, 4));
+    for (decoded, frame) in data.iter().zip(&frames) {
+        assert_eq!(decoded.as_slice(), frame.as_rgb_bytes());
+    }
+    let mut short = ApngWriter::create(&directory.path().join("short.png"), (12, 7), 3, 40).unwrap();
+    short.push(&frames[0]).unwrap();
+    assert!(matches!(short.finish(), Err(RenderError::MissingFrames { declared: 3, pushed: 1 })));
+    assert!(matches!(
+        ApngWriter::create(&path, (0, 7), 3, 40),
+        Err(RenderError::InvalidSize { width: 0, height: 7 })
+    ));
 }
 
 #[test]

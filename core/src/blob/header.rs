@@ -19,7 +19,7 @@ use crate::limits::{
 /// The four bytes every blob starts with.
 pub const MAGIC: [u8; 4] = *b"WSLB";
 /// The newest format version this build reads and writes: version 2 adds the scene block of
-/// ripple and whirlpool blobs ([`super::scene`]). Surging blobs are still written as version 1,
+/// ripple and whirlpool blobs ([`super::Scene`]). Surging blobs are still written as version 1,
 /// unchanged, and both versions are read.
 pub const FORMAT_VERSION: u16 = 2;
 /// The version of a surging blob (no scene block).

@@ -13,8 +13,8 @@ use crate::splashes::{ArtificialSplashes, sprites};
 use waveslice_bake::blob_info::last_frame_clock;
 use waveslice_bake::playback::{PlayError, player};
 use waveslice_render::{
-    ApngWriter, Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, render_perspective,
-    render_top_down,
+    ApngWriter, Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, check_render_size,
+    render_perspective, render_top_down,
 };
 
 /// Height of the tank floor below the surface, m: every scene's floor is at y = 0.
@@ -162,8 +162,8 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
     if options.frames == 0 || options.frames > MAX_FRAMES {
         return Err(ShowError::Frames { frames: options.frames });
     }
-    // Size errors before any work: one throw-away target of the requested size.
-    PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
+    // Size errors before any work, the pixel budget included.
+    check_render_size(options.width, options.height).map_err(ShowError::Render)?;
     check_output_dir(dir).map_err(ShowError::Output)?;
     let fields = *blob.fields();
     let mut animator = player(blob, Settings::from_blob(&blob)).map_err(ShowError::Play)?;

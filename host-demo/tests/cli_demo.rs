@@ -65,6 +65,10 @@ fn render_refuses_bad_sizes_missing_and_corrupt_blobs_before_writing_anything() 
     }
     let r = run(&["render", blob.to_str().unwrap(), "-o", out.to_str().unwrap(), "--frames", "0"]);
     assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("--frames"));
+    // Within the side limit but over the pixel budget (issue 13: 8192 x 8192 peaked at 4.7 GB).
+    let r = run(&["render", blob.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "8192x8192"]);
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && stderr.contains("8192×8192") && stderr.contains("megapixels"), "{stderr}");
     assert!(!out.exists(), "nothing written before the checks pass");
     // And a good render writes numbered frames and the animation.
     let r = run(&[

@@ -8,6 +8,26 @@ use std::path::PathBuf;
 /// 8192 × 8192 RGB is 192 MiB: beyond that a size is a typo, not a wish.
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 
+/// The most pixels [`render_perspective`](super::render_perspective) and
+/// [`render_top_down`](super::render_top_down) are asked to shade by the `waveslice` commands:
+/// 4096 × 4096. The renderer's working image holds linear colour and a distance per pixel in
+/// f64, and with the output image and the PNG encoder that measured 72 bytes per pixel
+/// (`/usr/bin/time -v waveslice render … --size 2048x2048`: 304 MB), so this caps a render's
+/// peak memory near 1.2 GB; 8192 × 8192 peaked at 4.7 GB.
+pub const MAX_RENDER_PIXELS: u64 = 4096 * 4096;
+
+/// Bytes of memory per rendered pixel, measured (see [`MAX_RENDER_PIXELS`]).
+pub const RENDER_BYTES_PER_PIXEL: u64 = 72;
+
+/// Checks a render size against [`MAX_IMAGE_SIDE`] and [`MAX_RENDER_PIXELS`], before any work.
+pub fn check_render_size(width: u32, height: u32) -> Result<(), RenderError> {
+    super::PngTarget::check_size(width, height)?;
+    if u64::from(width) * u64::from(height) > MAX_RENDER_PIXELS {
+        return Err(RenderError::TooManyPixels { width, height });
+    }
+    Ok(())
+}
+
 /// The largest coordinate, in metres, a height field may place anything at: lengths, rest
 /// level, floor and heights. The core refuses blobs beyond 1e5 m (`waveslice_core::limits`);
 /// this bound leaves the camera, which stands a few domain lengths away, far inside f64.
@@ -34,6 +54,13 @@ pub enum RenderError {
     InvalidCamera {
         /// What is wrong, in words, with the values.
         reason: String,
+    },
+    /// A render of more than [`MAX_RENDER_PIXELS`] pixels.
+    TooManyPixels {
+        /// Width asked for, pixels.
+        width: u32,
+        /// Height asked for, pixels.
+        height: u32,
     },
     /// An animation was asked for with no frames.
     NoFrames,
@@ -89,6 +116,17 @@ impl fmt::Display for RenderError {
             ),
             Self::InvalidHeightField { reason } => write!(f, "invalid height field: {reason}"),
             Self::InvalidCamera { reason } => write!(f, "invalid camera: {reason}"),
+            Self::TooManyPixels { width, height } => {
+                let pixels = u64::from(*width) * u64::from(*height);
+                write!(
+                    f,
+                    "a {width}×{height} render is {:.1} megapixels, about {:.1} GB at {RENDER_BYTES_PER_PIXEL} bytes \
+                     per pixel; at most {:.1} megapixels (4096×4096) are rendered",
+                    pixels as f64 / 1e6,
+                    (pixels * RENDER_BYTES_PER_PIXEL) as f64 / 1e9,
+                    MAX_RENDER_PIXELS as f64 / 1e6
+                )
+            }
             Self::NoFrames => write!(f, "an animation needs at least one frame"),
             Self::FrameSizeMismatch { index, expected, found } => write!(
                 f,

@@ -73,7 +73,9 @@ pub use animation::{ApngWriter, write_apng};
 pub use camera::{Camera, Projection};
 pub use color::LinearRgb;
 pub use environment::Environment;
-pub use error::{MAX_EXTENT_M, MAX_IMAGE_SIDE, RenderError};
+pub use error::{
+    MAX_EXTENT_M, MAX_IMAGE_SIDE, MAX_RENDER_PIXELS, RENDER_BYTES_PER_PIXEL, RenderError, check_render_size,
+};
 pub use height_field::HeightFieldView;
 pub use options::{MAX_ANTIALIAS, RenderOptions};
 pub use perspective::render_perspective;

@@ -470,6 +470,8 @@ pub fn write_figures(
     dir: &Path,
 ) -> Result<Vec<FigureNotes>, FiguresError> {
     let tau = figure_clock(input, figures, tau)?;
+    waveslice_render::check_render_size(width, height)
+        .map_err(|source| FiguresError::Render { figure: "tiles", source })?;
     crate::showcase::check_output_dir(dir).map_err(FiguresError::Output)?;
     let (speed, dt) = (input.speed(), input.sequence.scales.dt);
     let mut written = Vec::new();

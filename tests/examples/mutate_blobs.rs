@@ -45,7 +45,7 @@ fn mutate(rng: &mut SplitMix64, original: &[u8]) -> Vec<u8> {
         2 => bytes.truncate(pick(rng, bytes.len())),
         _ => bytes.extend((0..1 + pick(rng, 64)).map(|_| rng.next_u64() as u8)),
     }
-    if rng.next_u64() % 2 == 0 && bytes.len() >= 4 {
+    if rng.next_u64().is_multiple_of(2) && bytes.len() >= 4 {
         let at = bytes.len() - 4;
         let crc = crc32(&bytes[..at]);
         bytes[at..].copy_from_slice(&crc.to_le_bytes());
@@ -88,7 +88,9 @@ fn main() {
             match out.status.code() {
                 Some(0) => tally.ok += 1,
                 Some(1) if !stderr.trim().is_empty() && !stderr.contains("panicked") => tally.refused += 1,
-                code => tally.bad.push(format!("case {case} `{}`: exit {code:?}: {}", args[0], stderr.trim())),
+                code => {
+                    tally.bad.push(format!("case {case} `{}`: exit {code:?}: {}", args[0], stderr.trim()))
+                }
             }
         }
     }

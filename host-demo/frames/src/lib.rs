@@ -216,13 +216,24 @@ pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
 /// Reads one frame file; `scales` bound the particles' x (`[0, length_x]`) and y (within
 /// `length_x` of the rest level).
 pub fn read_frame_csv(path: &Path, scales: &FrameScales) -> Result<SurfaceFrame, FramesError> {
+    let file = fs::File::open(path).map_err(|e| FramesError::Line {
+        path: path.to_path_buf(),
+        line: 1,
+        message: e.to_string(),
+    })?;
+    parse_frame_csv(std::io::BufReader::new(file), path, scales)
+}
+
+/// Parses one frame file's text from `input`; `path` names it in errors. What
+/// [`read_frame_csv`] checks, for any reader (the fuzz target feeds it bytes).
+pub fn parse_frame_csv(
+    input: impl std::io::Read,
+    path: &Path,
+    scales: &FrameScales,
+) -> Result<SurfaceFrame, FramesError> {
     let FrameScales { length_x, rest_level, .. } = *scales;
     let bad = |line: u64, message: String| FramesError::Line { path: path.to_path_buf(), line, message };
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| bad(1, e.to_string()))?;
+    let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(input);
     let header = reader.headers().map_err(|e| bad(1, e.to_string()))?.clone();
     let header: Vec<&str> = header.iter().collect();
     if header != CSV_HEADER.split(',').collect::<Vec<_>>() {

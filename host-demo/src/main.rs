@@ -187,6 +187,16 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
     if resume && !checkpoint.exists() {
         bail!("--resume: no checkpoint {} to resume from", checkpoint.display());
     }
+    // A checkpoint is removed when its bake finishes, so one that exists holds an interrupted
+    // bake's finished steps: starting over would overwrite them (a long bake never loses
+    // finished work without being told to).
+    if !resume && checkpoint.exists() {
+        bail!(
+            "{} holds an interrupted bake of {}: pass --resume to continue it, or delete the file to start over",
+            checkpoint.display(),
+            output.display()
+        );
+    }
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&interrupt);
     // Ctrl-C asks the run to checkpoint and stop; checkpoints are written atomically, so even

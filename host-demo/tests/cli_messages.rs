@@ -84,3 +84,19 @@ fn an_interrupted_bake_exits_130_with_a_checkpoint() {
     assert!(stderr.contains("--resume"), "{stderr}");
     assert!(Path::new(&format!("{}.checkpoint", output.display())).exists());
 }
+
+/// An existing checkpoint is an interrupted bake's finished work: a bake without `--resume`
+/// refuses to overwrite it, names it and says what to do, before any simulation.
+#[test]
+fn a_bake_without_resume_keeps_an_existing_checkpoint() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let output = dir.path().join("scene.wsb");
+    let checkpoint = dir.path().join("scene.wsb.checkpoint");
+    std::fs::write(&checkpoint, b"finished steps").expect("write");
+    let run = waveslice(&["bake", &scene("surging-small.toml"), "-o", output.to_str().expect("utf-8")]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("scene.wsb.checkpoint") && stderr.contains("--resume"), "{stderr}");
+    assert_eq!(std::fs::read(&checkpoint).expect("kept"), b"finished steps");
+    assert!(!output.exists());
+}

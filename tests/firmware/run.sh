@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the Cortex-M4 firmware (release) and runs it under QEMU mps2-an386 with
-# -icount shift=0; fails unless it exits successfully and prints the host's golden digest.
+# Builds the Cortex-M4 firmware (release; its build script bakes the paper-sized fixtures) and
+# runs it under QEMU mps2-an386 with -icount shift=0; fails unless it exits successfully and
+# prints every one of the host's golden digests.
 #
 # Installs nothing. Needs: qemu-system-arm, and the rustup target thumbv7em-none-eabihf.
 # CARGO_TARGET_DIR defaults to tests/firmware/target.
@@ -46,6 +47,9 @@ golden_of() {
 }
 golden_ripple="$(golden_of GOLDEN_RIPPLE)"
 golden_whirlpool="$(golden_of GOLDEN_WHIRLPOOL)"
+golden_paper_surge="$(golden_of GOLDEN_PAPER_SURGE)"
+golden_paper_ripple="$(golden_of GOLDEN_PAPER_RIPPLE)"
+golden_paper_whirlpool="$(golden_of GOLDEN_PAPER_WHIRLPOOL)"
 
 cd "$here"
 cargo build --release || die "cargo build --release failed"
@@ -53,13 +57,13 @@ elf="$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/waveslice-firmware"
 [[ -f "$elf" ]] || die "no firmware at $elf"
 
 set +e
-output="$(timeout 120 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+output="$(timeout 300 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
     -semihosting-config enable=on,target=native -icount shift=0 -kernel "$elf" < /dev/null 2>&1)"
 status=$?
 set -e
 printf '%s\n' "$output"
 
-[[ $status -ne 124 ]] || die "QEMU timed out after 120 s"
+[[ $status -ne 124 ]] || die "QEMU timed out after 300 s"
 [[ $status -eq 0 ]] || die "QEMU / firmware exited with status $status"
 digest="$(printf '%s\n' "$output" | sed -n 's/^digest=\(0x[0-9a-f]*\)$/\1/p')"
 [[ -n "$digest" ]] || die "firmware printed no digest= line"
@@ -68,7 +72,7 @@ splash_digest="$(printf '%s\n' "$output" | sed -n 's/^splash_digest=\(0x[0-9a-f]
 [[ -n "$splash_digest" ]] || die "firmware printed no splash_digest= line"
 [[ "$splash_digest" == "$golden_splashes" ]] ||
     die "splash digest $splash_digest differs from golden $golden_splashes (tests/tests/determinism.rs)"
-for scene in ripple whirlpool; do
+for scene in ripple whirlpool paper_surge paper_ripple paper_whirlpool; do
     want="golden_$scene"
     got="$(printf '%s\n' "$output" | sed -n "s/^${scene}_digest=\(0x[0-9a-f]*\)$/\1/p")"
     [[ -n "$got" ]] || die "firmware printed no ${scene}_digest= line"
@@ -76,4 +80,4 @@ for scene in ripple whirlpool; do
 done
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
     echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
-echo "firmware: OK: digests $digest and $splash_digest, and the ripple's and whirlpool's $golden_ripple and $golden_whirlpool, match the host's golden digests"
+echo "firmware: OK: digests $digest and $splash_digest, the tiny ripple's and whirlpool's $golden_ripple and $golden_whirlpool, and the paper-sized surge's, ripple's and whirlpool's $golden_paper_surge, $golden_paper_ripple and $golden_paper_whirlpool match the host's golden digests"

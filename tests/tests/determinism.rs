@@ -154,3 +154,47 @@ mod scenes {
         assert_eq!(whirlpool, GOLDEN_WHIRLPOOL, "whirlpool: got {whirlpool:#018x}");
     }
 }
+
+/// The paper-sized fixtures (`waveslice_bake::presets::paper_fixture`): the firmware check
+/// bakes the same three at build time and must reproduce these digests on the Cortex-M4.
+mod paper {
+    use super::*;
+    use waveslice_bake::animation::SceneKind;
+    use waveslice_bake::presets::paper_fixture;
+    use waveslice_core::{Ripple, Whirlpool};
+    use waveslice_tests::field_digest;
+
+    /// FNV-1a 64 of the paper-sized surge's fields at every `DIGEST_CLOCKS` clock.
+    const GOLDEN_PAPER_SURGE: u64 = 0xabf5_0eed_3782_f8a5;
+    /// The same for the paper-sized ripple (D = 2 at ±15°, a ring of 29 rows).
+    const GOLDEN_PAPER_RIPPLE: u64 = 0x0368_e31a_81cb_2bad;
+    /// The same for the paper-sized whirlpool (K = 128).
+    const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xcdc4_f4f6_c98b_e51d;
+
+    fn bake(kind: SceneKind) -> Vec<u8> {
+        let (sequence, settings) = paper_fixture(kind);
+        bake_or_panic(&sequence, &settings).0
+    }
+
+    #[test]
+    fn golden_digests_of_the_paper_sized_fixtures() {
+        let surge = bake(SceneKind::Surge);
+        let blob = Blob::new_checked(&surge[..]).unwrap();
+        let mut animator = Box::new(Animator::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let surge = field_digest(&mut *animator);
+        let ripple = bake(SceneKind::Ripple);
+        let blob = Blob::new_checked(&ripple[..]).unwrap();
+        let mut animator = Box::new(Ripple::<128, 128, 256, 2, 29>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let ripple = field_digest(&mut *animator);
+        let whirlpool = bake(SceneKind::Whirlpool);
+        let blob = Blob::new_checked(&whirlpool[..]).unwrap();
+        let mut animator = Box::new(Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let whirlpool = field_digest(&mut *animator);
+        println!("paper digests: surge {surge:#018x}, ripple {ripple:#018x}, whirlpool {whirlpool:#018x}");
+        assert_eq!(
+            (surge, ripple, whirlpool),
+            (GOLDEN_PAPER_SURGE, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_WHIRLPOOL),
+            "got {surge:#018x}, {ripple:#018x}, {whirlpool:#018x}"
+        );
+    }
+}

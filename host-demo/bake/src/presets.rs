@@ -55,3 +55,19 @@ pub fn synthetic_scene() -> (FrameSequence, AnimationSettings) {
     let settings = synthetic_settings(sequence.frames.len());
     (sequence, settings)
 }
+
+/// The paper-sized fixture of `kind` the firmware check bakes at build time and the host's
+/// determinism test bakes again: the built-in synthetic scene (256 frames) at Table 5's sizes,
+/// surge and ripple 128 × 128 with K = 256, whirlpool 128 × 128 with K = 128, each with its
+/// Table 4 noise. No simulation is needed, so CI bakes them in seconds.
+pub fn paper_fixture(kind: SceneKind) -> (FrameSequence, AnimationSettings) {
+    let wave = SyntheticWave::default();
+    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let frames = sequence.frames.len();
+    let settings = match kind {
+        SceneKind::Surge => surging_settings(128, 256, frames),
+        SceneKind::Ripple => ripple_settings(128, 256, frames),
+        SceneKind::Whirlpool => whirlpool_settings(128, 128, frames),
+    };
+    (sequence, settings)
+}

@@ -39,6 +39,22 @@ const GOLDEN_WHIRLPOOL: u64 = 0x67a6_2619_b019_dfab;
 /// `waveslice_tests::TINY_RIPPLE_RING`.
 const TINY_RIPPLE_RING: usize = 8;
 
+// The paper-sized fixtures, baked by build.rs (`waveslice_bake::presets::paper_fixture`).
+static PAPER_SURGE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-surge.wsb"));
+static PAPER_RIPPLE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-ripple.wsb"));
+static PAPER_WHIRLPOOL: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-whirlpool.wsb"));
+/// `GOLDEN_PAPER_*` of `tests/tests/determinism.rs`.
+const GOLDEN_PAPER_SURGE: u64 = 0xabf5_0eed_3782_f8a5;
+const GOLDEN_PAPER_RIPPLE: u64 = 0x0368_e31a_81cb_2bad;
+const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xcdc4_f4f6_c98b_e51d;
+/// The ±15° band of a 128 × 128 ripple (`Ripple::band_rows`).
+const PAPER_RIPPLE_RING: usize = 29;
+// Every blob must fit the 4 MiB of code memory with the program: refused at compile time.
+const _: () = assert!(
+    PAPER_SURGE.len() + PAPER_RIPPLE.len() + PAPER_WHIRLPOOL.len() + 64 * 1024 <= 4 * 1024 * 1024,
+    "the paper-sized fixtures do not fit the mps2-an386's 4 MiB of flash"
+);
+
 /// Size of the fixture (`GOLDEN_BLOB.0` in `tests/tests/determinism.rs`).
 const GOLDEN_BLOB_LEN: usize = 4328;
 /// `GOLDEN_HEIGHTS` of `tests/tests/determinism.rs`.
@@ -186,12 +202,29 @@ fn main() -> ! {
     hprintln!("digest={:#018x}", h);
     let splash = splashes_digest(&mut animator);
     hprintln!("splash_digest={:#018x}", splash);
-    let ripple = scene_digest(syst, empty, per_tick, "ripple", RIPPLE_FIXTURE, |blob| {
+    let ripple = scene_digest::<16, _, _>(syst, empty, per_tick, "ripple", RIPPLE_FIXTURE, |blob| {
         Ripple::<16, 16, 32, 2, TINY_RIPPLE_RING>::new(blob, Settings::from_blob(&blob))
     });
-    let whirlpool = scene_digest(syst, empty, per_tick, "whirlpool", WHIRLPOOL_FIXTURE, |blob| {
+    let whirlpool = scene_digest::<16, _, _>(syst, empty, per_tick, "whirlpool", WHIRLPOOL_FIXTURE, |blob| {
         Whirlpool::<16, 16, 32>::new(blob, Settings::from_blob(&blob))
     });
+    let paper = [
+        scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge", PAPER_SURGE, |blob| {
+            Animator::<128, 128, 256>::new(blob, Settings::from_blob(&blob))
+        }),
+        scene_digest::<128, _, _>(syst, empty, per_tick, "paper_ripple", PAPER_RIPPLE, |blob| {
+            Ripple::<128, 128, 256, 2, PAPER_RIPPLE_RING>::new(blob, Settings::from_blob(&blob))
+        }),
+        scene_digest::<128, _, _>(syst, empty, per_tick, "paper_whirlpool", PAPER_WHIRLPOOL, |blob| {
+            Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob))
+        }),
+    ];
+    if paper != [GOLDEN_PAPER_SURGE, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_WHIRLPOOL] {
+        fail(format_args!(
+            "paper-sized digests {:#018x}, {:#018x}, {:#018x} differ from the host's {:#018x}, {:#018x}, {:#018x}",
+            paper[0], paper[1], paper[2], GOLDEN_PAPER_SURGE, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_WHIRLPOOL
+        ));
+    }
     if ripple != GOLDEN_RIPPLE || whirlpool != GOLDEN_WHIRLPOOL {
         fail(format_args!(
             "scene digests {:#018x} (ripple) and {:#018x} (whirlpool) differ from the host's {:#018x} and {:#018x}",
@@ -221,7 +254,7 @@ fn main() -> ! {
 /// `field_digest` of `tests/src/lib.rs` for one scene fixture: every height of every row at
 /// each clock, FNV-1a 64; prints `{name}_digest=`, the animator's size and the slowest frame's
 /// instructions.
-fn scene_digest<H: HeightField<16>, E: core::fmt::Debug>(
+fn scene_digest<const N: usize, H: HeightField<N>, E: core::fmt::Debug>(
     syst: &mut SYST,
     empty: u32,
     per_tick: u32,
@@ -239,7 +272,7 @@ fn scene_digest<H: HeightField<16>, E: core::fmt::Debug>(
     };
     let mut h = FNV_OFFSET;
     let mut slowest = 0;
-    let mut row = [0i16; 16];
+    let mut row = [0i16; N];
     for &tau in DIGEST_CLOCKS.iter() {
         let (t, ()) = ticks(syst, || {
             let a = black_box(&mut animator);

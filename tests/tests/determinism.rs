@@ -180,15 +180,18 @@ mod paper {
     fn golden_digests_of_the_paper_sized_fixtures() {
         let surge = bake(SceneKind::Surge);
         let blob = Blob::new_checked(&surge[..]).unwrap();
-        let mut animator = Box::new(Animator::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let mut animator =
+            Box::new(Animator::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
         let surge = field_digest(&mut *animator);
         let ripple = bake(SceneKind::Ripple);
         let blob = Blob::new_checked(&ripple[..]).unwrap();
-        let mut animator = Box::new(Ripple::<128, 128, 256, 2, 29>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let mut animator =
+            Box::new(Ripple::<128, 128, 256, 2, 29>::new(blob, Settings::from_blob(&blob)).unwrap());
         let ripple = field_digest(&mut *animator);
         let whirlpool = bake(SceneKind::Whirlpool);
         let blob = Blob::new_checked(&whirlpool[..]).unwrap();
-        let mut animator = Box::new(Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let mut animator =
+            Box::new(Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob)).unwrap());
         let whirlpool = field_digest(&mut *animator);
         println!("paper digests: surge {surge:#018x}, ripple {ripple:#018x}, whirlpool {whirlpool:#018x}");
         assert_eq!(

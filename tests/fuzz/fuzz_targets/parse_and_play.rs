@@ -3,8 +3,10 @@
 //! whichever of the three scenes' animators it was baked for.
 #![no_main]
 
+#[path = "valid_crc.rs"]
+mod valid_crc;
+
 use libfuzzer_sys::fuzz_target;
-use waveslice_core::blob::crc32;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, Blob, HeightField, Ripple, Settings, Whirlpool};
 
@@ -23,7 +25,7 @@ fn play<const N: usize>(animator: &mut impl HeightField<N>) {
 fuzz_target!(|data: &[u8]| {
     // Inputs that only fail the CRC teach nothing: the fuzzer's mutations get a valid CRC, so
     // they reach the header ranges, the counts, the scene block, the map and the players.
-    let data = &with_valid_crc(data)[..];
+    let data = &valid_crc::with_valid_crc(data)[..];
     let Ok(blob) = Blob::new_checked(data) else { return };
     let settings = Settings::from_blob(&blob);
     // The seed corpus holds 16 × 16, K = 32 fixtures; other sizes are refused by the animators.
@@ -40,13 +42,3 @@ fuzz_target!(|data: &[u8]| {
         play(&mut whirlpool);
     }
 });
-
-/// `data` with its last four bytes replaced by the CRC-32 of the rest (as a blob stores it).
-fn with_valid_crc(data: &[u8]) -> Vec<u8> {
-    let mut bytes = data.to_vec();
-    if let Some(at) = bytes.len().checked_sub(4) {
-        let crc = crc32(&bytes[..at]);
-        bytes[at..].copy_from_slice(&crc.to_le_bytes());
-    }
-    bytes
-}

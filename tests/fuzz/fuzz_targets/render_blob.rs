@@ -3,10 +3,12 @@
 //! never panicking (issue 13: the renderer panicked on blobs that passed the CRC).
 #![no_main]
 
+#[path = "valid_crc.rs"]
+mod valid_crc;
+
 use libfuzzer_sys::fuzz_target;
 use waveslice::showcase::field_view;
 use waveslice_bake::playback::player;
-use waveslice_core::blob::crc32;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_render::{Camera, PngTarget, RenderOptions, render_perspective, render_top_down};
@@ -14,7 +16,7 @@ use waveslice_render::{Camera, PngTarget, RenderOptions, render_perspective, ren
 fuzz_target!(|data: &[u8]| {
     // Inputs that only fail the CRC teach nothing: the fuzzer's mutations get a valid CRC, so
     // they reach the header ranges, the counts, the scene block, the map and the players.
-    let data = &with_valid_crc(data)[..];
+    let data = &valid_crc::with_valid_crc(data)[..];
     let Ok(blob) = Blob::new_checked(data) else { return };
     let fields = *blob.fields();
     let Ok(mut animator) = player(blob, Settings::from_blob(&blob)) else { return };
@@ -33,13 +35,3 @@ fuzz_target!(|data: &[u8]| {
         let Ok(()) = render_top_down(&mut image, &view, &[], &options);
     }
 });
-
-/// `data` with its last four bytes replaced by the CRC-32 of the rest (as a blob stores it).
-fn with_valid_crc(data: &[u8]) -> Vec<u8> {
-    let mut bytes = data.to_vec();
-    if let Some(at) = bytes.len().checked_sub(4) {
-        let crc = crc32(&bytes[..at]);
-        bytes[at..].copy_from_slice(&crc.to_le_bytes());
-    }
-    bytes
-}

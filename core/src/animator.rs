@@ -23,9 +23,14 @@
 use fixed::types::{U2F14, U16F16};
 use zerocopy::little_endian::{I16, U16};
 
-use crate::blob::{Blob, FramePolicy, Scene, SplashParticle};
+use crate::blob::{Blob, FramePlanes, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
-use crate::fixed_point::{Q14_ONE, div_round_mean_i16, from_q16, gcd};
+use crate::fixed_point::{Q14_ONE, from_q16, gcd};
+// The same result everywhere (tested); each target takes the faster form.
+#[cfg(not(target_arch = "arm"))]
+use crate::fixed_point::div_round_mean_i16 as divide_mean;
+#[cfg(target_arch = "arm")]
+use crate::fixed_point::div_round_mean_i16_narrow as divide_mean;
 use crate::kernel::gaussian_weight;
 use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
 use crate::noise::NoiseLookup;
@@ -48,9 +53,6 @@ fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Ran
     };
     span.start.min(N)..span.end.min(N).max(span.start.min(N))
 }
-
-/// One frame's three profile planes as fixed-size arrays.
-type Planes<'p, const N: usize> = (&'p [U16; N], &'p [U16; N], &'p [I16; N]);
 
 /// What a z window may hold: with at least one weight bit, `lines · 2 <= MAX_WEIGHT_SUM`.
 const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 32767 slice lines";
@@ -177,6 +179,10 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             && K <= MAX_SLICES as usize,
         "Animator sizes: 1 <= N <= MAX_COLUMNS, 1 <= M <= MAX_ROWS, 1 <= K <= MAX_SLICES (waveslice_core::limits)"
     );
+
+    /// Zero planes, the filler of a batch's unused slots.
+    const ZERO_PLANES: &'static FramePlanes<N> =
+        &FramePlanes { den: [U16::ZERO; N], num_lo: [U16::ZERO; N], num_hi: [I16::ZERO; N] };
 
     /// Builds the animator for a surging blob: checks the scene and the sizes against the
     /// blob and the settings' ranges, and precomputes the z kernel (the only floating-point
@@ -395,7 +401,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             } else {
                 let num = ((hi as i64) << 16) + lo as i64;
                 // A weighted mean of values in [-32767, 32767] rounds into that range.
-                *h = div_round_mean_i16(num, den);
+                *h = divide_mean(num, den);
             }
         }
         Ok(report)
@@ -461,44 +467,35 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
     fn add_lines(&mut self, lines: &[(u16, u16)], span: core::ops::Range<usize>) {
-        // Resolve each line's three planes once, as fixed-size arrays: with N a constant the
-        // column indices below need no bounds checks.
-        let mut planes: [Option<Planes<'_, N>>; LINE_BATCH] = [None; LINE_BATCH];
-        let mut weights = [0u16; LINE_BATCH];
-        let count = lines.len().min(LINE_BATCH);
+        // Resolve each line's planes once, as one fixed-size view: with N a constant the
+        // column indices below need no bounds checks, and a line is one pointer.
         // A copy of the (Copy) view, so the planes borrow it rather than `self`.
         let blob = self.blob;
-        for (slot, (weight, &(frame, w))) in planes.iter_mut().zip(weights.iter_mut().zip(lines)) {
-            *weight = w;
-            *slot = blob.profile(frame as u32).and_then(|p| {
-                Some((
-                    <&[U16; N]>::try_from(p.den).ok()?,
-                    <&[U16; N]>::try_from(p.num_lo).ok()?,
-                    <&[I16; N]>::try_from(p.num_hi).ok()?,
-                ))
-            });
+        let mut batch: [(&FramePlanes<N>, u32); LINE_BATCH] = [(Self::ZERO_PLANES, 0); LINE_BATCH];
+        let mut count = 0;
+        for &(frame, w) in lines {
+            // Every frame a line shows exists (the sampler clamps or wraps into the blob's
+            // frames), so no line is dropped here in practice.
+            if let (Some(planes), Some(slot)) = (blob.frame_planes::<N>(frame as u32), batch.get_mut(count)) {
+                *slot = (planes, w as u32);
+                count += 1;
+            }
         }
-        let (planes, weights) = (planes.get(..count).unwrap_or(&[]), weights.get(..count).unwrap_or(&[]));
-        self.sum_planes(planes, weights, span);
+        self.sum_planes(batch.get(..count).unwrap_or(&[]), span);
     }
 
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
     /// across all lines, so each multiply–add costs one load.
     ///
-    /// Integer sums are exact, so this loop order and the one for targets without SIMD give
-    /// identical results (the Cortex-M4 replay checks the digest).
+    /// Integer sums are exact, so this loop order and the Cortex-M4's give identical results
+    /// (the Cortex-M4 replay checks the digest).
     ///
     /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
     /// tail loop runs `n < N`, over `[_; N]` planes and accumulators. With `N` a constant the
     /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
     #[allow(clippy::indexing_slicing)]
-    fn sum_planes(
-        &mut self,
-        planes: &[Option<Planes<'_, N>>],
-        weights: &[u16],
-        span: core::ops::Range<usize>,
-    ) {
+    fn sum_planes(&mut self, lines: &[(&FramePlanes<N>, u32)], span: core::ops::Range<usize>) {
         // The chunks that overlap `span` (whole chunks: the extra columns are harmless).
         let chunks = span.start / CHUNK..span.end.div_ceil(CHUNK).min(N / CHUNK);
         for c in chunks {
@@ -506,16 +503,14 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             let mut den = [0u32; CHUNK];
             let mut lo = [0u32; CHUNK];
             let mut hi = [0i32; CHUNK];
-            for (p, &w) in planes.iter().zip(weights) {
-                let Some((d, l, h)) = p else { continue };
-                let w32 = w as u32;
+            for &(p, w) in lines {
                 // w <= 2^14 fits i16: both factors sign-extend from 16 bits, so the signed
                 // plane multiplies in 16-bit lanes too.
-                let w_signed = w as i16 as i32;
+                let w_signed = w as u16 as i16 as i32;
                 for i in 0..CHUNK {
-                    den[i] += w32 * d[n0 + i].get() as u32;
-                    lo[i] += w32 * l[n0 + i].get() as u32;
-                    hi[i] += w_signed * h[n0 + i].get() as i32;
+                    den[i] += w * p.den[n0 + i].get() as u32;
+                    lo[i] += w * p.num_lo[n0 + i].get() as u32;
+                    hi[i] += w_signed * p.num_hi[n0 + i].get() as i32;
                 }
             }
             for i in 0..CHUNK {
@@ -526,46 +521,35 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         }
         // The last columns when N is not a multiple of CHUNK.
         for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
-            for (p, &w) in planes.iter().zip(weights) {
-                let Some((d, l, h)) = p else { continue };
-                self.acc_den[n] += w as u32 * d[n].get() as u32;
-                self.acc_lo[n] += w as u32 * l[n].get() as u32;
-                self.acc_hi[n] += w as i16 as i32 * h[n].get() as i32;
+            for &(p, w) in lines {
+                self.acc_den[n] += w * p.den[n].get() as u32;
+                self.acc_lo[n] += w * p.num_lo[n].get() as u32;
+                self.acc_hi[n] += w as i32 * p.num_hi[n].get() as i32;
             }
         }
     }
 
-    /// Line-by-line sums for targets without SIMD (Cortex-M4: 13 registers, so register
-    /// blocking spills; streaming each plane through the accumulators is 15 % fewer instructions).
+    /// Register-blocked sums for the Cortex-M4 (no SIMD, 13 general registers): one column
+    /// keeps its three sums in registers across all lines of the batch, so each multiply–add
+    /// costs one halfword load and one `mla`, and the accumulators are read and written once
+    /// per batch instead of once per line. (The compiler unrolls the line loop by four,
+    /// holding four lines' pointers and weights in registers: wider column blocks spill.)
+    ///
+    /// Every index is in range: `n < N` over `[_; N]` planes and accumulators; with `N` a
+    /// constant the compiler emits no checks.
     #[cfg(target_arch = "arm")]
-    fn sum_planes(
-        &mut self,
-        planes: &[Option<Planes<'_, N>>],
-        weights: &[u16],
-        span: core::ops::Range<usize>,
-    ) {
-        for (p, &w) in planes.iter().zip(weights) {
-            let Some((d, l, h)) = p else { continue };
-            let (w32, w_signed) = (w as u32, w as i16 as i32);
-            // Sub-slices of equal length: one bounds check per plane, none per column.
-            let (Some(acc_den), Some(d)) = (self.acc_den.get_mut(span.clone()), d.get(span.clone())) else {
-                continue;
-            };
-            for (acc, v) in acc_den.iter_mut().zip(d) {
-                *acc += w32 * v.get() as u32;
+    #[allow(clippy::indexing_slicing)]
+    fn sum_planes(&mut self, lines: &[(&FramePlanes<N>, u32)], span: core::ops::Range<usize>) {
+        for n in span.start..span.end.min(N) {
+            let (mut den, mut lo, mut hi) = (0u32, 0u32, 0i32);
+            for &(p, w) in lines {
+                den += w * p.den[n].get() as u32;
+                lo += w * p.num_lo[n].get() as u32;
+                hi += w as i32 * p.num_hi[n].get() as i32;
             }
-            let (Some(acc_lo), Some(l)) = (self.acc_lo.get_mut(span.clone()), l.get(span.clone())) else {
-                continue;
-            };
-            for (acc, v) in acc_lo.iter_mut().zip(l) {
-                *acc += w32 * v.get() as u32;
-            }
-            let (Some(acc_hi), Some(h)) = (self.acc_hi.get_mut(span.clone()), h.get(span.clone())) else {
-                continue;
-            };
-            for (acc, v) in acc_hi.iter_mut().zip(h) {
-                *acc += w_signed * v.get() as i32;
-            }
+            self.acc_den[n] += den;
+            self.acc_lo[n] += lo;
+            self.acc_hi[n] += hi;
         }
     }
 }

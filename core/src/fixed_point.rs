@@ -62,6 +62,56 @@ pub const fn div_round_mean_i16(num: i64, den: u32) -> i16 {
     (q as i64 - 32768) as i16
 }
 
+/// [`div_round_mean_i16`] for 32-bit targets (a Cortex-M4 has a 32-bit divide instruction but
+/// no 64-bit one): the same result for every input, in 32-bit operations but for one
+/// 32 × 32 → 64-bit product (compiled everywhere, so host tests check it).
+///
+/// Round half up is `floor(n / den)` with `n = num + floor(den / 2)`. With `s = max(0,
+/// bits(den) − 16)`, `n₁ = n >> s` and `d₁ = den >> s` (16 bits, and `d₁ >= 2^15` when
+/// `s > 0`), `n₁ / d₁` (truncated) is within 4 of the quotient whenever `|n₁| < 2^31` (the
+/// relative error of `d₁` is below `2^-15`, the quotient below `2^16`, and truncation adds
+/// one), so at most four steps against the exact remainder finish it. A larger `|n₁|` means a mean far outside the
+/// i16 range: it saturates, as does the quotient, exactly as [`div_round_mean_i16`] does.
+#[inline]
+pub const fn div_round_mean_i16_narrow(num: i64, den: u32) -> i16 {
+    if den == 0 {
+        return 0;
+    }
+    let n = num + (den >> 1) as i64;
+    let shift = 16u32.saturating_sub(den.leading_zeros());
+    let n1 = n >> shift;
+    if n1 > i32::MAX as i64 {
+        return i16::MAX;
+    }
+    if n1 < i32::MIN as i64 {
+        return i16::MIN;
+    }
+    // Truncating division: within 4 of floor(n / den) as well, and one instruction.
+    let mut q = (n1 as i32) / ((den >> shift) as i32);
+    let d = den as i64;
+    let mut r = n - q as i64 * d;
+    let mut steps = 0;
+    while steps < 5 {
+        if r < 0 {
+            q -= 1;
+            r += d;
+        } else if r >= d {
+            q += 1;
+            r -= d;
+        } else {
+            break;
+        }
+        steps += 1;
+    }
+    if q > i16::MAX as i32 {
+        i16::MAX
+    } else if q < i16::MIN as i32 {
+        i16::MIN
+    } else {
+        q as i16
+    }
+}
+
 /// `floor(a / b)` for `b > 0` and `a < 2^16 · b` (a quotient below 2^16); 0 for `b == 0`.
 ///
 /// Targets with a fast 64-bit divide (x86-64: about as fast as the alternatives, measured)
@@ -228,6 +278,48 @@ mod tests {
         assert_eq!(div_round_mean_i16(5, 0), 0);
         assert_eq!(div_round_mean_i16(32767 * u32::MAX as i64, u32::MAX), 32767);
         assert_eq!(div_round_mean_i16(-32768 * u32::MAX as i64, u32::MAX), -32768);
+    }
+
+    #[test]
+    fn the_narrow_mean_division_equals_the_wide_one_for_every_input() {
+        // xorshift data over every magnitude of den and of the mean, in and far out of the
+        // i16 range, plus the edges: the two targets' results must never differ.
+        let mut x = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut checked = 0;
+        for _ in 0..400_000 {
+            let den = (next() >> (next() % 64)) as u32;
+            let mean = (next() % 140_000) as i64 - 70_000;
+            let num = match next() % 4 {
+                0 => mean * den as i64 + (next() % (den as u64 + 1)) as i64,
+                1 => mean * den as i64 - (next() % (den as u64 + 1)) as i64,
+                2 => (next() as i64) >> (next() % 64),
+                _ => mean * den as i64 + (den / 2) as i64,
+            };
+            assert_eq!(div_round_mean_i16_narrow(num, den), div_round_mean_i16(num, den), "{num}/{den}");
+            checked += 1;
+        }
+        for (num, den) in [
+            (i64::MAX / 4, 1),
+            (-(1 << 61), 3),
+            (5, 0),
+            (32767 * u32::MAX as i64, u32::MAX),
+            (-32768 * u32::MAX as i64, u32::MAX),
+            (-1, 1),
+            (-1, 2),
+            (1, 2),
+            (-3, 2),
+            (65535 * 32767, 65535),
+        ] {
+            assert_eq!(div_round_mean_i16_narrow(num, den), div_round_mean_i16(num, den), "{num}/{den}");
+            checked += 1;
+        }
+        assert!(checked > 400_000);
     }
 
     #[test]

@@ -72,5 +72,5 @@ pub use header::{
     FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter,
     SURGE_FORMAT_VERSION,
 };
-pub use parse::{Blob, FrameProfile, HEADER_READ_LEN, SplashParticle, check_header, crc32};
+pub use parse::{Blob, FramePlanes, FrameProfile, HEADER_READ_LEN, SplashParticle, check_header, crc32};
 pub use scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, ripple_scale};

@@ -58,6 +58,19 @@ pub struct FrameProfile<'a> {
     pub num_hi: &'a [I16],
 }
 
+/// One frame's three planes as one fixed-size view: the animators' inner loops address a
+/// line's planes from one pointer at constant offsets (`2N`, `4N` bytes).
+#[derive(Debug, zerocopy::FromBytes, zerocopy::KnownLayout, zerocopy::Immutable, zerocopy::Unaligned)]
+#[repr(C)]
+pub struct FramePlanes<const N: usize> {
+    /// `Den[n]`, as [`FrameProfile::den`].
+    pub den: [U16; N],
+    /// Low 16 bits of `Num[n]`, as [`FrameProfile::num_lo`].
+    pub num_lo: [U16; N],
+    /// High 16 bits of `Num[n]`, as [`FrameProfile::num_hi`].
+    pub num_hi: [I16; N],
+}
+
 impl FrameProfile<'_> {
     /// `Num[n]` reassembled, or `None` past the last column.
     pub fn num(&self, n: usize) -> Option<i32> {
@@ -309,6 +322,16 @@ impl<T: AsRef<[u8]>> Blob<T> {
         let (num_lo, rest) = <[U16]>::ref_from_prefix_with_elems(rest, n).ok()?;
         let num_hi = <[I16]>::ref_from_bytes(rest).ok()?;
         Some(FrameProfile { den, num_lo, num_hi })
+    }
+
+    /// Frame `frame`'s planes as one `N`-column view, or `None` past the last frame or when
+    /// the blob's columns are not `N`.
+    pub fn frame_planes<const N: usize>(&self, frame: u32) -> Option<&FramePlanes<N>> {
+        if frame >= self.fields.frames || self.fields.columns as usize != N {
+            return None;
+        }
+        let start = self.layout.profiles + frame as u64 * self.layout.profile_len;
+        FramePlanes::<N>::ref_from_bytes(self.section(start, self.layout.profile_len)).ok()
     }
 
     fn splash_index(&self) -> &[U32] {

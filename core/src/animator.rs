@@ -441,7 +441,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         let first = (centre - span + mm - 1).div_euclid(mm).max(1);
         let last = (centre + span).div_euclid(mm).min(2 * k - 1);
         let mut batch = [(0u16, 0u16); LINE_BATCH];
-        let mut len = 0;
+        let mut len: usize = 0;
         for t in first..=last {
             let j = (t - 1) as usize;
             if !self.inserted && j % 2 == 1 {
@@ -451,9 +451,19 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
             let w = self.kernel.get(e).copied().unwrap_or(0);
             let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
-            if let Some(slot) = batch.get_mut(len) {
-                *slot = (frame, w);
-                len += 1;
+            // Neighbouring lines often show the same frame: one profile with the summed weight
+            // is the same integer sum. The sum stays below 2^15 so that it still multiplies in
+            // signed 16-bit lanes (`sum_planes`).
+            match len.checked_sub(1).and_then(|i| batch.get_mut(i)) {
+                Some(previous) if previous.0 == frame && previous.1 as u32 + w as u32 <= i16::MAX as u32 => {
+                    previous.1 += w
+                }
+                _ => {
+                    if let Some(slot) = batch.get_mut(len) {
+                        *slot = (frame, w);
+                        len += 1;
+                    }
+                }
             }
             if len == LINE_BATCH || t == last {
                 self.add_lines(batch.get(..len).unwrap_or(&[]), columns.clone());
@@ -504,7 +514,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             let mut lo = [0u32; CHUNK];
             let mut hi = [0i32; CHUNK];
             for &(p, w) in lines {
-                // w <= 2^14 fits i16: both factors sign-extend from 16 bits, so the signed
+                // w < 2^15 (one line's weight, or neighbours' merged weights, capped in
+                // `accumulate`) fits i16: both factors sign-extend from 16 bits, so the signed
                 // plane multiplies in 16-bit lanes too.
                 let w_signed = w as u16 as i16 as i32;
                 for i in 0..CHUNK {

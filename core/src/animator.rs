@@ -12,25 +12,25 @@
 //! integer test, and its distance in cells is `d / (2K)`. `d` is always a multiple of
 //! `g = gcd(M, K)`, so the z kernel is a table over `d / g` built once at construction.
 //!
-//! Per row, over the lines of its window (at most `L` of them):
-//! `S_den[n] = Σ w_z · Den[n]`, `S_lo[n] = Σ w_z · Num_lo[n]`, `S_hi[n] = Σ w_z · Num_hi[n]`.
-//! The z weights have `q_z` bits with `L · 2^q_z <= 65535`, so `S_den, S_lo < 2^32` (`u32`)
-//! and `|S_hi| < 2^31` (`i32`): no overflow for any blob. Then one division per cell,
-//! `h = round((S_hi · 2^16 + S_lo) / S_den)` (ties up), which is exactly eq. (7) with the
-//! integer weights `w_x · w_z`. An empty window (`S_den = 0`) gives the rest level (0) and is
-//! counted in the [`RowReport`].
+//! Per row, over the lines of its window (at most `L` of them), from each line's column record
+//! (`Den` and the mean height `h`, [`ColumnRecord`]) and `a = w_z · Den`:
+//! `S_den[n] = Σ a` and `S_num[n] = Σ floor(a · h / 2^16)`. The z weights have `q_z` bits with
+//! `L · 2^q_z <= 16383` and `Den <= 32767`, so `a < 2^29`, `S_den < 2^29` and
+//! `|S_num| <= S_den / 2 + L`: no overflow for any validated blob. Neighbouring lines that
+//! show the same frame are one line with their summed weight (exact). Then one division per
+//! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`]).
+//!
+//! That is eq. (7) with the integer weights `w_x · w_z` but for two roundings before the final
+//! one, each bounded: `h` per column (half a quantum, at bake) and the floor in `S_num`
+//! (below `L · 2^16 / S_den` quanta, largest for a window whose only particles sit at its
+//! edges). An empty window (`S_den = 0`) gives the rest level (0) and is counted in the
+//! [`RowReport`].
 
 use fixed::types::{U2F14, U16F16};
-use zerocopy::little_endian::{I16, U16};
 
-use crate::blob::{Blob, FramePlanes, FramePolicy, Scene, SplashParticle};
+use crate::blob::{Blob, ColumnRecord, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
-use crate::fixed_point::{Q14_ONE, from_q16, gcd};
-// The same result everywhere (tested); each target takes the faster form.
-#[cfg(not(target_arch = "arm"))]
-use crate::fixed_point::div_round_mean_i16 as divide_mean;
-#[cfg(target_arch = "arm")]
-use crate::fixed_point::div_round_mean_i16_narrow as divide_mean;
+use crate::fixed_point::{Q14_ONE, from_q16, gcd, mean_from_row_sums};
 use crate::kernel::gaussian_weight;
 use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
 use crate::noise::NoiseLookup;
@@ -55,8 +55,8 @@ fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Ran
 }
 
 /// What a z window may hold: with at least one weight bit, `lines · 2 <= MAX_WEIGHT_SUM`.
-const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 32767 slice lines";
-const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 32767, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
+const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 8191 slice lines";
+const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 8191, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
 
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
@@ -120,7 +120,7 @@ pub struct PlacedSplash {
 
 /// The animation step for an `N × M` mesh and `K` real slices (plus `K − 1` inserted ones).
 ///
-/// RAM: `size_of::<Animator<N, M, K>>()`, about `12 N + 4 K + 0.5 KiB` bytes (2.9 KiB for
+/// RAM: `size_of::<Animator<N, M, K>>()`, about `8 N + 4 K + 0.5 KiB` bytes (2.5 KiB for
 /// 128 × 128 × 256); the blob stays in flash.
 ///
 /// ```
@@ -164,9 +164,10 @@ pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
     z_bits: u8,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     lines: [[u16; 2]; K],
-    acc_den: [u32; N],
-    acc_lo: [u32; N],
-    acc_hi: [i32; N],
+    /// Row sums of each column: `S_den = Σ w_z · Den` (below 2^29) and
+    /// `S_num = Σ floor(w_z · Den · h / 2^16)` (`|S_num| <= S_den / 2 + L`), side by side so
+    /// that the Cortex-M4 reads and writes both with one `ldrd` / `strd`.
+    acc: [RowSums; N],
 }
 
 impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
@@ -180,9 +181,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         "Animator sizes: 1 <= N <= MAX_COLUMNS, 1 <= M <= MAX_ROWS, 1 <= K <= MAX_SLICES (waveslice_core::limits)"
     );
 
-    /// Zero planes, the filler of a batch's unused slots.
-    const ZERO_PLANES: &'static FramePlanes<N> =
-        &FramePlanes { den: [U16::ZERO; N], num_lo: [U16::ZERO; N], num_hi: [I16::ZERO; N] };
+    /// Empty column records, the filler of a batch's unused slots.
+    const NO_COLUMNS: &'static [ColumnRecord; N] = &[ColumnRecord::new(0, 0); N];
 
     /// Builds the animator for a surging blob: checks the scene and the sizes against the
     /// blob and the settings' ranges, and precomputes the z kernel (the only floating-point
@@ -263,9 +263,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             kernel_half,
             z_bits: bits as u8,
             lines: [[0; 2]; K],
-            acc_den: [0; N],
-            acc_lo: [0; N],
-            acc_hi: [0; N],
+            acc: [RowSums::ZERO; N],
         };
         animator.set_settings(settings)?;
         Ok(animator)
@@ -386,22 +384,17 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         let span = whole_chunks::<N>(span);
         self.accumulate(m as u32, span.clone());
         let mut report = RowReport::default();
-        let (Some(heights), Some(den), Some(lo), Some(hi)) = (
-            heights.get_mut(span.clone()),
-            self.acc_den.get(span.clone()),
-            self.acc_lo.get(span.clone()),
-            self.acc_hi.get(span),
-        ) else {
+        let (Some(heights), Some(den), Some(())) =
+            (heights.get_mut(span.clone()), self.acc.get(span.clone()), Some(()))
+        else {
             return Ok(report);
         };
-        for (((h, &den), &lo), &hi) in heights.iter_mut().zip(den).zip(lo).zip(hi) {
-            if den == 0 {
+        for (h, sums) in heights.iter_mut().zip(den) {
+            if sums.den == 0 {
                 *h = 0;
                 report.empty_cells += 1;
             } else {
-                let num = ((hi as i64) << 16) + lo as i64;
-                // A weighted mean of values in [-32767, 32767] rounds into that range.
-                *h = divide_mean(num, den);
+                *h = mean_from_row_sums(sums.num, sums.den);
             }
         }
         Ok(report)
@@ -409,7 +402,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// Whether cell `n` of the row last computed had an empty window.
     pub fn last_row_empty(&self, n: usize) -> bool {
-        self.acc_den.get(n).is_some_and(|&d| d == 0)
+        self.acc.get(n).is_some_and(|sums| sums.den == 0)
     }
 
     /// Reconstructs the whole field, row by row.
@@ -430,10 +423,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// load instead of a load, a store and a reload of the accumulator (this loop is the
     /// whole cost of a frame; it auto-vectorises to 16-bit multiplies).
     fn accumulate(&mut self, m: u32, columns: core::ops::Range<usize>) {
-        for acc in [&mut self.acc_den[..], &mut self.acc_lo[..]] {
-            acc.get_mut(columns.clone()).unwrap_or(&mut []).fill(0);
-        }
-        self.acc_hi.get_mut(columns.clone()).unwrap_or(&mut []).fill(0);
+        self.acc.get_mut(columns.clone()).unwrap_or(&mut []).fill(RowSums::ZERO);
         let (mm, k) = (M as i64, K as i64);
         let centre = (2 * m as i64 + 1) * k;
         let span = self.half_span as i64;
@@ -477,92 +467,126 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
     fn add_lines(&mut self, lines: &[(u16, u16)], span: core::ops::Range<usize>) {
-        // Resolve each line's planes once, as one fixed-size view: with N a constant the
-        // column indices below need no bounds checks, and a line is one pointer.
-        // A copy of the (Copy) view, so the planes borrow it rather than `self`.
+        // Resolve each line's column records once, as a fixed-size array: with N a constant
+        // the column indices below need no bounds checks, and a line is one pointer.
+        // A copy of the (Copy) view, so the records borrow it rather than `self`.
         let blob = self.blob;
-        let mut batch: [(&FramePlanes<N>, u32); LINE_BATCH] = [(Self::ZERO_PLANES, 0); LINE_BATCH];
+        let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(Self::NO_COLUMNS, 0); LINE_BATCH];
         let mut count = 0;
         for &(frame, w) in lines {
             // Every frame a line shows exists (the sampler clamps or wraps into the blob's
             // frames), so no line is dropped here in practice.
-            if let (Some(planes), Some(slot)) = (blob.frame_planes::<N>(frame as u32), batch.get_mut(count)) {
-                *slot = (planes, w as u32);
+            if let (Some(columns), Some(slot)) = (blob.frame_columns::<N>(frame as u32), batch.get_mut(count))
+            {
+                *slot = (columns, w as i32);
                 count += 1;
             }
         }
-        self.sum_planes(batch.get(..count).unwrap_or(&[]), span);
+        self.sum_columns(batch.get(..count).unwrap_or(&[]), span);
     }
 
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
-    /// across all lines, so each multiply–add costs one load.
+    /// across all lines, so each record costs one load.
     ///
-    /// Integer sums are exact, so this loop order and the Cortex-M4's give identical results
-    /// (the Cortex-M4 replay checks the digest).
+    /// The term `floor(a · h / 2^16)` of [`line_terms`] is computed here as
+    /// `(a >> 16) · h + floor((a & 0xffff) · h / 2^16)`, the same integer (`a >= 0`, and
+    /// `(a >> 16) · h` is whole) in 32-bit lanes; the Cortex-M4 replay checks the digest.
     ///
     /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
-    /// tail loop runs `n < N`, over `[_; N]` planes and accumulators. With `N` a constant the
+    /// tail loop runs `n < N`, over `[_; N]` records and accumulators. With `N` a constant the
     /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
     #[allow(clippy::indexing_slicing)]
-    fn sum_planes(&mut self, lines: &[(&FramePlanes<N>, u32)], span: core::ops::Range<usize>) {
+    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
         // The chunks that overlap `span` (whole chunks: the extra columns are harmless).
         let chunks = span.start / CHUNK..span.end.div_ceil(CHUNK).min(N / CHUNK);
         for c in chunks {
             let n0 = c * CHUNK;
-            let mut den = [0u32; CHUNK];
-            let mut lo = [0u32; CHUNK];
-            let mut hi = [0i32; CHUNK];
+            let mut den = [0i32; CHUNK];
+            let mut num = [0i32; CHUNK];
             for &(p, w) in lines {
-                // w < 2^15 (one line's weight, or neighbours' merged weights, capped in
-                // `accumulate`) fits i16: both factors sign-extend from 16 bits, so the signed
-                // plane multiplies in 16-bit lanes too.
-                let w_signed = w as u16 as i16 as i32;
                 for i in 0..CHUNK {
-                    den[i] += w * p.den[n0 + i].get() as u32;
-                    lo[i] += w * p.num_lo[n0 + i].get() as u32;
-                    hi[i] += w_signed * p.num_hi[n0 + i].get() as i32;
+                    let word = p[n0 + i].word();
+                    let a = w * (word >> 16) as i32;
+                    let h = word as u16 as i16 as i32;
+                    den[i] = den[i].wrapping_add(a);
+                    num[i] = num[i].wrapping_add((a >> 16) * h + (((a & 0xffff) * h) >> 16));
                 }
             }
             for i in 0..CHUNK {
-                self.acc_den[n0 + i] += den[i];
-                self.acc_lo[n0 + i] += lo[i];
-                self.acc_hi[n0 + i] += hi[i];
+                self.acc[n0 + i].add(den[i], num[i]);
             }
         }
         // The last columns when N is not a multiple of CHUNK.
         for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
             for &(p, w) in lines {
-                self.acc_den[n] += w * p.den[n].get() as u32;
-                self.acc_lo[n] += w * p.num_lo[n].get() as u32;
-                self.acc_hi[n] += w as i32 * p.num_hi[n].get() as i32;
+                let (a, term) = line_terms(w, p[n].word());
+                self.acc[n].add(a, term);
             }
         }
     }
 
-    /// Register-blocked sums for the Cortex-M4 (no SIMD, 13 general registers): one column
-    /// keeps its three sums in registers across all lines of the batch, so each multiply–add
-    /// costs one halfword load and one `mla`, and the accumulators are read and written once
-    /// per batch instead of once per line. (The compiler unrolls the line loop by four,
-    /// holding four lines' pointers and weights in registers: wider column blocks spill.)
-    ///
-    /// Every index is in range: `n < N` over `[_; N]` planes and accumulators; with `N` a
-    /// constant the compiler emits no checks.
+    /// Streamed sums for the Cortex-M4 (no SIMD, 13 general registers): the lines go through
+    /// the columns in threes with their weights in registers, so a cell costs, per line, a
+    /// word load and three DSP instructions (`smultb` for `a = w · Den`, `smlabt` adding it,
+    /// `smlawb` adding `floor(a · h / 2^16)`), and one load and store of its two sums per
+    /// three lines. (Keeping a column's sums in registers across all lines instead needs every
+    /// line's pointer and weight per column, which spill: 20 % more instructions per frame.)
     #[cfg(target_arch = "arm")]
-    #[allow(clippy::indexing_slicing)]
-    fn sum_planes(&mut self, lines: &[(&FramePlanes<N>, u32)], span: core::ops::Range<usize>) {
-        for n in span.start..span.end.min(N) {
-            let (mut den, mut lo, mut hi) = (0u32, 0u32, 0i32);
-            for &(p, w) in lines {
-                den += w * p.den[n].get() as u32;
-                lo += w * p.num_lo[n].get() as u32;
-                hi += w as i32 * p.num_hi[n].get() as i32;
+    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
+        let Some(sums) = self.acc.get_mut(span.clone()) else { return };
+        let mut triples = lines.chunks_exact(3);
+        for triple in &mut triples {
+            let &[(p0, w0), (p1, w1), (p2, w2)] = triple else { continue };
+            let (Some(r0), Some(r1), Some(r2)) =
+                (p0.get(span.clone()), p1.get(span.clone()), p2.get(span.clone()))
+            else {
+                continue;
+            };
+            for (((sums, c0), c1), c2) in sums.iter_mut().zip(r0).zip(r1).zip(r2) {
+                let (a0, t0) = line_terms(w0, c0.word());
+                let (a1, t1) = line_terms(w1, c1.word());
+                let (a2, t2) = line_terms(w2, c2.word());
+                sums.add(a0.wrapping_add(a1).wrapping_add(a2), t0.wrapping_add(t1).wrapping_add(t2));
             }
-            self.acc_den[n] += den;
-            self.acc_lo[n] += lo;
-            self.acc_hi[n] += hi;
+        }
+        for &(p, w) in triples.remainder() {
+            let Some(records) = p.get(span.clone()) else { continue };
+            for (sums, record) in sums.iter_mut().zip(records) {
+                let (a, term) = line_terms(w, record.word());
+                sums.add(a, term);
+            }
         }
     }
+}
+
+/// A column's two row sums (see [`Animator`]'s `acc`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(C)]
+struct RowSums {
+    den: u32,
+    num: i32,
+}
+
+impl RowSums {
+    const ZERO: RowSums = RowSums { den: 0, num: 0 };
+
+    /// Adds one line's terms. Wrapping: the bounds in [`Animator`]'s docs keep both sums in
+    /// range for every valid blob, and nothing can panic for any other.
+    #[inline(always)]
+    fn add(&mut self, a: i32, term: i32) {
+        self.den = self.den.wrapping_add(a as u32);
+        self.num = self.num.wrapping_add(term);
+    }
+}
+
+/// One line's contribution to a cell, from its weight `w` (< 2^15) and the column record
+/// `word` (`Den · 2^16 + h`): `a = w · Den` (< 2^29) to `S_den` and `floor(a · h / 2^16)` to
+/// `S_num`. The shapes are the Cortex-M4's `smultb` and `smlawb` (both exact here).
+#[inline(always)]
+const fn line_terms(w: i32, word: u32) -> (i32, i32) {
+    let a = (w as i16 as i32) * ((word as i32) >> 16);
+    (a, ((a as i64 * (word as u16 as i16 as i64)) >> 16) as i32)
 }
 
 impl<const N: usize, const M: usize, const K: usize> crate::height_field::HeightField<N>
@@ -585,5 +609,33 @@ impl<const N: usize, const M: usize, const K: usize> crate::height_field::Height
     }
     fn last_row_empty(&self, n: usize) -> bool {
         Animator::last_row_empty(self, n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::line_terms;
+
+    #[test]
+    fn the_lane_form_of_a_line_term_equals_the_cortex_m4_form() {
+        // `sum_columns` on SIMD targets splits `floor(a · h / 2^16)` into 32-bit lanes; the
+        // Cortex-M4 form is `line_terms`. Every weight, the column weights' edges and heights
+        // of every sign must agree, or the targets' digests would part.
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for i in 0..200_000u32 {
+            let w = (next() % 32_768) as i32;
+            let den = if i % 7 == 0 { 32_767 } else { (next() % 32_768) as u32 };
+            let h = (next() % 65_535) as i32 - 32_767;
+            let word = (den << 16) | h as u16 as u32;
+            let (a, term) = line_terms(w, word);
+            assert_eq!(a, w * den as i32);
+            assert_eq!((a >> 16) * h + (((a & 0xffff) * h) >> 16), term, "w {w}, Den {den}, h {h}");
+        }
     }
 }

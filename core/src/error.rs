@@ -6,7 +6,7 @@
 use core::fmt;
 
 use crate::fixed_point::Q14_ONE;
-use crate::limits::{MAX_HEIGHT_QUANTA, MAX_WEIGHT_SUM};
+use crate::limits::{MAX_COLUMN_WEIGHT, MAX_HEIGHT_QUANTA};
 
 /// A value that was out of range, as found in the input.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,7 +91,8 @@ pub enum BlobError {
         /// The Q14 value found.
         found: i16,
     },
-    /// A profile whose `|Num|` exceeds `32767 · Den`: not a mean of valid heights.
+    /// A profile column record out of range: `Den` above `MAX_COLUMN_WEIGHT`, a height beyond
+    /// `MAX_HEIGHT_QUANTA`, or a height in a column without weight.
     ProfileOutOfRange {
         /// The frame.
         frame: u32,
@@ -119,7 +120,8 @@ impl fmt::Display for BlobError {
             }
             BlobError::UnsupportedVersion { found, supported } => write!(
                 f,
-                "blob format version {found} is not supported (this build reads version {supported})"
+                "blob format version {found} is not supported (this build reads version {supported}; \
+                 re-bake the scene with this build)"
             ),
             BlobError::CountsOverflow { field } => {
                 write!(f, "header count {field} makes the blob larger than addressable")
@@ -137,7 +139,8 @@ impl fmt::Display for BlobError {
             ),
             BlobError::ProfileOutOfRange { frame, column } => write!(
                 f,
-                "profile of frame {frame}, column {column}: |Num| exceeds {MAX_HEIGHT_QUANTA} * Den (not a mean of heights)"
+                "profile of frame {frame}, column {column}: Den above {MAX_COLUMN_WEIGHT}, a mean height beyond \
+                 {MAX_HEIGHT_QUANTA} quanta, or a height without weight"
             ),
             BlobError::BadSplashIndex { frame } => {
                 write!(f, "splash index of frame {frame} decreases or passes splash_total")
@@ -269,6 +272,16 @@ pub enum EmitError {
         /// What was pushed.
         pushed: u32,
     },
+    /// A profile column the format cannot hold: `Den` above `MAX_COLUMN_WEIGHT`, or
+    /// `|Num| > 32767 · Den` (not a mean of heights).
+    ProfileColumn {
+        /// The frame being pushed.
+        frame: u32,
+        /// The mesh column.
+        column: u32,
+        /// Its `Den`.
+        den: u16,
+    },
 }
 
 impl fmt::Display for EmitError {
@@ -287,6 +300,11 @@ impl fmt::Display for EmitError {
             EmitError::Incomplete { what, declared, pushed } => {
                 write!(f, "only {pushed} of the {declared} declared {what} were pushed")
             }
+            EmitError::ProfileColumn { frame, column, den } => write!(
+                f,
+                "frame {frame}, column {column}: Den = {den} above {MAX_COLUMN_WEIGHT}, or a Num that is not \
+                 a mean of heights within {MAX_HEIGHT_QUANTA} quanta"
+            ),
         }
     }
 }
@@ -316,7 +334,7 @@ pub enum ProfileError {
         /// Its y in m.
         y: f64,
     },
-    /// A column's weight sum exceeds 65535 at the chosen weight bits.
+    /// A column's weight sum exceeds [`MAX_COLUMN_WEIGHT`] (32767) at the chosen weight bits.
     DenominatorOverflow {
         /// The mesh column.
         column: u32,
@@ -345,7 +363,7 @@ impl fmt::Display for ProfileError {
             ),
             ProfileError::DenominatorOverflow { column } => write!(
                 f,
-                "column {column} holds more Gaussian weight than {MAX_WEIGHT_SUM} at these weight bits: \
+                "column {column} holds more Gaussian weight than {MAX_COLUMN_WEIGHT} at these weight bits: \
                  lower weight_bits_x"
             ),
             ProfileError::BadParameters { field, allowed } => {

@@ -34,70 +34,47 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
     (2 * num + d).div_euclid(2 * d)
 }
 
-/// [`div_round_half_up`] for a weighted mean `num / den` known to lie in `[-32768, 32767]`,
-/// the same result without a 64-bit division (which is a library call on a Cortex-M4 and
-/// twice the cost of a 32-bit one on x86-64): `round(num/den) = floor(a / b) − 32768` with
-/// `a = 2(num + 32768·den) + den >= 0` and `b = 2·den`, a 16-bit quotient, computed by
-/// [`div_16bit_quotient`]. A `num` outside `[-32768·den, 32767·den]` (which a validated blob
-/// cannot produce) saturates; `den == 0` gives 0.
-#[inline]
-pub const fn div_round_mean_i16(num: i64, den: u32) -> i16 {
-    if den == 0 {
-        return 0;
-    }
-    let d = den as i64;
-    let num = if num < -32768 * d {
-        -32768 * d
-    } else if num > 32767 * d {
-        32767 * d
-    } else {
-        num
-    };
-    // 0 <= a <= 131071·den < 2^16·b, so the quotient has 16 bits.
-    let a = (2 * (num + 32768 * d) + d) as u64;
-    let b = 2 * den as u64;
-    let q = div_16bit_quotient(a, b);
-    // q <= 65535 always here; the clamp only documents the i16 range.
-    let q = if q > 65535 { 65535 } else { q };
-    (q as i64 - 32768) as i16
-}
-
-/// [`div_round_mean_i16`] for 32-bit targets (a Cortex-M4 has a 32-bit divide instruction but
-/// no 64-bit one): the same result for every input, in 32-bit operations but for one
-/// 32 × 32 → 64-bit product (compiled everywhere, so host tests check it).
+/// The cell's height from its row sums: `round(S_num · 2^16 / S_den)`, ties up, exactly,
+/// saturated to `i16`; 0 when `S_den = 0`. The same on every target, in 32-bit operations
+/// with one unsigned division.
 ///
-/// Round half up is `floor(n / den)` with `n = num + floor(den / 2)`. With `s = max(0,
-/// bits(den) − 16)`, `n₁ = n >> s` and `d₁ = den >> s` (16 bits, and `d₁ >= 2^15` when
-/// `s > 0`), `n₁ / d₁` (truncated) is within 4 of the quotient whenever `|n₁| < 2^31` (the
-/// relative error of `d₁` is below `2^-15`, the quotient below `2^16`, and truncation adds
-/// one), so at most four steps against the exact remainder finish it. A larger `|n₁|` means a mean far outside the
-/// i16 range: it saturates, as does the quotient, exactly as [`div_round_mean_i16`] does.
-#[inline]
-pub const fn div_round_mean_i16_narrow(num: i64, den: u32) -> i16 {
-    if den == 0 {
+/// The estimate divides `S_num` shifted up by `u = min(16, lz(S_den) − 1)` bits (`lz`:
+/// leading zeros) by `S_den` shifted down by `16 − u`: a divisor `d` of 15 significant bits,
+/// so the estimate is within `|h| / 2^14 + 1` (at most 3) of the quotient. It runs on
+/// `S_num · 2^u + 32768 · d`, kept non-negative by starting from −32768 for smaller means
+/// (which saturate). The exact remainder `S_num · 2^16 + floor(S_den / 2) − q · S_den` then
+/// corrects it in at most four steps; below `4 · S_den < 2^31`, it is exact in wrapping
+/// 32-bit arithmetic. (The estimate alone differed by a quantum between rows of a flat field
+/// whose windows hold different weight sums.)
+///
+/// Valid row sums (`S_den < 2^29`, `|S_num| <= S_den / 2 + 16`, which every validated blob
+/// gives: see [`crate::Animator`]) cannot overflow any step; other sums give an unspecified
+/// height, never a panic (the shifts and the division are of amounts and by divisors that
+/// are always in range, and the rest wraps).
+#[inline(always)]
+pub fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
+    let lz = s_den.leading_zeros();
+    let up = if lz > 16 { 16 } else { lz.saturating_sub(1) };
+    let Some(divisor) = core::num::NonZeroU32::new(s_den >> (16 - up)) else {
+        // Only S_den = 0: with u < 16, S_den >= 2^15 keeps the divisor above 0.
         return 0;
-    }
-    let n = num + (den >> 1) as i64;
-    let shift = 16u32.saturating_sub(den.leading_zeros());
-    let n1 = n >> shift;
-    if n1 > i32::MAX as i64 {
-        return i16::MAX;
-    }
-    if n1 < i32::MIN as i64 {
-        return i16::MIN;
-    }
-    // Truncating division: within 4 of floor(n / den) as well, and one instruction.
-    let mut q = (n1 as i32) / ((den >> shift) as i32);
-    let d = den as i64;
-    let mut r = n - q as i64 * d;
+    };
+    let scaled = s_num.wrapping_shl(up);
+    // d < 2^16, so −32768 · d >= −2^31.
+    let lowest = -((divisor.get() << 15) as i32);
+    let biased = (scaled.max(lowest) as u32).wrapping_sub(lowest as u32).wrapping_add(divisor.get() >> 1);
+    let mut q = (biased / divisor) as i32 - 32_768;
+    // Round half up is floor(n / S_den) with n = S_num · 2^16 + floor(S_den / 2).
+    let den = s_den as i32;
+    let mut r = s_num.wrapping_shl(16).wrapping_add(den >> 1).wrapping_sub(q.wrapping_mul(den));
     let mut steps = 0;
-    while steps < 5 {
+    while steps < 4 {
         if r < 0 {
             q -= 1;
-            r += d;
-        } else if r >= d {
+            r = r.wrapping_add(den);
+        } else if r >= den {
             q += 1;
-            r -= d;
+            r = r.wrapping_sub(den);
         } else {
             break;
         }
@@ -110,63 +87,6 @@ pub const fn div_round_mean_i16_narrow(num: i64, den: u32) -> i16 {
     } else {
         q as i16
     }
-}
-
-/// `floor(a / b)` for `b > 0` and `a < 2^16 · b` (a quotient below 2^16); 0 for `b == 0`.
-///
-/// Targets with a fast 64-bit divide (x86-64: about as fast as the alternatives, measured)
-/// use it directly; 32-bit Arm, where a 64-bit division is a library call, uses
-/// [`div_16bit_quotient_narrow`]. Both are exact, so the result never depends on the target.
-#[inline]
-pub const fn div_16bit_quotient(a: u64, b: u64) -> u64 {
-    if b == 0 {
-        return 0;
-    }
-    #[cfg(target_arch = "arm")]
-    {
-        div_16bit_quotient_narrow(a, b)
-    }
-    #[cfg(not(target_arch = "arm"))]
-    {
-        a / b
-    }
-}
-
-/// [`div_16bit_quotient`] with one 32-bit division and an exact remainder correction, for
-/// targets without a 64-bit divide instruction (compiled everywhere, so host tests check it).
-///
-/// With `s = max(0, bits(b) − 16)`, `a₁ = a >> s < 2^32` and `b₁ = b >> s` (16 bits), the
-/// estimate `floor(a₁ / b₁)` is within `[q − 1, q + 3]` of the true quotient q (b₁ >= 2^15
-/// when s > 0; exact when s = 0), so at most four steps against the exact remainder finish it.
-#[inline]
-pub const fn div_16bit_quotient_narrow(a: u64, b: u64) -> u64 {
-    if b == 0 {
-        return 0;
-    }
-    let bits = 64 - b.leading_zeros();
-    let shift = bits.saturating_sub(16);
-    let a1 = a >> shift;
-    let b1 = b >> shift;
-    if a1 > u32::MAX as u64 || b > 1 << 48 {
-        // Outside the stated domain: the full division.
-        return a / b;
-    }
-    let mut q = ((a1 as u32) / (b1 as u32)) as u64;
-    // Short, data-dependent steps: on a Cortex-M4 a taken branch costs about 2 cycles, less
-    // than the comparisons a branch-free correction needs (measured in instructions on QEMU).
-    let mut steps = 0;
-    while steps < 4 {
-        let qb = q * b;
-        if qb > a {
-            q -= 1;
-        } else if a - qb >= b {
-            q += 1;
-        } else {
-            return q;
-        }
-        steps += 1;
-    }
-    q
 }
 
 /// One (1.0) in Q1.14 and Q2.14: noise entries and the fluctuation F.
@@ -263,27 +183,16 @@ mod tests {
         assert_eq!(div_round_half_up(5, 0), 0);
     }
 
-    #[test]
-    fn mean_division_equals_the_signed_rounding_and_saturates() {
-        for den in 1u32..=50 {
-            for num in -(32768 * den as i64)..=(32767 * den as i64) {
-                if num % 97 != 0 && num.abs() > 300 && (32767 * den as i64 - num.abs()) > 300 {
-                    continue;
-                }
-                assert_eq!(div_round_mean_i16(num, den) as i64, div_round_half_up(num, den), "{num}/{den}");
-            }
-        }
-        assert_eq!(div_round_mean_i16(i64::MAX / 4, 1), 32767);
-        assert_eq!(div_round_mean_i16(-(1 << 61), 3), -32768);
-        assert_eq!(div_round_mean_i16(5, 0), 0);
-        assert_eq!(div_round_mean_i16(32767 * u32::MAX as i64, u32::MAX), 32767);
-        assert_eq!(div_round_mean_i16(-32768 * u32::MAX as i64, u32::MAX), -32768);
+    /// `round(S_num · 2^16 / S_den)` exactly, ties up, unclamped.
+    fn exact_mean(s_num: i32, s_den: u32) -> i64 {
+        let (n, d) = ((s_num as i128) << 17, s_den as i128);
+        (n + d).div_euclid(2 * d) as i64
     }
 
     #[test]
-    fn the_narrow_mean_division_equals_the_wide_one_for_every_input() {
-        // xorshift data over every magnitude of den and of the mean, in and far out of the
-        // i16 range, plus the edges: the two targets' results must never differ.
+    fn the_row_mean_is_the_exact_rounded_quotient_for_every_valid_sum() {
+        // xorshift sums over every magnitude of S_den, with S_num anywhere in the range that
+        // valid row sums reach (|S_num| <= S_den / 2 + 16), plus the edges.
         let mut x = 0x2545_F491_4F6C_DD1Du64;
         let mut next = || {
             x ^= x << 13;
@@ -293,61 +202,25 @@ mod tests {
         };
         let mut checked = 0;
         for _ in 0..400_000 {
-            let den = (next() >> (next() % 64)) as u32;
-            let mean = (next() % 140_000) as i64 - 70_000;
-            let num = match next() % 4 {
-                0 => mean * den as i64 + (next() % (den as u64 + 1)) as i64,
-                1 => mean * den as i64 - (next() % (den as u64 + 1)) as i64,
-                2 => (next() as i64) >> (next() % 64),
-                _ => mean * den as i64 + (den / 2) as i64,
-            };
-            assert_eq!(div_round_mean_i16_narrow(num, den), div_round_mean_i16(num, den), "{num}/{den}");
+            let s_den = ((next() >> 35) >> (next() % 29)) as u32 | 1;
+            let reach = (s_den / 2 + 16) as i64;
+            let s_num = ((next() % (2 * reach as u64 + 1)) as i64 - reach) as i32;
+            let exact = exact_mean(s_num, s_den);
+            let got = mean_from_row_sums(s_num, s_den) as i64;
+            let clamped = exact.clamp(i16::MIN as i64, i16::MAX as i64);
+            assert_eq!(got, clamped, "{s_num} / {s_den}");
             checked += 1;
         }
-        for (num, den) in [
-            (i64::MAX / 4, 1),
-            (-(1 << 61), 3),
-            (5, 0),
-            (32767 * u32::MAX as i64, u32::MAX),
-            (-32768 * u32::MAX as i64, u32::MAX),
-            (-1, 1),
-            (-1, 2),
-            (1, 2),
-            (-3, 2),
-            (65535 * 32767, 65535),
-        ] {
-            assert_eq!(div_round_mean_i16_narrow(num, den), div_round_mean_i16(num, den), "{num}/{den}");
-            checked += 1;
+        assert!(checked == 400_000);
+        assert_eq!(mean_from_row_sums(5, 0), 0);
+        assert_eq!(mean_from_row_sums(-1, 1), i16::MIN);
+        assert_eq!(mean_from_row_sums((1 << 28) + 16, (1 << 29) - 1), i16::MAX);
+        assert_eq!(mean_from_row_sums(-(1 << 28) - 16, (1 << 29) - 1), i16::MIN);
+        // Sums no valid blob gives: any height, but no panic.
+        for (s_num, s_den) in [(i32::MAX, 3), (i32::MIN, u32::MAX), (i32::MIN, 1), (i32::MAX, u32::MAX)] {
+            let _ = mean_from_row_sums(s_num, s_den);
         }
-        assert!(checked > 400_000);
-    }
-
-    #[test]
-    fn the_16bit_quotient_division_is_exact_over_its_whole_domain() {
-        // xorshift test data over every magnitude of b up to 2^33 and quotients up to 2^16.
-        let mut x = 0x9E37_79B9_7F4A_7C15u64;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
-        for _ in 0..400_000 {
-            let bits = 1 + next() % 33;
-            let b = (next() >> (64 - bits)).max(1);
-            let q = next() % 65536;
-            let a = q * b + next() % b;
-            for divide in [div_16bit_quotient, div_16bit_quotient_narrow] {
-                assert_eq!(divide(a, b), a / b, "{a} / {b}");
-                // the edges of each quotient step
-                assert_eq!(divide(q * b, b), q);
-                if q > 0 {
-                    assert_eq!(divide(q * b - 1, b), q - 1);
-                }
-            }
-        }
-        assert_eq!(div_16bit_quotient(5, 0), 0);
-        assert_eq!(div_16bit_quotient_narrow(5, 0), 0);
+        assert_eq!(mean_from_row_sums(1 << 13, 1 << 15), 1 << 14);
     }
 
     #[test]

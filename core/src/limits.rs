@@ -75,9 +75,13 @@ pub const MIN_RIPPLE_SCALE: f64 = 0.5;
 /// speed A in frames per noise row and σ in cells all have 16 integer bits.
 pub const CLOCK_AND_SPEED_LIMIT: u32 = 1 << 16;
 
-/// Largest weight sum of one column (the x weights of a profile's `Den`, a `u16`) and of one
-/// row window (the z weights, so that `S_den` and `S_lo` fit `u32`).
-pub const MAX_WEIGHT_SUM: u32 = u16::MAX as u32;
+/// Largest weight sum of one row window (the z weights): with `Den <= MAX_COLUMN_WEIGHT` it
+/// keeps a row sum `S_den` below 2^29, so the division's remainder fits 32 bits.
+pub const MAX_WEIGHT_SUM: u32 = (1 << 14) - 1;
+
+/// Largest x-weight sum `Den` of one profile column: 15 bits, so that `Den` multiplies as a
+/// signed 16-bit half of its column record (format version 3) and `w_z · Den < 2^30`.
+pub const MAX_COLUMN_WEIGHT: u32 = i16::MAX as u32;
 
 /// Largest `|height|` in quanta from the rest level a particle or a reconstructed cell may have.
 pub const MAX_HEIGHT_QUANTA: i32 = i16::MAX as i32;

@@ -9,7 +9,7 @@ use crate::blob::{HeaderFields, SplashParticle};
 use crate::error::ProfileError;
 use crate::fixed_point::from_q16;
 use crate::kernel::gaussian_weight;
-use crate::limits::MAX_WEIGHT_SUM;
+use crate::limits::MAX_COLUMN_WEIGHT;
 
 /// Largest height magnitude in quanta (heights and `Num` halves are 16-bit).
 pub use crate::limits::MAX_HEIGHT_QUANTA;
@@ -104,7 +104,7 @@ impl ProfileBuilder {
                 let (Some(d), Some(v)) = (den.get_mut(n), num.get_mut(n)) else { continue };
                 *d = d
                     .checked_add(w as u16)
-                    .filter(|_| w <= MAX_WEIGHT_SUM)
+                    .filter(|&sum| w <= MAX_COLUMN_WEIGHT && sum as u32 <= MAX_COLUMN_WEIGHT)
                     .ok_or(ProfileError::DenominatorOverflow { column: n as u32 })?;
                 // |Num| <= Den · 32767 < 2^31, so this cannot overflow once Den fits.
                 *v += w as i32 * height;

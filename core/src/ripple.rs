@@ -75,7 +75,7 @@ fn split(q16: i64, len: usize) -> (usize, usize, i64) {
 /// The ripple animation for an `N × M` mesh, `K` slices, at most `D` directions and a ring of
 /// `R` local rows per direction.
 ///
-/// RAM: `size_of::<Ripple<N, M, K, D, R>>()`, about `D · (2 R N + 4 M + 12 N + 4 K + 0.5 KiB)`:
+/// RAM: `size_of::<Ripple<N, M, K, D, R>>()`, about `D · (2 R N + 4 M + 8 N + 4 K + 0.5 KiB)`:
 /// per direction the ring, the column spans, a surging animator (the README's memory table
 /// gives it for the paper's sizes).
 #[derive(Debug, Clone)]

@@ -129,8 +129,9 @@ pub fn rescene(
     }
     for frame in 0..fields.frames {
         let p = blob.profile(frame).expect("a frame");
-        let den: Vec<u16> = p.den.iter().map(|v| v.get()).collect();
-        let num: Vec<i32> = (0..den.len()).map(|n| p.num(n).expect("a column")).collect();
+        // `Num = h · Den` gives back the stored mean `h` exactly.
+        let den: Vec<u16> = p.columns.iter().map(|c| c.den()).collect();
+        let num: Vec<i32> = p.columns.iter().map(|c| c.height() as i32 * c.den() as i32).collect();
         let splashes: Vec<_> = blob.splashes(frame).collect();
         writer.push_frame(&den, &num, &splashes).expect("a frame");
     }

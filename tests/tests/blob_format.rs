@@ -38,8 +38,10 @@ fn tiny_fields() -> HeaderFields {
 }
 
 const NOISE: [i16; 6] = [16384, -16384, 100, -7, 0, 8191];
-const DEN: [[u16; 4]; 2] = [[4096, 65535, 0, 1], [12, 13, 14, 15]];
-const NUM: [[i32; 4]; 2] = [[-5, 32767 * 65535, 0, 0x0000_7FFF], [1, -1, 393204, -393204]];
+const DEN: [[u16; 4]; 2] = [[4096, 32767, 0, 1], [12, 13, 14, 15]];
+const NUM: [[i32; 4]; 2] = [[-5, 32767 * 32767, 0, -32767], [1, -1, 393204, -393204]];
+/// `round(NUM / DEN)`, ties up (0 without weight): what the column records store.
+const HEIGHTS: [[i16; 4]; 2] = [[0, 32767, 0, -32767], [0, 0, 28086, -26214]];
 
 fn splash(i: i32) -> SplashParticle {
     SplashParticle { x: i, y: -2 * i, vx: 3 * i, vy: i32::MIN + i }
@@ -80,7 +82,7 @@ fn patched(at: usize, value: &[u8]) -> Vec<u8> {
 fn fields_sit_at_the_documented_offsets() {
     let b = tiny_blob();
     assert_eq!(&b[0..4], b"WSLB");
-    assert_eq!(u16_at(&b, 4), 1);
+    assert_eq!(u16_at(&b, 4), 3);
     assert_eq!(u16_at(&b, 6), 128);
     assert_eq!(u32_at(&b, 8) as usize, b.len());
     assert_eq!((u16_at(&b, 12), u16_at(&b, 14), u16_at(&b, 16), u16_at(&b, 18)), (4, 4, 2, 3));
@@ -101,14 +103,13 @@ fn fields_sit_at_the_documented_offsets() {
     for (i, v) in NOISE.iter().enumerate() {
         assert_eq!(u16_at(&b, 128 + 2 * i) as i16, *v);
     }
-    // frame 1 profile: den, num_lo, num_hi planes of N = 4 u16 each
-    let frame1 = 128 + 12 + 24;
-    assert_eq!(u16_at(&b, frame1), 12);
-    let lo = u16_at(&b, frame1 + 8 + 2 * 2) as i32;
-    let hi = u16_at(&b, frame1 + 16 + 2 * 2) as i16 as i32;
-    assert_eq!((hi << 16) | lo, 393204);
+    // frame 1 profile: one u32 record per column, the mean height low, Den high
+    let frame1 = 128 + 12 + 16;
+    assert_eq!((u16_at(&b, frame1) as i16, u16_at(&b, frame1 + 2)), (0, 12));
+    assert_eq!(u32_at(&b, frame1 + 4 * 2), (14 << 16) | 28086);
+    assert_eq!(u32_at(&b, frame1 + 4 * 3), (15 << 16) | (-26214i16 as u16 as u32));
     // splash index after 2 profiles, then 16-byte records, then the CRC over all before it
-    let index = 128 + 12 + 48;
+    let index = 128 + 12 + 32;
     assert_eq!((u32_at(&b, index), u32_at(&b, index + 4), u32_at(&b, index + 8)), (0, 2, 3));
     let records = index + 12;
     assert_eq!(u32_at(&b, records + 16) as i32, 2);
@@ -127,8 +128,8 @@ fn emit_then_parse_round_trips_every_value() {
     for frame in 0..2 {
         let p = blob.profile(frame as u32).unwrap();
         for n in 0..4 {
-            assert_eq!(p.den[n].get(), DEN[frame][n]);
-            assert_eq!(p.num(n), Some(NUM[frame][n]));
+            assert_eq!(p.den(n), Some(DEN[frame][n]));
+            assert_eq!(p.height(n), Some(HEIGHTS[frame][n]));
         }
     }
     let s0: Vec<_> = blob.splashes(0).collect();
@@ -176,14 +177,21 @@ fn each_bad_header_field_gets_its_own_error() {
     assert!(
         matches!(Blob::new_checked(&patched(0, b"WSLC")[..]), Err(BlobError::BadMagic { found }) if &found == b"WSLC")
     );
-    assert!(matches!(
-        Blob::new_checked(&patched(4, &3u16.to_le_bytes())[..]),
-        Err(BlobError::UnsupportedVersion { found: 3, supported: 2 })
-    ));
-    // A surging blob relabelled version 2 lacks the scene block's kind: refused by name.
-    match Blob::new_checked(&patched(4, &2u16.to_le_bytes())[..]) {
-        Err(BlobError::OutOfRange { field: "scene_kind", .. }) => {}
-        other => panic!("version 2 without a scene: expected scene_kind, got {other:?}"),
+    // Versions 1 and 2 stored three planes per profile: refused, with the way on.
+    for old in [1u16, 2, 4] {
+        match Blob::new_checked(&patched(4, &old.to_le_bytes())[..]) {
+            Err(e @ BlobError::UnsupportedVersion { found, supported: 3 }) if found == old => {
+                assert!(e.to_string().contains("re-bake"), "{e}")
+            }
+            other => panic!("version {old}: {other:?}"),
+        }
+    }
+    // A surging blob relabelled a ripple has no scene block: refused by name.
+    match Blob::new_checked(&patched(94, &1u16.to_le_bytes())[..]) {
+        Err(
+            BlobError::OutOfRange { .. } | BlobError::LengthMismatch { .. } | BlobError::Truncated { .. },
+        ) => {}
+        other => panic!("scene_kind 1 without a scene block: {other:?}"),
     }
     let field_errors: [(usize, Vec<u8>, &str); 10] = [
         (6, 64u16.to_le_bytes().to_vec(), "header_len"),
@@ -239,12 +247,20 @@ fn each_bad_header_field_gets_its_own_error() {
         Err(BlobError::NoiseOutOfRange { row: 0, slice: 1, found: 20000 }) => {}
         other => panic!("noise 20000: {other:?}"),
     }
-    let frame0_num_hi = 128 + 12 + 16;
-    match Blob::new_checked(&patched(frame0_num_hi + 2 * 2, &1i16.to_le_bytes())[..]) {
+    let frame0 = 128 + 12;
+    match Blob::new_checked(&patched(frame0 + 4 * 2, &1i16.to_le_bytes())[..]) {
         Err(BlobError::ProfileOutOfRange { frame: 0, column: 2 }) => {}
-        other => panic!("Num without Den: {other:?}"),
+        other => panic!("a height without weight: {other:?}"),
     }
-    let index = 128 + 12 + 48;
+    match Blob::new_checked(&patched(frame0 + 4 + 2, &32768u16.to_le_bytes())[..]) {
+        Err(BlobError::ProfileOutOfRange { frame: 0, column: 1 }) => {}
+        other => panic!("Den = 32768: {other:?}"),
+    }
+    match Blob::new_checked(&patched(frame0 + 4, &i16::MIN.to_le_bytes())[..]) {
+        Err(BlobError::ProfileOutOfRange { frame: 0, column: 1 }) => {}
+        other => panic!("a height of -32768 quanta: {other:?}"),
+    }
+    let index = 128 + 12 + 32;
     match Blob::new_checked(&patched(index + 4, &5u32.to_le_bytes())[..]) {
         Err(BlobError::BadSplashIndex { frame: 1 }) => {}
         other => panic!("splash index: {other:?}"),
@@ -345,4 +361,26 @@ fn the_header_alone_is_checked_against_the_file_length() {
     assert!(matches!(check_header(head, 3 << 30), Err(BlobError::LengthMismatch { .. })));
     assert!(matches!(check_header(&[0u8; 128], 3 << 30), Err(BlobError::BadMagic { .. })));
     assert!(matches!(check_header(&head[..100], blob.len() as u64), Err(BlobError::Truncated { .. })));
+}
+
+#[test]
+fn the_writer_refuses_columns_the_format_cannot_hold() {
+    let fields = tiny_fields();
+    let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
+    let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
+    w.set_noise(&NOISE).unwrap();
+    for (den, num, column) in [
+        ([1, 32768, 1, 1], [0; 4], 1),
+        ([1, 1, 1, 0], [0, 0, 0, 5], 3),
+        ([2, 2, 2, 2], [0, 0, 2 * 32767 + 1, 0], 2),
+    ] {
+        match w.push_frame(&den, &num, &[]) {
+            Err(e @ waveslice_core::EmitError::ProfileColumn { frame: 0, column: c, .. }) if c == column => {
+                assert!(e.to_string().contains(&format!("column {column}")), "{e}")
+            }
+            other => panic!("Den {den:?}, Num {num:?}: {other:?}"),
+        }
+    }
+    // Nothing was written: the first good frame is still frame 0.
+    w.push_frame(&DEN[0], &NUM[0], &[splash(1), splash(2)]).unwrap();
 }

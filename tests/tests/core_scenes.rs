@@ -141,8 +141,8 @@ fn a_flat_surface_stays_flat_in_every_scene() {
     let (surge, _) = bake_or_panic(&sequence, &settings);
     let blob = Blob::new_checked(&surge[..]).unwrap();
     let p = blob.profile(0).unwrap();
-    let level = (p.num(3).unwrap() / p.den[3].get() as i32) as i16;
-    assert!(level > 0 && p.num(3).unwrap() == level as i32 * p.den[3].get() as i32, "a flat frame");
+    let level = p.height(3).unwrap();
+    assert!(level > 0 && p.columns.iter().all(|c| c.height() == level), "a flat frame");
 
     let own: Vec<i16> = blob.noise_values().iter().map(|v| v.get()).collect();
     let paper = rescene(&surge, ripple_scene(&[15.0, -15.0]), &[own.clone(), own], None, None);

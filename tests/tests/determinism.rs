@@ -13,9 +13,9 @@ use waveslice_tests::{
 const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
 
 /// Size and SHA-256 of `tests/fixtures/tiny.wsb`.
-const GOLDEN_BLOB: (usize, &str) = (4328, "11a41b0d4d7c0ff1a536de4238fb0533d1ffe06ae0dc7e1e336e5ae7ef3f2c4e");
+const GOLDEN_BLOB: (usize, &str) = (3560, "e36b7d8ef43d33d1810bc3662cb2508d3dd9d7fff2f6cc79519418fe04cc339f");
 /// FNV-1a 64 of the fixture's heights (i16 LE, row-major) at every `DIGEST_CLOCKS` clock.
-const GOLDEN_HEIGHTS: u64 = 0x30b1_ce9c_5b7b_3271;
+const GOLDEN_HEIGHTS: u64 = 0xe452_1d62_0873_a05c;
 /// FNV-1a 64 of the fixture's artificial splashes (`splashes_digest`).
 const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
 
@@ -111,9 +111,9 @@ mod scenes {
     const RIPPLE_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-ripple.wsb");
     const WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-whirlpool.wsb");
     /// FNV-1a 64 of the ripple fixture's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_RIPPLE: u64 = 0x32ae_77ac_c2a7_f115;
+    const GOLDEN_RIPPLE: u64 = 0x5979_a875_20f5_6a06;
     /// FNV-1a 64 of the whirlpool fixture's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_WHIRLPOOL: u64 = 0x67a6_2619_b019_dfab;
+    const GOLDEN_WHIRLPOOL: u64 = 0xb07c_d26e_4ccd_7e5e;
 
     pub fn ripple_digest(bytes: &[u8]) -> u64 {
         let blob = Blob::new_checked(bytes).unwrap();
@@ -165,11 +165,11 @@ mod paper {
     use waveslice_tests::field_digest;
 
     /// FNV-1a 64 of the paper-sized surge's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_PAPER_SURGE: u64 = 0xabf5_0eed_3782_f8a5;
+    const GOLDEN_PAPER_SURGE: u64 = 0xecc0_ac1f_9385_7a04;
     /// The same for the paper-sized ripple (D = 2 at ±15°, a ring of 29 rows).
-    const GOLDEN_PAPER_RIPPLE: u64 = 0x0368_e31a_81cb_2bad;
+    const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
     /// The same for the paper-sized whirlpool (K = 128).
-    const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xcdc4_f4f6_c98b_e51d;
+    const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
 
     fn bake(kind: SceneKind) -> Vec<u8> {
         let (sequence, settings) = paper_fixture(kind);

@@ -2,10 +2,24 @@
 
 use zerocopy::IntoBytes;
 
-use super::header::{HEADER_LEN, HeaderFields, Layout, SPLASH_RECORD_LEN};
-use super::parse::{Blob, CRC32, SplashParticle};
+use super::header::{COLUMN_RECORD_LEN, HEADER_LEN, HeaderFields, Layout, SPLASH_RECORD_LEN};
+use super::parse::{Blob, CRC32, ColumnRecord, SplashParticle};
 use super::scene::{Scene, SceneBlock};
 use crate::error::{BlobError, EmitError};
+use crate::fixed_point::div_round_half_up;
+use crate::limits::{MAX_COLUMN_WEIGHT, MAX_HEIGHT_QUANTA};
+
+/// A column's record: its mean height `round(Num / Den)` (ties up) and `Den`, or `None` when
+/// the format cannot hold it (`Den > MAX_COLUMN_WEIGHT`, or `|Num| > 32767 · Den`, which
+/// includes any `Num != 0` without weight).
+pub(crate) fn column_record(den: u16, num: i32) -> Option<ColumnRecord> {
+    if den as u32 > MAX_COLUMN_WEIGHT || (num as i64).abs() > MAX_HEIGHT_QUANTA as i64 * den as i64 {
+        return None;
+    }
+    let height = if den == 0 { 0 } else { div_round_half_up(num as i64, den as u32) };
+    // |Num| <= 32767 · Den bounds the rounded mean to the same range.
+    Some(ColumnRecord::new(height as i16, den))
+}
 
 /// Bytes a blob with these header fields occupies (the buffer [`BlobWriter::new`] needs).
 pub fn blob_len(fields: &HeaderFields) -> Result<usize, EmitError> {
@@ -121,12 +135,13 @@ impl<'b> BlobWriter<'b> {
             return Err(EmitError::TooMany { what: "splash particles", declared: self.fields.splash_total });
         }
         let base = self.layout.profiles + self.frames_pushed as u64 * self.layout.profile_len;
-        let plane = 2 * n as u64;
         for (i, (&d, &v)) in den.iter().zip(num).enumerate() {
-            let at = base + 2 * i as u64;
-            put(self.buf, at, &d.to_le_bytes());
-            put(self.buf, at + plane, &(v as u32 as u16).to_le_bytes());
-            put(self.buf, at + 2 * plane, &((v >> 16) as i16).to_le_bytes());
+            let record = column_record(d, v).ok_or(EmitError::ProfileColumn {
+                frame: self.frames_pushed,
+                column: i as u32,
+                den: d,
+            })?;
+            put(self.buf, base + COLUMN_RECORD_LEN * i as u64, &record.word().to_le_bytes());
         }
         for (i, s) in splashes.iter().enumerate() {
             let at = self.layout.splashes + (self.splashes_pushed as u64 + i as u64) * SPLASH_RECORD_LEN;

@@ -18,15 +18,16 @@ use crate::limits::{
 
 /// The four bytes every blob starts with.
 pub const MAGIC: [u8; 4] = *b"WSLB";
-/// The newest format version this build reads and writes: version 2 adds the scene block of
-/// ripple and whirlpool blobs ([`super::Scene`]). Surging blobs are still written as version 1,
-/// unchanged, and both versions are read.
-pub const FORMAT_VERSION: u16 = 2;
-/// The version of a surging blob (no scene block).
-pub const SURGE_FORMAT_VERSION: u16 = 1;
+/// The format version this build reads and writes, for every scene: version 3 stores each
+/// profile column as one 4-byte record (the column's mean height and its weight `Den`);
+/// versions 1 and 2 (three 16-bit planes per profile) are refused with
+/// [`BlobError::UnsupportedVersion`]: re-bake them.
+pub const FORMAT_VERSION: u16 = 3;
 /// Header size in bytes.
 pub const HEADER_LEN: u16 = 128;
 
+/// Bytes of one profile column record: the mean height `h` (`i16`) and `Den` (`u16`).
+pub(crate) const COLUMN_RECORD_LEN: u64 = 4;
 /// Bytes of one splash record: four `i32`.
 pub(crate) const SPLASH_RECORD_LEN: u64 = 16;
 /// Bytes of the trailing CRC.
@@ -242,7 +243,7 @@ pub struct Layout {
     pub map: u64,
     /// Start of the profiles.
     pub profiles: u64,
-    /// Bytes per frame profile (`6 N`).
+    /// Bytes per frame profile (`4 N`: one column record per column).
     pub profile_len: u64,
     /// Start of the splash index.
     pub splash_index: u64,
@@ -269,7 +270,7 @@ impl Layout {
             _ => 0,
         };
         let profiles = map + map_len;
-        let profile_len = 6 * columns as u64;
+        let profile_len = COLUMN_RECORD_LEN * columns as u64;
         let profiles_len = profile_len.checked_mul(frames as u64).ok_or(overflow("frames"))?;
         let splash_index = profiles.checked_add(profiles_len).ok_or(overflow("frames"))?;
         let index_len = 4 * (frames as u64 + 1);
@@ -363,9 +364,10 @@ impl HeaderFields {
         Layout::of(self)
     }
 
-    /// The format version a blob with these fields is written as.
+    /// The format version a blob with these fields is written as ([`FORMAT_VERSION`] for
+    /// every scene).
     pub fn version(&self) -> u16 {
-        if self.scene == Scene::Surge { SURGE_FORMAT_VERSION } else { FORMAT_VERSION }
+        FORMAT_VERSION
     }
 
     /// The stored header for these fields (`total_len` from the layout).
@@ -418,16 +420,15 @@ impl HeaderFields {
 impl Header {
     /// Decodes the stored header into plain fields, checking the enums, flags and reserved bits.
     ///
-    /// `scene` is the scene the block after the header describes (version 2), or
-    /// [`Scene::Surge`] for version 1, whose `scene_kind` must be 0.
+    /// `scene` is the scene the block after the header describes, or [`Scene::Surge`] (no
+    /// block) when `scene_kind` is 0.
     pub(crate) fn fields(&self, scene: Scene) -> Result<HeaderFields, BlobError> {
         let flags = self.flags.get();
         if flags & !1 != 0 {
             return Err(out_of_range("flags", Found::Int(flags as i64), "bit 0 only"));
         }
         if self.scene_kind.get() != scene.code() {
-            let allowed =
-                if scene == Scene::Surge { "0 in a version-1 blob" } else { "1 or 2 in a version-2 blob" };
+            let allowed = "0 (surge, no scene block), 1 (ripple) or 2 (whirlpool)";
             return Err(out_of_range("scene_kind", Found::Int(self.scene_kind.get() as i64), allowed));
         }
         let policy = match self.policy.get() {

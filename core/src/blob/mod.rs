@@ -12,14 +12,14 @@
 //! and works on any alignment (fields are read as little-endian byte arrays), so
 //! `include_bytes!` data can be used directly.
 //!
-//! # Format, versions 1 and 2
+//! # Format, version 3
 //!
 //! All fields little-endian, fixed width; no `usize` anywhere. Offsets in bytes.
 //!
 //! | offset | type | field | unit / meaning |
 //! |---|---|---|---|
 //! | 0 | `[u8; 4]` | `magic` | `"WSLB"` |
-//! | 4 | `u16` | `version` | 1 (surge), 2 (ripple, whirlpool: see [`Scene`] for the scene block) |
+//! | 4 | `u16` | `version` | 3 (every scene; 1 and 2, with three profile planes, are refused: re-bake) |
 //! | 6 | `u16` | `header_len` | 128 |
 //! | 8 | `u32` | `total_len` | bytes of the whole blob, CRC included |
 //! | 12 | `u16` | `columns` | mesh columns N (along x), 1..=4096 |
@@ -42,15 +42,15 @@
 //! | 88 | `u16` | `fluctuation` | default F, Q2.14, F·max\|N\| <= 1 |
 //! | 90 | `u16` | `policy` | 0 clamp, 1 wrap |
 //! | 92 | `u16` | `noise_filter` | 0 none, 1 low-pass, 2 high-pass (metadata) |
-//! | 94 | `u16` | `scene_kind` | version 1: 0; version 2: 1 ripple, 2 whirlpool |
+//! | 94 | `u16` | `scene_kind` | 0 surge (no scene block), 1 ripple, 2 whirlpool |
 //! | 96 | `u64` | `noise_seed` | white-noise seed (metadata) |
 //! | 104 | `f64` | `noise_beta` | β (metadata) |
 //! | 112 | `f64` | `noise_gamma` | γ (metadata) |
 //! | 120 | `f64` | `noise_cutoff` | c, with fc = c / K (metadata) |
-//! | 128 | scene block | | version 2 only: [`SCENE_BLOCK_LEN`] bytes ([`Scene`]) |
+//! | 128 | scene block | | ripple and whirlpool only: [`SCENE_BLOCK_LEN`] bytes ([`Scene`]) |
 //! | … | `i16[T·K]` per table | noise | N(i, k) in Q1.14, row-major, \|N\| <= 1; one table per ripple direction |
 //! | … | `u32[2·N·M]` | map | whirlpool only: the per-cell map ([`Scene`]) |
-//! | … | `[u16; 3N]` per frame, S frames | profiles | per frame: `Den[N]`, `Num_lo[N]`, `Num_hi[N]` |
+//! | … | `u32[N]` per frame, S frames | profiles | per frame, one [`ColumnRecord`] per column: `h` (`i16`, low half), `Den` (`u16`, high half) |
 //! | … | `u32[S + 1]` | splash index | first splash of each frame; last = `splash_total` |
 //! | … | `i32[4]` per splash | splashes | x (quanta from x = 0), y (quanta from the rest level), vx, vy (quanta/s) |
 //! | total − 4 | `u32` | `crc` | CRC-32/ISO-HDLC of every byte before it |
@@ -58,9 +58,14 @@
 //! A profile (SPEC §3) holds, per mesh column n, `Den = Σ w_x(u_l)` and
 //! `Num = Σ w_x(u_l) · y_l` over the frame's surface particles with `|u_l| <= window_x / 2`,
 //! `u_l = x_l/Δx − (n + ½)`, `w_x = floor(2^q_x · exp(−u²/(2σ²)) + ½)` and `y_l` in height
-//! quanta from the rest level (`|y_l| <= 32767`). `Num` is an `i32`, stored split as
-//! `Num = Num_hi · 2^16 + Num_lo` (`Num_lo` unsigned, `Num_hi` signed) so that the run-time
-//! sums work on 16-bit planes.
+//! quanta from the rest level (`|y_l| <= 32767`), with `Den <= 32767`
+//! ([`MAX_COLUMN_WEIGHT`](crate::limits::MAX_COLUMN_WEIGHT); the baker picks `q_x` for it).
+//! A column is stored as its weight `Den` and its mean height `h = round(Num / Den)` (ties up;
+//! 0 where `Den = 0`): the run time forms `Σ w_z · Den · h` from them, which is eq. (7) but for
+//! the rounding of `h` (at most half a quantum), with one 32-bit load and 16-bit multiplies
+//! per line and column. Version 2 stored `Num` whole, in two 16-bit planes beside `Den`
+//! (6 bytes per column instead of 4): exact, and 2.8 times the Cortex-M4's instructions per
+//! frame (`docs/decisions.md`, "Column records").
 
 mod emit;
 mod header;
@@ -68,9 +73,6 @@ mod parse;
 mod scene;
 
 pub use emit::{BlobWriter, blob_len};
-pub use header::{
-    FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter,
-    SURGE_FORMAT_VERSION,
-};
-pub use parse::{Blob, FramePlanes, FrameProfile, HEADER_READ_LEN, SplashParticle, check_header, crc32};
+pub use header::{FORMAT_VERSION, FramePolicy, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, NoiseFilter};
+pub use parse::{Blob, ColumnRecord, FrameProfile, HEADER_READ_LEN, SplashParticle, check_header, crc32};
 pub use scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, ripple_scale};

@@ -1,15 +1,13 @@
 //! The checked, zero-copy view over blob bytes.
 
-use zerocopy::FromBytes;
-use zerocopy::little_endian::{I16, I32, U16, U32};
+use zerocopy::little_endian::{I16, I32, U32};
+use zerocopy::{FromBytes, Immutable, KnownLayout, Unaligned};
 
-use super::header::{
-    FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN, SURGE_FORMAT_VERSION,
-};
+use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MAGIC, SPLASH_RECORD_LEN};
 use super::scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, SceneBlock};
 use crate::error::{BlobError, Found};
 use crate::fixed_point::Q14_ONE;
-use crate::limits::MAX_HEIGHT_QUANTA;
+use crate::limits::{MAX_COLUMN_WEIGHT, MAX_HEIGHT_QUANTA};
 
 /// CRC-32/ISO-HDLC (the zlib/PNG CRC), byte-table variant: 1 KiB of flash, about 8× faster
 /// than the bitwise variant, which matters for a multi-megabyte blob on a Cortex-M4.
@@ -47,34 +45,49 @@ pub struct Blob<T: AsRef<[u8]>> {
     layout: Layout,
 }
 
-/// One frame's column profile: three 16-bit planes of N entries each.
-#[derive(Debug, Clone, Copy)]
-pub struct FrameProfile<'a> {
-    /// `Den[n]`, the x-weight sum of column n.
-    pub den: &'a [U16],
-    /// Low 16 bits of `Num[n]` (unsigned).
-    pub num_lo: &'a [U16],
-    /// High 16 bits of `Num[n]` (signed): `Num = num_hi · 2^16 + num_lo`.
-    pub num_hi: &'a [I16],
+/// One profile column as stored (format version 3), a little-endian `u32`: the low half is
+/// the column's mean height `h = round(Num / Den)` in quanta (`i16`; 0 where `Den = 0`), the
+/// high half its x-weight sum `Den` (`u16`, at most [`MAX_COLUMN_WEIGHT`]). One 32-bit load
+/// gives the animator both halves, and each multiplies as a signed 16-bit half.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, FromBytes, KnownLayout, Immutable, Unaligned)]
+#[repr(transparent)]
+pub struct ColumnRecord(U32);
+
+impl ColumnRecord {
+    /// The record of a column with mean height `height` (quanta) and weight sum `den`.
+    pub const fn new(height: i16, den: u16) -> ColumnRecord {
+        ColumnRecord(U32::new(((den as u32) << 16) | height as u16 as u32))
+    }
+    /// The record as one word: `Den · 2^16 + (h as u16)`.
+    #[inline(always)]
+    pub const fn word(self) -> u32 {
+        self.0.get()
+    }
+    /// The mean height `h` in quanta from the rest level.
+    pub const fn height(self) -> i16 {
+        self.0.get() as u16 as i16
+    }
+    /// The x-weight sum `Den`.
+    pub const fn den(self) -> u16 {
+        (self.0.get() >> 16) as u16
+    }
 }
 
-/// One frame's three planes as one fixed-size view: the animators' inner loops address a
-/// line's planes from one pointer at constant offsets (`2N`, `4N` bytes).
-#[derive(Debug, zerocopy::FromBytes, zerocopy::KnownLayout, zerocopy::Immutable, zerocopy::Unaligned)]
-#[repr(C)]
-pub struct FramePlanes<const N: usize> {
-    /// `Den[n]`, as [`FrameProfile::den`].
-    pub den: [U16; N],
-    /// Low 16 bits of `Num[n]`, as [`FrameProfile::num_lo`].
-    pub num_lo: [U16; N],
-    /// High 16 bits of `Num[n]`, as [`FrameProfile::num_hi`].
-    pub num_hi: [I16; N],
+/// One frame's profile: a column record per mesh column.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameProfile<'a> {
+    /// Column n's record.
+    pub columns: &'a [ColumnRecord],
 }
 
 impl FrameProfile<'_> {
-    /// `Num[n]` reassembled, or `None` past the last column.
-    pub fn num(&self, n: usize) -> Option<i32> {
-        Some(((self.num_hi.get(n)?.get() as i32) << 16) | self.num_lo.get(n)?.get() as i32)
+    /// `Den[n]`, or `None` past the last column.
+    pub fn den(&self, n: usize) -> Option<u16> {
+        self.columns.get(n).map(|c| c.den())
+    }
+    /// Column n's mean height in quanta, or `None` past the last column.
+    pub fn height(&self, n: usize) -> Option<i16> {
+        self.columns.get(n).map(|c| c.height())
     }
 }
 
@@ -91,7 +104,7 @@ pub struct SplashParticle {
     pub vy: i32,
 }
 
-/// The bytes [`check_header`] needs at most: the header and a version-2 scene block.
+/// The bytes [`check_header`] needs at most: the header and a scene block.
 pub const HEADER_READ_LEN: u16 = HEADER_LEN + SCENE_BLOCK_LEN;
 
 /// Checks a blob's header alone against the length of the whole blob: magic, version, every
@@ -115,7 +128,7 @@ fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layou
         return Err(BlobError::BadMagic { found: header.magic });
     }
     let scene = match header.version.get() {
-        SURGE_FORMAT_VERSION => Scene::Surge,
+        FORMAT_VERSION if header.scene_kind.get() == 0 => Scene::Surge,
         FORMAT_VERSION => header_bytes
             .get(HEADER_LEN as usize..HEADER_READ_LEN as usize)
             .and_then(|b| SceneBlock::read_from_bytes(b).ok())
@@ -210,15 +223,15 @@ impl<T: AsRef<[u8]>> Blob<T> {
         Ok(())
     }
 
-    /// Every column's `Num / Den` must be a mean of heights in `[-32767, 32767]`:
-    /// `|Num| <= 32767 · Den` (so an empty column has `Num = 0`). This bounds every sum the
-    /// animator forms, whatever bytes a blob holds.
+    /// Every column record must hold `Den <= MAX_COLUMN_WEIGHT` and a mean height in
+    /// `[-32767, 32767]`, 0 where `Den = 0`. This bounds every sum the animator forms
+    /// (`w_z · Den < 2^30`, `|Σ w_z · Den · h| < 2^15 · Σ w_z · Den`), whatever bytes a blob holds.
     fn check_profiles(&self) -> Result<(), BlobError> {
         for frame in 0..self.fields.frames {
             let Some(p) = self.profile(frame) else { continue };
-            for n in 0..self.fields.columns as usize {
-                let (Some(den), Some(num)) = (p.den.get(n), p.num(n)) else { continue };
-                if (num as i64).abs() > MAX_HEIGHT_QUANTA as i64 * den.get() as i64 {
+            for (n, c) in p.columns.iter().enumerate() {
+                let (den, height) = (c.den() as u32, c.height() as i32);
+                if den > MAX_COLUMN_WEIGHT || height.abs() > MAX_HEIGHT_QUANTA || (den == 0 && height != 0) {
                     return Err(BlobError::ProfileOutOfRange { frame, column: n as u16 });
                 }
             }
@@ -315,23 +328,19 @@ impl<T: AsRef<[u8]>> Blob<T> {
         if frame >= self.fields.frames {
             return None;
         }
-        let n = self.fields.columns as usize;
         let start = self.layout.profiles + frame as u64 * self.layout.profile_len;
-        let bytes = self.section(start, self.layout.profile_len);
-        let (den, rest) = <[U16]>::ref_from_prefix_with_elems(bytes, n).ok()?;
-        let (num_lo, rest) = <[U16]>::ref_from_prefix_with_elems(rest, n).ok()?;
-        let num_hi = <[I16]>::ref_from_bytes(rest).ok()?;
-        Some(FrameProfile { den, num_lo, num_hi })
+        let columns = <[ColumnRecord]>::ref_from_bytes(self.section(start, self.layout.profile_len)).ok()?;
+        Some(FrameProfile { columns })
     }
 
-    /// Frame `frame`'s planes as one `N`-column view, or `None` past the last frame or when
-    /// the blob's columns are not `N`.
-    pub fn frame_planes<const N: usize>(&self, frame: u32) -> Option<&FramePlanes<N>> {
+    /// Frame `frame`'s column records as a fixed-size array (the animators' inner loops index
+    /// it without checks), or `None` past the last frame or when the blob's columns are not `N`.
+    pub fn frame_columns<const N: usize>(&self, frame: u32) -> Option<&[ColumnRecord; N]> {
         if frame >= self.fields.frames || self.fields.columns as usize != N {
             return None;
         }
         let start = self.layout.profiles + frame as u64 * self.layout.profile_len;
-        FramePlanes::<N>::ref_from_bytes(self.section(start, self.layout.profile_len)).ok()
+        <[ColumnRecord; N]>::ref_from_bytes(self.section(start, self.layout.profile_len)).ok()
     }
 
     fn splash_index(&self) -> &[U32] {

@@ -1,8 +1,8 @@
-//! The scene a blob animates (SPEC §7) and its block in the format (version 2).
+//! The scene a blob animates (SPEC §7) and its block in the format.
 //!
-//! A surging blob is format version 1, byte for byte as before the other scenes existed. A
-//! ripple or whirlpool blob is version 2: the header's former `reserved` field (offset 94)
-//! holds the scene kind, and a fixed [`SCENE_BLOCK_LEN`]-byte block follows the header:
+//! The header's field at offset 94 holds the scene kind. A surging blob (kind 0) has no scene
+//! block; a ripple or whirlpool blob has a fixed [`SCENE_BLOCK_LEN`]-byte block after the
+//! header:
 //!
 //! | offset | type | field | meaning |
 //! |---|---|---|---|

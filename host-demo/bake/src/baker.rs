@@ -24,7 +24,7 @@ use std::path::Path;
 use waveslice_core::blob::{BlobWriter, HeaderFields, Scene, blob_len, ripple_scale};
 use waveslice_core::fixed_point::{Q14_ONE, fluctuation_to_q14, from_q14, to_q16};
 use waveslice_core::limits::{
-    CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_FRAMES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM,
+    CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_COLUMN_WEIGHT, MAX_FRAMES, MAX_WEIGHT_BITS,
 };
 use waveslice_core::noise::{Monotonicity, NoiseLookup, to_q14};
 use waveslice_core::profile::{ProfileBuilder, columns_in_window};
@@ -184,7 +184,8 @@ fn height_quantum(frames: &[SurfaceFrame], rest_level: f64) -> f64 {
     if deviation > 0.0 { deviation / HEIGHT_QUANTA_USED } else { 1e-6 }
 }
 
-/// The largest `q <= 14` for which every column's weight sum `Σ floor(2^q g + ½)` fits 65 535:
+/// The largest `q <= 14` for which every column's weight sum `Σ floor(2^q g + ½)` fits
+/// [`MAX_COLUMN_WEIGHT`] (32 767, a signed 16-bit half of the column record):
 /// that sum is at most `Σ (2^q g + ½)`, which [`column_bound`] computes.
 fn weight_bits(frames: &[SurfaceFrame], columns: usize, length_x: f64, sigma: f64, half_window: f64) -> u16 {
     let cell = length_x / columns as f64;
@@ -192,7 +193,7 @@ fn weight_bits(frames: &[SurfaceFrame], columns: usize, length_x: f64, sigma: f6
         .rev()
         .find(|&q| {
             frames.iter().all(|frame| {
-                column_bound(frame, columns, cell, sigma, half_window, q) <= MAX_WEIGHT_SUM as f64
+                column_bound(frame, columns, cell, sigma, half_window, q) <= MAX_COLUMN_WEIGHT as f64
             })
         })
         .unwrap_or(1)

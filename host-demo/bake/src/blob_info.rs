@@ -112,12 +112,13 @@ pub fn player_ram_bytes<T: AsRef<[u8]>>(blob: &Blob<T>) -> usize {
         .map_or_else(|| animator_ram_bytes(f.columns as usize, f.slices as usize), |p| p.ram_bytes())
 }
 
-/// Bytes of RAM the core's animator takes for `(N, K)`: its accumulators (`12 N`), line
-/// frames (`4 K`), z kernel and bookkeeping. Matches `size_of::<Animator<N, M, K>>()` for
-/// the sizes the host instantiates (checked by a test).
+/// Bytes of RAM the core's animator takes for `(N, K)`: its row sums (`8 N`), line frames
+/// (`4 K`), z kernel and bookkeeping. Matches `size_of::<Animator<N, M, K>>()` for the sizes
+/// the host instantiates (checked by a test).
 pub fn animator_ram_bytes(columns: usize, slices: usize) -> usize {
-    let fixed = std::mem::size_of::<waveslice_core::Animator<'static, 1, 1, 1>>() - 12 - 4;
-    fixed + 12 * columns + 4 * slices
+    // Two columns and slices: whole 8-byte units, so no padding hides in the difference.
+    let fixed = std::mem::size_of::<waveslice_core::Animator<'static, 2, 1, 2>>() - 8 * 2 - 4 * 2;
+    fixed + 8 * columns + 4 * slices
 }
 
 /// The whirlpool's annulus in output cells from the domain centre, `(a · N, a e^{2πb} · N)`

@@ -82,11 +82,7 @@ fn a_ripple_blob_has_the_output_lengths_and_the_surge_profiles() {
         for frame in [0, surge.fields().frames / 2] {
             let (a, b) = (surge.profile(frame).unwrap(), blob.profile(frame).unwrap());
             for n in 0..surge.fields().columns as usize {
-                assert_eq!(
-                    (a.den[n].get(), a.num(n)),
-                    (b.den[n].get(), b.num(n)),
-                    "frame {frame} column {n}"
-                );
+                assert_eq!((a.den(n), a.height(n)), (b.den(n), b.height(n)), "frame {frame} column {n}");
             }
         }
     }

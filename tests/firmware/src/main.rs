@@ -26,7 +26,7 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{
-    Animator, ArtificialSplashes, Blob, HeightField, Ripple, Settings, SplashSettings, Whirlpool,
+    Animator, ArtificialSplashes, Blob, FramePolicy, HeightField, Ripple, Settings, SplashSettings, Whirlpool,
 };
 
 /// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
@@ -34,8 +34,8 @@ static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
 static RIPPLE_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-ripple.wsb");
 static WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-whirlpool.wsb");
 /// `GOLDEN_RIPPLE` and `GOLDEN_WHIRLPOOL` of `tests/tests/determinism.rs`.
-const GOLDEN_RIPPLE: u64 = 0x32ae_77ac_c2a7_f115;
-const GOLDEN_WHIRLPOOL: u64 = 0x67a6_2619_b019_dfab;
+const GOLDEN_RIPPLE: u64 = 0x5979_a875_20f5_6a06;
+const GOLDEN_WHIRLPOOL: u64 = 0xb07c_d26e_4ccd_7e5e;
 /// `waveslice_tests::TINY_RIPPLE_RING`.
 const TINY_RIPPLE_RING: usize = 8;
 
@@ -44,9 +44,9 @@ static PAPER_SURGE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-surg
 static PAPER_RIPPLE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-ripple.wsb"));
 static PAPER_WHIRLPOOL: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-whirlpool.wsb"));
 /// `GOLDEN_PAPER_*` of `tests/tests/determinism.rs`.
-const GOLDEN_PAPER_SURGE: u64 = 0xabf5_0eed_3782_f8a5;
-const GOLDEN_PAPER_RIPPLE: u64 = 0x0368_e31a_81cb_2bad;
-const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xcdc4_f4f6_c98b_e51d;
+const GOLDEN_PAPER_SURGE: u64 = 0xecc0_ac1f_9385_7a04;
+const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
+const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
 /// The ±15° band of a 128 × 128 ripple (`Ripple::band_rows`).
 const PAPER_RIPPLE_RING: usize = 29;
 // Every blob must fit the 4 MiB of code memory with the program: refused at compile time.
@@ -56,9 +56,9 @@ const _: () = assert!(
 );
 
 /// Size of the fixture (`GOLDEN_BLOB.0` in `tests/tests/determinism.rs`).
-const GOLDEN_BLOB_LEN: usize = 4328;
+const GOLDEN_BLOB_LEN: usize = 3560;
 /// `GOLDEN_HEIGHTS` of `tests/tests/determinism.rs`.
-const GOLDEN_HEIGHTS: u64 = 0x30b1_ce9c_5b7b_3271;
+const GOLDEN_HEIGHTS: u64 = 0xe452_1d62_0873_a05c;
 /// `GOLDEN_SPLASHES` of `tests/tests/determinism.rs`.
 const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
 /// `DIGEST_SPLASHES` of `tests/src/lib.rs`: keep the two in step.
@@ -219,6 +219,17 @@ fn main() -> ! {
             Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob))
         }),
     ];
+    // A budget's worst case rather than a digest: at A = 256 frames per noise row (wrapping)
+    // neighbouring lines rarely show the same frame, so the core's merging of shared frames
+    // saves next to nothing.
+    let _ = scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge_fast", PAPER_SURGE, |blob| {
+        let fast = Settings {
+            speed: U16F16::from_num(256),
+            policy: FramePolicy::Wrap,
+            ..Settings::from_blob(&blob)
+        };
+        Animator::<128, 128, 256>::new(blob, fast)
+    });
     if paper != [GOLDEN_PAPER_SURGE, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_WHIRLPOOL] {
         fail(format_args!(
             "paper-sized digests {:#018x}, {:#018x}, {:#018x} differ from the host's {:#018x}, {:#018x}, {:#018x}",

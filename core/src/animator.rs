@@ -15,7 +15,7 @@
 //! Per row, over the lines of its window (at most `L` of them), from each line's column record
 //! (`Den` and the mean height `h`, [`ColumnRecord`]) and `a = w_z · Den`:
 //! `S_den[n] = Σ a` and `S_num[n] = Σ floor(a · h / 2^16)`. The z weights have `q_z` bits with
-//! `L · 2^q_z <= 16383` and `Den <= 32767`, so `a < 2^29`, `S_den < 2^29` and
+//! `L · 2^q_z <= 65535` and `Den <= 32767`, so `a < 2^30`, `S_den < 2^31` and
 //! `|S_num| <= S_den / 2 + L`: no overflow for any validated blob. Neighbouring lines that
 //! show the same frame are one line with their summed weight (exact). Then one division per
 //! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`]).
@@ -55,8 +55,8 @@ fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Ran
 }
 
 /// What a z window may hold: with at least one weight bit, `lines · 2 <= MAX_WEIGHT_SUM`.
-const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 8191 slice lines";
-const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 8191, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
+const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 32767 slice lines";
+const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 32767, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
 
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
@@ -164,7 +164,7 @@ pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
     z_bits: u8,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     lines: [[u16; 2]; K],
-    /// Row sums of each column: `S_den = Σ w_z · Den` (below 2^29) and
+    /// Row sums of each column: `S_den = Σ w_z · Den` (below 2^31) and
     /// `S_num = Σ floor(w_z · Den · h / 2^16)` (`|S_num| <= S_den / 2 + L`), side by side so
     /// that the Cortex-M4 reads and writes both with one `ldrd` / `strd`.
     acc: [RowSums; N],
@@ -581,7 +581,7 @@ impl RowSums {
 }
 
 /// One line's contribution to a cell, from its weight `w` (< 2^15) and the column record
-/// `word` (`Den · 2^16 + h`): `a = w · Den` (< 2^29) to `S_den` and `floor(a · h / 2^16)` to
+/// `word` (`Den · 2^16 + h`): `a = w · Den` (< 2^30) to `S_den` and `floor(a · h / 2^16)` to
 /// `S_num`. The shapes are the Cortex-M4's `smultb` and `smlawb` (both exact here).
 #[inline(always)]
 const fn line_terms(w: i32, word: u32) -> (i32, i32) {

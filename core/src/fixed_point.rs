@@ -35,22 +35,21 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 }
 
 /// The cell's height from its row sums: `round(S_num · 2^16 / S_den)`, ties up, exactly,
-/// saturated to `i16`; 0 when `S_den = 0`. The same on every target, in 32-bit operations
-/// with one unsigned division.
+/// saturated to `i16`; 0 when `S_den = 0`. The same on every target, with one 32-bit unsigned
+/// division and one 32 × 32 → 64-bit product.
 ///
 /// The estimate divides `S_num` shifted up by `u = min(16, lz(S_den) − 1)` bits (`lz`:
 /// leading zeros) by `S_den` shifted down by `16 − u`: a divisor `d` of 15 significant bits,
 /// so the estimate is within `|h| / 2^14 + 1` (at most 3) of the quotient. It runs on
 /// `S_num · 2^u + 32768 · d`, kept non-negative by starting from −32768 for smaller means
-/// (which saturate). The exact remainder `S_num · 2^16 + floor(S_den / 2) − q · S_den` then
-/// corrects it in at most four steps; below `4 · S_den < 2^31`, it is exact in wrapping
-/// 32-bit arithmetic. (The estimate alone differed by a quantum between rows of a flat field
+/// (which saturate). The exact remainder `S_num · 2^16 + floor(S_den / 2) − q · S_den` (64
+/// bits) then corrects it in at most four steps. (The estimate alone differed by a quantum between rows of a flat field
 /// whose windows hold different weight sums.)
 ///
-/// Valid row sums (`S_den < 2^29`, `|S_num| <= S_den / 2 + 16`, which every validated blob
+/// Valid row sums (`S_den < 2^31`, `|S_num| <= S_den / 2 + 16`, which every validated blob
 /// gives: see [`crate::Animator`]) cannot overflow any step; other sums give an unspecified
 /// height, never a panic (the shifts and the division are of amounts and by divisors that
-/// are always in range, and the rest wraps).
+/// are always in range, and the 64-bit remainder cannot overflow).
 #[inline(always)]
 pub fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
     let lz = s_den.leading_zeros();
@@ -65,16 +64,16 @@ pub fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
     let biased = (scaled.max(lowest) as u32).wrapping_sub(lowest as u32).wrapping_add(divisor.get() >> 1);
     let mut q = (biased / divisor) as i32 - 32_768;
     // Round half up is floor(n / S_den) with n = S_num · 2^16 + floor(S_den / 2).
-    let den = s_den as i32;
-    let mut r = s_num.wrapping_shl(16).wrapping_add(den >> 1).wrapping_sub(q.wrapping_mul(den));
+    let den = s_den as i64;
+    let mut r = ((s_num as i64) << 16) + (den >> 1) - q as i64 * den;
     let mut steps = 0;
     while steps < 4 {
         if r < 0 {
             q -= 1;
-            r = r.wrapping_add(den);
+            r += den;
         } else if r >= den {
             q += 1;
-            r = r.wrapping_sub(den);
+            r -= den;
         } else {
             break;
         }
@@ -202,7 +201,7 @@ mod tests {
         };
         let mut checked = 0;
         for _ in 0..400_000 {
-            let s_den = ((next() >> 35) >> (next() % 29)) as u32 | 1;
+            let s_den = ((next() >> 33) >> (next() % 31)) as u32 | 1;
             let reach = (s_den / 2 + 16) as i64;
             let s_num = ((next() % (2 * reach as u64 + 1)) as i64 - reach) as i32;
             let exact = exact_mean(s_num, s_den);
@@ -214,8 +213,8 @@ mod tests {
         assert!(checked == 400_000);
         assert_eq!(mean_from_row_sums(5, 0), 0);
         assert_eq!(mean_from_row_sums(-1, 1), i16::MIN);
-        assert_eq!(mean_from_row_sums((1 << 28) + 16, (1 << 29) - 1), i16::MAX);
-        assert_eq!(mean_from_row_sums(-(1 << 28) - 16, (1 << 29) - 1), i16::MIN);
+        assert_eq!(mean_from_row_sums((1 << 30) + 16, (1 << 31) - 1), i16::MAX);
+        assert_eq!(mean_from_row_sums(-(1 << 30) - 16, (1 << 31) - 1), i16::MIN);
         // Sums no valid blob gives: any height, but no panic.
         for (s_num, s_den) in [(i32::MAX, 3), (i32::MIN, u32::MAX), (i32::MIN, 1), (i32::MAX, u32::MAX)] {
             let _ = mean_from_row_sums(s_num, s_den);

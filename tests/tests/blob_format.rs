@@ -203,7 +203,7 @@ fn each_bad_header_field_gets_its_own_error() {
         (76, 0x8000u32.to_le_bytes().to_vec(), "window_x"),
         (88, 16385u16.to_le_bytes().to_vec(), "fluctuation"),
         (90, 7u16.to_le_bytes().to_vec(), "policy"),
-        (94, 1u16.to_le_bytes().to_vec(), "scene_kind"),
+        (94, 7u16.to_le_bytes().to_vec(), "scene_kind"),
     ];
     for (at, value, name) in field_errors {
         match Blob::new_checked(&patched(at, &value)[..]) {

@@ -78,6 +78,21 @@ for scene in ripple whirlpool paper_surge paper_ripple paper_whirlpool; do
     [[ -n "$got" ]] || die "firmware printed no ${scene}_digest= line"
     [[ "$got" == "${!want}" ]] || die "$scene digest $got differs from golden ${!want} (tests/tests/determinism.rs)"
 done
+# The measured table `waveslice inspect` quotes (waveslice_bake::blob_info::CORTEX_M4_INSTRUCTIONS):
+# warn, not fail, when it no longer says what this run printed (instruction counts are not a
+# correctness check; the digests are).
+table="$here/../../host-demo/bake/src/blob_info.rs"
+stale=0
+while read -r name want; do
+    got="$(printf '%s\n' "$output" | sed -n "s/.*\b${name}=\([0-9]*\)$/\1/p" | head -1)"
+    if [[ "$got" != "$want" ]]; then
+        echo "firmware: warning: $name printed ${got:-nothing}, CORTEX_M4_INSTRUCTIONS in $table says $want" >&2
+        stale=1
+    fi
+done < <(sed -n 's/^ *("\([a-z_]*instructions_per_frame\)", "[^"]*", [0-9]*, [0-9]*, [0-9]*, \([0-9_]*\)),$/\1 \2/p' "$table" | awk '{ gsub("_", "", $2); print $1, $2 }')
+if [[ $stale -eq 0 ]]; then
+    echo "firmware: the measured table in $table is current"
+fi
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
     echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
 echo "firmware: OK: digests $digest and $splash_digest, the tiny ripple's and whirlpool's $golden_ripple and $golden_whirlpool, and the paper-sized surge's, ripple's and whirlpool's $golden_paper_surge, $golden_paper_ripple and $golden_paper_whirlpool match the host's golden digests"

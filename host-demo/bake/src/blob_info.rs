@@ -164,6 +164,39 @@ pub fn describe_scene(fields: &HeaderFields) -> String {
     }
 }
 
+/// Instructions per frame (`set_clock` and every row) measured on the QEMU Cortex-M4 model by
+/// `tests/firmware/run.sh`, which prints each under the name in the first column and warns
+/// when this table no longer says what it printed: (name, scene, N, M, K, instructions).
+///
+/// Measured on the firmware's fixtures (the tiny fixtures; the synthetic scene's 256 frames
+/// baked at the paper's sizes), at their own F and A: lines that show the same frame are
+/// cheaper, so another blob of the same size costs about as much, not exactly as much (the
+/// paper-sized surge with no shared frames is `paper_surge_fast`).
+pub const CORTEX_M4_INSTRUCTIONS: [(&str, &str, u16, u16, u16, u64); 7] = [
+    ("instructions_per_frame", "surge", 16, 16, 32, 52_240),
+    ("ripple_instructions_per_frame", "ripple", 16, 16, 32, 168_840),
+    ("whirlpool_instructions_per_frame", "whirlpool", 16, 16, 32, 95_240),
+    ("paper_surge_instructions_per_frame", "surge", 128, 128, 256, 1_828_800),
+    ("paper_ripple_instructions_per_frame", "ripple", 128, 128, 256, 6_620_680),
+    ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 2_355_520),
+    ("paper_surge_fast_instructions_per_frame", "surge, no shared frames", 128, 128, 256, 2_484_080),
+];
+
+/// The Cortex-M4 figure of [`CORTEX_M4_INSTRUCTIONS`] for a blob's scene and sizes, if the
+/// firmware measures that size: `(instructions, no-shared-frames worst case if measured)`.
+pub fn cortex_m4_instructions(fields: &HeaderFields) -> Option<(u64, Option<u64>)> {
+    let sizes = (fields.columns, fields.rows, fields.slices);
+    let find = |scene: &str| {
+        CORTEX_M4_INSTRUCTIONS
+            .iter()
+            .find(|&&(_, s, n, m, k, _)| s == scene && (n, m, k) == sizes)
+            .map(|&(.., instructions)| instructions)
+    };
+    let scene = fields.scene.name();
+    let worst = if scene == "surge" { find("surge, no shared frames") } else { None };
+    find(scene).map(|typical| (typical, worst))
+}
+
 /// A human-readable description of a blob's header and memory budget.
 pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
     let f = blob.fields();
@@ -253,6 +286,25 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
         2 * f.columns as usize,
         2 * f.columns as usize * f.rows as usize
     );
+    match cortex_m4_instructions(f) {
+        Some((typical, worst)) => {
+            let worst = worst.map_or(String::new(), |w| format!(", {w} when no two lines share a frame"));
+            let _ = writeln!(
+                s,
+                "  Cortex-M4       {typical} instructions per frame measured at these sizes{worst} \
+                 (QEMU model, tests/firmware/run.sh; {:.1} ms at 168 MHz if one per cycle)",
+                typical as f64 / 168e3
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "  Cortex-M4       not measured at {} x {} x {} (tests/firmware/run.sh measures 16 x 16 x 32 \
+                 and the paper's sizes)",
+                f.columns, f.rows, f.slices
+            );
+        }
+    }
     s
 }
 
@@ -269,5 +321,18 @@ mod tests {
         assert!((outer - 15.0 * (std::f64::consts::TAU * 25.0 / 128.0).exp()).abs() < 1e-9, "{outer}");
         assert!((outer - 51.2).abs() < 0.05, "{outer}");
         assert_eq!(annulus_cells(&Scene::Surge, 128), None);
+    }
+
+    #[test]
+    fn inspect_quotes_the_cortex_m4_figure_of_the_measured_sizes_only() {
+        let (sequence, settings) = crate::presets::paper_fixture(crate::animation::SceneKind::Surge);
+        let (bytes, _) = crate::baker::bake_sequence(&sequence, &settings).unwrap();
+        let blob = Blob::new_checked(&bytes[..]).unwrap();
+        let (typical, worst) = cortex_m4_instructions(blob.fields()).expect("the paper's sizes are measured");
+        assert!(worst.is_some_and(|w| w >= typical), "{typical} {worst:?}");
+        assert!(describe(&blob).contains(&format!("{typical} instructions per frame")));
+        let mut other = *blob.fields();
+        other.columns = 96;
+        assert_eq!(cortex_m4_instructions(&other), None);
     }
 }

@@ -29,7 +29,21 @@
 //! angles_deg = [15.0, -15.0]  # ripple: θ_d, degrees in [-90, 90], one per direction
 //! # spiral_a = 0.1171875  # whirlpool: a of r = a e^{bt}, unit-domain length (15/128)
 //! # spiral_b = 0.1953125  # whirlpool: b per radian (25/128); a e^{2πb} <= 0.5
+//! [loop]             # present: bake a seamless loop (needs sampling.policy = "wrap")
+//! overlap_s = 0.5    # cross-fade, s of simulation, > 0 (default 0.5), at most a third of the frames
+//! # overlap_frames = 50  # or the cross-fade in stored frames, >= 1 (not with overlap_s)
 //! ```
+//!
+//! `[loop]` is off when the table is absent. With it the baker ([`crate::looping`]) chooses
+//! the loop's end frame E among the last third of the frames, the one whose continuation
+//! `E, E+1, …` is closest to the first frames `0, 1, …` over the overlap, stores E frames,
+//! and cross-fades the first `overlap` of them from the continuation into the start, so that
+//! with `policy = "wrap"` the last stored frame runs into the first without a jump. The
+//! overlap is refused when it is 0 or negative (here), when it rounds to no frame or is longer
+//! than a third of the frames, and for fewer than [`crate::looping::MIN_LOOP_FRAMES`] frames
+//! (at bake time, [`crate::looping::LoopError`]); `[loop]` with `policy = "clamp"` is refused
+//! here, since a clamped animation never reaches the seam (`docs/decisions.md`, "Seamless
+//! loops").
 //!
 //! Every key is optional and has the paper's default (SPEC, Table 4 surging column). Unknown
 //! keys are errors, and so are the ripple keys (`directions`, `angles_deg`) with another
@@ -50,8 +64,9 @@ pub use waveslice_core::FramePolicy;
 pub use waveslice_core::blob::NoiseFilter;
 use waveslice_core::blob::Scene;
 use waveslice_core::limits::{
-    CLOCK_AND_SPEED_LIMIT, COLUMNS_RANGE, DIRECTIONS_RANGE, MAX_COLUMNS, MAX_DIRECTIONS, MAX_NOISE_ROWS,
-    MAX_ROWS, MAX_SLICES, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE, WINDOW_CELLS_RANGE,
+    CLOCK_AND_SPEED_LIMIT, COLUMNS_RANGE, DIRECTIONS_RANGE, MAX_COLUMNS, MAX_DIRECTIONS, MAX_FRAMES,
+    MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE,
+    WINDOW_CELLS_RANGE,
 };
 use waveslice_core::{BlobError, Found};
 
@@ -117,6 +132,79 @@ pub struct FilterSettings {
     pub window_x: f64,
     /// Full z window in cells, default 2.0.
     pub window_z: f64,
+}
+
+/// The cross-fade length of the `[loop]` table when neither key is given, seconds.
+pub const DEFAULT_OVERLAP_S: f64 = 0.5;
+
+/// The loop table (`[loop]`): present means "bake a seamless loop" (issue 14).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoopSettings {
+    /// The cross-fade in seconds of simulation, > 0, at most a third of the frames' span
+    /// (checked at bake time, when the frames give `dt`); rounded to whole frames. Default
+    /// [`DEFAULT_OVERLAP_S`] when `overlap_frames` is not given either.
+    pub overlap_s: Option<f64>,
+    /// The cross-fade in stored frames, >= 1, at most a third of the frames; instead of
+    /// `overlap_s` (giving both is refused). Signed so that a negative value is refused by
+    /// name rather than by the TOML parser.
+    pub overlap_frames: Option<i64>,
+}
+
+/// The cross-fade length as the file gives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Overlap {
+    /// Seconds (`loop.overlap_s`, or the default).
+    Seconds(f64),
+    /// Stored frames (`loop.overlap_frames`).
+    Frames(u32),
+}
+
+impl Overlap {
+    /// The key the value came from (the default counts as `loop.overlap_s`).
+    pub const fn key(self) -> &'static str {
+        match self {
+            Overlap::Seconds(_) => "loop.overlap_s",
+            Overlap::Frames(_) => "loop.overlap_frames",
+        }
+    }
+
+    /// The value as given, in its key's unit.
+    pub fn value(self) -> f64 {
+        match self {
+            Overlap::Seconds(s) => s,
+            Overlap::Frames(f) => f64::from(f),
+        }
+    }
+}
+
+impl LoopSettings {
+    /// The overlap: `overlap_frames`, else `overlap_s`, else [`DEFAULT_OVERLAP_S`]. Only
+    /// meaningful after [`AnimationSettings::validate`] (which refuses both, and values <= 0).
+    pub fn overlap(&self) -> Overlap {
+        match (self.overlap_frames, self.overlap_s) {
+            (Some(frames), _) => Overlap::Frames(u32::try_from(frames).unwrap_or(0)),
+            (None, Some(seconds)) => Overlap::Seconds(seconds),
+            (None, None) => Overlap::Seconds(DEFAULT_OVERLAP_S),
+        }
+    }
+
+    fn validate(&self, policy: FramePolicy) -> Result<(), AnimationError> {
+        if self.overlap_s.is_some() && self.overlap_frames.is_some() {
+            return Err(AnimationError::Exclusive { key: "loop.overlap_s", other: "loop.overlap_frames" });
+        }
+        if let Some(s) = self.overlap_s {
+            check("loop.overlap_s", s, s > 0.0, "> 0 s, at most a third of the frames' span")?;
+        }
+        if let Some(f) = self.overlap_frames {
+            let allowed = format!("1..={} frames, at most a third of the frames", MAX_FRAMES / 3);
+            check("loop.overlap_frames", f as f64, (1..=i64::from(MAX_FRAMES / 3)).contains(&f), &allowed)?;
+        }
+        if policy != FramePolicy::Wrap {
+            return Err(AnimationError::LoopNeedsWrap { policy: policy.name() });
+        }
+        Ok(())
+    }
 }
 
 /// Which flow the blob animates (SPEC §7), named as the core's [`Scene::name`].
@@ -370,6 +458,9 @@ pub struct AnimationSettings {
     pub filter: FilterSettings,
     /// `[scene]`.
     pub scene: SceneSettings,
+    /// `[loop]`: `None` (no table) bakes the frames as they are.
+    #[serde(rename = "loop")]
+    pub looping: Option<LoopSettings>,
 }
 
 impl Default for MeshSettings {
@@ -424,6 +515,18 @@ pub enum AnimationError {
         /// The allowed range, in words.
         allowed: String,
     },
+    /// Two keys that say the same thing in different units; give one.
+    Exclusive {
+        /// `table.key`.
+        key: &'static str,
+        /// The other `table.key`.
+        other: &'static str,
+    },
+    /// `[loop]` with a frame policy other than wrap.
+    LoopNeedsWrap {
+        /// The policy's name in the file (`"clamp"`).
+        policy: &'static str,
+    },
     /// A `[scene]` key of another kind (say `spiral_a` with `kind = "ripple"`).
     NotForKind {
         /// `scene.key`.
@@ -442,6 +545,14 @@ impl fmt::Display for AnimationError {
             AnimationError::OutOfRange { key, value, allowed } => {
                 write!(f, "animation setting {key} = {value} is out of range (allowed: {allowed})")
             }
+            AnimationError::Exclusive { key, other } => {
+                write!(f, "animation settings {key} and {other} are both given (allowed: one of them)")
+            }
+            AnimationError::LoopNeedsWrap { policy } => write!(
+                f,
+                "animation table [loop] with sampling.policy = \"{policy}\" (allowed: only with policy = \"wrap\"; \
+                 a clamped animation stops at its last frame and never shows the loop's seam)"
+            ),
             AnimationError::NotForKind { key, owner, kind } => write!(
                 f,
                 "animation setting {key} is a {owner} setting but scene.kind = \"{kind}\" (allowed: only with kind = \"{owner}\")"
@@ -522,6 +633,9 @@ impl AnimationSettings {
         let windows = 1.0..=MAX_WINDOW_CELLS as f64;
         check("filter.window_x", f.window_x, windows.contains(&f.window_x), WINDOW_CELLS_RANGE)?;
         check("filter.window_z", f.window_z, windows.contains(&f.window_z), WINDOW_CELLS_RANGE)?;
+        if let Some(looping) = &self.looping {
+            looping.validate(s.policy)?;
+        }
         // Lz / Lx is known without the frames only for a square domain (length_z unset).
         let ratio = if m.length_z.is_none() { Some(1.0) } else { None };
         self.scene.validate(ratio)

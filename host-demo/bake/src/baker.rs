@@ -15,6 +15,10 @@
 //! - whirlpool: one noise table and the per-cell map of [`crate::whirlpool_map`].
 //!
 //! Constraint (6) and the monotonicity report are checked against every table.
+//!
+//! With `[loop]` the blob stores a seamless loop of the frames instead of all of them: the
+//! end frame and the cross-fade are [`crate::looping`]'s, the profiles are blended here at
+//! the integer `(Num, Den)` stage, and the report says what was chosen ([`LoopReport`]).
 
 use std::fmt;
 use std::fs;
@@ -22,7 +26,7 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use waveslice_core::blob::{BlobWriter, HeaderFields, Scene, blob_len, ripple_scale};
-use waveslice_core::fixed_point::{Q14_ONE, fluctuation_to_q14, from_q14, to_q16};
+use waveslice_core::fixed_point::{Q14_ONE, fluctuation_to_q14, from_q14, from_q16, to_q16};
 use waveslice_core::limits::{
     CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_FRAMES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM,
 };
@@ -32,6 +36,10 @@ use waveslice_core::{EmitError, ProfileError};
 
 use crate::animation::AnimationSettings;
 use crate::fbm::{NoiseError, NoiseTable};
+use crate::looping::{
+    LoopError, LoopReport, SeamStats, StoredFrame, blend_profiles, picture_period_rows, plan_loop,
+    stored_frames,
+};
 use crate::whirlpool_map::WhirlpoolGeometry;
 use waveslice_frames::{FrameScales, SurfaceFrame};
 
@@ -96,6 +104,8 @@ pub enum BakeError {
     /// The core refuses the scene for the frames' lengths ([`waveslice_core::blob::Scene::validate`]):
     /// a ripple whose angles leave too small an output domain.
     Scene(waveslice_core::BlobError),
+    /// The frames cannot hold the `[loop]` asked for.
+    Loop(LoopError),
     /// A setting that only the frames can check.
     OutOfRange {
         /// `table.key`.
@@ -132,6 +142,7 @@ impl fmt::Display for BakeError {
             }
             BakeError::Noise(_) => write!(f, "[noise] settings"),
             BakeError::Settings(e) => write!(f, "{e}"),
+            BakeError::Loop(e) => write!(f, "{e}"),
         }
     }
 }
@@ -149,6 +160,7 @@ impl std::error::Error for BakeError {
             | BakeError::NoiseTables { .. }
             | BakeError::NoiseShape { .. }
             | BakeError::Constraint6 { .. }
+            | BakeError::Loop(_)
             | BakeError::OutOfRange { .. } => None,
         }
     }
@@ -171,6 +183,8 @@ pub struct BakeReport {
     pub splashes: usize,
     /// Blob bytes.
     pub bytes: usize,
+    /// With `[loop]`: the loop chosen, its distance and its seam.
+    pub looped: Option<LoopReport>,
 }
 
 /// The quantum for the largest surface deviation from the rest level.
@@ -238,15 +252,34 @@ pub fn bake(
     let fluctuation_q14 = checked_fluctuation(settings, &noise_q14)?;
     let local = local_lengths(scales, settings);
     settings.validate_scene_lengths(local.0, local.1).map_err(BakeError::Scene)?;
-    let fields = header_fields(frames, scales, settings, speed, fluctuation_q14)?;
-    let (bytes, monotonicity) = write_blob(frames, &fields, local, &noise_q14)?;
+    let plan = match &settings.looping {
+        Some(looping) => Some(plan_loop(frames, scales, settings, looping).map_err(BakeError::Loop)?),
+        None => None,
+    };
+    let stored = stored_frames(frames.len(), plan.as_ref());
+    // The blob is made of frames 0..E + L of a loop: they set the quantum and the weight bits.
+    let used = frames.get(..plan.map_or(frames.len(), |p| p.used_frames())).unwrap_or(frames);
+    let fields = header_fields(used, &stored, scales, settings, speed, fluctuation_q14)?;
+    let (bytes, monotonicity, seam) =
+        write_blob(frames, &stored, &fields, local, &noise_q14, plan.is_some())?;
+    let looped = plan.map(|plan| LoopReport {
+        plan,
+        frames_given: frames.len(),
+        dt: scales.dt,
+        seam,
+        height_quantum: fields.height_quantum,
+        frame_period_rows: plan.end_frame as f64 / from_q16(fields.speed_q16),
+        noise_period_rows: fields.noise_rows,
+        picture_period_rows: picture_period_rows(fields.noise_rows, fields.speed_q16, fields.frames),
+    });
     let report = BakeReport {
         height_quantum: fields.height_quantum,
         weight_bits_x: fields.weight_bits_x,
         monotonicity,
-        frames: frames.len(),
+        frames: stored.len(),
         splashes: fields.splash_total as usize,
         bytes: bytes.len(),
+        looped,
     };
     Ok((bytes, report))
 }
@@ -311,9 +344,11 @@ pub fn output_lengths(scene: &Scene, local_x: f64, local_z: f64) -> (f64, f64) {
 }
 
 /// The header: the settings in the blob's fixed-point formats, and the two scales the baker
-/// chooses from the frames (height quantum and x-weight bits).
+/// chooses from the frames the blob is made of, `used` (height quantum and x-weight bits), for
+/// the `stored` frames.
 fn header_fields(
-    frames: &[SurfaceFrame],
+    used: &[SurfaceFrame],
+    stored: &[StoredFrame],
     scales: &FrameScales,
     settings: &AnimationSettings,
     speed: f64,
@@ -321,7 +356,8 @@ fn header_fields(
 ) -> Result<HeaderFields, BakeError> {
     let f = &settings.filter;
     let columns = settings.mesh.columns as usize;
-    let splash_total: usize = frames.iter().map(|fr| fr.splash.len()).sum();
+    let splash_total: usize =
+        stored.iter().filter_map(|s| used.get(s.splash_source())).map(|fr| fr.splash.len()).sum();
     let scene = settings.scene.scene();
     let (local_x, local_z) = local_lengths(scales, settings);
     let (length_x, length_z) = output_lengths(&scene, local_x, local_z);
@@ -330,18 +366,18 @@ fn header_fields(
         rows: settings.mesh.rows as u16,
         slices: settings.slices.count as u16,
         noise_rows: settings.noise.rows as u16,
-        frames: frames.len() as u32,
+        frames: stored.len() as u32,
         splash_total: u32::try_from(splash_total).map_err(|_| BakeError::OutOfRange {
             key: "splash particles",
             value: splash_total as f64,
             allowed: "< 2^32".to_string(),
         })?,
         inserted: settings.slices.inserted,
-        weight_bits_x: weight_bits(frames, columns, scales.length_x, f.sigma, f.window_x / 2.0),
+        weight_bits_x: weight_bits(used, columns, scales.length_x, f.sigma, f.window_x / 2.0),
         length_x,
         length_z,
         rest_level: scales.rest_level,
-        height_quantum: height_quantum(frames, scales.rest_level),
+        height_quantum: height_quantum(used, scales.rest_level),
         frame_dt: scales.dt,
         sigma_q16: to_q16(f.sigma),
         window_x_q16: to_q16(f.window_x),
@@ -358,16 +394,19 @@ fn header_fields(
     })
 }
 
-/// Emits the blob: noise tables, the whirlpool's map, then each frame's profile and
-/// splashes. The profiles are built over the simulated domain `local` (a ripple's local
-/// grid; the blob's own lengths otherwise). Returns the bytes and the monotonicity of F
-/// against the tables as stored (the worst of them).
+/// Emits the blob: noise tables, the whirlpool's map, then each stored frame's profile (a
+/// simulation frame's, or the blend of two) and splashes. The profiles are built over the
+/// simulated domain `local` (a ripple's local grid; the blob's own lengths otherwise).
+/// Returns the bytes, the monotonicity of F against the tables as stored (the worst of
+/// them) and, if `measure_seam`, the stored profiles' seam ([`SeamStats`]; NaN otherwise).
 fn write_blob(
     frames: &[SurfaceFrame],
+    stored: &[StoredFrame],
     fields: &HeaderFields,
     (local_x, local_z): (f64, f64),
     noise_q14: &[Vec<i16>],
-) -> Result<(Vec<u8>, Monotonicity), BakeError> {
+    measure_seam: bool,
+) -> Result<(Vec<u8>, Monotonicity, SeamStats), BakeError> {
     let mut bytes = vec![0u8; blob_len(fields).map_err(BakeError::Emit)?];
     let local = HeaderFields { length_x: local_x, length_z: local_z, ..*fields };
     let builder = ProfileBuilder::new(&local).map_err(|source| BakeError::Profile { frame: 0, source })?;
@@ -390,12 +429,29 @@ fn write_blob(
         writer.set_whirlpool_map(&geometry.map()).map_err(BakeError::Emit)?;
     }
     let columns = fields.columns as usize;
-    let mut den = vec![0u16; columns];
-    let mut num = vec![0i32; columns];
-    for (index, frame) in frames.iter().enumerate() {
+    let (mut den, mut num) = (vec![0u16; columns], vec![0i32; columns]);
+    let (mut den_in, mut num_in) = (vec![0u16; columns], vec![0i32; columns]);
+    let (mut den_out, mut num_out) = (vec![0u16; columns], vec![0i32; columns]);
+    let frame_at = |index: usize| frames.get(index).ok_or(BakeError::FrameCount { frames: frames.len() });
+    for &entry in stored {
+        match entry {
+            StoredFrame::Copy(index) => builder
+                .build(&frame_at(index)?.surface, &mut den, &mut num)
+                .map_err(|source| BakeError::Profile { frame: index, source })?,
+            StoredFrame::Blend { outgoing, incoming, weight_q16 } => {
+                builder
+                    .build(&frame_at(outgoing)?.surface, &mut den_out, &mut num_out)
+                    .map_err(|source| BakeError::Profile { frame: outgoing, source })?;
+                builder
+                    .build(&frame_at(incoming)?.surface, &mut den_in, &mut num_in)
+                    .map_err(|source| BakeError::Profile { frame: incoming, source })?;
+                // The buffers are all N long, so the blend always succeeds.
+                blend_profiles((&den_out, &num_out), (&den_in, &num_in), weight_q16, (&mut den, &mut num));
+            }
+        }
+        let index = entry.splash_source();
         let profile_error = |source| BakeError::Profile { frame: index, source };
-        builder.build(&frame.surface, &mut den, &mut num).map_err(profile_error)?;
-        let splashes = frame
+        let splashes = frame_at(index)?
             .splash
             .iter()
             .enumerate()
@@ -405,6 +461,7 @@ fn write_blob(
         writer.push_frame(&den, &num, &splashes).map_err(BakeError::Emit)?;
     }
     let blob = writer.finish().map_err(BakeError::Emit)?;
+    let seam = if measure_seam { SeamStats::of(&blob) } else { SeamStats { seam: f64::NAN, p99: f64::NAN } };
     let mut monotonicity =
         Monotonicity { max_drop_q15: 0, max_abs_q14: 0, monotone: true, within_one_row: true };
     for d in 0..fields.scene.noise_tables() {
@@ -413,7 +470,7 @@ fn write_blob(
             monotonicity = worst(monotonicity, m);
         }
     }
-    Ok((bytes, monotonicity))
+    Ok((bytes, monotonicity, seam))
 }
 
 /// The worse of two tables' monotonicity reports.

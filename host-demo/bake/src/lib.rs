@@ -9,10 +9,12 @@
 //! - [`playback`]: the core's animator for any supported size, on the host.
 //! - [`blob_info`]: a blob's header in words, its memory budget and its float64 view.
 //! - [`whirlpool_map`]: the whirlpool's per-cell parameter-plane map, in float64.
+//! - [`looping`]: seamless loops (`[loop]`): the loop point, the cross-fade, the seam.
 pub mod animation;
 pub mod baker;
 pub mod blob_info;
 pub mod fbm;
+pub mod looping;
 pub mod playback;
 pub mod presets;
 pub mod reference;

@@ -1,0 +1,317 @@
+//! # waveslice-viewer
+//!
+//! The `no_std` core, unchanged, built for `wasm32-unknown-unknown` and driven by a static
+//! page (`page/index.html`, `page/viewer.js`): no wasm-bindgen, a few `extern "C"` functions
+//! over one global [`Viewer`], numbers in and out, and byte buffers in the module's linear
+//! memory that the page reads through pointers.
+//!
+//! ## Layers
+//!
+//! | module | owns |
+//! |---|---|
+//! | [`play`] | the core's three animators at compiled sizes, picked at run time for a blob (the host's list, `waveslice_bake::playback::SUPPORTED`) |
+//! | [`Viewer`] (here) | the loaded blob, its settings, and the buffers a frame fills: heights, empty cells, splash points |
+//! | [`exports`] | the `extern "C"` functions the page calls, each a thin wrapper over the global [`Viewer`] |
+//!
+//! ## The call sequence
+//!
+//! ```text
+//! ptr = ws_blob_buffer(len)       the page copies the blob's bytes to ptr
+//! ws_load()                       0, or an error code; ws_error_message / ws_error_len
+//! ws_columns(), ws_rows(), …      the blob's sizes, scales and default settings
+//! ws_set_settings(f, a, policy)   optional: F (Q2.14), A (Q16.16), 0 clamp / 1 wrap
+//! heights = ws_frame(tau_q16)     N·M i16 row-major, height quanta from the rest level
+//! ws_empty(), ws_splashes(), …    the frame's empty cells and splash points
+//! ```
+//!
+//! Every pointer stays valid until the next call that can reallocate its buffer
+//! (`ws_blob_buffer`, `ws_load`, `ws_frame`); the page copies or draws from it at once.
+//!
+//! ## Memory
+//!
+//! The core's animators borrow the blob (`Blob<&'a [u8]>`), and a blob loaded by the page has
+//! to outlive every call. [`Viewer::load`] therefore leaks the blob's bytes
+//! ([`Box::leak`]): each load keeps its blob for the page's lifetime, and reloading the page
+//! frees them all. The alternatives cost more than a few kilobytes per file a person opens:
+//! freeing a self-borrowed buffer needs `unsafe`, and re-parsing the blob for every frame
+//! repeats its CRC-32 and range checks (a third of a millisecond for a 230 KB blob).
+//!
+//! ## Determinism
+//!
+//! The heights are the core's, bit for bit: `test-in-browser.sh` hashes what the page reads
+//! at the determinism test's clocks and compares the digests with the golden ones of
+//! `tests/tests/determinism.rs` (and this crate's unit tests do the same on the host).
+
+pub mod exports;
+pub mod play;
+
+use waveslice_core::blob::{HeaderFields, Scene};
+use waveslice_core::fixed::types::{U2F14, U16F16};
+use waveslice_core::{Blob, FramePolicy, Settings};
+
+use play::Field;
+
+/// Why a call failed, as the page sees it: a small integer (the exports' return value) and a
+/// message ([`Viewer::error_message`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(i32)]
+pub enum Status {
+    /// Done.
+    Ok = 0,
+    /// No blob has been loaded (or its bytes never arrived).
+    NoBlob = 1,
+    /// The bytes are not a blob: the core's parse error says why.
+    NotABlob = 2,
+    /// A valid blob whose N × M × K no compiled animator plays.
+    UnsupportedSize = 3,
+    /// The core refused the settings (F, A or their constraint against the noise).
+    Settings = 4,
+    /// The blob buffer could not be allocated.
+    OutOfMemory = 5,
+    /// An argument no setting takes (a policy code other than 0 or 1).
+    BadArgument = 6,
+}
+
+/// Largest blob the page may hand over: 256 MiB, far above any blob the baker writes
+/// (a paper-sized whirlpool is about 0.4 MB), well below wasm32's 4 GiB.
+pub const MAX_BLOB_BYTES: u32 = 256 << 20;
+
+/// The scene codes of [`Viewer::scene`]: 0 surge, 1 ripple, 2 whirlpool.
+pub fn scene_code(scene: &Scene) -> u32 {
+    match scene {
+        Scene::Surge => 0,
+        Scene::Ripple { .. } => 1,
+        Scene::Whirlpool { .. } => 2,
+    }
+}
+
+/// The policy codes of `ws_set_settings`: 0 clamp, 1 wrap.
+pub fn policy_code(policy: FramePolicy) -> u32 {
+    match policy {
+        FramePolicy::Clamp => 0,
+        FramePolicy::Wrap => 1,
+    }
+}
+
+/// A loaded blob: its header, its animator, the settings in force.
+struct Loaded {
+    fields: HeaderFields,
+    field: Box<dyn Field>,
+    settings: Settings,
+}
+
+/// The state behind the exports: the bytes received, the loaded blob and the last frame.
+///
+/// Usable on the host as a plain value (the unit tests drive one); the wasm module keeps one
+/// in a global ([`exports`]).
+#[derive(Default)]
+pub struct Viewer {
+    /// Bytes the page writes into (`ws_blob_buffer`), taken by [`Viewer::load`].
+    incoming: Vec<u8>,
+    loaded: Option<Loaded>,
+    /// The last frame: `M · N` heights, row-major.
+    heights: Vec<i16>,
+    /// 1 where the last frame's cell had no particle in its window (shown at the rest level).
+    empty: Vec<u8>,
+    empty_cells: u32,
+    /// The last frame's splash points, `[x, y, slice]` per point (x and y in height quanta).
+    splashes: Vec<i32>,
+    error: String,
+}
+
+impl core::fmt::Debug for Viewer {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Viewer")
+            .field("incoming", &self.incoming.len())
+            .field(
+                "loaded",
+                &self.loaded.as_ref().map(|l| (l.fields.columns, l.fields.rows, l.fields.slices)),
+            )
+            .field("error", &self.error)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Viewer {
+    /// An empty viewer (no blob).
+    pub const fn new() -> Viewer {
+        Viewer {
+            incoming: Vec::new(),
+            loaded: None,
+            heights: Vec::new(),
+            empty: Vec::new(),
+            empty_cells: 0,
+            splashes: Vec::new(),
+            error: String::new(),
+        }
+    }
+
+    fn fail(&mut self, status: Status, message: String) -> Status {
+        self.error = message;
+        status
+    }
+
+    /// A zeroed buffer of `len` bytes for the next blob, or `None` (and
+    /// [`Status::OutOfMemory`]'s message) if it cannot be had.
+    pub fn blob_buffer(&mut self, len: u32) -> Option<&mut [u8]> {
+        self.incoming.clear();
+        if len > MAX_BLOB_BYTES {
+            self.fail(
+                Status::OutOfMemory,
+                format!("a blob of {len} bytes is larger than the viewer takes ({MAX_BLOB_BYTES} bytes)"),
+            );
+            return None;
+        }
+        let len = len as usize;
+        if self.incoming.try_reserve_exact(len).is_err() {
+            self.fail(Status::OutOfMemory, format!("cannot allocate {len} bytes for the blob"));
+            return None;
+        }
+        self.incoming.resize(len, 0);
+        Some(&mut self.incoming)
+    }
+
+    /// The buffer [`Self::blob_buffer`] handed out, as it is now (the tests write through it).
+    #[cfg(test)]
+    pub(crate) fn blob_buffer_for_tests(&mut self) -> &mut [u8] {
+        &mut self.incoming
+    }
+
+    /// Parses the received bytes and builds the animator for the blob's scene and size with
+    /// the blob's default settings. On an error the previous blob, if any, stays loaded.
+    pub fn load(&mut self) -> Status {
+        if self.incoming.is_empty() {
+            return self
+                .fail(Status::NoBlob, "no bytes received: call ws_blob_buffer and fill it first".into());
+        }
+        let (n, m, k) = match Blob::new_checked(&self.incoming[..]) {
+            Ok(blob) => (blob.fields().columns, blob.fields().rows, blob.fields().slices),
+            Err(e) => return self.fail(Status::NotABlob, e.to_string()),
+        };
+        // Refused before the bytes are kept: only a blob that can play is leaked.
+        if !play::SUPPORTED.contains(&(n, m, k)) {
+            return self.fail(Status::UnsupportedSize, play::unsupported(n, m, k));
+        }
+        // Kept for the page's lifetime (see the crate docs, "Memory").
+        let bytes: &'static [u8] = Box::leak(core::mem::take(&mut self.incoming).into_boxed_slice());
+        let blob = match Blob::new_checked(bytes) {
+            Ok(blob) => blob,
+            Err(e) => return self.fail(Status::NotABlob, e.to_string()),
+        };
+        let settings = Settings::from_blob(&blob);
+        match play::field(blob, settings) {
+            Ok(field) => {
+                self.loaded = Some(Loaded { fields: *blob.fields(), field, settings });
+                self.heights.clear();
+                self.empty.clear();
+                self.splashes.clear();
+                self.empty_cells = 0;
+                self.error.clear();
+                Status::Ok
+            }
+            Err(play::PlayError::UnsupportedSize(message)) => self.fail(Status::UnsupportedSize, message),
+            Err(play::PlayError::Settings(e)) => self.fail(Status::Settings, e.to_string()),
+        }
+    }
+
+    /// The loaded blob's header.
+    pub fn fields(&self) -> Option<&HeaderFields> {
+        self.loaded.as_ref().map(|l| &l.fields)
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> Option<Settings> {
+        self.loaded.as_ref().map(|l| l.settings)
+    }
+
+    /// Replaces F (Q2.14 bits), A (Q16.16 bits) and the policy (0 clamp, 1 wrap), as the core
+    /// checks them; on an error the previous settings stay.
+    pub fn set_settings(&mut self, fluctuation_q14: u32, speed_q16: u32, policy: u32) -> Status {
+        let policy = match policy {
+            0 => FramePolicy::Clamp,
+            1 => FramePolicy::Wrap,
+            other => {
+                return self.fail(
+                    Status::BadArgument,
+                    format!("frame policy code {other} is not 0 (clamp) or 1 (wrap)"),
+                );
+            }
+        };
+        let Ok(fluctuation) = u16::try_from(fluctuation_q14) else {
+            return self.fail(
+                Status::BadArgument,
+                format!(
+                    "fluctuation F = {fluctuation_q14} (Q2.14 bits) does not fit 16 bits (allowed: 0..=16384)"
+                ),
+            );
+        };
+        let settings = Settings {
+            fluctuation: U2F14::from_bits(fluctuation),
+            speed: U16F16::from_bits(speed_q16),
+            policy,
+        };
+        let Some(loaded) = self.loaded.as_mut() else {
+            return self.fail(Status::NoBlob, "no blob loaded".into());
+        };
+        match loaded.field.set_settings(settings) {
+            Ok(()) => {
+                loaded.settings = settings;
+                Status::Ok
+            }
+            Err(e) => self.fail(Status::Settings, e.to_string()),
+        }
+    }
+
+    /// Plays the loaded blob at clock `tau_q16` (noise rows, Q16.16): fills the heights, the
+    /// empty cells and the splash points.
+    pub fn frame(&mut self, tau_q16: u32) -> Status {
+        let Some(loaded) = self.loaded.as_mut() else {
+            self.error = "no blob loaded".into();
+            return Status::NoBlob;
+        };
+        let cells = usize::from(loaded.fields.columns) * loaded.field.rows();
+        self.heights.resize(cells, 0);
+        self.empty.resize(cells, 0);
+        loaded.field.set_clock(U16F16::from_bits(tau_q16));
+        self.empty_cells = loaded.field.fill(&mut self.heights, &mut self.empty);
+        self.splashes.clear();
+        loaded.field.splashes(&mut self.splashes);
+        Status::Ok
+    }
+
+    /// The last frame's heights (height quanta from the rest level), `M · N`, row-major.
+    pub fn heights(&self) -> &[i16] {
+        &self.heights
+    }
+
+    /// The last frame's empty cells (1 where the window held no particle), like [`Self::heights`].
+    pub fn empty(&self) -> &[u8] {
+        &self.empty
+    }
+
+    /// How many cells of the last frame were empty.
+    pub fn empty_cells(&self) -> u32 {
+        self.empty_cells
+    }
+
+    /// The last frame's splash points, `[x, y, slice]` each (x, y in height quanta; the slice's
+    /// z is `(slice + ½) · Lz / K`). Only surging blobs place splashes.
+    pub fn splashes(&self) -> &[i32] {
+        &self.splashes
+    }
+
+    /// The message of the last failed call (empty after a successful load).
+    pub fn error_message(&self) -> &str {
+        &self.error
+    }
+
+    /// Mesh rows the animator fills (M).
+    pub fn rows(&self) -> u32 {
+        self.loaded.as_ref().map_or(0, |l| l.field.rows() as u32)
+    }
+
+    /// The loaded blob's scene code ([`scene_code`]).
+    pub fn scene(&self) -> Option<u32> {
+        self.fields().map(|f| scene_code(&f.scene))
+    }
+}

@@ -139,16 +139,19 @@ pub struct DemoOutput {
     pub animation: Option<PathBuf>,
     /// The page that shows them.
     pub index: PathBuf,
+    /// The browser viewer's page, when the caller wrote one ([`run`]'s `viewer`).
+    pub viewer: Option<PathBuf>,
     /// The bake's report.
     pub bake: BakeReport,
     /// Where the frames came from.
     pub scene: String,
 }
 
-/// The index page: the animation, then every frame.
+/// The index page: the animation, the browser viewer if there is one, then every frame.
 fn index_html(
     scene: &str,
     animation: Option<&Path>,
+    viewer: Option<&Path>,
     frames: &[PathBuf],
     heights: &[PathBuf],
     out: &Path,
@@ -162,6 +165,15 @@ fn index_html(
     if let Some(a) = animation {
         html.push_str(&format!("<h2>Animation</h2>\n<img src=\"{}\" alt=\"animation\">\n", rel(a)));
     }
+    if let Some(v) = viewer {
+        html.push_str(&format!(
+            "<h2>Browser viewer</h2>\n<p><a href=\"{page}\">{page}</a> plays scene.wsb with the core compiled \
+             to WebAssembly: open it and choose scene.wsb with its file input, or serve it with \
+             <code>waveslice view {blob}</code>.</p>\n",
+            page = rel(v),
+            blob = out.join("scene.wsb").display(),
+        ));
+    }
     html.push_str("<h2>Frames</h2>\n");
     for f in frames {
         html.push_str(&format!("<img src=\"{}\" width=\"320\">\n", rel(f)));
@@ -174,9 +186,18 @@ fn index_html(
     html
 }
 
+/// Writes the browser viewer into the demo's directory and returns its page (the binary
+/// supplies it: the viewer's WebAssembly module is found at run time).
+pub type WriteViewer<'a> = &'a dyn Fn(&Path) -> io::Result<PathBuf>;
+
 /// Runs the demo into `out`: `scene.wsb`, `frames/` (shaded), `animation.png`, `heights/`
-/// (grayscale) and `index.html`, written last so that a page only exists for complete output.
-pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, DemoError> {
+/// (grayscale), what `viewer` writes (the browser viewer), and `index.html`, written last so
+/// that a page only exists for complete output.
+pub fn run(
+    out: &Path,
+    frames_to_render: usize,
+    viewer: Option<WriteViewer<'_>>,
+) -> Result<DemoOutput, DemoError> {
     crate::showcase::check_output_dir(out).map_err(DemoError::Output)?;
     let index = out.join("index.html");
     if index.exists() {
@@ -190,7 +211,12 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, DemoError>
     let height_maps = write_height_maps(blob, &sequence, &out.join("heights"), frames_to_render)?;
     let show = crate::showcase::ShowOptions { frames: frames_to_render, ..Default::default() };
     let shaded = crate::showcase::render_blob(blob, &out.join("frames"), &show).map_err(DemoError::Show)?;
-    let html = index_html(&scene, shaded.animation.as_deref(), &shaded.frames, &height_maps, out);
+    let viewer = match viewer {
+        Some(write) => Some(write(out).map_err(write_error(out))?),
+        None => None,
+    };
+    let html =
+        index_html(&scene, shaded.animation.as_deref(), viewer.as_deref(), &shaded.frames, &height_maps, out);
     write_atomically(&index, html.as_bytes()).map_err(write_error(&index))?;
     Ok(DemoOutput {
         blob: blob_path,
@@ -198,6 +224,7 @@ pub fn run(out: &Path, frames_to_render: usize) -> Result<DemoOutput, DemoError>
         frames: shaded.frames,
         animation: shaded.animation,
         index,
+        viewer,
         bake: report,
         scene,
     })

@@ -1,5 +1,7 @@
 //! The `waveslice` command line: bake, inspect, play and show.
 
+mod view;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -150,6 +152,18 @@ enum Command {
         /// Use the small scenes (seconds instead of minutes).
         #[arg(long)]
         small: bool,
+    },
+    /// Play a blob in the browser: write the viewer page, its WebAssembly module and the blob
+    /// into a directory and serve it on 127.0.0.1 (until Ctrl-C).
+    View {
+        /// The blob.
+        blob: PathBuf,
+        /// TCP port on 127.0.0.1 (0: a free port the system picks).
+        #[arg(long, default_value_t = 8000)]
+        port: u16,
+        /// Directory for the page, the module and the blob (served as it is on each request).
+        #[arg(long, default_value = "out/view")]
+        out: PathBuf,
     },
     /// Bake the built-in scene, animate it and write viewable output under out/.
     Demo {
@@ -346,6 +360,7 @@ fn run(command: Command) -> Result<()> {
                 println!("wrote {}", chart.display());
             }
         }
+        Command::View { blob, port, out } => view(&blob, port, &out)?,
         Command::Demo { out, frames } => demo(&out, frames)?,
     }
     Ok(())
@@ -445,16 +460,70 @@ fn figure_set(
     Ok(())
 }
 
-/// `demo`: bake, render and index the built-in scene under `out`.
+/// `view BLOB`: checks the blob (the host plays the same sizes as the viewer), writes the
+/// viewer and the blob into `out`, then serves `out` on 127.0.0.1:`port`.
+fn view(blob: &Path, port: u16, out: &Path) -> Result<()> {
+    let bytes = read_blob(blob)?;
+    let parsed = parse_blob(blob, &bytes)?;
+    player(parsed, Settings::from_blob(&parsed))
+        .with_context(|| format!("{} cannot be played", blob.display()))?;
+    let wasm = view::locate_wasm()?;
+    warn_if_stale(&wasm);
+    waveslice::showcase::check_output_dir(out)?;
+    let name = view::served_blob_name(blob);
+    let files = view::write_viewer(out, "index.html", &wasm, Some((&name, &bytes)))?;
+    println!("{}", view::describe_files(out, &files));
+    // Bound before the address is printed: a client that reads it can connect at once.
+    let listener = view::bind(port)?;
+    let address = listener.local_addr().context("cannot read the listening address")?;
+    println!("serving {} at http://{address}/?blob={name}  (Ctrl-C stops)", out.display());
+    view::serve(&listener, out, "index.html")
+}
+
+fn warn_if_stale(wasm: &view::Wasm) {
+    if let Some(source) = &wasm.stale {
+        eprintln!(
+            "warning: {} is older than {}: rerun {} for a module that matches the sources",
+            wasm.path.display(),
+            source.display(),
+            view::BUILD_SCRIPT
+        );
+    }
+}
+
+/// `demo`: bake, render and index the built-in scene under `out`, with the browser viewer
+/// when its WebAssembly module is built.
 fn demo(out: &Path, frames: usize) -> Result<()> {
     let started = std::time::Instant::now();
-    let result = waveslice::demo::run(out, frames)?;
+    let wasm = view::locate_wasm();
+    let write_viewer;
+    let viewer: Option<waveslice::demo::WriteViewer<'_>> = match &wasm {
+        Ok(module) => {
+            warn_if_stale(module);
+            write_viewer = move |dir: &Path| {
+                view::write_viewer(dir, "viewer.html", module, None).map_err(std::io::Error::other)?;
+                Ok(dir.join("viewer.html"))
+            };
+            Some(&write_viewer)
+        }
+        Err(_) => None,
+    };
+    let result = waveslice::demo::run(out, frames, viewer)?;
     println!("demo: {} baked into {} ({} bytes)", result.scene, result.blob.display(), result.bake.bytes);
     println!("  {} shaded frames in {}", result.frames.len(), out.join("frames").display());
     if let Some(a) = &result.animation {
         println!("  animation         {}", a.display());
     }
     println!("  {} height maps in {}", result.height_maps.len(), out.join("heights").display());
+    match (&result.viewer, &wasm) {
+        (Some(page), _) => println!(
+            "  browser viewer    {}  (or serve it: waveslice view {})",
+            page.display(),
+            result.blob.display()
+        ),
+        (None, Err(e)) => println!("  browser viewer    not written: {e:#}"),
+        (None, Ok(_)) => {}
+    }
     println!("  open              {}  ({:.1} s)", result.index.display(), started.elapsed().as_secs_f64());
     Ok(())
 }

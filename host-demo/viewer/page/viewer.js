@@ -4,12 +4,18 @@
 // URL parameters (all optional):
 //   blob=NAME        fetch NAME from this page's origin and play it (a served page)
 //   tau=T            start at clock T (noise rows), paused with pause=1
+//   shot=1           show the surface canvas alone (errors still show), for a screenshot
 //   selftest=1       with clocks=C1,C2,... (Q16.16 bits): hash the heights at those clocks
 //                    (FNV-1a 64 over i16 LE, row-major) and report digest=0x...
-//   bench=N          draw N frames as fast as possible (core + shading + canvas) and report
-//                    bench_fps, core_ms and draw_ms per frame
+//   bench=N          play for shown_ms=MS (default 2000) and report shown_fps, the frames the
+//                    requestAnimationFrame loop drew per second (capped by the display's
+//                    refresh); then draw N frames back to back (core + shading + canvas) and
+//                    report bench_fps, core_ms and draw_ms per frame. Needs real time, so not
+//                    under chromium's --virtual-time-budget.
 // Results go to <pre id="report"> as key=value lines, and <body data-state> ends as "ready",
-// "done" (selftest or bench finished) or "error" (with the message shown in #error).
+// "done" (selftest or bench finished) or "error" (with the message shown in #error). At each
+// of these states the page also logs every line to the console as "WAVESLICE key=value", for
+// a headless browser run with --enable-logging=stderr.
 'use strict';
 
 (() => {
@@ -31,6 +37,10 @@
   function setState(state) {
     document.body.dataset.state = state;
     setReport('state', state);
+    if (state !== 'loading') {
+      for (const [k, v] of report) if (k !== 'state') console.log(`WAVESLICE ${k}=${v}`);
+      console.log(`WAVESLICE state=${state}`);
+    }
   }
   function showError(message) {
     const box = $('error');
@@ -84,7 +94,7 @@
   let blob = null; // sizes, scales and the clock range of the loaded blob
   let tau = 0; // the clock, noise rows
   let playing = !params.has('pause');
-  let range = 0; // running max |height| in metres, for the colours
+  let range = 0; // running max |height| in metres, for the colours and the relief
   let firstFrameDone = false;
 
   const off = document.createElement('canvas'); // the field at mesh resolution
@@ -109,8 +119,9 @@
     bytesAt(ptr, bytes.length).set(bytes);
     const status = ws.ws_load();
     if (status !== 0) {
-      const what = status === 2 ? 'is not a waveslice blob' : `cannot be played (${STATUS[status] ?? status})`;
-      showError(`${name} ${what}: ${coreMessage()}`);
+      // A file that is not a blob gets the core's parse error as it is (it says what is wrong).
+      const what = status === 2 ? '' : ` cannot be played (${STATUS[status] ?? status})`;
+      showError(`${name}${what}: ${coreMessage()}`);
       return false;
     }
     clearError();
@@ -166,8 +177,10 @@
       $('speed').value = ws.ws_speed_q16() / 65536;
       $('policy').value = String(ws.ws_policy());
     } else {
-      clearError();
-      setState(report.get('state') === 'error' ? 'ready' : report.get('state'));
+      if (report.get('state') === 'error') {
+        clearError();
+        setState('ready');
+      }
     }
     updateSettingsText();
     updateClockRange();
@@ -216,16 +229,26 @@
   const LIGHT = (() => { const l = [-0.55, 0.75, -0.35]; const s = Math.hypot(...l); return l.map((v) => v / s); })();
   const HALF = (() => { const h = [LIGHT[0], LIGHT[1] + 1, LIGHT[2]]; const s = Math.hypot(...h); return h.map((v) => v / s); })();
 
+  // Colour stops from trough to crest (RGB), interpolated linearly.
+  const PALETTE = [[6, 24, 52], [14, 82, 128], [40, 150, 178], [190, 232, 240]];
+
+  // Shades the filled heights into the mesh-resolution image: a colour by height (the
+  // running range, the largest |height| seen, maps to the palette) lit by a Lambert term and a
+  // specular highlight of the surface normals. Heights are exaggerated so that a wave of the
+  // running range over a twentieth of the domain's length tilts the normal by 45 degrees, times
+  // the relief control: centimetre swells in a metre tank read as well as steep waves.
   function shade() {
     const n = blob.columns;
     const m = blob.rows;
     const data = image.data;
-    const relief = Number($('relief').value);
-    const sx = relief / (2 * blob.lengthX / n);
-    const sz = relief / (2 * blob.lengthZ / m);
+    const dx = 2 * blob.lengthX / n;
+    const dz = 2 * blob.lengthZ / m;
     let peak = 0;
     for (let i = 0; i < n * m; i++) peak = Math.max(peak, Math.abs(filled[i]));
     range = Math.max(range, peak, blob.quantum * 8);
+    const relief = Number($('relief').value) * 0.05 * Math.max(blob.lengthX, blob.lengthZ) / range;
+    const sx = relief / dx;
+    const sz = relief / dz;
     const inv = 0.5 / range;
     for (let r = 0; r < m; r++) {
       const up = (r > 0 ? r - 1 : r) * n;
@@ -239,13 +262,17 @@
         const ny = 1 / len;
         const nz = -gz / len;
         const diffuse = Math.max(0, nx * LIGHT[0] + ny * LIGHT[1] + nz * LIGHT[2]);
-        const spec = Math.pow(Math.max(0, nx * HALF[0] + ny * HALF[1] + nz * HALF[2]), 80);
-        const t = Math.min(1, Math.max(0, 0.5 + filled[i] * inv));
-        const light = 0.25 + 0.9 * diffuse;
+        const spec = 0.45 * Math.pow(Math.max(0, nx * HALF[0] + ny * HALF[1] + nz * HALF[2]), 24);
+        const t = Math.min(1, Math.max(0, 0.5 + filled[i] * inv)) * (PALETTE.length - 1);
+        const k = Math.min(PALETTE.length - 2, Math.floor(t));
+        const f = t - k;
+        const a = PALETTE[k];
+        const b = PALETTE[k + 1];
+        const light = 0.3 + 0.95 * diffuse;
         const o = i * 4;
-        data[o] = (12 + 70 * t) * light + 235 * spec;
-        data[o + 1] = (45 + 135 * t) * light + 240 * spec;
-        data[o + 2] = (85 + 115 * t) * light + 245 * spec;
+        data[o] = (a[0] + (b[0] - a[0]) * f) * light + 230 * spec;
+        data[o + 1] = (a[1] + (b[1] - a[1]) * f) * light + 235 * spec;
+        data[o + 2] = (a[2] + (b[2] - a[2]) * f) * light + 240 * spec;
         data[o + 3] = 255;
       }
     }
@@ -297,6 +324,7 @@
 
   let lastCore = 0;
   let lastDraw = 0;
+  let drawn = 0; // frames drawn since the page opened
   // One frame at the current clock: the core, then shading, the canvas and the splash points.
   function draw() {
     if (!blob) return;
@@ -314,6 +342,7 @@
     const t2 = performance.now();
     lastCore = t1 - t0;
     lastDraw = t2 - t1;
+    drawn++;
     $('clock').value = tau;
     $('clock-value').textContent = tau.toFixed(3);
     if (!firstFrameDone) {
@@ -349,7 +378,7 @@
     }
     $('play').textContent = playing ? 'pause' : 'play';
     if (blob) {
-      $('stats').textContent = `${fps.toFixed(0)} fps shown; last frame: core ${lastCore.toFixed(2)} ms, ` +
+      $('stats').textContent = `${fps.toFixed(0)} frames/s shown; last frame: core ${lastCore.toFixed(2)} ms, ` +
         `shading and canvas ${lastDraw.toFixed(2)} ms; ${ws.ws_empty_cells()} empty cells`;
     }
     requestAnimationFrame(loop);
@@ -393,6 +422,31 @@
     setReport('draw_ms', ((elapsed - core) / count).toFixed(3));
   }
 
+  // Plays for `ms` with the requestAnimationFrame loop and reports the frames it drew per
+  // second (at most the display's refresh rate).
+  function measureShown(ms) {
+    return new Promise((resolve) => {
+      tau = 0;
+      playing = true;
+      let start = null;
+      let from = 0;
+      const tick = (now) => {
+        if (start === null) {
+          start = now;
+          from = drawn;
+        }
+        if (now - start < ms) {
+          requestAnimationFrame(tick);
+          return;
+        }
+        setReport('shown_ms', (now - start).toFixed(0));
+        setReport('shown_fps', ((drawn - from) * 1000 / (now - start)).toFixed(1));
+        resolve();
+      };
+      requestAnimationFrame(tick);
+    });
+  }
+
   // ---------------------------------------------------------------- start
   async function fetchBlob(name) {
     if (location.protocol === 'file:') {
@@ -428,6 +482,7 @@
 
   async function start() {
     setReport('script_ms', performance.now().toFixed(1));
+    if (params.has('shot')) document.body.classList.add('shot');
     wireControls();
     setState('loading');
     try {
@@ -452,13 +507,17 @@
       if (params.has('tau')) tau = Math.min(Math.max(Number(params.get('tau')) || 0, 0), blob.clockEnd);
       draw();
       if (params.has('selftest')) selftest();
-      if (params.has('bench')) bench(Math.max(1, Math.min(100000, Number(params.get('bench')) || 100)));
+      requestAnimationFrame(loop);
+      if (params.has('bench')) {
+        // Shown frames first: after seconds of back-to-back frames in one task, headless
+        // Chromium grants requestAnimationFrame callbacks only rarely for a while.
+        await measureShown(Math.max(100, Number(params.get('shown_ms')) || 2000));
+        bench(Math.max(1, Math.min(100000, Number(params.get('bench')) || 100)));
+      }
       if (params.has('selftest') || params.has('bench')) setState('done');
     } catch (e) {
       showError(e.message);
-      return;
     }
-    requestAnimationFrame(loop);
   }
 
   start();

@@ -22,7 +22,7 @@ profile="${VIEWER_TEST_PROFILE:-test}"
 min_fps="${VIEWER_MIN_FPS:-20}"
 started=$SECONDS
 
-step() { printf '\n==> %s\n' "$*"; }
+step() { printf '\n==> [%3d s] %s\n' "$((SECONDS - started))" "$*"; }
 fail() { printf 'VIEWER TEST FAILED: %s\n' "$*" >&2; exit 1; }
 
 chromium="${CHROMIUM:-$(command -v chromium || true)}"
@@ -124,6 +124,12 @@ browse --virtual-time-budget=20000 --window-size=640,392 --screenshot="$out/surf
 stats="$(python3 "$here/png_stats.py" "$out/surface.png" --min-colours 1000 --min-stddev 4)" ||
   { echo "$stats" >&2; fail "the surface screenshot is blank"; }
 echo "$stats"
+# The check can fail: the page without a blob shows a blank canvas, which it must refuse.
+browse --virtual-time-budget=20000 --window-size=640,392 --screenshot="$out/blank.png" "${url}?shot=1" >/dev/null
+if blank="$(python3 "$here/png_stats.py" "$out/blank.png" --min-colours 1000 --min-stddev 4)"; then
+  fail "png_stats.py passes a blank canvas: $blank"
+fi
+echo "control: $(head -1 <<<"$blank") (refused, as it must be)"
 browse --virtual-time-budget=20000 --window-size=1200,720 --screenshot="$out/viewer.png" "$shot" >/dev/null
 summary+=("screenshot: $stats (the whole page: $out/viewer.png)")
 
@@ -143,10 +149,11 @@ value() { grep -o "\"WAVESLICE $1=[^\"]*\"" "$log" | tail -1 | sed -E "s/^\"WAVE
 [ "$(value state)" = done ] || fail "the bench did not finish: state '$(value state)' $(value error)"
 first="$(value first_frame_ms)"
 script="$(value script_ms)"
+own="$(awk -v f="$first" -v s="$script" 'BEGIN { printf "%.1f", f - s }')"
 line="128 x 128, K = 256 surge: $(value bench_fps) frames/s drawn back to back over $(value bench_frames) frames \
 (core $(value core_ms) ms + shading and canvas $(value draw_ms) ms per frame); $(value shown_fps) frames/s shown \
-by requestAnimationFrame over $(value shown_ms) ms; first frame $first ms after opening the page (the page's \
-script started at $script ms; module $(value wasm_ms) ms)"
+by requestAnimationFrame over $(value shown_ms) ms; first frame $first ms after opening the page, $own ms of \
+them the page's own (its script started at $script ms; the module took $(value wasm_ms) ms)"
 echo "$line"
 summary+=("$line")
 awk -v fps="$(value bench_fps)" -v min="$min_fps" 'BEGIN { exit !(fps + 0 >= min + 0) }' ||

@@ -16,7 +16,7 @@ if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx w
 fi
 
 # No debug info in the module (the release profile keeps line tables for the host's tools).
-(cd "$root" && CARGO_PROFILE_RELEASE_DEBUG=false CARGO_PROFILE_RELEASE_STRIP=debuginfo \
+(cd "$root" && RUSTFLAGS="${RUSTFLAGS:-} -C target-feature=+simd128" CARGO_PROFILE_RELEASE_DEBUG=false CARGO_PROFILE_RELEASE_STRIP=debuginfo \
   cargo build --release --target wasm32-unknown-unknown -p waveslice-viewer --lib)
 
 built="$target_dir/wasm32-unknown-unknown/release/waveslice_viewer.wasm"

@@ -153,7 +153,8 @@ own="$(awk -v f="$first" -v s="$script" 'BEGIN { printf "%.1f", f - s }')"
 line="128 x 128, K = 256 surge: $(value bench_fps) frames/s drawn back to back over $(value bench_frames) frames \
 (core $(value core_ms) ms + shading and canvas $(value draw_ms) ms per frame); $(value shown_fps) frames/s shown \
 by requestAnimationFrame over $(value shown_ms) ms; first frame $first ms after opening the page, $own ms of \
-them the page's own (its script started at $script ms; the module took $(value wasm_ms) ms)"
+them the page's own (its script started at $script ms; the module took $(value wasm_ms) ms, fetching and \
+loading the blob $(value blob_ms) ms)"
 echo "$line"
 summary+=("$line")
 awk -v fps="$(value bench_fps)" -v min="$min_fps" 'BEGIN { exit !(fps + 0 >= min + 0) }' ||

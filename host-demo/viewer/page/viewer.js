@@ -487,7 +487,19 @@
     setState('loading');
     try {
       const t0 = performance.now();
-      const { instance } = await WebAssembly.instantiate(await wasmBytes(), {});
+      const bytes = await wasmBytes();
+      let instance;
+      try {
+        // Synchronous: a few tens of milliseconds for this module, and no await between the
+        // bytes and the first frame but the blob's fetch, so that headless Chromium's virtual
+        // clock (--virtual-time-budget, which pauses only for network fetches) cannot run out
+        // while the module compiles in the background.
+        instance = new WebAssembly.Instance(new WebAssembly.Module(bytes), {});
+      } catch (e) {
+        if (!(e instanceof RangeError)) throw e;
+        // Past the browser's limit for a synchronous compile on the main thread.
+        instance = (await WebAssembly.instantiate(bytes, {})).instance;
+      }
       ws = instance.exports;
       setReport('wasm_ms', (performance.now() - t0).toFixed(1));
     } catch (e) {
@@ -502,8 +514,10 @@
       return;
     }
     try {
+      const t1 = performance.now();
       const bytes = await fetchBlob(name);
       if (!loadBlob(name, bytes)) return;
+      setReport('blob_ms', (performance.now() - t1).toFixed(1));
       if (params.has('tau')) tau = Math.min(Math.max(Number(params.get('tau')) || 0, 0), blob.clockEnd);
       draw();
       if (params.has('selftest')) selftest();

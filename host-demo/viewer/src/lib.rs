@@ -34,7 +34,7 @@
 //! ([`Box::leak`]): each load keeps its blob for the page's lifetime, and reloading the page
 //! frees them all. The alternatives cost more than a few kilobytes per file a person opens:
 //! freeing a self-borrowed buffer needs `unsafe`, and re-parsing the blob for every frame
-//! repeats its CRC-32 and range checks (a third of a millisecond for a 230 KB blob).
+//! repeats its CRC-32 and range checks over the whole blob.
 //!
 //! ## Determinism
 //!

@@ -488,9 +488,9 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
     /// across all lines, so each record costs one load.
     ///
-    /// The term `floor(a · h / 2^16)` of [`line_terms`] is computed here as
-    /// `(a >> 16) · h + floor((a & 0xffff) · h / 2^16)`, the same integer (`a >= 0`, and
-    /// `(a >> 16) · h` is whole) in 32-bit lanes; the Cortex-M4 replay checks the digest.
+    /// The terms are [`lane_terms`]: the same integers as the Cortex-M4's [`line_terms`], from
+    /// 16 × 16-bit multiplies only, which vectorise on any SIMD width (SSE2 has no 32-bit
+    /// multiply); the Cortex-M4 replay checks the digest.
     ///
     /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
     /// tail loop runs `n < N`, over `[_; N]` records and accumulators. With `N` a constant the
@@ -506,11 +506,9 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             let mut num = [0i32; CHUNK];
             for &(p, w) in lines {
                 for i in 0..CHUNK {
-                    let word = p[n0 + i].word();
-                    let a = w * (word >> 16) as i32;
-                    let h = word as u16 as i16 as i32;
+                    let (a, term) = lane_terms(w, p[n0 + i].word());
                     den[i] = den[i].wrapping_add(a);
-                    num[i] = num[i].wrapping_add((a >> 16) * h + (((a & 0xffff) * h) >> 16));
+                    num[i] = num[i].wrapping_add(term);
                 }
             }
             for i in 0..CHUNK {
@@ -589,6 +587,21 @@ const fn line_terms(w: i32, word: u32) -> (i32, i32) {
     (a, ((a as i64 * (word as u16 as i16 as i64)) >> 16) as i32)
 }
 
+/// [`line_terms`] from 16 × 16-bit multiplies: `a = w · Den`, and with `p = Den · h` (below
+/// 2^30 in magnitude), `floor(w · p / 2^16) = w · (p >> 16) + floor(w · (p & 0xffff) / 2^16)`
+/// (the first product is whole; `p >> 16` fits 15 bits and `w`, `p & 0xffff` are unsigned
+/// 16-bit). The same integers for every input (tested), in shapes SIMD hosts vectorise.
+#[cfg_attr(target_arch = "arm", allow(dead_code))]
+#[inline(always)]
+const fn lane_terms(w: i32, word: u32) -> (i32, i32) {
+    let w16 = w as i16 as i32;
+    let (den, h) = ((word >> 16) as i16 as i32, word as u16 as i16 as i32);
+    let p = den * h;
+    let high = w16 * ((p >> 16) as i16 as i32);
+    let low = ((w16 as u16 as u32 * (p as u16 as u32)) >> 16) as i32;
+    (w16 * den, high + low)
+}
+
 impl<const N: usize, const M: usize, const K: usize> crate::height_field::HeightField<N>
     for Animator<'_, N, M, K>
 {
@@ -614,13 +627,13 @@ impl<const N: usize, const M: usize, const K: usize> crate::height_field::Height
 
 #[cfg(test)]
 mod tests {
-    use super::line_terms;
+    use super::{lane_terms, line_terms};
 
     #[test]
     fn the_lane_form_of_a_line_term_equals_the_cortex_m4_form() {
-        // `sum_columns` on SIMD targets splits `floor(a · h / 2^16)` into 32-bit lanes; the
-        // Cortex-M4 form is `line_terms`. Every weight, the column weights' edges and heights
-        // of every sign must agree, or the targets' digests would part.
+        // `sum_columns` on SIMD targets uses `lane_terms`; the Cortex-M4 uses `line_terms`.
+        // Both must be floor(w · Den · h / 2^16) for every weight, the column weights' edges
+        // and heights of every sign, or the targets' digests would part.
         let mut x = 0x9E37_79B9_7F4A_7C15u64;
         let mut next = || {
             x ^= x << 13;
@@ -635,7 +648,8 @@ mod tests {
             let word = (den << 16) | h as u16 as u32;
             let (a, term) = line_terms(w, word);
             assert_eq!(a, w * den as i32);
-            assert_eq!((a >> 16) * h + (((a & 0xffff) * h) >> 16), term, "w {w}, Den {den}, h {h}");
+            assert_eq!(term, ((w as i64 * den as i64 * h as i64) >> 16) as i32, "w {w}, Den {den}, h {h}");
+            assert_eq!(lane_terms(w, word), (a, term), "w {w}, Den {den}, h {h}");
         }
     }
 }

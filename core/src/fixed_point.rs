@@ -35,8 +35,34 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 }
 
 /// The cell's height from its row sums: `round(S_num · 2^16 / S_den)`, ties up, exactly,
-/// saturated to `i16`; 0 when `S_den = 0`. The same on every target, with one 32-bit unsigned
-/// division and one 32 × 32 → 64-bit product.
+/// saturated to `i16`; 0 when `S_den = 0`. Each target takes the faster of two forms with
+/// the same result for every valid sum (tested): a 64-bit division on 64-bit hosts, and
+/// [`mean_from_row_sums_narrow`] on 32-bit Arm, where a 64-bit division is a library call.
+#[inline(always)]
+pub fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
+    #[cfg(target_arch = "arm")]
+    {
+        mean_from_row_sums_narrow(s_num, s_den)
+    }
+    #[cfg(not(target_arch = "arm"))]
+    {
+        mean_from_row_sums_wide(s_num, s_den)
+    }
+}
+
+/// [`mean_from_row_sums`] with a 64-bit division (compiled everywhere, so host tests check it).
+#[inline(always)]
+pub fn mean_from_row_sums_wide(s_num: i32, s_den: u32) -> i16 {
+    if s_den == 0 {
+        return 0;
+    }
+    let q = (((s_num as i64) << 16) + (s_den >> 1) as i64).div_euclid(s_den as i64);
+    q.clamp(i16::MIN as i64, i16::MAX as i64) as i16
+}
+
+/// [`mean_from_row_sums`] for 32-bit targets without a 64-bit divide (the Cortex-M4): the same
+/// result, with one 32-bit unsigned division and one 32 × 32 → 64-bit product (compiled
+/// everywhere, so host tests check it).
 ///
 /// The estimate divides `S_num` shifted up by `u = min(16, lz(S_den) − 1)` bits (`lz`:
 /// leading zeros) by `S_den` shifted down by `16 − u`: a divisor `d` of 15 significant bits,
@@ -51,7 +77,7 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 /// height, never a panic (the shifts and the division are of amounts and by divisors that
 /// are always in range, and the 64-bit remainder cannot overflow).
 #[inline(always)]
-pub fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
+pub fn mean_from_row_sums_narrow(s_num: i32, s_den: u32) -> i16 {
     let lz = s_den.leading_zeros();
     let up = if lz > 16 { 16 } else { lz.saturating_sub(1) };
     let Some(divisor) = core::num::NonZeroU32::new(s_den >> (16 - up)) else {
@@ -205,19 +231,21 @@ mod tests {
             let reach = (s_den / 2 + 16) as i64;
             let s_num = ((next() % (2 * reach as u64 + 1)) as i64 - reach) as i32;
             let exact = exact_mean(s_num, s_den);
-            let got = mean_from_row_sums(s_num, s_den) as i64;
             let clamped = exact.clamp(i16::MIN as i64, i16::MAX as i64);
-            assert_eq!(got, clamped, "{s_num} / {s_den}");
+            assert_eq!(mean_from_row_sums_narrow(s_num, s_den) as i64, clamped, "narrow: {s_num} / {s_den}");
+            assert_eq!(mean_from_row_sums_wide(s_num, s_den) as i64, clamped, "wide: {s_num} / {s_den}");
             checked += 1;
         }
         assert!(checked == 400_000);
-        assert_eq!(mean_from_row_sums(5, 0), 0);
-        assert_eq!(mean_from_row_sums(-1, 1), i16::MIN);
+        for mean in [mean_from_row_sums_narrow, mean_from_row_sums_wide] {
+            assert_eq!(mean(5, 0), 0);
+            assert_eq!(mean(-1, 1), i16::MIN);
+        }
         assert_eq!(mean_from_row_sums((1 << 30) + 16, (1 << 31) - 1), i16::MAX);
         assert_eq!(mean_from_row_sums(-(1 << 30) - 16, (1 << 31) - 1), i16::MIN);
         // Sums no valid blob gives: any height, but no panic.
         for (s_num, s_den) in [(i32::MAX, 3), (i32::MIN, u32::MAX), (i32::MIN, 1), (i32::MAX, u32::MAX)] {
-            let _ = mean_from_row_sums(s_num, s_den);
+            let _ = (mean_from_row_sums_narrow(s_num, s_den), mean_from_row_sums_wide(s_num, s_den));
         }
         assert_eq!(mean_from_row_sums(1 << 13, 1 << 15), 1 << 14);
     }

@@ -189,6 +189,9 @@ fn print_bake_report(output: &Path, report: &waveslice_bake::baker::BakeReport) 
         if report.monotonicity.monotone { "<=" } else { ">" },
         if report.monotonicity.monotone { "are monotone" } else { "can go backwards" },
     );
+    if let Some(looped) = &report.looped {
+        println!("{looped}");
+    }
 }
 
 /// `bake SCENE.toml`: every setting is checked before the simulation starts; the simulation

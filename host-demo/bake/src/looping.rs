@@ -290,20 +290,16 @@ pub fn plan_loop(
 }
 
 /// The change from each stored frame to the next, cyclically: entry s is the RMS over the
-/// columns of `h_{s+1} − h_s` in height quanta, `h = Num/Den` the stored profile's column
-/// height (0, the rest level, where `Den = 0`), and the last entry is the seam, frame S − 1
+/// columns of `h_{s+1} − h_s` in height quanta, `h` the stored profile's column height
+/// (`round(Num/Den)`; 0, the rest level, where `Den = 0`), and the last entry is the seam, frame S − 1
 /// into frame 0. Empty for a blob without frames.
 pub fn frame_changes<T: AsRef<[u8]>>(blob: &Blob<T>) -> Vec<f64> {
     let frames = blob.fields().frames;
     let columns = usize::from(blob.fields().columns);
     let heights = |s: u32| -> Vec<f64> {
         let Some(p) = blob.profile(s) else { return vec![0.0; columns] };
-        (0..columns)
-            .map(|n| match (p.den.get(n).map(|d| d.get()), p.num(n)) {
-                (Some(d), Some(v)) if d > 0 => f64::from(v) / f64::from(d),
-                _ => 0.0,
-            })
-            .collect()
+        // The stored column record's mean height (0 where Den = 0).
+        (0..columns).map(|n| p.height(n).map_or(0.0, f64::from)).collect()
     };
     let first = heights(0);
     let mut previous = first.clone();

@@ -29,15 +29,10 @@ fn wrapped(settings: &AnimationSettings) -> AnimationSettings {
     s
 }
 
-/// Column heights `Num / Den` of stored frame `s`, quanta (0 where `Den = 0`).
+/// Column heights `round(Num / Den)` of stored frame `s`, quanta (0 where `Den = 0`).
 fn profile_heights(blob: &Blob<&[u8]>, s: u32) -> Vec<f64> {
     let p = blob.profile(s).expect("frame exists");
-    (0..blob.fields().columns as usize)
-        .map(|n| {
-            let den = p.den[n].get();
-            if den == 0 { 0.0 } else { f64::from(p.num(n).unwrap()) / f64::from(den) }
-        })
-        .collect()
+    (0..blob.fields().columns as usize).map(|n| f64::from(p.height(n).unwrap())).collect()
 }
 
 fn rms_difference(a: &[f64], b: &[f64]) -> f64 {
@@ -102,7 +97,7 @@ fn a_looped_blob_is_the_continuation_faded_into_the_start_then_the_frames_as_the
     assert_eq!(blob.fields().frames as usize, end);
     let planes = |b: &Blob<&[u8]>, s: usize| {
         let p = b.profile(s as u32).unwrap();
-        (0..b.fields().columns as usize).map(|n| (p.den[n].get(), p.num(n).unwrap())).collect::<Vec<_>>()
+        p.columns.to_vec()
     };
     assert_eq!(planes(&blob, 0), planes(&plain, end), "stored frame 0 is frame E exactly");
     for s in overlap..end {

@@ -42,7 +42,7 @@ use error::backticked;
 use setups::{DamBreakTable, HydrostaticTable};
 
 /// Names of the animation tables a scene file may carry (parsed by the animation code).
-pub const ANIMATION_TABLES: [&str; 6] = ["mesh", "slices", "noise", "sampling", "filter", "scene"];
+pub const ANIMATION_TABLES: [&str; 7] = ["mesh", "slices", "noise", "sampling", "filter", "scene", "loop"];
 
 /// Relative mismatch allowed between a length and a whole number of spacings.
 pub const FILL_TOLERANCE: f64 = 0.02;
@@ -76,6 +76,8 @@ struct SceneFile {
     sampling: Option<toml::Table>,
     filter: Option<toml::Table>,
     scene: Option<toml::Table>,
+    #[serde(rename = "loop")]
+    looping: Option<toml::Table>,
 }
 
 /// A validated scene.
@@ -196,7 +198,8 @@ impl SceneFile {
 
     /// The animation tables present, keyed by name.
     fn animation(&self) -> toml::Table {
-        let tables = [&self.mesh, &self.slices, &self.noise, &self.sampling, &self.filter, &self.scene];
+        let tables =
+            [&self.mesh, &self.slices, &self.noise, &self.sampling, &self.filter, &self.scene, &self.looping];
         let mut animation = toml::Table::new();
         for (name, table) in ANIMATION_TABLES.iter().zip(tables) {
             if let Some(t) = table {

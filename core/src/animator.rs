@@ -418,59 +418,88 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// The weighted sums of row `m` over the lines of its window, into the accumulators.
     ///
-    /// Lines are taken in batches of [`LINE_BATCH`]; within a batch the sums of a chunk of
-    /// [`CHUNK`] columns stay in registers across all lines, so each multiply–add costs one
-    /// load instead of a load, a store and a reload of the accumulator (this loop is the
-    /// whole cost of a frame; it auto-vectorises to 16-bit multiplies).
+    /// Lines are taken in batches of [`LINE_BATCH`] ([`LineWindow::batches`]); within a batch
+    /// the sums of a chunk of [`CHUNK`] columns stay in registers across all lines, so each
+    /// multiply–add costs one load instead of a load, a store and a reload of the accumulator
+    /// (this loop is the whole cost of a frame; it auto-vectorises to 16-bit multiplies).
     fn accumulate(&mut self, m: u32, columns: core::ops::Range<usize>) {
         self.acc.get_mut(columns.clone()).unwrap_or(&mut []).fill(RowSums::ZERO);
-        let (mm, k) = (M as i64, K as i64);
-        let centre = (2 * m as i64 + 1) * k;
-        let span = self.half_span as i64;
-        // t = j + 1 with |t·M − centre| <= span, 1 <= t <= 2K − 1
-        let first = (centre - span + mm - 1).div_euclid(mm).max(1);
-        let last = (centre + span).div_euclid(mm).min(2 * k - 1);
-        let mut batch = [(0u16, 0u16); LINE_BATCH];
-        let mut len: usize = 0;
-        for t in first..=last {
-            let j = (t - 1) as usize;
-            if !self.inserted && j % 2 == 1 {
-                continue;
-            }
-            let d = t * mm - centre;
-            let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
-            let w = self.kernel.get(e).copied().unwrap_or(0);
-            let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
-            // Neighbouring lines often show the same frame: one profile with the summed weight
-            // is the same integer sum. The sum stays below 2^15 so that it still multiplies in
-            // signed 16-bit lanes (`sum_planes`).
-            match len.checked_sub(1).and_then(|i| batch.get_mut(i)) {
-                Some(previous) if previous.0 == frame && previous.1 as u32 + w as u32 <= i16::MAX as u32 => {
-                    previous.1 += w
-                }
-                _ => {
-                    if let Some(slot) = batch.get_mut(len) {
-                        *slot = (frame, w);
-                        len += 1;
-                    }
-                }
-            }
-            if len == LINE_BATCH || t == last {
-                self.add_lines(batch.get(..len).unwrap_or(&[]), columns.clone());
-                len = 0;
-            }
-        }
-        if len > 0 {
-            self.add_lines(batch.get(..len).unwrap_or(&[]), columns);
+        // Disjoint borrows: the window reads the lines and the kernel, the sums write `acc`.
+        let window = LineWindow {
+            lines: &self.lines,
+            kernel: &self.kernel,
+            inserted: self.inserted,
+            half_span: self.half_span,
+            step: self.step,
+            kernel_half: self.kernel_half,
+        };
+        let blob = self.blob;
+        let acc = &mut self.acc;
+        window.batches::<M>(m, |batch| Self::add_lines(blob, acc, batch, columns.clone()));
+    }
+
+    /// The lines of row windows at the current clock (see [`LineWindow`]).
+    fn window(&self) -> LineWindow<'_, K> {
+        LineWindow {
+            lines: &self.lines,
+            kernel: &self.kernel,
+            inserted: self.inserted,
+            half_span: self.half_span,
+            step: self.step,
+            kernel_half: self.kernel_half,
         }
     }
 
+    /// Cells `columns` of mesh row `m` (clamped to the last row and column), reconstructed
+    /// exactly as [`row`](Self::row) reconstructs them: the same window, the same batches of
+    /// merged lines, the same [`line_terms`] and [`mean_from_row_sums`]; so the result equals
+    /// `row(m)[n]` for every cell, bit for bit (tested at every cell of the fixtures).
+    ///
+    /// Reads the lines [`set_clock`](Self::set_clock) chose and leaves the row accumulators
+    /// (and so [`last_row_empty`](Self::last_row_empty)) as they were. Cost: one pass over
+    /// row m's window, one record load and [`line_terms`] per merged line and column, and one
+    /// [`mean_from_row_sums`] per column; no allocation, no floats.
+    pub(crate) fn cells_in_row<const C: usize>(&self, m: usize, columns: [usize; C]) -> [i16; C] {
+        let m = m.min(M - 1) as u32;
+        let columns = columns.map(|n| n.min(N - 1));
+        let blob = self.blob;
+        let mut sums = [RowSums::ZERO; C];
+        self.window().batches::<M>(m, |batch| {
+            for &(frame, w) in batch {
+                // The same lines `add_lines` keeps: every frame a line shows exists.
+                let Some(records) = blob.frame_columns::<N>(frame as u32) else { continue };
+                for (sum, &n) in sums.iter_mut().zip(&columns) {
+                    if let Some(record) = records.get(n) {
+                        let (a, term) = line_terms(w as i32, record.word());
+                        sum.add(a, term);
+                    }
+                }
+            }
+        });
+        sums.map(|s| if s.den == 0 { 0 } else { mean_from_row_sums(s.num, s.den) })
+    }
+
+    /// Cell `(n, m)` (column n, mesh row m) at the clock last set, exactly as
+    /// [`row`](Self::row) reconstructs it (the same window, merged lines, [`line_terms`] and
+    /// [`mean_from_row_sums`]), without touching the row accumulators; `None` past the mesh.
+    /// Cost: one pass over row m's z window, integers only.
+    pub fn cell(&self, n: usize, m: usize) -> Option<i16> {
+        if n >= N || m >= M {
+            return None;
+        }
+        let [h] = self.cells_in_row(m, [n]);
+        Some(h)
+    }
+
     /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
-    fn add_lines(&mut self, lines: &[(u16, u16)], span: core::ops::Range<usize>) {
+    fn add_lines(
+        blob: Blob<&'a [u8]>,
+        acc: &mut [RowSums; N],
+        lines: &[(u16, u16)],
+        span: core::ops::Range<usize>,
+    ) {
         // Resolve each line's column records once, as a fixed-size array: with N a constant
         // the column indices below need no bounds checks, and a line is one pointer.
-        // A copy of the (Copy) view, so the records borrow it rather than `self`.
-        let blob = self.blob;
         let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(Self::NO_COLUMNS, 0); LINE_BATCH];
         let mut count = 0;
         for &(frame, w) in lines {
@@ -482,7 +511,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 count += 1;
             }
         }
-        self.sum_columns(batch.get(..count).unwrap_or(&[]), span);
+        Self::sum_columns(acc, batch.get(..count).unwrap_or(&[]), span);
     }
 
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
@@ -497,7 +526,11 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
     #[allow(clippy::indexing_slicing)]
-    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
+    fn sum_columns(
+        acc: &mut [RowSums; N],
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+    ) {
         // The chunks that overlap `span` (whole chunks: the extra columns are harmless).
         let chunks = span.start / CHUNK..span.end.div_ceil(CHUNK).min(N / CHUNK);
         for c in chunks {
@@ -512,14 +545,14 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 }
             }
             for i in 0..CHUNK {
-                self.acc[n0 + i].add(den[i], num[i]);
+                acc[n0 + i].add(den[i], num[i]);
             }
         }
         // The last columns when N is not a multiple of CHUNK.
         for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
             for &(p, w) in lines {
                 let (a, term) = line_terms(w, p[n].word());
-                self.acc[n].add(a, term);
+                acc[n].add(a, term);
             }
         }
     }
@@ -531,8 +564,12 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// three lines. (Keeping a column's sums in registers across all lines instead needs every
     /// line's pointer and weight per column, which spill: 20 % more instructions per frame.)
     #[cfg(target_arch = "arm")]
-    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
-        let Some(sums) = self.acc.get_mut(span.clone()) else { return };
+    fn sum_columns(
+        acc: &mut [RowSums; N],
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+    ) {
+        let Some(sums) = acc.get_mut(span.clone()) else { return };
         let mut triples = lines.chunks_exact(3);
         for triple in &mut triples {
             let &[(p0, w0), (p1, w1), (p2, w2)] = triple else { continue };
@@ -554,6 +591,66 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 let (a, term) = line_terms(w, record.word());
                 sums.add(a, term);
             }
+        }
+    }
+}
+
+/// What the z window of a row needs: the lines' frames at the current clock and the z kernel
+/// (borrowed from an [`Animator`], so that its row sums can be written meanwhile).
+struct LineWindow<'b, const K: usize> {
+    lines: &'b [[u16; 2]; K],
+    kernel: &'b [u16; KERNEL_CAPACITY],
+    inserted: bool,
+    half_span: u32,
+    step: u32,
+    kernel_half: u32,
+}
+
+impl<const K: usize> LineWindow<'_, K> {
+    /// Calls `emit` with each batch of at most [`LINE_BATCH`] `(frame, w_z)` pairs of row
+    /// `m`'s window (mesh rows `M`), in line order. Neighbouring lines that show the same
+    /// frame are one pair with their summed weight (kept below 2^15, so that it still
+    /// multiplies in signed 16-bit lanes), within a batch only. Every reconstruction of a cell
+    /// goes through this one function, so a row and a single cell see the same pairs.
+    #[inline(always)]
+    fn batches<const M: usize>(&self, m: u32, mut emit: impl FnMut(&[(u16, u16)])) {
+        let (mm, k) = (M as i64, K as i64);
+        let centre = (2 * m as i64 + 1) * k;
+        let span = self.half_span as i64;
+        // t = j + 1 with |t·M − centre| <= span, 1 <= t <= 2K − 1
+        let first = (centre - span + mm - 1).div_euclid(mm).max(1);
+        let last = (centre + span).div_euclid(mm).min(2 * k - 1);
+        let mut batch = [(0u16, 0u16); LINE_BATCH];
+        let mut len: usize = 0;
+        for t in first..=last {
+            let j = (t - 1) as usize;
+            if !self.inserted && j % 2 == 1 {
+                continue;
+            }
+            let d = t * mm - centre;
+            let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
+            let w = self.kernel.get(e).copied().unwrap_or(0);
+            let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
+            // Neighbouring lines often show the same frame: one profile with the summed weight
+            // is the same integer sum.
+            match len.checked_sub(1).and_then(|i| batch.get_mut(i)) {
+                Some(previous) if previous.0 == frame && previous.1 as u32 + w as u32 <= i16::MAX as u32 => {
+                    previous.1 += w
+                }
+                _ => {
+                    if let Some(slot) = batch.get_mut(len) {
+                        *slot = (frame, w);
+                        len += 1;
+                    }
+                }
+            }
+            if len == LINE_BATCH || t == last {
+                emit(batch.get(..len).unwrap_or(&[]));
+                len = 0;
+            }
+        }
+        if len > 0 {
+            emit(batch.get(..len).unwrap_or(&[]));
         }
     }
 }
@@ -622,6 +719,9 @@ impl<const N: usize, const M: usize, const K: usize> crate::height_field::Height
     }
     fn last_row_empty(&self, n: usize) -> bool {
         Animator::last_row_empty(self, n)
+    }
+    fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, crate::query::QueryError> {
+        Animator::height_at(self, x_q16, z_q16)
     }
 }
 

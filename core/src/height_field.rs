@@ -9,6 +9,7 @@ use fixed::types::U16F16;
 
 use crate::animator::{RowOutOfRange, RowReport, Settings};
 use crate::error::SettingsError;
+use crate::query::{QueryError, QueryPoint, SlopeScale};
 
 /// An animated height field on an `N`-column mesh.
 pub trait HeightField<const N: usize> {
@@ -24,4 +25,53 @@ pub trait HeightField<const N: usize> {
     fn row(&mut self, m: usize, heights: &mut [i16; N]) -> Result<RowReport, RowOutOfRange>;
     /// Whether cell `n` of the row last computed had no particle in its window.
     fn last_row_empty(&self, n: usize) -> bool;
+
+    /// The height at `(x_q16, z_q16)` in Q16.16 cells, bilinear between the four surrounding
+    /// cell centres ([`crate::query`] gives the format and the rounding).
+    ///
+    /// This default reconstructs the (at most two) rows around the point with
+    /// [`row`](Self::row), so it costs up to two rows and leaves
+    /// [`last_row_empty`](Self::last_row_empty) describing one of them; the surge
+    /// [`Animator`](crate::Animator) overrides it with one z window per corner
+    /// ([`Animator::height_at`](crate::Animator::height_at)), which leaves the rows alone.
+    fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError> {
+        let p = QueryPoint::locate(x_q16, z_q16, N as u32, self.rows() as u32)?;
+        let ([n0, n1], [m0, m1]) = (p.columns.map(usize::from), p.rows.map(usize::from));
+        let mut row = [0i16; N];
+        let mut corners = [[0i16; 2]; 2];
+        for (pair, m) in corners.iter_mut().zip([m0, m1]) {
+            // m0, m1 < rows (from `locate`): `row` cannot fail; an error would leave zeros.
+            if self.row(m, &mut row).is_ok() {
+                *pair = [row.get(n0).copied().unwrap_or(0), row.get(n1).copied().unwrap_or(0)];
+            }
+        }
+        Ok(p.blend(corners))
+    }
+
+    /// The unit normals of mesh row `m` in Q1.14 `(x, y, z)`, y up, from differences of the
+    /// heights of rows `m − 1`, `m` and `m + 1` scaled by `scale` (build it once, e.g. with
+    /// [`Animator::slope_scale`](crate::Animator::slope_scale)); central inside, one-sided
+    /// at the mesh's edges ([`crate::query`] gives the format, the edges and the rounding).
+    ///
+    /// Reconstructs up to three rows with [`row`](Self::row), row `m` last (so that
+    /// [`last_row_empty`](Self::last_row_empty) then describes it), and returns its report.
+    fn normals_row(
+        &mut self,
+        m: usize,
+        scale: SlopeScale,
+        normals: &mut [[i16; 3]; N],
+    ) -> Result<RowReport, RowOutOfRange> {
+        let rows = self.rows();
+        if m >= rows {
+            return Err(RowOutOfRange { row: m as u32, rows: rows as u32 });
+        }
+        let (mut below, mut centre, mut above) = ([0i16; N], [0i16; N], [0i16; N]);
+        let has_below = m > 0 && self.row(m - 1, &mut below).is_ok();
+        let has_above = m + 1 < rows && self.row(m + 1, &mut above).is_ok();
+        let report = self.row(m, &mut centre)?;
+        let below = if has_below { &below } else { &centre };
+        let above = if has_above { &above } else { &centre };
+        crate::query::normals_from_rows([below, &centre, above], m, rows, scale, normals);
+        Ok(report)
+    }
 }

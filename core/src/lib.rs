@@ -22,6 +22,7 @@
 //! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged |
 //! | [`whirlpool`] | log-spiral slices: the parameter plane, sampled through the baked per-cell map |
 //! | [`height_field`] | the one interface of the three scenes' animators |
+//! | [`query`] | point queries: the height at any `(x, z)`, integer normals of a row |
 //! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime |
 //! | [`fixed_point`] | the documented integer helpers and formats |
 //! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) |
@@ -54,6 +55,7 @@ pub mod kernel;
 pub mod limits;
 pub mod noise;
 pub mod profile;
+pub mod query;
 pub mod ripple;
 pub mod rng;
 pub mod sampler;
@@ -65,6 +67,7 @@ pub use blob::{Blob, FramePolicy};
 pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, SplashError, UnknownName};
 pub use fixed;
 pub use height_field::HeightField;
+pub use query::{QueryError, QueryPoint, SlopeScale};
 pub use ripple::Ripple;
 pub use splashes::{ArtificialSplash, ArtificialSplashes, SpawnReport, SplashSettings};
 pub use whirlpool::Whirlpool;

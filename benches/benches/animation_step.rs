@@ -1,7 +1,7 @@
 //! One animation step (slice sampling + reconstruction of the whole field) with the paper's
 //! surging parameters (Table 4/5: LPF, c = K/2, β = 2, F = 0.3), on the synthetic scene.
 //!
-//! `cargo bench -p waveslice-benches --bench animation_step`
+//! `cargo bench -p waveslice-benches --bench animation_step` (also `height_at`, one point query)
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -44,7 +44,26 @@ fn bench_size<const N: usize, const K: usize>(c: &mut Criterion) {
     });
 }
 
+/// `height_at` at points spread over the mesh (rarely a cell centre: two window passes each),
+/// at a fixed clock: the per-query cost game code pays.
+fn bench_height_at<const N: usize, const K: usize>(c: &mut Criterion) {
+    let bytes = surging_blob(N as u32, K as u32);
+    let blob = Blob::new_checked(&bytes[..]).unwrap();
+    let mut animator = Box::new(Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
+    animator.set_clock(U16F16::from_bits(5 << 16));
+    let extent = (N as u32) << 16;
+    let mut state = 0x9E37_79B9u32;
+    c.bench_function(&format!("height_at {N}x{N} K={K} (one query)"), |b| {
+        b.iter(|| {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let (x, z) = ((state >> 8) % extent, (state.rotate_left(13) >> 8) % extent);
+            black_box(animator.height_at(black_box(x as i32), black_box(z as i32)))
+        })
+    });
+}
+
 fn animation_step(c: &mut Criterion) {
+    bench_height_at::<128, 256>(c);
     bench_size::<128, 256>(c);
     bench_size::<64, 128>(c);
 }

@@ -418,24 +418,71 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
 
     /// The weighted sums of row `m` over the lines of its window, into the accumulators.
     ///
-    /// Lines are taken in batches of [`LINE_BATCH`] ([`LineWindow::batches`]); within a batch
-    /// the sums of a chunk of [`CHUNK`] columns stay in registers across all lines, so each
-    /// multiply–add costs one load instead of a load, a store and a reload of the accumulator
-    /// (this loop is the whole cost of a frame; it auto-vectorises to 16-bit multiplies).
+    /// Lines are taken in batches of [`LINE_BATCH`]; within a batch the sums of a chunk of
+    /// [`CHUNK`] columns stay in registers across all lines, so each multiply–add costs one
+    /// load instead of a load, a store and a reload of the accumulator (this loop is the
+    /// whole cost of a frame; it auto-vectorises to 16-bit multiplies).
     fn accumulate(&mut self, m: u32, columns: core::ops::Range<usize>) {
         self.acc.get_mut(columns.clone()).unwrap_or(&mut []).fill(RowSums::ZERO);
-        // Disjoint borrows: the window reads the lines and the kernel, the sums write `acc`.
-        let window = LineWindow {
-            lines: &self.lines,
-            kernel: &self.kernel,
-            inserted: self.inserted,
-            half_span: self.half_span,
-            step: self.step,
-            kernel_half: self.kernel_half,
-        };
+        let (mm, k) = (M as i64, K as i64);
+        let centre = (2 * m as i64 + 1) * k;
+        let span = self.half_span as i64;
+        // t = j + 1 with |t·M − centre| <= span, 1 <= t <= 2K − 1
+        let first = (centre - span + mm - 1).div_euclid(mm).max(1);
+        let last = (centre + span).div_euclid(mm).min(2 * k - 1);
+        let mut batch = [(0u16, 0u16); LINE_BATCH];
+        let mut len: usize = 0;
+        for t in first..=last {
+            let j = (t - 1) as usize;
+            if !self.inserted && j % 2 == 1 {
+                continue;
+            }
+            let d = t * mm - centre;
+            let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
+            let w = self.kernel.get(e).copied().unwrap_or(0);
+            let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
+            // Neighbouring lines often show the same frame: one profile with the summed weight
+            // is the same integer sum. The sum stays below 2^15 so that it still multiplies in
+            // signed 16-bit lanes (`sum_planes`).
+            match len.checked_sub(1).and_then(|i| batch.get_mut(i)) {
+                Some(previous) if previous.0 == frame && previous.1 as u32 + w as u32 <= i16::MAX as u32 => {
+                    previous.1 += w
+                }
+                _ => {
+                    if let Some(slot) = batch.get_mut(len) {
+                        *slot = (frame, w);
+                        len += 1;
+                    }
+                }
+            }
+            if len == LINE_BATCH || t == last {
+                self.add_lines(batch.get(..len).unwrap_or(&[]), columns.clone());
+                len = 0;
+            }
+        }
+        if len > 0 {
+            self.add_lines(batch.get(..len).unwrap_or(&[]), columns);
+        }
+    }
+
+    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
+    fn add_lines(&mut self, lines: &[(u16, u16)], span: core::ops::Range<usize>) {
+        // Resolve each line's column records once, as a fixed-size array: with N a constant
+        // the column indices below need no bounds checks, and a line is one pointer.
+        // A copy of the (Copy) view, so the records borrow it rather than `self`.
         let blob = self.blob;
-        let acc = &mut self.acc;
-        window.batches::<M>(m, |batch| Self::add_lines(blob, acc, batch, columns.clone()));
+        let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(Self::NO_COLUMNS, 0); LINE_BATCH];
+        let mut count = 0;
+        for &(frame, w) in lines {
+            // Every frame a line shows exists (the sampler clamps or wraps into the blob's
+            // frames), so no line is dropped here in practice.
+            if let (Some(columns), Some(slot)) = (blob.frame_columns::<N>(frame as u32), batch.get_mut(count))
+            {
+                *slot = (columns, w as i32);
+                count += 1;
+            }
+        }
+        self.sum_columns(batch.get(..count).unwrap_or(&[]), span);
     }
 
     /// The lines of row windows at the current clock (see [`LineWindow`]).
@@ -491,29 +538,6 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         Some(h)
     }
 
-    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
-    fn add_lines(
-        blob: Blob<&'a [u8]>,
-        acc: &mut [RowSums; N],
-        lines: &[(u16, u16)],
-        span: core::ops::Range<usize>,
-    ) {
-        // Resolve each line's column records once, as a fixed-size array: with N a constant
-        // the column indices below need no bounds checks, and a line is one pointer.
-        let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(Self::NO_COLUMNS, 0); LINE_BATCH];
-        let mut count = 0;
-        for &(frame, w) in lines {
-            // Every frame a line shows exists (the sampler clamps or wraps into the blob's
-            // frames), so no line is dropped here in practice.
-            if let (Some(columns), Some(slot)) = (blob.frame_columns::<N>(frame as u32), batch.get_mut(count))
-            {
-                *slot = (columns, w as i32);
-                count += 1;
-            }
-        }
-        Self::sum_columns(acc, batch.get(..count).unwrap_or(&[]), span);
-    }
-
     /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
     /// across all lines, so each record costs one load.
     ///
@@ -526,11 +550,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
     #[allow(clippy::indexing_slicing)]
-    fn sum_columns(
-        acc: &mut [RowSums; N],
-        lines: &[(&[ColumnRecord; N], i32)],
-        span: core::ops::Range<usize>,
-    ) {
+    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
         // The chunks that overlap `span` (whole chunks: the extra columns are harmless).
         let chunks = span.start / CHUNK..span.end.div_ceil(CHUNK).min(N / CHUNK);
         for c in chunks {
@@ -545,14 +565,14 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 }
             }
             for i in 0..CHUNK {
-                acc[n0 + i].add(den[i], num[i]);
+                self.acc[n0 + i].add(den[i], num[i]);
             }
         }
         // The last columns when N is not a multiple of CHUNK.
         for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
             for &(p, w) in lines {
                 let (a, term) = line_terms(w, p[n].word());
-                acc[n].add(a, term);
+                self.acc[n].add(a, term);
             }
         }
     }
@@ -564,12 +584,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// three lines. (Keeping a column's sums in registers across all lines instead needs every
     /// line's pointer and weight per column, which spill: 20 % more instructions per frame.)
     #[cfg(target_arch = "arm")]
-    fn sum_columns(
-        acc: &mut [RowSums; N],
-        lines: &[(&[ColumnRecord; N], i32)],
-        span: core::ops::Range<usize>,
-    ) {
-        let Some(sums) = acc.get_mut(span.clone()) else { return };
+    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
+        let Some(sums) = self.acc.get_mut(span.clone()) else { return };
         let mut triples = lines.chunks_exact(3);
         for triple in &mut triples {
             let &[(p0, w0), (p1, w1), (p2, w2)] = triple else { continue };
@@ -610,8 +626,13 @@ impl<const K: usize> LineWindow<'_, K> {
     /// Calls `emit` with each batch of at most [`LINE_BATCH`] `(frame, w_z)` pairs of row
     /// `m`'s window (mesh rows `M`), in line order. Neighbouring lines that show the same
     /// frame are one pair with their summed weight (kept below 2^15, so that it still
-    /// multiplies in signed 16-bit lanes), within a batch only. Every reconstruction of a cell
-    /// goes through this one function, so a row and a single cell see the same pairs.
+    /// multiplies in signed 16-bit lanes), within a batch only.
+    ///
+    /// This is the batching of `Animator::accumulate`, written out a second time for single
+    /// cells: routing `accumulate` through this closure cost the Cortex-M4 5–12 % more
+    /// instructions per frame (measured), so the row path keeps its own loop. The two must
+    /// give the same pairs: `tests/tests/core_query.rs` checks every cell of the fixture at
+    /// every `DIGEST_CLOCKS` clock, and the firmware's `height_at` digest pins it on the M4.
     #[inline(always)]
     fn batches<const M: usize>(&self, m: u32, mut emit: impl FnMut(&[(u16, u16)])) {
         let (mm, k) = (M as i64, K as i64);

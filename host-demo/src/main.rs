@@ -21,6 +21,7 @@ use waveslice_bake::playback::player;
 use waveslice_core::blob::{HEADER_READ_LEN, check_header};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
+use waveslice_core::query::QueryPoint;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::read_frames_dir;
 use waveslice_mps::guards::SimError;
@@ -61,7 +62,8 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
-    /// Write the height field at clock tau (noise rows) as CSV: M lines of N values in metres.
+    /// Write the height field at clock tau (noise rows) as CSV: M lines of N values in metres;
+    /// or with --at X,Z print the height at one point.
     Heights {
         /// The blob.
         blob: PathBuf,
@@ -71,14 +73,19 @@ enum Command {
         #[arg(long, allow_negative_numbers = true)]
         tau: f64,
         /// Use the float64 literal reference over the particles (needs --frames).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "at")]
         reference: bool,
         /// The frames the blob was baked from (for --reference).
         #[arg(long)]
         frames: Option<PathBuf>,
+        /// Print the height at one point instead of writing the CSV: X,Z in mesh cells along x
+        /// and z (decimal, 0..=N and 0..=M; cell centres at n + 0.5), bilinear between the four
+        /// surrounding cell centres (the core's `height_at`).
+        #[arg(long, value_name = "X,Z", allow_hyphen_values = true)]
+        at: Option<String>,
         /// Output CSV.
-        #[arg(short, long)]
-        output: PathBuf,
+        #[arg(short, long, required_unless_present = "at")]
+        output: Option<PathBuf>,
     },
     /// Write a float64 fBm table as CSV: T lines of K values.
     Noise {
@@ -340,7 +347,11 @@ fn run(command: Command) -> Result<()> {
             }
             bake_frames(&dir, animation.as_deref(), &output)?;
         }
-        Command::Heights { blob, tau, reference: use_reference, frames, output } => {
+        Command::Heights { blob, tau, at: Some(at), .. } => {
+            height_at(&blob, tau, &at)?;
+        }
+        Command::Heights { blob, tau, reference: use_reference, frames, output, at: None } => {
+            let Some(output) = output else { bail!("heights needs -o FILE.csv (or --at X,Z)") };
             heights(&blob, tau, use_reference, frames.as_deref(), &output)?;
         }
         Command::Noise { seed, rows, slices, beta, gamma, cutoff, filter, output } => {
@@ -407,6 +418,55 @@ fn heights(blob: &Path, tau: f64, use_reference: bool, frames: Option<&Path>, ou
         animator.field().metres(fields.rest_level, fields.height_quantum)
     };
     write_csv_rows(output, fields.columns as usize, &metres)
+}
+
+/// A decimal coordinate in cells as Q16.16, rounded to nearest; values past `i32` saturate
+/// (they are outside every mesh, which the core then reports).
+fn cells_q16(v: f64) -> i32 {
+    (v * 65_536.0).round().clamp(i32::MIN as f64, i32::MAX as f64) as i32
+}
+
+/// `heights BLOB --tau T --at X,Z`: the played height at one point, in metres, with the cell
+/// centres and fractions the core blended.
+fn height_at(blob: &Path, tau: f64, at: &str) -> Result<()> {
+    let parsed = at
+        .split_once(',')
+        .and_then(|(x, z)| Some((x.trim().parse::<f64>().ok()?, z.trim().parse::<f64>().ok()?)));
+    let Some((x, z)) = parsed.filter(|(x, z)| x.is_finite() && z.is_finite()) else {
+        bail!("--at {at}: expected X,Z, two numbers in mesh cells (for example --at 3.5,7.25)")
+    };
+    let bytes = read_blob(blob)?;
+    let view = parse_blob(blob, &bytes)?;
+    let fields = *view.fields();
+    let clock = tau_q16(tau)?;
+    let mut animator = player(view, Settings::from_blob(&view))?;
+    animator.set_clock(clock);
+    let (x_q16, z_q16) = (cells_q16(x), cells_q16(z));
+    let h = match animator.height_at(x_q16, z_q16) {
+        Ok(h) => h,
+        Err(e) => bail!("--at {at}: {e}"),
+    };
+    let p = QueryPoint::locate(x_q16, z_q16, u32::from(fields.columns), u32::from(fields.rows))
+        .map_err(|e| anyhow::anyhow!("--at {at}: {e}"))?;
+    let metres = fields.rest_level + f64::from(h) * fields.height_quantum;
+    println!(
+        "height {metres:.6} m ({h} quanta from the rest level {} m) at tau {} and x, z = {}, {} cells \
+         (Q16.16 {x_q16}, {z_q16}; {:.4} m, {:.4} m): bilinear between the centres of columns {}..={} and rows {}..={} \
+         at fractions {:.5}, {:.5}",
+        fields.rest_level,
+        clock.to_num::<f64>(),
+        f64::from(x_q16) / 65_536.0,
+        f64::from(z_q16) / 65_536.0,
+        f64::from(x_q16) / 65_536.0 * fields.length_x / f64::from(fields.columns),
+        f64::from(z_q16) / 65_536.0 * fields.length_z / f64::from(fields.rows),
+        p.columns[0],
+        p.columns[1],
+        p.rows[0],
+        p.rows[1],
+        f64::from(p.fx_q16) / 65_536.0,
+        f64::from(p.fz_q16) / 65_536.0,
+    );
+    Ok(())
 }
 
 /// `render BLOB -o DIR`.

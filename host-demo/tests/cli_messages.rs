@@ -100,3 +100,43 @@ fn a_bake_without_resume_keeps_an_existing_checkpoint() {
     assert_eq!(std::fs::read(&checkpoint).expect("kept"), b"finished steps");
     assert!(!output.exists());
 }
+
+/// `heights --at X,Z` prints the one height with the cells it blended, and equals the CSV's
+/// entry at a cell centre; a point outside the mesh is a clear error and exit code 1.
+#[test]
+fn heights_at_a_point_prints_one_height_and_refuses_points_outside_the_mesh() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let csv = dir.path().join("h.csv");
+    let run = waveslice(&["heights", &fixture(), "--tau", "2.5", "-o", csv.to_str().expect("utf-8")]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let row: Vec<f64> =
+        text.lines().nth(7).expect("row 7").split(',').map(|v| v.parse().expect("number")).collect();
+
+    let run = waveslice(&["heights", &fixture(), "--tau", "2.5", "--at", "3.5,7.5"]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(!stdout.contains('\n') || stdout.lines().count() == 1, "{stdout}");
+    let metres: f64 = stdout
+        .strip_prefix("height ")
+        .and_then(|s| s.split(' ').next())
+        .expect(&stdout)
+        .parse()
+        .expect("metres");
+    assert!((metres - row[3]).abs() <= 5e-7, "{stdout} vs the CSV's {}", row[3]);
+    assert!(
+        stdout.contains("x, z = 3.5, 7.5 cells") && stdout.contains("columns 3..=4 and rows 7..=8"),
+        "{stdout}"
+    );
+
+    for (at, named) in [("16.5,2", "outside the mesh"), ("-0.1,3", "outside the mesh"), ("3", "expected X,Z")]
+    {
+        let run = waveslice(&["heights", &fixture(), "--tau", "2.5", "--at", at]);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{at}: {stderr}");
+        assert!(stderr.contains(&format!("--at {at}")) && stderr.contains(named), "{at}: {stderr}");
+    }
+    let run = waveslice(&["heights", &fixture(), "--tau", "2.5", "--at", "16.5,2"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("x 0..=16 and z 0..=16 cells"), "{stderr}");
+}

@@ -72,6 +72,11 @@ splash_digest="$(printf '%s\n' "$output" | sed -n 's/^splash_digest=\(0x[0-9a-f]
 [[ -n "$splash_digest" ]] || die "firmware printed no splash_digest= line"
 [[ "$splash_digest" == "$golden_splashes" ]] ||
     die "splash digest $splash_digest differs from golden $golden_splashes (tests/tests/determinism.rs)"
+golden_height_at="$(golden_of GOLDEN_HEIGHT_AT)"
+height_at_digest="$(printf '%s\n' "$output" | sed -n 's/^height_at_digest=\(0x[0-9a-f]*\)$/\1/p')"
+[[ -n "$height_at_digest" ]] || die "firmware printed no height_at_digest= line"
+[[ "$height_at_digest" == "$golden_height_at" ]] ||
+    die "height_at digest $height_at_digest differs from golden $golden_height_at (tests/tests/determinism.rs)"
 for scene in ripple whirlpool paper_surge paper_ripple paper_whirlpool; do
     want="golden_$scene"
     got="$(printf '%s\n' "$output" | sed -n "s/^${scene}_digest=\(0x[0-9a-f]*\)$/\1/p")"
@@ -95,4 +100,4 @@ if [[ $stale -eq 0 ]]; then
 fi
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
     echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
-echo "firmware: OK: digests $digest and $splash_digest, the tiny ripple's and whirlpool's $golden_ripple and $golden_whirlpool, and the paper-sized surge's, ripple's and whirlpool's $golden_paper_surge, $golden_paper_ripple and $golden_paper_whirlpool match the host's golden digests"
+echo "firmware: OK: digests $digest, $height_at_digest (height_at) and $splash_digest, the tiny ripple's and whirlpool's $golden_ripple and $golden_whirlpool, and the paper-sized surge's, ripple's and whirlpool's $golden_paper_surge, $golden_paper_ripple and $golden_paper_whirlpool match the host's golden digests"

@@ -69,6 +69,12 @@ pub fn field_digest<const N: usize>(animator: &mut impl waveslice_core::HeightFi
 /// Clocks (Q16.16 noise rows) at which the determinism digest samples the tiny fixture.
 pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
 
+/// Points per axis of the `height_at` digest's query grid on the 16 × 16 fixture.
+pub const QUERY_GRID: usize = 12;
+/// The grid's spacing, Q16.16 cells: points `(i · step, j · step)` for `i, j < QUERY_GRID`,
+/// from the mesh's corner to within 1/65 536 cell of the far edge, rarely at a cell centre.
+pub const QUERY_GRID_STEP_Q16: i32 = 95_325;
+
 /// Settings of the artificial splashes the splash digest replays on the tiny fixture (integers
 /// in its height quanta): two per real particle per tick, lifetimes of 1/8 to 1/4 s.
 pub const DIGEST_SPLASHES: waveslice_core::SplashSettings = waveslice_core::SplashSettings {

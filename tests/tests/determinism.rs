@@ -6,8 +6,8 @@ use sha2::{Digest, Sha256};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, ArtificialSplashes, Blob, Settings};
 use waveslice_tests::{
-    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
-    bake_or_panic, fnv1a64, tiny_scene,
+    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, QUERY_GRID,
+    QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
 };
 
 const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
@@ -16,6 +16,8 @@ const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
 const GOLDEN_BLOB: (usize, &str) = (3560, "e36b7d8ef43d33d1810bc3662cb2508d3dd9d7fff2f6cc79519418fe04cc339f");
 /// FNV-1a 64 of the fixture's heights (i16 LE, row-major) at every `DIGEST_CLOCKS` clock.
 const GOLDEN_HEIGHTS: u64 = 0xd6e5_a764_6b26_39b0;
+/// FNV-1a 64 of the fixture's point queries (`height_at_digest`).
+const GOLDEN_HEIGHT_AT: u64 = 0x8d48_d9ff_7659_a89f;
 /// FNV-1a 64 of the fixture's artificial splashes (`splashes_digest`).
 const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
 
@@ -34,6 +36,26 @@ pub fn heights_digest(bytes: &[u8]) -> u64 {
         animator.fill(&mut field);
         for row in &field {
             for v in row {
+                h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+    h
+}
+
+/// The `height_at` digest the firmware prints: at each `DIGEST_CLOCKS` clock, the heights at
+/// the `QUERY_GRID × QUERY_GRID` points `(i · QUERY_GRID_STEP_Q16, j · QUERY_GRID_STEP_Q16)`,
+/// z outer, x inner (i16 LE; an error hashes as `i16::MIN`, which no valid point gives here).
+pub fn height_at_digest(bytes: &[u8]) -> u64 {
+    let blob = Blob::new_checked(bytes).unwrap();
+    let mut animator = Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut h = FNV_OFFSET;
+    for tau in DIGEST_CLOCKS {
+        animator.set_clock(U16F16::from_bits(tau));
+        for j in 0..QUERY_GRID as i32 {
+            for i in 0..QUERY_GRID as i32 {
+                let v =
+                    animator.height_at(i * QUERY_GRID_STEP_Q16, j * QUERY_GRID_STEP_Q16).unwrap_or(i16::MIN);
                 h = fnv1a64(h, &v.to_le_bytes());
             }
         }
@@ -94,6 +116,11 @@ fn golden_digest_of_the_small_bake() {
 #[test]
 fn golden_digest_of_its_height_fields() {
     assert_eq!(heights_digest(FIXTURE), GOLDEN_HEIGHTS, "got {:#018x}", heights_digest(FIXTURE));
+}
+
+#[test]
+fn golden_digest_of_its_point_queries() {
+    assert_eq!(height_at_digest(FIXTURE), GOLDEN_HEIGHT_AT, "got {:#018x}", height_at_digest(FIXTURE));
 }
 
 #[test]

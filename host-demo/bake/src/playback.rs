@@ -8,6 +8,7 @@ use std::fmt;
 
 use waveslice_core::blob::Scene;
 use waveslice_core::fixed::types::U16F16;
+use waveslice_core::query::QueryError;
 use waveslice_core::{Animator, Blob, HeightField, PlacedSplash, Ripple, Settings, SettingsError, Whirlpool};
 
 /// A played height field in height quanta, row-major `rows × columns`.
@@ -73,6 +74,8 @@ pub trait Player {
     fn z_weight_bits(&self) -> u32;
     /// Replace F, A, policy.
     fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError>;
+    /// The height at a point, Q16.16 cells (the core's `HeightField::height_at`).
+    fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError>;
 }
 
 /// What the host asks of each scene's animator beyond the core's [`HeightField`].
@@ -163,6 +166,9 @@ impl<const N: usize, H: HeightField<N> + SceneExtras> Player for Sized<N, H> {
     }
     fn z_weight_bits(&self) -> u32 {
         self.0.z_weight_bits()
+    }
+    fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError> {
+        self.0.height_at(x_q16, z_q16)
     }
 }
 

@@ -10,8 +10,11 @@
 //! per 40 executed instructions (25 MHz processor clock, 1 ns of virtual time per
 //! instruction); the ratio is measured at start-up on a loop of known length, not assumed.
 //!
-//! Output (semihosting): `digest=0x…`, `splash_digest=0x…`, `instructions_per_frame=…` and
-//! details; exit status success only if both digests match.
+//! It then queries `height_at` on a fixed grid at the same clocks, hashes the heights as
+//! `height_at_digest` does, against `GOLDEN_HEIGHT_AT`, and counts instructions per query.
+//!
+//! Output (semihosting): `digest=0x…`, `height_at_digest=0x…`, `splash_digest=0x…`,
+//! `instructions_per_frame=…`, `instructions_per_query=…` and details; exit status success only if both digests match.
 #![no_std]
 #![no_main]
 
@@ -59,6 +62,11 @@ const _: () = assert!(
 const GOLDEN_BLOB_LEN: usize = 3560;
 /// `GOLDEN_HEIGHTS` of `tests/tests/determinism.rs`.
 const GOLDEN_HEIGHTS: u64 = 0xd6e5_a764_6b26_39b0;
+/// `GOLDEN_HEIGHT_AT` of `tests/tests/determinism.rs`.
+const GOLDEN_HEIGHT_AT: u64 = 0x8d48_d9ff_7659_a89f;
+/// `QUERY_GRID` and `QUERY_GRID_STEP_Q16` of `tests/src/lib.rs`: keep them in step.
+const QUERY_GRID: usize = 12;
+const QUERY_GRID_STEP_Q16: i32 = 95_325;
 /// `GOLDEN_SPLASHES` of `tests/tests/determinism.rs`.
 const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
 /// `DIGEST_SPLASHES` of `tests/src/lib.rs`: keep the two in step.
@@ -116,6 +124,40 @@ fn counted_loop(n: u32) {
     unsafe {
         asm!("2:", "subs {n}, #1", "bne 2b", n = inout(reg) n => _, options(nomem, nostack));
     }
+}
+
+/// `height_at_digest` of `tests/tests/determinism.rs`: the heights at the query grid at every
+/// `DIGEST_CLOCKS` clock. Also counts the instructions of each clock's grid of queries (after
+/// its `set_clock`, which is not counted) and prints the slowest clock's mean per query.
+fn height_at_digest(
+    syst: &mut SYST,
+    empty: u32,
+    per_tick: u32,
+    animator: &mut Animator<'_, 16, 16, 32>,
+) -> u64 {
+    let mut h = FNV_OFFSET;
+    let mut worst = 0u32;
+    let mut grid = [[0i16; QUERY_GRID]; QUERY_GRID];
+    for &tau in DIGEST_CLOCKS.iter() {
+        animator.set_clock(U16F16::from_bits(tau));
+        let (t, ()) = ticks(syst, || {
+            let a = black_box(&*animator);
+            for (j, row) in grid.iter_mut().enumerate() {
+                for (i, v) in row.iter_mut().enumerate() {
+                    let (x, z) = (i as i32 * QUERY_GRID_STEP_Q16, j as i32 * QUERY_GRID_STEP_Q16);
+                    *v = a.height_at(black_box(x), black_box(z)).unwrap_or(i16::MIN);
+                }
+            }
+        });
+        worst = worst.max(t.saturating_sub(empty));
+        for v in black_box(&grid).iter().flatten() {
+            h = fnv1a64(h, &v.to_le_bytes());
+        }
+    }
+    let queries = (QUERY_GRID * QUERY_GRID) as u32;
+    hprintln!("height_at: slowest clock's {} queries {} ticks", queries, worst);
+    hprintln!("instructions_per_query={}", (worst * per_tick + queries / 2) / queries);
+    h
 }
 
 fn fail(args: core::fmt::Arguments) -> ! {
@@ -200,6 +242,8 @@ fn main() -> ! {
     // The figure reported: the slowest of the six frames (resolution: one tick).
     hprintln!("instructions_per_frame={}", max * per_tick);
     hprintln!("digest={:#018x}", h);
+    let height_at = height_at_digest(syst, empty, per_tick, &mut animator);
+    hprintln!("height_at_digest={:#018x}", height_at);
     let splash = splashes_digest(&mut animator);
     hprintln!("splash_digest={:#018x}", splash);
     let ripple = scene_digest::<16, _, _>(syst, empty, per_tick, "ripple", RIPPLE_FIXTURE, |blob| {
@@ -240,6 +284,12 @@ fn main() -> ! {
         fail(format_args!(
             "scene digests {:#018x} (ripple) and {:#018x} (whirlpool) differ from the host's {:#018x} and {:#018x}",
             ripple, whirlpool, GOLDEN_RIPPLE, GOLDEN_WHIRLPOOL
+        ));
+    }
+    if height_at != GOLDEN_HEIGHT_AT {
+        fail(format_args!(
+            "height_at digest {:#018x} differs from the host's {:#018x}",
+            height_at, GOLDEN_HEIGHT_AT
         ));
     }
     if h == GOLDEN_HEIGHTS && splash == GOLDEN_SPLASHES {

@@ -174,12 +174,12 @@ pub fn describe_scene(fields: &HeaderFields) -> String {
 /// paper-sized surge with no shared frames is `paper_surge_fast`).
 pub const CORTEX_M4_INSTRUCTIONS: [(&str, &str, u16, u16, u16, u64); 7] = [
     ("instructions_per_frame", "surge", 16, 16, 32, 52_240),
-    ("ripple_instructions_per_frame", "ripple", 16, 16, 32, 168_840),
+    ("ripple_instructions_per_frame", "ripple", 16, 16, 32, 168_960),
     ("whirlpool_instructions_per_frame", "whirlpool", 16, 16, 32, 95_240),
-    ("paper_surge_instructions_per_frame", "surge", 128, 128, 256, 1_828_800),
-    ("paper_ripple_instructions_per_frame", "ripple", 128, 128, 256, 6_620_680),
+    ("paper_surge_instructions_per_frame", "surge", 128, 128, 256, 1_812_160),
+    ("paper_ripple_instructions_per_frame", "ripple", 128, 128, 256, 6_621_680),
     ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 2_355_520),
-    ("paper_surge_fast_instructions_per_frame", "surge, no shared frames", 128, 128, 256, 2_484_080),
+    ("paper_surge_fast_instructions_per_frame", "surge, no shared frames", 128, 128, 256, 2_451_320),
 ];
 
 /// The Cortex-M4 figure of [`CORTEX_M4_INSTRUCTIONS`] for a blob's scene and sizes, if the

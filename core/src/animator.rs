@@ -527,7 +527,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     }
 
     /// Cell `(n, m)` (column n, mesh row m) at the clock last set, exactly as
-    /// [`row`](Self::row) reconstructs it (the same window, merged lines, [`line_terms`] and
+    /// [`row`](Self::row) reconstructs it (the same window, merged lines, `line_terms` and
     /// [`mean_from_row_sums`]), without touching the row accumulators; `None` past the mesh.
     /// Cost: one pass over row m's z window, integers only.
     pub fn cell(&self, n: usize, m: usize) -> Option<i16> {

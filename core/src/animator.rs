@@ -421,7 +421,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// Lines are taken in batches of [`LINE_BATCH`]; within a batch the sums of a chunk of
     /// [`CHUNK`] columns stay in registers across all lines, so each multiply–add costs one
     /// load instead of a load, a store and a reload of the accumulator (this loop is the
-    /// whole cost of a frame; it auto-vectorises to 16-bit multiplies).
+    /// whole cost of a frame; it auto-vectorises to 16-bit multiplies). Its batching loop has a
+    /// twin for single cells, [`LineWindow::batches`]: a change to one must go to both.
     fn accumulate(&mut self, m: u32, columns: core::ops::Range<usize>) {
         self.acc.get_mut(columns.clone()).unwrap_or(&mut []).fill(RowSums::ZERO);
         let (mm, k) = (M as i64, K as i64);

@@ -15,10 +15,13 @@
 //! Per row, over the lines of its window (at most `L` of them), from each line's column record
 //! (`Den` and the mean height `h`, [`ColumnRecord`]) and `a = w_z · Den`:
 //! `S_den[n] = Σ a` and `S_num[n] = Σ floor(a · h / 2^16)`. The z weights have `q_z` bits with
-//! `L · 2^q_z <= 65535` and `Den <= 32767`, so `a < 2^30`, `S_den < 2^31` and
-//! `|S_num| <= S_den / 2 + L`: no overflow for any validated blob. Neighbouring lines that
-//! show the same frame are one line with their summed weight (exact). Then one division per
-//! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`]).
+//! `L · 2^q_z <= 16383` ([`MAX_WEIGHT_SUM`]; 10 bits at the paper's window of 9 lines) and
+//! `Den <= 32767`, so `a < 2^29`, `S_den < 2^29` and `-S_den / 2 - L <= S_num < S_den / 2`
+//! (every `h <= 32767`): no overflow for any validated blob. Neighbouring lines that show the
+//! same frame are one line with their summed weight (exact). Then the exact rounded mean per
+//! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`]: two 32-bit divisions, so
+//! that the Cortex-M4 needs no 64-bit arithmetic; SIMD hosts compute the same integer through
+//! `f64` lanes).
 //!
 //! That is eq. (7) with the integer weights `w_x · w_z` but for two roundings before the final
 //! one, each bounded: `h` per column (half a quantum, at bake) and the floor in `S_num`
@@ -30,6 +33,8 @@ use fixed::types::{U2F14, U16F16};
 
 use crate::blob::{Blob, ColumnRecord, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
+#[cfg(not(target_arch = "arm"))]
+use crate::fixed_point::mean_by_f64;
 use crate::fixed_point::{Q14_ONE, from_q16, gcd, mean_from_row_sums};
 use crate::kernel::gaussian_weight;
 use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
@@ -39,8 +44,13 @@ use crate::sampler::SliceSampler;
 /// Columns whose sums stay in (SIMD) registers while the lines of a batch are added.
 #[cfg(not(target_arch = "arm"))]
 const CHUNK: usize = 8;
-/// Lines added per pass over the columns (the largest window at the defaults holds 9).
+/// Merged lines gathered per batch of a row's window (the largest window at the defaults
+/// holds 9 lines).
 const LINE_BATCH: usize = 16;
+/// Lines per streamed pass over the columns on the Cortex-M4: their record pointers, the
+/// weights and a cell's two sums fill its registers.
+#[cfg(target_arch = "arm")]
+const PASS_LINES: usize = 7;
 
 /// `span` within `0..N`, widened to the whole [`CHUNK`]s the register-blocked sums work on
 /// (so that every accumulator they add to was cleared).
@@ -55,8 +65,8 @@ fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Ran
 }
 
 /// What a z window may hold: with at least one weight bit, `lines · 2 <= MAX_WEIGHT_SUM`.
-const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 32767 slice lines";
-const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 32767, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
+const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 8191 slice lines";
+const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 8191, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
 
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
@@ -120,7 +130,7 @@ pub struct PlacedSplash {
 
 /// The animation step for an `N × M` mesh and `K` real slices (plus `K − 1` inserted ones).
 ///
-/// RAM: `size_of::<Animator<N, M, K>>()`, about `8 N + 4 K + 0.5 KiB` bytes (2.5 KiB for
+/// RAM: `size_of::<Animator<N, M, K>>()`, about `10 N + 4 K + 0.5 KiB` bytes (2.8 KiB for
 /// 128 × 128 × 256); the blob stays in flash.
 ///
 /// ```
@@ -164,10 +174,15 @@ pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
     z_bits: u8,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     lines: [[u16; 2]; K],
-    /// Row sums of each column: `S_den = Σ w_z · Den` (below 2^31) and
-    /// `S_num = Σ floor(w_z · Den · h / 2^16)` (`|S_num| <= S_den / 2 + L`), side by side so
-    /// that the Cortex-M4 reads and writes both with one `ldrd` / `strd`.
+    /// Partial row sums of each column between passes over a row's lines: `S_den = Σ w_z ·
+    /// Den` (below 2^29) and `S_num = Σ floor(w_z · Den · h / 2^16)` (`-S_den / 2 - L <=
+    /// S_num <= S_den / 2`), side by side so that the Cortex-M4 reads and writes both with one
+    /// `ldrd` / `strd`. A row whose merged lines fit one pass never touches them.
     acc: [RowSums; N],
+    /// `row_stamp` of the last row in which each column's window was empty.
+    empty_at: [u16; N],
+    /// Counts the rows reconstructed (never 0, so that a fresh `empty_at` means "not empty").
+    row_stamp: u16,
 }
 
 impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
@@ -264,6 +279,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             z_bits: bits as u8,
             lines: [[0; 2]; K],
             acc: [RowSums::ZERO; N],
+            empty_at: [0; N],
+            row_stamp: 1,
         };
         animator.set_settings(settings)?;
         Ok(animator)
@@ -367,8 +384,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     }
 
     /// [`row`](Self::row) for the columns `span` only (the ripple's local rows, whose ends
-    /// no output cell samples); the other entries of `heights` and of the emptiness the
-    /// animator reports are left as they were.
+    /// no output cell samples); the other entries of `heights` are left as they were, and
+    /// [`last_row_empty`](Self::last_row_empty) reports them not empty.
     // Inlined so that `row`'s constant `0..N` specialises the slicing away (the firmware's
     // surging frame is 4 % cheaper for it).
     #[inline(always)]
@@ -381,28 +398,22 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         if m >= M {
             return Err(RowOutOfRange { row: m as u32, rows: M as u32 });
         }
-        let span = whole_chunks::<N>(span);
-        self.accumulate(m as u32, span.clone());
-        let mut report = RowReport::default();
-        let (Some(heights), Some(den), Some(())) =
-            (heights.get_mut(span.clone()), self.acc.get(span.clone()), Some(()))
-        else {
-            return Ok(report);
-        };
-        for (h, sums) in heights.iter_mut().zip(den) {
-            if sums.den == 0 {
-                *h = 0;
-                report.empty_cells += 1;
-            } else {
-                *h = mean_from_row_sums(sums.num, sums.den);
+        self.row_stamp = match self.row_stamp.checked_add(1) {
+            Some(stamp) => stamp,
+            None => {
+                // Every 65 535 rows: forget the old stamps so that none can be taken for new.
+                self.empty_at = [0; N];
+                1
             }
-        }
-        Ok(report)
+        };
+        let span = whole_chunks::<N>(span);
+        let empty_cells = self.reconstruct(m as u32, span, heights);
+        Ok(RowReport { empty_cells })
     }
 
     /// Whether cell `n` of the row last computed had an empty window.
     pub fn last_row_empty(&self, n: usize) -> bool {
-        self.acc.get(n).is_some_and(|sums| sums.den == 0)
+        self.empty_at.get(n).is_some_and(|&stamp| stamp == self.row_stamp)
     }
 
     /// Reconstructs the whole field, row by row.
@@ -416,30 +427,36 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         total
     }
 
-    /// The weighted sums of row `m` over the lines of its window, into the accumulators.
+    /// Reconstructs cells `columns` of row `m` into `heights`, returning how many had an empty
+    /// window: the weighted sums over the lines of its window, then one division per cell.
     ///
-    /// Lines are taken in batches of [`LINE_BATCH`]; within a batch the sums of a chunk of
-    /// [`CHUNK`] columns stay in registers across all lines, so each multiply–add costs one
-    /// load instead of a load, a store and a reload of the accumulator (this loop is the
-    /// whole cost of a frame; it auto-vectorises to 16-bit multiplies). Its batching loop has a
-    /// twin for single cells, [`LineWindow::batches`]: a change to one must go to both.
-    fn accumulate(&mut self, m: u32, columns: core::ops::Range<usize>) {
-        self.acc.get_mut(columns.clone()).unwrap_or(&mut []).fill(RowSums::ZERO);
-        let (mm, k) = (M as i64, K as i64);
-        let centre = (2 * m as i64 + 1) * k;
-        let span = self.half_span as i64;
+    /// Lines are taken in batches of [`LINE_BATCH`] (the largest window at the defaults holds
+    /// 9, merged to 2–4); a batch's lines go through the columns with each column's two sums
+    /// in registers, and the last pass divides them straight into `heights`, so a row that
+    /// fits one batch costs one record load and three or four instructions per merged line and
+    /// cell, and one division per cell, with no accumulator traffic (`sum_columns`). Its
+    /// batching loop has a twin for single cells, [`LineWindow::batches`]: a change to one must
+    /// go to both.
+    fn reconstruct(&mut self, m: u32, columns: core::ops::Range<usize>, heights: &mut [i16; N]) -> u32 {
+        // i32 throughout (no 64-bit division on the Cortex-M4): with M <= 4096, K <= 8192 and
+        // a window of at most 64 cells, every value here is below 2^27 in magnitude.
+        let (mm, k) = (M as i32, K as i32);
+        let centre = (2 * m as i32 + 1) * k;
+        let span = self.half_span as i32;
         // t = j + 1 with |t·M − centre| <= span, 1 <= t <= 2K − 1
         let first = (centre - span + mm - 1).div_euclid(mm).max(1);
         let last = (centre + span).div_euclid(mm).min(2 * k - 1);
         let mut batch = [(0u16, 0u16); LINE_BATCH];
         let mut len: usize = 0;
+        // Whether `acc` holds the sums of earlier batches of this row.
+        let mut partial = false;
         for t in first..=last {
             let j = (t - 1) as usize;
             if !self.inserted && j % 2 == 1 {
                 continue;
             }
             let d = t * mm - centre;
-            let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
+            let e = (d / self.step as i32 + self.kernel_half as i32) as usize;
             let w = self.kernel.get(e).copied().unwrap_or(0);
             let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
             // Neighbouring lines often show the same frame: one profile with the summed weight
@@ -456,18 +473,29 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                     }
                 }
             }
-            if len == LINE_BATCH || t == last {
-                self.add_lines(batch.get(..len).unwrap_or(&[]), columns.clone());
+            // A full batch goes into the accumulators; `LineWindow::batches` cuts the same
+            // batches (at `LINE_BATCH` lines, and at the window's end).
+            if len == LINE_BATCH && t != last {
+                self.add_lines(batch.get(..len).unwrap_or(&[]), columns.clone(), partial, false, heights);
+                partial = true;
                 len = 0;
             }
         }
-        if len > 0 {
-            self.add_lines(batch.get(..len).unwrap_or(&[]), columns);
-        }
+        self.add_lines(batch.get(..len).unwrap_or(&[]), columns, partial, true, heights)
     }
 
-    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the accumulators.
-    fn add_lines(&mut self, lines: &[(u16, u16)], span: core::ops::Range<usize>) {
+    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the sums of the cells
+    /// `span`, which start from `acc` if `partial` and from 0 otherwise; then either divides
+    /// them into `heights` (if `finish`; returning the count of empty windows) or stores them
+    /// in `acc` for the row's next batch (returning 0, `heights` untouched).
+    fn add_lines(
+        &mut self,
+        lines: &[(u16, u16)],
+        span: core::ops::Range<usize>,
+        partial: bool,
+        finish: bool,
+        heights: &mut [i16; N],
+    ) -> u32 {
         // Resolve each line's column records once, as a fixed-size array: with N a constant
         // the column indices below need no bounds checks, and a line is one pointer.
         // A copy of the (Copy) view, so the records borrow it rather than `self`.
@@ -483,7 +511,20 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
                 count += 1;
             }
         }
-        self.sum_columns(batch.get(..count).unwrap_or(&[]), span);
+        let lines = batch.get(..count).unwrap_or(&[]);
+        let mut out = RowOut {
+            acc: &mut self.acc,
+            empty_at: &mut self.empty_at,
+            stamp: self.row_stamp,
+            empty_cells: 0,
+        };
+        match (partial, finish) {
+            (false, false) => out.sum_columns::<false, false>(lines, span, heights),
+            (true, false) => out.sum_columns::<true, false>(lines, span, heights),
+            (false, true) => out.sum_columns::<false, true>(lines, span, heights),
+            (true, true) => out.sum_columns::<true, true>(lines, span, heights),
+        }
+        out.empty_cells
     }
 
     /// The lines of row windows at the current clock (see [`LineWindow`]).
@@ -538,78 +579,6 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         let [h] = self.cells_in_row(m, [n]);
         Some(h)
     }
-
-    /// Register-blocked sums for SIMD targets: a chunk of [`CHUNK`] columns stays in registers
-    /// across all lines, so each record costs one load.
-    ///
-    /// The terms are [`lane_terms`]: the same integers as the Cortex-M4's [`line_terms`], from
-    /// 16 × 16-bit multiplies only, which vectorise on any SIMD width (SSE2 has no 32-bit
-    /// multiply); the Cortex-M4 replay checks the digest.
-    ///
-    /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
-    /// tail loop runs `n < N`, over `[_; N]` records and accumulators. With `N` a constant the
-    /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
-    #[cfg(not(target_arch = "arm"))]
-    #[allow(clippy::indexing_slicing)]
-    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
-        // The chunks that overlap `span` (whole chunks: the extra columns are harmless).
-        let chunks = span.start / CHUNK..span.end.div_ceil(CHUNK).min(N / CHUNK);
-        for c in chunks {
-            let n0 = c * CHUNK;
-            let mut den = [0i32; CHUNK];
-            let mut num = [0i32; CHUNK];
-            for &(p, w) in lines {
-                for i in 0..CHUNK {
-                    let (a, term) = lane_terms(w, p[n0 + i].word());
-                    den[i] = den[i].wrapping_add(a);
-                    num[i] = num[i].wrapping_add(term);
-                }
-            }
-            for i in 0..CHUNK {
-                self.acc[n0 + i].add(den[i], num[i]);
-            }
-        }
-        // The last columns when N is not a multiple of CHUNK.
-        for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
-            for &(p, w) in lines {
-                let (a, term) = line_terms(w, p[n].word());
-                self.acc[n].add(a, term);
-            }
-        }
-    }
-
-    /// Streamed sums for the Cortex-M4 (no SIMD, 13 general registers): the lines go through
-    /// the columns in threes with their weights in registers, so a cell costs, per line, a
-    /// word load and three DSP instructions (`smultb` for `a = w · Den`, `smlabt` adding it,
-    /// `smlawb` adding `floor(a · h / 2^16)`), and one load and store of its two sums per
-    /// three lines. (Keeping a column's sums in registers across all lines instead needs every
-    /// line's pointer and weight per column, which spill: 14 % more instructions per frame, measured.)
-    #[cfg(target_arch = "arm")]
-    fn sum_columns(&mut self, lines: &[(&[ColumnRecord; N], i32)], span: core::ops::Range<usize>) {
-        let Some(sums) = self.acc.get_mut(span.clone()) else { return };
-        let mut triples = lines.chunks_exact(3);
-        for triple in &mut triples {
-            let &[(p0, w0), (p1, w1), (p2, w2)] = triple else { continue };
-            let (Some(r0), Some(r1), Some(r2)) =
-                (p0.get(span.clone()), p1.get(span.clone()), p2.get(span.clone()))
-            else {
-                continue;
-            };
-            for (((sums, c0), c1), c2) in sums.iter_mut().zip(r0).zip(r1).zip(r2) {
-                let (a0, t0) = line_terms(w0, c0.word());
-                let (a1, t1) = line_terms(w1, c1.word());
-                let (a2, t2) = line_terms(w2, c2.word());
-                sums.add(a0.wrapping_add(a1).wrapping_add(a2), t0.wrapping_add(t1).wrapping_add(t2));
-            }
-        }
-        for &(p, w) in triples.remainder() {
-            let Some(records) = p.get(span.clone()) else { continue };
-            for (sums, record) in sums.iter_mut().zip(records) {
-                let (a, term) = line_terms(w, record.word());
-                sums.add(a, term);
-            }
-        }
-    }
 }
 
 /// What the z window of a row needs: the lines' frames at the current clock and the z kernel
@@ -636,9 +605,11 @@ impl<const K: usize> LineWindow<'_, K> {
     /// every `DIGEST_CLOCKS` clock, and the firmware's `height_at` digest pins it on the M4.
     #[inline(always)]
     fn batches<const M: usize>(&self, m: u32, mut emit: impl FnMut(&[(u16, u16)])) {
-        let (mm, k) = (M as i64, K as i64);
-        let centre = (2 * m as i64 + 1) * k;
-        let span = self.half_span as i64;
+        // i32 throughout (no 64-bit division on the Cortex-M4): with M <= 4096, K <= 8192 and
+        // a window of at most 64 cells, every value here is below 2^27 in magnitude.
+        let (mm, k) = (M as i32, K as i32);
+        let centre = (2 * m as i32 + 1) * k;
+        let span = self.half_span as i32;
         // t = j + 1 with |t·M − centre| <= span, 1 <= t <= 2K − 1
         let first = (centre - span + mm - 1).div_euclid(mm).max(1);
         let last = (centre + span).div_euclid(mm).min(2 * k - 1);
@@ -650,7 +621,7 @@ impl<const K: usize> LineWindow<'_, K> {
                 continue;
             }
             let d = t * mm - centre;
-            let e = (d / self.step as i64 + self.kernel_half as i64) as usize;
+            let e = (d / self.step as i32 + self.kernel_half as i32) as usize;
             let w = self.kernel.get(e).copied().unwrap_or(0);
             let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied().unwrap_or(0);
             // Neighbouring lines often show the same frame: one profile with the summed weight
@@ -697,8 +668,171 @@ impl RowSums {
     }
 }
 
+/// Where a pass over a row's lines leaves its sums (borrowed from the [`Animator`], so that
+/// the records of the blob it plays can be read meanwhile).
+struct RowOut<'s, const N: usize> {
+    acc: &'s mut [RowSums; N],
+    empty_at: &'s mut [u16; N],
+    stamp: u16,
+    empty_cells: u32,
+}
+
+impl<const N: usize> RowOut<'_, N> {
+    /// Stores a cell's height, `mean()` ([`mean_from_row_sums`] of its sums), or for an empty
+    /// window (`den = 0`) the rest level, stamping the cell empty.
+    #[inline(always)]
+    fn finish(&mut self, height: Option<&mut i16>, n: usize, den: u32, mean: impl FnOnce() -> i16) {
+        let (Some(h), Some(stamp)) = (height, self.empty_at.get_mut(n)) else { return };
+        if den == 0 {
+            *h = 0;
+            *stamp = self.stamp;
+            self.empty_cells += 1;
+        } else {
+            *h = mean();
+        }
+    }
+
+    /// Adds the lines' terms to the sums of the cells `span` (starting from `acc` if
+    /// `PARTIAL`, else from 0), then divides them into `heights` (if `FINISH`) or stores them
+    /// in `acc`.
+    ///
+    /// For SIMD targets, register-blocked: a chunk of [`CHUNK`] columns keeps its sums in
+    /// registers across all lines, so each record costs one load. The terms are
+    /// [`lane_terms`]: the same integers as the Cortex-M4's [`line_terms`], from 16 × 16-bit
+    /// multiplies only, which vectorise on any SIMD width (SSE2 has no 32-bit multiply); the
+    /// means go through `f64` lanes ([`mean_by_f64`]: the same heights as
+    /// [`mean_from_row_sums`]). The Cortex-M4 replay checks the digest.
+    ///
+    /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
+    /// tail loop runs `n < N`, over `[_; N]` records and accumulators. With `N` a constant the
+    /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
+    #[cfg(not(target_arch = "arm"))]
+    #[allow(clippy::indexing_slicing)]
+    fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
+        &mut self,
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) {
+        // The chunks that overlap `span` (whole chunks: the extra columns are harmless).
+        let chunks = span.start / CHUNK..span.end.div_ceil(CHUNK).min(N / CHUNK);
+        for c in chunks {
+            let n0 = c * CHUNK;
+            let mut den = [0i32; CHUNK];
+            let mut num = [0i32; CHUNK];
+            if PARTIAL {
+                for i in 0..CHUNK {
+                    (den[i], num[i]) = (self.acc[n0 + i].den as i32, self.acc[n0 + i].num);
+                }
+            }
+            for &(p, w) in lines {
+                for i in 0..CHUNK {
+                    let (a, term) = lane_terms(w, p[n0 + i].word());
+                    den[i] = den[i].wrapping_add(a);
+                    num[i] = num[i].wrapping_add(term);
+                }
+            }
+            if FINISH {
+                // `mean_from_row_sums` lane by lane, through f64 (the same heights).
+                let mut mean = [0i16; CHUNK];
+                for i in 0..CHUNK {
+                    mean[i] = mean_by_f64(num[i], den[i] as u32);
+                }
+                for i in 0..CHUNK {
+                    self.finish(Some(&mut heights[n0 + i]), n0 + i, den[i] as u32, || mean[i]);
+                }
+            } else {
+                for i in 0..CHUNK {
+                    self.acc[n0 + i] = RowSums { den: den[i] as u32, num: num[i] };
+                }
+            }
+        }
+        // The last columns when N is not a multiple of CHUNK.
+        for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
+            let mut sums = if PARTIAL { self.acc[n] } else { RowSums::ZERO };
+            for &(p, w) in lines {
+                let (a, term) = line_terms(w, p[n].word());
+                sums.add(a, term);
+            }
+            self.store(n, sums, FINISH, heights);
+        }
+    }
+
+    /// The last step for one cell: divide (`finish`) or keep the partial sums.
+    #[inline(always)]
+    fn store(&mut self, n: usize, sums: RowSums, finish: bool, heights: &mut [i16; N]) {
+        if finish {
+            self.finish(heights.get_mut(n), n, sums.den, || mean_from_row_sums(sums.num, sums.den));
+        } else if let Some(acc) = self.acc.get_mut(n) {
+            *acc = sums;
+        }
+    }
+
+    /// [`sum_columns`](Self::sum_columns) for the Cortex-M4 (no SIMD, 13 general registers):
+    /// the lines go through the columns in groups of up to [`PASS_LINES`], each cell's two sums
+    /// in registers, so a cell costs, per line, a word load and three DSP instructions
+    /// (`smultb` for `a = w · Den`, an add, `smlawb` adding `floor(a · h / 2^16)`), and the
+    /// last group divides: a row whose merged lines fit one group (every row of the paper-sized
+    /// fixture) never stores a partial sum. (A separate division loop after the sums cost 12 %
+    /// more instructions per frame than this fused one, and groups of four 3 % more: measured.)
+    #[cfg(target_arch = "arm")]
+    fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
+        &mut self,
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) {
+        let groups = lines.len().div_ceil(PASS_LINES).max(1);
+        for g in 0..groups {
+            let group = lines.get(g * PASS_LINES..).unwrap_or(&[]);
+            let group = group.get(..PASS_LINES.min(group.len())).unwrap_or(&[]);
+            let (load, last) = (PARTIAL || g > 0, g + 1 == groups);
+            // Each arm is one specialisation: the group's size, where its sums start and end.
+            macro_rules! pass {
+                ($($r:literal),*) => {
+                    match (group.len(), load, FINISH && last) {
+                        $(
+                            ($r, false, false) => self.stream::<$r, false, false>(group, span.clone(), heights),
+                            ($r, true, false) => self.stream::<$r, true, false>(group, span.clone(), heights),
+                            ($r, false, true) => self.stream::<$r, false, true>(group, span.clone(), heights),
+                            ($r, true, true) => self.stream::<$r, true, true>(group, span.clone(), heights),
+                        )*
+                        _ => {}
+                    }
+                };
+            }
+            pass!(0, 1, 2, 3, 4, 5, 6, 7);
+        }
+    }
+
+    /// One group of `R` lines over the cells `span` (see the Arm `sum_columns`): the sums
+    /// start from `acc` if `LOAD`, and are divided into `heights` if `FINISH`, else stored.
+    #[cfg(target_arch = "arm")]
+    #[inline(always)]
+    #[allow(clippy::indexing_slicing, clippy::needless_range_loop)]
+    fn stream<const R: usize, const LOAD: bool, const FINISH: bool>(
+        &mut self,
+        group: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) {
+        let Ok(group) = <&[(&[ColumnRecord; N], i32); R]>::try_from(group) else { return };
+        let records = group.map(|(p, _)| p);
+        let weights = group.map(|(_, w)| w);
+        // n < span.end <= N, so every index below is in range (and the compiler sees it).
+        for n in span.start.min(N)..span.end.min(N) {
+            let mut sums = if LOAD { self.acc[n] } else { RowSums::ZERO };
+            for r in 0..R {
+                let (a, term) = line_terms(weights[r], records[r][n].word());
+                sums.add(a, term);
+            }
+            self.store(n, sums, FINISH, heights);
+        }
+    }
+}
+
 /// One line's contribution to a cell, from its weight `w` (< 2^15) and the column record
-/// `word` (`Den · 2^16 + h`): `a = w · Den` (< 2^30) to `S_den` and `floor(a · h / 2^16)` to
+/// `word` (`Den · 2^16 + h`): `a = w · Den` (< 2^29 in a valid window) to `S_den` and `floor(a · h / 2^16)` to
 /// `S_num`. The shapes are the Cortex-M4's `smultb` and `smlawb` (both exact here).
 #[inline(always)]
 const fn line_terms(w: i32, word: u32) -> (i32, i32) {

@@ -34,77 +34,62 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
     (2 * num + d).div_euclid(2 * d)
 }
 
-/// The cell's height from its row sums: `round(S_num · 2^16 / S_den)`, ties up, exactly,
-/// saturated to `i16`; 0 when `S_den = 0`. Each target takes the faster of two forms with
-/// the same result for every valid sum (tested): a 64-bit division on 64-bit hosts, and
-/// [`mean_from_row_sums_narrow`] on 32-bit Arm, where a 64-bit division is a library call.
+/// The cell's height from its row sums: `q = round(S_num · 2^16 / S_den)`, ties up (that is,
+/// `floor((S_num · 2^16 + floor(S_den / 2)) / S_den)`), saturated to `i16`; 0 when
+/// `S_den = 0`. Exact for every valid sum (tested), with two 32-bit divisions and no 64-bit
+/// arithmetic on every target.
+///
+/// Valid row sums, which every validated blob gives (see [`crate::Animator`]): `S_den < 2^29`
+/// and `-S_den / 2 - L <= S_num < S_den / 2`. Other sums give an unspecified height, never a
+/// panic: both divisors are nonzero, every shift amount is masked and every sum wraps.
 #[inline(always)]
-pub fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
-    #[cfg(target_arch = "arm")]
-    {
-        mean_from_row_sums_narrow(s_num, s_den)
-    }
-    #[cfg(not(target_arch = "arm"))]
-    {
-        mean_from_row_sums_wide(s_num, s_den)
-    }
+pub const fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
+    let Some((dividend, divisor)) = mean_estimate_operands(s_num, s_den) else { return 0 };
+    let estimate = dividend / divisor;
+    let (dividend, divisor) = mean_correction_operands(s_num, s_den, estimate);
+    mean_from_quotients(estimate, dividend / divisor)
 }
 
-/// [`mean_from_row_sums`] with a 64-bit division (compiled everywhere, so host tests check it).
+/// The first division of [`mean_from_row_sums`], `(B, d)`, or `None` for `S_den = 0`: with
+/// `lz = lz(S_den)` (leading zeros), `d = (S_den · 2^lz) >> 16` (the divisor's top 16 bits, so
+/// `2^15 <= d < 2^16`) and `B = max(2 S_num + S_den, 0) · 2^(lz − 1)`, so that `B / d` is within
+/// `[X, X + 2)` of `X = (S_num · 2^16 + 2^15 · S_den) / S_den = h + 32768`, the mean biased by
+/// 32768 (the truncated divisor is at most `2^-15` of itself small and `X < 2^16`). Then
+/// `B < S_den · 2^lz < 2^32`: no overflow.
 #[inline(always)]
-pub fn mean_from_row_sums_wide(s_num: i32, s_den: u32) -> i16 {
+pub const fn mean_estimate_operands(s_num: i32, s_den: u32) -> Option<(u32, u32)> {
     if s_den == 0 {
-        return 0;
+        return None;
     }
-    let q = (((s_num as i64) << 16) + (s_den >> 1) as i64).div_euclid(s_den as i64);
-    q.clamp(i16::MIN as i64, i16::MAX as i64) as i16
+    let lz = s_den.leading_zeros();
+    let divisor = s_den.wrapping_shl(lz) >> 16;
+    let doubled = s_num.wrapping_mul(2).wrapping_add(s_den as i32);
+    let doubled = if doubled < 0 { 0 } else { doubled as u32 };
+    Some((doubled.wrapping_shl(lz.wrapping_sub(1)), divisor))
 }
 
-/// [`mean_from_row_sums`] for 32-bit targets without a 64-bit divide (the Cortex-M4): the same
-/// result, with one 32-bit unsigned division and one 32 × 32 → 64-bit product (compiled
-/// everywhere, so host tests check it).
-///
-/// The estimate divides `S_num` shifted up by `u = min(16, lz(S_den) − 1)` bits (`lz`:
-/// leading zeros) by `S_den` shifted down by `16 − u`: a divisor `d` of 15 significant bits,
-/// so the estimate is within `|h| / 2^14 + 1` (at most 3) of the quotient. It runs on
-/// `S_num · 2^u + 32768 · d`, kept non-negative by starting from −32768 for smaller means
-/// (which saturate). The exact remainder `S_num · 2^16 + floor(S_den / 2) − q · S_den` (64
-/// bits) then corrects it in at most four steps. (The estimate alone differed by a quantum between rows of a flat field
-/// whose windows hold different weight sums.)
-///
-/// Valid row sums (`S_den < 2^31`, `|S_num| <= S_den / 2 + 16`, which every validated blob
-/// gives: see [`crate::Animator`]) cannot overflow any step; other sums give an unspecified
-/// height, never a panic (the shifts and the division are of amounts and by divisors that
-/// are always in range, and the 64-bit remainder cannot overflow).
+/// The second division of [`mean_from_row_sums`], from the estimate `B / d`: its biased value
+/// `e = B / d − 32768` lies within `[q − 1, q + 2]`, so the remainder `r = S_num · 2^16 +
+/// floor(S_den / 2) − e · S_den` lies in `(−2 S_den, 2 S_den)`, which 32-bit wrapping
+/// arithmetic gives exactly (`S_den < 2^29`), and `q = e + floor(r / S_den)`, with
+/// `floor(r / S_den) = (r + 2 S_den) / S_den − 2`: the operands returned. (A mean below −32768,
+/// where `B` was raised to 0, may leave `r + 2 S_den` negative: raised to 0, the height
+/// saturates to −32768 as it should.)
 #[inline(always)]
-pub fn mean_from_row_sums_narrow(s_num: i32, s_den: u32) -> i16 {
-    let lz = s_den.leading_zeros();
-    let up = if lz > 16 { 16 } else { lz.saturating_sub(1) };
-    let Some(divisor) = core::num::NonZeroU32::new(s_den >> (16 - up)) else {
-        // Only S_den = 0: with u < 16, S_den >= 2^15 keeps the divisor above 0.
-        return 0;
-    };
-    let scaled = s_num.wrapping_shl(up);
-    // d < 2^16, so −32768 · d >= −2^31.
-    let lowest = -((divisor.get() << 15) as i32);
-    let biased = (scaled.max(lowest) as u32).wrapping_sub(lowest as u32).wrapping_add(divisor.get() >> 1);
-    let mut q = (biased / divisor) as i32 - 32_768;
-    // Round half up is floor(n / S_den) with n = S_num · 2^16 + floor(S_den / 2).
-    let den = s_den as i64;
-    let mut r = ((s_num as i64) << 16) + (den >> 1) - q as i64 * den;
-    let mut steps = 0;
-    while steps < 4 {
-        if r < 0 {
-            q -= 1;
-            r += den;
-        } else if r >= den {
-            q += 1;
-            r -= den;
-        } else {
-            break;
-        }
-        steps += 1;
-    }
+pub const fn mean_correction_operands(s_num: i32, s_den: u32, estimate: u32) -> (u32, u32) {
+    let biased = (estimate as i32).wrapping_sub(32_768);
+    let remainder = s_num
+        .wrapping_shl(16)
+        .wrapping_add((s_den >> 1) as i32)
+        .wrapping_sub(biased.wrapping_mul(s_den as i32));
+    let shifted = remainder.wrapping_add(s_den.wrapping_mul(2) as i32);
+    (if shifted < 0 { 0 } else { shifted as u32 }, s_den)
+}
+
+/// The height from the two quotients of [`mean_from_row_sums`], saturated to `i16`.
+#[inline(always)]
+pub const fn mean_from_quotients(estimate: u32, correction: u32) -> i16 {
+    let q = (estimate as i32).wrapping_add(correction as i32).wrapping_sub(32_768 + 2);
     if q > i16::MAX as i32 {
         i16::MAX
     } else if q < i16::MIN as i32 {
@@ -112,6 +97,27 @@ pub fn mean_from_row_sums_narrow(s_num: i32, s_den: u32) -> i16 {
     } else {
         q as i16
     }
+}
+
+/// [`mean_from_row_sums`] through `f64`, for SIMD hosts: the same height for every valid sum
+/// (tested), and no panic for any other (a zero `S_den` gives an unspecified height; the
+/// caller treats that case first).
+///
+/// Why it is exact: the dividend `D = S_num · 2^16 + floor(S_den / 2)` is an integer below
+/// 2^48, so it and `S_den` are exact in `f64`. A non-integer quotient `x = D / S_den` lies at
+/// least `1 / S_den` below the next integer `k`, with `S_den · k <= D + S_den < 2^49`: a
+/// relative gap above `2^-49`, far more than the `2^-53` error of the correctly rounded
+/// division, so `fl(x)` has the same floor as `x` (an integer quotient is exact). Adding 32768
+/// is exact for `|x| < 2^17` (the sum's ulp stays below `1 / S_den`), so truncating the
+/// biased, clamped value gives `floor(x) + 32768`; larger `|x|` saturate either way. Every
+/// step is an SSE2 lane operation (no `floor`, no 32-bit integer division), so eight cells
+/// vectorise.
+#[cfg(not(target_arch = "arm"))]
+#[inline(always)]
+pub fn mean_by_f64(s_num: i32, s_den: u32) -> i16 {
+    let dividend = s_num as f64 * 65_536.0 + (s_den >> 1) as f64;
+    let biased = dividend / s_den as f64 + 32_768.0;
+    (biased.clamp(0.0, 65_535.0) as i32 - 32_768) as i16
 }
 
 /// One (1.0) in Q1.14 and Q2.14: noise entries and the fluctuation F.
@@ -214,40 +220,59 @@ mod tests {
         (n + d).div_euclid(2 * d) as i64
     }
 
-    #[test]
-    fn the_row_mean_is_the_exact_rounded_quotient_for_every_valid_sum() {
-        // xorshift sums over every magnitude of S_den, with S_num anywhere in the range that
-        // valid row sums reach (|S_num| <= S_den / 2 + 16), plus the edges.
-        let mut x = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = || {
+    fn xorshift(mut x: u64) -> impl FnMut() -> u64 {
+        move || {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
             x
-        };
-        let mut checked = 0;
-        for _ in 0..400_000 {
-            let s_den = ((next() >> 33) >> (next() % 31)) as u32 | 1;
-            let reach = (s_den / 2 + 16) as i64;
-            let s_num = ((next() % (2 * reach as u64 + 1)) as i64 - reach) as i32;
-            let exact = exact_mean(s_num, s_den);
-            let clamped = exact.clamp(i16::MIN as i64, i16::MAX as i64);
-            assert_eq!(mean_from_row_sums_narrow(s_num, s_den) as i64, clamped, "narrow: {s_num} / {s_den}");
-            assert_eq!(mean_from_row_sums_wide(s_num, s_den) as i64, clamped, "wide: {s_num} / {s_den}");
-            checked += 1;
         }
-        assert!(checked == 400_000);
-        for mean in [mean_from_row_sums_narrow, mean_from_row_sums_wide] {
-            assert_eq!(mean(5, 0), 0);
+    }
+
+    #[test]
+    fn the_row_mean_is_the_exact_rounded_quotient_for_every_valid_sum() {
+        // xorshift sums over every magnitude of S_den below 2^29, with S_num anywhere in the
+        // range that valid row sums reach (-S_den/2 - 16 <= S_num < S_den · 32767 / 65536),
+        // plus the edges.
+        let mut next = xorshift(0x2545_F491_4F6C_DD1D);
+        for i in 0..400_000 {
+            let s_den = ((next() >> 35) >> (next() % 29)) as u32 | 1;
+            let (low, high) = (-((s_den / 2) as i64) - 16, (s_den as i64 * 32_767) >> 16);
+            let s_num = (low + (next() % (high - low + 1) as u64) as i64) as i32;
+            let exact = exact_mean(s_num, s_den).clamp(i16::MIN as i64, i16::MAX as i64);
+            let got = mean_from_row_sums(s_num, s_den) as i64;
+            assert_eq!(got, exact, "{s_num} / {s_den}");
+            // The host's lanes divide through f64: the same height.
+            assert_eq!(mean_by_f64(s_num, s_den) as i64, exact, "f64 mean of {s_num} / {s_den} (sum {i})");
+        }
+        assert_eq!(mean_from_row_sums(5, 0), 0);
+        let top = (1u32 << 29) - 1;
+        for mean in [mean_from_row_sums, mean_by_f64] {
             assert_eq!(mean(-1, 1), i16::MIN);
+            assert_eq!(mean(0, 1), 0);
+            assert_eq!(mean(1 << 13, 1 << 15), 1 << 14);
+            assert_eq!(mean(((top as i64 * 32_767) >> 16) as i32, top), 32_767);
+            assert_eq!(mean(-((top / 2) as i32), top), i16::MIN);
         }
-        assert_eq!(mean_from_row_sums((1 << 30) + 16, (1 << 31) - 1), i16::MAX);
-        assert_eq!(mean_from_row_sums(-(1 << 30) - 16, (1 << 31) - 1), i16::MIN);
+        // A flat field at every level: three lines with the same h and weight a.
+        for h in [-32_767i64, -32_000, -7, 0, 7, 9_999, 32_000, 32_767] {
+            for a in [1i64, 3, 4_095, 1 << 20, 123_456_789, (1 << 27) + 12_345] {
+                let s_num = (3 * ((a * h) >> 16)) as i32;
+                let s_den = 3 * a as u32;
+                let exact = exact_mean(s_num, s_den).clamp(i16::MIN as i64, i16::MAX as i64);
+                assert_eq!(mean_from_row_sums(s_num, s_den) as i64, exact, "flat {h}, a = {a}");
+                assert_eq!(mean_by_f64(s_num, s_den) as i64, exact, "f64: flat {h}, a = {a}");
+                if a >= 1 << 20 {
+                    assert_eq!(exact, h, "flat {h}, a = {a}: the floors cost less than 1/16 quantum");
+                }
+            }
+        }
         // Sums no valid blob gives: any height, but no panic.
-        for (s_num, s_den) in [(i32::MAX, 3), (i32::MIN, u32::MAX), (i32::MIN, 1), (i32::MAX, u32::MAX)] {
-            let _ = (mean_from_row_sums_narrow(s_num, s_den), mean_from_row_sums_wide(s_num, s_den));
+        for (s_num, s_den) in
+            [(i32::MAX, 3), (i32::MIN, u32::MAX), (i32::MIN, 1), (i32::MAX, u32::MAX), (0, u32::MAX)]
+        {
+            let _ = (mean_from_row_sums(s_num, s_den), mean_by_f64(s_num, s_den));
         }
-        assert_eq!(mean_from_row_sums(1 << 13, 1 << 15), 1 << 14);
     }
 
     #[test]

@@ -76,8 +76,9 @@ pub const MIN_RIPPLE_SCALE: f64 = 0.5;
 pub const CLOCK_AND_SPEED_LIMIT: u32 = 1 << 16;
 
 /// Largest weight sum of one row window (the z weights): with `Den <= MAX_COLUMN_WEIGHT` it
-/// keeps a row sum `S_den` below 2^31.
-pub const MAX_WEIGHT_SUM: u32 = u16::MAX as u32;
+/// keeps a row sum `S_den` below 2^29, where the mean's remainder fits 32 bits
+/// ([`crate::fixed_point::mean_correction_operands`]).
+pub const MAX_WEIGHT_SUM: u32 = (1 << 14) - 1;
 
 /// Largest x-weight sum `Den` of one profile column: 15 bits, so that `Den` multiplies as a
 /// signed 16-bit half of its column record (format version 3) and `w_z · Den < 2^30`.

@@ -98,6 +98,18 @@ done < <(sed -n 's/^ *("\([a-z_]*instructions_per_frame\)", "[^"]*", [0-9]*, [0-
 if [[ $stale -eq 0 ]]; then
     echo "firmware: the measured table in $table is current"
 fi
+# The README's measured table quotes the same figures, digits grouped by spaces: warn when one
+# of them is missing there (so that no stale copy survives a change of the core).
+readme="$here/../../README.md"
+grouped() { printf '%s' "$1" | rev | sed 's/\([0-9]\{3\}\)/\1 /g; s/ $//' | rev; }
+for name in instructions_per_frame ripple_instructions_per_frame whirlpool_instructions_per_frame \
+    paper_surge_instructions_per_frame paper_ripple_instructions_per_frame \
+    paper_whirlpool_instructions_per_frame paper_surge_fast_instructions_per_frame instructions_per_query; do
+    got="$(printf '%s\n' "$output" | sed -n "s/.*\b${name}=\([0-9]*\)$/\1/p" | head -1)"
+    [[ -n "$got" ]] || continue
+    grep -qF "$(grouped "$got")" "$readme" ||
+        echo "firmware: warning: $name printed $got, which $readme does not quote (as $(grouped "$got"))" >&2
+done
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
     echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
 echo "firmware: OK: digests $digest, $height_at_digest (height_at) and $splash_digest, the tiny ripple's and whirlpool's $golden_ripple and $golden_whirlpool, and the paper-sized surge's, ripple's and whirlpool's $golden_paper_surge, $golden_paper_ripple and $golden_paper_whirlpool match the host's golden digests"

@@ -15,9 +15,9 @@ const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
 /// Size and SHA-256 of `tests/fixtures/tiny.wsb`.
 const GOLDEN_BLOB: (usize, &str) = (3560, "e36b7d8ef43d33d1810bc3662cb2508d3dd9d7fff2f6cc79519418fe04cc339f");
 /// FNV-1a 64 of the fixture's heights (i16 LE, row-major) at every `DIGEST_CLOCKS` clock.
-const GOLDEN_HEIGHTS: u64 = 0xd6e5_a764_6b26_39b0;
+const GOLDEN_HEIGHTS: u64 = 0xe452_1d62_0873_a05c;
 /// FNV-1a 64 of the fixture's point queries (`height_at_digest`).
-const GOLDEN_HEIGHT_AT: u64 = 0x8d48_d9ff_7659_a89f;
+const GOLDEN_HEIGHT_AT: u64 = 0xe911_b959_5c13_ff98;
 /// FNV-1a 64 of the fixture's artificial splashes (`splashes_digest`).
 const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
 
@@ -138,7 +138,7 @@ mod scenes {
     const RIPPLE_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-ripple.wsb");
     const WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-whirlpool.wsb");
     /// FNV-1a 64 of the ripple fixture's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_RIPPLE: u64 = 0xb8d5_1227_d453_ea5d;
+    const GOLDEN_RIPPLE: u64 = 0x5979_a875_20f5_6a06;
     /// FNV-1a 64 of the whirlpool fixture's fields at every `DIGEST_CLOCKS` clock.
     const GOLDEN_WHIRLPOOL: u64 = 0xb07c_d26e_4ccd_7e5e;
 
@@ -192,11 +192,11 @@ mod paper {
     use waveslice_tests::field_digest;
 
     /// FNV-1a 64 of the paper-sized surge's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_PAPER_SURGE: u64 = 0x6655_c116_754d_bfa0;
+    const GOLDEN_PAPER_SURGE: u64 = 0xecc0_ac1f_9385_7a04;
     /// The same for the paper-sized ripple (D = 2 at ±15°, a ring of 29 rows).
-    const GOLDEN_PAPER_RIPPLE: u64 = 0xed6f_cb3b_9371_9394;
+    const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
     /// The same for the paper-sized whirlpool (K = 128).
-    const GOLDEN_PAPER_WHIRLPOOL: u64 = 0x38b6_cdf8_544c_7c4a;
+    const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
 
     fn bake(kind: SceneKind) -> Vec<u8> {
         let (sequence, settings) = paper_fixture(kind);

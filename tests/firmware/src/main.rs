@@ -37,7 +37,7 @@ static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
 static RIPPLE_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-ripple.wsb");
 static WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-whirlpool.wsb");
 /// `GOLDEN_RIPPLE` and `GOLDEN_WHIRLPOOL` of `tests/tests/determinism.rs`.
-const GOLDEN_RIPPLE: u64 = 0xb8d5_1227_d453_ea5d;
+const GOLDEN_RIPPLE: u64 = 0x5979_a875_20f5_6a06;
 const GOLDEN_WHIRLPOOL: u64 = 0xb07c_d26e_4ccd_7e5e;
 /// `waveslice_tests::TINY_RIPPLE_RING`.
 const TINY_RIPPLE_RING: usize = 8;
@@ -47,9 +47,9 @@ static PAPER_SURGE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-surg
 static PAPER_RIPPLE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-ripple.wsb"));
 static PAPER_WHIRLPOOL: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-whirlpool.wsb"));
 /// `GOLDEN_PAPER_*` of `tests/tests/determinism.rs`.
-const GOLDEN_PAPER_SURGE: u64 = 0x6655_c116_754d_bfa0;
-const GOLDEN_PAPER_RIPPLE: u64 = 0xed6f_cb3b_9371_9394;
-const GOLDEN_PAPER_WHIRLPOOL: u64 = 0x38b6_cdf8_544c_7c4a;
+const GOLDEN_PAPER_SURGE: u64 = 0xecc0_ac1f_9385_7a04;
+const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
+const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
 /// The ±15° band of a 128 × 128 ripple (`Ripple::band_rows`).
 const PAPER_RIPPLE_RING: usize = 29;
 // Every blob must fit the 4 MiB of code memory with the program: refused at compile time.
@@ -61,9 +61,9 @@ const _: () = assert!(
 /// Size of the fixture (`GOLDEN_BLOB.0` in `tests/tests/determinism.rs`).
 const GOLDEN_BLOB_LEN: usize = 3560;
 /// `GOLDEN_HEIGHTS` of `tests/tests/determinism.rs`.
-const GOLDEN_HEIGHTS: u64 = 0xd6e5_a764_6b26_39b0;
+const GOLDEN_HEIGHTS: u64 = 0xe452_1d62_0873_a05c;
 /// `GOLDEN_HEIGHT_AT` of `tests/tests/determinism.rs`.
-const GOLDEN_HEIGHT_AT: u64 = 0x8d48_d9ff_7659_a89f;
+const GOLDEN_HEIGHT_AT: u64 = 0xe911_b959_5c13_ff98;
 /// `QUERY_GRID` and `QUERY_GRID_STEP_Q16` of `tests/src/lib.rs`: keep them in step.
 const QUERY_GRID: usize = 12;
 const QUERY_GRID_STEP_Q16: i32 = 95_325;

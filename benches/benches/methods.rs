@@ -1,6 +1,7 @@
 //! One frame of every method on the speed-against-accuracy chart (see `src/lib.rs` for the
-//! list), on the synthetic scene at 128 × 128 with the paper's surging parameters. The core at
-//! K = 256 with inserted slices is `animation_step.rs`'s `frame 128x128 K=256 (…)`.
+//! list), on the synthetic scene at 128 × 128 with the paper's surging parameters, and every
+//! core variant of `CORE_VARIANTS` but the paper's, which is `animation_step.rs`'s
+//! `frame 128x128 K=256 (…)`.
 //!
 //! The float64 reference functions parallelise rows with rayon; they are timed inside a
 //! one-thread pool so that every figure here is single-threaded, like the core.
@@ -14,8 +15,8 @@ use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use waveslice_bake::blob_info::reference_params;
 use waveslice_bake::reference;
 use waveslice_benches::{
-    BakedProfiles, SIDE, ZWindows, bench_clock_step, core_frame, ghost_inserted_shortcut, ids,
-    normalise_first_shortcut, parse, scene, separable, surging_blob,
+    BakedProfiles, CORE_VARIANTS, CoreVariant, SIDE, ZWindows, bench_clock_step, core_frame,
+    ghost_inserted_shortcut, ids, normalise_first_shortcut, parse, scene, separable, surging_blob,
 };
 use waveslice_core::{Animator, Settings};
 
@@ -97,8 +98,14 @@ fn methods(c: &mut Criterion) {
         })
     });
 
-    bench_core::<256>(c, ids::CORE_NO_INSERTED, &surging_blob(&sequence, 256, false));
-    bench_core::<128>(c, ids::CORE_K128, &surging_blob(&sequence, 128, true));
+    for variant in CORE_VARIANTS.iter().filter(|v| **v != CoreVariant::PAPER) {
+        let bytes = variant.blob(&sequence);
+        match variant.slices {
+            256 => bench_core::<256>(c, variant.id, &bytes),
+            128 => bench_core::<128>(c, variant.id, &bytes),
+            k => panic!("{}: K = {k} has no Animator instance here (add one)", variant.label),
+        }
+    }
 }
 
 criterion_group! {

@@ -13,11 +13,18 @@
 //! | fixed-point core, K = 256 with inserted slices | [`waveslice_core::Animator`] |
 //! | fixed-point core, K = 256 without inserted slices | the same, blob baked with `inserted = false` |
 //! | fixed-point core, K = 128 | the same, blob baked at K = 128 |
+//! | fixed-point core variants: x-weight bits, window, stored-frame stride | [`CORE_VARIANTS`] |
 //! | **wrong on purpose**: normalise each slice, then average in z (SPEC §3) | [`normalise_first_shortcut`] |
 //! | **wrong on purpose**: inserted slice = mean of its neighbours' profiles (SPEC §5) | [`ghost_inserted_shortcut`] |
 //!
 //! The two shortcuts exist only to be measured: they are what a reader of the paper might
 //! write, and SPEC §3 and §5 say why they are not eq. (7).
+//!
+//! Two speed-only reference lines solve another problem (no accuracy against eq. (7)):
+//! [`speed_refs::IntegerRipple`] (the classic two-buffer integer ripple effect) and
+//! [`speed_refs::FftOcean`] (a height-only Tessendorf FFT ocean).
+
+pub mod speed_refs;
 
 use waveslice_bake::animation::AnimationSettings;
 use waveslice_bake::baker::bake_sequence;
@@ -56,6 +63,10 @@ pub mod ids {
     pub const NORMALISE_FIRST: &str = "f64 normalise-first shortcut 128x128 K=256";
     /// [`super::ghost_inserted_shortcut`].
     pub const GHOST_INSERTED: &str = "f64 ghost inserted shortcut 128x128 K=256";
+    /// [`super::speed_refs::IntegerRipple::step`] (speed only).
+    pub const INTEGER_RIPPLE: &str = "speed ref: integer ripple effect 128x128 i16";
+    /// [`super::speed_refs::FftOcean::frame`] (speed only).
+    pub const FFT_OCEAN: &str = "speed ref: FFT ocean 128x128 f32";
 }
 
 /// The synthetic wave and its frames (the same scene `animation_step.rs` benchmarks).
@@ -77,6 +88,109 @@ pub fn surging_settings(sequence: &FrameSequence, slices: u32, inserted: bool) -
     settings.sampling.speed = Some((sequence.frames.len() as f64 - 1.0) / settings.noise.rows as f64);
     settings
 }
+
+/// Every `stride`-th frame of `sequence` (frames 0, s, 2s, …), `dt` scaled by `stride`: what
+/// storing a frame every `stride` steps (`[simulation] stride` of a scene file) would have
+/// given. Stored frame `i` of the result is frame `i · stride` of `sequence`.
+///
+/// # Panics
+/// If `stride` is 0.
+pub fn subsample(sequence: &FrameSequence, stride: usize) -> FrameSequence {
+    assert!(stride >= 1, "a stride of 0 keeps no frame");
+    let mut scales = sequence.scales;
+    scales.dt *= stride as f64;
+    FrameSequence { scales, frames: sequence.frames.iter().step_by(stride).cloned().collect() }
+}
+
+/// One fixed-point core variant on the chart: the paper's surging bake of [`scene`] with one
+/// setting changed. The default ([`CoreVariant::PAPER`]) is what every scene ships with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoreVariant {
+    /// Row label of the chart and the table.
+    pub label: &'static str,
+    /// Criterion id (`full_id`) of its frame benchmark.
+    pub id: &'static str,
+    /// Real slices K: 256 or 128 (the chart instantiates `Animator` for these two).
+    pub slices: u32,
+    /// Inserted slices (Fig. 7).
+    pub inserted: bool,
+    /// `filter.max_weight_bits_x`: the cap on the baker's x-weight bits (14: no cap).
+    pub max_weight_bits_x: u32,
+    /// Full window `(window_x, window_z)` in cells.
+    pub window: (f64, f64),
+    /// Stored-frame stride: every `stride`-th frame is kept and A is divided by `stride`, so
+    /// the animation plays at the same rate.
+    pub stride: usize,
+}
+
+impl CoreVariant {
+    /// The paper's settings (Table 4/5, SPEC §6): K = 256 with inserted slices, window
+    /// 3Δx × 2Δz, the largest x-weight bits the frames allow, every frame kept.
+    pub const PAPER: CoreVariant = CoreVariant {
+        label: "core K=256",
+        id: ids::CORE,
+        slices: 256,
+        inserted: true,
+        max_weight_bits_x: 14,
+        window: (3.0, 2.0),
+        stride: 1,
+    };
+
+    /// The settings of this variant for the full `sequence` (before [`subsample`]).
+    pub fn settings(&self, sequence: &FrameSequence) -> AnimationSettings {
+        let mut settings = surging_settings(sequence, self.slices, self.inserted);
+        settings.filter.max_weight_bits_x = self.max_weight_bits_x;
+        (settings.filter.window_x, settings.filter.window_z) = self.window;
+        // The same clock shows the same instant: A in stored frames per row shrinks by the stride.
+        settings.sampling.speed = settings.sampling.speed.map(|a| a / self.stride as f64);
+        settings
+    }
+
+    /// Bakes the variant from the full `sequence`; panics with the baker's message on failure.
+    pub fn blob(&self, sequence: &FrameSequence) -> Vec<u8> {
+        let settings = self.settings(sequence);
+        let frames = subsample(sequence, self.stride);
+        bake_sequence(&frames, &settings).unwrap_or_else(|e| panic!("bake of {} failed: {e}", self.label)).0
+    }
+}
+
+/// The core variants of the chart, in table order; the first is [`CoreVariant::PAPER`].
+pub const CORE_VARIANTS: &[CoreVariant] = &{
+    const P: CoreVariant = CoreVariant::PAPER;
+    [
+        P,
+        CoreVariant {
+            label: "core K=256, no inserted slices",
+            id: ids::CORE_NO_INSERTED,
+            inserted: false,
+            ..P
+        },
+        CoreVariant { label: "core K=128", id: ids::CORE_K128, slices: 128, ..P },
+        CoreVariant {
+            label: "core q_x=10",
+            id: "core frame 128x128 K=256 q_x<=10",
+            max_weight_bits_x: 10,
+            ..P
+        },
+        CoreVariant { label: "core q_x=8", id: "core frame 128x128 K=256 q_x<=8", max_weight_bits_x: 8, ..P },
+        CoreVariant { label: "core q_x=6", id: "core frame 128x128 K=256 q_x<=6", max_weight_bits_x: 6, ..P },
+        CoreVariant {
+            label: "core window 2x1.5",
+            id: "core frame 128x128 K=256 window 2x1.5",
+            window: (2.0, 1.5),
+            ..P
+        },
+        CoreVariant {
+            label: "core window 1.5x1",
+            id: "core frame 128x128 K=256 window 1.5x1",
+            window: (1.5, 1.0),
+            ..P
+        },
+        CoreVariant { label: "core stride 2", id: "core frame 128x128 K=256 stride 2", stride: 2, ..P },
+        CoreVariant { label: "core stride 4", id: "core frame 128x128 K=256 stride 4", stride: 4, ..P },
+        CoreVariant { label: "core stride 8", id: "core frame 128x128 K=256 stride 8", stride: 8, ..P },
+    ]
+};
 
 /// Bakes the scene at K = `slices`; panics with the baker's message on failure.
 pub fn surging_blob(sequence: &FrameSequence, slices: u32, inserted: bool) -> Vec<u8> {
@@ -261,6 +375,18 @@ pub fn halved_line_frames(frames_k256: &[usize]) -> Vec<usize> {
     (0..frames_k256.len() / 2).map(|j| frames_k256[2 * j + 1]).collect()
 }
 
+/// The `q`-quantile (0 ≤ q ≤ 1) of `values` by the nearest-rank rule: the smallest value with
+/// at least `ceil(q · n)` values at or below it (`q = 0.999` gives p99.9). `values` is sorted in
+/// place; NaN for an empty slice.
+pub fn quantile(values: &mut [f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    let rank = ((q.clamp(0.0, 1.0) * values.len() as f64).ceil() as usize).max(1);
+    values[rank - 1]
+}
+
 /// Max |error| and RMS error of `got` against `expected` (same layout), in the units given.
 pub fn error_stats(got: &[f64], expected: &[f64]) -> (f64, f64) {
     assert_eq!(got.len(), expected.len(), "fields of different sizes");
@@ -280,4 +406,70 @@ pub fn accuracy_clocks() -> Vec<U16F16> {
 pub fn bench_clock_step(clock: &mut u32) -> U16F16 {
     *clock = clock.wrapping_add(40_503) % (16 * Q16_ONE);
     U16F16::from_bits(*clock)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantile_is_the_nearest_rank() {
+        let mut v: Vec<f64> = (1..=1000).rev().map(f64::from).collect();
+        assert_eq!(quantile(&mut v, 0.999), 999.0);
+        assert_eq!(quantile(&mut v, 1.0), 1000.0);
+        assert_eq!(quantile(&mut v, 0.0), 1.0);
+        assert_eq!(quantile(&mut v[..1], 0.5), 1.0);
+        assert!(quantile(&mut [], 0.5).is_nan());
+    }
+
+    #[test]
+    fn a_strided_bake_shows_the_same_instant_as_the_full_one() {
+        // Frame i of a stride-s blob is frame i·s of the full one, and A shrinks by s (exactly:
+        // A = 255/16 and A/s are dyadic). With x = τ + F·N, the full blob shows
+        // round(x·A) and the strided one round(x·A/s), so |strided·s − full| <= s/2 + 1/2,
+        // i.e. <= s/2 in integers for even s, away from the clamp at the last kept frame
+        // (the accuracy clocks reach x·A <= 227, below frame 248 = 31·8).
+        let (_, sequence) = scene();
+        let full_bytes = CoreVariant::PAPER.blob(&sequence);
+        let full = parse(&full_bytes);
+        let mut a = Box::new(
+            Animator::<SIDE, SIDE, 256>::new(full, waveslice_core::Settings::from_blob(&full)).unwrap(),
+        );
+        for stride in [2usize, 4, 8] {
+            let variant = CoreVariant { stride, ..CoreVariant::PAPER };
+            let bytes = variant.blob(&sequence);
+            let blob = parse(&bytes);
+            assert_eq!(blob.fields().frames as usize, sequence.frames.len().div_ceil(stride));
+            let mut b = Box::new(
+                Animator::<SIDE, SIDE, 256>::new(blob, waveslice_core::Settings::from_blob(&blob)).unwrap(),
+            );
+            for tau in accuracy_clocks() {
+                a.set_clock(tau);
+                b.set_clock(tau);
+                for j in 0..2 * 256 - 1 {
+                    let (fa, fb) = (a.line_frame(j).unwrap() as i64, b.line_frame(j).unwrap() as i64);
+                    let bound = stride as i64 / 2;
+                    assert!(
+                        (fb * stride as i64 - fa).abs() <= bound,
+                        "stride {stride}, line {j}: {fb}·{stride} vs {fa}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn variants_bake_what_they_say() {
+        let (_, sequence) = scene();
+        for v in CORE_VARIANTS {
+            let bytes = v.blob(&sequence);
+            let f = *parse(&bytes).fields();
+            assert_eq!((f.slices as u32, f.inserted), (v.slices, v.inserted), "{}", v.label);
+            assert!(f.weight_bits_x as u32 <= v.max_weight_bits_x, "{}", v.label);
+            assert_eq!(f.window_x_q16, waveslice_core::fixed_point::to_q16(v.window.0), "{}", v.label);
+            assert_eq!(f.window_z_q16, waveslice_core::fixed_point::to_q16(v.window.1), "{}", v.label);
+        }
+        let ids: std::collections::HashSet<_> = CORE_VARIANTS.iter().map(|v| v.id).collect();
+        assert_eq!(ids.len(), CORE_VARIANTS.len(), "criterion ids are unique");
+    }
 }

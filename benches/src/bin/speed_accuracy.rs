@@ -3,15 +3,19 @@
 //!
 //! ```sh
 //! cargo bench -p waveslice-benches            # writes target/criterion/…
+//! tests/firmware-variants/run.sh              # optional: out/m4_variants.csv
 //! cargo run --release -p waveslice-benches --bin speed_accuracy
 //! ```
 //!
-//! Writes `benches/out/speed_accuracy.png` and `benches/out/speed_accuracy.csv` and prints the
-//! table. Accuracy: at 8 clocks τ, every method reconstructs with the line frames the K = 256
-//! core chose at that τ (`Animator::line_frame`), and is compared per cell with
-//! `reference::heights_for_frames` on those frames; max |error| and RMS (over all cells and
-//! clocks) are in units of the wave height H = `SyntheticWave::wave_height()`.
-
+//! Writes `benches/out/speed_accuracy.png`, `benches/out/speed_accuracy.csv` and
+//! `benches/out/flash_stride.csv` and prints the tables. Accuracy: at 8 clocks τ, every method
+//! reconstructs with the line frames the K = 256 core chose at that τ (`Animator::line_frame`),
+//! and is compared per cell with `reference::heights_for_frames` on those frames; max |error|,
+//! p99.9 of |error| and RMS (over all cells and clocks) are in units of the wave height
+//! H = `SyntheticWave::wave_height()`. A core variant's column "own ref" compares it with the
+//! literal eq. (7) at its *own* settings (window, K, inserted, frames): its quantisation alone.
+//! Cortex-M4 instructions per frame come from `out/m4_variants.csv` (written by
+//! `tests/firmware-variants/run.sh`), empty where not measured.
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -19,13 +23,18 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use waveslice_bake::blob_info::reference_params;
-use waveslice_bake::reference;
+use waveslice_bake::reference::{self, ReferenceParams};
+use waveslice_benches::speed_refs::FftOcean;
 use waveslice_benches::{
-    BakedProfiles, SIDE, ZWindows, accuracy_clocks, core_frame, core_heights_m, error_stats,
-    ghost_inserted_shortcut, halved_line_frames, ids, normalise_first_shortcut, parse, scene, separable,
-    surging_blob,
+    BakedProfiles, CORE_VARIANTS, CoreVariant, SIDE, ZWindows, accuracy_clocks, core_frame, core_heights_m,
+    ghost_inserted_shortcut, halved_line_frames, ids, normalise_first_shortcut, parse, quantile, scene,
+    separable,
 };
-use waveslice_core::{Animator, Settings};
+use waveslice_core::blob::{HeaderFields, blob_len};
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Animator, Blob, Settings};
+use waveslice_frames::FrameSequence;
+use waveslice_frames::synthetic::SyntheticWave;
 
 const N: usize = SIDE;
 /// Where an error of exactly 0 is drawn on the log axis.
@@ -34,33 +43,113 @@ const ZERO_FLOOR: f64 = 1e-17;
 const TARGET_ERROR: f64 = 1.0 / 2000.0;
 /// The speed target: 30 µs per frame.
 const TARGET_US: f64 = 30.0;
+/// The flash question's error bound: H / 1000.
+const FLASH_ERROR: f64 = 1.0 / 1000.0;
+/// The flash question's budget: 1 MiB.
+const FLASH_BUDGET: usize = 1 << 20;
+
+/// What a row of the table is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// A float64 method (the reference and its separable forms).
+    Float,
+    /// A fixed-point core variant.
+    Core,
+    /// Wrong on purpose.
+    Wrong,
+    /// Speed only: another problem, no accuracy (drawn as a vertical line).
+    SpeedRef,
+}
+
+/// Error statistics over all cells and clocks, in m.
+#[derive(Debug, Default)]
+struct Errors {
+    abs: Vec<f64>,
+}
+
+impl Errors {
+    fn add(&mut self, got: &[f64], expected: &[f64]) {
+        assert_eq!(got.len(), expected.len(), "fields of different sizes");
+        self.abs.extend(got.iter().zip(expected).map(|(a, b)| (a - b).abs()));
+    }
+    fn max(&self) -> f64 {
+        self.abs.iter().copied().fold(0.0, f64::max)
+    }
+    fn rms(&self) -> f64 {
+        (self.abs.iter().map(|e| e * e).sum::<f64>() / self.abs.len().max(1) as f64).sqrt()
+    }
+    fn p999(&self) -> f64 {
+        quantile(&mut self.abs.clone(), 0.999)
+    }
+}
 
 /// One method's row of the table.
 #[derive(Debug)]
 struct Method {
-    label: &'static str,
-    id: &'static str,
-    note: &'static str,
-    max_error: f64,
-    sum_sq: f64,
-    cells: usize,
+    label: String,
+    id: String,
+    note: String,
+    kind: Kind,
+    errors: Errors,
+    /// Core variants: against the literal eq. (7) at the variant's own settings.
+    own: Option<Errors>,
     micros: Option<f64>,
+    flash_bytes: Option<usize>,
+    ram_bytes: Option<usize>,
+    m4: Option<u64>,
 }
 
 impl Method {
-    fn new(label: &'static str, id: &'static str, note: &'static str) -> Self {
-        Method { label, id, note, max_error: 0.0, sum_sq: 0.0, cells: 0, micros: None }
+    fn new(label: &str, id: &str, note: &str, kind: Kind) -> Self {
+        Method {
+            label: label.to_string(),
+            id: id.to_string(),
+            note: note.to_string(),
+            kind,
+            errors: Errors::default(),
+            own: None,
+            micros: None,
+            flash_bytes: None,
+            ram_bytes: None,
+            m4: None,
+        }
     }
+}
 
-    fn add(&mut self, got: &[f64], expected: &[f64]) {
-        let (max, rms) = error_stats(got, expected);
-        self.max_error = self.max_error.max(max);
-        self.sum_sq += rms * rms * got.len() as f64;
-        self.cells += got.len();
+/// A core animator at one of the two K the chart instantiates.
+enum Core<'a> {
+    K256(Box<Animator<'a, N, N, 256>>),
+    K128(Box<Animator<'a, N, N, 128>>),
+}
+
+impl<'a> Core<'a> {
+    fn new(blob: Blob<&'a [u8]>) -> Result<Self, waveslice_core::SettingsError> {
+        let settings = Settings::from_blob(&blob);
+        Ok(match blob.fields().slices {
+            256 => Core::K256(Box::new(Animator::new(blob, settings)?)),
+            128 => Core::K128(Box::new(Animator::new(blob, settings)?)),
+            k => panic!("K = {k} has no Animator instance in the chart"),
+        })
     }
-
-    fn rms(&self) -> f64 {
-        (self.sum_sq / self.cells.max(1) as f64).sqrt()
+    /// RAM of the animator, bytes.
+    fn ram(&self) -> usize {
+        match self {
+            Core::K256(_) => size_of::<Animator<'a, N, N, 256>>(),
+            Core::K128(_) => size_of::<Animator<'a, N, N, 128>>(),
+        }
+    }
+    /// One frame at `tau` into `field`; returns the frame of every slice line.
+    fn frame(&mut self, tau: U16F16, field: &mut [[i16; N]]) -> Vec<usize> {
+        match self {
+            Core::K256(a) => {
+                core_frame(a, tau, field);
+                (0..2 * 256 - 1).map(|j| a.line_frame(j).unwrap_or(0) as usize).collect()
+            }
+            Core::K128(a) => {
+                core_frame(a, tau, field);
+                (0..2 * 128 - 1).map(|j| a.line_frame(j).unwrap_or(0) as usize).collect()
+            }
+        }
     }
 }
 
@@ -98,90 +187,151 @@ fn criterion_means(dir: &Path, found: &mut Vec<(String, f64)>) {
     }
 }
 
+/// `out/m4_variants.csv` (`criterion_id,m4_instructions_per_frame`), if the firmware script ran.
+fn m4_counts(path: &Path) -> Vec<(String, u64)> {
+    let Ok(text) = fs::read_to_string(path) else { return Vec::new() };
+    text.lines()
+        .skip(1)
+        .filter_map(|line| {
+            let (id, count) = line.rsplit_once(',')?;
+            Some((id.trim_matches('"').to_string(), count.trim().parse().ok()?))
+        })
+        .collect()
+}
+
+/// A CSV field: quoted text.
+fn quoted(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "'"))
+}
+
+fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (wave, sequence) = scene();
     let frames = &sequence.frames;
     let height = wave.wave_height();
 
-    let full_bytes = surging_blob(&sequence, 256, true);
-    let no_inserted_bytes = surging_blob(&sequence, 256, false);
-    let k128_bytes = surging_blob(&sequence, 128, true);
-    let (full, no_inserted, k128) = (parse(&full_bytes), parse(&no_inserted_bytes), parse(&k128_bytes));
-    let mut core = Box::new(Animator::<N, N, 256>::new(full, Settings::from_blob(&full))?);
-    let mut core_no_inserted =
-        Box::new(Animator::<N, N, 256>::new(no_inserted, Settings::from_blob(&no_inserted))?);
-    let mut core_k128 = Box::new(Animator::<N, N, 128>::new(k128, Settings::from_blob(&k128))?);
-    let params = reference_params(full.fields());
-    let params_k128 = reference_params(k128.fields());
+    let variant_bytes: Vec<Vec<u8>> = CORE_VARIANTS.iter().map(|v| v.blob(&sequence)).collect();
+    let blobs: Vec<Blob<&[u8]>> = variant_bytes.iter().map(|b| parse(b)).collect();
+    let mut cores = blobs.iter().map(|&b| Core::new(b)).collect::<Result<Vec<_>, _>>()?;
+    let variant_params: Vec<ReferenceParams> = blobs.iter().map(|b| reference_params(b.fields())).collect();
+    assert_eq!(CORE_VARIANTS[0], CoreVariant::PAPER, "the first variant is the paper's (the frames' source)");
+    let params = variant_params[0];
+    let k128 = CORE_VARIANTS.iter().position(|v| v.slices == 128).expect("a K = 128 variant");
     let profiles = BakedProfiles::new(frames, &params);
-    let (z, z_k128) = (ZWindows::new(&params), ZWindows::new(&params_k128));
+    let (z, z_k128) = (ZWindows::new(&params), ZWindows::new(&variant_params[k128]));
 
     let mut methods = vec![
         Method::new(
             "f64 literal eq. (7)",
             ids::REFERENCE_LITERAL,
-            "the yardstick; error exactly 0 by definition",
+            "the paper's naive method and the yardstick; error exactly 0 by definition",
+            Kind::Float,
         ),
-        Method::new("f64 separable (reference)", ids::REFERENCE_SEPARABLE, "profiles built per call"),
-        Method::new("f64 separable, baked profiles", ids::SEPARABLE_BAKED, "plain sums"),
-        Method::new("core K=256", ids::CORE, "the shipped method"),
-        Method::new("core K=256, no inserted slices", ids::CORE_NO_INSERTED, "fixed point"),
         Method::new(
-            "core K=128",
-            ids::CORE_K128,
-            "error: f64 separable at K=128 on the K=256 frames of the lines at the same z",
+            "f64 separable (reference)",
+            ids::REFERENCE_SEPARABLE,
+            "profiles built per call",
+            Kind::Float,
         ),
-        Method::new("normalise-first shortcut (wrong)", ids::NORMALISE_FIRST, "SPEC 3: not eq. (7)"),
-        Method::new("ghost inserted slices (wrong)", ids::GHOST_INSERTED, "SPEC 5: ghosts"),
+        Method::new("f64 separable, baked profiles", ids::SEPARABLE_BAKED, "plain sums", Kind::Float),
+        Method::new(
+            "normalise-first shortcut (wrong)",
+            ids::NORMALISE_FIRST,
+            "SPEC 3: not eq. (7)",
+            Kind::Wrong,
+        ),
+        Method::new("ghost inserted slices (wrong)", ids::GHOST_INSERTED, "SPEC 5: ghosts", Kind::Wrong),
     ];
-    // Quantisation part of the K = 128 core: the core against the literal reference at K = 128 on
-    // the core's own frames (the resolution part is what the row above reports).
-    let mut k128_quantisation = Method::new("core K=128 vs f64 K=128", "", "");
+    let first_core = methods.len();
+    for (v, (bytes, core)) in CORE_VARIANTS.iter().zip(variant_bytes.iter().zip(&cores)) {
+        let f = parse(bytes).fields().to_owned();
+        let note = match (v.slices, v.stride) {
+            (128, _) => {
+                "error: f64 separable at K=128 on the K=256 frames of the lines at the same z".to_string()
+            }
+            (_, 1) => format!("q_x={}", f.weight_bits_x),
+            (_, s) => format!("q_x={}, {} frames, A/{s}", f.weight_bits_x, f.frames),
+        };
+        let mut m = Method::new(v.label, v.id, &note, Kind::Core);
+        m.own = Some(Errors::default());
+        m.flash_bytes = Some(bytes.len());
+        m.ram_bytes = Some(core.ram());
+        methods.push(m);
+    }
 
     let mut field = vec![[0i16; N]; N];
-    let mut field_k128 = vec![[0i16; N]; N];
-    let to_m = |f: &waveslice_core::blob::HeaderFields, field: &[[i16; N]]| {
-        core_heights_m(field, f.rest_level, f.height_quantum)
-    };
     for tau in accuracy_clocks() {
-        core_frame(&mut core, tau, &mut field);
-        let lines: Vec<usize> = (0..2 * 256 - 1).map(|j| core.line_frame(j).unwrap_or(0) as usize).collect();
+        let lines = cores[0].frame(tau, &mut field);
         let expected = reference::heights_for_frames(frames, &lines, &params).heights;
-        let core_m = to_m(full.fields(), &field);
-
-        core_frame(&mut core_no_inserted, tau, &mut field);
-        for k in 0..256 {
-            let (a, b) = (core_no_inserted.line_frame(2 * k), core.line_frame(2 * k));
-            assert_eq!(a, b, "the core without inserted slices picked another frame for slice {k}");
-        }
-        let no_inserted_m = to_m(no_inserted.fields(), &field);
-
-        core_frame(&mut core_k128, tau, &mut field_k128);
-        let own: Vec<usize> =
-            (0..2 * 128 - 1).map(|j| core_k128.line_frame(j).unwrap_or(0) as usize).collect();
-        let own_reference = reference::heights_for_frames(frames, &own, &params_k128).heights;
-        k128_quantisation.add(&to_m(k128.fields(), &field_k128), &own_reference);
-
         let results = [
             expected.clone(),
             reference::heights_separable(frames, &lines, &params).heights,
             separable(&profiles, &z, &lines),
-            core_m,
-            no_inserted_m,
-            separable(&profiles, &z_k128, &halved_line_frames(&lines)),
             normalise_first_shortcut(&profiles, &z, &lines),
             ghost_inserted_shortcut(&profiles, &z, &lines),
         ];
         for (method, got) in methods.iter_mut().zip(&results) {
-            method.add(got, &expected);
+            method.errors.add(got, &expected);
+        }
+        for (i, (v, core)) in CORE_VARIANTS.iter().zip(cores.iter_mut()).enumerate() {
+            let own_lines: Vec<usize> = core.frame(tau, &mut field).iter().map(|&s| s * v.stride).collect();
+            if !v.inserted {
+                for k in 0..256 {
+                    assert_eq!(
+                        own_lines[2 * k],
+                        lines[2 * k],
+                        "no inserted slices: slice {k} shows another frame"
+                    );
+                }
+            }
+            let f = blobs[i].fields();
+            let got = core_heights_m(&field, f.rest_level, f.height_quantum);
+            // The reference's lines: every doubled index with inserted slices, the even ones without.
+            let reference_lines: Vec<usize> =
+                own_lines.iter().step_by(if v.inserted { 1 } else { 2 }).copied().collect();
+            let own_reference =
+                reference::heights_for_frames(frames, &reference_lines, &variant_params[i]).heights;
+            let m = &mut methods[first_core + i];
+            if v.slices == 128 {
+                // The lost z resolution, on the K = 256 frames of the lines at the same z.
+                m.errors.add(&separable(&profiles, &z_k128, &halved_line_frames(&lines)), &expected);
+            } else {
+                m.errors.add(&got, &expected);
+            }
+            if let Some(own) = &mut m.own {
+                own.add(&got, &own_reference);
+            }
         }
     }
+
+    let mut ocean = Method::new(
+        "FFT ocean (speed only)",
+        ids::FFT_OCEAN,
+        "Tessendorf height-only, one 128x128 complex f32 inverse FFT; another problem, no accuracy",
+        Kind::SpeedRef,
+    );
+    ocean.ram_bytes = Some(FftOcean::new(N, 100.0, 20.0, 1e-3, 1).buffer_bytes());
+    let mut ripple = Method::new(
+        "integer ripple effect (speed only)",
+        ids::INTEGER_RIPPLE,
+        "two i16 height buffers, (4 neighbours)/2 - previous, damped; another problem, no accuracy",
+        Kind::SpeedRef,
+    );
+    ripple.ram_bytes = Some(2 * N * N * size_of::<i16>());
+    methods.push(ripple);
+    methods.push(ocean);
 
     let criterion_dir = target_dir().join("criterion");
     let mut means = Vec::new();
     criterion_means(&criterion_dir, &mut means);
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("out");
+    let m4 = m4_counts(&out.join("m4_variants.csv"));
     for method in &mut methods {
-        method.micros = means.iter().find(|(id, _)| id == method.id).map(|&(_, ns)| ns / 1000.0);
+        method.micros = means.iter().find(|(id, _)| *id == method.id).map(|&(_, ns)| ns / 1000.0);
+        method.m4 = m4.iter().find(|(id, _)| *id == method.id).map(|&(_, n)| n);
         if method.micros.is_none() {
             eprintln!(
                 "warning: no criterion estimate for `{}` under {} (run `cargo bench -p waveslice-benches`)",
@@ -192,51 +342,150 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     let mut table = String::new();
-    writeln!(table, "| method | µs per frame | max error / H | RMS error / H | note |")?;
-    writeln!(table, "|---|---:|---:|---:|---|")?;
-    let mut csv = String::from("method,criterion_id,us_per_frame,max_error_over_h,rms_error_over_h,note\n");
+    writeln!(
+        table,
+        "| method | µs per frame | max error / H | p99.9 / H | RMS / H | own ref max / H | flash B | RAM B | M4 instr./frame | note |"
+    )?;
+    writeln!(table, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")?;
+    let mut csv = String::from(
+        "method,criterion_id,us_per_frame,max_error_over_h,p999_error_over_h,rms_error_over_h,\
+         own_ref_max_error_over_h,flash_bytes,ram_bytes,m4_instructions_per_frame,note\n",
+    );
     for m in &methods {
         let micros = m.micros.map_or("n/a".to_string(), |us| format!("{us:.1}"));
+        let accuracy = m.kind != Kind::SpeedRef;
+        let e = |v: f64| if accuracy { format!("{:.2e}", v / height) } else { "–".to_string() };
+        let own = m.own.as_ref().map_or("–".to_string(), |o| format!("{:.2e}", o.max() / height));
         writeln!(
             table,
-            "| {} | {micros} | {:.2e} | {:.2e} | {} |",
+            "| {} | {micros} | {} | {} | {} | {own} | {} | {} | {} | {} |",
             m.label,
-            m.max_error / height,
-            m.rms() / height,
+            e(m.errors.max()),
+            e(m.errors.p999()),
+            e(m.errors.rms()),
+            m.flash_bytes.map_or("–".to_string(), |b| b.to_string()),
+            m.ram_bytes.map_or("–".to_string(), |b| b.to_string()),
+            m.m4.map_or("–".to_string(), |b| b.to_string()),
             m.note
         )?;
+        let ce = |v: f64| if accuracy { format!("{:e}", v / height) } else { String::new() };
         writeln!(
             csv,
-            "\"{}\",\"{}\",{},{:e},{:e},\"{}\"",
-            m.label,
-            m.id,
-            m.micros.map_or(String::new(), |us| format!("{us}")),
-            m.max_error / height,
-            m.rms() / height,
-            m.note
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            quoted(&m.label),
+            quoted(&m.id),
+            opt(m.micros),
+            ce(m.errors.max()),
+            ce(m.errors.p999()),
+            ce(m.errors.rms()),
+            m.own.as_ref().map_or(String::new(), |o| format!("{:e}", o.max() / height)),
+            opt(m.flash_bytes),
+            opt(m.ram_bytes),
+            opt(m.m4),
+            quoted(&m.note)
         )?;
     }
-    let quantisation = format!(
-        "core K=128 against the f64 literal reference at K=128 on its own frames (quantisation only): \
-         max {:.2e} H, RMS {:.2e} H",
-        k128_quantisation.max_error / height,
-        k128_quantisation.rms() / height
-    );
     println!("H = {height} m, {} clocks, 128 x 128 cells each", accuracy_clocks().len());
     print!("{table}");
-    println!("{quantisation}");
     println!("errors of exactly 0 are drawn at {ZERO_FLOOR:e} on the chart");
 
-    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("out");
+    let flash = flash_study()?;
+    print!("{}", flash.0);
+
     fs::create_dir_all(&out)?;
     fs::write(out.join("speed_accuracy.csv"), csv)?;
+    fs::write(out.join("flash_stride.csv"), flash.1)?;
     let png = out.join("speed_accuracy.png");
     chart(&png, &methods, height)?;
-    println!("wrote {} and {}", png.display(), out.join("speed_accuracy.csv").display());
+    println!(
+        "wrote {}, {} and {}",
+        png.display(),
+        out.join("speed_accuracy.csv").display(),
+        out.join("flash_stride.csv").display()
+    );
     Ok(())
 }
 
-/// The log–log scatter: x = µs per frame, y = max error / H, with the two target lines.
+/// Stored frames of the paper-sized flash study (12 s of simulation at 6 ms).
+const PAPER_FRAMES: usize = 2000;
+
+/// The flash lever at the paper's size: the synthetic wave stored as 2000 frames 6 ms apart
+/// (12 s, the surging run's span; the waves travel at about 1.6 m/s, like the tank's shallow-water
+/// speed √(g · 0.24 m) = 1.5 m/s), baked at 128 × 128, K = 256 with stride 1, 2, 4, 8 and x-weight
+/// bits 8 and the most the frames allow. Error against the literal eq. (7) on all 2000 frames
+/// (the stride-1 core's line frames). Bytes: the blob as baked (6 splash particles per frame) and
+/// `blob_len` of the same header with no splash particle (the paper-sized MPS surging bake stores
+/// 0 splash per frame). Returns the printed table and the CSV.
+fn flash_study() -> Result<(String, String), Box<dyn std::error::Error>> {
+    let wave = SyntheticWave { dt: 0.006, frames: PAPER_FRAMES, ..SyntheticWave::default() };
+    let sequence = FrameSequence { scales: wave.scales(), frames: wave.frames() };
+    let height = wave.wave_height();
+    let paper_bytes = CoreVariant::PAPER.blob(&sequence);
+    let paper = parse(&paper_bytes);
+    let params = reference_params(paper.fields());
+    let mut full = Core::new(paper)?;
+    let mut field = vec![[0i16; N]; N];
+    let clocks = accuracy_clocks();
+    let expected: Vec<(Vec<usize>, Vec<f64>)> = clocks
+        .iter()
+        .map(|&tau| {
+            let lines = full.frame(tau, &mut field);
+            let heights = reference::heights_for_frames(&sequence.frames, &lines, &params).heights;
+            (lines, heights)
+        })
+        .collect();
+
+    let mut table = String::new();
+    writeln!(
+        table,
+        "\nflash study: synthetic wave, {PAPER_FRAMES} frames 6 ms apart (12 s), 128 x 128, K = 256, H = {height} m"
+    )?;
+    writeln!(
+        table,
+        "| stride | q_x | frames | blob B (6 splash/frame) | blob B (0 splash) | MiB (0 splash) | max / H | p99.9 / H | RMS / H | fits 1 MiB at <= H/1000 (0 splash) |"
+    )?;
+    writeln!(table, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")?;
+    let mut csv = String::from(
+        "stride,weight_bits_x,frames,blob_bytes,blob_bytes_no_splash,max_error_over_h,p999_error_over_h,rms_error_over_h\n",
+    );
+    for stride in [1usize, 2, 4, 8] {
+        for max_bits in [14u32, 8] {
+            let variant = CoreVariant { stride, max_weight_bits_x: max_bits, ..CoreVariant::PAPER };
+            let bytes = variant.blob(&sequence);
+            let blob = parse(&bytes);
+            let f: HeaderFields = *blob.fields();
+            let no_splash = blob_len(&HeaderFields { splash_total: 0, ..f })?;
+            let mut core = Core::new(blob)?;
+            let mut errors = Errors::default();
+            for (&tau, (_, reference)) in clocks.iter().zip(&expected) {
+                core.frame(tau, &mut field);
+                errors.add(&core_heights_m(&field, f.rest_level, f.height_quantum), reference);
+            }
+            let (max, p999, rms) = (errors.max() / height, errors.p999() / height, errors.rms() / height);
+            let fits = no_splash <= FLASH_BUDGET && max <= FLASH_ERROR;
+            writeln!(
+                table,
+                "| {stride} | {} | {} | {} | {no_splash} | {:.3} | {max:.2e} | {p999:.2e} | {rms:.2e} | {} |",
+                f.weight_bits_x,
+                f.frames,
+                bytes.len(),
+                no_splash as f64 / FLASH_BUDGET as f64,
+                if fits { "yes" } else { "no" }
+            )?;
+            writeln!(
+                csv,
+                "{stride},{},{},{},{no_splash},{max:e},{p999:e},{rms:e}",
+                f.weight_bits_x,
+                f.frames,
+                bytes.len()
+            )?;
+        }
+    }
+    Ok((table, csv))
+}
+
+/// The log–log scatter: x = µs per frame, y = max error / H, with the two target lines and the
+/// speed-only references as vertical lines.
 fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std::error::Error>> {
     plotters::style::register_font(
         "sans-serif",
@@ -246,17 +495,23 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
     .map_err(|_| "the embedded DejaVu Sans does not parse")?;
     let points: Vec<(&Method, f64, f64)> = methods
         .iter()
-        .filter_map(|m| m.micros.map(|us| (m, us, (m.max_error / height).max(ZERO_FLOOR))))
+        .filter(|m| m.kind != Kind::SpeedRef)
+        .filter_map(|m| m.micros.map(|us| (m, us, (m.errors.max() / height).max(ZERO_FLOOR))))
+        .collect();
+    let speed_refs: Vec<(&Method, f64)> = methods
+        .iter()
+        .filter(|m| m.kind == Kind::SpeedRef)
+        .filter_map(|m| m.micros.map(|us| (m, us)))
         .collect();
     let (mut x_lo, mut x_hi) = (TARGET_US, TARGET_US);
-    for &(_, us, _) in &points {
+    for us in points.iter().map(|p| p.1).chain(speed_refs.iter().map(|r| r.1)) {
         x_lo = x_lo.min(us);
         x_hi = x_hi.max(us);
     }
     let (x_lo, x_hi) = (x_lo / 3.0, x_hi * 20.0);
     let (y_lo, y_hi) = (ZERO_FLOOR / 10.0, 1.0);
 
-    let (width_px, height_px) = (1200u32, 800u32);
+    let (width_px, height_px) = (1400u32, 950u32);
     let mut pixels = vec![0u8; (width_px * height_px * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (width_px, height_px)).into_drawing_area();
@@ -293,6 +548,18 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             .draw_series(LineSeries::new([(x_lo, ZERO_FLOOR), (x_hi, ZERO_FLOOR)], BLACK.mix(0.25)))?
             .label("floor: errors of exactly 0 drawn at 1e-17")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.25)));
+        for (i, &(m, us)) in speed_refs.iter().enumerate() {
+            let colour = [RGBColor(140, 60, 160), RGBColor(200, 120, 20)][i % 2];
+            let dashes = (0..60).map(|k| {
+                let (a, b) = (k as f64 / 60.0, (k as f64 + 0.5) / 60.0);
+                let y = |t: f64| y_lo * (y_hi / y_lo).powf(t);
+                PathElement::new([(us, y(a)), (us, y(b))], colour.stroke_width(2))
+            });
+            chart
+                .draw_series(dashes)?
+                .label(format!("speed only: {} ({us:.0} µs)", m.label.trim_end_matches(" (speed only)")))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2)));
+        }
 
         // Points, then their labels: each label starts right of its point and is nudged down past
         // labels already placed (a thin leader line then joins it to its point).
@@ -305,31 +572,34 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             placed.push((px - 7, py - 7, px + 7, py + 7));
         }
         for &(m, us, err, (px, py)) in &order {
-            let wrong = m.label.contains("wrong");
-            let colour = if wrong { red } else { RGBColor(30, 70, 170) };
+            let colour = match m.kind {
+                Kind::Wrong => red,
+                Kind::Core => RGBColor(30, 70, 170),
+                Kind::Float | Kind::SpeedRef => RGBColor(90, 90, 90),
+            };
             chart.draw_series(std::iter::once(Circle::new((us, err), 6, colour.filled())))?;
-            let zero = if m.max_error == 0.0 { ", exactly 0: drawn at the floor" } else { "" };
+            let zero = if m.errors.max() == 0.0 { ", exactly 0: drawn at the floor" } else { "" };
             let text = format!("{} ({us:.0} µs){zero}", m.label);
-            let width = 8 * text.chars().count() as i32;
+            let width = 7 * text.chars().count() as i32;
             // A label that would leave the picture goes left of its point.
             let lx = if px + 10 + width > width_px as i32 - 10 { px - 10 - width } else { px + 10 };
-            let mut ly = py - 22;
-            while placed.iter().any(|&(x0, y0, x1, y1)| lx < x1 && lx + width > x0 && ly < y1 && ly + 18 > y0)
+            let mut ly = py - 20;
+            while placed.iter().any(|&(x0, y0, x1, y1)| lx < x1 && lx + width > x0 && ly < y1 && ly + 16 > y0)
             {
-                ly += 6;
+                ly += 5;
             }
-            placed.push((lx, ly, lx + width, ly + 18));
+            placed.push((lx, ly, lx + width, ly + 16));
             labels.push((text, (px, py), (lx, ly)));
         }
         for (text, (px, py), (lx, ly)) in labels {
-            if ly != py - 22 {
-                root.draw(&PathElement::new([(px, py), (lx, ly + 9)], BLACK.mix(0.4)))?;
+            if ly != py - 20 {
+                root.draw(&PathElement::new([(px, py), (lx, ly + 8)], BLACK.mix(0.4)))?;
             }
-            root.draw(&Text::new(text, (lx, ly), ("sans-serif", 15).into_font()))?;
+            root.draw(&Text::new(text, (lx, ly), ("sans-serif", 13).into_font()))?;
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(SeriesLabelPosition::UpperLeft)
             .label_font(("sans-serif", 15))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)

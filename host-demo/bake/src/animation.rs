@@ -23,6 +23,7 @@
 //! sigma = 2.0        # Gaussian σ, cells, > 0
 //! window_x = 3.0     # full window width along x, cells, 1..=64
 //! window_z = 2.0     # full window width along z, cells, 1..=64
+//! max_weight_bits_x = 14  # cap on the x-weight bits q_x the baker picks, 1..=14 (a study knob)
 //! [scene]
 //! kind = "ripple"    # "surge" | "ripple" | "whirlpool" (SPEC §7), default "surge"
 //! directions = 2     # ripple: D, 1..=8
@@ -65,8 +66,8 @@ pub use waveslice_core::blob::NoiseFilter;
 use waveslice_core::blob::Scene;
 use waveslice_core::limits::{
     CLOCK_AND_SPEED_LIMIT, COLUMNS_RANGE, DIRECTIONS_RANGE, MAX_COLUMNS, MAX_DIRECTIONS, MAX_FRAMES,
-    MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE, SLICES_RANGE,
-    WINDOW_CELLS_RANGE,
+    MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE,
+    SLICES_RANGE, WEIGHT_BITS_RANGE, WINDOW_CELLS_RANGE,
 };
 use waveslice_core::{BlobError, Found};
 
@@ -132,6 +133,11 @@ pub struct FilterSettings {
     pub window_x: f64,
     /// Full z window in cells, default 2.0.
     pub window_z: f64,
+    /// Largest x-weight bits `q_x` the baker may pick, 1..=14, default 14 (the format's cap,
+    /// [`MAX_WEIGHT_BITS`]): the baker takes the largest `q_x` up to this that no column's
+    /// weight sum overflows. Lower it only to measure what precision costs (the benches' chart);
+    /// the z-weight bits are the core's choice, not a bake setting.
+    pub max_weight_bits_x: u32,
 }
 
 /// The cross-fade length of the `[loop]` table when neither key is given, seconds.
@@ -492,7 +498,7 @@ impl Default for SamplingSettings {
 }
 impl Default for FilterSettings {
     fn default() -> Self {
-        FilterSettings { sigma: 2.0, window_x: 3.0, window_z: 2.0 }
+        FilterSettings { sigma: 2.0, window_x: 3.0, window_z: 2.0, max_weight_bits_x: MAX_WEIGHT_BITS }
     }
 }
 
@@ -633,6 +639,13 @@ impl AnimationSettings {
         let windows = 1.0..=MAX_WINDOW_CELLS as f64;
         check("filter.window_x", f.window_x, windows.contains(&f.window_x), WINDOW_CELLS_RANGE)?;
         check("filter.window_z", f.window_z, windows.contains(&f.window_z), WINDOW_CELLS_RANGE)?;
+        let bits = f.max_weight_bits_x;
+        check(
+            "filter.max_weight_bits_x",
+            bits as f64,
+            (1..=MAX_WEIGHT_BITS).contains(&bits),
+            WEIGHT_BITS_RANGE,
+        )?;
         if let Some(looping) = &self.looping {
             looping.validate(s.policy)?;
         }
@@ -660,6 +673,7 @@ mod tests {
         assert_eq!(s.sampling.fluctuation, 0.3);
         assert_eq!(s.speed(0.001), 4000.0);
         assert_eq!((s.filter.sigma, s.filter.window_x, s.filter.window_z), (2.0, 3.0, 2.0));
+        assert_eq!(s.filter.max_weight_bits_x, 14);
     }
 
     #[test]
@@ -672,6 +686,8 @@ mod tests {
             ("[filter]\nsigma = -1.0", "filter.sigma"),
             ("[filter]\nwindow_x = 0.5", "filter.window_x"),
             ("[filter]\nwindow_z = 0.9", "filter.window_z"),
+            ("[filter]\nmax_weight_bits_x = 0", "filter.max_weight_bits_x"),
+            ("[filter]\nmax_weight_bits_x = 15", "filter.max_weight_bits_x"),
             ("[sampling]\nspeed = 0.0", "sampling.speed"),
             ("[noise]\nbeta = nan", "noise.beta"),
             ("[mesh]\ncolumns = 0", "mesh.columns"),

@@ -3,7 +3,8 @@
 //! The baker chooses the two quantisation scales the format leaves open (and records them in
 //! the header): the height quantum, so that the largest surface deviation from the rest level
 //! uses 32 000 of the 32 767 available quanta, and the x-weight bits `q_x`, the largest
-//! (at most 14) for which no column's weight sum can exceed 65 535.
+//! (at most 14, or `filter.max_weight_bits_x`) for which no column's weight sum can exceed
+//! 32 767.
 //!
 //! The scene (`[scene]`, SPEC §7, `docs/decisions.md`) decides the rest:
 //!
@@ -34,7 +35,7 @@ use waveslice_core::noise::{Monotonicity, NoiseLookup, to_q14};
 use waveslice_core::profile::{ProfileBuilder, columns_in_window};
 use waveslice_core::{EmitError, ProfileError};
 
-use crate::animation::AnimationSettings;
+use crate::animation::{AnimationSettings, FilterSettings};
 use crate::fbm::{NoiseError, NoiseTable};
 use crate::looping::{
     LoopError, LoopReport, SeamStats, StoredFrame, blend_profiles, picture_period_rows, plan_loop,
@@ -198,12 +199,13 @@ fn height_quantum(frames: &[SurfaceFrame], rest_level: f64) -> f64 {
     if deviation > 0.0 { deviation / HEIGHT_QUANTA_USED } else { 1e-6 }
 }
 
-/// The largest `q <= 14` for which every column's weight sum `Σ floor(2^q g + ½)` fits
-/// [`MAX_COLUMN_WEIGHT`] (32 767, a signed 16-bit half of the column record):
-/// that sum is at most `Σ (2^q g + ½)`, which [`column_bound`] computes.
-fn weight_bits(frames: &[SurfaceFrame], columns: usize, length_x: f64, sigma: f64, half_window: f64) -> u16 {
+/// The largest `q <= max_bits` (at most 14) for which every column's weight sum
+/// `Σ floor(2^q g + ½)` fits [`MAX_COLUMN_WEIGHT`] (32 767, a signed 16-bit half of the column
+/// record): that sum is at most `Σ (2^q g + ½)`, which [`column_bound`] computes.
+fn weight_bits(frames: &[SurfaceFrame], columns: usize, length_x: f64, f: &FilterSettings) -> u16 {
+    let (sigma, half_window) = (f.sigma, f.window_x / 2.0);
     let cell = length_x / columns as f64;
-    (1..=MAX_WEIGHT_BITS as u16)
+    (1..=f.max_weight_bits_x.min(MAX_WEIGHT_BITS) as u16)
         .rev()
         .find(|&q| {
             frames.iter().all(|frame| {
@@ -374,7 +376,7 @@ fn header_fields(
             allowed: "< 2^32".to_string(),
         })?,
         inserted: settings.slices.inserted,
-        weight_bits_x: weight_bits(used, columns, scales.length_x, f.sigma, f.window_x / 2.0),
+        weight_bits_x: weight_bits(used, columns, scales.length_x, f),
         length_x,
         length_z,
         rest_level: scales.rest_level,
@@ -545,6 +547,23 @@ mod tests {
     use std::error::Error as _;
 
     use super::*;
+
+    #[test]
+    fn max_weight_bits_x_caps_the_bits_the_baker_picks() {
+        let (sequence, mut settings) = crate::presets::synthetic_scene();
+        // About 9.4 particles per 3-cell window: 2^12 · 9.4 > 32 767, so 11 bits at most.
+        let (_, free) = bake_sequence(&sequence, &settings).unwrap();
+        assert_eq!(free.weight_bits_x, 11, "the column weight sum allows 11 bits here");
+        settings.filter.max_weight_bits_x = 14;
+        assert_eq!(bake_sequence(&sequence, &settings).unwrap().1.weight_bits_x, 11, "a cap above is no-op");
+        for cap in [8, 10] {
+            settings.filter.max_weight_bits_x = cap;
+            let (bytes, report) = bake_sequence(&sequence, &settings).unwrap();
+            assert_eq!(report.weight_bits_x as u32, cap);
+            let blob = waveslice_core::Blob::new_checked(&bytes[..]).unwrap();
+            assert_eq!(blob.fields().weight_bits_x as u32, cap, "the header records the capped bits");
+        }
+    }
 
     #[test]
     fn a_profile_error_names_the_frame_and_chains_its_cause() {

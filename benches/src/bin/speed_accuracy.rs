@@ -131,6 +131,13 @@ impl<'a> Core<'a> {
             k => panic!("K = {k} has no Animator instance in the chart"),
         })
     }
+    /// The z-weight bits the core chose.
+    fn z_bits(&self) -> u32 {
+        match self {
+            Core::K256(a) => a.z_weight_bits(),
+            Core::K128(a) => a.z_weight_bits(),
+        }
+    }
     /// RAM of the animator, bytes.
     fn ram(&self) -> usize {
         match self {
@@ -248,12 +255,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let first_core = methods.len();
     for (v, (bytes, core)) in CORE_VARIANTS.iter().zip(variant_bytes.iter().zip(&cores)) {
         let f = parse(bytes).fields().to_owned();
+        let bits = format!("q_x={}, q_z={}", f.weight_bits_x, core.z_bits());
         let note = match (v.slices, v.stride) {
-            (128, _) => {
-                "error: f64 separable at K=128 on the K=256 frames of the lines at the same z".to_string()
-            }
-            (_, 1) => format!("q_x={}", f.weight_bits_x),
-            (_, s) => format!("q_x={}, {} frames, A/{s}", f.weight_bits_x, f.frames),
+            (128, _) => format!(
+                "{bits}; error: f64 separable at K=128 on the K=256 frames of the lines at the same z"
+            ),
+            (_, 1) => bits,
+            (_, s) => format!("{bits}, {} frames, A/{s}", f.frames),
         };
         let mut m = Method::new(v.label, v.id, &note, Kind::Core);
         m.own = Some(Errors::default());

@@ -1,0 +1,138 @@
+//! Cortex-M4 instructions per frame of every core variant of the benches' speed-against-accuracy
+//! chart (QEMU `mps2-an386`, `-icount shift=0`).
+//!
+//! For each blob the build script baked (`waveslice_benches::CORE_VARIANTS`), plays one frame
+//! (`set_clock` + `fill`, as `tests/firmware` counts it) at each of the chart's 8 accuracy clocks
+//! τ = 0.37 + 1.93 i noise rows and counts the instructions with SysTick, whose ratio to
+//! instructions is measured at start-up on a loop of known length (40 with the 25 MHz clock).
+//! Prints `variant=<criterion id>|instructions_per_frame=<slowest of the 8>` per variant and
+//! `variants_done=<count>`; `tests/firmware-variants/run.sh` turns that into
+//! `benches/out/m4_variants.csv`. Not a correctness check: `tests/firmware` owns the digests.
+#![no_std]
+#![no_main]
+
+use core::arch::asm;
+use core::hint::black_box;
+use core::panic::PanicInfo;
+use core::sync::atomic::{Ordering, compiler_fence};
+
+use cortex_m::peripheral::SYST;
+use cortex_m::peripheral::syst::SystClkSource;
+use cortex_m_rt::entry;
+use cortex_m_semihosting::{debug, hprintln};
+use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{Animator, Blob, Settings};
+
+include!(concat!(env!("OUT_DIR"), "/variants.rs"));
+
+/// Mesh side of every variant (the chart's 128 × 128).
+const N: usize = 128;
+/// SysTick reload: the full 24-bit range.
+const RELOAD: u32 = 0x00FF_FFFF;
+/// Iterations of the calibration loop (two instructions each: `subs`, `bne`).
+const CALIBRATION_ITERATIONS: u32 = 1_000_000;
+/// Accuracy clocks of the chart (`waveslice_benches::accuracy_clocks`).
+const CLOCKS: usize = 8;
+
+/// Ticks SysTick counted down during `f` (as `tests/firmware/src/main.rs`'s `ticks`).
+fn ticks<R>(syst: &mut SYST, f: impl FnOnce() -> R) -> (u32, R) {
+    syst.clear_current();
+    while SYST::get_current() == 0 {}
+    let _ = syst.has_wrapped();
+    compiler_fence(Ordering::SeqCst);
+    let start = SYST::get_current();
+    compiler_fence(Ordering::SeqCst);
+    let r = black_box(f());
+    compiler_fence(Ordering::SeqCst);
+    let end = SYST::get_current();
+    compiler_fence(Ordering::SeqCst);
+    if syst.has_wrapped() {
+        fail(format_args!("SysTick wrapped: the measured code ran longer than 2^24 ticks"));
+    }
+    (start - end, r)
+}
+
+/// Runs exactly `2 * n` instructions (plus the few that set the register up).
+#[inline(never)]
+fn counted_loop(n: u32) {
+    // SAFETY: a register-only countdown loop; touches neither memory nor the stack.
+    unsafe {
+        asm!("2:", "subs {n}, #1", "bne 2b", n = inout(reg) n => _, options(nomem, nostack));
+    }
+}
+
+/// The chart's clock i in Q16.16: `U16F16::from_num(0.37 + 1.93 i)` (round to nearest, as
+/// `fixed`'s `from_num` of an f64 does).
+fn clock(i: usize) -> U16F16 {
+    U16F16::from_num(0.37 + 1.93 * i as f64)
+}
+
+/// The slowest of the 8 frames of one variant, in ticks (the empty window subtracted).
+fn slowest_frame<const K: usize>(syst: &mut SYST, empty: u32, id: &str, bytes: &'static [u8]) -> u32 {
+    let blob = match Blob::new_checked(black_box(bytes)) {
+        Ok(b) => b,
+        Err(e) => fail(format_args!("{}: Blob::new_checked: {:?}", id, e)),
+    };
+    let mut animator = match Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)) {
+        Ok(a) => a,
+        Err(e) => fail(format_args!("{}: Animator::new: {:?}", id, e)),
+    };
+    let mut field = [[0i16; N]; N];
+    let mut worst = 0;
+    for i in 0..CLOCKS {
+        let (t, _report) = ticks(syst, || {
+            let a = black_box(&mut animator);
+            a.set_clock(black_box(clock(i)));
+            a.fill(black_box(&mut field))
+        });
+        worst = worst.max(t.saturating_sub(empty));
+    }
+    black_box(&field);
+    worst
+}
+
+#[entry]
+fn main() -> ! {
+    // SAFETY: the only user of the core peripherals, before anything else runs.
+    let mut p = unsafe { cortex_m::Peripherals::steal() };
+    let syst = &mut p.SYST;
+    syst.disable_interrupt();
+    syst.set_clock_source(SystClkSource::Core);
+    syst.set_reload(RELOAD);
+    syst.clear_current();
+    syst.enable_counter();
+
+    let (empty, ()) = ticks(syst, || ());
+    let (calib, ()) = ticks(syst, || counted_loop(black_box(CALIBRATION_ITERATIONS)));
+    let net = calib.saturating_sub(empty);
+    if net == 0 {
+        fail(format_args!("SysTick does not advance (run QEMU with -icount shift=0)"));
+    }
+    let per_tick = (2 * CALIBRATION_ITERATIONS + net / 2) / net;
+    hprintln!("instructions_per_tick={}", per_tick);
+
+    for &(id, k, bytes) in VARIANTS {
+        let worst = match k {
+            256 => slowest_frame::<256>(syst, empty, id, bytes),
+            128 => slowest_frame::<128>(syst, empty, id, bytes),
+            _ => fail(format_args!("{}: K = {} has no Animator instance here", id, k)),
+        };
+        hprintln!("variant={}|bytes={}|instructions_per_frame={}", id, bytes.len(), worst * per_tick);
+    }
+    hprintln!("variants_done={}", VARIANTS.len());
+    debug::exit(debug::EXIT_SUCCESS);
+    loop {}
+}
+
+fn fail(args: core::fmt::Arguments) -> ! {
+    hprintln!("FAIL: {}", args);
+    debug::exit(debug::EXIT_FAILURE);
+    loop {}
+}
+
+#[panic_handler]
+fn panic(info: &PanicInfo) -> ! {
+    hprintln!("FAIL: panic: {}", info);
+    debug::exit(debug::EXIT_FAILURE);
+    loop {}
+}

@@ -7,7 +7,9 @@
 //! cargo run --release -p waveslice-benches --bin speed_accuracy
 //! ```
 //!
-//! Writes `benches/out/speed_accuracy.png`, `benches/out/speed_accuracy.csv` and
+//! Writes `benches/out/speed_accuracy.png`, `benches/out/m4_accuracy.png` (the core variants'
+//! Cortex-M4 instructions against their error, when `out/m4_variants.csv` exists),
+//! `benches/out/speed_accuracy.csv` and
 //! `benches/out/flash_stride.csv` and prints the tables. Accuracy: at 8 clocks τ, every method
 //! reconstructs with the line frames the K = 256 core chose at that τ (`Animator::line_frame`),
 //! and is compared per cell with `reference::heights_for_frames` on those frames; max |error|,
@@ -43,6 +45,38 @@ const ZERO_FLOOR: f64 = 1e-17;
 const TARGET_ERROR: f64 = 1.0 / 2000.0;
 /// The speed target: 30 µs per frame.
 const TARGET_US: f64 = 30.0;
+/// The issue's Cortex-M4 budget for the paper-sized surging frame, instructions.
+const TARGET_M4: f64 = 600_000.0;
+
+/// What a chart's x axis shows.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Axis {
+    /// Criterion's mean time per frame on the host, µs.
+    HostMicros,
+    /// Instructions per frame on the Cortex-M4 model (`out/m4_variants.csv`).
+    M4Instructions,
+}
+
+impl Axis {
+    fn value(self, m: &Method) -> Option<f64> {
+        match self {
+            Axis::HostMicros => m.micros,
+            Axis::M4Instructions => m.m4.map(|n| n as f64),
+        }
+    }
+    fn target(self) -> f64 {
+        match self {
+            Axis::HostMicros => TARGET_US,
+            Axis::M4Instructions => TARGET_M4,
+        }
+    }
+    fn show(self, v: f64) -> String {
+        match self {
+            Axis::HostMicros => format!("{v:.0} µs"),
+            Axis::M4Instructions => format!("{:.0} k instr.", v / 1000.0),
+        }
+    }
+}
 /// The flash question's error bound: H / 1000.
 const FLASH_ERROR: f64 = 1.0 / 1000.0;
 /// The flash question's budget: 1 MiB.
@@ -404,7 +438,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     fs::write(out.join("speed_accuracy.csv"), csv)?;
     fs::write(out.join("flash_stride.csv"), flash.1)?;
     let png = out.join("speed_accuracy.png");
-    chart(&png, &methods, height)?;
+    chart(&png, &methods, height, Axis::HostMicros)?;
+    let m4_png = out.join("m4_accuracy.png");
+    if methods.iter().any(|m| m.m4.is_some()) {
+        chart(&m4_png, &methods, height, Axis::M4Instructions)?;
+        println!("wrote {}", m4_png.display());
+    }
     println!(
         "wrote {}, {} and {}",
         png.display(),
@@ -494,7 +533,9 @@ fn flash_study() -> Result<(String, String), Box<dyn std::error::Error>> {
 
 /// The log–log scatter: x = µs per frame, y = max error / H, with the two target lines and the
 /// speed-only references as vertical lines.
-fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std::error::Error>> {
+/// One chart: `axis` (host time or Cortex-M4 instructions) against the max error in units of H,
+/// with the targets, and on the host chart the speed-only references.
+fn chart(path: &Path, methods: &[Method], height: f64, axis: Axis) -> Result<(), Box<dyn std::error::Error>> {
     plotters::style::register_font(
         "sans-serif",
         FontStyle::Normal,
@@ -504,20 +545,27 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
     let points: Vec<(&Method, f64, f64)> = methods
         .iter()
         .filter(|m| m.kind != Kind::SpeedRef)
-        .filter_map(|m| m.micros.map(|us| (m, us, (m.errors.max() / height).max(ZERO_FLOOR))))
+        .filter_map(|m| axis.value(m).map(|x| (m, x, (m.errors.max() / height).max(ZERO_FLOOR))))
         .collect();
     let speed_refs: Vec<(&Method, f64)> = methods
         .iter()
-        .filter(|m| m.kind == Kind::SpeedRef)
+        .filter(|m| m.kind == Kind::SpeedRef && axis == Axis::HostMicros)
         .filter_map(|m| m.micros.map(|us| (m, us)))
         .collect();
-    let (mut x_lo, mut x_hi) = (TARGET_US, TARGET_US);
+    let (mut x_lo, mut x_hi) = (axis.target(), axis.target());
     for us in points.iter().map(|p| p.1).chain(speed_refs.iter().map(|r| r.1)) {
         x_lo = x_lo.min(us);
         x_hi = x_hi.max(us);
     }
-    let (x_lo, x_hi) = (x_lo / 3.0, x_hi * 20.0);
-    let (y_lo, y_hi) = (ZERO_FLOOR / 10.0, 1.0);
+    let (x_lo, x_hi) = match axis {
+        Axis::HostMicros => (x_lo / 3.0, x_hi * 20.0),
+        Axis::M4Instructions => (x_lo / 1.5, x_hi * 2.5),
+    };
+    // Only the host chart has the float64 forms, whose errors reach down to the floor.
+    let (y_lo, y_hi) = match axis {
+        Axis::HostMicros => (ZERO_FLOOR / 10.0, 1.0),
+        Axis::M4Instructions => (1e-6, 1.0),
+    };
 
     let (width_px, height_px) = (1400u32, 950u32);
     let mut pixels = vec![0u8; (width_px * height_px * 3) as usize];
@@ -526,7 +574,12 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
         root.fill(&WHITE)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
-                "waveslice: speed against accuracy (128 × 128, surging, synthetic scene)",
+                match axis {
+                    Axis::HostMicros => "waveslice: speed against accuracy (128 × 128, surging, synthetic scene)",
+                    Axis::M4Instructions => {
+                        "waveslice: Cortex-M4 instructions against accuracy (128 × 128, surging, synthetic scene)"
+                    }
+                },
                 ("sans-serif", 24),
             )
             .margin(16)
@@ -535,7 +588,12 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             .build_cartesian_2d((x_lo..x_hi).log_scale(), (y_lo..y_hi).log_scale())?;
         chart
             .configure_mesh()
-            .x_desc("time per frame, µs (criterion mean, one thread)")
+            .x_desc(match axis {
+                Axis::HostMicros => "time per frame, µs (criterion mean, one thread)",
+                Axis::M4Instructions => {
+                    "instructions per frame on the Cortex-M4 model (QEMU -icount, SysTick)"
+                }
+            })
             .y_desc("max |error| / H against the f64 literal eq. (7)")
             .x_label_formatter(&|v| format!("{v:.0e}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
@@ -549,13 +607,21 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             .label("accuracy target H/2000")
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(2)));
         chart
-            .draw_series(LineSeries::new([(TARGET_US, y_lo), (TARGET_US, y_hi)], green.stroke_width(2)))?
-            .label("speed target 30 µs per frame")
+            .draw_series(LineSeries::new(
+                [(axis.target(), y_lo), (axis.target(), y_hi)],
+                green.stroke_width(2),
+            ))?
+            .label(match axis {
+                Axis::HostMicros => "speed target 30 µs per frame",
+                Axis::M4Instructions => "budget 600 000 instructions per frame",
+            })
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], green.stroke_width(2)));
-        chart
-            .draw_series(LineSeries::new([(x_lo, ZERO_FLOOR), (x_hi, ZERO_FLOOR)], BLACK.mix(0.25)))?
-            .label("floor: errors of exactly 0 drawn at 1e-17")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.25)));
+        if axis == Axis::HostMicros {
+            chart
+                .draw_series(LineSeries::new([(x_lo, ZERO_FLOOR), (x_hi, ZERO_FLOOR)], BLACK.mix(0.25)))?
+                .label("floor: errors of exactly 0 drawn at 1e-17")
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.25)));
+        }
         for (i, &(m, us)) in speed_refs.iter().enumerate() {
             let colour = [RGBColor(140, 60, 160), RGBColor(200, 120, 20)][i % 2];
             let dashes = (0..60).map(|k| {
@@ -587,7 +653,7 @@ fn chart(path: &Path, methods: &[Method], height: f64) -> Result<(), Box<dyn std
             };
             chart.draw_series(std::iter::once(Circle::new((us, err), 6, colour.filled())))?;
             let zero = if m.errors.max() == 0.0 { ", exactly 0: drawn at the floor" } else { "" };
-            let text = format!("{} ({us:.0} µs){zero}", m.label);
+            let text = format!("{} ({}){zero}", m.label, axis.show(us));
             let width = 7 * text.chars().count() as i32;
             // A label that would leave the picture goes left of its point.
             let lx = if px + 10 + width > width_px as i32 - 10 { px - 10 - width } else { px + 10 };

@@ -20,8 +20,8 @@
 //! (every `h <= 32767`): no overflow for any validated blob. Neighbouring lines that show the
 //! same frame are one line with their summed weight (exact). Then the exact rounded mean per
 //! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`]: two 32-bit divisions, so
-//! that the Cortex-M4 needs no 64-bit arithmetic; SIMD hosts compute the same integer through
-//! `f64` lanes).
+//! that the Cortex-M4 needs no 64-bit arithmetic; 64-bit hosts compute the same integer with
+//! one 64-bit division).
 //!
 //! That is eq. (7) with the integer weights `w_x · w_z` but for two roundings before the final
 //! one, each bounded: `h` per column (half a quantum, at bake) and the floor in `S_num`
@@ -34,7 +34,7 @@ use fixed::types::{U2F14, U16F16};
 use crate::blob::{Blob, ColumnRecord, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
 #[cfg(not(target_arch = "arm"))]
-use crate::fixed_point::mean_by_f64;
+use crate::fixed_point::mean_from_row_sums_wide;
 use crate::fixed_point::{Q14_ONE, from_q16, gcd, mean_from_row_sums};
 use crate::kernel::gaussian_weight;
 use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
@@ -700,7 +700,7 @@ impl<const N: usize> RowOut<'_, N> {
     /// registers across all lines, so each record costs one load. The terms are
     /// [`lane_terms`]: the same integers as the Cortex-M4's [`line_terms`], from 16 × 16-bit
     /// multiplies only, which vectorise on any SIMD width (SSE2 has no 32-bit multiply); the
-    /// means go through `f64` lanes ([`mean_by_f64`]: the same heights as
+    /// means take one 64-bit division each ([`mean_from_row_sums_wide`]: the same heights as
     /// [`mean_from_row_sums`]). The Cortex-M4 replay checks the digest.
     ///
     /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
@@ -733,10 +733,10 @@ impl<const N: usize> RowOut<'_, N> {
                 }
             }
             if FINISH {
-                // `mean_from_row_sums` lane by lane, through f64 (the same heights).
+                // `mean_from_row_sums` lane by lane, with 64-bit divisions (the same heights).
                 let mut mean = [0i16; CHUNK];
                 for i in 0..CHUNK {
-                    mean[i] = mean_by_f64(num[i], den[i] as u32);
+                    mean[i] = mean_from_row_sums_wide(num[i], den[i] as u32);
                 }
                 for i in 0..CHUNK {
                     self.finish(Some(&mut heights[n0 + i]), n0 + i, den[i] as u32, || mean[i]);

@@ -99,25 +99,19 @@ pub const fn mean_from_quotients(estimate: u32, correction: u32) -> i16 {
     }
 }
 
-/// [`mean_from_row_sums`] through `f64`, for SIMD hosts: the same height for every valid sum
-/// (tested), and no panic for any other (a zero `S_den` gives an unspecified height; the
-/// caller treats that case first).
+/// [`mean_from_row_sums`] with one 64-bit division, for 64-bit hosts (where it is a single
+/// instruction and two dependent 32-bit divisions are slower): the same height for every valid
+/// sum (tested against the exact rational rounding, like `mean_from_row_sums`), and no panic
+/// for any other (a zero `S_den` gives 0; the caller treats that case first).
 ///
-/// Why it is exact: the dividend `D = S_num · 2^16 + floor(S_den / 2)` is an integer below
-/// 2^48, so it and `S_den` are exact in `f64`. A non-integer quotient `x = D / S_den` lies at
-/// least `1 / S_den` below the next integer `k`, with `S_den · k <= D + S_den < 2^49`: a
-/// relative gap above `2^-49`, far more than the `2^-53` error of the correctly rounded
-/// division, so `fl(x)` has the same floor as `x` (an integer quotient is exact). Adding 32768
-/// is exact for `|x| < 2^17` (the sum's ulp stays below `1 / S_den`), so truncating the
-/// biased, clamped value gives `floor(x) + 32768`; larger `|x|` saturate either way. Every
-/// step is an SSE2 lane operation (no `floor`, no 32-bit integer division), so eight cells
-/// vectorise.
+/// (An `f64` form, exact by a rounding-gap argument, took the 128 × 128 frame from 76 to 68 µs
+/// on the build machine; it stays out because the per-frame path is integers only.)
 #[cfg(not(target_arch = "arm"))]
 #[inline(always)]
-pub fn mean_by_f64(s_num: i32, s_den: u32) -> i16 {
-    let dividend = s_num as f64 * 65_536.0 + (s_den >> 1) as f64;
-    let biased = dividend / s_den as f64 + 32_768.0;
-    (biased.clamp(0.0, 65_535.0) as i32 - 32_768) as i16
+pub fn mean_from_row_sums_wide(s_num: i32, s_den: u32) -> i16 {
+    let Some(den) = core::num::NonZeroI64::new(s_den as i64) else { return 0 };
+    let q = (((s_num as i64) << 16) + (s_den >> 1) as i64).div_euclid(den.get());
+    q.clamp(i16::MIN as i64, i16::MAX as i64) as i16
 }
 
 /// One (1.0) in Q1.14 and Q2.14: noise entries and the fluctuation F.
@@ -242,12 +236,12 @@ mod tests {
             let exact = exact_mean(s_num, s_den).clamp(i16::MIN as i64, i16::MAX as i64);
             let got = mean_from_row_sums(s_num, s_den) as i64;
             assert_eq!(got, exact, "{s_num} / {s_den}");
-            // The host's lanes divide through f64: the same height.
-            assert_eq!(mean_by_f64(s_num, s_den) as i64, exact, "f64 mean of {s_num} / {s_den} (sum {i})");
+            // The host's lanes divide in 64 bits: the same height.
+            assert_eq!(mean_from_row_sums_wide(s_num, s_den) as i64, exact, "wide mean of {s_num} / {s_den} (sum {i})");
         }
         assert_eq!(mean_from_row_sums(5, 0), 0);
         let top = (1u32 << 29) - 1;
-        for mean in [mean_from_row_sums, mean_by_f64] {
+        for mean in [mean_from_row_sums, mean_from_row_sums_wide] {
             assert_eq!(mean(-1, 1), i16::MIN);
             assert_eq!(mean(0, 1), 0);
             assert_eq!(mean(1 << 13, 1 << 15), 1 << 14);
@@ -261,7 +255,7 @@ mod tests {
                 let s_den = 3 * a as u32;
                 let exact = exact_mean(s_num, s_den).clamp(i16::MIN as i64, i16::MAX as i64);
                 assert_eq!(mean_from_row_sums(s_num, s_den) as i64, exact, "flat {h}, a = {a}");
-                assert_eq!(mean_by_f64(s_num, s_den) as i64, exact, "f64: flat {h}, a = {a}");
+                assert_eq!(mean_from_row_sums_wide(s_num, s_den) as i64, exact, "wide: flat {h}, a = {a}");
                 if a >= 1 << 20 {
                     assert_eq!(exact, h, "flat {h}, a = {a}: the floors cost less than 1/16 quantum");
                 }
@@ -271,7 +265,7 @@ mod tests {
         for (s_num, s_den) in
             [(i32::MAX, 3), (i32::MIN, u32::MAX), (i32::MIN, 1), (i32::MAX, u32::MAX), (0, u32::MAX)]
         {
-            let _ = (mean_from_row_sums(s_num, s_den), mean_by_f64(s_num, s_den));
+            let _ = (mean_from_row_sums(s_num, s_den), mean_from_row_sums_wide(s_num, s_den));
         }
     }
 

@@ -237,7 +237,11 @@ mod tests {
             let got = mean_from_row_sums(s_num, s_den) as i64;
             assert_eq!(got, exact, "{s_num} / {s_den}");
             // The host's lanes divide in 64 bits: the same height.
-            assert_eq!(mean_from_row_sums_wide(s_num, s_den) as i64, exact, "wide mean of {s_num} / {s_den} (sum {i})");
+            assert_eq!(
+                mean_from_row_sums_wide(s_num, s_den) as i64,
+                exact,
+                "wide mean of {s_num} / {s_den} (sum {i})"
+            );
         }
         assert_eq!(mean_from_row_sums(5, 0), 0);
         let top = (1u32 << 29) - 1;

@@ -18,8 +18,12 @@ fn main() {
     for (i, v) in CORE_VARIANTS.iter().enumerate() {
         let name = format!("variant-{i}.wsb");
         fs::write(out.join(&name), v.blob(&sequence)).unwrap();
-        writeln!(list, "    ({:?}, {}, include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{name}\"))),", v.id, v.slices)
-            .unwrap();
+        writeln!(
+            list,
+            "    ({:?}, {}, include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{name}\"))),",
+            v.id, v.slices
+        )
+        .unwrap();
     }
     list.push_str("];\n");
     fs::write(out.join("variants.rs"), list).unwrap();

@@ -11,10 +11,8 @@
 #![no_std]
 #![no_main]
 
-use core::arch::asm;
 use core::hint::black_box;
 use core::panic::PanicInfo;
-use core::sync::atomic::{Ordering, compiler_fence};
 
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
@@ -23,43 +21,16 @@ use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, Blob, Settings};
 
+#[path = "../../firmware/src/systick.rs"]
+mod systick;
+use systick::{CALIBRATION_ITERATIONS, RELOAD, counted_loop, ticks};
+
 include!(concat!(env!("OUT_DIR"), "/variants.rs"));
 
 /// Mesh side of every variant (the chart's 128 × 128).
 const N: usize = 128;
-/// SysTick reload: the full 24-bit range.
-const RELOAD: u32 = 0x00FF_FFFF;
-/// Iterations of the calibration loop (two instructions each: `subs`, `bne`).
-const CALIBRATION_ITERATIONS: u32 = 1_000_000;
 /// Accuracy clocks of the chart (`waveslice_benches::accuracy_clocks`).
 const CLOCKS: usize = 8;
-
-/// Ticks SysTick counted down during `f` (as `tests/firmware/src/main.rs`'s `ticks`).
-fn ticks<R>(syst: &mut SYST, f: impl FnOnce() -> R) -> (u32, R) {
-    syst.clear_current();
-    while SYST::get_current() == 0 {}
-    let _ = syst.has_wrapped();
-    compiler_fence(Ordering::SeqCst);
-    let start = SYST::get_current();
-    compiler_fence(Ordering::SeqCst);
-    let r = black_box(f());
-    compiler_fence(Ordering::SeqCst);
-    let end = SYST::get_current();
-    compiler_fence(Ordering::SeqCst);
-    if syst.has_wrapped() {
-        fail(format_args!("SysTick wrapped: the measured code ran longer than 2^24 ticks"));
-    }
-    (start - end, r)
-}
-
-/// Runs exactly `2 * n` instructions (plus the few that set the register up).
-#[inline(never)]
-fn counted_loop(n: u32) {
-    // SAFETY: a register-only countdown loop; touches neither memory nor the stack.
-    unsafe {
-        asm!("2:", "subs {n}, #1", "bne 2b", n = inout(reg) n => _, options(nomem, nostack));
-    }
-}
 
 /// The chart's clock i in Q16.16: `U16F16::from_num(0.37 + 1.93 i)` (round to nearest, as
 /// `fixed`'s `from_num` of an f64 does).

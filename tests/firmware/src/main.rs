@@ -18,10 +18,8 @@
 #![no_std]
 #![no_main]
 
-use core::arch::asm;
 use core::hint::black_box;
 use core::panic::PanicInfo;
-use core::sync::atomic::{Ordering, compiler_fence};
 
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
@@ -31,6 +29,9 @@ use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{
     Animator, ArtificialSplashes, Blob, FramePolicy, HeightField, Ripple, Settings, SplashSettings, Whirlpool,
 };
+
+mod systick;
+use systick::{CALIBRATION_ITERATIONS, RELOAD, counted_loop, ticks};
 
 /// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
 static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
@@ -87,43 +88,9 @@ const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575
 /// `FNV_OFFSET` of `tests/src/lib.rs`.
 const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
 
-/// SysTick reload: the full 24-bit range.
-const RELOAD: u32 = 0x00FF_FFFF;
-/// Iterations of the calibration loop (two instructions each: `subs`, `bne`).
-const CALIBRATION_ITERATIONS: u32 = 1_000_000;
-
 /// `fnv1a64` of `tests/src/lib.rs`.
 fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(state, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3))
-}
-
-/// Ticks SysTick counted down during `f`, with the counter restarted from `RELOAD` first.
-/// Fails (rather than guessing) if the counter wrapped.
-fn ticks<R>(syst: &mut SYST, f: impl FnOnce() -> R) -> (u32, R) {
-    syst.clear_current();
-    // Writing CVR reloads it on the next tick; wait for that, then clear COUNTFLAG.
-    while SYST::get_current() == 0 {}
-    let _ = syst.has_wrapped();
-    compiler_fence(Ordering::SeqCst);
-    let start = SYST::get_current();
-    compiler_fence(Ordering::SeqCst);
-    let r = black_box(f());
-    compiler_fence(Ordering::SeqCst);
-    let end = SYST::get_current();
-    compiler_fence(Ordering::SeqCst);
-    if syst.has_wrapped() {
-        fail(format_args!("SysTick wrapped: the measured code ran longer than 2^24 ticks"));
-    }
-    (start - end, r)
-}
-
-/// Runs exactly `2 * n` instructions (plus the few that set the register up).
-#[inline(never)]
-fn counted_loop(n: u32) {
-    // SAFETY: a register-only countdown loop; touches neither memory nor the stack.
-    unsafe {
-        asm!("2:", "subs {n}, #1", "bne 2b", n = inout(reg) n => _, options(nomem, nostack));
-    }
 }
 
 /// `height_at_digest` of `tests/tests/determinism.rs`: the heights at the query grid at every

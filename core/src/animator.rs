@@ -68,6 +68,10 @@ fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Ran
 const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 8191 slice lines";
 const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 8191, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
 
+/// `Animator::last_row` before any row at the current clock (no mesh has this many rows).
+const NO_ROW: u16 = u16::MAX;
+const _: () = assert!(MAX_ROWS < NO_ROW, "NO_ROW must not be a row index");
+
 /// Entries of the z kernel table an [`Animator`] holds (258 bytes).
 pub const KERNEL_CAPACITY: usize = 129;
 
@@ -130,7 +134,7 @@ pub struct PlacedSplash {
 
 /// The animation step for an `N × M` mesh and `K` real slices (plus `K − 1` inserted ones).
 ///
-/// RAM: `size_of::<Animator<N, M, K>>()`, about `10 N + 4 K + 0.5 KiB` bytes (2.8 KiB for
+/// RAM: `size_of::<Animator<N, M, K>>()`, about `8 N + 4 K + 0.5 KiB` bytes (2.6 KiB for
 /// 128 × 128 × 256); the blob stays in flash.
 ///
 /// ```
@@ -179,10 +183,10 @@ pub struct Animator<'a, const N: usize, const M: usize, const K: usize> {
     /// S_num <= S_den / 2`), side by side so that the Cortex-M4 reads and writes both with one
     /// `ldrd` / `strd`. A row whose merged lines fit one pass never touches them.
     acc: [RowSums; N],
-    /// `row_stamp` of the last row in which each column's window was empty.
-    empty_at: [u16; N],
-    /// Counts the rows reconstructed (never 0, so that a fresh `empty_at` means "not empty").
-    row_stamp: u16,
+    /// The row last reconstructed at the current clock ([`NO_ROW`] after `set_clock`), which
+    /// [`last_row_empty`](Self::last_row_empty) re-examines: emptiness is rare, so it is
+    /// recomputed on demand rather than recorded per cell on the per-frame path.
+    last_row: u16,
 }
 
 impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
@@ -279,8 +283,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             z_bits: bits as u8,
             lines: [[0; 2]; K],
             acc: [RowSums::ZERO; N],
-            empty_at: [0; N],
-            row_stamp: 1,
+            last_row: NO_ROW,
         };
         animator.set_settings(settings)?;
         Ok(animator)
@@ -356,6 +359,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         let f = self.blob.fields();
         let values = self.blob.noise_table(self.noise_table).unwrap_or(&[]);
         let Some(noise) = NoiseLookup::new(values, f.noise_rows, f.slices) else { return };
+        self.last_row = NO_ROW;
         for (k, pair) in self.lines.iter_mut().enumerate() {
             let kappa2 = 2 * k as u32;
             pair[0] = self.sampler.frame(&noise, tau, kappa2) as u16;
@@ -384,8 +388,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     }
 
     /// [`row`](Self::row) for the columns `span` only (the ripple's local rows, whose ends
-    /// no output cell samples); the other entries of `heights` are left as they were, and
-    /// [`last_row_empty`](Self::last_row_empty) reports them not empty.
+    /// no output cell samples); the other entries of `heights` are left as they were
+    /// ([`last_row_empty`](Self::last_row_empty) still describes every column of the row).
     // Inlined so that `row`'s constant `0..N` specialises the slicing away (the firmware's
     // surging frame is 4 % cheaper for it).
     #[inline(always)]
@@ -398,22 +402,30 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
         if m >= M {
             return Err(RowOutOfRange { row: m as u32, rows: M as u32 });
         }
-        self.row_stamp = match self.row_stamp.checked_add(1) {
-            Some(stamp) => stamp,
-            None => {
-                // Every 65 535 rows: forget the old stamps so that none can be taken for new.
-                self.empty_at = [0; N];
-                1
-            }
-        };
+        // m < M <= MAX_ROWS < NO_ROW.
+        self.last_row = m as u16;
         let span = whole_chunks::<N>(span);
         let empty_cells = self.reconstruct(m as u32, span, heights);
         Ok(RowReport { empty_cells })
     }
 
-    /// Whether cell `n` of the row last computed had an empty window.
+    /// Whether cell `n` of the row last computed (at the current clock) had an empty window:
+    /// no line of the window has a particle weight in column `n`. `false` past the mesh and
+    /// before any row since [`set_clock`](Self::set_clock). Cost: one pass over the window's
+    /// lines (the scenes ask only when a row's [`RowReport`] counted empty cells).
     pub fn last_row_empty(&self, n: usize) -> bool {
-        self.empty_at.get(n).is_some_and(|&stamp| stamp == self.row_stamp)
+        if n >= N || self.last_row == NO_ROW {
+            return false;
+        }
+        let blob = self.blob;
+        let mut weighed = false;
+        self.window().batches::<M>(self.last_row as u32, |batch| {
+            for &(frame, w) in batch {
+                let den = blob.frame_columns::<N>(frame as u32).and_then(|records| records.get(n));
+                weighed |= w != 0 && den.is_some_and(|record| record.den() != 0);
+            }
+        });
+        !weighed
     }
 
     /// Reconstructs the whole field, row by row.
@@ -512,12 +524,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
             }
         }
         let lines = batch.get(..count).unwrap_or(&[]);
-        let mut out = RowOut {
-            acc: &mut self.acc,
-            empty_at: &mut self.empty_at,
-            stamp: self.row_stamp,
-            empty_cells: 0,
-        };
+        let mut out = RowOut { acc: &mut self.acc, empty_cells: 0 };
         match (partial, finish) {
             (false, false) => out.sum_columns::<false, false>(lines, span, heights),
             (true, false) => out.sum_columns::<true, false>(lines, span, heights),
@@ -672,20 +679,17 @@ impl RowSums {
 /// the records of the blob it plays can be read meanwhile).
 struct RowOut<'s, const N: usize> {
     acc: &'s mut [RowSums; N],
-    empty_at: &'s mut [u16; N],
-    stamp: u16,
     empty_cells: u32,
 }
 
 impl<const N: usize> RowOut<'_, N> {
     /// Stores a cell's height, `mean()` ([`mean_from_row_sums`] of its sums), or for an empty
-    /// window (`den = 0`) the rest level, stamping the cell empty.
+    /// window (`den = 0`) the rest level, counting it.
     #[inline(always)]
-    fn finish(&mut self, height: Option<&mut i16>, n: usize, den: u32, mean: impl FnOnce() -> i16) {
-        let (Some(h), Some(stamp)) = (height, self.empty_at.get_mut(n)) else { return };
+    fn finish(&mut self, height: Option<&mut i16>, den: u32, mean: impl FnOnce() -> i16) {
+        let Some(h) = height else { return };
         if den == 0 {
             *h = 0;
-            *stamp = self.stamp;
             self.empty_cells += 1;
         } else {
             *h = mean();
@@ -739,7 +743,7 @@ impl<const N: usize> RowOut<'_, N> {
                     mean[i] = mean_from_row_sums_wide(num[i], den[i] as u32);
                 }
                 for i in 0..CHUNK {
-                    self.finish(Some(&mut heights[n0 + i]), n0 + i, den[i] as u32, || mean[i]);
+                    self.finish(Some(&mut heights[n0 + i]), den[i] as u32, || mean[i]);
                 }
             } else {
                 for i in 0..CHUNK {
@@ -762,7 +766,7 @@ impl<const N: usize> RowOut<'_, N> {
     #[inline(always)]
     fn store(&mut self, n: usize, sums: RowSums, finish: bool, heights: &mut [i16; N]) {
         if finish {
-            self.finish(heights.get_mut(n), n, sums.den, || mean_from_row_sums(sums.num, sums.den));
+            self.finish(heights.get_mut(n), sums.den, || mean_from_row_sums(sums.num, sums.den));
         } else if let Some(acc) = self.acc.get_mut(n) {
             *acc = sums;
         }

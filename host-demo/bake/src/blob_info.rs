@@ -112,14 +112,13 @@ pub fn player_ram_bytes<T: AsRef<[u8]>>(blob: &Blob<T>) -> usize {
         .map_or_else(|| animator_ram_bytes(f.columns as usize, f.slices as usize), |p| p.ram_bytes())
 }
 
-/// Bytes of RAM the core's animator takes for `(N, K)`: its row sums (`8 N`), empty-window
-/// stamps (`2 N`), line frames (`4 K`), z kernel and bookkeeping. Matches
-/// `size_of::<Animator<N, M, K>>()` for the sizes the host instantiates (multiples of four
-/// columns and two slices; checked by a test).
+/// Bytes of RAM the core's animator takes for `(N, K)`: its row sums (`8 N`), line frames
+/// (`4 K`), z kernel and bookkeeping. Matches `size_of::<Animator<N, M, K>>()` for the sizes
+/// the host instantiates (checked by a test).
 pub fn animator_ram_bytes(columns: usize, slices: usize) -> usize {
-    // Four columns and two slices: whole 8-byte units, so no padding hides in the difference.
-    let fixed = std::mem::size_of::<waveslice_core::Animator<'static, 4, 1, 2>>() - 10 * 4 - 4 * 2;
-    fixed + 10 * columns + 4 * slices
+    // Two columns and slices: whole 8-byte units, so no padding hides in the difference.
+    let fixed = std::mem::size_of::<waveslice_core::Animator<'static, 2, 1, 2>>() - 8 * 2 - 4 * 2;
+    fixed + 8 * columns + 4 * slices
 }
 
 /// The whirlpool's annulus in output cells from the domain centre, `(a · N, a e^{2πb} · N)`
@@ -174,13 +173,13 @@ pub fn describe_scene(fields: &HeaderFields) -> String {
 /// cheaper, so another blob of the same size costs about as much, not exactly as much (the
 /// paper-sized surge with no shared frames is `paper_surge_fast`).
 pub const CORTEX_M4_INSTRUCTIONS: [(&str, &str, u16, u16, u16, u64); 7] = [
-    ("instructions_per_frame", "surge", 16, 16, 32, 28_160),
-    ("ripple_instructions_per_frame", "ripple", 16, 16, 32, 122_040),
-    ("whirlpool_instructions_per_frame", "whirlpool", 16, 16, 32, 56_880),
-    ("paper_surge_instructions_per_frame", "surge", 128, 128, 256, 1_051_560),
-    ("paper_ripple_instructions_per_frame", "ripple", 128, 128, 256, 5_364_360),
-    ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 1_667_960),
-    ("paper_surge_fast_instructions_per_frame", "surge, no shared frames", 128, 128, 256, 1_638_600),
+    ("instructions_per_frame", "surge", 16, 16, 32, 27_320),
+    ("ripple_instructions_per_frame", "ripple", 16, 16, 32, 120_800),
+    ("whirlpool_instructions_per_frame", "whirlpool", 16, 16, 32, 55_080),
+    ("paper_surge_instructions_per_frame", "surge", 128, 128, 256, 1_027_040),
+    ("paper_ripple_instructions_per_frame", "ripple", 128, 128, 256, 5_361_000),
+    ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 1_627_720),
+    ("paper_surge_fast_instructions_per_frame", "surge, no shared frames", 128, 128, 256, 1_609_160),
 ];
 
 /// The Cortex-M4 figure of [`CORTEX_M4_INSTRUCTIONS`] for a blob's scene and sizes, if the

@@ -673,7 +673,8 @@ fn chart(path: &Path, methods: &[Method], height: f64, axis: Axis) -> Result<(),
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
+            // Lower left: empty on both charts (the points sit high, the f64 forms to the right).
+            .position(SeriesLabelPosition::LowerLeft)
             .label_font(("sans-serif", 15))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)

@@ -443,7 +443,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// window: the weighted sums over the lines of its window, then one division per cell.
     ///
     /// Lines are taken in batches of [`LINE_BATCH`] (the largest window at the defaults holds
-    /// 9, merged to 2–4); a batch's lines go through the columns with each column's two sums
+    /// 9, which merge to 1–7, 2–4 on average); a batch's lines go through the columns with each column's two sums
     /// in registers, and the last pass divides them straight into `heights`, so a row that
     /// fits one batch costs one record load and three or four instructions per merged line and
     /// cell, and one division per cell, with no accumulator traffic (`sum_columns`). Its

@@ -443,12 +443,12 @@ impl<'a, const N: usize, const M: usize, const K: usize> Animator<'a, N, M, K> {
     /// window: the weighted sums over the lines of its window, then one division per cell.
     ///
     /// Lines are taken in batches of [`LINE_BATCH`] (the largest window at the defaults holds
-    /// 9, which merge to 1–7, 2–4 on average); a batch's lines go through the columns with each column's two sums
-    /// in registers, and the last pass divides them straight into `heights`, so a row that
-    /// fits one batch costs one record load and three or four instructions per merged line and
-    /// cell, and one division per cell, with no accumulator traffic (`sum_columns`). Its
-    /// batching loop has a twin for single cells, [`LineWindow::batches`]: a change to one must
-    /// go to both.
+    /// 9, which merge to 1–7, 2–4 on average); a batch's lines go through the columns with
+    /// each column's two sums in registers, and the last pass divides them straight into
+    /// `heights`, so a row that fits one batch costs one record load and three or four
+    /// instructions per merged line and cell, and one division per cell, with no accumulator
+    /// traffic (`sum_columns`). Its batching loop has a twin for single cells,
+    /// [`LineWindow::batches`]: a change to one must go to both.
     fn reconstruct(&mut self, m: u32, columns: core::ops::Range<usize>, heights: &mut [i16; N]) -> u32 {
         // i32 throughout (no 64-bit division on the Cortex-M4): with M <= 4096, K <= 8192 and
         // a window of at most 64 cells, every value here is below 2^27 in magnitude.

@@ -39,57 +39,41 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 /// `S_den = 0`. Exact for every valid sum (tested), with two 32-bit divisions and no 64-bit
 /// arithmetic on every target.
 ///
+/// 1. The estimate: with `lz = lz(S_den)` (leading zeros), the divisor `d = (S_den · 2^lz) >> 16`
+///    is the top 16 bits of `S_den` (`2^15 <= d < 2^16`) and the dividend is
+///    `B = max(2 S_num + S_den, 0) · 2^(lz − 1)`, so that `B / d` is within `[X, X + 2)` of
+///    `X = (S_num · 2^16 + 2^15 · S_den) / S_den = h + 32768`, the mean biased by 32768 (the
+///    truncated divisor is at most `2^-15` of itself small and `X < 2^16`); `B < S_den · 2^lz
+///    < 2^32`, so nothing overflows. Its biased value `e = B / d − 32768` lies in `[q − 1, q + 2]`.
+/// 2. The correction: the remainder `r = S_num · 2^16 + floor(S_den / 2) − e · S_den` then lies
+///    in `(−2 S_den, 2 S_den)`, which 32-bit wrapping arithmetic gives exactly (`S_den < 2^29`),
+///    and `q = e + floor(r / S_den)`, with `floor(r / S_den) = (r + 2 S_den) / S_den − 2`. (A
+///    mean below −32768, where `B` was raised to 0, may leave `r + 2 S_den` negative: raised to
+///    0, the height saturates to −32768 as it should.)
+///
 /// Valid row sums, which every validated blob gives (see [`crate::Animator`]): `S_den < 2^29`
 /// and `-S_den / 2 - L <= S_num < S_den / 2`. Other sums give an unspecified height, never a
 /// panic: both divisors are nonzero, every shift amount is masked and every sum wraps.
 #[inline(always)]
 pub const fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
-    let Some((dividend, divisor)) = mean_estimate_operands(s_num, s_den) else { return 0 };
-    let estimate = dividend / divisor;
-    let (dividend, divisor) = mean_correction_operands(s_num, s_den, estimate);
-    mean_from_quotients(estimate, dividend / divisor)
-}
-
-/// The first division of [`mean_from_row_sums`], `(B, d)`, or `None` for `S_den = 0`: with
-/// `lz = lz(S_den)` (leading zeros), `d = (S_den · 2^lz) >> 16` (the divisor's top 16 bits, so
-/// `2^15 <= d < 2^16`) and `B = max(2 S_num + S_den, 0) · 2^(lz − 1)`, so that `B / d` is within
-/// `[X, X + 2)` of `X = (S_num · 2^16 + 2^15 · S_den) / S_den = h + 32768`, the mean biased by
-/// 32768 (the truncated divisor is at most `2^-15` of itself small and `X < 2^16`). Then
-/// `B < S_den · 2^lz < 2^32`: no overflow.
-#[inline(always)]
-pub const fn mean_estimate_operands(s_num: i32, s_den: u32) -> Option<(u32, u32)> {
     if s_den == 0 {
-        return None;
+        return 0;
     }
+    // 1. The estimate.
     let lz = s_den.leading_zeros();
     let divisor = s_den.wrapping_shl(lz) >> 16;
     let doubled = s_num.wrapping_mul(2).wrapping_add(s_den as i32);
     let doubled = if doubled < 0 { 0 } else { doubled as u32 };
-    Some((doubled.wrapping_shl(lz.wrapping_sub(1)), divisor))
-}
-
-/// The second division of [`mean_from_row_sums`], from the estimate `B / d`: its biased value
-/// `e = B / d − 32768` lies within `[q − 1, q + 2]`, so the remainder `r = S_num · 2^16 +
-/// floor(S_den / 2) − e · S_den` lies in `(−2 S_den, 2 S_den)`, which 32-bit wrapping
-/// arithmetic gives exactly (`S_den < 2^29`), and `q = e + floor(r / S_den)`, with
-/// `floor(r / S_den) = (r + 2 S_den) / S_den − 2`: the operands returned. (A mean below −32768,
-/// where `B` was raised to 0, may leave `r + 2 S_den` negative: raised to 0, the height
-/// saturates to −32768 as it should.)
-#[inline(always)]
-pub const fn mean_correction_operands(s_num: i32, s_den: u32, estimate: u32) -> (u32, u32) {
+    let estimate = doubled.wrapping_shl(lz.wrapping_sub(1)) / divisor;
+    // 2. The correction.
     let biased = (estimate as i32).wrapping_sub(32_768);
     let remainder = s_num
         .wrapping_shl(16)
         .wrapping_add((s_den >> 1) as i32)
         .wrapping_sub(biased.wrapping_mul(s_den as i32));
     let shifted = remainder.wrapping_add(s_den.wrapping_mul(2) as i32);
-    (if shifted < 0 { 0 } else { shifted as u32 }, s_den)
-}
-
-/// The height from the two quotients of [`mean_from_row_sums`], saturated to `i16`.
-#[inline(always)]
-pub const fn mean_from_quotients(estimate: u32, correction: u32) -> i16 {
-    let q = (estimate as i32).wrapping_add(correction as i32).wrapping_sub(32_768 + 2);
+    let correction = if shifted < 0 { 0 } else { shifted as u32 } / s_den;
+    let q = biased.wrapping_add(correction as i32).wrapping_sub(2);
     if q > i16::MAX as i32 {
         i16::MAX
     } else if q < i16::MIN as i32 {

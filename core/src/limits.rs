@@ -77,7 +77,7 @@ pub const CLOCK_AND_SPEED_LIMIT: u32 = 1 << 16;
 
 /// Largest weight sum of one row window (the z weights): with `Den <= MAX_COLUMN_WEIGHT` it
 /// keeps a row sum `S_den` below 2^29, where the mean's remainder fits 32 bits
-/// ([`crate::fixed_point::mean_correction_operands`]).
+/// ([`crate::fixed_point::mean_from_row_sums`]).
 pub const MAX_WEIGHT_SUM: u32 = (1 << 14) - 1;
 
 /// Largest x-weight sum `Den` of one profile column: 15 bits, so that `Den` multiplies as a

@@ -675,8 +675,8 @@ impl RowSums {
     }
 }
 
-/// Where a pass over a row's lines leaves its sums (borrowed from the [`Animator`], so that
-/// the records of the blob it plays can be read meanwhile).
+/// What the passes over one row's lines write: the partial row sums between batches, and the
+/// count of empty windows the last pass found (the heights go to the caller's row).
 struct RowOut<'s, const N: usize> {
     acc: &'s mut [RowSums; N],
     empty_cells: u32,
@@ -777,8 +777,9 @@ impl<const N: usize> RowOut<'_, N> {
     /// in registers, so a cell costs, per line, a word load and three DSP instructions
     /// (`smultb` for `a = w · Den`, an add, `smlawb` adding `floor(a · h / 2^16)`), and the
     /// last group divides: a row whose merged lines fit one group (every row of the paper-sized
-    /// fixture) never stores a partial sum. (A separate division loop after the sums cost 12 %
-    /// more instructions per frame than this fused one, and groups of four 3 % more: measured.)
+    /// fixture) never stores a partial sum. (Measured on the paper-sized frame: groups of four
+    /// cost 3 % more instructions than seven, and with groups of four a separate division loop
+    /// after the sums cost 8 % more than this fused one.)
     #[cfg(target_arch = "arm")]
     fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
         &mut self,
@@ -836,8 +837,9 @@ impl<const N: usize> RowOut<'_, N> {
 }
 
 /// One line's contribution to a cell, from its weight `w` (< 2^15) and the column record
-/// `word` (`Den · 2^16 + h`): `a = w · Den` (< 2^29 in a valid window) to `S_den` and `floor(a · h / 2^16)` to
-/// `S_num`. The shapes are the Cortex-M4's `smultb` and `smlawb` (both exact here).
+/// `word` (`Den · 2^16 + h`): `a = w · Den` (< 2^29 in a valid window) to `S_den` and
+/// `floor(a · h / 2^16)` to `S_num`. The shapes are the Cortex-M4's `smultb` and `smlawb` (both
+/// exact here).
 #[inline(always)]
 const fn line_terms(w: i32, word: u32) -> (i32, i32) {
     let a = (w as i16 as i32) * ((word as i32) >> 16);

@@ -15,7 +15,6 @@ use core::hint::black_box;
 use core::panic::PanicInfo;
 
 use cortex_m::peripheral::SYST;
-use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
@@ -23,7 +22,7 @@ use waveslice_core::{Animator, Blob, Settings};
 
 #[path = "../../firmware/src/systick.rs"]
 mod systick;
-use systick::{CALIBRATION_ITERATIONS, RELOAD, counted_loop, ticks};
+use systick::ticks;
 
 include!(concat!(env!("OUT_DIR"), "/variants.rs"));
 
@@ -67,20 +66,8 @@ fn main() -> ! {
     // SAFETY: the only user of the core peripherals, before anything else runs.
     let mut p = unsafe { cortex_m::Peripherals::steal() };
     let syst = &mut p.SYST;
-    syst.disable_interrupt();
-    syst.set_clock_source(SystClkSource::Core);
-    syst.set_reload(RELOAD);
-    syst.clear_current();
-    syst.enable_counter();
-
-    let (empty, ()) = ticks(syst, || ());
-    let (calib, ()) = ticks(syst, || counted_loop(black_box(CALIBRATION_ITERATIONS)));
-    let net = calib.saturating_sub(empty);
-    if net == 0 {
-        fail(format_args!("SysTick does not advance (run QEMU with -icount shift=0)"));
-    }
-    let per_tick = (2 * CALIBRATION_ITERATIONS + net / 2) / net;
-    hprintln!("instructions_per_tick={}", per_tick);
+    let calibration = systick::start(syst);
+    let (empty, per_tick) = (calibration.empty, calibration.per_tick);
 
     for &(id, k, bytes) in VARIANTS {
         let worst = match k {
@@ -92,18 +79,24 @@ fn main() -> ! {
     }
     hprintln!("variants_done={}", VARIANTS.len());
     debug::exit(debug::EXIT_SUCCESS);
-    loop {}
+    loop {
+        cortex_m::asm::bkpt();
+    }
 }
 
 fn fail(args: core::fmt::Arguments) -> ! {
     hprintln!("FAIL: {}", args);
     debug::exit(debug::EXIT_FAILURE);
-    loop {}
+    loop {
+        cortex_m::asm::bkpt();
+    }
 }
 
 #[panic_handler]
 fn panic(info: &PanicInfo) -> ! {
     hprintln!("FAIL: panic: {}", info);
     debug::exit(debug::EXIT_FAILURE);
-    loop {}
+    loop {
+        cortex_m::asm::bkpt();
+    }
 }

@@ -22,7 +22,6 @@ use core::hint::black_box;
 use core::panic::PanicInfo;
 
 use cortex_m::peripheral::SYST;
-use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
@@ -31,7 +30,7 @@ use waveslice_core::{
 };
 
 mod systick;
-use systick::{CALIBRATION_ITERATIONS, RELOAD, counted_loop, ticks};
+use systick::ticks;
 
 /// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
 static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
@@ -140,29 +139,8 @@ fn main() -> ! {
     // SAFETY: the only user of the core peripherals, before anything else runs.
     let mut p = unsafe { cortex_m::Peripherals::steal() };
     let syst = &mut p.SYST;
-    syst.disable_interrupt();
-    syst.set_clock_source(SystClkSource::Core);
-    syst.set_reload(RELOAD);
-    syst.clear_current();
-    syst.enable_counter();
-
-    // Calibration: ticks of an empty window, and of a loop of known instruction count.
-    let (empty, ()) = ticks(syst, || ());
-    let (calib, ()) = ticks(syst, || counted_loop(black_box(CALIBRATION_ITERATIONS)));
-    let calib_instructions = 2 * CALIBRATION_ITERATIONS;
-    hprintln!(
-        "systick: empty window {} ticks; {} loop instructions = {} ticks",
-        empty,
-        calib_instructions,
-        calib
-    );
-    let net = calib.saturating_sub(empty);
-    if net == 0 {
-        fail(format_args!("SysTick does not advance (run QEMU with -icount shift=0)"));
-    }
-    // Nearest integer ratio (40 expected with the 25 MHz clock and -icount shift=0).
-    let per_tick = (calib_instructions + net / 2) / net;
-    hprintln!("instructions_per_tick={}", per_tick);
+    let calibration = systick::start(syst);
+    let (empty, per_tick) = (calibration.empty, calibration.per_tick);
 
     let bytes: &'static [u8] = black_box(FIXTURE);
     if bytes.len() != GOLDEN_BLOB_LEN {

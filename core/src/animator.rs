@@ -53,7 +53,7 @@ const LINE_BATCH: usize = 16;
 const PASS_LINES: usize = 7;
 
 /// `span` within `0..N`, widened to the whole [`CHUNK`]s the register-blocked sums work on
-/// (so that every accumulator they add to was cleared).
+/// (so that every partial sum a later pass of the row reads was written by its first pass).
 fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Range<usize> {
     #[cfg(not(target_arch = "arm"))]
     let span = {

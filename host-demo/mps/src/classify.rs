@@ -10,9 +10,17 @@
 //! - a particle is surface or splash only if it also passes the free-surface test's
 //!   geometric half ([`SurfaceTest::is_open`]: neighbour vector above θ, or PND below
 //!   0.85 n0);
-//! - a splash particle must also be detached: no other water particle within
-//!   [`DETACHED_WITHIN`]` · l0`. A particle of eq. (4)'s splash range that has a close
-//!   neighbour belongs to a thin sheet or jet and counts as surface.
+//! - a splash particle must not touch a wall: no wall, dummy or piston particle within
+//!   [`WALL_CONTACT_WITHIN`]` · l0`. Where the free surface meets a wall (the contact line,
+//!   and the water the piston leaves behind as it retreats) the PND is low because the wall's
+//!   own particles stop short of the water, not because the water is thin or airborne.
+//!
+//! Eq. (4)'s low PND is what the paper calls "splash-like particles": water that is thin or
+//! airborne (a sharpening crest, a spilling tip, spray, a detached droplet). An earlier rule
+//! also wanted no other water particle within 1.5 `l0` (fully detached droplets only); with
+//! the stabilised PND it let almost nothing through, even in breaking waves (SPEC §7), so it
+//! went. Interior and still water never reach `δ1 n0` (0.49): a flat top row sits near
+//! 0.6–0.7 `n0`.
 //!
 //! In both models the kinematic particles of the ripple channel's inflow and outflow
 //! buffers (which include particles just recycled into the inlet) are never splash: their
@@ -28,13 +36,15 @@ use super::particles::{Kind, Particles};
 use super::scene::{Model, SimulationParams};
 use super::surface::SurfaceTest;
 
-/// Distance within which another water particle makes a particle not detached, in spacings.
-pub const DETACHED_WITHIN: f64 = 1.5;
+/// Distance within which a wall, dummy or piston particle makes a water particle part of a
+/// wall's contact line, never splash, in spacings. The PND radius is 2.1 `l0`; 1.5 `l0` reaches
+/// the first row of wall particles from water resting against it, and no further.
+pub const WALL_CONTACT_WITHIN: f64 = 1.5;
 
 /// Class of one water particle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Class {
-    /// `n < δ1 n0` (and, in the stabilised model, open and detached).
+    /// `n < δ1 n0` (and, in the stabilised model, open and away from the walls).
     Splash,
     /// `δ1 n0 ≤ n ≤ δ2 n0` (and open).
     Surface,
@@ -77,8 +87,8 @@ pub struct Observation {
     pub pnd: f64,
     /// Neighbour vector `Σ w r̂ / Σ w`.
     pub vector: [f64; 2],
-    /// No other water particle within [`DETACHED_WITHIN`] spacings.
-    pub detached: bool,
+    /// A wall, dummy or piston particle within [`WALL_CONTACT_WITHIN`] spacings.
+    pub touches_wall: bool,
 }
 
 /// Eq. (4) with the geometric conditions of the model.
@@ -123,7 +133,7 @@ impl Classifier {
                 };
                 match eq4 {
                     _ if !open => Class::Deep,
-                    Class::Splash if !o.detached => Class::Surface,
+                    Class::Splash if o.touches_wall => Class::Surface,
                     other => other,
                 }
             }
@@ -134,7 +144,7 @@ impl Classifier {
 
 /// The frame of the current state: surface particles `(x, y)` and splash particles
 /// `(x, y, vx, vy)` among the fluid particles, in particle order, from the neighbourhood
-/// sums `hood` of the current positions and lists built with at least `DETACHED_WITHIN · l0`.
+/// sums `hood` of the current positions and lists built with at least `WALL_CONTACT_WITHIN · l0`.
 #[must_use]
 pub fn extract_frame(
     particles: &Particles,
@@ -144,17 +154,17 @@ pub fn extract_frame(
     classifier: &Classifier,
 ) -> SurfaceFrame {
     let mut frame = SurfaceFrame::default();
-    let reach2 = (DETACHED_WITHIN * spacing).powi(2);
+    let reach2 = (WALL_CONTACT_WITHIN * spacing).powi(2);
     let (pos, kind) = (&particles.position, &particles.kind);
     for i in 0..particles.len() {
         if !kind[i].is_fluid() {
             continue;
         }
-        let detached = !list.of(i).iter().any(|&j| {
+        let touches_wall = list.of(i).iter().any(|&j| {
             let j = j as usize;
-            kind[j].is_fluid() && offset(pos[i], pos[j]).1 < reach2
+            !kind[j].is_fluid() && offset(pos[i], pos[j]).1 < reach2
         });
-        let observation = Observation { kind: kind[i], pnd: hood.pnd[i], vector: hood.vector[i], detached };
+        let observation = Observation { kind: kind[i], pnd: hood.pnd[i], vector: hood.vector[i], touches_wall };
         let [x, y] = pos[i];
         match classifier.classify(&observation) {
             Class::Splash => {

@@ -39,7 +39,7 @@ fn run_with_threads(threads: usize) -> SimulationOutput {
 /// Golden digest of the frames of `scene()`. A change here means the numerics changed:
 /// if that was intended, re-derive it with `cargo test -p waveslice-mps --test mps_determinism
 /// -- --nocapture` and say why in the commit.
-const GOLDEN: &str = "05150955da8a7e4b2e0049e7e65866415078a50731dc215837f12f2655207728";
+const GOLDEN: &str = "47f26ec4aca9965e13d0923f49db02a426a10542ae82950035919204cc2221b8";
 
 #[test]
 fn same_frames_on_one_and_two_threads_and_golden() {

@@ -189,6 +189,17 @@ fn surging_and_ripple_specific_ranges() {
     parse(surging).expect("valid");
     let e = error(&surging.replace("stroke = 0.03", "stroke = 0.5"));
     assert!(matches!(e, SceneError::OutOfRange { key: "surging.stroke", .. }), "{e:?}");
+    // Within tank_length / 4, but its waves would run up the far wall over the 0.32 m wall.
+    let e = error(&surging.replace("stroke = 0.03", "stroke = 0.25").replace("stroke_period = 0.8", "stroke_period = 0.5"));
+    match &e {
+        SceneError::OutOfRange { key: "surging.stroke", value, allowed } => {
+            assert_eq!(*value, 0.25);
+            assert!(allowed.contains("wall_height = 0.32") && allowed.contains("leave the tank"), "{allowed}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let e = error(&surging.replace("stroke_period = 0.8", "stroke_period = 0.01"));
+    assert!(matches!(e, SceneError::OutOfRange { key: "surging.stroke_period", .. }), "{e:?}");
     let ripple = "[simulation]\nspacing = 0.02\ndt = 0.002\nsteps = 10\n[ripple]\nchannel_length = 1.6\n\
                   depth = 0.12\ninflow_speed = 0.2\nobstacle_x = 0.5\nobstacle_width = 0.08\nobstacle_height = 0.06\n";
     parse(ripple).expect("valid");

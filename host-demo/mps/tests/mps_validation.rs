@@ -184,3 +184,109 @@ fn small_animation_scenes_run_to_the_end() {
         }
     }
 }
+
+/// What the small surging tank's frames show after its first second.
+#[derive(Debug)]
+struct SurgeFrames {
+    /// Frames looked at.
+    frames: usize,
+    /// Largest minus smallest mid-tank elevation (the highest surface particle within
+    /// 1.5 `l0` of mid-tank), m.
+    crest_to_trough: f64,
+    /// Frames holding at least one splash particle.
+    frames_with_splash: usize,
+    /// Splash particles over all frames.
+    splashes: usize,
+    /// Splash particles no more than one spacing below the highest surface particle within
+    /// two spacings along x (or with no surface particle there).
+    at_or_above_surface: usize,
+    /// Splash particles more than three spacings below that local top (interior water).
+    interior: usize,
+    /// Splash particles with a wall, dummy or piston particle within 1.5 `l0`.
+    at_a_wall: usize,
+}
+
+/// Runs `scene` and measures every frame from 1 s on against its own particles.
+fn measure_surge_frames(scene: &Scene) -> SurgeFrames {
+    use waveslice_mps::scene::Setup;
+    use waveslice_mps::solver::Simulation;
+    let Setup::Surging(setup) = &scene.setup else { panic!("a surging scene") };
+    let (l0, mid) = (scene.simulation.spacing, 0.5 * setup.tank_length);
+    let mut sim = Simulation::new(scene);
+    let mut m = SurgeFrames {
+        frames: 0,
+        crest_to_trough: 0.0,
+        frames_with_splash: 0,
+        splashes: 0,
+        at_or_above_surface: 0,
+        interior: 0,
+        at_a_wall: 0,
+    };
+    let (mut lowest, mut highest) = (f64::INFINITY, f64::NEG_INFINITY);
+    for step in 0..=scene.simulation.steps {
+        if step > 0 {
+            sim.step().unwrap_or_else(|e| panic!("step {step}: {e}"));
+        }
+        if step % scene.simulation.stride != 0 || sim.time() < 1.0 {
+            continue;
+        }
+        let frame = sim.frame();
+        let top_near = |x: f64, within: f64| {
+            frame.surface.iter().filter(|p| (p[0] - x).abs() < within).map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max)
+        };
+        let elevation = top_near(mid, 1.5 * l0);
+        lowest = lowest.min(elevation);
+        highest = highest.max(elevation);
+        m.frames += 1;
+        m.frames_with_splash += usize::from(!frame.splash.is_empty());
+        let particles = sim.particles();
+        for &[x, y, _, _] in &frame.splash {
+            m.splashes += 1;
+            let top = top_near(x, 2.0 * l0);
+            m.at_or_above_surface += usize::from(y >= top - l0);
+            m.interior += usize::from(y < top - 3.0 * l0);
+            let near_wall = (0..particles.len()).any(|j| {
+                let [px, py] = particles.position[j];
+                !particles.kind[j].is_fluid() && (px - x).hypot(py - y) < 1.5 * l0
+            });
+            m.at_a_wall += usize::from(near_wall);
+        }
+    }
+    m.crest_to_trough = highest - lowest;
+    m
+}
+
+/// The small surging tank surges and splashes as the paper's Fig. 3a: a mid-tank wave of at
+/// least 0.35 h (the scene of the landed main made 0.06 h), splash particles in at least a
+/// fifth of the frames, at the crests: at or above the local surface, never interior water,
+/// never against a wall.
+#[test]
+fn surging_small_makes_waves_with_splashes_at_their_crests() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/surging-small.toml");
+    let s = Scene::load(&path).expect("valid");
+    let waveslice_mps::scene::Setup::Surging(setup) = &s.setup else { panic!("a surging scene") };
+    let depth = setup.depth;
+    let m = measure_surge_frames(&s);
+    println!("surging-small after 1 s: {m:?}, crest to trough {:.2} h", m.crest_to_trough / depth);
+    assert!(m.crest_to_trough >= 0.35 * depth, "mid-tank wave {:.3} h", m.crest_to_trough / depth);
+    assert!(5 * m.frames_with_splash >= m.frames, "splash in {} of {} frames", m.frames_with_splash, m.frames);
+    assert!(
+        10 * m.at_or_above_surface >= 9 * m.splashes,
+        "{} of {} splash particles at or above the local surface",
+        m.at_or_above_surface,
+        m.splashes
+    );
+    assert_eq!(m.interior, 0, "splash particles in interior water");
+    assert_eq!(m.at_a_wall, 0, "splash particles on a wall's contact line");
+}
+
+/// Still water never splashes: the small still tank's frames hold no splash particle.
+#[test]
+fn still_water_makes_no_splash() {
+    use waveslice_mps::run::{RunOptions, simulate};
+    let s = scene(validate::scenes::HYDROSTATIC_SMALL, "hydrostatic-small");
+    let out = simulate(&s, &RunOptions::default(), |_| {}).expect("runs");
+    let splashes: usize = out.frames.iter().map(|f| f.splash.len()).sum();
+    assert_eq!(splashes, 0, "{splashes} splash particles in still water over {} frames", out.frames.len());
+    assert!(out.frames.iter().all(|f| !f.surface.is_empty()), "the still tank has a surface");
+}

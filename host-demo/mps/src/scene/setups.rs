@@ -131,7 +131,9 @@ pub struct SurgingSetup {
     pub depth: f64,
     /// Height of the tank walls and piston. Required. m, ≥ depth.
     pub wall_height: f64,
-    /// Largest piston excursion from its rest face. Required. m, [0, tank_length / 4].
+    /// Largest piston excursion from its rest face. Required. m, [0, tank_length / 4], and
+    /// small enough that the waves stay in the tank: `depth + 2 U h / √(g h) ≤ wall_height`,
+    /// `U = 2 stroke / (0.75 stroke_period)` the piston's mean speed over its shortest swing.
     pub stroke: f64,
     /// Mean time between stroke knots. Required. s, > 10 Δt.
     pub stroke_period: f64,

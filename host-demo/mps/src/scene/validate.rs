@@ -379,7 +379,40 @@ fn validate_surging(w: &SurgingSetup, s: &SimulationParams) -> Result<f64, Scene
     let stroke = Range::closed(0.0, w.tank_length / 4.0);
     check("surging.stroke", w.stroke, stroke, "[0, tank_length / 4] m")?;
     check("surging.stroke_period", w.stroke_period, Range::above(10.0 * s.dt), "> 10 simulation.dt")?;
+    keeps_water_in_tank(w, s.gravity)?;
     Ok(1.5 * 2.0 * w.stroke / (0.75 * w.stroke_period))
+}
+
+/// The surging piston's waves stay inside the tank: `wall_height ≥ depth + 2 η`, with `η` the
+/// shallow-water wave `U h / √(g h)` of the piston's mean speed `U = 2 stroke / (0.75 period)`
+/// over the shortest knot interval (a full swing from `−stroke` to `+stroke`), doubled where
+/// it reflects from the far wall. An estimate, not a bound: the run-time guard still stops a
+/// run whose water leaves the tank; this refuses, before any simulation, the scenes that
+/// certainly would (measured: 0.30 m over 0.8 s in the paper-sized tank threw water over a
+/// 0.5 m wall; SPEC §7).
+fn keeps_water_in_tank(w: &SurgingSetup, gravity: f64) -> Result<(), SceneError> {
+    if gravity <= 0.0 || w.stroke == 0.0 {
+        return Ok(());
+    }
+    let celerity = (gravity * w.depth).sqrt();
+    let crest_per_stroke = 2.0 / (0.75 * w.stroke_period) * w.depth / celerity;
+    let runup = 2.0 * crest_per_stroke * w.stroke;
+    if w.depth + runup > w.wall_height {
+        let largest = (w.wall_height - w.depth) / (2.0 * crest_per_stroke);
+        return Err(SceneError::OutOfRange {
+            key: "surging.stroke",
+            value: w.stroke,
+            allowed: format!(
+                "[0, {largest:.4}] m for stroke_period = {} s and wall_height = {} m: the piston's \
+                 waves would run up the far wall to about {:.3} m (depth + 2 U h / √(g h), U the mean \
+                 piston speed) and leave the tank; raise surging.wall_height or surging.stroke_period",
+                w.stroke_period,
+                w.wall_height,
+                w.depth + runup
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Validates a `[wavemaker]` table; returns the peak piston speed `π S / period` for the

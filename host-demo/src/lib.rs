@@ -5,6 +5,7 @@
 //! `waveslice-frames`, `waveslice-mps`, `waveslice-bake`, `waveslice-render`.
 pub mod demo;
 pub mod figures;
+pub mod gallery;
 pub mod pipeline;
 pub mod showcase;
 pub mod splashes;

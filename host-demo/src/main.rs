@@ -150,6 +150,19 @@ enum Command {
         #[arg(long)]
         paper: bool,
     },
+    /// Bake, measure and picture every scene (surging, ripple, whirlpool, still tank): a still
+    /// and a short animated PNG each, and DIR/gallery.md with their measured numbers.
+    Gallery {
+        /// Output directory: DIR/gallery.md and DIR/gallery/*.png (`-o docs` remakes docs/gallery.md).
+        #[arg(short, long, default_value = "out")]
+        output: PathBuf,
+        /// The small scenes (seconds) instead of the paper-sized ones (minutes each).
+        #[arg(long)]
+        small: bool,
+        /// Frames of each animated PNG (1..=240).
+        #[arg(long, default_value_t = 24)]
+        frames: usize,
+    },
     /// Run the MPS validation cases (hydrostatic tank, dam break, stability over Courant
     /// numbers): a table against the references and PNG charts.
     Validate {
@@ -368,6 +381,7 @@ fn run(command: Command) -> Result<()> {
             render(&blob, &output, &options)?;
         }
         Command::Figures { output, tau, size, paper } => figures(&output, tau, &size, paper)?,
+        Command::Gallery { output, small, frames } => gallery(&output, small, frames)?,
         Command::Validate { output, small } => {
             let report = waveslice::validate::run(&output, small)?;
             for chart in &report.charts {
@@ -520,6 +534,32 @@ fn figure_set(
             println!("  {line}");
         }
     }
+    Ok(())
+}
+
+/// `gallery [--small]`: every scene baked, measured and pictured.
+fn gallery(output: &Path, small: bool, frames: usize) -> Result<()> {
+    if !(1..=240).contains(&frames) {
+        bail!("--frames {frames} is out of range (allowed: 1..=240)");
+    }
+    let options = waveslice::gallery::GalleryOptions { small, frames, ..Default::default() };
+    let shown = waveslice::gallery::run(output, &options, |s| {
+        let f = &s.figures;
+        println!(
+            "{}: wave height {:.2} h, 4σ {:.2} h, spread {:.2} h, splash in {:.0} % of frames ({:.2} per frame), \
+             {:.1} surface per frame, bake {:.1} s -> {}",
+            s.origin,
+            f.crest_to_trough,
+            f.four_sigma,
+            s.spread,
+            100.0 * f.frames_with_splash,
+            f.splash_per_frame,
+            f.surface_per_frame,
+            s.bake_s,
+            output.join(&s.still).display()
+        );
+    })?;
+    println!("wrote {} ({} scenes)", output.join("gallery.md").display(), shown.len());
     Ok(())
 }
 

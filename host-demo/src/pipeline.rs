@@ -112,7 +112,33 @@ pub fn scene_to_blob(
     if let Some(dir) = &options.frames_out {
         write_frames_dir(dir, &sequence).map_err(PipelineError::FramesOut)?;
     }
-    let (blob, report) = bake(&sequence.frames, &sequence.scales, &settings, &noise_grids(&noise))
+    bake_with(scene, sequence, summary, settings, &noise)
+}
+
+/// Bakes `scene`'s animation settings on frames simulated before (`sequence`, with the run's
+/// `summary`): the whirlpool on the ripple's frames, as the paper reuses them (SPEC §7).
+///
+/// # Errors
+/// [`PipelineError`] naming the stage.
+pub fn bake_frames_of(
+    scene: &Scene,
+    sequence: FrameSequence,
+    summary: RunSummary,
+) -> Result<SceneBake, PipelineError> {
+    let settings = AnimationSettings::from_table(scene.animation.clone(), &scene.origin)
+        .map_err(PipelineError::Settings)?;
+    let noise = noise_tables(&settings).map_err(PipelineError::Noise)?;
+    bake_with(scene, sequence, summary, settings, &noise)
+}
+
+fn bake_with(
+    scene: &Scene,
+    sequence: FrameSequence,
+    summary: RunSummary,
+    settings: AnimationSettings,
+    noise: &[waveslice_bake::fbm::NoiseTable],
+) -> Result<SceneBake, PipelineError> {
+    let (blob, report) = bake(&sequence.frames, &sequence.scales, &settings, &noise_grids(noise))
         .map_err(|source| PipelineError::Bake { origin: scene.origin.clone(), source })?;
     Ok(SceneBake { blob, report, summary, sequence, settings })
 }

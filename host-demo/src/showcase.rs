@@ -11,7 +11,7 @@ use waveslice_core::{Blob, Settings};
 
 use crate::splashes::{ArtificialSplashes, sprites};
 use waveslice_bake::blob_info::last_frame_clock;
-use waveslice_bake::playback::{PlayError, player};
+use waveslice_bake::playback::{PlayError, Player, player};
 use waveslice_render::{
     ApngWriter, Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, check_render_size,
     render_perspective, render_top_down,
@@ -33,6 +33,8 @@ pub struct ShowOptions {
     pub frames: usize,
     /// Also write `animation.png` (APNG).
     pub animated: bool,
+    /// Write the numbered frames `frame_0000.png`, … (off: the animation alone).
+    pub frame_files: bool,
     /// Orthographic top-down view instead of the perspective one.
     pub top_down: bool,
     /// Artificial splashes.
@@ -48,6 +50,7 @@ impl Default for ShowOptions {
             height: 360,
             frames: 48,
             animated: true,
+            frame_files: true,
             top_down: false,
             splashes: ArtificialSplashes::default(),
             progress: true,
@@ -157,6 +160,33 @@ pub fn frame_clocks<T: AsRef<[u8]>>(blob: &Blob<T>, count: usize) -> Vec<f64> {
     (0..count).map(|i| end * i as f64 / count as f64).collect()
 }
 
+/// Renders the field `animator` plays at clock `tau` (noise rows), with its splashes, into an
+/// image of `options`' size and view.
+pub fn render_frame(
+    animator: &mut dyn Player,
+    fields: &HeaderFields,
+    tau: f64,
+    options: &ShowOptions,
+) -> Result<PngTarget, ShowError> {
+    animator.set_clock(U16F16::from_num(tau));
+    let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
+    let view = field_view(fields, &metres);
+    // The renderer panics on an invalid field; a validated blob gives a valid one, but check.
+    view.validate().map_err(ShowError::Render)?;
+    let splashes = sprites(fields, animator, tau, &options.splashes);
+    let mut image = PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
+    let render_options = RenderOptions::default();
+    let drawn = if options.top_down {
+        render_top_down(&mut image, &view, &splashes, &render_options)
+    } else {
+        let camera = Camera::overview(&view).map_err(ShowError::Render)?;
+        render_perspective(&mut image, &view, &splashes, &camera, &render_options)
+    };
+    // Drawing into a PngTarget cannot fail (its error type is Infallible).
+    let Ok(()) = drawn;
+    Ok(image)
+}
+
 /// Renders `frames` clocks evenly spread over `[0, last_frame_clock)` into `dir`.
 pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Result<ShowOutput, ShowError> {
     if options.frames == 0 || options.frames > MAX_FRAMES {
@@ -173,7 +203,6 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
         ProgressStyle::with_template("rendering {bar:40} {pos}/{len} frames, ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let render_options = RenderOptions::default();
     // The animation is streamed: each frame goes into the file as it is rendered.
     let animation_path = dir.join("animation.png");
     let mut animation = if options.animated {
@@ -188,24 +217,12 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
     };
     let mut out = ShowOutput { frames: Vec::new(), animation: None, clocks: Vec::new() };
     for (i, &tau) in clocks.iter().enumerate() {
-        animator.set_clock(U16F16::from_num(tau));
-        let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
-        let view = field_view(&fields, &metres);
-        // The renderer panics on an invalid field; a validated blob gives a valid one, but check.
-        view.validate().map_err(ShowError::Render)?;
-        let splashes = sprites(&fields, &mut *animator, tau, &options.splashes);
-        let mut image = PngTarget::new(options.width, options.height).map_err(ShowError::Render)?;
-        let drawn = if options.top_down {
-            render_top_down(&mut image, &view, &splashes, &render_options)
-        } else {
-            let camera = Camera::overview(&view).map_err(ShowError::Render)?;
-            render_perspective(&mut image, &view, &splashes, &camera, &render_options)
-        };
-        // Drawing into a PngTarget cannot fail (its error type is Infallible).
-        let Ok(()) = drawn;
-        let path = dir.join(format!("frame_{i:04}.png"));
-        image.save(&path).map_err(ShowError::Render)?;
-        out.frames.push(path);
+        let image = render_frame(&mut *animator, &fields, tau, options)?;
+        if options.frame_files {
+            let path = dir.join(format!("frame_{i:04}.png"));
+            image.save(&path).map_err(ShowError::Render)?;
+            out.frames.push(path);
+        }
         out.clocks.push(tau);
         if let Some(animation) = animation.as_mut() {
             animation.push(&image).map_err(ShowError::Render)?;

@@ -27,6 +27,17 @@ fn demo_writes_frames_animation_height_maps_and_an_index_page() {
     let reader = decoder.read_info().unwrap();
     assert_eq!(reader.info().animation_control().map(|a| a.num_frames), Some(4));
     assert!(stdout.contains("index.html"), "the demo says where its output is: {stdout}");
+    // The demo shows the paper's surging wave with splashes, not a flat slab: the blob carries
+    // the simulation's splash particles, and the played heights spread over a quarter of the
+    // depth (1st to 99th percentile over six clocks; the landed scene of issue 20 gave 0.08 h).
+    let bytes = std::fs::read(out.join("scene.wsb")).unwrap();
+    let blob = waveslice_core::Blob::new_checked(&bytes[..]).unwrap();
+    let frames = blob.fields().frames;
+    let with_splash = (0..frames).filter(|&i| blob.splashes(i).next().is_some()).count();
+    assert!(5 * with_splash >= frames as usize, "splash in {with_splash} of {frames} frames");
+    let clocks = waveslice::showcase::frame_clocks(&blob, 6);
+    let spread = waveslice::gallery::height_spread(blob, &clocks).unwrap();
+    assert!(spread >= 0.25, "height spread {spread:.3} h");
 }
 
 #[test]

@@ -10,10 +10,14 @@
 //! - a particle is surface or splash only if it also passes the free-surface test's
 //!   geometric half ([`SurfaceTest::is_open`]: neighbour vector above θ, or PND below
 //!   0.85 n0);
-//! - a splash particle must not touch a wall: no wall, dummy or piston particle within
-//!   [`WALL_CONTACT_WITHIN`]` · l0`. Where the free surface meets a wall (the contact line,
-//!   and the water the piston leaves behind as it retreats) the PND is low because the wall's
-//!   own particles stop short of the water, not because the water is thin or airborne.
+//! - a splash particle must not touch a boundary: no wall, dummy, piston or inflow/outflow
+//!   buffer particle within [`BOUNDARY_CONTACT_WITHIN`]` · l0`. Where the free surface meets a
+//!   wall (the contact line, and the water the piston leaves behind as it retreats) the PND is
+//!   low because the wall's own particles stop short of the water, and where it meets the
+//!   ripple channel's inflow buffer the buffer's kinematic top steps against the free water:
+//!   neither is water made thin or thrown into the air;
+//! - a splash particle's open side must face up ([`faces_up`]): on the face of a steep front
+//!   or under a curling lip the PND is low because of the wave's shape.
 //!
 //! Eq. (4)'s low PND is what the paper calls "splash-like particles": water that is thin or
 //! airborne (a sharpening crest, a spilling tip, spray, a detached droplet). An earlier rule
@@ -36,15 +40,15 @@ use super::particles::{Kind, Particles};
 use super::scene::{Model, SimulationParams};
 use super::surface::SurfaceTest;
 
-/// Distance within which a wall, dummy or piston particle makes a water particle part of a
-/// wall's contact line, never splash, in spacings. The PND radius is 2.1 `l0`; 1.5 `l0` reaches
+/// Distance within which a wall, dummy, piston or buffer particle makes a water particle part
+/// of a boundary's contact line, never splash, in spacings. The PND radius is 2.1 `l0`; 1.5 `l0` reaches
 /// the first row of wall particles from water resting against it, and no further.
-pub const WALL_CONTACT_WITHIN: f64 = 1.5;
+pub const BOUNDARY_CONTACT_WITHIN: f64 = 1.5;
 
 /// Class of one water particle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Class {
-    /// `n < δ1 n0` (and, in the stabilised model, open and away from the walls).
+    /// `n < δ1 n0` (and, in the stabilised model, open, facing up and away from the boundaries).
     Splash,
     /// `δ1 n0 ≤ n ≤ δ2 n0` (and open).
     Surface,
@@ -87,8 +91,9 @@ pub struct Observation {
     pub pnd: f64,
     /// Neighbour vector `Σ w r̂ / Σ w`.
     pub vector: [f64; 2],
-    /// A wall, dummy or piston particle within [`WALL_CONTACT_WITHIN`] spacings.
-    pub touches_wall: bool,
+    /// A wall, dummy, piston or inflow/outflow buffer particle within
+    /// [`BOUNDARY_CONTACT_WITHIN`] spacings.
+    pub touches_boundary: bool,
 }
 
 /// Eq. (4) with the geometric conditions of the model.
@@ -133,7 +138,7 @@ impl Classifier {
                 };
                 match eq4 {
                     _ if !open => Class::Deep,
-                    Class::Splash if o.touches_wall => Class::Surface,
+                    Class::Splash if o.touches_boundary || !faces_up(o.vector) => Class::Surface,
                     other => other,
                 }
             }
@@ -142,9 +147,24 @@ impl Classifier {
     }
 }
 
+/// Cosine of the largest angle between the open side of a splash particle (`−a`, away from
+/// its neighbours) and straight up.
+pub const SPLASH_OPEN_UP_COS: f64 = 0.5;
+
+/// True when a particle's open side faces the sky: the neighbour vector `a` (pointing into
+/// the water) within 60° of straight down, or no neighbours at all (a droplet). A crest's tip
+/// and spray face up; the face of a steep front faces sideways and the underside of a lip
+/// faces down: low PND there is the shape of the wave, not water thrown into the air.
+#[inline]
+#[must_use]
+pub fn faces_up(a: [f64; 2]) -> bool {
+    let length = a[0].hypot(a[1]);
+    length == 0.0 || -a[1] >= SPLASH_OPEN_UP_COS * length
+}
+
 /// The frame of the current state: surface particles `(x, y)` and splash particles
 /// `(x, y, vx, vy)` among the fluid particles, in particle order, from the neighbourhood
-/// sums `hood` of the current positions and lists built with at least `WALL_CONTACT_WITHIN · l0`.
+/// sums `hood` of the current positions and lists built with at least `BOUNDARY_CONTACT_WITHIN · l0`.
 #[must_use]
 pub fn extract_frame(
     particles: &Particles,
@@ -154,17 +174,18 @@ pub fn extract_frame(
     classifier: &Classifier,
 ) -> SurfaceFrame {
     let mut frame = SurfaceFrame::default();
-    let reach2 = (WALL_CONTACT_WITHIN * spacing).powi(2);
+    let reach2 = (BOUNDARY_CONTACT_WITHIN * spacing).powi(2);
     let (pos, kind) = (&particles.position, &particles.kind);
     for i in 0..particles.len() {
         if !kind[i].is_fluid() {
             continue;
         }
-        let touches_wall = list.of(i).iter().any(|&j| {
+        let touches_boundary = list.of(i).iter().any(|&j| {
             let j = j as usize;
-            !kind[j].is_fluid() && offset(pos[i], pos[j]).1 < reach2
+            kind[j] != Kind::Water && offset(pos[i], pos[j]).1 < reach2
         });
-        let observation = Observation { kind: kind[i], pnd: hood.pnd[i], vector: hood.vector[i], touches_wall };
+        let observation =
+            Observation { kind: kind[i], pnd: hood.pnd[i], vector: hood.vector[i], touches_boundary };
         let [x, y] = pos[i];
         match classifier.classify(&observation) {
             Class::Splash => {

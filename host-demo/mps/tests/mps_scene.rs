@@ -190,11 +190,18 @@ fn surging_and_ripple_specific_ranges() {
     let e = error(&surging.replace("stroke = 0.03", "stroke = 0.5"));
     assert!(matches!(e, SceneError::OutOfRange { key: "surging.stroke", .. }), "{e:?}");
     // Within tank_length / 4, but its waves would run up the far wall over the 0.32 m wall.
-    let e = error(&surging.replace("stroke = 0.03", "stroke = 0.25").replace("stroke_period = 0.8", "stroke_period = 0.5"));
+    let e = error(
+        &surging
+            .replace("stroke = 0.03", "stroke = 0.25")
+            .replace("stroke_period = 0.8", "stroke_period = 0.5"),
+    );
     match &e {
         SceneError::OutOfRange { key: "surging.stroke", value, allowed } => {
             assert_eq!(*value, 0.25);
-            assert!(allowed.contains("wall_height = 0.32") && allowed.contains("leave the tank"), "{allowed}");
+            assert!(
+                allowed.contains("wall_height = 0.32") && allowed.contains("leave the tank"),
+                "{allowed}"
+            );
         }
         other => panic!("{other:?}"),
     }

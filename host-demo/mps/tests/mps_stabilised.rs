@@ -195,7 +195,7 @@ fn a_flat_free_surface_is_surface_and_the_water_under_it_deep() {
             kind: Kind::Water,
             pnd: hood.pnd[i],
             vector: hood.vector[i],
-            touches_wall: false,
+            touches_boundary: false,
         });
         let expected = if i % rows == rows - 1 { Class::Surface } else { Class::Deep };
         assert_eq!(class, expected, "particle at ({x}, {y}), asymmetry {}", hood.asymmetry[i]);
@@ -212,22 +212,32 @@ fn rarefied_interior_water_is_deep_in_the_stabilised_model_only() {
     let hood = Neighbourhood::measure(&k, &lists(&pos, &kinds), &pos, &kinds);
     for &i in &interior(&pos, 16, 16, 3.0) {
         assert!(hood.pnd[i] < 0.96 * k.n0_pnd);
-        let o = Observation { kind: Kind::Water, pnd: hood.pnd[i], vector: hood.vector[i], touches_wall: false };
+        let o = Observation {
+            kind: Kind::Water,
+            pnd: hood.pnd[i],
+            vector: hood.vector[i],
+            touches_boundary: false,
+        };
         assert_eq!(classifier(Model::Stabilised).classify(&o), Class::Deep);
         assert_eq!(classifier(Model::Classic).classify(&o), Class::Surface, "eq. (4) alone calls it surface");
     }
 }
 
 #[test]
-fn thin_or_airborne_water_is_splash_but_not_against_a_wall() {
+fn crest_tips_and_droplets_are_splash_but_not_fronts_or_walls() {
     let c = classifier(Model::Stabilised);
-    let lone = Observation { kind: Kind::Water, pnd: 0.0, vector: [0.0, 0.0], touches_wall: false };
+    let lone = Observation { kind: Kind::Water, pnd: 0.0, vector: [0.0, 0.0], touches_boundary: false };
     assert_eq!(c.classify(&lone), Class::Splash);
-    // Two particles one spacing apart (a thin jet): PND 1.1, below δ1 n0.
-    let pair = Observation { kind: Kind::Water, pnd: 1.1, vector: [1.0, 0.0], touches_wall: false };
-    assert_eq!(c.classify(&pair), Class::Splash);
+    // A crest's tip, its neighbours below it and a little behind: PND 1.1, below δ1 n0.
+    let tip = Observation { kind: Kind::Water, pnd: 1.1, vector: [0.3, -0.6], touches_boundary: false };
+    assert_eq!(c.classify(&tip), Class::Splash);
+    // The same PND on the face of a steep front (neighbours beside it) or under a lip
+    // (neighbours above) is the wave's shape, not spray.
+    for vector in [[0.6, -0.2], [-0.6, 0.0], [0.1, 0.6]] {
+        assert_eq!(c.classify(&Observation { vector, ..tip }), Class::Surface, "{vector:?}");
+    }
     // The same PND where the water meets a wall is the contact line, not spray.
-    let contact = Observation { touches_wall: true, ..pair };
+    let contact = Observation { touches_boundary: true, ..tip };
     assert_eq!(c.classify(&contact), Class::Surface);
     assert_eq!(classifier(Model::Classic).classify(&contact), Class::Splash, "eq. (4) alone calls it splash");
 }
@@ -239,14 +249,14 @@ fn buffer_particles_at_the_open_end_are_never_splash_and_not_surface_below_the_t
         let c = classifier(model);
         for kind in [Kind::Inflow, Kind::Outflow] {
             // A lone recycled particle, and one at the open end halfway down the buffer.
-            let lone = Observation { kind, pnd: 0.0, vector: [0.0, 0.0], touches_wall: false };
+            let lone = Observation { kind, pnd: 0.0, vector: [0.0, 0.0], touches_boundary: false };
             assert_ne!(c.classify(&lone), Class::Splash, "{model:?} {kind:?}");
-            let open_end = Observation { kind, pnd: 0.4 * n0, vector: [0.45, 0.0], touches_wall: false };
+            let open_end = Observation { kind, pnd: 0.4 * n0, vector: [0.45, 0.0], touches_boundary: false };
             assert_ne!(c.classify(&open_end), Class::Splash, "{model:?} {kind:?}");
             if model == Model::Stabilised {
-                let mid = Observation { kind, pnd: 0.6 * n0, vector: [0.45, 0.0], touches_wall: false };
+                let mid = Observation { kind, pnd: 0.6 * n0, vector: [0.45, 0.0], touches_boundary: false };
                 assert_eq!(c.classify(&mid), Class::Deep, "{kind:?}: the open end is not free surface");
-                let top = Observation { kind, pnd: 0.6 * n0, vector: [0.3, -0.35], touches_wall: false };
+                let top = Observation { kind, pnd: 0.6 * n0, vector: [0.3, -0.35], touches_boundary: false };
                 assert_eq!(c.classify(&top), Class::Surface, "{kind:?}: the top of the buffer is");
             }
         }

@@ -232,7 +232,12 @@ fn measure_surge_frames(scene: &Scene) -> SurgeFrames {
         }
         let frame = sim.frame();
         let top_near = |x: f64, within: f64| {
-            frame.surface.iter().filter(|p| (p[0] - x).abs() < within).map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max)
+            frame
+                .surface
+                .iter()
+                .filter(|p| (p[0] - x).abs() < within)
+                .map(|p| p[1])
+                .fold(f64::NEG_INFINITY, f64::max)
         };
         let elevation = top_near(mid, 1.5 * l0);
         lowest = lowest.min(elevation);
@@ -269,7 +274,12 @@ fn surging_small_makes_waves_with_splashes_at_their_crests() {
     let m = measure_surge_frames(&s);
     println!("surging-small after 1 s: {m:?}, crest to trough {:.2} h", m.crest_to_trough / depth);
     assert!(m.crest_to_trough >= 0.35 * depth, "mid-tank wave {:.3} h", m.crest_to_trough / depth);
-    assert!(5 * m.frames_with_splash >= m.frames, "splash in {} of {} frames", m.frames_with_splash, m.frames);
+    assert!(
+        5 * m.frames_with_splash >= m.frames,
+        "splash in {} of {} frames",
+        m.frames_with_splash,
+        m.frames
+    );
     assert!(
         10 * m.at_or_above_surface >= 9 * m.splashes,
         "{} of {} splash particles at or above the local surface",

@@ -198,7 +198,7 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
         let drawn = if options.top_down {
             render_top_down(&mut image, &view, &splashes, &render_options)
         } else {
-            let camera = Camera::overview(&view).map_err(ShowError::Render)?;
+            let camera = Camera::paper_view(&view).map_err(ShowError::Render)?;
             render_perspective(&mut image, &view, &splashes, &camera, &render_options)
         };
         // Drawing into a PngTarget cannot fail (its error type is Infallible).

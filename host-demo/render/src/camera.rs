@@ -111,28 +111,20 @@ impl Camera {
         })
     }
 
-    /// A default view over the tank, framed for a 16:9 image: from the near long side
+    /// A view over the whole tank, framed for a 16:9 image: from the near long side
     /// (z < 0), 20° round towards x = 0, seeing the tank centre 16° below the horizontal, with
     /// a 40° vertical field of view. The pitch is then trimmed so that the tank's image is
     /// centred a little below the middle of the frame (leaving room for sky above a flat
     /// tank), and the camera placed as close as keeps the whole tank (floor to a quarter depth
     /// above the rest level) inside the middle 94 % of the frame.
     ///
+    /// The renderer's default is [`Camera::paper_view`]; this one shows the tank as an object.
+    ///
     /// # Errors
     /// [`RenderError::InvalidHeightField`] if the field does not pass
     /// [`HeightFieldView::validate`] (its bounds keep every camera distance finite).
     pub fn overview(field: &HeightFieldView) -> Result<Self, RenderError> {
         field.validate()?;
-        const ELEVATION_DEGREES: f64 = 16.0;
-        const AZIMUTH_DEGREES: f64 = 20.0;
-        const VERTICAL_FOV_DEGREES: f64 = 40.0;
-        /// Where the middle of the tank's image should sit, as a fraction of the image height.
-        const TANK_MIDDLE: f64 = 0.58;
-        let centre = Vec3::new(field.length_x / 2.0, field.rest_level, field.length_z / 2.0);
-        let (elevation, azimuth) = (ELEVATION_DEGREES.to_radians(), AZIMUTH_DEGREES.to_radians());
-        let towards_eye =
-            Vec3::new(-azimuth.sin() * elevation.cos(), elevation.sin(), -azimuth.cos() * elevation.cos());
-        let level_forward = Vec3::new(-towards_eye.x, 0.0, -towards_eye.z).normalized();
         let depth = (field.rest_level - field.floor).abs();
         let top = field.rest_level + 0.25 * depth;
         let corners: Vec<[f64; 3]> = [0.0, field.length_x]
@@ -140,60 +132,61 @@ impl Camera {
             .flat_map(|x| [field.floor, top].map(|y| (x, y)))
             .flat_map(|(x, y)| [0.0, field.length_z].map(|z| [x, y, z]))
             .collect();
-        let (width, height) = (1600, 900);
-        let camera_at = |pitch: f64, distance: f64| -> Result<Self, RenderError> {
-            let eye = centre + towards_eye * distance;
-            let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
-            Self::look_at_with_up(
-                eye.to_array(),
-                (eye + forward).to_array(),
-                [0.0, 1.0, 0.0],
-                VERTICAL_FOV_DEGREES,
-            )
+        let framing = Framing {
+            elevation_degrees: 16.0,
+            bearing_degrees: 200.0,
+            vertical_fov_degrees: 40.0,
+            middle: 0.58,
+            margin: 0.03,
+            horizontal_only: false,
+            horizon: None,
         };
-        // The rows the tank's corners span, or `None` if one is behind the camera.
-        let vertical_extent = |camera: &Self| {
-            corners.iter().try_fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), &corner| {
-                let p = camera.project(corner, width, height)?;
-                Some((low.min(p.y), high.max(p.y)))
-            })
+        framing.frame(field, &corners)
+    }
+
+    /// The default view, framed like the paper's figures (SPEC §8): low over the water and
+    /// close, from beyond the far (+x) corner on the z = `length_z` side, looking back towards
+    /// the piston 35° off the tank's long axis and 9° down. The waves, which travel along +x,
+    /// come towards the camera obliquely, so their crests cross the frame as ridges, the nearest
+    /// one large in the foreground, and the low angle makes the Fresnel reflection of the sky
+    /// and skyline strong enough to show every slope.
+    ///
+    /// The camera is as close as keeps the whole near edge of the water (the z = `length_z`
+    /// side, from the rest level down to the floor) across the frame, within 2 % of its sides;
+    /// the far corners may leave the frame. The pitch puts that edge and the far side of the
+    /// water around the lower middle of a 16:9 frame, with the horizon and sky above.
+    ///
+    /// ```
+    /// use waveslice_render::{Camera, HeightFieldView};
+    /// let heights = vec![0.16; 64 * 32];
+    /// let field = HeightFieldView {
+    ///     columns: 64, rows: 32, length_x: 1.6, length_z: 1.0,
+    ///     heights: &heights, rest_level: 0.16, floor: 0.0,
+    /// };
+    /// let camera = Camera::paper_view(&field)?;
+    /// // Low: the eye is within a tank length of the water.
+    /// assert!(camera.position()[1] - 0.16 < 1.6);
+    /// # Ok::<(), waveslice_render::RenderError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`RenderError::InvalidHeightField`] if the field does not pass
+    /// [`HeightFieldView::validate`].
+    pub fn paper_view(field: &HeightFieldView) -> Result<Self, RenderError> {
+        field.validate()?;
+        let (x, z) = (field.length_x, field.length_z);
+        let rest = field.rest_level;
+        let near_edge = [[0.0, rest, z], [x, rest, z]];
+        let framing = Framing {
+            elevation_degrees: 7.0,
+            bearing_degrees: 40.0,
+            vertical_fov_degrees: 40.0,
+            middle: 0.85,
+            margin: -0.35,
+            horizontal_only: true,
+            horizon: Some(0.3),
         };
-        let fits = |camera: &Self| {
-            corners.iter().all(|&corner| {
-                camera.project(corner, width, height).is_some_and(|p| {
-                    (0.03..=0.97).contains(&(p.x / f64::from(width)))
-                        && (0.03..=0.97).contains(&(p.y / f64::from(height)))
-                })
-            })
-        };
-        // Fitting is monotone in the distance: bisect between "too close" and "fits".
-        let radius = 0.5 * field.length_x.hypot(field.length_z).hypot(depth);
-        let closest_fit = |pitch: f64| -> Result<Self, RenderError> {
-            let (mut near, mut far) = (0.0, 100.0 * radius);
-            for _ in 0..48 {
-                let middle = 0.5 * (near + far);
-                if fits(&camera_at(pitch, middle)?) {
-                    far = middle;
-                } else {
-                    near = middle;
-                }
-            }
-            camera_at(pitch, far)
-        };
-        // Start a few degrees above the tank centre, then trim: each pass moves the tank's
-        // image middle to TANK_MIDDLE (an angle per image fraction of about the field of view)
-        // and refits the distance. Three passes settle it to within a pixel or two.
-        let mut pitch = elevation - 3.0_f64.to_radians();
-        let mut camera = closest_fit(pitch)?;
-        for _ in 0..3 {
-            let Some((top_row, bottom_row)) = vertical_extent(&camera) else {
-                break;
-            };
-            let middle = 0.5 * (top_row + bottom_row) / f64::from(height);
-            pitch += (middle - TANK_MIDDLE) * VERTICAL_FOV_DEGREES.to_radians();
-            camera = closest_fit(pitch)?;
-        }
-        Ok(camera)
+        framing.frame(field, &near_edge)
     }
 
     /// The camera position, in metres.
@@ -244,6 +237,95 @@ impl Camera {
     /// Distance of the image plane, in pixels, for an image `height` pixels tall.
     fn focal_length_pixels(&self, height: u32) -> f64 {
         f64::from(height) / 2.0 / self.tan_half_fov
+    }
+}
+
+/// How a framed constructor places the camera: the direction it looks from, its lens, and
+/// where the points it must show go in a 16:9 frame.
+#[derive(Clone, Copy, Debug)]
+struct Framing {
+    /// Angle of the tank centre below the eye, degrees.
+    elevation_degrees: f64,
+    /// Compass direction from the tank centre to the eye, degrees: 0 is +z, 90 is +x.
+    bearing_degrees: f64,
+    vertical_fov_degrees: f64,
+    /// Where the middle of the framed points' image should sit, as a fraction of the height.
+    middle: f64,
+    /// Fraction of the frame's width (and height) left clear at each side.
+    margin: f64,
+    /// Fit the points horizontally only (they may leave the frame at the top or bottom).
+    horizontal_only: bool,
+    /// Where the horizon should be, as a fraction of the height from the top: fixes the pitch
+    /// instead of trimming it towards `middle`.
+    horizon: Option<f64>,
+}
+
+impl Framing {
+    /// The closest camera that keeps `points` inside the frame, with the pitch trimmed so that
+    /// their image is centred at `middle`.
+    fn frame(&self, field: &HeightFieldView, points: &[[f64; 3]]) -> Result<Camera, RenderError> {
+        let centre = Vec3::new(field.length_x / 2.0, field.rest_level, field.length_z / 2.0);
+        let (elevation, bearing) = (self.elevation_degrees.to_radians(), self.bearing_degrees.to_radians());
+        let towards_eye =
+            Vec3::new(bearing.sin() * elevation.cos(), elevation.sin(), bearing.cos() * elevation.cos());
+        let level_forward = Vec3::new(-towards_eye.x, 0.0, -towards_eye.z).normalized();
+        let fov = self.vertical_fov_degrees;
+        let (width, height) = (1600, 900);
+        let camera_at = |pitch: f64, distance: f64| -> Result<Camera, RenderError> {
+            let eye = centre + towards_eye * distance;
+            let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
+            Camera::look_at_with_up(eye.to_array(), (eye + forward).to_array(), [0.0, 1.0, 0.0], fov)
+        };
+        // The rows the points span, or `None` if one is behind the camera.
+        let vertical_extent = |camera: &Camera| {
+            points.iter().try_fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), &point| {
+                let p = camera.project(point, width, height)?;
+                Some((low.min(p.y), high.max(p.y)))
+            })
+        };
+        let inside = self.margin..=1.0 - self.margin;
+        let fits = |camera: &Camera| {
+            points.iter().all(|&point| {
+                camera.project(point, width, height).is_some_and(|p| {
+                    inside.contains(&(p.x / f64::from(width)))
+                        && (self.horizontal_only || inside.contains(&(p.y / f64::from(height))))
+                })
+            })
+        };
+        // Fitting is monotone in the distance: bisect between "too close" and "fits".
+        let depth = (field.rest_level - field.floor).abs();
+        let radius = 0.5 * field.length_x.hypot(field.length_z).hypot(depth);
+        let closest_fit = |pitch: f64| -> Result<Camera, RenderError> {
+            let (mut near, mut far) = (0.0, 100.0 * radius);
+            for _ in 0..48 {
+                let middle = 0.5 * (near + far);
+                if fits(&camera_at(pitch, middle)?) {
+                    far = middle;
+                } else {
+                    near = middle;
+                }
+            }
+            camera_at(pitch, far)
+        };
+        // Start a few degrees above the tank centre, then trim: each pass moves the points'
+        // image middle to `middle` (an angle per image fraction of about the field of view)
+        // and refits the distance. Three passes settle it to within a pixel or two.
+        if let Some(horizon) = self.horizon {
+            // The horizon lies `focal · tan(pitch)` above the image centre.
+            let pitch = ((0.5 - horizon) * 2.0 * (fov.to_radians() / 2.0).tan()).atan();
+            return closest_fit(pitch);
+        }
+        let mut pitch = elevation - 3.0_f64.to_radians();
+        let mut camera = closest_fit(pitch)?;
+        for _ in 0..3 {
+            let Some((top_row, bottom_row)) = vertical_extent(&camera) else {
+                break;
+            };
+            let middle = 0.5 * (top_row + bottom_row) / f64::from(height);
+            pitch += (middle - self.middle) * fov.to_radians();
+            camera = closest_fit(pitch)?;
+        }
+        Ok(camera)
     }
 }
 

@@ -48,7 +48,7 @@ impl Default for RenderOptions {
             water: WaterOptics::default(),
             splash_radius_cells: 0.6,
             splash_opacity: 0.85,
-            splash_color: LinearRgb::new(0.85, 0.9, 0.95),
+            splash_color: LinearRgb::new(1.0, 0.96, 0.82),
             march_step_cells: 1.0,
         }
     }

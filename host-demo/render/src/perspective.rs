@@ -11,7 +11,7 @@ use super::height_field::{HeightFieldView, SurfaceSampler};
 use super::options::RenderOptions;
 use super::ray_march::{MarchSteps, RayHit, RayMarcher};
 use super::sampling::{Sample, sample_image};
-use super::shading::SurfaceShader;
+use super::shading::{FloorPattern, SurfaceShader};
 use super::sprites::{Splash, SpriteStyle, splat_perspective};
 
 /// Render `field` and `splashes` seen through `camera` into the whole of `target`'s bounding
@@ -56,13 +56,7 @@ fn shade_frame(
 ) -> LinearFrame {
     let (width, height) = (size.width, size.height);
     let field = &sampler.field;
-    let shader = SurfaceShader::new(
-        &options.environment,
-        &options.water,
-        field.floor,
-        field.rest_level - field.floor,
-        field.cell_x(),
-    );
+    let shader = SurfaceShader::new(&options.environment, &options.water, field, FloorPattern::Tiles);
     let marcher = RayMarcher::new(sampler);
     let steps = MarchSteps {
         step_cells: options.march_step_cells.clamp(1e-3, 4.0),
@@ -84,7 +78,7 @@ fn shade_frame(
                 Sample { color: shader.surface_light(direction, normal, point).total(), distance }
             }
             RayHit::CrossSection { distance, point, surface } => {
-                Sample { color: shader.cross_section(surface - point.y), distance }
+                Sample { color: shader.cross_section(direction, point, surface - point.y), distance }
             }
         }
     })

@@ -6,7 +6,8 @@
 //! the Fresnel approximation; Beer–Lambert attenuation `exp(−σ·path)` per colour channel.
 
 use super::color::LinearRgb;
-use super::environment::{Environment, PreparedSky};
+use super::environment::{Environment, PreparedSky, tile_tone};
+use super::height_field::HeightFieldView;
 use super::vector::Vec3;
 
 /// Refractive index of water relative to air (SPEC §8, "water n = 1.33").
@@ -43,16 +44,18 @@ pub struct WaterOptics {
     /// Light scattered towards the eye by the water itself, reached as the path grows long
     /// (the colour of deep water). Default (0.0, 0.07, 0.11).
     pub deep_color: LinearRgb,
-    /// Lit colour of the tank floor. Default sand (0.55, 0.47, 0.33).
+    /// Lit colour of the light floor tiles. The dark tiles of the checker are 0.6 of it and the
+    /// grout lines between tiles 0.3, so a black floor is black throughout. Default sand
+    /// (0.55, 0.47, 0.33).
     pub floor_color: LinearRgb,
-    /// Colour of the stripes painted across the floor (they make refraction visible: straight
-    /// under a surface uniform along z, wiggling under one that is not). Default
-    /// (0.25, 0.22, 0.17).
-    pub floor_stripe_color: LinearRgb,
-    /// Spacing of the floor stripes along x, mesh cells. The stripes run along z, so the floor
-    /// itself is uniform along z and cannot break the top-down uniformity oracle. Default 8;
-    /// 0 draws none.
-    pub floor_stripe_cells: f64,
+    /// Side of a square floor tile, in mesh cells along x (`length_x / columns`). The tiles
+    /// make refraction visible: their grout lines are straight under a flat surface and bend
+    /// under a sloping one. Default 8; 0 draws a plain floor.
+    ///
+    /// The top-down view draws one row of tiles stretched along z (bands across x), so that its
+    /// floor is uniform along z and cannot break the plain-duplication oracle (identical image
+    /// rows for a field uniform along z).
+    pub floor_tile_cells: f64,
     /// Peak radiance added by the Blinn–Phong sun highlight. Default 0.8; 0 turns it off.
     pub sun_highlight_strength: f64,
     /// Blinn–Phong exponent of the highlight (sharper when larger). Default 600.
@@ -66,12 +69,20 @@ impl Default for WaterOptics {
             optical_depth_at_rest: LinearRgb::new(1.6, 0.55, 0.35),
             deep_color: LinearRgb::new(0.0, 0.07, 0.11),
             floor_color: LinearRgb::new(0.55, 0.47, 0.33),
-            floor_stripe_color: LinearRgb::new(0.25, 0.22, 0.17),
-            floor_stripe_cells: 8.0,
+            floor_tile_cells: 8.0,
             sun_highlight_strength: 0.8,
             sun_highlight_shininess: 600,
         }
     }
+}
+
+/// Which floor pattern a view draws (see [`WaterOptics::floor_tile_cells`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FloorPattern {
+    /// Checkered tiles with grout lines along both axes (the perspective view).
+    Tiles,
+    /// One row of tiles stretched along z: bands across x, uniform along z (the top-down view).
+    StripesAcrossX,
 }
 
 /// Everything the surface shader needs that is fixed for one frame.
@@ -82,8 +93,12 @@ pub(crate) struct SurfaceShader<'a> {
     /// Absorption coefficient per channel, 1/m.
     absorption: LinearRgb,
     floor: f64,
-    /// Floor stripe spacing along x, metres (0: no stripes).
-    stripe_spacing: f64,
+    /// The tank's footprint, metres: a ray through a side wall sees the floor only inside it.
+    length_x: f64,
+    length_z: f64,
+    /// `1 /` the floor tile side, 1/m (0: a plain floor).
+    inverse_tile: f64,
+    pattern: FloorPattern,
     /// Smallest `n·h` whose highlight is worth computing (it adds under 10⁻³ below it).
     highlight_cutoff: f64,
 }
@@ -109,23 +124,26 @@ impl SurfaceLight {
 }
 
 impl<'a> SurfaceShader<'a> {
-    /// `rest_depth` (`rest_level − floor`, metres, > 0) scales the optical depth; `cell_x`
-    /// (metres) scales the floor stripes.
+    /// The shader for `field` (a validated view): its depth `rest_level − floor` scales the
+    /// optical depth, its cell size the floor tiles.
     pub fn new(
         environment: &'a Environment,
         water: &'a WaterOptics,
-        floor: f64,
-        rest_depth: f64,
-        cell_x: f64,
+        field: &HeightFieldView,
+        pattern: FloorPattern,
     ) -> Self {
         // A tank whose rest level sits at (or below) its floor still needs a finite σ.
-        let per_metre = 1.0 / rest_depth.max(1e-6);
+        let per_metre = 1.0 / (field.rest_level - field.floor).max(1e-6);
+        let tile = water.floor_tile_cells * field.cell_x();
         Self {
             sky: PreparedSky::new(environment),
             water,
             absorption: water.optical_depth_at_rest * per_metre,
-            floor,
-            stripe_spacing: water.floor_stripe_cells.max(0.0) * cell_x,
+            floor: field.floor,
+            length_x: field.length_x,
+            length_z: field.length_z,
+            inverse_tile: if tile > 0.0 && tile.is_finite() { 1.0 / tile } else { 0.0 },
+            pattern,
             highlight_cutoff: (1e-3 / water.sun_highlight_strength.max(1e-3))
                 .powf(1.0 / f64::from(water.sun_highlight_shininess.max(1))),
         }
@@ -136,7 +154,14 @@ impl<'a> SurfaceShader<'a> {
     pub fn surface_light(&self, view: Vec3, normal: Vec3, point: Vec3) -> SurfaceLight {
         let cos_view = -view.dot(normal);
         let fresnel = fresnel_schlick(cos_view, self.water.refractive_index);
-        let mirrored = view - normal * (2.0 * view.dot(normal));
+        let mut mirrored = view - normal * (2.0 * view.dot(normal));
+        // A steep back face can mirror the ray below the horizon, into the water behind it; the
+        // tilted reflection of the sky it would see instead is taken from just above the horizon
+        // (the mirrored ray's elevation folded upwards), which keeps a crest's far side bright
+        // rather than showing the dark ground through the wave.
+        if mirrored.y < 0.0 {
+            mirrored.y = -mirrored.y;
+        }
         let reflected = self.sky.radiance_towards(mirrored);
         let refracted = match refract(view, normal, 1.0 / self.water.refractive_index) {
             Some(inward) => self.light_from_below(point, inward),
@@ -146,33 +171,49 @@ impl<'a> SurfaceShader<'a> {
         SurfaceLight { fresnel, reflected, refracted, highlight }
     }
 
-    /// The cut face of the water seen through a tank side wall, `below` metres under the
-    /// surface: the water colour, brightened near the top by sky light that has travelled
-    /// down `below` metres of water.
-    pub fn cross_section(&self, below: f64) -> LinearRgb {
-        let transmitted = self.transmittance(below.max(0.0));
-        self.water.deep_color + (self.sky.environment.zenith * 0.3).filtered_by(transmitted)
+    /// The water seen through a tank side wall, entered at `point` `below` metres under the
+    /// surface along the unit `view` direction: the floor where the ray reaches it inside the
+    /// tank, dimmed by the path (Beer–Lambert), over the water's own colour, brightened near
+    /// the top by sky light that has come down `below` metres of water. The thin glass wall is
+    /// taken as not bending the ray.
+    pub fn cross_section(&self, view: Vec3, point: Vec3, below: f64) -> LinearRgb {
+        let from_sky = (self.sky.environment.zenith * 0.3).filtered_by(self.transmittance(below.max(0.0)));
+        from_sky + self.through_water(point, view, true)
     }
 
     /// Radiance arriving at `point` from below along the refracted ray `inward`: the floor,
     /// lit through the water column above it and seen through the path to it, plus the light
     /// the water scatters along that path.
     fn light_from_below(&self, point: Vec3, inward: Vec3) -> LinearRgb {
+        self.through_water(point, inward, false)
+    }
+
+    /// What a ray travelling along unit `inward` from `point` inside the water sees: the floor
+    /// at the end of the path dimmed twice by the path, plus the water's scattered colour along
+    /// it. With `bounded`, a ray that would reach the floor outside the tank's footprint sees
+    /// water instead: one entering through a side wall can cross the whole tank, while one
+    /// refracted down from the surface strays past a wall by at most the water's depth times
+    /// the refracted slope, and the floor is taken to run on under the wall.
+    fn through_water(&self, point: Vec3, inward: Vec3, bounded: bool) -> LinearRgb {
         let depth = (point.y - self.floor).max(0.0);
         if inward.y >= -1e-6 {
-            // The refracted ray never reaches the floor: an endless water path.
+            // The ray never reaches the floor: an endless water path.
             return self.water.deep_color;
         }
         let path = depth / -inward.y;
         let floor_x = point.x + inward.x * path;
+        let floor_z = point.z + inward.z * path;
         // Light crosses the water twice: down to the floor, then back up the path to the
         // surface. The way down is taken as long as the way up (exact looking straight down),
         // which costs one `exp` per channel instead of two. The water scatters its own colour
         // along the path.
         let along_path = self.transmittance(path);
-        let there_and_back = along_path.filtered_by(along_path);
-        self.floor_albedo(floor_x).filtered_by(there_and_back)
-            + self.water.deep_color.filtered_by(LinearRgb::splat(1.0) + along_path * -1.0)
+        let scattered = self.water.deep_color.filtered_by(LinearRgb::splat(1.0) + along_path * -1.0);
+        let inside = |value: f64, length: f64| (0.0..=length).contains(&value);
+        if bounded && !(inside(floor_x, self.length_x) && inside(floor_z, self.length_z)) {
+            return scattered + self.water.deep_color.filtered_by(along_path);
+        }
+        self.floor_albedo(floor_x, floor_z).filtered_by(along_path.filtered_by(along_path)) + scattered
     }
 
     /// Beer–Lambert transmittance `exp(−σ·path)` per channel for `path` metres of water.
@@ -184,20 +225,20 @@ impl<'a> SurfaceShader<'a> {
         )
     }
 
-    /// Floor colour at `x` (it does not depend on z): thin stripes across the tank.
-    fn floor_albedo(&self, x: f64) -> LinearRgb {
-        const STRIPE_FRACTION: f64 = 0.12;
-        if self.stripe_spacing <= 0.0 {
+    /// Floor colour at (`x`, `z`): checkered tiles with grout lines, or in the top-down view
+    /// only the lines along z.
+    fn floor_albedo(&self, x: f64, z: f64) -> LinearRgb {
+        if self.inverse_tile <= 0.0 {
             return self.water.floor_color;
         }
-        // The fractional part by truncation: `rem_euclid` is an `fmod` call per sample. A
-        // negative `x` (refraction past the x = 0 wall) needs the + 1.
-        let stripes = x / self.stripe_spacing;
-        let mut fraction = stripes - (stripes as i64) as f64;
-        if fraction < 0.0 {
-            fraction += 1.0;
-        }
-        if fraction < STRIPE_FRACTION { self.water.floor_stripe_color } else { self.water.floor_color }
+        let (u, v) = (x * self.inverse_tile, z * self.inverse_tile);
+        let tone = match self.pattern {
+            FloorPattern::Tiles => tile_tone(u, v),
+            // The tiles' row at v = ½ (mid-tile, away from the grout along z), the same at every
+            // z: bands of light and dark tiles split by grout lines.
+            FloorPattern::StripesAcrossX => tile_tone(u, 0.5),
+        };
+        self.water.floor_color * tone
     }
 
     /// Blinn–Phong: `strength · (n·h)^shininess` in the sun's colour (normalised to its
@@ -256,12 +297,75 @@ mod tests {
     fn deeper_water_hides_more_of_the_floor() {
         let environment = Environment::default();
         let water = WaterOptics::default();
-        let shader = SurfaceShader::new(&environment, &water, 0.0, 1.0, 0.01);
+        let heights = [1.0; 4];
+        let field = HeightFieldView {
+            columns: 2,
+            rows: 2,
+            length_x: 2.0,
+            length_z: 2.0,
+            heights: &heights,
+            rest_level: 1.0,
+            floor: 0.0,
+        };
+        let shader = SurfaceShader::new(&environment, &water, &field, FloorPattern::Tiles);
         let down = Vec3::new(0.0, -1.0, 0.0);
         let up = Vec3::new(0.0, 1.0, 0.0);
-        // Between stripes: x = 0.04 m with stripes every 0.08 m.
-        let shallow = shader.surface_light(down, up, Vec3::new(0.04, 0.2, 0.04)).refracted;
-        let deep = shader.surface_light(down, up, Vec3::new(0.04, 1.5, 0.04)).refracted;
+        // Mid-tile: tiles are 8 cells of 1 m.
+        let shallow = shader.surface_light(down, up, Vec3::new(0.5, 0.2, 0.5)).refracted;
+        let deep = shader.surface_light(down, up, Vec3::new(0.5, 1.5, 0.5)).refracted;
         assert!(deep.red < shallow.red, "{deep:?} vs {shallow:?}");
+    }
+
+    /// The floor is tiled in perspective (it changes along z as well as x) and banded but
+    /// uniform along z in the top-down view.
+    #[test]
+    fn the_floor_is_tiled_in_perspective_and_banded_from_above() {
+        let environment = Environment::default();
+        let water = WaterOptics { floor_tile_cells: 1.0, ..WaterOptics::default() };
+        let heights = [0.1; 64];
+        let field = HeightFieldView {
+            columns: 8,
+            rows: 8,
+            length_x: 1.0,
+            length_z: 1.0,
+            heights: &heights,
+            rest_level: 0.1,
+            floor: 0.0,
+        };
+        let tiles = SurfaceShader::new(&environment, &water, &field, FloorPattern::Tiles);
+        let bands = SurfaceShader::new(&environment, &water, &field, FloorPattern::StripesAcrossX);
+        let albedo_along_z = |shader: &SurfaceShader, x: f64| -> Vec<LinearRgb> {
+            (0..32).map(|i| shader.floor_albedo(x, f64::from(i) / 32.0)).collect()
+        };
+        // Mid-tile positions (tiles are 0.125 m): grout lines would be uniform along z.
+        for x in [0.06, 0.19, 0.56] {
+            let banded = albedo_along_z(&bands, x);
+            assert!(banded.iter().all(|c| *c == banded[0]), "bands vary along z at x = {x}");
+            let tiled = albedo_along_z(&tiles, x);
+            assert!(tiled.iter().any(|c| *c != tiled[0]), "tiles do not vary along z at x = {x}");
+        }
+    }
+
+    /// A ray through the side wall sees the tiles when it reaches the floor nearby, and only
+    /// water colour when its path is long.
+    #[test]
+    fn the_cross_section_shows_the_floor_near_the_bottom() {
+        let environment = Environment::default();
+        let water = WaterOptics::default();
+        let heights = [0.2; 4];
+        let field = HeightFieldView {
+            columns: 2,
+            rows: 2,
+            length_x: 1.0,
+            length_z: 1.0,
+            heights: &heights,
+            rest_level: 0.2,
+            floor: 0.0,
+        };
+        let shader = SurfaceShader::new(&environment, &water, &field, FloorPattern::Tiles);
+        let view = Vec3::new(0.0, -0.3, 1.0).normalized();
+        let near_floor = shader.cross_section(view, Vec3::new(0.5, 0.01, 0.0), 0.19);
+        let near_top = shader.cross_section(view, Vec3::new(0.5, 0.19, 0.0), 0.01);
+        assert!(near_floor.red > 2.0 * near_top.red, "{near_floor:?} vs {near_top:?}");
     }
 }

@@ -9,7 +9,7 @@ use super::frame::LinearFrame;
 use super::height_field::{HeightFieldView, SurfaceSampler};
 use super::options::RenderOptions;
 use super::sampling::{Sample, sample_image};
-use super::shading::SurfaceShader;
+use super::shading::{FloorPattern, SurfaceShader};
 use super::sprites::{Disc, Splash, SpriteStyle};
 use super::vector::Vec3;
 
@@ -64,13 +64,8 @@ where
 
 fn shade_frame(sampler: &SurfaceSampler, options: &RenderOptions, size: Size) -> LinearFrame {
     let field = &sampler.field;
-    let shader = SurfaceShader::new(
-        &options.environment,
-        &options.water,
-        field.floor,
-        field.rest_level - field.floor,
-        field.cell_x(),
-    );
+    let shader =
+        SurfaceShader::new(&options.environment, &options.water, field, FloorPattern::StripesAcrossX);
     let metres_per_pixel = (field.length_x / f64::from(size.width), field.length_z / f64::from(size.height));
     let down = Vec3::new(0.0, -1.0, 0.0);
     sample_image(size.width as usize, size.height as usize, options, |u, v| {

@@ -88,7 +88,6 @@ fn mirrored(direction: [f64; 3]) -> [f64; 3] {
 fn a_flat_surface_with_no_light_from_below_shows_the_fresnel_weighted_reflection() {
     let water = WaterOptics {
         floor_color: LinearRgb::BLACK,
-        floor_stripe_color: LinearRgb::BLACK,
         deep_color: LinearRgb::BLACK,
         sun_highlight_strength: 0.0,
         ..WaterOptics::default()
@@ -106,11 +105,10 @@ fn a_flat_surface_with_no_light_from_below_shows_the_fresnel_weighted_reflection
 /// per channel, `σ = optical_depth_at_rest / (rest − floor)`, and `path = depth / cos θt`
 /// along the ray refracted by Snell's law (sin θt = sin θ / 1.33), the floor seen at the end
 /// of it. (T² because the light crosses the water down to the floor and back up.)
-/// Floor stripes and the highlight are off, so that the term depends on the angle alone.
+/// Floor tiles and the highlight are off, so that the term depends on the angle alone.
 #[test]
 fn a_flat_surface_adds_beer_lambert_refraction_weighted_by_one_minus_fresnel() {
-    let water =
-        WaterOptics { floor_stripe_cells: 0.0, sun_highlight_strength: 0.0, ..WaterOptics::default() };
+    let water = WaterOptics { floor_tile_cells: 0.0, sun_highlight_strength: 0.0, ..WaterOptics::default() };
     let options = one_sample(water);
     let environment = options.environment;
     let depth = REST;

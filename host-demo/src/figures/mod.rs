@@ -409,7 +409,7 @@ impl TileContext<'_> {
         let view = field_view(&field.fields, &field.metres);
         view.validate().map_err(self.render_error())?;
         let mut image = PngTarget::new(self.width, self.height).map_err(self.render_error())?;
-        let camera = Camera::overview(&view).map_err(self.render_error())?;
+        let camera = Camera::paper_view(&view).map_err(self.render_error())?;
         let Ok(()) = render_perspective(&mut image, &view, &splashes, &camera, &RenderOptions::default());
         let frames = field.line_frames.iter().min().copied().zip(field.line_frames.iter().max().copied());
         let note = TileNote { label: v.label.clone(), frames, transverse_mm: Some(field.transverse_mm) };

@@ -1,11 +1,13 @@
 //! Times the renderer on a 640 × 360 frame of a synthetic surging wave over a 128 × 128 mesh,
 //! on one rayon thread and on the whole pool, for 1 and 2 samples per axis (2 is the default:
-//! adaptive, see `RenderOptions::antialias`).
+//! adaptive, see `RenderOptions::antialias`), seen by the default camera (`Camera::paper_view`)
+//! and, for comparison with earlier measurements, by `Camera::overview`.
 //!
 //! `cargo run --release -p waveslice-render --example render_timing [OUTPUT_DIR]`: with a directory,
 //! also writes the perspective and top-down frames there as PNGs to look at.
 //!
-//! `… render_timing --single-frame [ANTIALIAS]` renders one perspective frame and exits: on a
+//! `… render_timing --single-frame [ANTIALIAS] [overview]` renders one perspective frame (with
+//! the default camera, or the overview) and exits: on a
 //! shared machine, where timings swing with the neighbours' load, count its instructions instead
 //! (`RAYON_NUM_THREADS=1 valgrind --tool=cachegrind --cache-sim=no target/release/examples/render_timing --single-frame`).
 
@@ -111,34 +113,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     field.validate()?;
     let splashes = splashes();
-    let camera = Camera::overview(&field).expect("valid camera");
+    let paper_view = Camera::paper_view(&field)?;
+    let overview = Camera::overview(&field)?;
     let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let mut image = PngTarget::new(640, 360)?;
     if single_frame {
         let antialias = arguments.next().map_or(Ok(2), |text| text.parse())?;
+        let camera = if arguments.next().as_deref() == Some("overview") { overview } else { paper_view };
         let options = RenderOptions { antialias, ..RenderOptions::default() };
         let Ok(()) = render_perspective(&mut image, &field, &splashes, &camera, &options);
         return Ok(());
     }
 
-    println!(
-        "640×360 perspective frame, {COLUMNS}×{ROWS} mesh, {} splashes, median of {REPEATS}:",
-        splashes.len()
-    );
-    for antialias in [1, 2] {
-        let options = RenderOptions { antialias, ..RenderOptions::default() };
-        let mut render = || {
-            let Ok(()) = render_perspective(&mut image, &field, &splashes, &camera, &options);
-        };
-        let single = one_thread.install(|| milliseconds_per_frame(&mut render));
-        let (pooled, _) = milliseconds_per_frame(&mut render);
+    for (name, camera) in [("paper_view", paper_view), ("overview", overview)] {
         println!(
-            "  antialias {antialias}: one thread {}; {pooled:6.1} ms wall on {} threads",
-            describe(single),
-            rayon::current_num_threads()
+            "640×360 perspective frame, {COLUMNS}×{ROWS} mesh, {} splashes, Camera::{name}, median of {REPEATS}:",
+            splashes.len()
         );
-        if let Some(dir) = &output_dir {
-            image.save(&dir.join(format!("perspective_aa{antialias}.png")))?;
+        for antialias in [1, 2] {
+            let options = RenderOptions { antialias, ..RenderOptions::default() };
+            let mut render = || {
+                let Ok(()) = render_perspective(&mut image, &field, &splashes, &camera, &options);
+            };
+            let single = one_thread.install(|| milliseconds_per_frame(&mut render));
+            let (pooled, _) = milliseconds_per_frame(&mut render);
+            println!(
+                "  antialias {antialias}: one thread {}; {pooled:6.1} ms wall on {} threads",
+                describe(single),
+                rayon::current_num_threads()
+            );
+            if let Some(dir) = &output_dir {
+                image.save(&dir.join(format!("{name}_aa{antialias}.png")))?;
+            }
         }
     }
     let options = RenderOptions::default();

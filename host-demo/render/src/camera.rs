@@ -138,23 +138,23 @@ impl Camera {
             vertical_fov_degrees: 40.0,
             middle: 0.58,
             margin: 0.03,
-            horizontal_only: false,
-            horizon: None,
         };
         framing.frame(field, &corners)
     }
 
     /// The default view, framed like the paper's figures (SPEC §8): low over the water and
     /// close, from beyond the far (+x) corner on the z = `length_z` side, looking back towards
-    /// the piston 35° off the tank's long axis and 9° down. The waves, which travel along +x,
-    /// come towards the camera obliquely, so their crests cross the frame as ridges, the nearest
-    /// one large in the foreground, and the low angle makes the Fresnel reflection of the sky
-    /// and skyline strong enough to show every slope.
+    /// the piston 40° off the tank's long axis. The waves, which travel along +x, come towards
+    /// the camera obliquely, so their crests cross the frame as ridges, the nearest one large
+    /// in the foreground; the low angle makes the Fresnel reflection of the sky and skyline
+    /// strong enough to show every slope. 40° vertical field of view, framed for 16:9.
     ///
-    /// The camera is as close as keeps the whole near edge of the water (the z = `length_z`
-    /// side, from the rest level down to the floor) across the frame, within 2 % of its sides;
-    /// the far corners may leave the frame. The pitch puts that edge and the far side of the
-    /// water around the lower middle of a 16:9 frame, with the horizon and sky above.
+    /// The pitch puts the horizon 30 % down the frame (sky, clouds and skyline above it). The
+    /// eye sits on the line rising at 7° from the centre of the still surface, as far back as
+    /// keeps the water surface under the whole bottom edge of the frame (the near corner and
+    /// side wall just out of view below), but never lower than one water depth above the rest
+    /// level, so that crests stay below the eye. Only the tank's geometry places the camera,
+    /// never the heights, so it holds still through an animation.
     ///
     /// ```
     /// use waveslice_render::{Camera, HeightFieldView};
@@ -164,8 +164,9 @@ impl Camera {
     ///     heights: &heights, rest_level: 0.16, floor: 0.0,
     /// };
     /// let camera = Camera::paper_view(&field)?;
-    /// // Low: the eye is within a tank length of the water.
-    /// assert!(camera.position()[1] - 0.16 < 1.6);
+    /// // Low: the eye is within a tank length of the water, and above one water depth.
+    /// let height = camera.position()[1] - 0.16;
+    /// assert!(height >= 0.16 - 1e-9 && height < 1.6);
     /// # Ok::<(), waveslice_render::RenderError>(())
     /// ```
     ///
@@ -174,19 +175,67 @@ impl Camera {
     /// [`HeightFieldView::validate`].
     pub fn paper_view(field: &HeightFieldView) -> Result<Self, RenderError> {
         field.validate()?;
-        let (x, z) = (field.length_x, field.length_z);
+        const ELEVATION_DEGREES: f64 = 7.0;
+        const BEARING_DEGREES: f64 = 40.0;
+        const VERTICAL_FOV_DEGREES: f64 = 40.0;
+        /// Where the horizon sits, as a fraction of the frame height from the top.
+        const HORIZON: f64 = 0.3;
         let rest = field.rest_level;
-        let near_edge = [[0.0, rest, z], [x, rest, z]];
-        let framing = Framing {
-            elevation_degrees: 7.0,
-            bearing_degrees: 40.0,
-            vertical_fov_degrees: 40.0,
-            middle: 0.85,
-            margin: -0.35,
-            horizontal_only: true,
-            horizon: Some(0.3),
+        let centre = Vec3::new(field.length_x / 2.0, rest, field.length_z / 2.0);
+        let (elevation, bearing) = (ELEVATION_DEGREES.to_radians(), BEARING_DEGREES.to_radians());
+        let towards_eye =
+            Vec3::new(bearing.sin() * elevation.cos(), elevation.sin(), bearing.cos() * elevation.cos());
+        let level_forward = Vec3::new(-towards_eye.x, 0.0, -towards_eye.z).normalized();
+        // The horizon lies `focal · tan(pitch)` above the image centre.
+        let pitch = ((0.5 - HORIZON) * 2.0 * (VERTICAL_FOV_DEGREES.to_radians() / 2.0).tan()).atan();
+        let forward = level_forward * pitch.cos() + Vec3::new(0.0, -pitch.sin(), 0.0);
+        let camera_at = |distance: f64| -> Result<Self, RenderError> {
+            let eye = centre + towards_eye * distance;
+            Self::look_at_with_up(
+                eye.to_array(),
+                (eye + forward).to_array(),
+                [0.0, 1.0, 0.0],
+                VERTICAL_FOV_DEGREES,
+            )
         };
-        framing.frame(field, &near_edge)
+        let (width, height) = (1600, 900);
+        // Whether the rays through the bottom edge's corners and middle meet the still surface
+        // inside the tank. True as the distance goes to 0 (they point down from just above the
+        // centre), false far away: bisect for the farthest distance where it holds.
+        let water_under_bottom_edge = |camera: &Self| {
+            [0.02, 0.5, 0.98].iter().all(|&across| {
+                let d =
+                    camera.ray_through(across * f64::from(width), 0.98 * f64::from(height), width, height);
+                let drop = camera.position.y - rest;
+                if d.y >= 0.0 {
+                    return false;
+                }
+                let t = drop / -d.y;
+                let (x, z) = (camera.position.x + t * d.x, camera.position.z + t * d.z);
+                (0.0..=field.length_x).contains(&x) && (0.0..=field.length_z).contains(&z)
+            })
+        };
+        let radius = 0.5 * field.length_x.hypot(field.length_z);
+        let (mut near, mut far) = (0.0, 100.0 * radius);
+        for _ in 0..48 {
+            let middle = 0.5 * (near + far);
+            if water_under_bottom_edge(&camera_at(middle)?) {
+                near = middle;
+            } else {
+                far = middle;
+            }
+        }
+        // Never lower than half a water depth above the rest level, and a whole depth when over
+        // the water, so that ordinary crests stay below the eye.
+        let camera = camera_at(near)?;
+        let [x, y, z] = camera.position();
+        let over_the_water = (0.0..=field.length_x).contains(&x) && (0.0..=field.length_z).contains(&z);
+        let depth = (rest - field.floor).abs();
+        let lowest = if over_the_water { depth } else { 0.5 * depth };
+        if y - rest < lowest {
+            return camera_at(lowest / elevation.sin());
+        }
+        Ok(camera)
     }
 
     /// The camera position, in metres.
@@ -240,7 +289,7 @@ impl Camera {
     }
 }
 
-/// How a framed constructor places the camera: the direction it looks from, its lens, and
+/// How [`Camera::overview`] places the camera: the direction it looks from, its lens, and
 /// where the points it must show go in a 16:9 frame.
 #[derive(Clone, Copy, Debug)]
 struct Framing {
@@ -253,11 +302,6 @@ struct Framing {
     middle: f64,
     /// Fraction of the frame's width (and height) left clear at each side.
     margin: f64,
-    /// Fit the points horizontally only (they may leave the frame at the top or bottom).
-    horizontal_only: bool,
-    /// Where the horizon should be, as a fraction of the height from the top: fixes the pitch
-    /// instead of trimming it towards `middle`.
-    horizon: Option<f64>,
 }
 
 impl Framing {
@@ -287,8 +331,7 @@ impl Framing {
         let fits = |camera: &Camera| {
             points.iter().all(|&point| {
                 camera.project(point, width, height).is_some_and(|p| {
-                    inside.contains(&(p.x / f64::from(width)))
-                        && (self.horizontal_only || inside.contains(&(p.y / f64::from(height))))
+                    inside.contains(&(p.x / f64::from(width))) && inside.contains(&(p.y / f64::from(height)))
                 })
             })
         };
@@ -310,11 +353,6 @@ impl Framing {
         // Start a few degrees above the tank centre, then trim: each pass moves the points'
         // image middle to `middle` (an angle per image fraction of about the field of view)
         // and refits the distance. Three passes settle it to within a pixel or two.
-        if let Some(horizon) = self.horizon {
-            // The horizon lies `focal · tan(pitch)` above the image centre.
-            let pitch = ((0.5 - horizon) * 2.0 * (fov.to_radians() / 2.0).tan()).atan();
-            return closest_fit(pitch);
-        }
         let mut pitch = elevation - 3.0_f64.to_radians();
         let mut camera = closest_fit(pitch)?;
         for _ in 0..3 {
@@ -389,6 +427,93 @@ mod tests {
                 right - left > 320.0 || bottom - top > 180.0,
                 "{length_x}×{length_z}: too small: x {left}..{right}, y {top}..{bottom}"
             );
+        }
+    }
+
+    /// The fraction of a `width × height` image whose pixel-centre rays meet the rest-level
+    /// plane inside the tank's footprint or enter the tank through its side walls, measured by
+    /// a slab test against the water box (independent of the renderer's march).
+    fn water_coverage(camera: &Camera, field: &HeightFieldView, width: u32, height: u32) -> (f64, f64) {
+        let origin = camera.origin();
+        let (mut lower, mut all) = (0_u32, 0_u32);
+        for y in 0..height {
+            for x in 0..width {
+                let d = camera.ray_through(f64::from(x) + 0.5, f64::from(y) + 0.5, width, height);
+                let (mut enter, mut exit) = (0.0_f64, f64::INFINITY);
+                let box_axes = [
+                    (origin.x, d.x, field.length_x),
+                    (origin.y - field.floor, d.y, field.rest_level - field.floor),
+                    (origin.z, d.z, field.length_z),
+                ];
+                for (start, step, length) in box_axes {
+                    if step.abs() < 1e-12 {
+                        if start < 0.0 || start > length {
+                            exit = -1.0;
+                        }
+                        continue;
+                    }
+                    let (a, b) = (-start / step, (length - start) / step);
+                    enter = enter.max(a.min(b));
+                    exit = exit.min(a.max(b));
+                }
+                if enter <= exit {
+                    all += 1;
+                    if y >= height / 3 {
+                        lower += 1;
+                    }
+                }
+            }
+        }
+        let pixels = f64::from(width * height);
+        (f64::from(all) / pixels, f64::from(lower) / (pixels * 2.0 / 3.0))
+    }
+
+    /// The paper view frames every tank shape like the paper's figures: the horizon (sky) 30 %
+    /// down the frame, the middle of the water's far edge in the frame, the water filling
+    /// almost all of the lower two thirds (measured: 0.88 to 0.91 for the common tanks, 0.83
+    /// and 0.66 for the two narrow ones), and the eye low, but above the water by at least
+    /// half its depth (a whole depth if it is over the water).
+    #[test]
+    fn the_paper_view_fills_the_lower_frame_with_water_for_any_tank() {
+        let (rest, depth) = (0.16, 0.16);
+        // Narrow tanks fill less: the eye must back off to its lowest height above the water,
+        // and the strip no longer spans the frame's bottom corners.
+        let tanks = [(1.6, 1.0, 0.85), (3.5, 1.0, 0.85), (1.0, 1.0, 0.85), (8.0, 0.5, 0.75), (0.3, 2.0, 0.6)];
+        for (length_x, length_z, filled) in tanks {
+            let heights = [rest; 4];
+            let field = HeightFieldView {
+                columns: 2,
+                rows: 2,
+                length_x,
+                length_z,
+                heights: &heights,
+                rest_level: rest,
+                floor: rest - depth,
+            };
+            let camera = Camera::paper_view(&field).expect("valid camera");
+            let tank = format!("{length_x}×{length_z}");
+            let (width, height) = (160, 90);
+            let [x, y, z] = camera.position();
+            let over = (0.0..=length_x).contains(&x) && (0.0..=length_z).contains(&z);
+            let above = y - rest;
+            assert!(
+                above >= 0.5 * depth - 1e-9
+                    && (!over || above >= depth - 1e-9)
+                    && above < length_x.max(length_z),
+                "{tank}: the eye {:?} is too low or too high",
+                camera.position()
+            );
+            let far_ahead = [x + 1e4 * camera.forward.x, y, z + 1e4 * camera.forward.z];
+            let horizon = camera.project(far_ahead, width, height).expect("the horizon is ahead");
+            assert!((horizon.y / f64::from(height) - 0.3).abs() < 1e-9, "{tank}: horizon at {horizon:?}");
+            let far_middle = camera.project([length_x / 2.0, rest, 0.0], width, height).expect("ahead");
+            assert!(
+                (0.0..f64::from(width)).contains(&far_middle.x)
+                    && (0.0..f64::from(height)).contains(&far_middle.y),
+                "{tank}: the far edge's middle is out of frame at {far_middle:?}"
+            );
+            let (all, lower) = water_coverage(&camera, &field, width, height);
+            assert!(lower > filled, "{tank}: water covers only {lower} of the lower frame ({all} of all)");
         }
     }
 

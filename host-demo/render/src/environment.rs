@@ -23,9 +23,10 @@ use super::vector::Vec3;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Environment {
     /// Direction towards the sun (need not be unit length; must not be zero).
-    /// Default: 24° above the horizon, ahead and to the left of the
-    /// [`Camera::paper_view`](super::Camera::paper_view) camera, so that wave faces turned
-    /// towards it glitter and the disc itself stays out of the frame.
+    /// Default: 40° above the horizon, ahead of the
+    /// [`Camera::paper_view`](super::Camera::paper_view) camera and a little to its left,
+    /// above the frame: still water mirrors it below the frame, so only wave faces tilted
+    /// towards the camera glitter with it, which marks the steep fronts.
     pub sun_direction: [f64; 3],
     /// Radiance of the sun disc. Default (20, 19, 16): far above 1 so that even a weak Fresnel
     /// reflection of it saturates to white.
@@ -69,7 +70,7 @@ pub struct Environment {
 impl Default for Environment {
     fn default() -> Self {
         Self {
-            sun_direction: [-0.55, 0.45, -0.70],
+            sun_direction: [-0.64, 0.643, -0.42],
             sun_radiance: LinearRgb::new(20.0, 19.0, 16.0),
             sun_radius_degrees: 0.8,
             sun_glow: LinearRgb::new(0.9, 0.75, 0.5),
@@ -253,20 +254,34 @@ impl PreparedSky {
     }
 }
 
+/// Half the width of the grout between tiles, as a fraction of a tile.
+const GROUT: f64 = 0.05;
+
+/// Brightness of the grout, as a factor of the light tiles' colour.
+const GROUT_TONE: f64 = 0.3;
+
 /// The brightness of a tiled floor at (`u`, `v`) in tile units, as a factor: 1 on light tiles,
 /// 0.6 on dark ones (a checker), 0.3 on the grout between them (a tenth of a tile wide).
 pub(crate) fn tile_tone(u: f64, v: f64) -> f64 {
-    const GROUT: f64 = 0.05;
     let (u_cell, u_fraction) = split(u);
     let (v_cell, v_fraction) = split(v);
-    let near_edge = |f: f64| !(GROUT..=1.0 - GROUT).contains(&f);
-    if near_edge(u_fraction) || near_edge(v_fraction) {
-        0.3
+    if on_grout(u_fraction) || on_grout(v_fraction) {
+        GROUT_TONE
     } else if (u_cell ^ v_cell) & 1 == 0 {
         1.0
     } else {
         0.6
     }
+}
+
+/// The grout lines at integer `u` alone, as a factor: 0.3 on them, 1 between.
+pub(crate) fn grout_tone(u: f64) -> f64 {
+    if on_grout(split(u).1) { GROUT_TONE } else { 1.0 }
+}
+
+/// Whether a position `fraction` (0..1) across a tile lies on the grout at its edges.
+fn on_grout(fraction: f64) -> bool {
+    !(GROUT..=1.0 - GROUT).contains(&fraction)
 }
 
 /// Integer part (floor, saturating far beyond any tile a pixel can show) and fraction of `x`.

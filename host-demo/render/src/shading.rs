@@ -6,7 +6,7 @@
 //! the Fresnel approximation; Beer–Lambert attenuation `exp(−σ·path)` per colour channel.
 
 use super::color::LinearRgb;
-use super::environment::{Environment, PreparedSky, tile_tone};
+use super::environment::{Environment, PreparedSky, grout_tone, tile_tone};
 use super::height_field::HeightFieldView;
 use super::vector::Vec3;
 
@@ -52,9 +52,9 @@ pub struct WaterOptics {
     /// make refraction visible: their grout lines are straight under a flat surface and bend
     /// under a sloping one. Default 8; 0 draws a plain floor.
     ///
-    /// The top-down view draws one row of tiles stretched along z (bands across x), so that its
-    /// floor is uniform along z and cannot break the plain-duplication oracle (identical image
-    /// rows for a field uniform along z).
+    /// The top-down view draws only the grout lines that run along z (stripes across x), so that
+    /// its floor is uniform along z and cannot break the plain-duplication oracle (identical
+    /// image rows for a field uniform along z).
     pub floor_tile_cells: f64,
     /// Peak radiance added by the Blinn–Phong sun highlight. Default 0.8; 0 turns it off.
     pub sun_highlight_strength: f64,
@@ -81,7 +81,7 @@ impl Default for WaterOptics {
 pub(crate) enum FloorPattern {
     /// Checkered tiles with grout lines along both axes (the perspective view).
     Tiles,
-    /// One row of tiles stretched along z: bands across x, uniform along z (the top-down view).
+    /// Only the grout lines that run along z: stripes across x, uniform along z (the top-down view).
     StripesAcrossX,
 }
 
@@ -234,9 +234,9 @@ impl<'a> SurfaceShader<'a> {
         let (u, v) = (x * self.inverse_tile, z * self.inverse_tile);
         let tone = match self.pattern {
             FloorPattern::Tiles => tile_tone(u, v),
-            // The tiles' row at v = ½ (mid-tile, away from the grout along z), the same at every
-            // z: bands of light and dark tiles split by grout lines.
-            FloorPattern::StripesAcrossX => tile_tone(u, 0.5),
+            // Only the grout lines along z, the same at every z: bands of light and dark tiles
+            // would be as uniform along z, but hide the wave's own shading from above.
+            FloorPattern::StripesAcrossX => grout_tone(u),
         };
         self.water.floor_color * tone
     }

@@ -8,10 +8,15 @@
 //!   from central differences.
 //! - `ray_march`: where a view ray first meets the water (block ceilings to skip empty space,
 //!   cell-sized steps, regula falsi).
-//! - [`Camera`] (`camera`): perspective primary rays and the projection used by sprites.
-//! - [`Environment`] (`environment`): the procedural sky, sun and horizon the water reflects.
+//! - [`Camera`] (`camera`): perspective primary rays and the projection used by sprites;
+//!   [`Camera::paper_view`] (the default: low, close and oblique, like the paper's figures)
+//!   and [`Camera::overview`] (the whole tank).
+//! - [`Environment`] (`environment`): the procedural surroundings the water reflects, a
+//!   direction-only stand-in for the paper's cube map: sky with fBm clouds, sun, a skyline of
+//!   hills and trees, a tiled ground; deterministic (fixed integer hashes, no randomness).
 //! - [`fresnel_schlick`], [`WaterOptics`] (`shading`): Fresnel split between reflection and
-//!   refraction with Beer–Lambert absorption over a striped floor, plus the sun highlight.
+//!   refraction with Beer–Lambert absorption over a tiled floor (seen through the surface and
+//!   through the side walls), plus the sun highlight.
 //! - [`Splash`] (`sprites`): soft, depth-tested point sprites.
 //! - [`render_perspective`] (`perspective`) and [`render_top_down`] (`top_down`): the two views,
 //!   supersampled per [`RenderOptions`] (`options`), rows in parallel with rayon. Both shade into
@@ -22,14 +27,20 @@
 //! # Cost
 //!
 //! One 640 × 360 perspective frame of the `render_timing` example (a synthetic surging wave on
-//! a 128 × 128 mesh, 400 splashes, default camera), on one rayon thread of the 2-core build
-//! machine, which other jobs were loading at the time (load average 4 to 7):
+//! a 128 × 128 mesh, 400 splashes, [`Camera::overview`], the default camera until issue 20),
+//! on one rayon thread of the 2-core build machine, which other jobs were loading at the time
+//! (load average 4 to 7), before the structured environment:
 //!
 //! | antialias | samples per pixel | instructions (cachegrind) | on-CPU time |
 //! |---|---|---|---|
 //! | 1 | 1 | 177 M | 24–30 ms |
 //! | 2 (default: adaptive, threshold 0.08) | ≈ 1.1 | 274 M | 40–46 ms |
 //! | 2, threshold 0.03 | ≈ 1.3 | 363 M | 58–62 ms |
+//!
+//! With the structured environment (clouds, skyline, tiles) the overview frame measured the
+//! same on-CPU time as before it (32.0 against 31.8 ms at antialias 2, 20.0 against 18.5 ms
+//! at 1); the default [`Camera::paper_view`] frame costs 40 ms at antialias 2 (24 ms at 1),
+//! because water, which must be ray-marched, fills most of its frame instead of a third.
 //!
 //! Three fifths of the instructions are the ray march. The few refined pixels cost as much
 //! as many others, because they sit where rays graze the water. Instruction counts are the
@@ -47,7 +58,7 @@
 //!     heights: &heights, rest_level: 0.5, floor: 0.0,
 //! };
 //! let mut image = PngTarget::new(64, 36)?;
-//! render_perspective(&mut image, &field, &[], &Camera::overview(&field)?, &RenderOptions::default())?;
+//! render_perspective(&mut image, &field, &[], &Camera::paper_view(&field)?, &RenderOptions::default())?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 

@@ -45,3 +45,16 @@ fn matches_schlicks_formula_in_between() {
         assert!((fresnel_schlick(cos, 1.33) - expected).abs() < 1e-15, "{angle}°");
     }
 }
+
+/// At normal incidence Schlick's term is exact for any pair of media: R0 = ((n1 − n2)/(n1 + n2))²
+/// with the relative index n = n2/n1 (air to water, air to glass, water to glass), and it
+/// reaches 1 at grazing incidence for each.
+#[test]
+fn head_on_reflectance_is_the_dielectric_r0_for_any_pair_of_media() {
+    for (n1, n2) in [(1.0_f64, 1.33_f64), (1.0, 1.5), (1.33, 1.5), (1.0, 2.4)] {
+        let exact = ((n1 - n2) / (n1 + n2)).powi(2);
+        let head_on = fresnel_schlick(1.0, n2 / n1);
+        assert!((head_on - exact).abs() < 1e-15, "{n1} → {n2}: {head_on} against {exact}");
+        assert!((fresnel_schlick(1e-9, n2 / n1) - 1.0).abs() < 1e-8, "{n1} → {n2} at grazing");
+    }
+}

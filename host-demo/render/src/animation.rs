@@ -57,6 +57,10 @@ impl ApngWriter {
         let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
+        // fdeflate: with the structured environment, the default (`Balanced`) deflate took a
+        // quarter of a 640 × 360 frame's time in `waveslice render`; `Fast` is several times
+        // quicker for somewhat larger files (measured in the commit that chose it).
+        encoder.set_compression(png::Compression::Fast);
         // 0 plays: loop forever.
         encoder.set_animated(frames, 0).map_err(png_error)?;
         encoder.set_frame_delay(delay_ms, 1000).map_err(png_error)?;

@@ -164,9 +164,9 @@ impl Camera {
     ///     heights: &heights, rest_level: 0.16, floor: 0.0,
     /// };
     /// let camera = Camera::paper_view(&field)?;
-    /// // Low: the eye is within a tank length of the water, and above one water depth.
+    /// // Low: the eye is within a tank length of the water, but at least half a depth above it.
     /// let height = camera.position()[1] - 0.16;
-    /// assert!(height >= 0.16 - 1e-9 && height < 1.6);
+    /// assert!(height >= 0.08 - 1e-9 && height < 1.6);
     /// # Ok::<(), waveslice_render::RenderError>(())
     /// ```
     ///

@@ -87,6 +87,10 @@ impl PngTarget {
         let mut encoder = png::Encoder::new(BufWriter::new(file), self.width, self.height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
+        // fdeflate: with the structured environment, the default (`Balanced`) deflate took a
+        // quarter of a 640 × 360 frame's time in `waveslice render`; `Fast` is several times
+        // quicker for somewhat larger files (measured in the commit that chose it).
+        encoder.set_compression(png::Compression::Fast);
         let png_error = |error| RenderError::from_png(path, error);
         let mut writer = encoder.write_header().map_err(png_error)?;
         writer.write_image_data(&self.rgb).map_err(png_error)?;

@@ -246,6 +246,12 @@ impl std::error::Error for GalleryError {
     }
 }
 
+/// Clocks, evenly spread, among which the still is chosen.
+const STILL_CANDIDATES: usize = 240;
+
+/// The least share of the widest spread a still with a splash particle must show to be chosen.
+const SPLASH_STILL_SPREAD: f64 = 0.8;
+
 /// Seconds of start-up the measurements leave out: the piston's first swing (2 s in the
 /// paper-sized scenes, 1 s in the 3 s small ones).
 fn start_up_s(small: bool) -> f64 {
@@ -306,15 +312,24 @@ fn picture(
     let figures = FrameFigures::measure(&bake.sequence, scene.simulation.spacing, start_up_s(options.small));
     let clocks = frame_clocks(&blob, 6);
     let spread = height_spread(blob, &clocks).map_err(GalleryError::Show)?;
-    // The still shows the clock, of the animation's, where the field spreads most.
-    let candidates = frame_clocks(&blob, options.frames.max(1));
-    let mut best = (f64::NEG_INFINITY, 0.0);
-    for &tau in &candidates {
-        let s = height_spread(blob, &[tau]).map_err(GalleryError::Show)?;
-        if s > best.0 {
-            best = (s, tau);
+    // The still shows the clock, of `STILL_CANDIDATES`, where the field spreads most, unless
+    // one holding a real splash particle (the paper's "surging wave with splashes") spreads
+    // at least `SPLASH_STILL_SPREAD` of that.
+    let mut animator = player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
+    let (mut widest, mut widest_with_splash) = ((f64::NEG_INFINITY, 0.0), (f64::NEG_INFINITY, 0.0));
+    for tau in frame_clocks(&blob, STILL_CANDIDATES) {
+        animator.set_clock(waveslice_core::fixed::types::U16F16::from_num(tau));
+        let splash = !animator.splashes().is_empty();
+        let spread = height_spread(blob, &[tau]).map_err(GalleryError::Show)?;
+        if spread > widest.0 {
+            widest = (spread, tau);
+        }
+        if splash && spread > widest_with_splash.0 {
+            widest_with_splash = (spread, tau);
         }
     }
+    let still_clock =
+        if widest_with_splash.0 >= SPLASH_STILL_SPREAD * widest.0 { widest_with_splash.1 } else { widest.1 };
     let fields = *blob.fields();
     let still_options = ShowOptions {
         width: options.still.0,
@@ -324,7 +339,7 @@ fn picture(
     };
     let mut animator =
         player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
-    let image = render_frame(&mut *animator, &fields, best.1, &still_options).map_err(GalleryError::Show)?;
+    let image = render_frame(&mut *animator, &fields, still_clock, &still_options).map_err(GalleryError::Show)?;
     let still = PathBuf::from(format!("gallery/{}.png", entry.name));
     image
         .save(&images.join(format!("{}.png", entry.name)))

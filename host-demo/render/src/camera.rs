@@ -150,7 +150,7 @@ impl Camera {
     /// strong enough to show every slope. 40° vertical field of view, framed for 16:9.
     ///
     /// The pitch puts the horizon 30 % down the frame (sky, clouds and skyline above it). The
-    /// eye sits on the line rising at 7° from the centre of the still surface, as far back as
+    /// eye sits on the line rising at 12° from the centre of the still surface, as far back as
     /// keeps the water surface under the whole bottom edge of the frame (the near corner and
     /// side wall just out of view below), but never lower than one water depth above the rest
     /// level, so that crests stay below the eye. Only the tank's geometry places the camera,
@@ -175,7 +175,7 @@ impl Camera {
     /// [`HeightFieldView::validate`].
     pub fn paper_view(field: &HeightFieldView) -> Result<Self, RenderError> {
         field.validate()?;
-        const ELEVATION_DEGREES: f64 = 7.0;
+        const ELEVATION_DEGREES: f64 = 12.0;
         const BEARING_DEGREES: f64 = 40.0;
         const VERTICAL_FOV_DEGREES: f64 = 40.0;
         /// Where the horizon sits, as a fraction of the frame height from the top.

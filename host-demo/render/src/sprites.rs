@@ -18,6 +18,8 @@ pub struct Splash {
 pub(crate) struct SpriteStyle {
     /// World radius, metres.
     pub radius: f64,
+    /// Largest radius on screen as a fraction of the image height (0: no cap).
+    pub max_radius_of_height: f64,
     pub opacity: f64,
     pub color: LinearRgb,
 }
@@ -27,6 +29,7 @@ impl SpriteStyle {
     pub fn new(options: &RenderOptions, cell: f64) -> Self {
         Self {
             radius: options.splash_radius_cells.max(0.0) * cell,
+            max_radius_of_height: options.splash_max_radius_of_height.max(0.0),
             opacity: options.splash_opacity.clamp(0.0, 1.0),
             color: options.splash_color,
         }
@@ -49,8 +52,9 @@ pub(crate) fn splat_perspective(
         .filter_map(|splash| camera.project(splash.position, width, height))
         .collect();
     projected.sort_by(|a, b| b.distance.total_cmp(&a.distance));
+    let cap = if style.max_radius_of_height > 0.0 { style.max_radius_of_height * f64::from(height) } else { f64::INFINITY };
     for point in projected {
-        let radius = style.radius * point.pixels_per_metre;
+        let radius = (style.radius * point.pixels_per_metre).min(cap);
         let disc = Disc { centre: (point.x, point.y), radius: (radius, radius), depth: Some(point.distance) };
         disc.blend_into(frame, style);
     }

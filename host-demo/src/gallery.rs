@@ -315,7 +315,8 @@ fn picture(
     // The still shows the clock, of `STILL_CANDIDATES`, where the field spreads most, unless
     // one holding a real splash particle (the paper's "surging wave with splashes") spreads
     // at least `SPLASH_STILL_SPREAD` of that.
-    let mut animator = player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
+    let mut animator =
+        player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
     let (mut widest, mut widest_with_splash) = ((f64::NEG_INFINITY, 0.0), (f64::NEG_INFINITY, 0.0));
     for tau in frame_clocks(&blob, STILL_CANDIDATES) {
         animator.set_clock(waveslice_core::fixed::types::U16F16::from_num(tau));
@@ -339,7 +340,8 @@ fn picture(
     };
     let mut animator =
         player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
-    let image = render_frame(&mut *animator, &fields, still_clock, &still_options).map_err(GalleryError::Show)?;
+    let image =
+        render_frame(&mut *animator, &fields, still_clock, &still_options).map_err(GalleryError::Show)?;
     let still = PathBuf::from(format!("gallery/{}.png", entry.name));
     image
         .save(&images.join(format!("{}.png", entry.name)))

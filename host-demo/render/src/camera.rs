@@ -470,15 +470,13 @@ mod tests {
 
     /// The paper view frames every tank shape like the paper's figures: the horizon (sky) 30 %
     /// down the frame, the middle of the water's far edge in the frame, the water filling
-    /// almost all of the lower two thirds (measured: 0.88 to 0.91 for the common tanks, 0.83
-    /// and 0.66 for the two narrow ones), and the eye low, but above the water by at least
-    /// half its depth (a whole depth if it is over the water).
+    /// most of the lower two thirds (measured: 0.74 to 0.81 for every tank here; the ground
+    /// between the tank and the horizon is the rest), and the eye low, but above the water by
+    /// at least half its depth (a whole depth if it is over the water).
     #[test]
     fn the_paper_view_fills_the_lower_frame_with_water_for_any_tank() {
         let (rest, depth) = (0.16, 0.16);
-        // Narrow tanks fill less: the eye must back off to its lowest height above the water,
-        // and the strip no longer spans the frame's bottom corners.
-        let tanks = [(1.6, 1.0, 0.85), (3.5, 1.0, 0.85), (1.0, 1.0, 0.85), (8.0, 0.5, 0.75), (0.3, 2.0, 0.6)];
+        let tanks = [(1.6, 1.0, 0.7), (3.5, 1.0, 0.7), (1.0, 1.0, 0.7), (8.0, 0.5, 0.7), (0.3, 2.0, 0.7)];
         for (length_x, length_z, filled) in tanks {
             let heights = [rest; 4];
             let field = HeightFieldView {

@@ -30,9 +30,10 @@ pub struct RenderOptions {
     /// Sprites smaller than a pixel are drawn one pixel wide with their opacity scaled by
     /// their true area, so distant splashes fade instead of flickering.
     pub splash_radius_cells: f64,
-    /// Largest sprite radius on screen, as a fraction of the image height. Default 0.006 (2
-    /// pixels at 360 lines): a droplet passing close to a low camera stays a droplet instead
-    /// of a blurred disc the size of a cloud. Range ≥ 0 (0: no cap).
+    /// Largest sprite radius on screen, as a fraction of the image height, but never below 1.5
+    /// pixels. Default 0.006 (2.2 pixels at 360 lines): a droplet passing close to a low
+    /// camera stays a droplet instead of a blurred disc the size of a cloud. Range ≥ 0 (0: no
+    /// cap).
     pub splash_max_radius_of_height: f64,
     /// Opacity at a sprite's centre, falling to 0 at its rim as `(1 − r²)²`. Default 0.85; range 0..=1.
     pub splash_opacity: f64,

@@ -52,7 +52,12 @@ pub(crate) fn splat_perspective(
         .filter_map(|splash| camera.project(splash.position, width, height))
         .collect();
     projected.sort_by(|a, b| b.distance.total_cmp(&a.distance));
-    let cap = if style.max_radius_of_height > 0.0 { style.max_radius_of_height * f64::from(height) } else { f64::INFINITY };
+    // Never below 1.5 pixels, so that the cap never makes a droplet fainter than a pixel.
+    let cap = if style.max_radius_of_height > 0.0 {
+        (style.max_radius_of_height * f64::from(height)).max(1.5)
+    } else {
+        f64::INFINITY
+    };
     for point in projected {
         let radius = (style.radius * point.pixels_per_metre).min(cap);
         let disc = Disc { centre: (point.x, point.y), radius: (radius, radius), depth: Some(point.distance) };

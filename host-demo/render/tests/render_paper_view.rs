@@ -129,3 +129,19 @@ fn splashes_stand_out_over_the_water() {
     assert!(drawn.r() >= 225 && drawn.g() >= 220 && drawn.b() >= 190, "the splash pixel is {drawn:?}");
     assert!(u16::from(drawn.r()) + u16::from(drawn.g()) > u16::from(water.r()) + u16::from(water.g()) + 60);
 }
+
+/// A droplet that passes just in front of the low camera stays a droplet: its sprite covers
+/// no more than the capped radius (1.5 pixels at this size), not a disc that fills the sky.
+#[test]
+fn a_droplet_next_to_the_eye_stays_small() {
+    let heights = swell(0.03);
+    let camera = Camera::paper_view(&field(&heights)).expect("valid camera");
+    let [x, y, z] = camera.position();
+    let ray = camera.ray_direction(80.5, 30.5, WIDTH, HEIGHT);
+    // 5 cm from the eye: uncapped, 0.6 cells of 2.5 cm would be tens of pixels wide.
+    let at = [x + 0.05 * ray[0], y + 0.05 * ray[1], z + 0.05 * ray[2]];
+    let with = render(&heights, &[Splash { position: at }]);
+    let without = render(&heights, &[]);
+    let changed = changed_fraction(&with, &without, 0) * f64::from(WIDTH * HEIGHT);
+    assert!(changed >= 1.0 && changed <= 12.0, "the sprite changed {changed} pixels");
+}

@@ -300,12 +300,18 @@ fn parse_size(size: &str) -> Result<(u32, u32)> {
     }
 }
 
+/// The clock in Q16.16, checked after rounding: a value just below the limit rounds up to it
+/// and would wrap to 0 in the fixed-point type.
 fn tau_q16(tau: f64) -> Result<U16F16> {
     let limit = f64::from(CLOCK_AND_SPEED_LIMIT);
-    if !(tau.is_finite() && (0.0..limit).contains(&tau)) {
-        bail!("--tau {tau} is out of range (allowed: 0 <= tau < {limit} noise rows)");
+    let rounded = (tau.is_finite() && (0.0..limit).contains(&tau)).then(|| U16F16::checked_from_num(tau));
+    match rounded.flatten() {
+        Some(clock) => Ok(clock),
+        None => bail!(
+            "--tau {tau} is out of range (allowed: 0 <= tau <= {} noise rows, the largest Q16.16 clock)",
+            U16F16::MAX.to_num::<f64>()
+        ),
     }
-    Ok(U16F16::from_num(tau))
 }
 
 /// The blob is written at the end of a bake, possibly after hours of simulation: a path that

@@ -26,6 +26,16 @@ fn a_negative_tau_is_a_range_error() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("--tau -1 is out of range") && !stderr.contains("-- -1"), "{stderr}");
+    // Below the limit, but it rounds up to 65536 and would wrap to the clock 0.
+    for args in [
+        &["--tau", "65535.9999999", "--at", "8,8"][..],
+        &["--tau", "65535.9999999", "-o", out.to_str().expect("utf-8")],
+    ] {
+        let run = waveslice(&[&["heights", &fixture()][..], args].concat());
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("--tau 65535.9999999 is out of range"), "{stderr}");
+    }
 }
 
 /// An output the blob cannot be written to is refused before the simulation: no checkpoint

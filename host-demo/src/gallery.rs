@@ -249,8 +249,8 @@ impl std::error::Error for GalleryError {
 /// Clocks, evenly spread, among which the still is chosen.
 const STILL_CANDIDATES: usize = 240;
 
-/// The least share of the widest spread a still with a splash particle must show to be chosen.
-const SPLASH_STILL_SPREAD: f64 = 0.8;
+/// The least share of the widest spread a clock must show to be the still.
+const STILL_SPREAD: f64 = 0.5;
 
 /// Seconds of start-up the measurements leave out: the piston's first swing (2 s in the
 /// paper-sized scenes, 1 s in the 3 s small ones).
@@ -312,25 +312,23 @@ fn picture(
     let figures = FrameFigures::measure(&bake.sequence, scene.simulation.spacing, start_up_s(options.small));
     let clocks = frame_clocks(&blob, 6);
     let spread = height_spread(blob, &clocks).map_err(GalleryError::Show)?;
-    // The still shows the clock, of `STILL_CANDIDATES`, where the field spreads most, unless
-    // one holding a real splash particle (the paper's "surging wave with splashes") spreads
-    // at least `SPLASH_STILL_SPREAD` of that.
+    // The still shows, of `STILL_CANDIDATES` clocks whose field spreads at least
+    // `STILL_SPREAD` of the widest, the one with the most real splash particles (the paper's
+    // "surging wave with splashes"), and among equals the widest.
     let mut animator =
         player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
-    let (mut widest, mut widest_with_splash) = ((f64::NEG_INFINITY, 0.0), (f64::NEG_INFINITY, 0.0));
+    let mut candidates = Vec::with_capacity(STILL_CANDIDATES);
     for tau in frame_clocks(&blob, STILL_CANDIDATES) {
         animator.set_clock(waveslice_core::fixed::types::U16F16::from_num(tau));
-        let splash = !animator.splashes().is_empty();
-        let spread = height_spread(blob, &[tau]).map_err(GalleryError::Show)?;
-        if spread > widest.0 {
-            widest = (spread, tau);
-        }
-        if splash && spread > widest_with_splash.0 {
-            widest_with_splash = (spread, tau);
-        }
+        let splashes = animator.splashes().len();
+        candidates.push((splashes, height_spread(blob, &[tau]).map_err(GalleryError::Show)?, tau));
     }
-    let still_clock =
-        if widest_with_splash.0 >= SPLASH_STILL_SPREAD * widest.0 { widest_with_splash.1 } else { widest.1 };
+    let widest = candidates.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max);
+    let still_clock = candidates
+        .iter()
+        .filter(|c| c.1 >= STILL_SPREAD * widest)
+        .max_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))
+        .map_or(0.0, |c| c.2);
     let fields = *blob.fields();
     let still_options = ShowOptions {
         width: options.still.0,

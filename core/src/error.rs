@@ -151,7 +151,7 @@ impl fmt::Display for BlobError {
 
 impl core::error::Error for BlobError {}
 
-/// Why an [`Animator`](crate::Animator) could not be built from a blob and settings.
+/// Why an [`Surge`](crate::Surge) could not be built from a blob and settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum SettingsError {

@@ -51,7 +51,7 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 ///    mean below −32768, where `B` was raised to 0, may leave `r + 2 S_den` negative: raised to
 ///    0, the height saturates to −32768 as it should.)
 ///
-/// Valid row sums, which every validated blob gives (see [`crate::Animator`]): `S_den < 2^29`
+/// Valid row sums, which every validated blob gives (see [`crate::Surge`]): `S_den < 2^29`
 /// and `-S_den / 2 - L <= S_num < S_den / 2`. Other sums give an unspecified height, never a
 /// panic: both divisors are nonzero, every shift amount is masked and every sum wraps.
 #[inline(always)]

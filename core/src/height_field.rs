@@ -1,15 +1,65 @@
-//! The one interface every scene's animator offers: clock in, rows of heights out.
+//! The one interface every scene's animator offers, clock in, rows of heights out, and the
+//! vocabulary it speaks: [`Settings`], [`RowReport`], [`RowOutOfRange`].
 //!
-//! [`Animator`](crate::Animator) (surge), [`Ripple`](crate::ripple::Ripple) and
+//! [`Surge`](crate::Surge), [`Ripple`](crate::ripple::Ripple) and
 //! [`Whirlpool`](crate::whirlpool::Whirlpool) differ in their const generics and in what they
 //! hold, not in how a caller drives them: set the clock, then ask for rows in any order.
 //! Firmware written against this trait plays any scene it is built for.
 
-use fixed::types::U16F16;
+use fixed::types::{U2F14, U16F16};
 
-use crate::animator::{RowOutOfRange, RowReport, Settings};
+use crate::blob::{Blob, FramePolicy};
 use crate::error::SettingsError;
-use crate::query::{QueryError, QueryPoint, SlopeScale};
+use crate::invariant::held;
+use crate::query::{QueryError, QueryPoint, SlopeScale, normals_from_rows};
+
+/// The run-time animation settings (the blob holds the defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Settings {
+    /// Fluctuation F of eq. (5): 0..=1, and `F · max|N| <= 1` (constraint 6). Default from the
+    /// blob; the paper's surging value is 0.3.
+    pub fluctuation: U2F14,
+    /// Speed A of eq. (5) in stored frames per noise row, > 0. Default from the blob.
+    pub speed: U16F16,
+    /// What happens past the first or last frame.
+    pub policy: FramePolicy,
+}
+
+impl Settings {
+    /// The defaults stored in `blob`.
+    pub fn from_blob<T: AsRef<[u8]>>(blob: &Blob<T>) -> Settings {
+        let f = blob.fields();
+        Settings {
+            fluctuation: U2F14::from_bits(f.fluctuation_q14),
+            speed: U16F16::from_bits(f.speed_q16),
+            policy: f.policy,
+        }
+    }
+}
+
+/// What a reconstructed row reports besides its heights.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RowReport {
+    /// Cells whose window held no particle (set to the rest level).
+    pub empty_cells: u32,
+}
+
+/// A row index past the mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RowOutOfRange {
+    /// The row asked for.
+    pub row: u32,
+    /// Mesh rows M.
+    pub rows: u32,
+}
+
+impl core::fmt::Display for RowOutOfRange {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "mesh row {} does not exist (the mesh has {} rows)", self.row, self.rows)
+    }
+}
+
+impl core::error::Error for RowOutOfRange {}
 
 /// An animated height field on an `N`-column mesh.
 pub trait HeightField<const N: usize> {
@@ -31,18 +81,21 @@ pub trait HeightField<const N: usize> {
     ///
     /// This default reconstructs the (at most two) rows around the point with
     /// [`row`](Self::row), so it costs up to two rows and leaves
-    /// [`last_row_empty`](Self::last_row_empty) describing one of them; the surge
-    /// [`Animator`](crate::Animator) overrides it with one z window per corner
-    /// ([`Animator::height_at`](crate::Animator::height_at)), which leaves the rows alone.
+    /// [`last_row_empty`](Self::last_row_empty) describing one of them; the
+    /// [`Surge`](crate::Surge) overrides it with one z window per corner
+    /// ([`Surge::height_at`](crate::Surge::height_at)), which leaves the rows alone.
     fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError> {
         let p = QueryPoint::locate(x_q16, z_q16, N as u32, self.rows() as u32)?;
         let ([n0, n1], [m0, m1]) = (p.columns.map(usize::from), p.rows.map(usize::from));
         let mut row = [0i16; N];
         let mut corners = [[0i16; 2]; 2];
         for (pair, m) in corners.iter_mut().zip([m0, m1]) {
-            // m0, m1 < rows (from `locate`): `row` cannot fail; an error would leave zeros.
-            if self.row(m, &mut row).is_ok() {
-                *pair = [row.get(n0).copied().unwrap_or(0), row.get(n1).copied().unwrap_or(0)];
+            // m0, m1 < rows and n0, n1 < N (from `locate`).
+            let reconstructed = self.row(m, &mut row).is_ok();
+            debug_assert!(reconstructed, "invariant broken: a located row is in the mesh");
+            if reconstructed {
+                let at = |n: usize| held(row.get(n).copied(), 0, "a located column is in the mesh");
+                *pair = [at(n0), at(n1)];
             }
         }
         Ok(p.blend(corners))
@@ -50,7 +103,7 @@ pub trait HeightField<const N: usize> {
 
     /// The unit normals of mesh row `m` in Q1.14 `(x, y, z)`, y up, from differences of the
     /// heights of rows `m − 1`, `m` and `m + 1` scaled by `scale` (build it once, e.g. with
-    /// [`Animator::slope_scale`](crate::Animator::slope_scale)); central inside, one-sided
+    /// [`Surge::slope_scale`](crate::Surge::slope_scale)); central inside, one-sided
     /// at the mesh's edges ([`crate::query`] gives the format, the edges and the rounding).
     ///
     /// Reconstructs up to three rows with [`row`](Self::row), row `m` last (so that
@@ -71,7 +124,7 @@ pub trait HeightField<const N: usize> {
         let report = self.row(m, &mut centre)?;
         let below = if has_below { &below } else { &centre };
         let above = if has_above { &above } else { &centre };
-        crate::query::normals_from_rows([below, &centre, above], m, rows, scale, normals);
+        normals_from_rows([below, &centre, above], m, rows, scale, normals);
         Ok(report)
     }
 }

@@ -10,22 +10,26 @@
 //!
 //! ## Layers
 //!
-//! | module | owns |
-//! |---|---|
-//! | [`blob`] | the binary format: checked zero-copy parse and in-place emit |
-//! | [`profile`] | bake time: particles → integer column profiles (SPEC §3) |
-//! | [`noise`] | the Q1.14 fBm table: bilinear periodic lookup, monotonicity check |
-//! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ |
-//! | [`kernel`] | the integer Gaussian weights |
-//! | [`limits`] | every size and range limit, with the range texts errors quote |
-//! | [`animator`] | eq. (7): per-row reconstruction in fixed point, splashes per slice (the surging wave) |
-//! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged |
-//! | [`whirlpool`] | log-spiral slices: the parameter plane, sampled through the baked per-cell map |
-//! | [`height_field`] | the one interface of the three scenes' animators |
-//! | [`query`] | point queries: the height at any `(x, z)`, integer normals of a row |
-//! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime |
-//! | [`fixed_point`] | the documented integer helpers and formats |
-//! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) |
+//! | module | owns | uses |
+//! |---|---|---|
+//! | [`limits`] | every size and range limit, with the range texts errors quote | — |
+//! | [`fixed_point`] | the documented integer helpers and formats | — |
+//! | [`rng`] | SplitMix64, the one seeded generator (SPEC §4) | — |
+//! | [`error`] | one small error type per operation | `fixed_point`, `limits` |
+//! | [`blob`] | the binary format: checked zero-copy parse and in-place emit | `error`, `fixed_point`, `limits` |
+//! | [`kernel`] | the integer Gaussian weights | `fixed_point`, `limits` |
+//! | [`profile`] | bake time: particles → integer column profiles (SPEC §3) | `blob`, `error`, `fixed_point`, `kernel`, `limits` |
+//! | [`noise`] | the Q1.14 fBm table: bilinear periodic lookup, monotonicity check | `fixed_point` |
+//! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ | `blob`, `noise` |
+//! | [`query`] | points (locate, bilinear blend), slope scales and integer normals | `blob`, `fixed_point` |
+//! | [`height_field`] | the one interface of the three scenes and its vocabulary ([`Settings`], [`RowReport`], [`RowOutOfRange`]) | `blob`, `error`, `query` |
+//! | [`surge`] | eq. (7): per-row reconstruction in fixed point (z kernel, line window, row sums), splashes per slice, point heights | `blob`, `error`, `fixed_point`, `height_field`, `kernel`, `limits`, `noise`, `query`, `sampler` |
+//! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged | `surge`, `height_field`, `blob`, `error`, `fixed_point` |
+//! | [`whirlpool`] | log-spiral slices: the parameter plane, sampled through the baked per-cell map | `surge`, `height_field`, `blob`, `error`, `fixed_point` |
+//! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime | `surge`, `blob`, `error`, `limits`, `rng` |
+//!
+//! Each module uses only those above it, so the imports form no circle. The scenes build on
+//! the [`Surge`]: a ripple direction and the whirlpool's parameter plane are each one.
 //!
 //! ## Determinism
 //!
@@ -46,11 +50,11 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
 )]
 
-pub mod animator;
 pub mod blob;
 pub mod error;
 pub mod fixed_point;
 pub mod height_field;
+mod invariant;
 pub mod kernel;
 pub mod limits;
 pub mod noise;
@@ -60,14 +64,17 @@ pub mod ripple;
 pub mod rng;
 pub mod sampler;
 pub mod splashes;
+pub mod surge;
 pub mod whirlpool;
 
-pub use animator::{Animator, KERNEL_CAPACITY, PlacedSplash, RowOutOfRange, RowReport, Settings};
 pub use blob::{Blob, FramePolicy};
 pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, SplashError, UnknownName};
 pub use fixed;
-pub use height_field::HeightField;
+pub use height_field::{HeightField, RowOutOfRange, RowReport, Settings};
 pub use query::{QueryError, QueryPoint, SlopeScale};
 pub use ripple::Ripple;
 pub use splashes::{ArtificialSplash, ArtificialSplashes, SpawnReport, SplashSettings};
+#[allow(deprecated)]
+pub use surge::Animator;
+pub use surge::{KERNEL_CAPACITY, PlacedSplash, Surge};
 pub use whirlpool::Whirlpool;

@@ -9,6 +9,7 @@
 use zerocopy::little_endian::I16;
 
 pub use crate::fixed_point::Q14_ONE;
+use crate::invariant::held;
 
 /// `round(v · 2^14)` clamped to `[-16384, 16384]`: the stored form of a noise value.
 /// Bake-time only.
@@ -32,6 +33,9 @@ pub struct Monotonicity {
 }
 
 /// A periodic view of a Q1.14 noise table of `rows × slices` entries.
+///
+/// Only [`new`](Self::new) builds one, so every view holds `rows · slices > 0` values and
+/// every lookup finds its entry.
 #[derive(Debug, Clone, Copy)]
 pub struct NoiseLookup<'a> {
     values: &'a [I16],
@@ -40,9 +44,6 @@ pub struct NoiseLookup<'a> {
 }
 
 impl<'a> NoiseLookup<'a> {
-    /// A one-entry zero table (a fallback that never panics).
-    pub const EMPTY: NoiseLookup<'static> = NoiseLookup { values: &[], rows: 1, slices: 1 };
-
     /// A view over `values` (row-major); `None` unless `values.len() == rows · slices > 0`.
     pub fn new(values: &'a [I16], rows: u16, slices: u16) -> Option<Self> {
         let (rows, slices) = (rows as u32, slices as u32);
@@ -56,7 +57,7 @@ impl<'a> NoiseLookup<'a> {
     #[inline]
     fn at(&self, row: u32, slice: u32) -> i32 {
         let index = (row % self.rows) as usize * self.slices as usize + (slice % self.slices) as usize;
-        self.values.get(index).map_or(0, |v| v.get() as i32)
+        held(self.values.get(index).map(|v| v.get() as i32), 0, "a view holds rows · slices values")
     }
 
     /// `2 · N(row, κ2 / 2)`: exact for real and inserted slices (see the module docs).

@@ -12,12 +12,12 @@
 //!
 //! # Heights
 //!
-//! [`Animator::height_at`](crate::Animator::height_at) interpolates bilinearly between the
+//! [`Surge::height_at`](crate::Surge::height_at) interpolates bilinearly between the
 //! four cell centres around the point ([`QueryPoint::locate`], [`QueryPoint::blend`]): with
 //! the fractions `fx, fz` in Q0.16, the exact sum `Σ h · w_x · w_z` (`i64`, weights summing to
 //! 2^32) is rounded once, half up: `h = floor((Σ + 2^31) / 2^32)`. So the result always lies
 //! between the smallest and the largest corner, and at a cell centre (`fx = fz = 0`) it *is*
-//! that cell, which the animator reconstructs exactly as [`row`](crate::Animator::row) does.
+//! that cell, which the surge reconstructs exactly as [`row`](crate::Surge::row) does.
 //!
 //! Cost: one z window per corner row and column: a corner is skipped when its weight is 0,
 //! and the two corners of a row share one pass over its window, so a query costs one window
@@ -38,7 +38,6 @@
 //! differences; slopes steeper than 32 768 are clamped to it (the normal is then horizontal
 //! to within 2^−15).
 
-use crate::animator::Animator;
 use crate::blob::HeaderFields;
 use crate::fixed_point::div_round_half_up;
 
@@ -50,62 +49,6 @@ const SLOPE_LIMIT_Q16: i64 = 1 << 31;
 /// [`SlopeScale`] values are capped at this (8 192 slope per quantum, Q32), so that a
 /// difference (< 2^16) times the scale stays within `div_round_half_up`'s 2^61.
 const SCALE_LIMIT_Q32: u64 = 1 << 45;
-
-impl<const N: usize, const M: usize, const K: usize> Animator<'_, N, M, K> {
-    /// The height at `(x_q16, z_q16)` (Q16.16 cells; see the [module docs](self)), in height
-    /// quanta from the rest level, at the clock last set: bilinear between the four
-    /// surrounding cell centres, each reconstructed exactly as [`row`](Self::row) would (so
-    /// at a cell centre it equals that row's entry). Leaves the row accumulators as they were.
-    ///
-    /// ```
-    /// # use waveslice_core::blob::*;
-    /// # use waveslice_core::{Animator, Settings};
-    /// # use waveslice_core::query::QueryError;
-    /// # use fixed::types::U16F16;
-    /// # let fields = HeaderFields { columns: 4, rows: 2, slices: 2, noise_rows: 1, frames: 1,
-    /// #     splash_total: 0, inserted: true, weight_bits_x: 12, length_x: 1.0, length_z: 1.0,
-    /// #     rest_level: 0.5, height_quantum: 1e-3, frame_dt: 0.01, sigma_q16: 2 << 16,
-    /// #     window_x_q16: 3 << 16, window_z_q16: 2 << 16, speed_q16: 1 << 16, fluctuation_q14: 0,
-    /// #     policy: FramePolicy::Clamp, noise_filter: NoiseFilter::None, noise_seed: 0,
-    /// #     noise_beta: 2.0, noise_gamma: 2.0, noise_cutoff: 128.0, scene: Scene::Surge };
-    /// # let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
-    /// # let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
-    /// # w.set_noise(&[0, 0]).unwrap();
-    /// # w.push_frame(&[4096; 4], &[4096 * 7; 4], &[]).unwrap();
-    /// # w.finish().unwrap();
-    /// let blob = Blob::new_checked(&bytes[..])?;
-    /// let mut animator = Animator::<4, 2, 2>::new(blob, Settings::from_blob(&blob))?;
-    /// animator.set_clock(U16F16::from_num(0));
-    /// // The centre of cell (1, 0), and a point between four centres: a flat frame, 7 quanta.
-    /// assert_eq!(animator.height_at(3 << 15, 1 << 15)?, 7);
-    /// assert_eq!(animator.height_at(0x1_2345, 0x1_0000)?, 7);
-    /// assert!(matches!(animator.height_at(-1, 0), Err(QueryError::OutsideMesh { .. })));
-    /// # Ok::<(), Box<dyn core::error::Error>>(())
-    /// ```
-    pub fn height_at(&self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError> {
-        let p = QueryPoint::locate(x_q16, z_q16, N as u32, M as u32)?;
-        let ([n0, n1], [m0, m1]) = (p.columns.map(usize::from), p.rows.map(usize::from));
-        // A corner of weight 0 is not reconstructed; the two of a row share one window pass.
-        let row = |m: usize| -> [i16; 2] {
-            if p.fx_q16 == 0 {
-                let [h] = self.cells_in_row(m, [n0]);
-                [h, h]
-            } else {
-                self.cells_in_row(m, [n0, n1])
-            }
-        };
-        let lower = row(m0);
-        let upper = if p.fz_q16 == 0 { lower } else { row(m1) };
-        Ok(p.blend([lower, upper]))
-    }
-
-    /// The [`SlopeScale`] of this animator's mesh (N columns over `length_x`, M rows over
-    /// `length_z`), for [`normals_row`](crate::HeightField::normals_row). Floating point:
-    /// call it once, at start-up.
-    pub fn slope_scale(&self) -> SlopeScale {
-        SlopeScale::new(self.blob().fields(), N as u32, M as u32)
-    }
-}
 
 /// A point query that failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

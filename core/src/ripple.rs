@@ -1,7 +1,7 @@
 //! Ripple (Algorithm 2b, eq. 8): D surging reconstructions on rotated local grids, averaged
 //! (SPEC §7; the coordinates are in `docs/decisions.md`, "Ripple and whirlpool").
 //!
-//! Direction d is the surging [`Animator`] of the blob with its own noise table; its local
+//! Direction d is the [`Surge`] of the blob with its own noise table; its local
 //! grid is the blob's N × M grid turned by θ_d about the domain centre. Output cell (n, m)
 //! samples each local field bilinearly at
 //!
@@ -24,11 +24,12 @@
 
 use fixed::types::U16F16;
 
-use crate::animator::{Animator, RowOutOfRange, RowReport, Settings};
 use crate::blob::{Blob, Scene, ripple_scale};
 use crate::error::SettingsError;
 use crate::fixed_point::Q16_ONE;
 use crate::height_field::HeightField;
+use crate::height_field::{RowOutOfRange, RowReport, Settings};
+use crate::surge::Surge;
 
 /// A ring entry for a local cell whose window was empty (never a height: those are at most
 /// 32767 in magnitude). It counts as the rest level in the mean.
@@ -80,7 +81,7 @@ fn split(q16: i64, len: usize) -> (usize, usize, i64) {
 /// gives it for the paper's sizes).
 #[derive(Debug, Clone)]
 pub struct Ripple<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R: usize> {
-    directions: [Animator<'a, N, M, K>; D],
+    directions: [Surge<'a, N, M, K>; D],
     /// Directions in use (the blob's D, at most the capacity `D`).
     used: usize,
     maps: [LocalMap; D],
@@ -115,10 +116,10 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
                 capacity: D as u32,
             });
         }
-        let first = Animator::with_noise_table(blob, settings, 0)?;
-        let mut animators: [Animator<'a, N, M, K>; D] = core::array::from_fn(|_| first.clone());
+        let first = Surge::with_noise_table(blob, settings, 0)?;
+        let mut animators: [Surge<'a, N, M, K>; D] = core::array::from_fn(|_| first.clone());
         for (d, slot) in animators.iter_mut().enumerate().take(used).skip(1) {
-            *slot = Animator::with_noise_table(blob, settings, d as u16)?;
+            *slot = Surge::with_noise_table(blob, settings, d as u16)?;
         }
         let maps = local_maps::<N, M, D>(&scene, blob.fields().length_x, blob.fields().length_z);
         let needed = widest_band::<N, M>(maps.get(..used).unwrap_or(&[]));
@@ -146,7 +147,7 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
     }
 
     /// The surging animator of direction `d` (its lines and noise), if it is in use.
-    pub fn direction(&self, d: usize) -> Option<&Animator<'a, N, M, K>> {
+    pub fn direction(&self, d: usize) -> Option<&Surge<'a, N, M, K>> {
         self.directions.get(..self.used).and_then(|a| a.get(d))
     }
 

@@ -43,10 +43,10 @@ use fixed::types::U16F16;
 use heapless::Vec;
 use rand_core::Rng;
 
-use crate::animator::{Animator, PlacedSplash};
 use crate::error::{Found, SplashError};
 use crate::limits::{MAX_SPLASH_JITTER, MAX_SPLASH_RADIUS, SPLASH_JITTER_RANGE, SPLASH_RADIUS_RANGE};
 use crate::rng::SplitMix64;
+use crate::surge::{PlacedSplash, Surge};
 
 /// Tries at drawing a point of the cube that lies in the ball before the spawn falls back to
 /// the real particle's own position: a try fails with probability `1 − π/6 ≈ 0.48`, so eight
@@ -213,7 +213,7 @@ impl<const CAP: usize> ArtificialSplashes<CAP> {
     /// splash particle of `reals`, at spawn `tick` (a counter the caller advances between
     /// spawns, so that spawns of the same real particle at different times differ). A real
     /// particle's index is its place in the run of its slice, as
-    /// [`Animator::slice_splashes`] yields them.
+    /// [`Surge::slice_splashes`] yields them.
     pub fn spawn<I: IntoIterator<Item = PlacedSplash>>(&mut self, reals: I, tick: u32) -> SpawnReport {
         let mut report = SpawnReport::default();
         let mut previous_slice = None;
@@ -238,7 +238,7 @@ impl<const CAP: usize> ArtificialSplashes<CAP> {
     /// [`spawn`](Self::spawn) around the real splashes of every slice of `animator`.
     pub fn spawn_from_animator<const N: usize, const M: usize, const K: usize>(
         &mut self,
-        animator: &Animator<'_, N, M, K>,
+        animator: &Surge<'_, N, M, K>,
         tick: u32,
     ) -> SpawnReport {
         // K <= MAX_SLICES (8192) for any animator that was built, so k fits u16.

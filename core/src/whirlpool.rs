@@ -2,7 +2,7 @@
 //! `docs/decisions.md`, "Ripple and whirlpool").
 //!
 //! The surging reconstruction runs in the (x, κ) parameter plane: N columns and K rows, row r
-//! on real slice r (an [`Animator`] with `M = K`). Each output cell then reads its parameter
+//! on real slice r (a [`Surge`] with `M = K`). Each output cell then reads its parameter
 //! point `(c, κ)` from the blob's per-cell map (baked on the host, where `ln` and `atan2` are
 //! at hand) and interpolates the plane bilinearly, periodic in κ. Per frame everything is
 //! integer: the map is Q16.16, the weights Q16 × Q16, one rounded shift per cell. Cells
@@ -14,11 +14,12 @@
 
 use fixed::types::U16F16;
 
-use crate::animator::{Animator, RowOutOfRange, RowReport, Settings};
 use crate::blob::{Blob, OUTSIDE_ANNULUS, Scene};
 use crate::error::SettingsError;
 use crate::fixed_point::Q16_ONE;
 use crate::height_field::HeightField;
+use crate::height_field::{RowOutOfRange, RowReport, Settings};
+use crate::surge::Surge;
 
 /// A plane cell whose window was empty (heights are at most 32767 in magnitude).
 const EMPTY: i16 = i16::MIN;
@@ -26,7 +27,7 @@ const EMPTY: i16 = i16::MIN;
 /// The whirlpool animation for an `N × M` output mesh and `K` spiral slices.
 #[derive(Debug, Clone)]
 pub struct Whirlpool<'a, const N: usize, const M: usize, const K: usize> {
-    plane_animator: Animator<'a, N, K, K>,
+    plane_animator: Surge<'a, N, K, K>,
     /// The parameter plane at the current clock, `EMPTY` where its window was empty.
     plane: [[i16; N]; K],
     /// Whether a plane row has an empty window (then its taps check for [`EMPTY`]).
@@ -52,7 +53,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
             });
         }
         Ok(Whirlpool {
-            plane_animator: Animator::with_noise_table(blob, settings, 0)?,
+            plane_animator: Surge::with_noise_table(blob, settings, 0)?,
             plane: [[0; N]; K],
             has_empty: [false; K],
             last_empty: [false; N],
@@ -60,7 +61,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
     }
 
     /// The parameter plane's surging animator (its lines and noise).
-    pub fn plane_animator(&self) -> &Animator<'a, N, K, K> {
+    pub fn plane_animator(&self) -> &Surge<'a, N, K, K> {
         &self.plane_animator
     }
 }

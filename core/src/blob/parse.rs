@@ -7,6 +7,7 @@ use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MA
 use super::scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, SceneBlock};
 use crate::error::{BlobError, Found};
 use crate::fixed_point::Q14_ONE;
+use crate::invariant::held;
 use crate::limits::{MAX_COLUMN_WEIGHT, MAX_HEIGHT_QUANTA};
 
 /// CRC-32/ISO-HDLC (the zlib/PNG CRC), byte-table variant: 1 KiB of flash, about 8× faster
@@ -258,8 +259,7 @@ impl<T: AsRef<[u8]>> Blob<T> {
     }
 
     fn section(&self, start: u64, len: u64) -> &[u8] {
-        let data = self.bytes.as_ref();
-        data.get(start as usize..(start + len) as usize).unwrap_or(&[])
+        section_in(self.bytes.as_ref(), start, len)
     }
 
     /// The header fields (validated).
@@ -289,11 +289,17 @@ impl<T: AsRef<[u8]>> Blob<T> {
 
     /// Noise table `d` (ripple direction d; only table 0 exists for other scenes), or `None`.
     pub fn noise_table(&self, d: u16) -> Option<&[I16]> {
+        let (start, len) = self.noise_section(d)?;
+        <[I16]>::ref_from_bytes(self.section(start, len)).ok()
+    }
+
+    /// Where noise table `d` lies (start and length in bytes), or `None` past the last table.
+    fn noise_section(&self, d: u16) -> Option<(u64, u64)> {
         if d >= self.layout.noise_tables {
             return None;
         }
         let len = 2 * self.fields.noise_rows as u64 * self.fields.slices as u64;
-        <[I16]>::ref_from_bytes(self.section(self.layout.noise + d as u64 * len, len)).ok()
+        Some((self.layout.noise + d as u64 * len, len))
     }
 
     fn all_noise_values(&self) -> &[I16] {
@@ -381,4 +387,24 @@ impl<T: AsRef<[u8]>> Blob<T> {
         let (first, end) = self.splash_range(frame);
         end - first
     }
+}
+
+impl<'a> Blob<&'a [u8]> {
+    /// [`noise_table`](Blob::noise_table) of a view over borrowed bytes, borrowing the bytes
+    /// rather than the view, so that a player can keep the table beside its copy of the view.
+    pub(crate) fn into_noise_table(self, d: u16) -> Option<&'a [I16]> {
+        let (start, len) = self.noise_section(d)?;
+        <[I16]>::ref_from_bytes(section_in(self.bytes, start, len)).ok()
+    }
+}
+
+/// Bytes `start .. start + len` of a blob's `data`: within it for every section of a checked
+/// layout (`check_header` verifies that the sections end where the blob does).
+#[track_caller]
+fn section_in(data: &[u8], start: u64, len: u64) -> &[u8] {
+    held(
+        data.get(start as usize..(start + len) as usize),
+        &[],
+        "a checked layout's sections lie within the blob",
+    )
 }

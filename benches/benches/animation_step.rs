@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use waveslice_bake::baker::bake_sequence;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, Settings};
+use waveslice_core::{Blob, Settings, Surge};
 use waveslice_frames::FrameSequence;
 use waveslice_frames::synthetic::SyntheticWave;
 
@@ -21,7 +21,7 @@ fn surging_blob(n: u32, k: u32) -> Vec<u8> {
 fn bench_size<const N: usize, const K: usize>(c: &mut Criterion) {
     let bytes = surging_blob(N as u32, K as u32);
     let blob = Blob::new_checked(&bytes[..]).unwrap();
-    let mut animator = Box::new(Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
+    let mut animator = Box::new(Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
     let mut field = vec![[0i16; N]; N];
     let mut clock = 0u32;
     c.bench_function(&format!("frame {N}x{N} K={K} (set_clock + all rows)"), |b| {
@@ -49,7 +49,7 @@ fn bench_size<const N: usize, const K: usize>(c: &mut Criterion) {
 fn bench_height_at<const N: usize, const K: usize>(c: &mut Criterion) {
     let bytes = surging_blob(N as u32, K as u32);
     let blob = Blob::new_checked(&bytes[..]).unwrap();
-    let mut animator = Box::new(Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
+    let mut animator = Box::new(Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
     animator.set_clock(U16F16::from_bits(5 << 16));
     let extent = (N as u32) << 16;
     let mut state = 0x9E37_79B9u32;

@@ -18,14 +18,14 @@ use waveslice_benches::{
     BakedProfiles, CORE_VARIANTS, CoreVariant, SIDE, ZWindows, bench_clock_step, core_frame,
     ghost_inserted_shortcut, ids, normalise_first_shortcut, parse, scene, separable, surging_blob,
 };
-use waveslice_core::{Animator, Settings};
+use waveslice_core::{Settings, Surge};
 
 const N: usize = SIDE;
 
 /// Line frames of the K = 256 core at 16 clocks, so the float64 benches cycle through frames too.
 fn line_frame_sets(bytes: &[u8]) -> Vec<Vec<usize>> {
     let blob = parse(bytes);
-    let mut animator = Box::new(Animator::<N, N, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
+    let mut animator = Box::new(Surge::<N, N, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
     let mut clock = 0u32;
     (0..16)
         .map(|_| {
@@ -37,7 +37,7 @@ fn line_frame_sets(bytes: &[u8]) -> Vec<Vec<usize>> {
 
 fn bench_core<const K: usize>(c: &mut Criterion, id: &str, bytes: &[u8]) {
     let blob = parse(bytes);
-    let mut animator = Box::new(Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
+    let mut animator = Box::new(Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap());
     let mut field = vec![[0i16; N]; N];
     let mut clock = 0u32;
     c.bench_function(id, |b| {
@@ -103,7 +103,7 @@ fn methods(c: &mut Criterion) {
         match variant.slices {
             256 => bench_core::<256>(c, variant.id, &bytes),
             128 => bench_core::<128>(c, variant.id, &bytes),
-            k => panic!("{}: K = {k} has no Animator instance here (add one)", variant.label),
+            k => panic!("{}: K = {k} has no Surge instance here (add one)", variant.label),
         }
     }
 }

@@ -12,7 +12,7 @@ use waveslice_bake::playback::ripple_ring_rows;
 use waveslice_bake::presets::{ripple_settings, surging_settings, whirlpool_settings};
 use waveslice_benches::scene;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, HeightField, Ripple, Settings, Whirlpool};
+use waveslice_core::{Blob, HeightField, Ripple, Settings, Surge, Whirlpool};
 
 const N: usize = 128;
 /// The host's ring for 128 columns: the ±15° band of 29 local rows plus a margin.
@@ -42,7 +42,7 @@ fn frame<const W: usize>(c: &mut Criterion, name: &str, animator: &mut impl Heig
 fn scenes(c: &mut Criterion) {
     let surge = bake(surging_settings, 256);
     let blob = Blob::new_checked(&surge[..]).expect("surge blob");
-    let mut animator = Box::new(Animator::<N, N, 256>::new(blob, Settings::from_blob(&blob)).expect("surge"));
+    let mut animator = Box::new(Surge::<N, N, 256>::new(blob, Settings::from_blob(&blob)).expect("surge"));
     frame(c, "scene surge 128x128 K=256", &mut *animator);
 
     let ripple = bake(ripple_settings, 256);

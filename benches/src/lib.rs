@@ -10,7 +10,7 @@
 //! | float64 literal eq. (7) over particles (the yardstick) | [`reference::heights_for_frames`] |
 //! | float64 separable form, profiles built per call | [`reference::heights_separable`] |
 //! | float64 separable form, profiles baked once | [`separable`] |
-//! | fixed-point core, K = 256 with inserted slices | [`waveslice_core::Animator`] |
+//! | fixed-point core, K = 256 with inserted slices | [`waveslice_core::Surge`] |
 //! | fixed-point core, K = 256 without inserted slices | the same, blob baked with `inserted = false` |
 //! | fixed-point core, K = 128 | the same, blob baked at K = 128 |
 //! | fixed-point core variants: x-weight bits, window, stored-frame stride | [`CORE_VARIANTS`] |
@@ -31,7 +31,7 @@ use waveslice_bake::baker::bake_sequence;
 use waveslice_bake::reference::{self, ReferenceParams};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::fixed_point::Q16_ONE;
-use waveslice_core::{Animator, Blob};
+use waveslice_core::{Blob, Surge};
 use waveslice_frames::synthetic::SyntheticWave;
 use waveslice_frames::{FrameSequence, SurfaceFrame};
 
@@ -110,7 +110,7 @@ pub struct CoreVariant {
     pub label: &'static str,
     /// Criterion id (`full_id`) of its frame benchmark.
     pub id: &'static str,
-    /// Real slices K: 256 or 128 (the chart instantiates `Animator` for these two).
+    /// Real slices K: 256 or 128 (the chart instantiates `Surge` for these two).
     pub slices: u32,
     /// Inserted slices (Fig. 7).
     pub inserted: bool,
@@ -205,7 +205,7 @@ pub fn parse(bytes: &[u8]) -> Blob<&[u8]> {
 
 /// One core animation step as the benchmarks time it: `set_clock`, then every row into `field`.
 pub fn core_frame<const N: usize, const M: usize, const K: usize>(
-    animator: &mut Animator<'_, N, M, K>,
+    animator: &mut Surge<'_, N, M, K>,
     tau: U16F16,
     field: &mut [[i16; N]],
 ) {
@@ -433,7 +433,7 @@ mod tests {
         let full_bytes = CoreVariant::PAPER.blob(&sequence);
         let full = parse(&full_bytes);
         let mut a = Box::new(
-            Animator::<SIDE, SIDE, 256>::new(full, waveslice_core::Settings::from_blob(&full)).unwrap(),
+            Surge::<SIDE, SIDE, 256>::new(full, waveslice_core::Settings::from_blob(&full)).unwrap(),
         );
         for stride in [2usize, 4, 8] {
             let variant = CoreVariant { stride, ..CoreVariant::PAPER };
@@ -441,7 +441,7 @@ mod tests {
             let blob = parse(&bytes);
             assert_eq!(blob.fields().frames as usize, sequence.frames.len().div_ceil(stride));
             let mut b = Box::new(
-                Animator::<SIDE, SIDE, 256>::new(blob, waveslice_core::Settings::from_blob(&blob)).unwrap(),
+                Surge::<SIDE, SIDE, 256>::new(blob, waveslice_core::Settings::from_blob(&blob)).unwrap(),
             );
             for tau in accuracy_clocks() {
                 a.set_clock(tau);

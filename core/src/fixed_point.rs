@@ -88,9 +88,8 @@ pub const fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
 /// sum (tested against the exact rational rounding, like `mean_from_row_sums`), and no panic
 /// for any other (a zero `S_den` gives 0; the caller treats that case first).
 ///
-/// (An `f64` form, exact by a rounding-gap argument, took the 128 × 128 frame from 76 to 68 µs
-/// on the build machine, measured before the per-cell empty stamps went; it stays out because
-/// the per-frame path is integers only.)
+/// (An exact `f64` form exists but stays out: the per-frame path is integers only;
+/// `docs/decisions.md`, "The division".)
 #[cfg(not(target_arch = "arm"))]
 #[inline(always)]
 pub fn mean_from_row_sums_wide(s_num: i32, s_den: u32) -> i16 {

@@ -5,7 +5,7 @@ use waveslice_core::blob::{
     BlobWriter, FramePolicy, HeaderFields, NoiseFilter, SplashParticle, blob_len, crc32,
 };
 use waveslice_core::fixed::types::{U2F14, U16F16};
-use waveslice_core::{Animator, Blob, BlobError, Found, Settings, SettingsError};
+use waveslice_core::{Blob, BlobError, Found, Settings, SettingsError, Surge};
 
 fn tiny_fields() -> HeaderFields {
     HeaderFields {
@@ -273,14 +273,14 @@ fn animator_settings_out_of_range_get_typed_errors() {
     let blob = Blob::new_checked(&b[..]).unwrap();
     let defaults = Settings::from_blob(&blob);
     assert!(matches!(
-        Animator::<8, 4, 2>::new(blob, defaults).err(),
+        Surge::<8, 4, 2>::new(blob, defaults).err(),
         Some(SettingsError::SizeMismatch { what: "columns", blob: 4, animator: 8 })
     ));
     assert!(matches!(
-        Animator::<4, 4, 3>::new(blob, defaults).err(),
+        Surge::<4, 4, 3>::new(blob, defaults).err(),
         Some(SettingsError::SizeMismatch { what: "slices", .. })
     ));
-    let mut animator = Animator::<4, 4, 2>::new(blob, defaults).unwrap();
+    let mut animator = Surge::<4, 4, 2>::new(blob, defaults).unwrap();
     let too_big = Settings { fluctuation: U2F14::from_num(1.5), ..defaults };
     assert!(matches!(
         animator.set_settings(too_big),
@@ -295,7 +295,7 @@ fn animator_settings_out_of_range_get_typed_errors() {
     let wide = patched(80, &(64u32 << 16).to_le_bytes());
     let wide_blob = Blob::new_checked(&wide[..]).unwrap();
     assert!(matches!(
-        Animator::<4, 3, 2>::new(wide_blob, defaults).err(),
+        Surge::<4, 3, 2>::new(wide_blob, defaults).err(),
         Some(SettingsError::KernelTooLarge { needed: 257, .. })
     ));
 }
@@ -305,7 +305,7 @@ fn constraint_6_is_checked_against_the_actual_table() {
     // A table whose peak is 1: F = 1 passes, and F · max|N| = 1 is the limit.
     let b = tiny_blob();
     let blob = Blob::new_checked(&b[..]).unwrap();
-    let mut animator = Animator::<4, 4, 2>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<4, 4, 2>::new(blob, Settings::from_blob(&blob)).unwrap();
     let at_limit = Settings { fluctuation: U2F14::from_num(1.0), ..Settings::from_blob(&blob) };
     assert!(animator.set_settings(at_limit).is_ok());
     let past = Settings { fluctuation: U2F14::from_bits(16385), ..at_limit };
@@ -334,7 +334,7 @@ proptest! {
         let crc = crc32(&b[..end]);
         b[end..].copy_from_slice(&crc.to_le_bytes());
         if let Ok(blob) = Blob::new_checked(&b[..])
-            && let Ok(mut animator) = Animator::<4, 4, 2>::new(blob, Settings::from_blob(&blob))
+            && let Ok(mut animator) = Surge::<4, 4, 2>::new(blob, Settings::from_blob(&blob))
         {
             animator.set_clock(U16F16::from_bits(tau));
             let mut field = [[0i16; 4]; 4];

@@ -6,13 +6,13 @@ use proptest::prelude::*;
 use waveslice_core::blob::Blob;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::query::{QueryError, QueryPoint, SlopeScale};
-use waveslice_core::{Animator, HeightField, Ripple, Settings};
+use waveslice_core::{HeightField, Ripple, Settings, Surge};
 use waveslice_frames::{FrameScales, FrameSequence, SurfaceFrame};
 use waveslice_tests::{DIGEST_CLOCKS, TINY_RIPPLE_RING, bake_or_panic};
 
 const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
 const RIPPLE_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-ripple.wsb");
-type Tiny<'a> = Animator<'a, 16, 16, 32>;
+type Tiny<'a> = Surge<'a, 16, 16, 32>;
 
 fn tiny() -> Box<Tiny<'static>> {
     let blob = Blob::new_checked(FIXTURE).unwrap();
@@ -187,7 +187,7 @@ fn the_normals_of_a_tilted_plane_are_its_normal() {
         let blob = Blob::new_checked(&bytes[..]).unwrap();
         let f = *blob.fields();
         let mut animator =
-            Box::new(Animator::<PLANE_N, PLANE_N, PLANE_K>::new(blob, Settings::from_blob(&blob)).unwrap());
+            Box::new(Surge::<PLANE_N, PLANE_N, PLANE_K>::new(blob, Settings::from_blob(&blob)).unwrap());
         let scale = animator.slope_scale();
         assert_eq!(scale, SlopeScale::new(&f, PLANE_N as u32, PLANE_N as u32));
         let len = (1.0 + slope * slope).sqrt();

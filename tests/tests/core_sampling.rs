@@ -5,7 +5,7 @@ use waveslice_bake::baker::{NoiseGrid, bake};
 use waveslice_bake::fbm::{NoiseFilter, NoiseParams, synthesize};
 use waveslice_core::fixed::types::{U2F14, U16F16};
 use waveslice_core::noise::NoiseLookup;
-use waveslice_core::{Animator, Blob, FramePolicy, Settings};
+use waveslice_core::{Blob, FramePolicy, Settings, Surge};
 use waveslice_frames::{FrameScales, SurfaceFrame};
 
 const K: usize = 32;
@@ -27,18 +27,18 @@ fn blob_with_noise(beta: f64, filter: NoiseFilter, seed: u64) -> Vec<u8> {
     bake(&frames, &scales, &settings, &[NoiseGrid { rows: 8, slices: K, values: &table.values }]).unwrap().0
 }
 
-fn animator(bytes: &[u8], f_q14: u16) -> Animator<'_, 4, 4, K> {
+fn animator(bytes: &[u8], f_q14: u16) -> Surge<'_, 4, 4, K> {
     let blob = Blob::new_checked(bytes).unwrap();
     let settings = Settings {
         fluctuation: U2F14::from_bits(f_q14),
         speed: U16F16::from_num(6000),
         policy: FramePolicy::Clamp,
     };
-    Animator::new(blob, settings).unwrap()
+    Surge::new(blob, settings).unwrap()
 }
 
 /// Sweeps τ over 8 rows in steps of 1/4096 row and reports whether any line's frame dropped.
-fn any_frame_decreases(a: &mut Animator<'_, 4, 4, K>) -> bool {
+fn any_frame_decreases(a: &mut Surge<'_, 4, 4, K>) -> bool {
     let mut last = [0u16; 2 * K - 1];
     for step in 0..(7 * 4096) {
         a.set_clock(U16F16::from_bits(step << 4));

@@ -5,7 +5,7 @@
 
 use waveslice_core::blob::{Blob, OUTSIDE_ANNULUS, Scene};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, HeightField, Ripple, Settings, SettingsError, Whirlpool};
+use waveslice_core::{HeightField, Ripple, Settings, SettingsError, Surge, Whirlpool};
 use waveslice_frames::{FrameScales, FrameSequence, SurfaceFrame};
 use waveslice_tests::{bake_or_panic, rescene, small_scene};
 
@@ -41,7 +41,7 @@ const CLOCKS: [u32; 4] = [0, 70_001, 3 << 16, 9 << 16];
 fn ripple_with_one_direction_at_zero_degrees_equals_the_surge_bit_for_bit() {
     let surge = surge_bytes();
     let blob = Blob::new_checked(&surge[..]).unwrap();
-    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
     let one = rescene(&surge, ripple_scene(&[0.0]), &[], None, None);
     let ripple_blob = Blob::new_checked(&one[..]).unwrap();
     let mut ripple =
@@ -55,7 +55,7 @@ fn ripple_with_one_direction_at_zero_degrees_equals_the_surge_bit_for_bit() {
 fn ripple_at_ninety_degrees_is_the_surge_rotated() {
     let surge = surge_bytes();
     let blob = Blob::new_checked(&surge[..]).unwrap();
-    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
     let quarter = rescene(&surge, ripple_scene(&[90.0]), &[], None, None);
     let ripple_blob = Blob::new_checked(&quarter[..]).unwrap();
     let mut ripple =
@@ -184,7 +184,7 @@ fn animators_refuse_blobs_of_another_scene_and_too_small_capacities() {
     let own: Vec<i16> = blob.noise_values().iter().map(|v| v.get()).collect();
     let paper = rescene(&surge, ripple_scene(&[15.0, -15.0]), &[own.clone(), own], None, None);
     let ripple_blob = Blob::new_checked(&paper[..]).unwrap();
-    assert!(mismatch(Animator::<N, N, K>::new(ripple_blob, settings).err()));
+    assert!(mismatch(Surge::<N, N, K>::new(ripple_blob, settings).err()));
     assert!(matches!(
         Ripple::<N, N, K, 1, 12>::new(ripple_blob, settings).err(),
         Some(SettingsError::CapacityTooSmall { what: "directions", needed: 2, capacity: 1 })
@@ -197,7 +197,7 @@ fn animators_refuse_blobs_of_another_scene_and_too_small_capacities() {
     let map = whirlpool_map(N, N, K, 15.0 / 128.0, 25.0 / 128.0);
     let spiral = rescene(&surge, whirlpool_scene(), &[], Some(&map), None);
     let spiral_blob = Blob::new_checked(&spiral[..]).unwrap();
-    assert!(mismatch(Animator::<N, N, K>::new(spiral_blob, settings).err()));
+    assert!(mismatch(Surge::<N, N, K>::new(spiral_blob, settings).err()));
     assert!(matches!(
         Whirlpool::<N, 16, K>::new(spiral_blob, settings).err(),
         Some(SettingsError::SizeMismatch { blob: 32, animator: 16, .. })

@@ -28,7 +28,7 @@
 use waveslice_bake::blob_info::{noise_table, reference_params};
 use waveslice_bake::reference::{self, FramePolicy};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, Settings};
+use waveslice_core::{Blob, Settings, Surge};
 use waveslice_tests::{bake_or_panic, small_scene};
 
 const N: usize = 64;
@@ -40,7 +40,7 @@ fn fixed_point_heights_match_the_float64_literal_reference_within_the_quantisati
     let (bytes, report) = bake_or_panic(&sequence, &settings);
     let blob = Blob::new_checked(&bytes[..]).unwrap();
     let fields = *blob.fields();
-    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
     let params = reference_params(&fields);
 
     let (qx, qz) = (report.weight_bits_x as i32, animator.z_weight_bits() as i32);
@@ -125,7 +125,7 @@ fn slice_frames_agree_with_the_float64_sampler_except_at_exact_rounding_ties() {
     let (bytes, _) = bake_or_panic(&sequence, &settings);
     let blob = Blob::new_checked(&bytes[..]).unwrap();
     let fields = *blob.fields();
-    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
     let params = reference_params(&fields);
     assert_eq!(params.policy, FramePolicy::Clamp);
     let table = noise_table(&blob);
@@ -163,7 +163,7 @@ fn a_flat_surface_is_reproduced_exactly_in_fixed_point() {
     let blob = Blob::new_checked(&bytes[..]).unwrap();
     let quantum = blob.fields().height_quantum;
     let expected = ((level - blob.fields().rest_level) / quantum).round() as i16;
-    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
     let mut field = Box::new([[0i16; N]; N]);
     for tau in [0.0, 1.3, 7.7] {
         animator.set_clock(U16F16::from_num(tau));
@@ -179,7 +179,7 @@ fn with_no_fluctuation_every_row_is_the_same_plain_duplication() {
     settings.sampling.fluctuation = 0.0;
     let (bytes, _) = bake_or_panic(&sequence, &settings);
     let blob = Blob::new_checked(&bytes[..]).unwrap();
-    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
     let mut field = Box::new([[0i16; N]; N]);
     animator.set_clock(U16F16::from_num(5.5));
     animator.fill(&mut field);
@@ -201,7 +201,7 @@ fn each_real_slice_exposes_the_splashes_of_the_frame_it_shows() {
     let (bytes, _) = bake_or_panic(&sequence, &settings);
     let blob = Blob::new_checked(&bytes[..]).unwrap();
     let fields = *blob.fields();
-    let mut animator = Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)).unwrap();
     animator.set_clock(U16F16::from_num(4.4));
     let q = fields.height_quantum;
     let mut total = 0;

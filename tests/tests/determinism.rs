@@ -4,7 +4,7 @@
 
 use sha2::{Digest, Sha256};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, ArtificialSplashes, Blob, Settings};
+use waveslice_core::{ArtificialSplashes, Blob, Settings, Surge};
 use waveslice_tests::{
     DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, QUERY_GRID,
     QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
@@ -28,7 +28,7 @@ fn sha256_hex(bytes: &[u8]) -> String {
 /// The digest the firmware prints: every height of every field, then every slice's frame.
 pub fn heights_digest(bytes: &[u8]) -> u64 {
     let blob = Blob::new_checked(bytes).unwrap();
-    let mut animator = Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
     let mut h = FNV_OFFSET;
     let mut field = [[0i16; 16]; 16];
     for tau in DIGEST_CLOCKS {
@@ -48,7 +48,7 @@ pub fn heights_digest(bytes: &[u8]) -> u64 {
 /// z outer, x inner (i16 LE; an error hashes as `i16::MIN`, which no valid point gives here).
 pub fn height_at_digest(bytes: &[u8]) -> u64 {
     let blob = Blob::new_checked(bytes).unwrap();
-    let mut animator = Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
     let mut h = FNV_OFFSET;
     for tau in DIGEST_CLOCKS {
         animator.set_clock(U16F16::from_bits(tau));
@@ -68,7 +68,7 @@ pub fn height_at_digest(bytes: &[u8]) -> u64 {
 /// live count, the dropped count and every particle's slice and position (LE).
 pub fn splashes_digest(bytes: &[u8]) -> u64 {
     let blob = Blob::new_checked(bytes).unwrap();
-    let mut animator = Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mut animator = Surge::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
     let mut splashes = ArtificialSplashes::<DIGEST_SPLASH_CAPACITY>::new(DIGEST_SPLASHES).unwrap();
     let mut h = FNV_OFFSET;
     for (tick, tau) in DIGEST_CLOCKS.into_iter().enumerate() {
@@ -207,8 +207,7 @@ mod paper {
     fn golden_digests_of_the_paper_sized_fixtures() {
         let surge = bake(SceneKind::Surge);
         let blob = Blob::new_checked(&surge[..]).unwrap();
-        let mut animator =
-            Box::new(Animator::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let mut animator = Box::new(Surge::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
         let surge = field_digest(&mut *animator);
         let ripple = bake(SceneKind::Ripple);
         let blob = Blob::new_checked(&ripple[..]).unwrap();

@@ -11,7 +11,7 @@
 //! Cortex-M4 instructions against their error, when `out/m4_variants.csv` exists),
 //! `benches/out/speed_accuracy.csv` and
 //! `benches/out/flash_stride.csv` and prints the tables. Accuracy: at 8 clocks τ, every method
-//! reconstructs with the line frames the K = 256 core chose at that τ (`Animator::line_frame`),
+//! reconstructs with the line frames the K = 256 core chose at that τ (`Surge::line_frame`),
 //! and is compared per cell with `reference::heights_for_frames` on those frames; max |error|,
 //! p99.9 of |error| and RMS (over all cells and clocks) are in units of the wave height
 //! H = `SyntheticWave::wave_height()`. A core variant's column "own ref" compares it with the
@@ -34,7 +34,7 @@ use waveslice_benches::{
 };
 use waveslice_core::blob::{HeaderFields, blob_len};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, Settings};
+use waveslice_core::{Blob, Settings, Surge};
 use waveslice_frames::FrameSequence;
 use waveslice_frames::synthetic::SyntheticWave;
 
@@ -152,17 +152,17 @@ impl Method {
 
 /// A core animator at one of the two K the chart instantiates.
 enum Core<'a> {
-    K256(Box<Animator<'a, N, N, 256>>),
-    K128(Box<Animator<'a, N, N, 128>>),
+    K256(Box<Surge<'a, N, N, 256>>),
+    K128(Box<Surge<'a, N, N, 128>>),
 }
 
 impl<'a> Core<'a> {
     fn new(blob: Blob<&'a [u8]>) -> Result<Self, waveslice_core::SettingsError> {
         let settings = Settings::from_blob(&blob);
         Ok(match blob.fields().slices {
-            256 => Core::K256(Box::new(Animator::new(blob, settings)?)),
-            128 => Core::K128(Box::new(Animator::new(blob, settings)?)),
-            k => panic!("K = {k} has no Animator instance in the chart"),
+            256 => Core::K256(Box::new(Surge::new(blob, settings)?)),
+            128 => Core::K128(Box::new(Surge::new(blob, settings)?)),
+            k => panic!("K = {k} has no Surge instance in the chart"),
         })
     }
     /// The z-weight bits the core chose.
@@ -175,8 +175,8 @@ impl<'a> Core<'a> {
     /// RAM of the animator, bytes.
     fn ram(&self) -> usize {
         match self {
-            Core::K256(_) => size_of::<Animator<'a, N, N, 256>>(),
-            Core::K128(_) => size_of::<Animator<'a, N, N, 128>>(),
+            Core::K256(_) => size_of::<Surge<'a, N, N, 256>>(),
+            Core::K128(_) => size_of::<Surge<'a, N, N, 128>>(),
         }
     }
     /// One frame at `tau` into `field`; returns the frame of every slice line.

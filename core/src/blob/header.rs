@@ -61,7 +61,7 @@ pub struct Header {
     pub(crate) fluctuation: U16,
     pub(crate) policy: U16,
     pub(crate) noise_filter: U16,
-    /// Version 1: reserved, 0. Version 2: the scene kind ([`Scene::code`]).
+    /// The scene kind ([`Scene::code`]): 0 surge, 1 ripple, 2 whirlpool.
     pub(crate) scene_kind: U16,
     pub(crate) noise_seed: U64,
     pub(crate) noise_beta: F64,

@@ -63,9 +63,8 @@
 //! A column is stored as its weight `Den` and its mean height `h = round(Num / Den)` (ties up;
 //! 0 where `Den = 0`): the run time forms `Σ w_z · Den · h` from them, which is eq. (7) but for
 //! the rounding of `h` (at most half a quantum), with one 32-bit load and 16-bit multiplies
-//! per line and column. Version 2 stored `Num` whole, in two 16-bit planes beside `Den`
-//! (6 bytes per column instead of 4): exact, and 2.8 times the Cortex-M4's instructions per
-//! frame (`docs/decisions.md`, "Column records").
+//! per line and column. Versions 1 and 2 stored `Num` whole, in two 16-bit planes beside `Den`
+//! (6 bytes per column instead of 4), and are refused (`docs/decisions.md`, "Column records").
 
 mod emit;
 mod header;

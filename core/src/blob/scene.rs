@@ -26,7 +26,7 @@ use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout, Unaligned};
 use crate::error::{BlobError, Found};
 use crate::limits::{DIRECTIONS_RANGE, MAX_DIRECTIONS, MIN_RIPPLE_SCALE};
 
-/// Bytes of the scene block a version-2 blob carries after its header.
+/// Bytes of the scene block a ripple or whirlpool blob carries after its header.
 pub const SCENE_BLOCK_LEN: u16 = 88;
 
 /// A map entry marking an output cell outside the whirlpool's annulus.
@@ -213,7 +213,7 @@ impl SceneBlock {
             Err(BlobError::OutOfRange { field, found: Found::Int(found as i64), allowed })
         };
         if code != 1 && code != 2 {
-            return bad("scene_kind", code as u64, "1 (ripple) or 2 (whirlpool) in a version-2 blob");
+            return bad("scene_kind", code as u64, "1 (ripple) or 2 (whirlpool) in a blob with a scene block");
         }
         if self.reserved16.get() != 0 || self.reserved32.get() != 0 {
             return bad("scene reserved", (self.reserved16.get() as u64) | self.reserved32.get() as u64, "0");

@@ -160,9 +160,8 @@ impl<const N: usize> RowOut<'_, N> {
     /// in registers, so a cell costs, per line, a word load and three DSP instructions
     /// (`smultb` for `a = w · Den`, an add, `smlawb` adding `floor(a · h / 2^16)`), and the
     /// last group divides: a row whose merged lines fit one group (every row of the paper-sized
-    /// fixture) never stores a partial sum. (Measured on the paper-sized frame: groups of four
-    /// cost 3 % more instructions than seven, and with groups of four a separate division loop
-    /// after the sums cost 8 % more than this fused one.)
+    /// fixture) never stores a partial sum. Why seven lines and one fused pass:
+    /// `docs/decisions.md`, "Loop order per target, and fused passes".
     #[cfg(target_arch = "arm")]
     fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
         &mut self,

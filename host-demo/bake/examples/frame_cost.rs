@@ -2,11 +2,11 @@
 //! instructions deterministically even on a busy machine (criterion measures time).
 //!
 //! `cargo build --release -p waveslice-bake --example frame_cost &&
-//!  valgrind --tool=callgrind --toggle-collect='*Animator*fill*' target/release/examples/frame_cost 50`
+//!  valgrind --tool=callgrind --toggle-collect='*Surge*fill*' target/release/examples/frame_cost 50`
 use waveslice_bake::baker::bake_sequence;
 use waveslice_bake::presets::synthetic_settings;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, Settings};
+use waveslice_core::{Blob, Settings, Surge};
 use waveslice_frames::{FrameSequence, synthetic::SyntheticWave};
 
 fn main() {
@@ -16,7 +16,7 @@ fn main() {
     let (bytes, _) = bake_sequence(&sequence, &synthetic_settings(sequence.frames.len())).expect("bake");
     let blob = Blob::new_checked(&bytes[..]).expect("blob");
     let mut animator =
-        Box::new(Animator::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).expect("animator"));
+        Box::new(Surge::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).expect("animator"));
     let mut field = Box::new([[0i16; 128]; 128]);
     let mut checksum = 0i64;
     let mut fastest = std::time::Duration::MAX;

@@ -113,11 +113,11 @@ pub fn player_ram_bytes<T: AsRef<[u8]>>(blob: &Blob<T>) -> usize {
 }
 
 /// Bytes of RAM the core's animator takes for `(N, K)`: its row sums (`8 N`), line frames
-/// (`4 K`), z kernel and bookkeeping. Matches `size_of::<Animator<N, M, K>>()` for the sizes
+/// (`4 K`), z kernel and bookkeeping. Matches `size_of::<Surge<N, M, K>>()` for the sizes
 /// the host instantiates (checked by a test).
 pub fn animator_ram_bytes(columns: usize, slices: usize) -> usize {
     // Two columns and slices: whole 8-byte units, so no padding hides in the difference.
-    let fixed = std::mem::size_of::<waveslice_core::Animator<'static, 2, 1, 2>>() - 8 * 2 - 4 * 2;
+    let fixed = std::mem::size_of::<waveslice_core::Surge<'static, 2, 1, 2>>() - 8 * 2 - 4 * 2;
     fixed + 8 * columns + 4 * slices
 }
 

@@ -1,6 +1,6 @@
 //! Host playback of a blob through the no_std core, for any supported mesh size.
 //!
-//! The core's [`Animator`] takes N, M and K as const generics (a device is built for one
+//! The core's [`Surge`] takes N, M and K as const generics (a device is built for one
 //! scene). The host CLI reads blobs of any size, so this module instantiates the animator for
 //! a fixed list of sizes and dispatches at run time; other sizes get a clear error.
 
@@ -9,7 +9,7 @@ use std::fmt;
 use waveslice_core::blob::Scene;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::query::QueryError;
-use waveslice_core::{Animator, Blob, HeightField, PlacedSplash, Ripple, Settings, SettingsError, Whirlpool};
+use waveslice_core::{Blob, HeightField, PlacedSplash, Ripple, Settings, SettingsError, Surge, Whirlpool};
 
 /// A played height field in height quanta, row-major `rows × columns`.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -88,11 +88,11 @@ trait SceneExtras {
     fn z_weight_bits(&self) -> u32;
 }
 
-fn lines_of<const N: usize, const M: usize, const K: usize>(a: &Animator<'_, N, M, K>) -> Vec<u16> {
+fn lines_of<const N: usize, const M: usize, const K: usize>(a: &Surge<'_, N, M, K>) -> Vec<u16> {
     (0..2 * K - 1).filter_map(|j| a.line_frame(j)).collect()
 }
 
-impl<const N: usize, const M: usize, const K: usize> SceneExtras for Animator<'_, N, M, K> {
+impl<const N: usize, const M: usize, const K: usize> SceneExtras for Surge<'_, N, M, K> {
     fn line_frames(&self) -> Vec<u16> {
         lines_of(self)
     }
@@ -100,7 +100,7 @@ impl<const N: usize, const M: usize, const K: usize> SceneExtras for Animator<'_
         (0..K as u16).flat_map(|k| self.slice_splashes(k).collect::<Vec<_>>()).collect()
     }
     fn z_weight_bits(&self) -> u32 {
-        Animator::z_weight_bits(self)
+        Surge::z_weight_bits(self)
     }
 }
 
@@ -187,7 +187,7 @@ fn scene_player<'a, const N: usize, const M: usize, const K: usize, const R: usi
     let boxed = |e: SettingsError| PlayError::Settings(e);
     Ok(match blob.scene() {
         Scene::Surge => {
-            Box::new(Sized::<N, _>(Box::new(Animator::<N, M, K>::new(blob, settings).map_err(boxed)?)))
+            Box::new(Sized::<N, _>(Box::new(Surge::<N, M, K>::new(blob, settings).map_err(boxed)?)))
         }
         Scene::Ripple { .. } => match Ripple::<N, M, K, 2, R>::new(blob, settings) {
             Ok(r) => Box::new(Sized::<N, _>(Box::new(r))),
@@ -269,17 +269,17 @@ mod tests {
 
     #[test]
     fn the_ram_formula_matches_size_of_for_the_documented_sizes() {
-        assert_eq!(animator_ram_bytes(128, 256), size_of::<Animator<'static, 128, 128, 256>>());
-        assert_eq!(animator_ram_bytes(128, 128), size_of::<Animator<'static, 128, 128, 128>>());
-        assert_eq!(animator_ram_bytes(16, 32), size_of::<Animator<'static, 16, 16, 32>>());
-        assert_eq!(animator_ram_bytes(64, 128), size_of::<Animator<'static, 64, 64, 128>>());
+        assert_eq!(animator_ram_bytes(128, 256), size_of::<Surge<'static, 128, 128, 256>>());
+        assert_eq!(animator_ram_bytes(128, 128), size_of::<Surge<'static, 128, 128, 128>>());
+        assert_eq!(animator_ram_bytes(16, 32), size_of::<Surge<'static, 16, 16, 32>>());
+        assert_eq!(animator_ram_bytes(64, 128), size_of::<Surge<'static, 64, 64, 128>>());
         // The budget: at most 4 KiB for 128 × 128 × 256 when streaming rows.
-        assert!(size_of::<Animator<'static, 128, 128, 256>>() <= 4096);
+        assert!(size_of::<Surge<'static, 128, 128, 256>>() <= 4096);
         println!(
-            "size_of Animator: 128x128x256 {} B, 128x128x128 {} B, 16x16x32 {} B",
-            size_of::<Animator<'static, 128, 128, 256>>(),
-            size_of::<Animator<'static, 128, 128, 128>>(),
-            size_of::<Animator<'static, 16, 16, 32>>()
+            "size_of Surge: 128x128x256 {} B, 128x128x128 {} B, 16x16x32 {} B",
+            size_of::<Surge<'static, 128, 128, 256>>(),
+            size_of::<Surge<'static, 128, 128, 128>>(),
+            size_of::<Surge<'static, 16, 16, 32>>()
         );
     }
 }
@@ -289,11 +289,11 @@ mod tests {
 #[cfg(test)]
 mod ram_tests {
     use std::mem::size_of;
-    use waveslice_core::{Animator, Ripple, Whirlpool};
+    use waveslice_core::{Ripple, Surge, Whirlpool};
 
     #[test]
     fn scene_animator_ram_at_the_papers_sizes() {
-        let surge = size_of::<Animator<'static, 128, 128, 256>>();
+        let surge = size_of::<Surge<'static, 128, 128, 256>>();
         // The ring the ±15° band needs (29 local rows at 128 × 128), and the host's margin.
         let ripple = size_of::<Ripple<'static, 128, 128, 256, 2, 29>>();
         let ripple_host = size_of::<Ripple<'static, 128, 128, 256, 2, { super::ripple_ring_rows(128) }>>();

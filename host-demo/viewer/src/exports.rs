@@ -156,7 +156,7 @@ reader! {
 mod tests {
     use super::*;
     use waveslice_core::fixed::types::U16F16;
-    use waveslice_core::{Animator, Blob, Settings};
+    use waveslice_core::{Blob, Settings, Surge};
     use waveslice_tests::{DIGEST_CLOCKS, FNV_OFFSET, fnv1a64};
 
     const TINY: &[u8] = include_bytes!("../../../tests/fixtures/tiny.wsb");
@@ -282,7 +282,7 @@ mod tests {
         let before = frame(500_000);
         // F = 0, A = 2, wrap: the same as the core's animator with those settings.
         assert_eq!(ws_set_settings(0, 2 << 16, 1), 0, "{}", message());
-        let mut animator = Animator::<16, 16, 32>::new(
+        let mut animator = Surge::<16, 16, 32>::new(
             blob,
             Settings {
                 fluctuation: waveslice_core::fixed::types::U2F14::ZERO,
@@ -313,7 +313,7 @@ mod tests {
     fn splash_points_are_the_cores_placed_splashes() {
         assert_eq!(load(TINY), 0);
         let blob = Blob::new_checked(TINY).unwrap();
-        let mut animator = Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+        let mut animator = Surge::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
         let mut seen = 0;
         for tau in DIGEST_CLOCKS {
             frame(tau);

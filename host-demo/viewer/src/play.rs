@@ -7,7 +7,7 @@
 
 use waveslice_core::blob::Scene;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, HeightField, Ripple, Settings, SettingsError, Whirlpool};
+use waveslice_core::{Blob, HeightField, Ripple, Settings, SettingsError, Surge, Whirlpool};
 
 /// What the viewer asks of an animator, whatever its const sizes.
 pub trait Field {
@@ -29,7 +29,7 @@ trait Splashes {
     fn splashes(&self, out: &mut Vec<i32>);
 }
 
-impl<const N: usize, const M: usize, const K: usize> Splashes for Animator<'_, N, M, K> {
+impl<const N: usize, const M: usize, const K: usize> Splashes for Surge<'_, N, M, K> {
     fn splashes(&self, out: &mut Vec<i32>) {
         for k in 0..K as u16 {
             for s in self.slice_splashes(k) {
@@ -103,7 +103,7 @@ fn scene_field<const N: usize, const M: usize, const K: usize, const R: usize>(
     let refused = PlayError::Settings;
     Ok(match blob.scene() {
         Scene::Surge => {
-            Box::new(Sized::<N, _>(Box::new(Animator::<N, M, K>::new(blob, settings).map_err(refused)?)))
+            Box::new(Sized::<N, _>(Box::new(Surge::<N, M, K>::new(blob, settings).map_err(refused)?)))
         }
         Scene::Ripple { .. } => match Ripple::<N, M, K, 2, R>::new(blob, settings) {
             Ok(r) => Box::new(Sized::<N, _>(Box::new(r))),

@@ -18,7 +18,7 @@ use cortex_m::peripheral::SYST;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, Settings};
+use waveslice_core::{Blob, Settings, Surge};
 
 #[path = "../../firmware/src/systick.rs"]
 mod systick;
@@ -43,9 +43,9 @@ fn slowest_frame<const K: usize>(syst: &mut SYST, empty: u32, id: &str, bytes: &
         Ok(b) => b,
         Err(e) => fail(format_args!("{}: Blob::new_checked: {:?}", id, e)),
     };
-    let mut animator = match Animator::<N, N, K>::new(blob, Settings::from_blob(&blob)) {
+    let mut animator = match Surge::<N, N, K>::new(blob, Settings::from_blob(&blob)) {
         Ok(a) => a,
-        Err(e) => fail(format_args!("{}: Animator::new: {:?}", id, e)),
+        Err(e) => fail(format_args!("{}: Surge::new: {:?}", id, e)),
     };
     let mut field = [[0i16; N]; N];
     let mut worst = 0;
@@ -73,7 +73,7 @@ fn main() -> ! {
         let worst = match k {
             256 => slowest_frame::<256>(syst, empty, id, bytes),
             128 => slowest_frame::<128>(syst, empty, id, bytes),
-            _ => fail(format_args!("{}: K = {} has no Animator instance here", id, k)),
+            _ => fail(format_args!("{}: K = {} has no Surge instance here", id, k)),
         };
         hprintln!("variant={}|bytes={}|instructions_per_frame={}", id, bytes.len(), worst * per_tick);
     }

@@ -1,6 +1,6 @@
 //! Cortex-M4 determinism check of `waveslice-core` (QEMU `mps2-an386`).
 //!
-//! Plays the committed fixture `tests/fixtures/tiny.wsb` with `Animator::<16, 16, 32>` at the
+//! Plays the committed fixture `tests/fixtures/tiny.wsb` with `Surge::<16, 16, 32>` at the
 //! `DIGEST_CLOCKS` of `tests/src/lib.rs`, hashes the heights exactly as `heights_digest` in
 //! `tests/tests/determinism.rs` does (FNV-1a 64 over i16 LE, row-major), and compares with
 //! the golden digest the host test pins. It then replays the core's artificial splashes on the
@@ -26,7 +26,7 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{
-    Animator, ArtificialSplashes, Blob, FramePolicy, HeightField, Ripple, Settings, SplashSettings, Whirlpool,
+    ArtificialSplashes, Blob, FramePolicy, HeightField, Ripple, Settings, SplashSettings, Surge, Whirlpool,
 };
 
 mod systick;
@@ -95,12 +95,7 @@ fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
 /// `height_at_digest` of `tests/tests/determinism.rs`: the heights at the query grid at every
 /// `DIGEST_CLOCKS` clock. Also counts the instructions of each clock's grid of queries (after
 /// its `set_clock`, which is not counted) and prints the slowest clock's mean per query.
-fn height_at_digest(
-    syst: &mut SYST,
-    empty: u32,
-    per_tick: u32,
-    animator: &mut Animator<'_, 16, 16, 32>,
-) -> u64 {
+fn height_at_digest(syst: &mut SYST, empty: u32, per_tick: u32, animator: &mut Surge<'_, 16, 16, 32>) -> u64 {
     let mut h = FNV_OFFSET;
     let mut worst = 0u32;
     let mut grid = [[0i16; QUERY_GRID]; QUERY_GRID];
@@ -150,12 +145,12 @@ fn main() -> ! {
         Ok(b) => b,
         Err(e) => fail(format_args!("Blob::new_checked: {:?}", e)),
     };
-    let mut animator = match Animator::<16, 16, 32>::new(blob, Settings::from_blob(&blob)) {
+    let mut animator = match Surge::<16, 16, 32>::new(blob, Settings::from_blob(&blob)) {
         Ok(a) => a,
-        Err(e) => fail(format_args!("Animator::new: {:?}", e)),
+        Err(e) => fail(format_args!("Surge::new: {:?}", e)),
     };
     hprintln!(
-        "fixture: {} bytes at {:p}; Animator<16,16,32> is {} bytes",
+        "fixture: {} bytes at {:p}; Surge<16,16,32> is {} bytes",
         bytes.len(),
         bytes.as_ptr(),
         core::mem::size_of_val(&animator)
@@ -199,7 +194,7 @@ fn main() -> ! {
     });
     let paper = [
         scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge", PAPER_SURGE, |blob| {
-            Animator::<128, 128, 256>::new(blob, Settings::from_blob(&blob))
+            Surge::<128, 128, 256>::new(blob, Settings::from_blob(&blob))
         }),
         scene_digest::<128, _, _>(syst, empty, per_tick, "paper_ripple", PAPER_RIPPLE, |blob| {
             Ripple::<128, 128, 256, 2, PAPER_RIPPLE_RING>::new(blob, Settings::from_blob(&blob))
@@ -217,7 +212,7 @@ fn main() -> ! {
             policy: FramePolicy::Wrap,
             ..Settings::from_blob(&blob)
         };
-        Animator::<128, 128, 256>::new(blob, fast)
+        Surge::<128, 128, 256>::new(blob, fast)
     });
     if paper != [GOLDEN_PAPER_SURGE, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_WHIRLPOOL] {
         fail(format_args!(
@@ -311,7 +306,7 @@ fn scene_digest<const N: usize, H: HeightField<N>, E: core::fmt::Debug>(
 
 /// `splashes_digest` of `tests/tests/determinism.rs`: at each clock (tick i) advance, spawn
 /// around every slice's real splashes, hash live and dropped counts and every position.
-fn splashes_digest(animator: &mut Animator<'_, 16, 16, 32>) -> u64 {
+fn splashes_digest(animator: &mut Surge<'_, 16, 16, 32>) -> u64 {
     let mut splashes = match ArtificialSplashes::<DIGEST_SPLASH_CAPACITY>::new(DIGEST_SPLASHES) {
         Ok(s) => s,
         Err(e) => fail(format_args!("ArtificialSplashes::new: {:?}", e)),

@@ -8,7 +8,7 @@ mod valid_crc;
 
 use libfuzzer_sys::fuzz_target;
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Animator, Blob, HeightField, Ripple, Settings, Whirlpool};
+use waveslice_core::{Blob, HeightField, Ripple, Settings, Surge, Whirlpool};
 
 const CLOCKS: [u32; 5] = [0, 1, 65_535, 1 << 20, u32::MAX];
 
@@ -29,7 +29,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(blob) = Blob::new_checked(data) else { return };
     let settings = Settings::from_blob(&blob);
     // The seed corpus holds 16 × 16, K = 32 fixtures; other sizes are refused by the animators.
-    if let Ok(mut animator) = Animator::<16, 16, 32>::new(blob, settings) {
+    if let Ok(mut animator) = Surge::<16, 16, 32>::new(blob, settings) {
         play(&mut animator);
         for k in 0..32 {
             let _ = animator.slice_splashes(k).count();

@@ -6,9 +6,8 @@
 //! giving a wrong height; release builds take the fallback and stay panic-free.
 
 /// `value`, which the invariant `what` makes `Some`; else `fallback` (release) or a panic naming
-/// the invariant and the caller (debug builds).
+/// the invariant (debug builds).
 #[inline(always)]
-#[track_caller]
 pub(crate) fn held<T>(value: Option<T>, fallback: T, what: &'static str) -> T {
     debug_assert!(value.is_some(), "invariant broken: {what}");
     value.unwrap_or(fallback)

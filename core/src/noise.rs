@@ -44,6 +44,9 @@ pub struct NoiseLookup<'a> {
 }
 
 impl<'a> NoiseLookup<'a> {
+    /// A one-entry zero table: the fallback of a lookup whose table was checked earlier.
+    pub(crate) const ZERO: NoiseLookup<'static> = NoiseLookup { values: &[I16::ZERO], rows: 1, slices: 1 };
+
     /// A view over `values` (row-major); `None` unless `values.len() == rows · slices > 0`.
     pub fn new(values: &'a [I16], rows: u16, slices: u16) -> Option<Self> {
         let (rows, slices) = (rows as u32, slices as u32);

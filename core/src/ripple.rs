@@ -163,15 +163,23 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
 
     /// Makes sure direction `d`'s ring holds every local row output row `v2` samples.
     fn fill_band(&mut self, d: usize, v2: i64) {
-        let Some(map) = self.maps.get(d).copied() else { return };
+        // d < used <= D, so every per-direction array has its entry.
+        let map = self.maps.get(d).copied();
+        debug_assert!(map.is_some(), "invariant broken: direction {d} is below D");
+        let Some(map) = map else { return };
         let (lo, hi) = band::<N, M>(&map, v2);
-        let (Some(animator), Some(ring), Some(tags), Some(has_empty), Some(spans)) = (
+        let parts = (
             self.directions.get_mut(d),
             self.ring.get_mut(d),
             self.tags.get_mut(d),
             self.has_empty.get_mut(d),
             self.spans.get(d),
-        ) else {
+        );
+        debug_assert!(
+            matches!(parts, (Some(_), Some(_), Some(_), Some(_), Some(_))),
+            "invariant broken: direction {d} is below D"
+        );
+        let (Some(animator), Some(ring), Some(tags), Some(has_empty), Some(spans)) = parts else {
             return;
         };
         for j in lo..=hi {
@@ -185,7 +193,10 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
                 continue;
             }
             let (lo, hi) = spans.get(j).map_or((0, 0), |&(lo, hi)| (lo as usize, hi as usize));
-            if let Ok(report) = animator.row_span(j, lo..hi, row) {
+            // j <= hi < M (`band` clamps to the local rows).
+            let report = animator.row_span(j, lo..hi, row);
+            debug_assert!(report.is_ok(), "invariant broken: a band's rows are local rows");
+            if let Ok(report) = report {
                 *empty = report.empty_cells > 0;
                 if *empty {
                     for (n, h) in row.iter_mut().enumerate().take(hi).skip(lo) {

@@ -82,7 +82,10 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
     fn set_clock(&mut self, tau: U16F16) {
         self.plane_animator.set_clock(tau);
         for (r, (row, has_empty)) in self.plane.iter_mut().zip(self.has_empty.iter_mut()).enumerate() {
-            let empty_cells = self.plane_animator.row(r, row).map_or(0, |report| report.empty_cells);
+            // r < K, the plane's rows.
+            let report = self.plane_animator.row(r, row);
+            debug_assert!(report.is_ok(), "invariant broken: the plane has K rows");
+            let empty_cells = report.map_or(0, |report| report.empty_cells);
             *has_empty = empty_cells > 0;
             if *has_empty {
                 for (n, h) in row.iter_mut().enumerate() {

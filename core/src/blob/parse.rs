@@ -258,8 +258,12 @@ impl<T: AsRef<[u8]>> Blob<T> {
         Ok(())
     }
 
+    /// Bytes `start .. start + len`: within the blob for every section of its layout, which
+    /// `check_header` verified (the sections end where the blob does).
     fn section(&self, start: u64, len: u64) -> &[u8] {
-        section_in(self.bytes.as_ref(), start, len)
+        let data = self.bytes.as_ref();
+        let section = data.get(start as usize..(start + len) as usize);
+        held(section, &[], "a checked layout's sections lie within the blob")
     }
 
     /// The header fields (validated).
@@ -289,17 +293,11 @@ impl<T: AsRef<[u8]>> Blob<T> {
 
     /// Noise table `d` (ripple direction d; only table 0 exists for other scenes), or `None`.
     pub fn noise_table(&self, d: u16) -> Option<&[I16]> {
-        let (start, len) = self.noise_section(d)?;
-        <[I16]>::ref_from_bytes(self.section(start, len)).ok()
-    }
-
-    /// Where noise table `d` lies (start and length in bytes), or `None` past the last table.
-    fn noise_section(&self, d: u16) -> Option<(u64, u64)> {
         if d >= self.layout.noise_tables {
             return None;
         }
         let len = 2 * self.fields.noise_rows as u64 * self.fields.slices as u64;
-        Some((self.layout.noise + d as u64 * len, len))
+        <[I16]>::ref_from_bytes(self.section(self.layout.noise + d as u64 * len, len)).ok()
     }
 
     fn all_noise_values(&self) -> &[I16] {
@@ -345,8 +343,14 @@ impl<T: AsRef<[u8]>> Blob<T> {
         if frame >= self.fields.frames || self.fields.columns as usize != N {
             return None;
         }
-        let start = self.layout.profiles + frame as u64 * self.layout.profile_len;
-        <[ColumnRecord; N]>::ref_from_bytes(self.section(start, self.layout.profile_len)).ok()
+        // Bytes `profiles + frame · 4N ..` + 4N (the profile length, as `columns == N`): within
+        // the checked blob, so every offset fits `usize` and native arithmetic is exact (one
+        // multiply-add per line on the Cortex-M4's hot path rather than 64-bit steps).
+        let len = size_of::<[ColumnRecord; N]>();
+        let start = (self.layout.profiles as usize).wrapping_add((frame as usize).wrapping_mul(len));
+        let bytes = self.bytes.as_ref().get(start..start.wrapping_add(len));
+        let bytes = held(bytes, &[], "a frame's records lie within the checked blob");
+        <[ColumnRecord; N]>::ref_from_bytes(bytes).ok()
     }
 
     fn splash_index(&self) -> &[U32] {
@@ -387,24 +391,4 @@ impl<T: AsRef<[u8]>> Blob<T> {
         let (first, end) = self.splash_range(frame);
         end - first
     }
-}
-
-impl<'a> Blob<&'a [u8]> {
-    /// [`noise_table`](Blob::noise_table) of a view over borrowed bytes, borrowing the bytes
-    /// rather than the view, so that a player can keep the table beside its copy of the view.
-    pub(crate) fn into_noise_table(self, d: u16) -> Option<&'a [I16]> {
-        let (start, len) = self.noise_section(d)?;
-        <[I16]>::ref_from_bytes(section_in(self.bytes, start, len)).ok()
-    }
-}
-
-/// Bytes `start .. start + len` of a blob's `data`: within it for every section of a checked
-/// layout (`check_header` verifies that the sections end where the blob does).
-#[track_caller]
-fn section_in(data: &[u8], start: u64, len: u64) -> &[u8] {
-    held(
-        data.get(start as usize..(start + len) as usize),
-        &[],
-        "a checked layout's sections lie within the blob",
-    )
 }

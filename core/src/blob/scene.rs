@@ -213,7 +213,11 @@ impl SceneBlock {
             Err(BlobError::OutOfRange { field, found: Found::Int(found as i64), allowed })
         };
         if code != 1 && code != 2 {
-            return bad("scene_kind", code as u64, "1 (ripple) or 2 (whirlpool) in a blob with a scene block");
+            return bad(
+                "scene_kind",
+                code as u64,
+                "1 (ripple) or 2 (whirlpool) in a blob with a scene block",
+            );
         }
         if self.reserved16.get() != 0 || self.reserved32.get() != 0 {
             return bad("scene reserved", (self.reserved16.get() as u64) | self.reserved32.get() as u64, "0");

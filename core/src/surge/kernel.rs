@@ -20,7 +20,8 @@ pub const KERNEL_CAPACITY: usize = 129;
 const MAX_SLICE_LINES_RANGE: &str = "a window holding at most 8191 slice lines";
 const _: () = assert!(MAX_WEIGHT_SUM >> 1 == 8191, "MAX_SLICE_LINES_RANGE quotes MAX_WEIGHT_SUM / 2");
 
-/// The z weights of one mesh (M rows, K real slices) and window, with `q_z` fractional bits.
+/// The z weights of one mesh (M rows, K real slices) and window, with `q_z` fractional bits,
+/// and which lines take part.
 #[derive(Debug, Clone)]
 pub(super) struct ZKernel {
     /// Largest `|d|` in the z window: `floor(window_z · K)`.
@@ -33,6 +34,9 @@ pub(super) struct ZKernel {
     weights: [u16; KERNEL_CAPACITY],
     /// Fractional bits `q_z` of the weights.
     bits: u8,
+    /// Whether the blob has inserted slices, so that the odd lines take part (here rather
+    /// than beside the kernel: it fills the table's padding).
+    pub(super) inserted: bool,
 }
 
 impl ZKernel {
@@ -68,7 +72,7 @@ impl ZKernel {
             let d = (e as i64 - half as i64) * step as i64;
             *w = gaussian_weight(d as f64 / (2.0 * k as f64), sigma, bits) as u16;
         }
-        Ok(ZKernel { half_span, step, half, weights, bits: bits as u8 })
+        Ok(ZKernel { half_span, step, half, weights, bits: bits as u8, inserted: fields.inserted })
     }
 
     /// Fractional bits `q_z` of the weights.
@@ -87,7 +91,6 @@ impl ZKernel {
     /// The weight of a line of a row's window (`|d| <= half_span`, `d` a multiple of
     /// `gcd(M, K)`), in `i32` (no 64-bit division on the Cortex-M4).
     #[inline(always)]
-    #[track_caller]
     pub(super) fn window_weight(&self, d: i32) -> u16 {
         let e = (d / self.step as i32 + self.half as i32) as usize;
         held(self.weights.get(e).copied(), 0, "a line of a row's window has a kernel entry")

@@ -14,9 +14,9 @@
 //! (`kernel`).
 //!
 //! Per row, over the lines of its window (at most `L` of them), from each line's column record
-//! (`Den` and the mean height `h`, [`ColumnRecord`]) and `a = w_z · Den`:
+//! (`Den` and the mean height `h`, [`ColumnRecord`](crate::blob::ColumnRecord)) and `a = w_z · Den`:
 //! `S_den[n] = Σ a` and `S_num[n] = Σ floor(a · h / 2^16)`. The z weights have `q_z` bits with
-//! `L · 2^q_z <= 16383` ([`MAX_WEIGHT_SUM`]; 10 bits at the paper's window of 9 lines) and
+//! `L · 2^q_z <= 16383` ([`MAX_WEIGHT_SUM`](crate::limits::MAX_WEIGHT_SUM); 10 bits at the paper's window of 9 lines) and
 //! `Den <= 32767`, so `a < 2^29`, `S_den < 2^29` and `-S_den / 2 - L <= S_num < S_den / 2`
 //! (every `h <= 32767`): no overflow for any validated blob. Neighbouring lines that show the
 //! same frame are one line with their summed weight (exact). Then the exact rounded mean per
@@ -42,7 +42,7 @@
 
 use fixed::types::{U2F14, U16F16};
 
-use crate::blob::{Blob, FramePolicy, Scene, SplashParticle};
+use crate::blob::{Blob, ColumnRecord, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
 use crate::fixed_point::{Q14_ONE, mean_from_row_sums};
 use crate::height_field::{HeightField, RowOutOfRange, RowReport, Settings};
@@ -55,14 +55,25 @@ mod kernel;
 mod sums;
 mod window;
 
+use crate::invariant::held;
 pub use kernel::KERNEL_CAPACITY;
 use kernel::ZKernel;
-use sums::{RowSums, add_lines, line_records, line_terms, whole_chunks};
-use window::{LineBatch, LineWindow};
+use sums::{RowOut, RowSums, line_records, line_terms, whole_chunks};
+use window::{LINE_BATCH, LineBatch, LineWindow};
 
 /// `Surge::last_row` before any row at the current clock (no mesh has this many rows).
 const NO_ROW: u16 = u16::MAX;
 const _: () = assert!(MAX_ROWS < NO_ROW, "NO_ROW must not be a row index");
+
+/// What [`Surge::new`] checked of the noise table it plays.
+const NOISE_CHECKED: &str = "the noise table is a T x K table (checked at construction)";
+
+/// Noise table `table` of `blob` as a lookup, if it is a whole `T × K` table.
+#[inline(always)]
+fn noise_of<'b>(blob: &'b Blob<&[u8]>, table: u16) -> Option<NoiseLookup<'b>> {
+    let f = blob.fields();
+    blob.noise_table(table).and_then(|values| NoiseLookup::new(values, f.noise_rows, f.slices))
+}
 
 /// A splash particle of the frame a real slice shows, placed at that slice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,11 +115,10 @@ pub struct PlacedSplash {
 #[derive(Debug, Clone)]
 pub struct Surge<'a, const N: usize, const M: usize, const K: usize> {
     blob: Blob<&'a [u8]>,
-    /// The noise table that drives the sampling (a ripple direction's; else the blob's one),
+    /// Which of the blob's noise tables drives the sampling (a ripple direction; else 0),
     /// checked at construction.
-    noise: NoiseLookup<'a>,
+    noise_table: u16,
     sampler: SliceSampler,
-    inserted: bool,
     /// The z weights of a row's window.
     kernel: ZKernel,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
@@ -168,25 +178,22 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
                 return Err(SettingsError::SizeMismatch { what, blob: in_blob, animator: here });
             }
         }
-        let noise =
-            blob.into_noise_table(table).and_then(|v| NoiseLookup::new(v, fields.noise_rows, fields.slices));
-        let Some(noise) = noise else {
+        if noise_of(&blob, table).is_none() {
             return Err(SettingsError::OutOfRange {
                 field: "noise",
                 found: Found::Int(0),
                 allowed: "a T x K table",
             });
-        };
+        }
         let mut surge = Surge {
             blob,
-            noise,
+            noise_table: table,
             sampler: SliceSampler {
                 fluctuation_q14: 0,
                 speed_q16: 1,
                 policy: FramePolicy::Clamp,
                 frames: fields.frames,
             },
-            inserted: fields.inserted,
             kernel: ZKernel::new(&fields, M as u32, K as u32)?,
             lines: [[0; 2]; K],
             acc: [RowSums::ZERO; N],
@@ -251,19 +258,21 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
 
     /// The noise table view (always present: checked at construction).
     pub fn noise(&self) -> NoiseLookup<'_> {
-        self.noise
+        held(noise_of(&self.blob, self.noise_table), NoiseLookup::ZERO, NOISE_CHECKED)
     }
 
     /// Slice sampling (eq. 5, 6) at clock τ (in noise rows): picks every line's frame.
     pub fn set_clock(&mut self, tau: U16F16) {
         let tau = tau.to_bits();
-        let noise = &self.noise;
+        let noise = noise_of(&self.blob, self.noise_table);
+        debug_assert!(noise.is_some(), "invariant broken: {NOISE_CHECKED}");
+        let Some(noise) = noise else { return };
         self.last_row = NO_ROW;
         for (k, pair) in self.lines.iter_mut().enumerate() {
             let kappa2 = 2 * k as u32;
-            pair[0] = self.sampler.frame(noise, tau, kappa2) as u16;
+            pair[0] = self.sampler.frame(&noise, tau, kappa2) as u16;
             // The inserted slice after the last real one is never used (lines end at 2K − 2).
-            pair[1] = if k + 1 < K { self.sampler.frame(noise, tau, kappa2 + 1) as u16 } else { pair[0] };
+            pair[1] = if k + 1 < K { self.sampler.frame(&noise, tau, kappa2 + 1) as u16 } else { pair[0] };
         }
     }
 
@@ -340,36 +349,73 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     /// Reconstructs cells `columns` of row `m` into `heights`, returning how many had an empty
     /// window: the weighted sums over the lines of its window, then one division per cell.
     ///
-    /// Lines are taken in batches of [`LINE_BATCH`] (the largest window at the defaults holds
+    /// Lines are taken in batches of [`LINE_BATCH`](window::LINE_BATCH) (the largest window at the defaults holds
     /// 9, which merge to 1–7, 2–4 on average); a batch's lines go through the columns with
     /// each column's two sums in registers, and the last pass divides them straight into
     /// `heights`, so a row that fits one batch costs one record load and three or four
     /// instructions per merged line and cell, and one division per cell, with no accumulator
-    /// traffic (`sum_columns`). Its batching loop has a twin for single cells,
-    /// [`LineWindow::batches`]: a change to one must go to both.
+    /// traffic (`sum_columns`). It cuts the same batches as the single-cell path,
+    /// [`LineWindow::batches`], from the same bounds, lines and merging (`window`).
     fn reconstruct(&mut self, m: u32, columns: core::ops::Range<usize>, heights: &mut [i16; N]) -> u32 {
-        let window = LineWindow { lines: &self.lines, kernel: &self.kernel, inserted: self.inserted };
-        let (centre, first, last) = window.bounds::<M>(m);
+        let (centre, first, last) = self.window().bounds::<M>(m);
         let mut batch = LineBatch::new();
         // Whether `acc` holds the sums of earlier batches of this row.
         let mut partial = false;
         for t in first..=last {
-            let Some((frame, w)) = window.line::<M>(t, centre) else { continue };
+            let Some((frame, w)) = self.window().line::<M>(t, centre) else { continue };
             batch.push(frame, w);
             // A full batch goes into the accumulators; `LineWindow::batches` cuts the same
             // batches (at `LINE_BATCH` lines, and at the window's end).
             if batch.is_full() && t != last {
-                add_lines(self.blob, &mut self.acc, batch.pairs(), columns.clone(), partial, false, heights);
+                self.add_lines(batch.pairs(), columns.clone(), partial, false, heights);
                 partial = true;
                 batch.clear();
             }
         }
-        add_lines(self.blob, &mut self.acc, batch.pairs(), columns, partial, true, heights)
+        self.add_lines(batch.pairs(), columns, partial, true, heights)
+    }
+
+    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the sums of the cells
+    /// `span`, which start from `acc` if `partial` and from 0 otherwise; then either divides
+    /// them into `heights` (if `finish`; returning the count of empty windows) or stores them
+    /// in `acc` for the row's next batch (returning 0, `heights` untouched).
+    pub(super) fn add_lines(
+        &mut self,
+        lines: &[(u16, u16)],
+        span: core::ops::Range<usize>,
+        partial: bool,
+        finish: bool,
+        heights: &mut [i16; N],
+    ) -> u32 {
+        // Resolve each line's column records once, as a fixed-size array: with N a constant
+        // the column indices below need no bounds checks, and a line is one pointer.
+        // A copy of the (Copy) view, so the records borrow it rather than `self`.
+        let blob = self.blob;
+        let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(RowOut::<N>::NO_COLUMNS, 0); LINE_BATCH];
+        let mut count = 0;
+        for &(frame, w) in lines {
+            let columns = line_records::<N>(&blob, frame);
+            let slot = batch.get_mut(count);
+            debug_assert!(slot.is_some(), "invariant broken: a batch holds at most LINE_BATCH lines");
+            if let (Some(columns), Some(slot)) = (columns, slot) {
+                *slot = (columns, w as i32);
+                count += 1;
+            }
+        }
+        let lines = batch.get(..count).unwrap_or(&[]);
+        let mut out = RowOut { acc: &mut self.acc, empty_cells: 0 };
+        match (partial, finish) {
+            (false, false) => out.sum_columns::<false, false>(lines, span, heights),
+            (true, false) => out.sum_columns::<true, false>(lines, span, heights),
+            (false, true) => out.sum_columns::<false, true>(lines, span, heights),
+            (true, true) => out.sum_columns::<true, true>(lines, span, heights),
+        }
+        out.empty_cells
     }
 
     /// The lines of row windows at the current clock (see [`LineWindow`]).
     fn window(&self) -> LineWindow<'_, K> {
-        LineWindow { lines: &self.lines, kernel: &self.kernel, inserted: self.inserted }
+        LineWindow { lines: &self.lines, kernel: &self.kernel }
     }
 
     /// Cells `columns` of mesh row `m` (clamped to the last row and column), reconstructed

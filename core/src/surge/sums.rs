@@ -5,15 +5,13 @@
 //! registers across the lines; the last pass of a row divides them straight into the heights
 //! ([`mean_from_row_sums`]), earlier ones leave them in the row accumulators. SIMD hosts block
 //! [`CHUNK`] columns per pass and vectorise [`lane_terms`]; the Cortex-M4 streams up to
-//! [`PASS_LINES`] lines per pass with [`line_terms`]. Integer sums are exact, so both orders
+//! `PASS_LINES` lines per pass with [`line_terms`]. Integer sums are exact, so both orders
 //! give the same bits.
 
 use crate::blob::{Blob, ColumnRecord};
 use crate::fixed_point::mean_from_row_sums;
 #[cfg(not(target_arch = "arm"))]
 use crate::fixed_point::mean_from_row_sums_wide;
-
-use super::window::LINE_BATCH;
 
 /// Columns whose sums stay in (SIMD) registers while the lines of a batch are added.
 #[cfg(not(target_arch = "arm"))]
@@ -57,14 +55,14 @@ impl RowSums {
 
 /// What the passes over one row's lines write: the partial row sums between batches, and the
 /// count of empty windows the last pass found (the heights go to the caller's row).
-struct RowOut<'s, const N: usize> {
-    acc: &'s mut [RowSums; N],
-    empty_cells: u32,
+pub(super) struct RowOut<'s, const N: usize> {
+    pub(super) acc: &'s mut [RowSums; N],
+    pub(super) empty_cells: u32,
 }
 
 impl<const N: usize> RowOut<'_, N> {
     /// Empty column records, the filler of a batch's unused slots.
-    const NO_COLUMNS: &'static [ColumnRecord; N] = &[ColumnRecord::new(0, 0); N];
+    pub(super) const NO_COLUMNS: &'static [ColumnRecord; N] = &[ColumnRecord::new(0, 0); N];
 
     /// Stores a cell's height, `mean()` ([`mean_from_row_sums`] of its sums), or for an empty
     /// window (`den = 0`) the rest level, counting it.
@@ -95,7 +93,7 @@ impl<const N: usize> RowOut<'_, N> {
     /// compiler sees this too and emits no checks; `get` would obscure the vectorised loop.
     #[cfg(not(target_arch = "arm"))]
     #[allow(clippy::indexing_slicing)]
-    fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
+    pub(super) fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
         &mut self,
         lines: &[(&[ColumnRecord; N], i32)],
         span: core::ops::Range<usize>,
@@ -163,7 +161,7 @@ impl<const N: usize> RowOut<'_, N> {
     /// fixture) never stores a partial sum. Why seven lines and one fused pass:
     /// `docs/decisions.md`, "Loop order per target, and fused passes".
     #[cfg(target_arch = "arm")]
-    fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
+    pub(super) fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
         &mut self,
         lines: &[(&[ColumnRecord; N], i32)],
         span: core::ops::Range<usize>,
@@ -243,47 +241,10 @@ const fn lane_terms(w: i32, word: u32) -> (i32, i32) {
     (w16 * den, high + low)
 }
 
-/// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the sums of the cells
-/// `span`, which start from `acc` if `partial` and from 0 otherwise; then either divides
-/// them into `heights` (if `finish`; returning the count of empty windows) or stores them
-/// in `acc` for the row's next batch (returning 0, `heights` untouched).
-pub(super) fn add_lines<const N: usize>(
-    blob: Blob<&[u8]>,
-    acc: &mut [RowSums; N],
-    lines: &[(u16, u16)],
-    span: core::ops::Range<usize>,
-    partial: bool,
-    finish: bool,
-    heights: &mut [i16; N],
-) -> u32 {
-    // Resolve each line's column records once, as a fixed-size array: with N a constant
-    // the column indices below need no bounds checks, and a line is one pointer.
-    let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(RowOut::<N>::NO_COLUMNS, 0); LINE_BATCH];
-    let mut count = 0;
-    for &(frame, w) in lines {
-        let slot = batch.get_mut(count);
-        debug_assert!(slot.is_some(), "invariant broken: a batch holds at most LINE_BATCH lines");
-        if let (Some(columns), Some(slot)) = (line_records::<N>(&blob, frame), slot) {
-            *slot = (columns, w as i32);
-            count += 1;
-        }
-    }
-    let lines = batch.get(..count).unwrap_or(&[]);
-    let mut out = RowOut { acc, empty_cells: 0 };
-    match (partial, finish) {
-        (false, false) => out.sum_columns::<false, false>(lines, span, heights),
-        (true, false) => out.sum_columns::<true, false>(lines, span, heights),
-        (false, true) => out.sum_columns::<false, true>(lines, span, heights),
-        (true, true) => out.sum_columns::<true, true>(lines, span, heights),
-    }
-    out.empty_cells
-}
-
 /// The column records of `frame`, the frame a line shows: it exists, because the sampler
 /// clamps or wraps into the blob's frames and `N` is the blob's columns (checked when the
 /// surge was built).
 #[inline(always)]
-#[track_caller]
 pub(super) fn line_records<'b, const N: usize>(
     blob: &'b Blob<&[u8]>,
     frame: u16,

@@ -28,8 +28,6 @@ pub(super) struct LineWindow<'b, const K: usize> {
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     pub(super) lines: &'b [[u16; 2]; K],
     pub(super) kernel: &'b ZKernel,
-    /// Whether the blob has inserted slices (odd lines).
-    pub(super) inserted: bool,
 }
 
 impl<const K: usize> LineWindow<'_, K> {
@@ -53,7 +51,7 @@ impl<const K: usize> LineWindow<'_, K> {
     #[inline(always)]
     pub(super) fn line<const M: usize>(&self, t: i32, centre: i32) -> Option<(u16, u16)> {
         let j = (t - 1) as usize;
-        if !self.inserted && j % 2 == 1 {
+        if !self.kernel.inserted && j % 2 == 1 {
             return None;
         }
         let w = self.kernel.window_weight(t * M as i32 - centre);
@@ -98,7 +96,6 @@ impl LineBatch {
     /// weight stays below 2^15 (so that it still multiplies in signed 16-bit lanes), else as a
     /// new pair. The caller cuts a full batch before the next line.
     #[inline(always)]
-    #[track_caller]
     pub(super) fn push(&mut self, frame: u16, w: u16) {
         match self.len.checked_sub(1).and_then(|i| self.pairs.get_mut(i)) {
             Some(previous) if previous.0 == frame && previous.1 as u32 + w as u32 <= i16::MAX as u32 => {

@@ -119,8 +119,14 @@ pub trait HeightField<const N: usize> {
             return Err(RowOutOfRange { row: m as u32, rows: rows as u32 });
         }
         let (mut below, mut centre, mut above) = ([0i16; N], [0i16; N], [0i16; N]);
-        let has_below = m > 0 && self.row(m - 1, &mut below).is_ok();
-        let has_above = m + 1 < rows && self.row(m + 1, &mut above).is_ok();
+        // m − 1 and m + 1 are mesh rows when they are tried: `row` cannot fail for them.
+        let mut neighbour = |n: usize, out: &mut [i16; N]| {
+            let ok = self.row(n, out).is_ok();
+            debug_assert!(ok, "invariant broken: a neighbouring row is in the mesh");
+            ok
+        };
+        let has_below = m > 0 && neighbour(m - 1, &mut below);
+        let has_above = m + 1 < rows && neighbour(m + 1, &mut above);
         let report = self.row(m, &mut centre)?;
         let below = if has_below { &below } else { &centre };
         let above = if has_above { &above } else { &centre };

@@ -19,6 +19,7 @@ use crate::error::SettingsError;
 use crate::fixed_point::Q16_ONE;
 use crate::height_field::HeightField;
 use crate::height_field::{RowOutOfRange, RowReport, Settings};
+use crate::invariant::held;
 use crate::surge::Surge;
 
 /// A plane cell whose window was empty (heights are at most 32767 in magnitude).
@@ -113,7 +114,8 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
         }
         let blob = *self.plane_animator.blob();
         let map = blob.whirlpool_map();
-        let entries = map.get(2 * m * N..2 * (m + 1) * N).unwrap_or(&[]);
+        // The map holds M × N cells (checked at construction).
+        let entries = held(map.get(2 * m * N..2 * (m + 1) * N), &[], "the map holds every output row");
         let (entries, _) = entries.as_chunks::<2>();
         let q = Q16_ONE as i64;
         let mut report = RowReport::default();
@@ -130,7 +132,9 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
             let k0 = (kappa >> 16) as usize;
             let k1 = if k0 + 1 >= K { 0 } else { k0 + 1 };
             let fk = (kappa & 0xFFFF) as i64;
-            let (Some(r0), Some(r1)) = (self.plane.get(k0), self.plane.get(k1)) else { continue };
+            let rows = (self.plane.get(k0), self.plane.get(k1));
+            debug_assert!(matches!(rows, (Some(_), Some(_))), "invariant broken: map slices are below K");
+            let (Some(r0), Some(r1)) = rows else { continue };
             let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
             let (h00, h01, h10, h11) = (tap(r0, i0), tap(r0, i1), tap(r1, i0), tap(r1, i1));
             let clean = !self.has_empty.get(k0).copied().unwrap_or(true)

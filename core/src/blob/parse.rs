@@ -340,7 +340,22 @@ impl<T: AsRef<[u8]>> Blob<T> {
     /// Frame `frame`'s column records as a fixed-size array (the animators' inner loops index
     /// it without checks), or `None` past the last frame or when the blob's columns are not `N`.
     pub fn frame_columns<const N: usize>(&self, frame: u32) -> Option<&[ColumnRecord; N]> {
-        if frame >= self.fields.frames || self.fields.columns as usize != N {
+        if self.fields.columns as usize != N {
+            return None;
+        }
+        self.frame_records(frame)
+    }
+
+    /// [`frame_columns`](Self::frame_columns) for a player that checked `columns == N` once, when
+    /// it was built (debug builds check it again): the records, or `None` past the last frame.
+    /// With another `N` the bytes are some other stretch of the profiles, or `None`: never a
+    /// panic.
+    pub(crate) fn frame_records<const N: usize>(&self, frame: u32) -> Option<&[ColumnRecord; N]> {
+        debug_assert!(
+            self.fields.columns as usize == N,
+            "invariant broken: the player's N is the blob's columns"
+        );
+        if frame >= self.fields.frames {
             return None;
         }
         // Bytes `profiles + frame · 4N ..` + 4N (the profile length, as `columns == N`): within

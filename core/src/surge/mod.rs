@@ -327,10 +327,12 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         let blob = self.blob;
         let mut weighed = false;
         self.window().batches::<M>(self.last_row as u32, |batch| {
-            for &(frame, w) in batch {
-                let den = line_records::<N>(&blob, frame).and_then(|records| records.get(n));
-                weighed |= w != 0 && den.is_some_and(|record| record.den() != 0);
-            }
+            // The first line that weighs column n settles it.
+            weighed = weighed
+                || batch.iter().any(|&(frame, w)| {
+                    let record = line_records::<N>(&blob, frame).and_then(|records| records.get(n));
+                    w != 0 && record.is_some_and(|record| record.den() != 0)
+                });
         });
         !weighed
     }
@@ -339,7 +341,10 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     pub fn fill(&mut self, field: &mut [[i16; N]; M]) -> RowReport {
         let mut total = RowReport::default();
         for (m, row) in field.iter_mut().enumerate() {
-            if let Ok(r) = self.row(m, row) {
+            // m < M: `row` cannot fail.
+            let report = self.row(m, row);
+            debug_assert!(report.is_ok(), "invariant broken: the field has M rows");
+            if let Ok(r) = report {
                 total.empty_cells += r.empty_cells;
             }
         }

@@ -249,7 +249,7 @@ pub(super) fn line_records<'b, const N: usize>(
     blob: &'b Blob<&[u8]>,
     frame: u16,
 ) -> Option<&'b [ColumnRecord; N]> {
-    let records = blob.frame_columns::<N>(frame as u32);
+    let records = blob.frame_records::<N>(frame as u32);
     debug_assert!(records.is_some(), "invariant broken: line frame {frame} has no column records");
     records
 }

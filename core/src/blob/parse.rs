@@ -266,6 +266,15 @@ impl<T: AsRef<[u8]>> Blob<T> {
         held(section, &[], "a checked layout's sections lie within the blob")
     }
 
+    /// [`section`](Self::section) in native arithmetic, for the per-frame reads: the offsets of
+    /// a checked blob's sections fit `usize` (the bytes exist), so this is exact and needs no
+    /// 64-bit steps on the Cortex-M4.
+    #[inline(always)]
+    fn native_section(&self, start: usize, len: usize) -> &[u8] {
+        let bytes = self.bytes.as_ref().get(start..start.wrapping_add(len));
+        held(bytes, &[], "a checked layout's sections lie within the blob")
+    }
+
     /// The header fields (validated).
     pub fn fields(&self) -> &HeaderFields {
         &self.fields
@@ -296,8 +305,10 @@ impl<T: AsRef<[u8]>> Blob<T> {
         if d >= self.layout.noise_tables {
             return None;
         }
-        let len = 2 * self.fields.noise_rows as u64 * self.fields.slices as u64;
-        <[I16]>::ref_from_bytes(self.section(self.layout.noise + d as u64 * len, len)).ok()
+        // Within the checked blob, so the offsets fit `usize` (2 · T · K < 2^31).
+        let len = 2 * self.fields.noise_rows as usize * self.fields.slices as usize;
+        let start = (self.layout.noise as usize).wrapping_add((d as usize).wrapping_mul(len));
+        <[I16]>::ref_from_bytes(self.native_section(start, len)).ok()
     }
 
     fn all_noise_values(&self) -> &[I16] {
@@ -358,14 +369,10 @@ impl<T: AsRef<[u8]>> Blob<T> {
         if frame >= self.fields.frames {
             return None;
         }
-        // Bytes `profiles + frame · 4N ..` + 4N (the profile length, as `columns == N`): within
-        // the checked blob, so every offset fits `usize` and native arithmetic is exact (one
-        // multiply-add per line on the Cortex-M4's hot path rather than 64-bit steps).
+        // Bytes `profiles + frame · 4N ..` + 4N (the profile length, as `columns == N`).
         let len = size_of::<[ColumnRecord; N]>();
         let start = (self.layout.profiles as usize).wrapping_add((frame as usize).wrapping_mul(len));
-        let bytes = self.bytes.as_ref().get(start..start.wrapping_add(len));
-        let bytes = held(bytes, &[], "a frame's records lie within the checked blob");
-        <[ColumnRecord; N]>::ref_from_bytes(bytes).ok()
+        <[ColumnRecord; N]>::ref_from_bytes(self.native_section(start, len)).ok()
     }
 
     fn splash_index(&self) -> &[U32] {

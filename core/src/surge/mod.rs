@@ -119,7 +119,7 @@ pub struct Surge<'a, const N: usize, const M: usize, const K: usize> {
     /// checked at construction.
     noise_table: u16,
     sampler: SliceSampler,
-    /// The z weights of a row's window.
+    /// The z weights of a row's window, and which lines take part.
     kernel: ZKernel,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     lines: [[u16; 2]; K],

@@ -14,7 +14,7 @@
 //! (`kernel`).
 //!
 //! Per row, over the lines of its window (at most `L` of them), from each line's column record
-//! (`Den` and the mean height `h`, [`ColumnRecord`](crate::blob::ColumnRecord)) and `a = w_z · Den`:
+//! (`Den` and the mean height `h`, [`ColumnRecord`]) and `a = w_z · Den`:
 //! `S_den[n] = Σ a` and `S_num[n] = Σ floor(a · h / 2^16)`. The z weights have `q_z` bits with
 //! `L · 2^q_z <= 16383` ([`MAX_WEIGHT_SUM`](crate::limits::MAX_WEIGHT_SUM); 10 bits at the paper's window of 9 lines) and
 //! `Den <= 32767`, so `a < 2^29`, `S_den < 2^29` and `-S_den / 2 - L <= S_num < S_den / 2`
@@ -354,7 +354,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     /// Reconstructs cells `columns` of row `m` into `heights`, returning how many had an empty
     /// window: the weighted sums over the lines of its window, then one division per cell.
     ///
-    /// Lines are taken in batches of [`LINE_BATCH`](window::LINE_BATCH) (the largest window at the defaults holds
+    /// Lines are taken in batches of [`LINE_BATCH`] (the largest window at the defaults holds
     /// 9, which merge to 1–7, 2–4 on average); a batch's lines go through the columns with
     /// each column's two sums in registers, and the last pass divides them straight into
     /// `heights`, so a row that fits one batch costs one record load and three or four

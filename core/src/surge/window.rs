@@ -12,7 +12,7 @@
 //! every `DIGEST_CLOCKS` clock, and the firmware's `height_at` digest pins it on the M4). The
 //! row path keeps its own loop (it flushes a full batch into the row accumulators and finishes
 //! the last one), because routing it through [`batches`](LineWindow::batches)' closure costs
-//! the Cortex-M4 more instructions (`docs/decisions.md`, "Fixed point").
+//! the Cortex-M4 more instructions (`docs/decisions.md`, "Point queries").
 
 use crate::invariant::held;
 
@@ -23,7 +23,7 @@ use super::kernel::ZKernel;
 pub(super) const LINE_BATCH: usize = 16;
 
 /// What the z window of a row needs: the lines' frames at the current clock and the z kernel
-/// (borrowed from a [`Surge`](super::Surge), so that its row sums can be written meanwhile).
+/// (borrowed from a [`Surge`](super::Surge)).
 pub(super) struct LineWindow<'b, const K: usize> {
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     pub(super) lines: &'b [[u16; 2]; K],

@@ -2,7 +2,7 @@
 //! `docs/decisions.md`, "Ripple and whirlpool").
 //!
 //! The surging reconstruction runs in the (x, κ) parameter plane: N columns and K rows, row r
-//! on real slice r (an [`Animator`] with `M = K`). Each output cell then reads its parameter
+//! on real slice r (a [`Surge`] with `M = K`). Each output cell then reads its parameter
 //! point `(c, κ)` from the blob's per-cell map (baked on the host, where `ln` and `atan2` are
 //! at hand) and interpolates the plane bilinearly, periodic in κ. Per frame everything is
 //! integer: the map is Q16.16, the weights Q16 × Q16, one rounded shift per cell. Cells
@@ -14,11 +14,13 @@
 
 use fixed::types::U16F16;
 
-use crate::animator::{Animator, RowOutOfRange, RowReport, Settings};
 use crate::blob::{Blob, OUTSIDE_ANNULUS, Scene};
 use crate::error::SettingsError;
 use crate::fixed_point::Q16_ONE;
 use crate::height_field::HeightField;
+use crate::height_field::{RowOutOfRange, RowReport, Settings};
+use crate::invariant::held;
+use crate::surge::Surge;
 
 /// A plane cell whose window was empty (heights are at most 32767 in magnitude).
 const EMPTY: i16 = i16::MIN;
@@ -26,7 +28,7 @@ const EMPTY: i16 = i16::MIN;
 /// The whirlpool animation for an `N × M` output mesh and `K` spiral slices.
 #[derive(Debug, Clone)]
 pub struct Whirlpool<'a, const N: usize, const M: usize, const K: usize> {
-    plane_animator: Animator<'a, N, K, K>,
+    plane_animator: Surge<'a, N, K, K>,
     /// The parameter plane at the current clock, `EMPTY` where its window was empty.
     plane: [[i16; N]; K],
     /// Whether a plane row has an empty window (then its taps check for [`EMPTY`]).
@@ -52,7 +54,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
             });
         }
         Ok(Whirlpool {
-            plane_animator: Animator::with_noise_table(blob, settings, 0)?,
+            plane_animator: Surge::with_noise_table(blob, settings, 0)?,
             plane: [[0; N]; K],
             has_empty: [false; K],
             last_empty: [false; N],
@@ -60,7 +62,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
     }
 
     /// The parameter plane's surging animator (its lines and noise).
-    pub fn plane_animator(&self) -> &Animator<'a, N, K, K> {
+    pub fn plane_animator(&self) -> &Surge<'a, N, K, K> {
         &self.plane_animator
     }
 }
@@ -81,7 +83,10 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
     fn set_clock(&mut self, tau: U16F16) {
         self.plane_animator.set_clock(tau);
         for (r, (row, has_empty)) in self.plane.iter_mut().zip(self.has_empty.iter_mut()).enumerate() {
-            let empty_cells = self.plane_animator.row(r, row).map_or(0, |report| report.empty_cells);
+            // r < K, the plane's rows.
+            let report = self.plane_animator.row(r, row);
+            debug_assert!(report.is_ok(), "invariant broken: the plane has K rows");
+            let empty_cells = report.map_or(0, |report| report.empty_cells);
             *has_empty = empty_cells > 0;
             if *has_empty {
                 for (n, h) in row.iter_mut().enumerate() {
@@ -109,7 +114,8 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
         }
         let blob = *self.plane_animator.blob();
         let map = blob.whirlpool_map();
-        let entries = map.get(2 * m * N..2 * (m + 1) * N).unwrap_or(&[]);
+        // The map holds M × N cells (checked at construction).
+        let entries = held(map.get(2 * m * N..2 * (m + 1) * N), &[], "the map holds every output row");
         let (entries, _) = entries.as_chunks::<2>();
         let q = Q16_ONE as i64;
         let mut report = RowReport::default();
@@ -126,7 +132,9 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
             let k0 = (kappa >> 16) as usize;
             let k1 = if k0 + 1 >= K { 0 } else { k0 + 1 };
             let fk = (kappa & 0xFFFF) as i64;
-            let (Some(r0), Some(r1)) = (self.plane.get(k0), self.plane.get(k1)) else { continue };
+            let rows = (self.plane.get(k0), self.plane.get(k1));
+            debug_assert!(matches!(rows, (Some(_), Some(_))), "invariant broken: map slices are below K");
+            let (Some(r0), Some(r1)) = rows else { continue };
             let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
             let (h00, h01, h10, h11) = (tap(r0, i0), tap(r0, i1), tap(r1, i0), tap(r1, i1));
             let clean = !self.has_empty.get(k0).copied().unwrap_or(true)

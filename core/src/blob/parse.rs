@@ -7,6 +7,7 @@ use super::header::{FORMAT_VERSION, HEADER_LEN, Header, HeaderFields, Layout, MA
 use super::scene::{OUTSIDE_ANNULUS, SCENE_BLOCK_LEN, Scene, SceneBlock};
 use crate::error::{BlobError, Found};
 use crate::fixed_point::Q14_ONE;
+use crate::invariant::held;
 use crate::limits::{MAX_COLUMN_WEIGHT, MAX_HEIGHT_QUANTA};
 
 /// CRC-32/ISO-HDLC (the zlib/PNG CRC), byte-table variant: 1 KiB of flash, about 8× faster
@@ -257,9 +258,21 @@ impl<T: AsRef<[u8]>> Blob<T> {
         Ok(())
     }
 
+    /// Bytes `start .. start + len`: within the blob for every section of its layout, which
+    /// `check_header` verified (the sections end where the blob does).
     fn section(&self, start: u64, len: u64) -> &[u8] {
         let data = self.bytes.as_ref();
-        data.get(start as usize..(start + len) as usize).unwrap_or(&[])
+        let section = data.get(start as usize..(start + len) as usize);
+        held(section, &[], "a checked layout's sections lie within the blob")
+    }
+
+    /// [`section`](Self::section) in native arithmetic, for the per-frame reads: the offsets of
+    /// a checked blob's sections fit `usize` (the bytes exist), so this is exact and needs no
+    /// 64-bit steps on the Cortex-M4.
+    #[inline(always)]
+    fn native_section(&self, start: usize, len: usize) -> &[u8] {
+        let bytes = self.bytes.as_ref().get(start..start.wrapping_add(len));
+        held(bytes, &[], "a checked layout's sections lie within the blob")
     }
 
     /// The header fields (validated).
@@ -292,8 +305,10 @@ impl<T: AsRef<[u8]>> Blob<T> {
         if d >= self.layout.noise_tables {
             return None;
         }
-        let len = 2 * self.fields.noise_rows as u64 * self.fields.slices as u64;
-        <[I16]>::ref_from_bytes(self.section(self.layout.noise + d as u64 * len, len)).ok()
+        // Within the checked blob, so the offsets fit `usize` (2 · T · K < 2^31).
+        let len = 2 * self.fields.noise_rows as usize * self.fields.slices as usize;
+        let start = (self.layout.noise as usize).wrapping_add((d as usize).wrapping_mul(len));
+        <[I16]>::ref_from_bytes(self.native_section(start, len)).ok()
     }
 
     fn all_noise_values(&self) -> &[I16] {
@@ -336,11 +351,28 @@ impl<T: AsRef<[u8]>> Blob<T> {
     /// Frame `frame`'s column records as a fixed-size array (the animators' inner loops index
     /// it without checks), or `None` past the last frame or when the blob's columns are not `N`.
     pub fn frame_columns<const N: usize>(&self, frame: u32) -> Option<&[ColumnRecord; N]> {
-        if frame >= self.fields.frames || self.fields.columns as usize != N {
+        if self.fields.columns as usize != N {
             return None;
         }
-        let start = self.layout.profiles + frame as u64 * self.layout.profile_len;
-        <[ColumnRecord; N]>::ref_from_bytes(self.section(start, self.layout.profile_len)).ok()
+        self.frame_records(frame)
+    }
+
+    /// [`frame_columns`](Self::frame_columns) for a player that checked `columns == N` once, when
+    /// it was built (debug builds check it again): the records, or `None` past the last frame.
+    /// With another `N` the bytes are some other stretch of the profiles, or `None`: never a
+    /// panic.
+    pub(crate) fn frame_records<const N: usize>(&self, frame: u32) -> Option<&[ColumnRecord; N]> {
+        debug_assert!(
+            self.fields.columns as usize == N,
+            "invariant broken: the player's N is the blob's columns"
+        );
+        if frame >= self.fields.frames {
+            return None;
+        }
+        // Bytes `profiles + frame · 4N ..` + 4N (the profile length, as `columns == N`).
+        let len = size_of::<[ColumnRecord; N]>();
+        let start = (self.layout.profiles as usize).wrapping_add((frame as usize).wrapping_mul(len));
+        <[ColumnRecord; N]>::ref_from_bytes(self.native_section(start, len)).ok()
     }
 
     fn splash_index(&self) -> &[U32] {

@@ -257,8 +257,8 @@ fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, output: &Pat
     Ok(())
 }
 
-/// Reads a blob file: its header first (the first [`HEADER_READ_LEN`] bytes: a version-2
-/// blob's scene block follows the 128-byte header), checked against the file's length, and
+/// Reads a blob file: its header first (the first [`HEADER_READ_LEN`] bytes: a ripple or
+/// whirlpool blob's scene block follows the 128-byte header), checked against the file's length, and
 /// only then the rest, so that a large file that is not a blob is refused without being read
 /// whole.
 fn read_blob(path: &Path) -> Result<Vec<u8>> {

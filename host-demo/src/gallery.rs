@@ -387,7 +387,9 @@ fn gallery_page(shown: &[Shown], options: &GalleryOptions) -> String {
          played by the core and rendered. Measured after the first {} s; wave height is the \
          largest crest-to-trough height at mid-domain, in rest depths h; spread is the played \
          height field's 1st-99th percentile spread over six clocks. The bake time is this \
-         machine's (2 cores), simulation included.\n",
+         machine's (2 cores), simulation included. The command also writes each scene's \
+         animated PNG beside its still; the repository keeps the stills only (the animations \
+         are 1 to 2 MB each).\n",
         if options.small { "small" } else { "paper-sized" },
         start_up_s(options.small)
     );
@@ -417,7 +419,7 @@ fn gallery_page(shown: &[Shown], options: &GalleryOptions) -> String {
     for s in shown {
         let _ = writeln!(page, "\n## {}\n", s.title);
         let _ = writeln!(page, "![{} still]({})\n", s.name, s.still.display());
-        let _ = writeln!(page, "Animated: [{}]({})", s.animation.display(), s.animation.display());
+        let _ = writeln!(page, "Animated PNG ({} frames): `{}`", options.frames, s.animation.display());
     }
     page
 }

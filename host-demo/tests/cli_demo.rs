@@ -96,3 +96,38 @@ fn render_refuses_bad_sizes_missing_and_corrupt_blobs_before_writing_anything() 
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(out.join("frame_0001.png").is_file() && out.join("animation.png").is_file());
 }
+
+/// `waveslice gallery --small` bakes, measures and pictures every scene: a still per scene, an
+/// animated PNG each, and a page whose table holds the measured rows; the surging tank's row
+/// shows splash, the still tank's none.
+#[test]
+fn the_small_gallery_pictures_every_scene_with_its_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_waveslice"))
+        .args(["gallery", "--small", "--frames", "2", "-o", dir.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&run.stderr));
+    let page = std::fs::read_to_string(dir.path().join("gallery.md")).unwrap();
+    for name in ["surging", "ripple", "whirlpool", "still"] {
+        assert!(dir.path().join(format!("gallery/{name}.png")).is_file(), "{name}: no still");
+        assert!(dir.path().join(format!("gallery/{name}-animation.png")).is_file(), "{name}: no animation");
+        assert!(page.contains(&format!("](gallery/{name}.png)")), "{name}: not on the page");
+    }
+    let row = |name: &str| -> Vec<String> {
+        let line =
+            page.lines().find(|l| l.starts_with(&format!("| {name} |"))).unwrap_or_else(|| panic!("{page}"));
+        line.split('|').map(|c| c.trim().to_string()).collect()
+    };
+    // Columns: scene, file, water, wave height, 4σ, spread, frames with splash, splash per frame, …
+    let splash_share = |name: &str| row(name)[7].trim_end_matches(" %").parse::<f64>().unwrap();
+    assert!(splash_share("surging") >= 20.0, "{:?}", row("surging"));
+    assert_eq!(splash_share("still"), 0.0, "{:?}", row("still"));
+    let run = Command::new(env!("CARGO_BIN_EXE_waveslice"))
+        .args(["gallery", "--small", "--frames", "0", "-o", dir.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.code() == Some(1) && stderr.contains("--frames 0 is out of range"), "{stderr}");
+}

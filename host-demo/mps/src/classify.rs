@@ -23,8 +23,8 @@
 //! airborne (a sharpening crest, a spilling tip, spray, a detached droplet). An earlier rule
 //! also wanted no other water particle within 1.5 `l0` (fully detached droplets only); with
 //! the stabilised PND it let almost nothing through, even in breaking waves (SPEC §7), so it
-//! went. Interior and still water never reach `δ1 n0` (0.49): a flat top row sits near
-//! 0.6–0.7 `n0`.
+//! went. Still water keeps none: the small and the paper-sized still tanks make no splash
+//! particle in any frame (the `still_water_makes_no_splash` test, `waveslice gallery`).
 //!
 //! In both models the kinematic particles of the ripple channel's inflow and outflow
 //! buffers (which include particles just recycled into the inlet) are never splash: their
@@ -41,8 +41,9 @@ use super::scene::{Model, SimulationParams};
 use super::surface::SurfaceTest;
 
 /// Distance within which a wall, dummy, piston or buffer particle makes a water particle part
-/// of a boundary's contact line, never splash, in spacings. The PND radius is 2.1 `l0`; 1.5 `l0` reaches
-/// the first row of wall particles from water resting against it, and no further.
+/// of a boundary's contact line, never splash, in spacings. The PND radius is 2.1 `l0`;
+/// 1.5 `l0` reaches the first row of wall particles from water resting against it, and no
+/// further.
 pub const BOUNDARY_CONTACT_WITHIN: f64 = 1.5;
 
 /// Class of one water particle.
@@ -164,7 +165,8 @@ pub fn faces_up(a: [f64; 2]) -> bool {
 
 /// The frame of the current state: surface particles `(x, y)` and splash particles
 /// `(x, y, vx, vy)` among the fluid particles, in particle order, from the neighbourhood
-/// sums `hood` of the current positions and lists built with at least `BOUNDARY_CONTACT_WITHIN · l0`.
+/// sums `hood` of the current positions and lists built with at least
+/// `BOUNDARY_CONTACT_WITHIN · l0`.
 #[must_use]
 pub fn extract_frame(
     particles: &Particles,

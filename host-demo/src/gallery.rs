@@ -293,7 +293,7 @@ pub fn run(
         baked.push((entry.name, bake));
     }
     let page = dir.join("gallery.md");
-    fs::write(&page, gallery_page(&shown, options))
+    waveslice_bake::baker::write_atomically(&page, gallery_page(&shown, options).as_bytes())
         .map_err(|source| GalleryError::Write { path: page, source })?;
     Ok(shown)
 }

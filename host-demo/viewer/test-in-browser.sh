@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Tests the browser viewer in a real browser, Debian's headless Chromium:
-#   (a) the heights the wasm core computes in the page at DIGEST_CLOCKS (tests/src/lib.rs) hash to
-#       the golden digests of tests/tests/determinism.rs, for the surge, ripple and whirlpool
+#   (a) the heights the wasm core computes in the page at DIGEST_CLOCKS hash to the golden
+#       digests (both from waveslice_goldens, tests/goldens), for the surge, ripple and whirlpool
 #       fixtures (the page's ?selftest=1, read back with --dump-dom);
 #   (b) a screenshot of a real blob (the 128 x 128, K = 256 surge of surging-128.toml, simulated
 #       and baked here) is not blank: many colours and luminance variance (png_stats.py);
@@ -33,10 +33,12 @@ command -v python3 >/dev/null || fail "python3 is needed to decode the screensho
 step "the WebAssembly module (build-wasm.sh)"
 "$here/build-wasm.sh"
 
-step "the waveslice binary ($profile profile)"
-(cd "$root" && cargo build --profile "$profile" -p waveslice --bin waveslice)
-case "$profile" in dev | test) bin="$target_dir/debug/waveslice" ;; *) bin="$target_dir/$profile/waveslice" ;; esac
+step "the waveslice binary and the goldens ($profile profile)"
+(cd "$root" && cargo build --profile "$profile" -p waveslice --bin waveslice -p waveslice-goldens --bin goldens)
+case "$profile" in dev | test) bin_dir="$target_dir/debug" ;; *) bin_dir="$target_dir/$profile" ;; esac
+bin="$bin_dir/waveslice"
 [ -x "$bin" ] || fail "no binary at $bin"
+goldens="$("$bin_dir/goldens")" || fail "cannot run $bin_dir/goldens"
 
 rm -rf "$out"
 mkdir -p "$out"
@@ -79,27 +81,27 @@ browse() {
 report() {
   sed -n '/<pre id="report"/,/<\/pre>/p' | sed -e 's/<[^>]*>//g' | grep "^$1=" | tail -1 | cut -d= -f2-
 }
+# The value of NAME in the goldens binary's `NAME=value` lines.
 golden() {
-  grep -E "const $1: u64 = 0x" "$root/tests/tests/determinism.rs" | head -1 | sed -E 's/.*0x([0-9a-fA-F_]+).*/\1/' |
-    tr -d '_' | tr 'A-F' 'a-f'
+  sed -n "s/^$1=//p" <<<"$goldens"
 }
 
 step "(a) digests of the heights the page read from the wasm core"
-clocks="$(grep -E 'pub const DIGEST_CLOCKS' "$root/tests/src/lib.rs" | sed -E 's/.*= *\[(.*)\];.*/\1/' | tr -d ' _')"
-[[ "$clocks" =~ ^[0-9]+(,[0-9]+)+$ ]] || fail "cannot read DIGEST_CLOCKS from tests/src/lib.rs (got '$clocks')"
+clocks="$(golden DIGEST_CLOCKS)"
+[[ "$clocks" =~ ^[0-9]+(,[0-9]+)+$ ]] || fail "the goldens binary printed no DIGEST_CLOCKS (got '$clocks')"
 summary=()
 for pair in tiny.wsb:GOLDEN_HEIGHTS tiny-ripple.wsb:GOLDEN_RIPPLE tiny-whirlpool.wsb:GOLDEN_WHIRLPOOL; do
   name="${pair%%:*}"
   const="${pair##*:}"
-  want="0x$(golden "$const")"
-  [ "$want" != "0x" ] || fail "cannot read $const from tests/tests/determinism.rs"
+  want="$(golden "$const")"
+  [[ "$want" =~ ^0x[0-9a-f]{16}$ ]] || fail "the goldens binary printed no $const (got '$want')"
   dom="$(browse --virtual-time-budget=20000 --dump-dom "${url}?blob=$name&selftest=1&clocks=$clocks")"
   got="$(report digest <<<"$dom")"
   if [ "$got" != "$want" ]; then
     report error <<<"$dom" >&2 || true
     fail "$name: the page's digest '$got' differs from $const = $want"
   fi
-  line="digest $name in Chromium: $got = $const (tests/tests/determinism.rs)"
+  line="digest $name in Chromium: $got = $const (tests/goldens)"
   echo "$line"
   summary+=("$line")
 done

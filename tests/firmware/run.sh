@@ -1,26 +1,44 @@
 #!/usr/bin/env bash
-# Builds the Cortex-M4 firmware (release; its build script bakes the paper-sized fixtures) and
-# runs it under QEMU mps2-an386 with -icount shift=0; fails unless it exits successfully and
-# prints every one of the host's golden digests.
+# Builds a Cortex-M4 firmware binary (release) and runs it under QEMU mps2-an386 with
+# -icount shift=0.
+#
+#   run.sh            the digests check: the build script bakes the paper-sized fixtures; fails
+#                     unless the firmware exits successfully and prints every one of the host's
+#                     golden digests (waveslice_goldens, read from its `goldens` binary); writes
+#                     the instruction counts it printed to m4_counts.csv, which the host test
+#                     `m4_counts` checks blob_info::CORTEX_M4_INSTRUCTIONS and the README against.
+#   run.sh variants   instructions per frame of every core variant of the benches' chart
+#                     (waveslice_benches::CORE_VARIANTS, baked by the build script with the
+#                     `variants` feature); writes benches/out/m4_variants.csv
+#                     (criterion_id,m4_instructions_per_frame), which
+#                     `cargo run --release -p waveslice-benches --bin speed_accuracy` reads.
 #
 # Installs nothing. Needs: qemu-system-arm, and the rustup target thumbv7em-none-eabihf.
-# CARGO_TARGET_DIR defaults to tests/firmware/target.
+# CARGO_TARGET_DIR defaults to tests/firmware/target for the firmware; the goldens binary is
+# built in the workspace's own target directory (test profile: what `cargo test` built).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-
-# A relative CARGO_TARGET_DIR means relative to the caller's directory.
-target_dir="${CARGO_TARGET_DIR:-$here/target}"
-case "$target_dir" in
-    /*) ;;
-    *) target_dir="$(pwd)/$target_dir" ;;
+root="$(cd "$here/../.." && pwd)"
+mode="${1:-digests}"
+case "$mode" in
+    digests) name=firmware bin=waveslice-firmware features=() qemu_timeout=300 ;;
+    variants) name=firmware-variants bin=waveslice-firmware-variants features=(--features variants) qemu_timeout=600 ;;
+    *) echo "usage: $0 [digests|variants]" >&2; exit 2 ;;
 esac
-export CARGO_TARGET_DIR="$target_dir"
 
 die() {
-    echo "firmware: FAIL: $*" >&2
+    echo "$name: FAIL: $*" >&2
     exit 1
 }
+
+# A relative CARGO_TARGET_DIR means relative to the caller's directory.
+caller_target_dir="${CARGO_TARGET_DIR:-}"
+case "$caller_target_dir" in
+    "" | /*) ;;
+    *) caller_target_dir="$(pwd)/$caller_target_dir" ;;
+esac
+target_dir="${caller_target_dir:-$here/target}"
 
 command -v qemu-system-arm > /dev/null ||
     die "qemu-system-arm not found on PATH (Debian/Ubuntu: apt-get install -y qemu-system-arm)"
@@ -29,87 +47,82 @@ if command -v rustup > /dev/null && ! rustup target list --installed | grep -qx 
     die "rust target thumbv7em-none-eabihf missing (rustup target add thumbv7em-none-eabihf)"
 fi
 
-# The golden digest is the host test's: read it from there so the two cannot drift apart
-# silently (the firmware also compiles it in and exits with failure on a mismatch).
-determinism="$here/../tests/determinism.rs"
-golden="$(sed -n 's/.*GOLDEN_HEIGHTS: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/p' "$determinism" | tr -d _ | tr A-F a-f)"
-[[ -n "$golden" ]] || die "could not read GOLDEN_HEIGHTS from $determinism"
-golden="0x$golden"
-golden_splashes="$(sed -n 's/.*GOLDEN_SPLASHES: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/p' "$determinism" | tr -d _ | tr A-F a-f)"
-[[ -n "$golden_splashes" ]] || die "could not read GOLDEN_SPLASHES from $determinism"
-golden_splashes="0x$golden_splashes"
-
-golden_of() {
-    local value
-    value="$(sed -n "s/.*const $1: u64 = 0x\([0-9a-fA-F_]*\);.*/\1/p" "$determinism" | tr -d _ | tr A-F a-f)"
-    [[ -n "$value" ]] || die "could not read $1 from $determinism"
-    echo "0x$value"
-}
-golden_ripple="$(golden_of GOLDEN_RIPPLE)"
-golden_whirlpool="$(golden_of GOLDEN_WHIRLPOOL)"
-golden_paper_surge="$(golden_of GOLDEN_PAPER_SURGE)"
-golden_paper_ripple="$(golden_of GOLDEN_PAPER_RIPPLE)"
-golden_paper_whirlpool="$(golden_of GOLDEN_PAPER_WHIRLPOOL)"
-
-cd "$here"
-cargo build --release || die "cargo build --release failed"
-elf="$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/waveslice-firmware"
+(cd "$here" && CARGO_TARGET_DIR="$target_dir" cargo build --release --bin "$bin" "${features[@]}") ||
+    die "cargo build --release failed"
+elf="$target_dir/thumbv7em-none-eabihf/release/$bin"
 [[ -f "$elf" ]] || die "no firmware at $elf"
 
 set +e
-output="$(timeout 300 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+output="$(timeout "$qemu_timeout" qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
     -semihosting-config enable=on,target=native -icount shift=0 -kernel "$elf" < /dev/null 2>&1)"
 status=$?
 set -e
 printf '%s\n' "$output"
-
-[[ $status -ne 124 ]] || die "QEMU timed out after 300 s"
+[[ $status -ne 124 ]] || die "QEMU timed out after $qemu_timeout s"
 [[ $status -eq 0 ]] || die "QEMU / firmware exited with status $status"
-digest="$(printf '%s\n' "$output" | sed -n 's/^digest=\(0x[0-9a-f]*\)$/\1/p')"
-[[ -n "$digest" ]] || die "firmware printed no digest= line"
-[[ "$digest" == "$golden" ]] || die "digest $digest differs from golden $golden (tests/tests/determinism.rs)"
-splash_digest="$(printf '%s\n' "$output" | sed -n 's/^splash_digest=\(0x[0-9a-f]*\)$/\1/p')"
-[[ -n "$splash_digest" ]] || die "firmware printed no splash_digest= line"
-[[ "$splash_digest" == "$golden_splashes" ]] ||
-    die "splash digest $splash_digest differs from golden $golden_splashes (tests/tests/determinism.rs)"
-golden_height_at="$(golden_of GOLDEN_HEIGHT_AT)"
-height_at_digest="$(printf '%s\n' "$output" | sed -n 's/^height_at_digest=\(0x[0-9a-f]*\)$/\1/p')"
-[[ -n "$height_at_digest" ]] || die "firmware printed no height_at_digest= line"
-[[ "$height_at_digest" == "$golden_height_at" ]] ||
-    die "height_at digest $height_at_digest differs from golden $golden_height_at (tests/tests/determinism.rs)"
-for scene in ripple whirlpool paper_surge paper_ripple paper_whirlpool; do
-    want="golden_$scene"
-    got="$(printf '%s\n' "$output" | sed -n "s/^${scene}_digest=\(0x[0-9a-f]*\)$/\1/p")"
-    [[ -n "$got" ]] || die "firmware printed no ${scene}_digest= line"
-    [[ "$got" == "${!want}" ]] || die "$scene digest $got differs from golden ${!want} (tests/tests/determinism.rs)"
-done
-# The measured table `waveslice inspect` quotes (waveslice_bake::blob_info::CORTEX_M4_INSTRUCTIONS):
-# warn, not fail, when it no longer says what this run printed (instruction counts are not a
-# correctness check; the digests are).
-table="$here/../../host-demo/bake/src/blob_info.rs"
-stale=0
-while read -r name want; do
-    got="$(printf '%s\n' "$output" | sed -n "s/.*\b${name}=\([0-9]*\)$/\1/p" | head -1)"
-    if [[ "$got" != "$want" ]]; then
-        echo "firmware: warning: $name printed ${got:-nothing}, CORTEX_M4_INSTRUCTIONS in $table says $want" >&2
-        stale=1
-    fi
-done < <(sed -n 's/^ *("\([a-z_]*instructions_per_frame\)", "[^"]*", [0-9]*, [0-9]*, [0-9]*, \([0-9_]*\)),$/\1 \2/p' "$table" | awk '{ gsub("_", "", $2); print $1, $2 }')
-if [[ $stale -eq 0 ]]; then
-    echo "firmware: the measured table in $table is current"
+
+# The value of KEY in the firmware's `KEY=value` lines.
+printed() { printf '%s\n' "$output" | sed -n "s/^$1=\([0-9a-fx]*\)$/\1/p" | head -1; }
+
+if [[ "$mode" == variants ]]; then
+    done_count="$(printed variants_done)"
+    [[ -n "$done_count" ]] || die "firmware printed no variants_done= line"
+    rows="$(printf '%s\n' "$output" | sed -n 's/^variant=\([^|]*\)|bytes=[0-9]*|instructions_per_frame=\([0-9]*\)$/"\1",\2/p')"
+    [[ "$(printf '%s\n' "$rows" | grep -c .)" -eq "$done_count" ]] || die "expected $done_count variant lines"
+    csv="$root/benches/out/m4_variants.csv"
+    {
+        echo "criterion_id,m4_instructions_per_frame"
+        printf '%s\n' "$rows"
+    } > "$csv"
+    echo "$name: OK: wrote $csv ($done_count variants)"
+    exit 0
 fi
-# The README's measured table quotes the same figures, digits grouped by spaces: warn when one
-# of them is missing there (so that no stale copy survives a change of the core).
-readme="$here/../../README.md"
-grouped() { printf '%s' "$1" | rev | sed 's/\([0-9]\{3\}\)/\1 /g; s/ $//' | rev; }
-for name in instructions_per_frame ripple_instructions_per_frame whirlpool_instructions_per_frame \
-    paper_surge_instructions_per_frame paper_ripple_instructions_per_frame \
-    paper_whirlpool_instructions_per_frame paper_surge_fast_instructions_per_frame instructions_per_query; do
-    got="$(printf '%s\n' "$output" | sed -n "s/.*\b${name}=\([0-9]*\)$/\1/p" | head -1)"
-    [[ -n "$got" ]] || continue
-    grep -qF "$(grouped "$got")" "$readme" ||
-        echo "firmware: warning: $name printed $got, which $readme does not quote (as $(grouped "$got"))" >&2
+
+# The goldens, from the one copy the firmware compiled in too (waveslice_goldens), printed by
+# its host binary: the firmware checks them itself, this checks what it printed.
+goldens_target=()
+[[ -z "$caller_target_dir" ]] || goldens_target=(--target-dir "$caller_target_dir")
+goldens="$(cd "$root" && cargo run --quiet --profile test -p waveslice-goldens --bin goldens "${goldens_target[@]}")" ||
+    die "cannot run the goldens binary (cargo run --profile test -p waveslice-goldens)"
+golden_of() {
+    local value
+    value="$(printf '%s\n' "$goldens" | sed -n "s/^$1=\(0x[0-9a-f]\{16\}\)$/\1/p")"
+    [[ -n "$value" ]] || die "the goldens binary printed no $1"
+    echo "$value"
+}
+# Printed line, golden.
+for pair in digest:GOLDEN_HEIGHTS height_at_digest:GOLDEN_HEIGHT_AT splash_digest:GOLDEN_SPLASHES \
+    ripple_digest:GOLDEN_RIPPLE whirlpool_digest:GOLDEN_WHIRLPOOL paper_surge_digest:GOLDEN_PAPER_SURGE \
+    paper_ripple_digest:GOLDEN_PAPER_RIPPLE paper_whirlpool_digest:GOLDEN_PAPER_WHIRLPOOL; do
+    line="${pair%%:*}"
+    want="$(golden_of "${pair##*:}")"
+    got="$(printed "$line")"
+    [[ -n "$got" ]] || die "firmware printed no $line= line"
+    [[ "$got" == "$want" ]] || die "$line $got differs from ${pair##*:} = $want (tests/goldens)"
 done
+
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
-    echo "firmware: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
-echo "firmware: OK: digests $digest, $height_at_digest (height_at) and $splash_digest, the tiny ripple's and whirlpool's $golden_ripple and $golden_whirlpool, and the paper-sized surge's, ripple's and whirlpool's $golden_paper_surge, $golden_paper_ripple and $golden_paper_whirlpool match the host's golden digests"
+    echo "$name: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
+
+# The measured instruction counts, one data file: the host test `m4_counts` (tests/tests) fails
+# when blob_info::CORTEX_M4_INSTRUCTIONS or the README's table no longer quote it. Instruction
+# counts are not a correctness check (the digests are): a change is reported, not a failure.
+counts="$here/m4_counts.csv"
+previous="$(cat "$counts" 2>/dev/null || true)"
+{
+    echo "name,instructions"
+    for key in instructions_per_frame ripple_instructions_per_frame whirlpool_instructions_per_frame \
+        paper_surge_instructions_per_frame paper_ripple_instructions_per_frame \
+        paper_whirlpool_instructions_per_frame paper_surge_fast_instructions_per_frame instructions_per_query; do
+        value="$(printf '%s\n' "$output" | sed -n "s/.*\b${key}=\([0-9]*\)$/\1/p" | head -1)"
+        [[ -n "$value" ]] || die "firmware printed no $key= line"
+        echo "$key,$value"
+    done
+} > "$counts"
+if [[ "$(cat "$counts")" == "$previous" ]]; then
+    echo "$name: the counts in $counts are unchanged"
+else
+    echo "$name: warning: the counts changed; wrote $counts (commit it, then cargo test -p waveslice-tests m4_counts names the tables to update)" >&2
+    diff <(printf '%s\n' "$previous") "$counts" >&2 || true
+fi
+echo "$name: OK: digests $(printed digest), $(printed height_at_digest) (height_at) and $(printed splash_digest), the tiny ripple's and whirlpool's $(printed ripple_digest) and $(printed whirlpool_digest), and the paper-sized surge's, ripple's and whirlpool's $(printed paper_surge_digest), $(printed paper_ripple_digest) and $(printed paper_whirlpool_digest) match the host's golden digests"

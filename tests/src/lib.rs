@@ -8,6 +8,10 @@ use waveslice_bake::baker::{BakeReport, bake_sequence};
 use waveslice_frames::FrameSequence;
 use waveslice_frames::synthetic::SyntheticWave;
 
+/// The digests, their clocks and settings and their hash: one copy, shared with the firmware
+/// and the viewer's tests (see `waveslice_goldens`).
+pub use waveslice_goldens::*;
+
 /// A small synthetic scene: the default wave with `frames` frames, on an `n × n` mesh with
 /// `k` slices and the paper's surging noise (LPF, c = K/2, β = 2, F = 0.3).
 pub fn small_scene(n: u32, k: u32, frames: usize) -> (SyntheticWave, FrameSequence, AnimationSettings) {
@@ -38,9 +42,6 @@ pub fn tiny_ripple_scene() -> (FrameSequence, AnimationSettings) {
     (sequence, settings)
 }
 
-/// Ring rows of the tiny ripple on the firmware (its ±15° band is 6 local rows).
-pub const TINY_RIPPLE_RING: usize = 8;
-
 /// The tiny fixture's frames baked as a whirlpool (K = 32 spirals, the paper's a and b):
 /// `tests/fixtures/tiny-whirlpool.wsb`, played with `Whirlpool<16, 16, 32>`.
 pub fn tiny_whirlpool_scene() -> (FrameSequence, AnimationSettings) {
@@ -65,42 +66,6 @@ pub fn field_digest<const N: usize>(animator: &mut impl waveslice_core::HeightFi
     }
     h
 }
-
-/// Clocks (Q16.16 noise rows) at which the determinism digest samples the tiny fixture.
-pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
-
-/// Points per axis of the `height_at` digest's query grid on the 16 × 16 fixture.
-pub const QUERY_GRID: usize = 12;
-/// The grid's spacing, Q16.16 cells: points `(i · step, j · step)` for `i, j < QUERY_GRID`,
-/// from the mesh's corner to within 1/65 536 cell of the far edge, rarely at a cell centre.
-pub const QUERY_GRID_STEP_Q16: i32 = 95_325;
-
-/// Settings of the artificial splashes the splash digest replays on the tiny fixture (integers
-/// in its height quanta): two per real particle per tick, lifetimes of 1/8 to 1/4 s.
-pub const DIGEST_SPLASHES: waveslice_core::SplashSettings = waveslice_core::SplashSettings {
-    per_spawn: 2,
-    radius: 200,
-    velocity_jitter: 5_000,
-    lifetime: waveslice_core::fixed::types::U16F16::from_bits(1 << 14),
-    gravity: 98_100,
-    seed: 7,
-};
-
-/// Seconds (Q16.16) the splash digest advances between its `DIGEST_CLOCKS` ticks: 1/8 s, so
-/// some particles expire at every tick and the rest fly on.
-pub const DIGEST_SPLASH_STEP_Q16: u32 = 1 << 13;
-
-/// Capacity of the splash digest's store: smaller than three ticks of spawns (2 × 64 each),
-/// so the digest also pins what a full store drops.
-pub const DIGEST_SPLASH_CAPACITY: usize = 256;
-
-/// FNV-1a 64 over bytes: a tiny digest both the host and the firmware can compute.
-pub fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(state, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3))
-}
-
-/// The FNV-1a offset basis.
-pub const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
 
 /// A ripple or whirlpool blob made from a baked surging blob: the same header, profiles and
 /// splashes, with `scene`, one noise table per entry of `noise_tables` (table 0 of the surging

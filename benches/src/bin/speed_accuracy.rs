@@ -3,7 +3,7 @@
 //!
 //! ```sh
 //! cargo bench -p waveslice-benches            # writes target/criterion/…
-//! tests/firmware-variants/run.sh              # optional: out/m4_variants.csv
+//! tests/firmware/run.sh variants             # optional: out/m4_variants.csv
 //! cargo run --release -p waveslice-benches --bin speed_accuracy
 //! ```
 //!
@@ -17,7 +17,7 @@
 //! H = `SyntheticWave::wave_height()`. A core variant's column "own ref" compares it with the
 //! literal eq. (7) at its *own* settings (window, K, inserted, frames): its quantisation alone.
 //! Cortex-M4 instructions per frame come from `out/m4_variants.csv` (written by
-//! `tests/firmware-variants/run.sh`), empty where not measured.
+//! `tests/firmware/run.sh variants`), empty where not measured.
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};

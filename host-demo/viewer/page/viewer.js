@@ -388,7 +388,7 @@
   const FNV_PRIME = 0x100000001b3n;
   const MASK = 0xffffffffffffffffn;
 
-  // FNV-1a 64 of every height at every clock: the digest of tests/tests/determinism.rs.
+  // FNV-1a 64 of every height at every clock: the digest of tests/tests/it/determinism.rs.
   function selftest() {
     const clocks = (params.get('clocks') ?? '').split(',').filter((s) => s !== '').map(Number);
     if (clocks.length === 0 || clocks.some((c) => !Number.isInteger(c) || c < 0)) {

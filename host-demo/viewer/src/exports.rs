@@ -157,23 +157,13 @@ mod tests {
     use super::*;
     use waveslice_core::fixed::types::U16F16;
     use waveslice_core::{Animator, Blob, Settings};
-    use waveslice_tests::{DIGEST_CLOCKS, FNV_OFFSET, fnv1a64};
+    use waveslice_tests::{
+        DIGEST_CLOCKS, FNV_OFFSET, GOLDEN_HEIGHTS, GOLDEN_RIPPLE, GOLDEN_WHIRLPOOL, fnv1a64,
+    };
 
     const TINY: &[u8] = include_bytes!("../../../tests/fixtures/tiny.wsb");
     const TINY_RIPPLE: &[u8] = include_bytes!("../../../tests/fixtures/tiny-ripple.wsb");
     const TINY_WHIRLPOOL: &[u8] = include_bytes!("../../../tests/fixtures/tiny-whirlpool.wsb");
-    /// The determinism test, whose golden digests the viewer must reproduce (read, not copied).
-    const DETERMINISM: &str = include_str!("../../../tests/tests/determinism.rs");
-
-    /// `const NAME: u64 = 0x…;` of the determinism test.
-    fn golden(name: &str) -> u64 {
-        let line = DETERMINISM
-            .lines()
-            .find(|l| l.trim_start().starts_with(&format!("const {name}: u64 = 0x")))
-            .unwrap_or_else(|| panic!("{name} not in tests/tests/determinism.rs"));
-        let hex = line.split("0x").nth(1).unwrap().trim_end_matches(';').replace('_', "");
-        u64::from_str_radix(hex.trim(), 16).unwrap()
-    }
 
     /// Loads `bytes` through the exports, as the page does.
     fn load(bytes: &[u8]) -> i32 {
@@ -218,18 +208,19 @@ mod tests {
     fn the_tiny_fixture_plays_to_the_golden_digest() {
         assert_eq!(load(TINY), 0, "{}", message());
         assert_eq!((ws_columns(), ws_rows(), ws_slices(), ws_scene()), (16, 16, 32, 0));
-        let (got, want) = (digest(), golden("GOLDEN_HEIGHTS"));
+        let (got, want) = (digest(), GOLDEN_HEIGHTS);
         assert_eq!(got, want, "got {got:#018x}, want {want:#018x}");
     }
 
     #[test]
     fn the_ripple_and_whirlpool_fixtures_play_to_their_golden_digests() {
-        for (bytes, name, scene) in
-            [(TINY_RIPPLE, "GOLDEN_RIPPLE", 1), (TINY_WHIRLPOOL, "GOLDEN_WHIRLPOOL", 2)]
-        {
+        for (bytes, name, scene, want) in [
+            (TINY_RIPPLE, "GOLDEN_RIPPLE", 1, GOLDEN_RIPPLE),
+            (TINY_WHIRLPOOL, "GOLDEN_WHIRLPOOL", 2, GOLDEN_WHIRLPOOL),
+        ] {
             assert_eq!(load(bytes), 0, "{name}: {}", message());
             assert_eq!(ws_scene(), scene);
-            let (got, want) = (digest(), golden(name));
+            let got = digest();
             assert_eq!(got, want, "{name}: got {got:#018x}, want {want:#018x}");
         }
     }

@@ -40,7 +40,7 @@
 //!
 //! The heights are the core's, bit for bit: `test-in-browser.sh` hashes what the page reads
 //! at the determinism test's clocks and compares the digests with the golden ones of
-//! `tests/tests/determinism.rs` (and this crate's unit tests do the same on the host).
+//! `waveslice_goldens` (`tests/goldens`) (and this crate's unit tests do the same on the host).
 
 pub mod exports;
 pub mod play;

@@ -1,9 +1,9 @@
 //! Cortex-M4 determinism check of `waveslice-core` (QEMU `mps2-an386`).
 //!
 //! Plays the committed fixture `tests/fixtures/tiny.wsb` with `Animator::<16, 16, 32>` at the
-//! `DIGEST_CLOCKS` of `tests/src/lib.rs`, hashes the heights exactly as `heights_digest` in
-//! `tests/tests/determinism.rs` does (FNV-1a 64 over i16 LE, row-major), and compares with
-//! the golden digest the host test pins. It then replays the core's artificial splashes on the
+//! `DIGEST_CLOCKS` of `waveslice_goldens`, hashes the heights exactly as `heights_digest` in
+//! `tests/tests/it/determinism.rs` does (FNV-1a 64 over i16 LE, row-major), and compares with
+//! the golden digest the host test pins (the same constant of `waveslice_goldens`). It then replays the core's artificial splashes on the
 //! same clocks and hashes them as `splashes_digest` there does, against `GOLDEN_SPLASHES`.
 //! It also counts the instructions of one frame
 //! (`set_clock` + `fill`) with SysTick, which under `qemu -icount shift=0` advances one tick
@@ -14,7 +14,7 @@
 //! `height_at_digest` does, against `GOLDEN_HEIGHT_AT`, and counts instructions per query.
 //!
 //! Output (semihosting): `digest=0x…`, `height_at_digest=0x…`, `splash_digest=0x…`,
-//! `instructions_per_frame=…`, `instructions_per_query=…` and details; exit status success only if both digests match.
+//! `instructions_per_frame=…`, `instructions_per_query=…` and details; exit status success only if every digest matches.
 #![no_std]
 #![no_main]
 
@@ -25,8 +25,13 @@ use cortex_m::peripheral::SYST;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{
-    Animator, ArtificialSplashes, Blob, FramePolicy, HeightField, Ripple, Settings, SplashSettings, Whirlpool,
+use waveslice_core::{Animator, ArtificialSplashes, Blob, FramePolicy, HeightField, Ripple, Settings, Whirlpool};
+// The goldens and the clocks, settings and hash they are taken with: the host tests' copy.
+use waveslice_goldens::{
+    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, GOLDEN_BLOB_LEN,
+    GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_SURGE, GOLDEN_PAPER_WHIRLPOOL,
+    GOLDEN_RIPPLE, GOLDEN_SPLASHES, GOLDEN_WHIRLPOOL, PAPER_RIPPLE_RING, QUERY_GRID, QUERY_GRID_STEP_Q16,
+    TINY_RIPPLE_RING, fnv1a64,
 };
 
 mod systick;
@@ -36,63 +41,18 @@ use systick::ticks;
 static FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
 static RIPPLE_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-ripple.wsb");
 static WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-whirlpool.wsb");
-/// `GOLDEN_RIPPLE` and `GOLDEN_WHIRLPOOL` of `tests/tests/determinism.rs`.
-const GOLDEN_RIPPLE: u64 = 0x5979_a875_20f5_6a06;
-const GOLDEN_WHIRLPOOL: u64 = 0xb07c_d26e_4ccd_7e5e;
-/// `waveslice_tests::TINY_RIPPLE_RING`.
-const TINY_RIPPLE_RING: usize = 8;
 
 // The paper-sized fixtures, baked by build.rs (`waveslice_bake::presets::paper_fixture`).
 static PAPER_SURGE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-surge.wsb"));
 static PAPER_RIPPLE: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-ripple.wsb"));
 static PAPER_WHIRLPOOL: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/paper-whirlpool.wsb"));
-/// `GOLDEN_PAPER_*` of `tests/tests/determinism.rs`.
-const GOLDEN_PAPER_SURGE: u64 = 0xecc0_ac1f_9385_7a04;
-const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
-const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
-/// The ±15° band of a 128 × 128 ripple (`Ripple::band_rows`).
-const PAPER_RIPPLE_RING: usize = 29;
 // Every blob must fit the 4 MiB of code memory with the program: refused at compile time.
 const _: () = assert!(
     PAPER_SURGE.len() + PAPER_RIPPLE.len() + PAPER_WHIRLPOOL.len() + 64 * 1024 <= 4 * 1024 * 1024,
     "the paper-sized fixtures do not fit the mps2-an386's 4 MiB of flash"
 );
 
-/// Size of the fixture (`GOLDEN_BLOB.0` in `tests/tests/determinism.rs`).
-const GOLDEN_BLOB_LEN: usize = 3560;
-/// `GOLDEN_HEIGHTS` of `tests/tests/determinism.rs`.
-const GOLDEN_HEIGHTS: u64 = 0xe452_1d62_0873_a05c;
-/// `GOLDEN_HEIGHT_AT` of `tests/tests/determinism.rs`.
-const GOLDEN_HEIGHT_AT: u64 = 0xe911_b959_5c13_ff98;
-/// `QUERY_GRID` and `QUERY_GRID_STEP_Q16` of `tests/src/lib.rs`: keep them in step.
-const QUERY_GRID: usize = 12;
-const QUERY_GRID_STEP_Q16: i32 = 95_325;
-/// `GOLDEN_SPLASHES` of `tests/tests/determinism.rs`.
-const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
-/// `DIGEST_SPLASHES` of `tests/src/lib.rs`: keep the two in step.
-const DIGEST_SPLASHES: SplashSettings = SplashSettings {
-    per_spawn: 2,
-    radius: 200,
-    velocity_jitter: 5_000,
-    lifetime: U16F16::from_bits(1 << 14),
-    gravity: 98_100,
-    seed: 7,
-};
-/// `DIGEST_SPLASH_STEP_Q16` of `tests/src/lib.rs`.
-const DIGEST_SPLASH_STEP_Q16: u32 = 1 << 13;
-/// `DIGEST_SPLASH_CAPACITY` of `tests/src/lib.rs`.
-const DIGEST_SPLASH_CAPACITY: usize = 256;
-/// `DIGEST_CLOCKS` of `tests/src/lib.rs` (Q16.16 noise rows): keep the two in step.
-const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
-/// `FNV_OFFSET` of `tests/src/lib.rs`.
-const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
-
-/// `fnv1a64` of `tests/src/lib.rs`.
-fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(state, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3))
-}
-
-/// `height_at_digest` of `tests/tests/determinism.rs`: the heights at the query grid at every
+/// `height_at_digest` of `tests/tests/it/determinism.rs`: the heights at the query grid at every
 /// `DIGEST_CLOCKS` clock. Also counts the instructions of each clock's grid of queries (after
 /// its `set_clock`, which is not counted) and prints the slowest clock's mean per query.
 fn height_at_digest(
@@ -309,7 +269,7 @@ fn scene_digest<const N: usize, H: HeightField<N>, E: core::fmt::Debug>(
     h
 }
 
-/// `splashes_digest` of `tests/tests/determinism.rs`: at each clock (tick i) advance, spawn
+/// `splashes_digest` of `tests/tests/it/determinism.rs`: at each clock (tick i) advance, spawn
 /// around every slice's real splashes, hash live and dropped counts and every position.
 fn splashes_digest(animator: &mut Animator<'_, 16, 16, 32>) -> u64 {
     let mut splashes = match ArtificialSplashes::<DIGEST_SPLASH_CAPACITY>::new(DIGEST_SPLASHES) {

@@ -1,5 +1,5 @@
-//! The SysTick instruction counter both firmware checks use (`tests/firmware` and
-//! `tests/firmware-variants` include this file with `#[path]`): under
+//! The SysTick instruction counter both firmware binaries use (`src/main.rs` declares it as a
+//! module, `src/bin/variants.rs` includes it with `#[path]`): under
 //! `qemu -icount shift=0` SysTick advances one tick per fixed number of instructions, which
 //! [`start`] calibrates. The including crate provides `fail`.
 use core::arch::asm;

@@ -2,12 +2,13 @@
 //! chart (QEMU `mps2-an386`, `-icount shift=0`).
 //!
 //! For each blob the build script baked (`waveslice_benches::CORE_VARIANTS`), plays one frame
-//! (`set_clock` + `fill`, as `tests/firmware` counts it) at each of the chart's 8 accuracy clocks
+//! (`set_clock` + `fill`, as the digests binary counts it) at each of the chart's 8 accuracy clocks
 //! τ = 0.37 + 1.93 i noise rows and counts the instructions with SysTick, whose ratio to
 //! instructions is measured at start-up on a loop of known length (40 with the 25 MHz clock).
 //! Prints `variant=<criterion id>|instructions_per_frame=<slowest of the 8>` per variant and
-//! `variants_done=<count>`; `tests/firmware-variants/run.sh` turns that into
-//! `benches/out/m4_variants.csv`. Not a correctness check: `tests/firmware` owns the digests.
+//! `variants_done=<count>`; `tests/firmware/run.sh variants` turns that into
+//! `benches/out/m4_variants.csv`. Not a correctness check: the digests binary (`src/main.rs`)
+//! owns the digests. Built only with the `variants` feature, whose build script bakes the blobs.
 #![no_std]
 #![no_main]
 
@@ -20,7 +21,7 @@ use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, Blob, Settings};
 
-#[path = "../../firmware/src/systick.rs"]
+#[path = "../systick.rs"]
 mod systick;
 use systick::ticks;
 

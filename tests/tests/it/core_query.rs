@@ -10,8 +10,8 @@ use waveslice_core::{Animator, HeightField, Ripple, Settings};
 use waveslice_frames::{FrameScales, FrameSequence, SurfaceFrame};
 use waveslice_tests::{DIGEST_CLOCKS, TINY_RIPPLE_RING, bake_or_panic};
 
-const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
-const RIPPLE_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-ripple.wsb");
+const FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
+const RIPPLE_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-ripple.wsb");
 type Tiny<'a> = Animator<'a, 16, 16, 32>;
 
 fn tiny() -> Box<Tiny<'static>> {

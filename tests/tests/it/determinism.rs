@@ -1,25 +1,18 @@
 //! Determinism: a small bake and its height fields reproduce bit for bit, pinned by golden
-//! digests, and so do the core's artificial splashes on it. The same digests are checked on a
-//! Cortex-M4 (QEMU) by `tests/firmware`.
+//! digests, and so do the core's artificial splashes on it. The goldens live in
+//! `waveslice_goldens` (`tests/goldens`), which the Cortex-M4 firmware (`tests/firmware`)
+//! compiles in too.
 
 use sha2::{Digest, Sha256};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Animator, ArtificialSplashes, Blob, Settings};
 use waveslice_tests::{
-    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, QUERY_GRID,
+    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
+    GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_SPLASHES, QUERY_GRID,
     QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
 };
 
-const FIXTURE: &[u8] = include_bytes!("../fixtures/tiny.wsb");
-
-/// Size and SHA-256 of `tests/fixtures/tiny.wsb`.
-const GOLDEN_BLOB: (usize, &str) = (3560, "e36b7d8ef43d33d1810bc3662cb2508d3dd9d7fff2f6cc79519418fe04cc339f");
-/// FNV-1a 64 of the fixture's heights (i16 LE, row-major) at every `DIGEST_CLOCKS` clock.
-const GOLDEN_HEIGHTS: u64 = 0xe452_1d62_0873_a05c;
-/// FNV-1a 64 of the fixture's point queries (`height_at_digest`).
-const GOLDEN_HEIGHT_AT: u64 = 0xe911_b959_5c13_ff98;
-/// FNV-1a 64 of the fixture's artificial splashes (`splashes_digest`).
-const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
+const FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
 
 fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
@@ -110,7 +103,7 @@ fn the_committed_fixture_is_exactly_what_the_baker_produces_today() {
 
 #[test]
 fn golden_digest_of_the_small_bake() {
-    assert_eq!((FIXTURE.len(), sha256_hex(FIXTURE).as_str()), GOLDEN_BLOB);
+    assert_eq!((FIXTURE.len(), sha256_hex(FIXTURE).as_str()), (GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256));
 }
 
 #[test]
@@ -133,14 +126,13 @@ fn golden_digest_of_its_artificial_splashes() {
 mod scenes {
     use super::*;
     use waveslice_core::{Ripple, Whirlpool};
-    use waveslice_tests::{TINY_RIPPLE_RING, field_digest, tiny_ripple_scene, tiny_whirlpool_scene};
+    use waveslice_tests::{
+        GOLDEN_RIPPLE, GOLDEN_WHIRLPOOL, TINY_RIPPLE_RING, field_digest, tiny_ripple_scene,
+        tiny_whirlpool_scene,
+    };
 
-    const RIPPLE_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-ripple.wsb");
-    const WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../fixtures/tiny-whirlpool.wsb");
-    /// FNV-1a 64 of the ripple fixture's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_RIPPLE: u64 = 0x5979_a875_20f5_6a06;
-    /// FNV-1a 64 of the whirlpool fixture's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_WHIRLPOOL: u64 = 0xb07c_d26e_4ccd_7e5e;
+    const RIPPLE_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-ripple.wsb");
+    const WHIRLPOOL_FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny-whirlpool.wsb");
 
     pub fn ripple_digest(bytes: &[u8]) -> u64 {
         let blob = Blob::new_checked(bytes).unwrap();
@@ -189,14 +181,9 @@ mod paper {
     use waveslice_bake::animation::SceneKind;
     use waveslice_bake::presets::paper_fixture;
     use waveslice_core::{Ripple, Whirlpool};
-    use waveslice_tests::field_digest;
-
-    /// FNV-1a 64 of the paper-sized surge's fields at every `DIGEST_CLOCKS` clock.
-    const GOLDEN_PAPER_SURGE: u64 = 0xecc0_ac1f_9385_7a04;
-    /// The same for the paper-sized ripple (D = 2 at ±15°, a ring of 29 rows).
-    const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
-    /// The same for the paper-sized whirlpool (K = 128).
-    const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
+    use waveslice_tests::{
+        GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_SURGE, GOLDEN_PAPER_WHIRLPOOL, PAPER_RIPPLE_RING, field_digest,
+    };
 
     fn bake(kind: SceneKind) -> Vec<u8> {
         let (sequence, settings) = paper_fixture(kind);
@@ -212,8 +199,9 @@ mod paper {
         let surge = field_digest(&mut *animator);
         let ripple = bake(SceneKind::Ripple);
         let blob = Blob::new_checked(&ripple[..]).unwrap();
-        let mut animator =
-            Box::new(Ripple::<128, 128, 256, 2, 29>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let mut animator = Box::new(
+            Ripple::<128, 128, 256, 2, PAPER_RIPPLE_RING>::new(blob, Settings::from_blob(&blob)).unwrap(),
+        );
         let ripple = field_digest(&mut *animator);
         let whirlpool = bake(SceneKind::Whirlpool);
         let blob = Blob::new_checked(&whirlpool[..]).unwrap();

@@ -1,0 +1,79 @@
+//! The determinism goldens: one copy, compiled in by every check that compares against them.
+//!
+//! The host tests (`tests/tests/it/determinism.rs`, through `waveslice_tests`), the viewer's unit
+//! tests (`host-demo/viewer/src/exports.rs`) and the Cortex-M4 firmware (`tests/firmware`) all
+//! take these constants from this crate, and the shell scripts read them from its `goldens`
+//! binary (`cargo run -p waveslice-goldens`), so no copy can drift and nothing parses Rust.
+//!
+//! A digest is [`fnv1a64`] from [`FNV_OFFSET`] over i16 little-endian heights (row-major) at
+//! every [`DIGEST_CLOCKS`] clock; what each one hashes is documented beside it. To re-derive
+//! one after an intended change of the core, run the host test that pins it (its failure
+//! prints the new value) and the firmware (`tests/firmware/run.sh`), which must agree.
+#![no_std]
+
+use waveslice_core::SplashSettings;
+use waveslice_core::fixed::types::U16F16;
+
+/// Size in bytes of `tests/fixtures/tiny.wsb`.
+pub const GOLDEN_BLOB_LEN: usize = 3560;
+/// SHA-256 of `tests/fixtures/tiny.wsb`, lower-case hex.
+pub const GOLDEN_BLOB_SHA256: &str = "e36b7d8ef43d33d1810bc3662cb2508d3dd9d7fff2f6cc79519418fe04cc339f";
+/// The tiny fixture's heights (`Animator<16, 16, 32>`, `fill`) at every `DIGEST_CLOCKS` clock.
+pub const GOLDEN_HEIGHTS: u64 = 0xe452_1d62_0873_a05c;
+/// The tiny fixture's point queries: `height_at` on the `QUERY_GRID` grid at every clock.
+pub const GOLDEN_HEIGHT_AT: u64 = 0xe911_b959_5c13_ff98;
+/// The tiny fixture's artificial splashes (`DIGEST_SPLASHES`): live and dropped counts and
+/// every particle's slice and position at every clock.
+pub const GOLDEN_SPLASHES: u64 = 0x3a7d_c2e5_f767_02bb;
+/// The tiny ripple fixture's rows (`Ripple<16, 16, 32, 2, TINY_RIPPLE_RING>`).
+pub const GOLDEN_RIPPLE: u64 = 0x5979_a875_20f5_6a06;
+/// The tiny whirlpool fixture's rows (`Whirlpool<16, 16, 32>`).
+pub const GOLDEN_WHIRLPOOL: u64 = 0xb07c_d26e_4ccd_7e5e;
+/// The paper-sized surge's rows (`Animator<128, 128, 256>`).
+pub const GOLDEN_PAPER_SURGE: u64 = 0xecc0_ac1f_9385_7a04;
+/// The paper-sized ripple's rows (D = 2 at ±15°, `Ripple<128, 128, 256, 2, PAPER_RIPPLE_RING>`).
+pub const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
+/// The paper-sized whirlpool's rows (K = 128, `Whirlpool<128, 128, 128>`).
+pub const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
+
+/// Clocks (Q16.16 noise rows) at which every digest samples its fixture.
+pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
+
+/// Ring rows of the tiny ripple (its ±15° band is 6 local rows).
+pub const TINY_RIPPLE_RING: usize = 8;
+/// Ring rows of the paper-sized ripple: the ±15° band of a 128 × 128 ripple
+/// (`Ripple::band_rows`).
+pub const PAPER_RIPPLE_RING: usize = 29;
+
+/// Points per axis of the `height_at` digest's query grid on the 16 × 16 fixture.
+pub const QUERY_GRID: usize = 12;
+/// The grid's spacing, Q16.16 cells: points `(i · step, j · step)` for `i, j < QUERY_GRID`,
+/// from the mesh's corner to within 1/65 536 cell of the far edge, rarely at a cell centre.
+pub const QUERY_GRID_STEP_Q16: i32 = 95_325;
+
+/// Settings of the artificial splashes the splash digest replays on the tiny fixture (integers
+/// in its height quanta): two per real particle per tick, lifetimes of 1/8 to 1/4 s.
+pub const DIGEST_SPLASHES: SplashSettings = SplashSettings {
+    per_spawn: 2,
+    radius: 200,
+    velocity_jitter: 5_000,
+    lifetime: U16F16::from_bits(1 << 14),
+    gravity: 98_100,
+    seed: 7,
+};
+/// Seconds (Q16.16) the splash digest advances between its `DIGEST_CLOCKS` ticks: 1/8 s, so
+/// some particles expire at every tick and the rest fly on.
+pub const DIGEST_SPLASH_STEP_Q16: u32 = 1 << 13;
+/// Capacity of the splash digest's store: smaller than three ticks of spawns (2 × 64 each),
+/// so the digest also pins what a full store drops.
+pub const DIGEST_SPLASH_CAPACITY: usize = 256;
+
+/// The FNV-1a 64 offset basis: the state every digest starts from.
+pub const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
+
+/// FNV-1a 64 over bytes, continuing from `state`: a tiny digest both the host and the
+/// firmware can compute.
+#[must_use]
+pub fn fnv1a64(state: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(state, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3))
+}

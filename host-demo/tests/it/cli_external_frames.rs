@@ -88,7 +88,7 @@ fn bake_inspect_and_heights_agree_with_the_float64_reference() {
     assert_eq!((core.len(), core[0].len()), (32, 32), "M lines of N values");
     let worst =
         core.iter().flatten().zip(reference.iter().flatten()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    // The quantisation bound is derived in tests/tests/core_vs_reference.rs; here the target.
+    // The quantisation bound is derived in tests/tests/it/core_vs_reference.rs; here the target.
     assert!(worst <= wave.wave_height() / 2000.0, "worst {worst}");
     assert!(core.iter().flatten().any(|&h| (h - wave.rest_level).abs() > 0.01), "the field is not flat");
 }

@@ -1,12 +1,13 @@
 //! The regular piston wavemaker against Biesel's transfer function (SPEC §2, issue 9).
 //!
-//! `cargo test -p waveslice-mps --test mps_wavemaker -- --nocapture` (the test profile is
-//! optimised; the small scene runs about 3 850 steps of 3 000 particles).
+//! `cargo test -p waveslice-mps --test it mps_wavemaker:: -- --ignored --nocapture` (the test
+//! profile is optimised; the small scene runs about 3 850 steps of 3 000 particles, about 25 s:
+//! ignored by `cargo test --workspace`, run by the long-tests step of `.ci/run`).
 
 use waveslice_mps::scene::Scene;
 use waveslice_mps::validation::wavemaker;
 
-const SMALL: &str = include_str!("../../../scenes/wavemaker-small.toml");
+const SMALL: &str = include_str!("../../../../scenes/wavemaker-small.toml");
 
 /// The small wavemaker's wave height within 10 % of Biesel's (the issue's target).
 ///
@@ -28,6 +29,7 @@ const SMALL: &str = include_str!("../../../scenes/wavemaker-small.toml");
 /// The default work-in-progress stabilised model of this branch's base stops on the Courant
 /// guard at t = 2.64 s, before the window opens, so this test fails until its final form.
 #[test]
+#[ignore = "long (about 25 s): .ci/run's long-tests step runs it"]
 fn wavemaker_small_matches_biesel() {
     let scene = Scene::from_toml_str(SMALL, "scenes/wavemaker-small.toml").expect("bundled scene is valid");
     let r = wavemaker::measure(&scene).expect("runs through its window");

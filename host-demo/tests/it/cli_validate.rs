@@ -1,4 +1,6 @@
-//! `waveslice validate` on the small scenes: its table, its runs and its charts.
+//! `waveslice validate` on the small scenes: its table, its runs and its charts. About 20 s:
+//! ignored by `cargo test --workspace`, run by the long-tests step of `.ci/run`
+//! (`cargo test -p waveslice --test it cli_validate:: -- --ignored`).
 
 use waveslice::validate;
 use waveslice_mps::scene::Model;
@@ -7,6 +9,7 @@ use waveslice_mps::validation;
 /// `validate::run` on the small scenes prints its table, runs the still tank with both
 /// models and writes four PNG charts.
 #[test]
+#[ignore = "long (about 20 s): .ci/run's long-tests step runs it"]
 fn validate_small_writes_the_four_charts() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = std::env::var_os("MPS_CHART_DIR").map_or_else(|| dir.path().to_path_buf(), Into::into);

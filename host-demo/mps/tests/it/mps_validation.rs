@@ -69,7 +69,7 @@ fn dam_break_small_front_follows_martin_moyce() {
 }
 
 /// Issue 3 targets at the paper's resolution (minutes in release):
-/// `cargo test --release -p waveslice-mps --test mps_validation -- --ignored --nocapture`
+/// `cargo test --release -p waveslice-mps --test it mps_validation:: -- --ignored --nocapture`
 #[test]
 #[ignore = "paper-sized: minutes, run in release"]
 fn paper_sized_dam_break_within_10_percent() {

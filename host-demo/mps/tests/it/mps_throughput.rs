@@ -1,6 +1,6 @@
 //! Throughput of the paper-sized dam break (issue 3 target: ≥ 650 000 particle-steps/s).
 //!
-//! `cargo test --release -p waveslice-mps --test mps_throughput -- --ignored --nocapture`
+//! `cargo test --release -p waveslice-mps --test it mps_throughput:: -- --ignored --nocapture`
 
 use waveslice_mps::run::{RunOptions, measure_throughput, simulate};
 use waveslice_mps::scene::Scene;

@@ -12,7 +12,7 @@ use waveslice_mps::scene::Scene;
 
 /// The small surging scene, cut to 300 steps: piston, walls, collisions and splashes, fast.
 fn scene() -> Scene {
-    let text = include_str!("../../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
+    let text = include_str!("../../../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
     Scene::from_toml_str(&text, "surging-small (300 steps)").expect("valid")
 }
 
@@ -37,7 +37,7 @@ fn run_with_threads(threads: usize) -> SimulationOutput {
 }
 
 /// Golden digest of the frames of `scene()`. A change here means the numerics changed:
-/// if that was intended, re-derive it with `cargo test -p waveslice-mps --test mps_determinism
+/// if that was intended, re-derive it with `cargo test -p waveslice-mps --test it mps_determinism::
 /// -- --nocapture` and say why in the commit.
 const GOLDEN: &str = "05150955da8a7e4b2e0049e7e65866415078a50731dc215837f12f2655207728";
 
@@ -82,7 +82,8 @@ fn interrupted_run_resumes_to_identical_frames() {
     assert_eq!(resumed.summary.collisions, straight.summary.collisions);
 
     // A checkpoint of another scene is refused.
-    let mut other = include_str!("../../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
+    let mut other =
+        include_str!("../../../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
     other.push_str("\n# edited\n");
     let other = Scene::from_toml_str(&other, "edited").expect("valid");
     let e = simulate(&other, &RunOptions { resume: true, ..options.clone() }, |_| {}).expect_err("refused");

@@ -1,0 +1,10 @@
+//! The MPS solver's integration tests, one module per subject, in one test binary (one link
+//! instead of one per file): `cargo test -p waveslice-mps --test it <module>::` runs one.
+
+mod mps_determinism;
+mod mps_guards;
+mod mps_scene;
+mod mps_stabilised;
+mod mps_throughput;
+mod mps_validation;
+mod mps_wavemaker;

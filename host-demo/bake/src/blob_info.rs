@@ -165,8 +165,9 @@ pub fn describe_scene(fields: &HeaderFields) -> String {
 }
 
 /// Instructions per frame (`set_clock` and every row) measured on the QEMU Cortex-M4 model by
-/// `tests/firmware/run.sh`, which prints each under the name in the first column and warns
-/// when this table no longer says what it printed: (name, scene, N, M, K, instructions).
+/// `tests/firmware/run.sh`, which prints each under the name in the first column and writes
+/// it to `tests/firmware/m4_counts.csv`; the test `m4_counts` (tests/tests/it) fails when this
+/// table no longer quotes that file: (name, scene, N, M, K, instructions).
 ///
 /// Measured on the firmware's fixtures (the tiny fixtures; the synthetic scene's 256 frames
 /// baked at the paper's sizes), at their own F and A: lines that show the same frame are

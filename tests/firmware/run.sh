@@ -13,7 +13,8 @@
 #                     (criterion_id,m4_instructions_per_frame), which
 #                     `cargo run --release -p waveslice-benches --bin speed_accuracy` reads.
 #
-# Installs nothing. Needs: qemu-system-arm, and the rustup target thumbv7em-none-eabihf.
+# Installs nothing. Needs: qemu-system-arm, and the target thumbv7em-none-eabihf of
+# rust-toolchain.toml (rustup installs it on first use, or `rustup toolchain install`).
 # CARGO_TARGET_DIR defaults to tests/firmware/target for the firmware; the goldens binary is
 # built in the workspace's own target directory (test profile: what `cargo test` built).
 set -euo pipefail
@@ -44,7 +45,7 @@ command -v qemu-system-arm > /dev/null ||
     die "qemu-system-arm not found on PATH (Debian/Ubuntu: apt-get install -y qemu-system-arm)"
 command -v cargo > /dev/null || die "cargo not found on PATH"
 if command -v rustup > /dev/null && ! rustup target list --installed | grep -qx thumbv7em-none-eabihf; then
-    die "rust target thumbv7em-none-eabihf missing (rustup target add thumbv7em-none-eabihf)"
+    die "rust target thumbv7em-none-eabihf missing (run rustup toolchain install in the repository: rust-toolchain.toml lists it)"
 fi
 
 (cd "$here" && CARGO_TARGET_DIR="$target_dir" cargo build --release --bin "$bin" "${features[@]}") ||

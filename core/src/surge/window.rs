@@ -8,7 +8,7 @@
 //! The row path ([`Surge::row`](super::Surge::row)) and the single-cell path
 //! ([`LineWindow::batches`]) walk the window with the same [`LineWindow::bounds`],
 //! [`LineWindow::line`] and [`LineBatch::push`] and cut the same batches, so a cell equals its
-//! row's entry bit for bit (`tests/tests/core_query.rs` checks every cell of the fixture at
+//! row's entry bit for bit (`tests/tests/it/core_query.rs` checks every cell of the fixture at
 //! every `DIGEST_CLOCKS` clock, and the firmware's `height_at` digest pins it on the M4). The
 //! row path keeps its own loop (it flushes a full batch into the row accumulators and finishes
 //! the last one), because routing it through [`batches`](LineWindow::batches)' closure costs

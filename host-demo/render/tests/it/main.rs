@@ -6,5 +6,6 @@ mod render_extremes;
 mod render_files;
 mod render_flat_surface;
 mod render_fresnel;
+mod render_paper_view;
 mod render_projection_mock;
 mod render_top_down_uniformity;

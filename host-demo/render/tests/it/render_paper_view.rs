@@ -143,5 +143,5 @@ fn a_droplet_next_to_the_eye_stays_small() {
     let with = render(&heights, &[Splash { position: at }]);
     let without = render(&heights, &[]);
     let changed = changed_fraction(&with, &without, 0) * f64::from(WIDTH * HEIGHT);
-    assert!(changed >= 1.0 && changed <= 12.0, "the sprite changed {changed} pixels");
+    assert!((1.0..=12.0).contains(&changed), "the sprite changed {changed} pixels");
 }

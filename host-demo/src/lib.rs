@@ -1,6 +1,7 @@
-//! The `waveslice` command line and what only it needs: the one-command demo, the paper's
-//! figures, rendered animations with artificial splashes, and the validation report with
-//! its charts, and [`pipeline::scene_to_blob`], the one scene-to-blob orchestration they share.
+//! The `waveslice` command line and what only it needs: the one-command demo, the gallery of
+//! every scene, the paper's figures, rendered animations with artificial splashes, and the
+//! validation report with its charts, and [`pipeline::scene_to_blob`], the one scene-to-blob
+//! orchestration they share.
 //! The pipeline stages are crates of their own (see `docs/architecture.md`):
 //! `waveslice-frames`, `waveslice-mps`, `waveslice-bake`, `waveslice-render`.
 pub mod demo;

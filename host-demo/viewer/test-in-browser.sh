@@ -75,7 +75,7 @@ browse() {
   local profile_dir
   profile_dir="$(mktemp -d)"
   timeout 90 "$chromium" "${flags[@]}" --user-data-dir="$profile_dir" "$@" 2>>"$out/chromium.log"
-  rm -rf "$profile_dir"
+  for _ in 1 2 3 4 5; do rm -rf "$profile_dir" 2>/dev/null && break; sleep 0.2; done
 }
 # The value of KEY in the page's <pre id="report"> of a dumped DOM on stdin.
 report() {
@@ -146,7 +146,10 @@ for _ in $(seq 1 1200); do
   sleep 0.1
 done
 kill -- "-${groups[-1]}" 2>/dev/null || true
-rm -rf "$profile_dir"
+# Chromium's processes may still write into the profile while they exit: wait for them
+# before removing it, and retry the removal (a leftover temporary profile is not a failure).
+wait "${groups[-1]}" 2>/dev/null || true
+for _ in 1 2 3 4 5; do rm -rf "$profile_dir" 2>/dev/null && break; sleep 0.2; done
 value() { grep -o "\"WAVESLICE $1=[^\"]*\"" "$log" | tail -1 | sed -E "s/^\"WAVESLICE $1=(.*)\"$/\1/"; }
 [ "$(value state)" = done ] || fail "the bench did not finish: state '$(value state)' $(value error)"
 first="$(value first_frame_ms)"

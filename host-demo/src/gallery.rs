@@ -209,6 +209,8 @@ pub enum GalleryError {
     Blob(waveslice_core::BlobError),
     /// A blob could not be played or rendered.
     Show(ShowError),
+    /// The output directory cannot be created or written.
+    Output(crate::showcase::OutputDirError),
     /// The output could not be written.
     Write {
         /// The file or directory.
@@ -227,6 +229,8 @@ impl std::fmt::Display for GalleryError {
             GalleryError::Pipeline(_) => write!(f, "cannot bake a gallery scene"),
             GalleryError::Blob(_) => write!(f, "a freshly baked gallery blob is not valid"),
             GalleryError::Show(_) => write!(f, "cannot picture a gallery scene"),
+            // Already says what it is; its own source is the OS error.
+            GalleryError::Output(e) => e.fmt(f),
             GalleryError::Write { path, .. } => write!(f, "cannot write {}", path.display()),
             GalleryError::FramesOf(name) => write!(f, "no frames of {name} to reuse"),
         }
@@ -240,6 +244,7 @@ impl std::error::Error for GalleryError {
             GalleryError::Pipeline(e) => Some(e),
             GalleryError::Blob(e) => Some(e),
             GalleryError::Show(e) => Some(e),
+            GalleryError::Output(e) => Some(&e.source),
             GalleryError::Write { source, .. } => Some(source),
             GalleryError::FramesOf(_) => None,
         }
@@ -266,7 +271,8 @@ pub fn run(
     mut report: impl FnMut(&Shown),
 ) -> Result<Vec<Shown>, GalleryError> {
     let images = dir.join("gallery");
-    check_output_dir(&images).map_err(|e| GalleryError::Write { path: e.dir, source: e.source })?;
+    check_output_dir(dir).map_err(GalleryError::Output)?;
+    check_output_dir(&images).map_err(GalleryError::Output)?;
     let run = PipelineOptions {
         run: RunOptions { progress_bar: true, ..RunOptions::default() },
         ..PipelineOptions::default()

@@ -69,7 +69,11 @@ pub struct OutputDirError {
 
 impl fmt::Display for OutputDirError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "output directory {} is not writable", self.dir.display())
+        if self.dir.exists() && !self.dir.is_dir() {
+            write!(f, "output directory {} is not a directory", self.dir.display())
+        } else {
+            write!(f, "output directory {} is not writable", self.dir.display())
+        }
     }
 }
 
@@ -147,6 +151,11 @@ pub fn field_view<'a>(fields: &HeaderFields, metres: &'a [f64]) -> HeightFieldVi
 /// Checks that `dir` can be created and written, before any work starts.
 pub fn check_output_dir(dir: &Path) -> Result<(), OutputDirError> {
     let output = |source| OutputDirError { dir: dir.to_path_buf(), source };
+    // create_dir_all on an existing file says only "File exists": name what is wrong.
+    if dir.exists() && !dir.is_dir() {
+        let kind = std::io::ErrorKind::NotADirectory;
+        return Err(output(std::io::Error::new(kind, "it exists and is not a directory")));
+    }
     fs::create_dir_all(dir).map_err(output)?;
     let probe = dir.join(".waveslice-write-probe");
     fs::write(&probe, b"").map_err(output)?;

@@ -51,6 +51,13 @@ fn an_unwritable_output_directory_is_refused_before_any_work() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(!run.status.success() && stderr.contains("not writable"), "{stderr}");
+    // The file itself as the output directory: say so, not "File exists".
+    for command in [&["demo", "--out"][..], &["gallery", "--small", "-o"][..]] {
+        let run = Command::new(env!("CARGO_BIN_EXE_waveslice")).args(command).arg(&blocker).output().unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("is not a directory") && !stderr.contains("File exists"), "{stderr}");
+    }
 }
 
 #[test]

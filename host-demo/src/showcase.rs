@@ -154,7 +154,7 @@ pub fn check_output_dir(dir: &Path) -> Result<(), OutputDirError> {
     // create_dir_all on an existing file says only "File exists": name what is wrong.
     if dir.exists() && !dir.is_dir() {
         let kind = std::io::ErrorKind::NotADirectory;
-        return Err(output(std::io::Error::new(kind, "it exists and is not a directory")));
+        return Err(output(std::io::Error::new(kind, "a file of that name exists")));
     }
     fs::create_dir_all(dir).map_err(output)?;
     let probe = dir.join(".waveslice-write-probe");

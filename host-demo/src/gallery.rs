@@ -12,7 +12,9 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use waveslice_bake::playback::player;
+use waveslice_bake::playback::{Player, player};
+use waveslice_core::blob::HeaderFields;
+use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::FrameSequence;
 use waveslice_mps::run::RunOptions;
@@ -151,9 +153,13 @@ impl FrameFigures {
 /// The 1st-to-99th percentile spread of the played heights over `clocks`, in units of the
 /// rest depth: how much of the picture is waves.
 pub fn height_spread(blob: Blob<&[u8]>, clocks: &[f64]) -> Result<f64, ShowError> {
-    use waveslice_core::fixed::types::U16F16;
     let fields = *blob.fields();
     let mut animator = player(blob, Settings::from_blob(&blob)).map_err(ShowError::Play)?;
+    Ok(played_spread(&mut *animator, &fields, clocks))
+}
+
+/// [`height_spread`] with a player already built (it is left at the last clock).
+fn played_spread(animator: &mut dyn Player, fields: &HeaderFields, clocks: &[f64]) -> f64 {
     let mut heights = Vec::new();
     for &tau in clocks {
         animator.set_clock(U16F16::from_num(tau));
@@ -166,11 +172,11 @@ pub fn height_spread(blob: Blob<&[u8]>, clocks: &[f64]) -> Result<f64, ShowError
         );
     }
     if heights.is_empty() {
-        return Ok(0.0);
+        return 0.0;
     }
     heights.sort_by(f64::total_cmp);
     let at = |q: f64| heights[((heights.len() - 1) as f64 * q).round() as usize];
-    Ok((at(0.99) - at(0.01)) / fields.rest_level.max(f64::MIN_POSITIVE))
+    (at(0.99) - at(0.01)) / fields.rest_level.max(f64::MIN_POSITIVE)
 }
 
 /// One scene's gallery row.
@@ -316,18 +322,17 @@ fn picture(
 ) -> Result<Shown, GalleryError> {
     let blob = Blob::new_checked(&bake.blob[..]).map_err(GalleryError::Blob)?;
     let figures = FrameFigures::measure(&bake.sequence, scene.simulation.spacing, start_up_s(options.small));
-    let clocks = frame_clocks(&blob, 6);
-    let spread = height_spread(blob, &clocks).map_err(GalleryError::Show)?;
+    let fields = *blob.fields();
+    let mut animator =
+        player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
+    let spread = played_spread(&mut *animator, &fields, &frame_clocks(&blob, 6));
     // The still shows, of `STILL_CANDIDATES` clocks whose field spreads at least
     // `STILL_SPREAD` of the widest, the one with the most real splash particles (the paper's
     // "surging wave with splashes"), and among equals the widest.
-    let mut animator =
-        player(blob, Settings::from_blob(&blob)).map_err(|e| GalleryError::Show(ShowError::Play(e)))?;
     let mut candidates = Vec::with_capacity(STILL_CANDIDATES);
     for tau in frame_clocks(&blob, STILL_CANDIDATES) {
-        animator.set_clock(waveslice_core::fixed::types::U16F16::from_num(tau));
-        let splashes = animator.splashes().len();
-        candidates.push((splashes, height_spread(blob, &[tau]).map_err(GalleryError::Show)?, tau));
+        let spread = played_spread(&mut *animator, &fields, &[tau]);
+        candidates.push((animator.splashes().len(), spread, tau));
     }
     let widest = candidates.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max);
     let still_clock = candidates
@@ -335,7 +340,6 @@ fn picture(
         .filter(|c| c.1 >= STILL_SPREAD * widest)
         .max_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))
         .map_or(0.0, |c| c.2);
-    let fields = *blob.fields();
     let still_options = ShowOptions {
         width: options.still.0,
         height: options.still.1,

@@ -8,11 +8,11 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use waveslice_bake::animation::AnimationSettings;
 use waveslice_bake::baker::bake_sequence;
-use waveslice_bake::playback::ripple_ring_rows;
 use waveslice_bake::presets::{ripple_settings, surging_settings, whirlpool_settings};
 use waveslice_benches::scene;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, HeightField, Ripple, Settings, Surge, Whirlpool};
+use waveslice_player::ripple_ring_rows;
 
 const N: usize = 128;
 /// The host's ring for 128 columns: the ±15° band of 29 local rows plus a margin.

@@ -10,10 +10,10 @@ use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, BlobError, Settings};
 
 use waveslice_bake::baker::{BakeReport, write_atomically};
-use waveslice_bake::playback::{PlayError, QuantaField, player};
 use waveslice_frames::FrameSequence;
 use waveslice_mps::run::{RunOptions, RunSummary};
 use waveslice_mps::scene::{Scene, SceneError};
+use waveslice_player::{PlayError, QuantaField, player};
 
 use crate::pipeline::{PipelineError, PipelineOptions, SceneBake, scene_to_blob};
 use crate::showcase::{OutputDirError, ShowError, frame_clocks};

@@ -12,13 +12,13 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use waveslice_bake::playback::{Player, player};
 use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::FrameSequence;
 use waveslice_mps::run::RunOptions;
 use waveslice_mps::scene::Scene;
+use waveslice_player::{Player, player};
 
 use crate::pipeline::{PipelineOptions, SceneBake, bake_frames_of, scene_to_blob};
 use crate::showcase::{ShowError, ShowOptions, check_output_dir, frame_clocks, render_blob, render_frame};

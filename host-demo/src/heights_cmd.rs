@@ -5,12 +5,12 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use waveslice_bake::baker::write_atomically;
 use waveslice_bake::blob_info::reference_heights;
-use waveslice_bake::playback::player;
 use waveslice_core::Settings;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::query::QueryPoint;
 use waveslice_frames::read_frames_dir;
+use waveslice_player::player;
 
 use crate::blob_file::{parse_blob, read_blob};
 

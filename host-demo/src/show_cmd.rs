@@ -5,9 +5,9 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use waveslice::pipeline::{PipelineOptions, scene_to_blob};
 use waveslice::showcase::{ShowOptions, render_blob};
-use waveslice_bake::playback::player;
 use waveslice_core::Settings;
 use waveslice_mps::run::RunOptions;
+use waveslice_player::player;
 
 use crate::blob_file::{parse_blob, read_blob};
 use crate::heights_cmd::tau_q16;

@@ -11,7 +11,7 @@ use waveslice_core::{Blob, Settings};
 
 use crate::splashes::{ArtificialSplashes, sprites};
 use waveslice_bake::blob_info::last_frame_clock;
-use waveslice_bake::playback::{PlayError, Player, player};
+use waveslice_player::{PlayError, Player, player};
 use waveslice_render::{
     ApngWriter, Camera, HeightFieldView, PngTarget, RenderError, RenderOptions, check_render_size,
     render_perspective, render_top_down,

@@ -13,7 +13,7 @@ use waveslice_core::fixed_point::from_q16;
 use waveslice_core::limits::{MAX_SPLASH_JITTER, MAX_SPLASH_RADIUS};
 use waveslice_core::{ArtificialSplashes as CoreSplashes, PlacedSplash, SplashSettings};
 
-use waveslice_bake::playback::Player;
+use waveslice_player::Player;
 use waveslice_render::Splash;
 
 /// Gravity, m/s².
@@ -136,8 +136,8 @@ pub fn sprites(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use waveslice_bake::playback::player;
     use waveslice_core::{Blob, Settings};
+    use waveslice_player::player;
 
     const TINY: &[u8] = include_bytes!("../../tests/fixtures/tiny.wsb");
 

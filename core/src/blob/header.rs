@@ -99,6 +99,23 @@ impl FramePolicy {
             FramePolicy::Wrap => "wrap",
         }
     }
+
+    /// The policy's code in the header: 0 clamp, 1 wrap.
+    pub const fn code(self) -> u16 {
+        match self {
+            FramePolicy::Clamp => 0,
+            FramePolicy::Wrap => 1,
+        }
+    }
+
+    /// The policy of a header code ([`Self::code`]), `None` for any other value.
+    pub const fn from_code(code: u16) -> Option<FramePolicy> {
+        match code {
+            0 => Some(FramePolicy::Clamp),
+            1 => Some(FramePolicy::Wrap),
+            _ => None,
+        }
+    }
 }
 
 /// Which side of the cut-off the fBm table kept (metadata: the table is already filtered).
@@ -397,11 +414,7 @@ impl HeaderFields {
             window_z: self.window_z_q16.into(),
             speed: self.speed_q16.into(),
             fluctuation: self.fluctuation_q14.into(),
-            policy: match self.policy {
-                FramePolicy::Clamp => 0,
-                FramePolicy::Wrap => 1,
-            }
-            .into(),
+            policy: self.policy.code().into(),
             noise_filter: match self.noise_filter {
                 NoiseFilter::None => 0,
                 NoiseFilter::LowPass => 1,
@@ -431,10 +444,9 @@ impl Header {
             let allowed = "0 (surge, no scene block), 1 (ripple) or 2 (whirlpool)";
             return Err(out_of_range("scene_kind", Found::Int(self.scene_kind.get() as i64), allowed));
         }
-        let policy = match self.policy.get() {
-            0 => FramePolicy::Clamp,
-            1 => FramePolicy::Wrap,
-            v => return Err(out_of_range("policy", Found::Int(v as i64), "0 (clamp) or 1 (wrap)")),
+        let Some(policy) = FramePolicy::from_code(self.policy.get()) else {
+            let found = Found::Int(self.policy.get() as i64);
+            return Err(out_of_range("policy", found, "0 (clamp) or 1 (wrap)"));
         };
         let noise_filter = match self.noise_filter.get() {
             0 => NoiseFilter::None,

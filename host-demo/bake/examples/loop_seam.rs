@@ -18,10 +18,10 @@ use std::path::Path;
 use waveslice_bake::animation::AnimationSettings;
 use waveslice_bake::baker::{bake_sequence, write_atomically};
 use waveslice_bake::looping::{frame_changes, percentile};
-use waveslice_bake::playback::player;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::read_frames_dir;
+use waveslice_player::player;
 
 const ANIMATION_TABLES: [&str; 7] = ["mesh", "slices", "noise", "sampling", "filter", "scene", "loop"];
 

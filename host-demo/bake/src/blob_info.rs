@@ -108,7 +108,7 @@ pub fn player_ram_bytes<T: AsRef<[u8]>>(blob: &Blob<T>) -> usize {
     let f = blob.fields();
     Blob::new_checked(blob.as_bytes())
         .ok()
-        .and_then(|view| crate::playback::player(view, waveslice_core::Settings::from_blob(&view)).ok())
+        .and_then(|view| waveslice_player::player(view, waveslice_core::Settings::from_blob(&view)).ok())
         .map_or_else(|| animator_ram_bytes(f.columns as usize, f.slices as usize), |p| p.ram_bytes())
 }
 
@@ -312,6 +312,8 @@ pub fn describe<T: AsRef<[u8]>>(blob: &Blob<T>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::mem::size_of;
+    use waveslice_core::Surge;
 
     #[test]
     fn the_papers_annulus_spans_15_to_51_cells() {
@@ -335,5 +337,21 @@ mod tests {
         let mut other = *blob.fields();
         other.columns = 96;
         assert_eq!(cortex_m4_instructions(&other), None);
+    }
+
+    #[test]
+    fn the_ram_formula_matches_size_of_for_the_documented_sizes() {
+        assert_eq!(animator_ram_bytes(128, 256), size_of::<Surge<'static, 128, 128, 256>>());
+        assert_eq!(animator_ram_bytes(128, 128), size_of::<Surge<'static, 128, 128, 128>>());
+        assert_eq!(animator_ram_bytes(16, 32), size_of::<Surge<'static, 16, 16, 32>>());
+        assert_eq!(animator_ram_bytes(64, 128), size_of::<Surge<'static, 64, 64, 128>>());
+        // The budget: at most 4 KiB for 128 × 128 × 256 when streaming rows.
+        assert!(size_of::<Surge<'static, 128, 128, 256>>() <= 4096);
+        println!(
+            "size_of Surge: 128x128x256 {} B, 128x128x128 {} B, 16x16x32 {} B",
+            size_of::<Surge<'static, 128, 128, 256>>(),
+            size_of::<Surge<'static, 128, 128, 128>>(),
+            size_of::<Surge<'static, 16, 16, 32>>()
+        );
     }
 }

@@ -6,7 +6,6 @@
 //! - [`presets`]: the paper's surging settings at any size, and the synthetic scene.
 //! - [`mod@reference`]: an independent float64 literal implementation of eq. (5)–(7), for tests
 //!   and the speed/accuracy chart, and of the ripple and the whirlpool (SPEC §7) on top of it.
-//! - [`playback`]: the core's animator for any supported size, on the host.
 //! - [`blob_info`]: a blob's header in words, its memory budget and its float64 view.
 //! - [`whirlpool_map`]: the whirlpool's per-cell parameter-plane map, in float64.
 //! - [`looping`]: seamless loops (`[loop]`): the loop point, the cross-fade, the seam.
@@ -15,7 +14,6 @@ pub mod baker;
 pub mod blob_info;
 pub mod fbm;
 pub mod looping;
-pub mod playback;
 pub mod presets;
 pub mod reference;
 pub mod whirlpool_map;

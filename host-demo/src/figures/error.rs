@@ -6,8 +6,8 @@ use std::io;
 use std::path::PathBuf;
 
 use waveslice_bake::baker::BakeError;
-use waveslice_bake::playback::PlayError;
 use waveslice_core::BlobError;
+use waveslice_player::PlayError;
 use waveslice_render::RenderError;
 
 use crate::showcase::OutputDirError;

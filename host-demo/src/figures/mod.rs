@@ -37,9 +37,9 @@ use crate::showcase::field_view;
 use crate::splashes::{ArtificialSplashes, sprites};
 use waveslice_bake::animation::{AnimationSettings, NoiseFilter, SceneKind, SceneSettings};
 use waveslice_bake::baker::bake_sequence;
-use waveslice_bake::playback::player;
 use waveslice_frames::FrameSequence;
 use waveslice_mps::scene::{Scene, SceneError};
+use waveslice_player::player;
 use waveslice_render::{
     Camera, PngTarget, RenderError, RenderOptions, Splash, contact_sheet, render_perspective,
 };

@@ -16,7 +16,7 @@
 
 use std::cell::RefCell;
 
-use crate::{Status, Viewer, policy_code};
+use crate::{Status, Viewer};
 
 thread_local! {
     static VIEWER: RefCell<Viewer> = const { RefCell::new(Viewer::new()) };
@@ -84,7 +84,7 @@ pub extern "C" fn ws_frame(tau_q16: u32) -> *const i16 {
 #[allow(unsafe_code)]
 #[unsafe(no_mangle)]
 pub extern "C" fn ws_empty() -> *const u8 {
-    with_viewer(|v| v.empty().as_ptr())
+    with_viewer(|v| v.empty().as_ptr().cast::<u8>())
 }
 
 /// How many cells of the last frame were empty.
@@ -149,7 +149,7 @@ reader! {
     /// A in force, Q16.16 bits (frames per noise row).
     ws_speed_q16 -> u32 = 0, |v| v.settings().map(|s| s.speed.to_bits());
     /// The policy in force: 0 clamp, 1 wrap.
-    ws_policy -> u32 = 0, |v| v.settings().map(|s| policy_code(s.policy));
+    ws_policy -> u32 = 0, |v| v.settings().map(|s| u32::from(s.policy.code()));
 }
 
 #[cfg(test)]
@@ -157,7 +157,7 @@ mod tests {
     use super::*;
     use waveslice_core::fixed::types::U16F16;
     use waveslice_core::{Blob, Settings, Surge};
-    use waveslice_tests::{
+    use waveslice_goldens::{
         DIGEST_CLOCKS, FNV_OFFSET, GOLDEN_HEIGHTS, GOLDEN_RIPPLE, GOLDEN_WHIRLPOOL, fnv1a64,
     };
 
@@ -269,7 +269,7 @@ mod tests {
         let defaults = Settings::from_blob(&blob);
         assert_eq!(ws_fluctuation_q14(), u32::from(defaults.fluctuation.to_bits()));
         assert_eq!(ws_speed_q16(), defaults.speed.to_bits());
-        assert_eq!(ws_policy(), policy_code(defaults.policy));
+        assert_eq!(ws_policy(), u32::from(defaults.policy.code()));
         let before = frame(500_000);
         // F = 0, A = 2, wrap: the same as the core's animator with those settings.
         assert_eq!(ws_set_settings(0, 2 << 16, 1), 0, "{}", message());
@@ -327,7 +327,7 @@ mod tests {
 
     #[test]
     fn every_scene_matches_the_hosts_player_cell_for_cell() {
-        use waveslice_bake::playback::player;
+        use waveslice_player::player;
         for bytes in [TINY, TINY_RIPPLE, TINY_WHIRLPOOL] {
             let blob = Blob::new_checked(bytes).unwrap();
             let mut host = player(blob, Settings::from_blob(&blob)).unwrap();
@@ -336,19 +336,10 @@ mod tests {
                 host.set_clock(U16F16::from_bits(tau));
                 let want = host.field();
                 assert_eq!(frame(tau), want.quanta);
-                let empty: Vec<bool> = with_viewer(|v| v.empty().iter().map(|&e| e == 1).collect());
+                let empty: Vec<bool> = with_viewer(|v| v.empty().to_vec());
                 assert_eq!(empty, want.empty);
                 assert_eq!(ws_empty_cells(), want.empty_cells);
             }
-        }
-    }
-
-    #[test]
-    fn the_sizes_are_the_hosts() {
-        assert_eq!(crate::play::SUPPORTED, waveslice_bake::playback::SUPPORTED);
-        for &(n, _, _) in crate::play::SUPPORTED {
-            let n = usize::from(n);
-            assert_eq!(crate::play::ripple_ring_rows(n), waveslice_bake::playback::ripple_ring_rows(n));
         }
     }
 

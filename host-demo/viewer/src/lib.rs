@@ -9,7 +9,7 @@
 //!
 //! | module | owns |
 //! |---|---|
-//! | [`play`] | the core's three animators at compiled sizes, picked at run time for a blob (the host's list, `waveslice_bake::playback::SUPPORTED`) |
+//! | [`waveslice_player`] | the core's three animators at compiled sizes, picked at run time for a blob (the CLI plays blobs with the same crate) |
 //! | [`Viewer`] (here) | the loaded blob, its settings, and the buffers a frame fills: heights, empty cells, splash points |
 //! | [`exports`] | the `extern "C"` functions the page calls, each a thin wrapper over the global [`Viewer`] |
 //!
@@ -43,13 +43,11 @@
 //! `waveslice_goldens` (`tests/goldens`) (and this crate's unit tests do the same on the host).
 
 pub mod exports;
-pub mod play;
 
-use waveslice_core::blob::{HeaderFields, Scene};
+use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::{U2F14, U16F16};
 use waveslice_core::{Blob, FramePolicy, Settings};
-
-use play::Field;
+use waveslice_player::{PlayError, Player};
 
 /// Why a call failed, as the page sees it: a small integer (the exports' return value) and a
 /// message ([`Viewer::error_message`]).
@@ -76,27 +74,10 @@ pub enum Status {
 /// (a paper-sized whirlpool is about 0.4 MB), well below wasm32's 4 GiB.
 pub const MAX_BLOB_BYTES: u32 = 256 << 20;
 
-/// The scene codes of [`Viewer::scene`]: 0 surge, 1 ripple, 2 whirlpool.
-pub fn scene_code(scene: &Scene) -> u32 {
-    match scene {
-        Scene::Surge => 0,
-        Scene::Ripple { .. } => 1,
-        Scene::Whirlpool { .. } => 2,
-    }
-}
-
-/// The policy codes of `ws_set_settings`: 0 clamp, 1 wrap.
-pub fn policy_code(policy: FramePolicy) -> u32 {
-    match policy {
-        FramePolicy::Clamp => 0,
-        FramePolicy::Wrap => 1,
-    }
-}
-
 /// A loaded blob: its header, its animator, the settings in force.
 struct Loaded {
     fields: HeaderFields,
-    field: Box<dyn Field>,
+    field: Box<dyn Player>,
     settings: Settings,
 }
 
@@ -111,8 +92,8 @@ pub struct Viewer {
     loaded: Option<Loaded>,
     /// The last frame: `M · N` heights, row-major.
     heights: Vec<i16>,
-    /// 1 where the last frame's cell had no particle in its window (shown at the rest level).
-    empty: Vec<u8>,
+    /// Where the last frame's cell had no particle in its window (shown at the rest level).
+    empty: Vec<bool>,
     empty_cells: u32,
     /// The last frame's splash points, `[x, y, slice]` per point (x and y in height quanta).
     splashes: Vec<i32>,
@@ -189,8 +170,9 @@ impl Viewer {
             Err(e) => return self.fail(Status::NotABlob, e.to_string()),
         };
         // Refused before the bytes are kept: only a blob that can play is leaked.
-        if !play::SUPPORTED.contains(&(n, m, k)) {
-            return self.fail(Status::UnsupportedSize, play::unsupported(n, m, k));
+        if !waveslice_player::SUPPORTED.contains(&(n, m, k)) {
+            let unsupported = PlayError::UnsupportedSize { size: (n, m, k) };
+            return self.fail(Status::UnsupportedSize, unsupported.to_string());
         }
         // Kept for the page's lifetime (see the crate docs, "Memory").
         let bytes: &'static [u8] = Box::leak(core::mem::take(&mut self.incoming).into_boxed_slice());
@@ -199,7 +181,7 @@ impl Viewer {
             Err(e) => return self.fail(Status::NotABlob, e.to_string()),
         };
         let settings = Settings::from_blob(&blob);
-        match play::field(blob, settings) {
+        match waveslice_player::player(blob, settings) {
             Ok(field) => {
                 self.loaded = Some(Loaded { fields: *blob.fields(), field, settings });
                 self.heights.clear();
@@ -209,8 +191,8 @@ impl Viewer {
                 self.error.clear();
                 Status::Ok
             }
-            Err(play::PlayError::UnsupportedSize(message)) => self.fail(Status::UnsupportedSize, message),
-            Err(play::PlayError::Settings(e)) => self.fail(Status::Settings, e.to_string()),
+            Err(e @ PlayError::UnsupportedSize { .. }) => self.fail(Status::UnsupportedSize, e.to_string()),
+            Err(PlayError::Settings(e)) => self.fail(Status::Settings, e.to_string()),
         }
     }
 
@@ -227,15 +209,11 @@ impl Viewer {
     /// Replaces F (Q2.14 bits), A (Q16.16 bits) and the policy (0 clamp, 1 wrap), as the core
     /// checks them; on an error the previous settings stay.
     pub fn set_settings(&mut self, fluctuation_q14: u32, speed_q16: u32, policy: u32) -> Status {
-        let policy = match policy {
-            0 => FramePolicy::Clamp,
-            1 => FramePolicy::Wrap,
-            other => {
-                return self.fail(
-                    Status::BadArgument,
-                    format!("frame policy code {other} is not 0 (clamp) or 1 (wrap)"),
-                );
-            }
+        let Some(policy) = u16::try_from(policy).ok().and_then(FramePolicy::from_code) else {
+            return self.fail(
+                Status::BadArgument,
+                format!("frame policy code {policy} is not 0 (clamp) or 1 (wrap)"),
+            );
         };
         let Ok(fluctuation) = u16::try_from(fluctuation_q14) else {
             return self.fail(
@@ -271,11 +249,12 @@ impl Viewer {
         };
         let cells = usize::from(loaded.fields.columns) * loaded.field.rows();
         self.heights.resize(cells, 0);
-        self.empty.resize(cells, 0);
+        self.empty.resize(cells, false);
         loaded.field.set_clock(U16F16::from_bits(tau_q16));
         self.empty_cells = loaded.field.fill(&mut self.heights, &mut self.empty);
         self.splashes.clear();
-        loaded.field.splashes(&mut self.splashes);
+        let splashes = loaded.field.splashes();
+        self.splashes.extend(splashes.iter().flat_map(|s| [s.particle.x, s.particle.y, i32::from(s.slice)]));
         Status::Ok
     }
 
@@ -284,8 +263,8 @@ impl Viewer {
         &self.heights
     }
 
-    /// The last frame's empty cells (1 where the window held no particle), like [`Self::heights`].
-    pub fn empty(&self) -> &[u8] {
+    /// The last frame's empty cells (true where the window held no particle), like [`Self::heights`].
+    pub fn empty(&self) -> &[bool] {
         &self.empty
     }
 
@@ -310,8 +289,8 @@ impl Viewer {
         self.loaded.as_ref().map_or(0, |l| l.field.rows() as u32)
     }
 
-    /// The loaded blob's scene code ([`scene_code`]).
-    pub fn scene(&self) -> Option<u32> {
-        self.fields().map(|f| scene_code(&f.scene))
+    /// The loaded blob's scene code, as its header stores it ([`waveslice_core::blob::Scene::code`]).
+    pub fn scene(&self) -> Option<u16> {
+        self.fields().map(|f| f.scene.code())
     }
 }

@@ -8,7 +8,7 @@ mod valid_crc;
 
 use libfuzzer_sys::fuzz_target;
 use waveslice::showcase::field_view;
-use waveslice_bake::playback::player;
+use waveslice_player::player;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_render::{Camera, PngTarget, RenderOptions, render_perspective, render_top_down};

@@ -9,11 +9,11 @@
 use waveslice_bake::animation::{AnimationError, AnimationSettings, FramePolicy, LoopSettings};
 use waveslice_bake::baker::{BakeError, bake_sequence};
 use waveslice_bake::looping::{LoopError, MIN_LOOP_FRAMES};
-use waveslice_bake::playback::player;
 use waveslice_bake::presets::synthetic_scene;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::FrameSequence;
+use waveslice_player::player;
 
 fn looped(settings: &AnimationSettings, overlap_s: f64) -> AnimationSettings {
     let mut s = *settings;

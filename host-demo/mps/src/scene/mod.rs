@@ -32,7 +32,9 @@ mod setups;
 mod validate;
 
 pub use error::SceneError;
-pub use params::{Model, STABILISED_DAMPING, STABILISED_PND_WEIGHT, STABILISED_SHIFTING, SimulationParams};
+pub use params::{
+    Model, REQUIRED_KEYS, STABILISED_DAMPING, STABILISED_PND_WEIGHT, STABILISED_SHIFTING, SimulationParams,
+};
 pub use setups::{
     DamBreakSetup, HydrostaticSetup, RippleSetup, Setup, SurgingSetup, WAVEMAKER_KH_RANGE,
     WAVEMAKER_MAX_STEEPNESS, WavemakerSetup,
@@ -80,6 +82,23 @@ struct SceneFile {
     looping: Option<toml::Table>,
 }
 
+/// The keys without a default ([`params::REQUIRED_KEYS`]); every other key is ignored here.
+#[derive(Deserialize)]
+struct RequiredKeys {
+    #[serde(rename = "simulation")]
+    _simulation: RequiredSimulationKeys,
+}
+
+#[derive(Deserialize)]
+struct RequiredSimulationKeys {
+    #[serde(rename = "spacing")]
+    _spacing: serde::de::IgnoredAny,
+    #[serde(rename = "dt")]
+    _dt: serde::de::IgnoredAny,
+    #[serde(rename = "steps")]
+    _steps: serde::de::IgnoredAny,
+}
+
 /// A validated scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -113,7 +132,7 @@ impl Scene {
     /// # Errors
     /// [`SceneError`] naming the key and the allowed range.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
-        let file: SceneFile = toml::from_str(text).map_err(|e| {
+        let refused = |e: toml::de::Error| {
             let message = e.message().to_string();
             if message.starts_with("unknown field") {
                 SceneError::UnknownKey { origin: origin.into(), key: backticked(&message), message }
@@ -122,7 +141,13 @@ impl Scene {
             } else {
                 SceneError::Syntax { origin: origin.into(), source: Box::new(e) }
             }
-        })?;
+        };
+        let file: SceneFile = toml::from_str(text).map_err(refused)?;
+        // `[simulation]` takes its defaults from `SimulationParams::default()`, which has none
+        // for these keys: a second, lenient pass over the text reports a missing one as the
+        // parser's "missing field" (with its line), as the strict pass above would without a
+        // struct-level default.
+        toml::from_str::<RequiredKeys>(text).map_err(refused)?;
         let mut setups = file.setups();
         if setups.len() != 1 {
             return Err(SceneError::Setup { origin: origin.into(), found: setups.len() });

@@ -2,6 +2,7 @@
 //! instead of one per file): `cargo test -p waveslice-mps --test it <module>::` runs one.
 
 mod mps_determinism;
+mod mps_docs_keys;
 mod mps_guards;
 mod mps_scene;
 mod mps_stabilised;

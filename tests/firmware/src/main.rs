@@ -19,7 +19,6 @@
 #![no_main]
 
 use core::hint::black_box;
-use core::panic::PanicInfo;
 
 use cortex_m::peripheral::SYST;
 use cortex_m_rt::entry;
@@ -35,6 +34,8 @@ use waveslice_goldens::{
 };
 
 mod systick;
+mod exit;
+use exit::fail;
 use systick::ticks;
 
 /// The fixture, at whatever alignment the linker gives it (the core parses any alignment).
@@ -81,13 +82,6 @@ fn height_at_digest(syst: &mut SYST, empty: u32, per_tick: u32, animator: &mut S
     h
 }
 
-fn fail(args: core::fmt::Arguments) -> ! {
-    hprintln!("FAIL: {}", args);
-    debug::exit(debug::EXIT_FAILURE);
-    loop {
-        cortex_m::asm::bkpt();
-    }
-}
 
 #[entry]
 fn main() -> ! {
@@ -288,11 +282,3 @@ fn splashes_digest(animator: &mut Surge<'_, 16, 16, 32>) -> u64 {
     h
 }
 
-#[panic_handler]
-fn panic(info: &PanicInfo) -> ! {
-    hprintln!("PANIC: {}", info);
-    debug::exit(debug::EXIT_FAILURE);
-    loop {
-        cortex_m::asm::bkpt();
-    }
-}

@@ -13,7 +13,6 @@
 #![no_main]
 
 use core::hint::black_box;
-use core::panic::PanicInfo;
 
 use cortex_m::peripheral::SYST;
 use cortex_m_rt::entry;
@@ -23,6 +22,9 @@ use waveslice_core::{Blob, Settings, Surge};
 
 #[path = "../systick.rs"]
 mod systick;
+#[path = "../exit.rs"]
+mod exit;
+use exit::fail;
 use systick::ticks;
 
 include!(concat!(env!("OUT_DIR"), "/variants.rs"));
@@ -85,19 +87,4 @@ fn main() -> ! {
     }
 }
 
-fn fail(args: core::fmt::Arguments) -> ! {
-    hprintln!("FAIL: {}", args);
-    debug::exit(debug::EXIT_FAILURE);
-    loop {
-        cortex_m::asm::bkpt();
-    }
-}
 
-#[panic_handler]
-fn panic(info: &PanicInfo) -> ! {
-    hprintln!("FAIL: panic: {}", info);
-    debug::exit(debug::EXIT_FAILURE);
-    loop {
-        cortex_m::asm::bkpt();
-    }
-}

@@ -539,7 +539,7 @@ fn chart(path: &Path, methods: &[Method], height: f64, axis: Axis) -> Result<(),
     plotters::style::register_font(
         "sans-serif",
         FontStyle::Normal,
-        include_bytes!("../../assets/DejaVuSans.ttf"),
+        include_bytes!("../../../host-demo/assets/DejaVuSans.ttf"),
     )
     .map_err(|_| "the embedded DejaVu Sans does not parse")?;
     let points: Vec<(&Method, f64, f64)> = methods

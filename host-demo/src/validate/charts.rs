@@ -17,7 +17,7 @@ use super::ValidateError;
 use waveslice_mps::scene::Scene;
 
 /// DejaVu Sans 2.37.
-const FONT: &[u8] = include_bytes!("DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 const WIDTH: u32 = 900;
 const HEIGHT: u32 = 600;

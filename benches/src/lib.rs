@@ -1,5 +1,5 @@
 //! Shared fixtures of the benchmarks and of the speed-against-accuracy chart
-//! (`src/bin/speed_accuracy.rs`).
+//! (`src/bin/speed_accuracy/`).
 //!
 //! Everything runs on the built-in synthetic scene ([`SyntheticWave::default`], 256 frames) with
 //! the paper's surging parameters (Table 4/5: LPF, c = K/2, β = 2, F = 0.3, σ = 2, window

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
-use clap::{Parser, Subcommand};
+use clap::{ArgGroup, Parser, Subcommand};
 use waveslice_bake::fbm::NoiseFilter;
 
 #[derive(Parser, Debug)]
@@ -21,20 +21,23 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Bake a scene (`bake SCENE.toml -o OUT.wsb`: MPS simulation, then the blob) or external
     /// frames (`bake --frames DIR --animation FILE -o OUT.wsb`).
+    // The two forms as one required group: clap refuses neither or both, and the options of
+    // the other form, with its usage line (exit code 2).
+    #[command(group(ArgGroup::new("source").required(true).args(["scene", "frames"])))]
     Bake {
         /// Scene file (TOML), simulated with the 2D MPS solver.
         scene: Option<PathBuf>,
         /// Continue an interrupted scene bake from its checkpoint (OUT.wsb.checkpoint).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "frames")]
         resume: bool,
         /// Also write the extracted frames in the external-frames format.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "frames")]
         frames_out: Option<PathBuf>,
         /// Directory of external frames (frames.toml + 00000.csv, …).
         #[arg(long)]
         frames: Option<PathBuf>,
         /// Animation settings file (TOML); every key has the paper's default.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "scene")]
         animation: Option<PathBuf>,
         /// Output blob.
         #[arg(short, long)]

@@ -45,21 +45,14 @@ fn main() -> std::process::ExitCode {
 
 fn run(command: Command) -> Result<()> {
     match command {
-        Command::Bake { scene: Some(scene), resume, frames_out, frames, animation, output } => {
-            if frames.is_some() || animation.is_some() {
-                bail!(
-                    "bake SCENE.toml takes its frames and animation from the scene; drop --frames/--animation"
-                );
-            }
+        // The `source` group of `Command::Bake` gives exactly one of SCENE and --frames.
+        Command::Bake { scene: Some(scene), resume, frames_out, output, .. } => {
             bake_scene(&scene, resume, frames_out.as_deref(), &output)?;
         }
-        Command::Bake { scene: None, resume, frames_out, frames, animation, output } => {
-            let Some(dir) = frames else { bail!("bake needs a SCENE.toml or --frames DIR") };
-            if resume || frames_out.is_some() {
-                bail!("--resume and --frames-out apply to scene bakes only");
-            }
+        Command::Bake { frames: Some(dir), animation, output, .. } => {
             bake_frames(&dir, animation.as_deref(), &output)?;
         }
+        Command::Bake { scene: None, frames: None, .. } => bail!("bake needs a SCENE.toml or --frames DIR"),
         Command::Heights { blob, tau, at: Some(at), .. } => {
             height_at(&blob, tau, &at)?;
         }

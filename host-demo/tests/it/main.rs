@@ -2,6 +2,7 @@
 //! (one link instead of one per file): `cargo test -p waveslice --test it <module>::` runs one.
 
 mod bundled_animation;
+mod cli_bake_forms;
 mod cli_demo;
 mod cli_external_frames;
 mod cli_figures;

@@ -40,3 +40,40 @@ fn bad_animation_settings_fail_before_the_simulation() {
     let cause = error.source().expect("the setting is the cause").to_string();
     assert!(cause.contains("noise.beta"), "{cause}");
 }
+
+/// A scene file takes `[loop]` as an animation file does: the bake reports its loop, whose seam
+/// is under half the same scene's unlooped seam, and `[loop]` with the scene's clamp policy is
+/// refused before the simulation. (The demo tank's piston is a random walk, not periodic, so
+/// its best seam is about 1.3 × its p99 frame-to-frame change, against 4.3 × unlooped; the
+/// periodic synthetic scene of `waveslice-bake`'s `loop_bake` tests gets below the p99.)
+#[test]
+fn a_scene_file_with_a_loop_table_bakes_a_seamless_loop() {
+    use waveslice_bake::looping::SeamStats;
+    use waveslice_core::Blob;
+    let wrapped = DEMO_SCENE.replace("policy = \"clamp\"", "policy = \"wrap\"");
+    assert_ne!(wrapped, DEMO_SCENE, "the demo scene names its policy");
+    let looped = format!("{wrapped}\n[loop]\noverlap_s = 0.3\n");
+    let scene = Scene::from_toml_str(&looped, "looped.toml").expect("a scene file takes [loop]");
+    let baked = scene_to_blob(&scene, &PipelineOptions::default(), |_| {}).expect("the looped scene bakes");
+    let report = baked.report.looped.as_ref().expect("the bake reports its loop");
+    let seam = SeamStats::of(&Blob::new_checked(&baked.blob[..]).expect("a blob"));
+    assert_eq!(seam, report.seam);
+
+    let plain = Scene::from_toml_str(&wrapped, "plain.toml").expect("valid");
+    let plain = scene_to_blob(&plain, &PipelineOptions::default(), |_| {}).expect("bakes");
+    assert!(plain.report.looped.is_none());
+    let plain_seam = SeamStats::of(&Blob::new_checked(&plain.blob[..]).expect("a blob"));
+    println!("looped {seam:?}, unlooped {plain_seam:?}");
+    assert!(
+        plain_seam.seam > 2.0 * seam.seam,
+        "without [loop] the seam jumps: {plain_seam:?} against {seam:?}"
+    );
+
+    let clamped = format!("{DEMO_SCENE}\n[loop]\noverlap_s = 0.3\n");
+    let scene = Scene::from_toml_str(&clamped, "clamped.toml").expect("the scene itself is valid");
+    let mut steps = 0;
+    let error = scene_to_blob(&scene, &PipelineOptions::default(), |_| steps += 1).expect_err("clamp");
+    assert_eq!(steps, 0, "refused before the simulation");
+    let cause = error.source().map(ToString::to_string).unwrap_or_default();
+    assert!(cause.contains("[loop]") && cause.contains("wrap"), "{error}: {cause}");
+}

@@ -270,5 +270,26 @@ mod ram_tests {
         assert!(ripple >= 2 * surge + 2 * 29 * 256 && ripple <= 2 * surge + 2 * 29 * 256 + 2048, "{ripple}");
         // The whirlpool holds its whole parameter plane, K rows of 2N bytes.
         assert!(whirlpool >= 128 * 256 && whirlpool <= 128 * 256 + surge + 1024, "{whirlpool}");
+        // The README's memory table quotes these sizes (and the tiny fixture's).
+        let tiny = size_of::<Surge<'static, 16, 16, 32>>();
+        let readme = include_str!("../../../README.md");
+        for (scene, bytes) in [("surge", surge), ("ripple", ripple), ("whirlpool", whirlpool), ("tiny", tiny)]
+        {
+            let quoted = format!("| {} B", grouped(bytes));
+            assert!(readme.contains(&quoted), "README.md's memory table must quote the {scene}'s {quoted}");
+        }
+    }
+
+    /// `n` with its digits grouped by spaces, as the README writes them.
+    fn grouped(n: usize) -> String {
+        let digits = n.to_string();
+        let mut out = String::new();
+        for (i, c) in digits.chars().enumerate() {
+            if i > 0 && (digits.len() - i).is_multiple_of(3) {
+                out.push(' ');
+            }
+            out.push(c);
+        }
+        out
     }
 }

@@ -117,6 +117,14 @@ fn fixed_point_heights_match_the_float64_literal_reference_within_the_quantisati
     );
     assert!(p999 <= wave_height / 2000.0, "p99.9 error {p999} above the H/2000 target");
     assert!(worst > 0.0 && worst_ratio > 0.05, "worst {worst}, ratio to bound {worst_ratio}");
+    // The README's Measured table quotes this run's figures.
+    let quoted = format!(
+        "p99.9 error H/{}, max H/{}",
+        crate::m4_counts::three_digits(wave_height / p999),
+        crate::m4_counts::three_digits(wave_height / worst)
+    );
+    let readme = include_str!("../../../README.md");
+    assert!(readme.contains(&quoted), "README.md's Measured table must quote \"{quoted}\"");
 }
 
 #[test]

@@ -23,7 +23,7 @@ fn counts() -> Vec<(&'static str, u64)> {
 }
 
 /// `n` with its digits grouped by spaces as the README writes them (`1 027 040`).
-fn grouped(n: u64) -> String {
+pub(crate) fn grouped(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
@@ -35,8 +35,17 @@ fn grouped(n: u64) -> String {
     out
 }
 
+/// `x` rounded to three significant digits and grouped (`38 912.4` → `38 900`), as the README
+/// quotes an error ratio.
+pub(crate) fn three_digits(x: f64) -> String {
+    let scale = 10f64.powi(x.log10().floor() as i32 - 2);
+    grouped(((x / scale).round() * scale).round() as u64)
+}
+
 #[test]
 fn grouped_writes_the_readmes_digit_groups() {
+    assert_eq!(three_digits(38_912.4), "38 900");
+    assert_eq!(three_digits(26_549.0), "26 500");
     assert_eq!(grouped(0), "0");
     assert_eq!(grouped(999), "999");
     assert_eq!(grouped(1_414), "1 414");

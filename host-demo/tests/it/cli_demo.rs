@@ -29,7 +29,7 @@ fn demo_writes_frames_animation_height_maps_and_an_index_page() {
     assert!(stdout.contains("index.html"), "the demo says where its output is: {stdout}");
     // The demo shows the paper's surging wave with splashes, not a flat slab: the blob carries
     // the simulation's splash particles, and the played heights spread over a quarter of the
-    // depth (1st to 99th percentile over six clocks; the landed scene of issue 20 gave 0.08 h).
+    // depth (1st to 99th percentile over six clocks; a flat slab spreads under a tenth).
     let bytes = std::fs::read(out.join("scene.wsb")).unwrap();
     let blob = waveslice_core::Blob::new_checked(&bytes[..]).unwrap();
     let frames = blob.fields().frames;

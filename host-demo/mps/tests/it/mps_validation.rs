@@ -261,7 +261,7 @@ fn measure_surge_frames(scene: &Scene) -> SurgeFrames {
     m
 }
 
-/// The small surging tank surges and splashes as the paper's Fig. 3a: a mid-tank wave of at
+/// least 0.35 h (a gentle stroke makes under 0.1 h), splash particles in at least a
 /// least 0.35 h (the scene of the landed main made 0.06 h), splash particles in at least a
 /// fifth of the frames, at the crests: at or above the local surface, never interior water,
 /// never against a wall.

@@ -9,7 +9,7 @@ use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
-use crate::splashes::{ArtificialSplashes, sprites};
+use crate::splashes::{ArtificialSplashSettings, sprites};
 use waveslice_bake::blob_info::last_frame_clock;
 use waveslice_player::{PlayError, Player, player};
 use waveslice_render::{
@@ -38,7 +38,7 @@ pub struct ShowOptions {
     /// Orthographic top-down view instead of the perspective one.
     pub top_down: bool,
     /// Artificial splashes.
-    pub splashes: ArtificialSplashes,
+    pub splashes: ArtificialSplashSettings,
     /// Show a progress bar (hidden anyway when stderr is not a terminal).
     pub progress: bool,
 }
@@ -52,7 +52,7 @@ impl Default for ShowOptions {
             animated: true,
             frame_files: true,
             top_down: false,
-            splashes: ArtificialSplashes::default(),
+            splashes: ArtificialSplashSettings::default(),
             progress: true,
         }
     }

@@ -11,7 +11,7 @@ use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::fixed_point::from_q16;
 use waveslice_core::limits::{MAX_SPLASH_JITTER, MAX_SPLASH_RADIUS};
-use waveslice_core::{ArtificialSplashes as CoreSplashes, PlacedSplash, SplashSettings};
+use waveslice_core::{ArtificialSplashes, PlacedSplash, SplashSettings};
 
 use waveslice_player::Player;
 use waveslice_render::Splash;
@@ -24,8 +24,9 @@ const GRAVITY: f64 = 9.81;
 const CAPACITY: usize = 16_384;
 
 /// How artificial splashes are spawned, in metres and seconds (converted to the blob's units).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArtificialSplashes {
+/// How artificial splashes are spawned, in metres and seconds: the core's [`SplashSettings`]
+/// as a user states them ([`Self::core_settings`] converts them to the blob's units).
+pub struct ArtificialSplashSettings {
     /// Artificial particles alive per real one, on average (0 disables them).
     pub per_real: usize,
     /// Radius of the spawning sphere, m.
@@ -38,13 +39,13 @@ pub struct ArtificialSplashes {
     pub seed: u64,
 }
 
-impl Default for ArtificialSplashes {
+impl Default for ArtificialSplashSettings {
     fn default() -> Self {
-        ArtificialSplashes { per_real: 4, radius: 0.03, velocity_jitter: 0.4, lifetime: 0.25, seed: 7 }
+        ArtificialSplashSettings { per_real: 4, radius: 0.03, velocity_jitter: 0.4, lifetime: 0.25, seed: 7 }
     }
 }
 
-impl ArtificialSplashes {
+impl ArtificialSplashSettings {
     /// The core's settings in the blob's height quanta; radius and jitter are clamped to the
     /// core's limits and the lifetime to at least one Q16.16 step, so they are always valid.
     /// Each tick spawns one particle per real one.
@@ -86,7 +87,7 @@ pub fn sprites(
     fields: &HeaderFields,
     player: &mut dyn Player,
     tau: f64,
-    artificial: &ArtificialSplashes,
+    artificial: &ArtificialSplashSettings,
 ) -> Vec<Splash> {
     player.set_clock(U16F16::saturating_from_num(tau));
     let mut out: Vec<Splash> = real_sprites(fields, &player.splashes()).collect();
@@ -95,7 +96,8 @@ pub fn sprites(
     }
     let settings = artificial.core_settings(fields);
     let mut store = Box::new(
-        CoreSplashes::<CAPACITY>::new(settings).expect("core_settings clamps into range and CAPACITY > 0"),
+        ArtificialSplashes::<CAPACITY>::new(settings)
+            .expect("core_settings clamps into range and CAPACITY > 0"),
     );
     // Seconds per noise row: A frames per row, frame_dt seconds per frame.
     let seconds_per_row = from_q16(fields.speed_q16) * fields.frame_dt;
@@ -149,7 +151,7 @@ mod tests {
         let blob = Blob::new_checked(TINY).unwrap();
         let fields = *blob.fields();
         let mut animator = player(blob, Settings::from_blob(&blob)).unwrap();
-        let artificial = ArtificialSplashes::default();
+        let artificial = ArtificialSplashSettings::default();
         let (mut reals, mut extras) = (0, 0);
         for tau in [4.0, 6.0, 9.5, 12.0] {
             let drawn = sprites(&fields, &mut *animator, tau, &artificial);
@@ -175,7 +177,7 @@ mod tests {
         let blob = Blob::new_checked(TINY).unwrap();
         let fields = *blob.fields();
         let mut animator = player(blob, Settings::from_blob(&blob)).unwrap();
-        let none = ArtificialSplashes { per_real: 0, ..ArtificialSplashes::default() };
+        let none = ArtificialSplashSettings { per_real: 0, ..ArtificialSplashSettings::default() };
         let drawn = sprites(&fields, &mut *animator, 6.0, &none);
         assert_eq!(drawn.len(), animator.splashes().len());
     }

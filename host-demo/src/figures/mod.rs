@@ -34,7 +34,7 @@ use waveslice_core::fixed_point::from_q14;
 use waveslice_core::{Blob, Settings};
 
 use crate::showcase::field_view;
-use crate::splashes::{ArtificialSplashes, sprites};
+use crate::splashes::{ArtificialSplashSettings, sprites};
 use waveslice_bake::animation::{AnimationSettings, NoiseFilter, SceneKind, SceneSettings};
 use waveslice_bake::baker::bake_sequence;
 use waveslice_frames::FrameSequence;
@@ -311,7 +311,7 @@ fn sampled(
     let mut animator = player(blob, Settings::from_blob(&blob)).map_err(FiguresError::Play)?;
     animator.set_clock(U16F16::from_num(tau));
     let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
-    let splashes = sprites(&fields, &mut *animator, tau, &ArtificialSplashes::default());
+    let splashes = sprites(&fields, &mut *animator, tau, &ArtificialSplashSettings::default());
     let transverse_mm = transverse_variation_mm(&metres, fields.columns as usize);
     Ok((SampledField { fields, metres, line_frames: animator.line_frames(), transverse_mm }, splashes))
 }

@@ -23,9 +23,9 @@ const GRAVITY: f64 = 9.81;
 /// them). About 590 KiB, on the heap.
 const CAPACITY: usize = 16_384;
 
-/// How artificial splashes are spawned, in metres and seconds (converted to the blob's units).
 /// How artificial splashes are spawned, in metres and seconds: the core's [`SplashSettings`]
 /// as a user states them ([`Self::core_settings`] converts them to the blob's units).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArtificialSplashSettings {
     /// Artificial particles alive per real one, on average (0 disables them).
     pub per_real: usize,

@@ -26,28 +26,28 @@ use crate::status::{ApiError, Failure, WavesliceStatus};
 /// Storage of a surge handle: declare one (static, global or on the stack) and open it with
 /// `waveslice_surge_open`. Its size is `WAVESLICE_SURGE_STORAGE_SIZE` rounded up to 8 bytes.
 #[repr(C)]
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct WavesliceSurge {
     opaque: [u64; WAVESLICE_SURGE_STORAGE_WORDS],
 }
 
 /// Storage of a ripple handle (`waveslice_ripple_open`).
 #[repr(C)]
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct WavesliceRipple {
     opaque: [u64; WAVESLICE_RIPPLE_STORAGE_WORDS],
 }
 
 /// Storage of a whirlpool handle (`waveslice_whirlpool_open`).
 #[repr(C)]
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct WavesliceWhirlpool {
     opaque: [u64; WAVESLICE_WHIRLPOOL_STORAGE_WORDS],
 }
 
 /// Storage of an artificial splash store (`waveslice_splashes_open`).
 #[repr(C)]
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct WavesliceSplashes {
     opaque: [u64; WAVESLICE_SPLASHES_STORAGE_WORDS],
 }
@@ -131,7 +131,7 @@ impl Region {
     /// Fails if the two ranges share a byte.
     pub(crate) fn disjoint(self, other: Region) -> Result<(), ApiError> {
         if self.start < other.end && other.start < self.end {
-            return Err(ApiError::Overlap { first: other.name, second: self.name });
+            return Err(ApiError::Overlap { first: self.name, second: other.name });
         }
         Ok(())
     }
@@ -169,7 +169,8 @@ pub(crate) unsafe fn open<K: Kind>(
         return Failure::Api(e).status();
     }
     if storage_size != size_of::<K::Storage>() {
-        return Failure::Api(ApiError::StorageSize { needed: size_of::<K::Storage>(), got: storage_size }).status();
+        return Failure::Api(ApiError::StorageSize { needed: size_of::<K::Storage>(), got: storage_size })
+            .status();
     }
     let slot = storage.cast::<Slot<K::Value>>();
     match build(Region::of(storage, 1, "storage")) {
@@ -242,7 +243,9 @@ pub(crate) unsafe fn call<K: Kind>(
 /// # Safety
 /// Unless NULL, `storage` points to a whole storage struct of kind `K`, which nothing
 /// writes during the lifetime `'s`.
-pub(crate) unsafe fn value_ref<'s, K: Kind>(storage: *const K::Storage) -> Result<(&'s K::Value, Region), Failure> {
+pub(crate) unsafe fn value_ref<'s, K: Kind>(
+    storage: *const K::Storage,
+) -> Result<(&'s K::Value, Region), Failure> {
     // SAFETY: the caller's contract.
     let slot = unsafe { slot_of::<K>(storage) }?;
     // SAFETY: the tag is K's, so `open` wrote the slot whole; nothing writes it during 's.
@@ -354,7 +357,11 @@ pub(crate) unsafe fn in_value<'a, T>(ptr: *const T, argument: &'static str) -> R
 /// # Safety
 /// Unless NULL, `blob` points to `len` bytes that stay valid and unchanged as long as the
 /// handle opened on them is used.
-pub(crate) unsafe fn blob_bytes(blob: *const u8, len: usize, storage: Region) -> Result<&'static [u8], ApiError> {
+pub(crate) unsafe fn blob_bytes(
+    blob: *const u8,
+    len: usize,
+    storage: Region,
+) -> Result<&'static [u8], ApiError> {
     storage.disjoint(Region::of(blob, len, "blob"))?;
     // SAFETY: the caller's contract (and the bytes lie outside the storage the handle writes).
     unsafe { in_slice(blob, len, len, "blob") }

@@ -66,7 +66,10 @@ pub unsafe extern "C" fn waveslice_ripple_open(
 /// # Safety
 /// `storage` is NULL or points to a `WavesliceRipple` (opened or not).
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn waveslice_ripple_set_clock(storage: *mut WavesliceRipple, tau_q16: u32) -> WavesliceStatus {
+pub unsafe extern "C" fn waveslice_ripple_set_clock(
+    storage: *mut WavesliceRipple,
+    tau_q16: u32,
+) -> WavesliceStatus {
     // SAFETY: the function's contract.
     unsafe { scene::set_clock::<RippleKind, _, N>(storage, tau_q16) }
 }
@@ -102,7 +105,10 @@ pub unsafe extern "C" fn waveslice_ripple_set_settings(
 /// # Safety
 /// `storage` as in `waveslice_ripple_set_clock`; `info` NULL or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn waveslice_ripple_info(storage: *mut WavesliceRipple, info: *mut WavesliceInfo) -> WavesliceStatus {
+pub unsafe extern "C" fn waveslice_ripple_info(
+    storage: *mut WavesliceRipple,
+    info: *mut WavesliceInfo,
+) -> WavesliceStatus {
     // SAFETY: the function's contract.
     unsafe { scene::info::<RippleKind, _, N>(storage, info) }
 }

@@ -156,7 +156,10 @@ where
 ///
 /// # Safety
 /// `storage` is NULL or points to a whole storage struct of kind `K`.
-pub(crate) unsafe fn set_clock<K, H, const N: usize>(storage: *mut K::Storage, tau_q16: u32) -> WavesliceStatus
+pub(crate) unsafe fn set_clock<K, H, const N: usize>(
+    storage: *mut K::Storage,
+    tau_q16: u32,
+) -> WavesliceStatus
 where
     K: Kind<Value = Animated<H>>,
     H: Scene<N>,
@@ -216,7 +219,10 @@ where
 ///
 /// # Safety
 /// `storage` as [`set_clock`]; `out` NULL or pointing to one writable struct.
-pub(crate) unsafe fn info<K, H, const N: usize>(storage: *mut K::Storage, out: *mut WavesliceInfo) -> WavesliceStatus
+pub(crate) unsafe fn info<K, H, const N: usize>(
+    storage: *mut K::Storage,
+    out: *mut WavesliceInfo,
+) -> WavesliceStatus
 where
     K: Kind<Value = Animated<H>>,
     H: Scene<N>,
@@ -387,7 +393,11 @@ pub(crate) unsafe fn last_error<K: Kind>(storage: *const K::Storage) -> Waveslic
 ///
 /// # Safety
 /// `storage` as [`last_error`]; `buf` NULL or pointing to `len` writable bytes.
-pub(crate) unsafe fn last_error_message<K: Kind>(storage: *const K::Storage, buf: *mut c_char, len: usize) -> usize {
+pub(crate) unsafe fn last_error_message<K: Kind>(
+    storage: *const K::Storage,
+    buf: *mut c_char,
+    len: usize,
+) -> usize {
     // SAFETY: the caller's contract.
     let failure = unsafe { handle::last_failure::<K>(storage) };
     let storage = Region::of(storage, 1, "storage");

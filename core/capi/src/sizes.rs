@@ -82,7 +82,8 @@ pub const WAVESLICE_WHIRLPOOL_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD
     + WAVESLICE_WHIRLPOOL_COLUMNS
     + 8;
 /// Size in bytes of `WavesliceSplashes`.
-pub const WAVESLICE_SPLASHES_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD + 36 * WAVESLICE_SPLASH_CAPACITY + 56;
+pub const WAVESLICE_SPLASHES_STORAGE_SIZE: usize =
+    WAVESLICE_HANDLE_OVERHEAD + 36 * WAVESLICE_SPLASH_CAPACITY + 56;
 
 /// `uint64_t` words of `WavesliceSurge`.
 pub const WAVESLICE_SURGE_STORAGE_WORDS: usize = (WAVESLICE_SURGE_STORAGE_SIZE + 7) / 8;
@@ -146,7 +147,10 @@ mod tests {
     fn check(what: &str, used: usize, formula: usize) {
         assert!(used <= formula, "{what}: the handle takes {used} bytes, the formula gives only {formula}");
         #[cfg(target_pointer_width = "64")]
-        assert!(formula - used <= MAX_SLACK, "{what}: the formula {formula} wastes more than {MAX_SLACK} bytes over {used}");
+        assert!(
+            formula - used <= MAX_SLACK,
+            "{what}: the formula {formula} wastes more than {MAX_SLACK} bytes over {used}"
+        );
     }
 
     fn surge<const N: usize, const M: usize, const K: usize>() {
@@ -165,7 +169,11 @@ mod tests {
     }
 
     fn splashes<const C: usize>() {
-        check(&format!("ArtificialSplashes<{C}>"), size_of::<Slot<ArtificialSplashes<C>>>(), splashes_storage_size(C));
+        check(
+            &format!("ArtificialSplashes<{C}>"),
+            size_of::<Slot<ArtificialSplashes<C>>>(),
+            splashes_storage_size(C),
+        );
     }
 
     #[test]

@@ -6,7 +6,9 @@ use core::ffi::c_char;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{ArtificialSplashes, SplashSettings};
 
-use crate::handle::{self, Kind, Region, WavesliceSplashes, WavesliceSurge, in_value, optional_out, out_slice, out_value};
+use crate::handle::{
+    self, Kind, Region, WavesliceSplashes, WavesliceSurge, in_value, optional_out, out_slice, out_value,
+};
 use crate::scene;
 use crate::sizes::WAVESLICE_SPLASH_CAPACITY;
 use crate::status::{Failure, WavesliceStatus};

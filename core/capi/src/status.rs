@@ -127,14 +127,18 @@ impl WavesliceStatus {
             NullPointer => c"a pointer argument that must not be NULL is NULL",
             BufferTooShort => c"a buffer holds fewer entries than the call needs",
             Misaligned => c"a pointer is not aligned for its type",
-            StorageSize => c"the storage size is not the size of the handle's storage type in this library's \
-                header (header and library built for other sizes)",
+            StorageSize => {
+                c"the storage size is not the size of the handle's storage type in this library's \
+                header (header and library built for other sizes)"
+            }
             NotOpen => c"the handle's storage was not opened as this kind of handle, or its open call failed",
             Overlap => c"two buffers of the call overlap",
             BlobTruncated => c"blob truncated",
             BlobLengthMismatch => c"blob length disagrees with the header's total_len",
             BlobBadMagic => c"not a waveslice blob (magic is not \"WSLB\")",
-            BlobUnsupportedVersion => c"blob format version not supported (re-bake the scene with this build)",
+            BlobUnsupportedVersion => {
+                c"blob format version not supported (re-bake the scene with this build)"
+            }
             BlobCountsOverflow => c"a header count makes the blob larger than addressable",
             BlobOutOfRange => c"a blob header field is out of range",
             BlobChecksumMismatch => c"blob CRC-32 mismatch (corrupted blob)",

@@ -82,7 +82,10 @@ pub unsafe extern "C" fn waveslice_surge_open(
 /// # Safety
 /// `storage` is NULL or points to a `WavesliceSurge` (opened or not).
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn waveslice_surge_set_clock(storage: *mut WavesliceSurge, tau_q16: u32) -> WavesliceStatus {
+pub unsafe extern "C" fn waveslice_surge_set_clock(
+    storage: *mut WavesliceSurge,
+    tau_q16: u32,
+) -> WavesliceStatus {
     // SAFETY: the function's contract.
     unsafe { scene::set_clock::<SurgeKind, _, N>(storage, tau_q16) }
 }
@@ -118,7 +121,10 @@ pub unsafe extern "C" fn waveslice_surge_set_settings(
 /// # Safety
 /// `storage` as in `waveslice_surge_set_clock`; `info` NULL or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn waveslice_surge_info(storage: *mut WavesliceSurge, info: *mut WavesliceInfo) -> WavesliceStatus {
+pub unsafe extern "C" fn waveslice_surge_info(
+    storage: *mut WavesliceSurge,
+    info: *mut WavesliceInfo,
+) -> WavesliceStatus {
     // SAFETY: the function's contract.
     unsafe { scene::info::<SurgeKind, _, N>(storage, info) }
 }

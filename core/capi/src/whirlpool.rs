@@ -7,7 +7,9 @@ use waveslice_core::{Blob, Settings, SettingsError, Whirlpool};
 
 use crate::handle::{self, Kind, WavesliceWhirlpool};
 use crate::scene::{self, Animated, Scene, WavesliceInfo, WavesliceSettings};
-use crate::sizes::{WAVESLICE_WHIRLPOOL_COLUMNS as N, WAVESLICE_WHIRLPOOL_ROWS as M, WAVESLICE_WHIRLPOOL_SLICES as K};
+use crate::sizes::{
+    WAVESLICE_WHIRLPOOL_COLUMNS as N, WAVESLICE_WHIRLPOOL_ROWS as M, WAVESLICE_WHIRLPOOL_SLICES as K,
+};
 use crate::status::WavesliceStatus;
 
 /// The animator a whirlpool handle holds.
@@ -62,7 +64,10 @@ pub unsafe extern "C" fn waveslice_whirlpool_open(
 /// # Safety
 /// `storage` is NULL or points to a `WavesliceWhirlpool` (opened or not).
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn waveslice_whirlpool_set_clock(storage: *mut WavesliceWhirlpool, tau_q16: u32) -> WavesliceStatus {
+pub unsafe extern "C" fn waveslice_whirlpool_set_clock(
+    storage: *mut WavesliceWhirlpool,
+    tau_q16: u32,
+) -> WavesliceStatus {
     // SAFETY: the function's contract.
     unsafe { scene::set_clock::<WhirlpoolKind, _, N>(storage, tau_q16) }
 }
@@ -98,7 +103,10 @@ pub unsafe extern "C" fn waveslice_whirlpool_set_settings(
 /// # Safety
 /// `storage` as in `waveslice_whirlpool_set_clock`; `info` NULL or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn waveslice_whirlpool_info(storage: *mut WavesliceWhirlpool, info: *mut WavesliceInfo) -> WavesliceStatus {
+pub unsafe extern "C" fn waveslice_whirlpool_info(
+    storage: *mut WavesliceWhirlpool,
+    info: *mut WavesliceInfo,
+) -> WavesliceStatus {
     // SAFETY: the function's contract.
     unsafe { scene::info::<WhirlpoolKind, _, N>(storage, info) }
 }
@@ -174,7 +182,9 @@ pub unsafe extern "C" fn waveslice_whirlpool_normals_row(
 /// # Safety
 /// `storage` is NULL or points to a `WavesliceWhirlpool`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn waveslice_whirlpool_last_error(storage: *const WavesliceWhirlpool) -> WavesliceStatus {
+pub unsafe extern "C" fn waveslice_whirlpool_last_error(
+    storage: *const WavesliceWhirlpool,
+) -> WavesliceStatus {
     // SAFETY: the function's contract.
     unsafe { scene::last_error::<WhirlpoolKind>(storage) }
 }

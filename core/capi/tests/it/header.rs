@@ -106,5 +106,6 @@ fn the_check_fails_when_an_exported_function_changes() {
 #[test]
 fn an_unchanged_copy_passes_the_check() {
     // The check of the edited copies above fails for their edit, not for being copies.
-    check_edited("lib.rs", "#![no_std]", "#![no_std]").expect("an unedited copy generates the committed header");
+    check_edited("lib.rs", "#![no_std]", "#![no_std]")
+        .expect("an unedited copy generates the committed header");
 }

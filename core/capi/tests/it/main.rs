@@ -1,2 +1,5 @@
-//! The C API's tests: its header is current, its bad-input checks, and the goldens through it.
+//! The C API's tests: its header is current, the goldens through it, its bad-input checks.
+mod api;
+mod bad_input;
+mod goldens;
 mod header;

@@ -77,13 +77,9 @@ fn check_edited(file: &str, from: &str, to: &str) -> Result<(), String> {
 
 #[test]
 fn the_check_fails_when_an_exported_function_changes() {
-    // A parameter's type.
-    let e = check_edited(
-        "surge.rs",
-        "pub unsafe extern \"C\" fn waveslice_surge_set_clock(storage: *mut WavesliceSurge, tau_q16: u32)",
-        "pub unsafe extern \"C\" fn waveslice_surge_set_clock(storage: *mut WavesliceSurge, tau_q16: u64)",
-    )
-    .expect_err("a changed parameter type must make the header stale");
+    // A parameter's type (of `waveslice_surge_set_clock`, the only function with a clock).
+    let e = check_edited("surge.rs", "tau_q16: u32", "tau_q16: u64")
+        .expect_err("a changed parameter type must make the header stale");
     assert!(e.contains("waveslice_surge_set_clock") && e.contains("uint64_t tau_q16"), "{e}");
     // A function no longer exported.
     let e = check_edited(

@@ -25,6 +25,8 @@ use crate::status::{ApiError, Failure, WavesliceStatus};
 
 /// Storage of a surge handle: declare one (static, global or on the stack) and open it with
 /// `waveslice_surge_open`. Its size is `WAVESLICE_SURGE_STORAGE_SIZE` rounded up to 8 bytes.
+/// Storage never opened is refused (`WAVESLICE_STATUS_NOT_OPEN`) by a tag word the open call
+/// writes; zeroed storage (as static storage is) can never carry one.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct WavesliceSurge {

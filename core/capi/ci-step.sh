@@ -96,7 +96,10 @@ native="$(sed -n 's/.*native-static-libs: //p' "$build_log" | tail -1)"
 [[ -n "$native" ]] || native="-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc"
 lib="$target_dir/release/libwaveslice_capi.a"
 [[ -f "$lib" ]] || die "no static library at $lib"
-cflags=(-std=c99 -O2 -Wall -Wextra -Werror -pedantic -I "$here/include" -I "$here/examples")
+# The digests' settings, from the Rust goldens (their one home).
+(cd "$root" && cargo run --quiet --profile test -p waveslice-goldens --bin goldens -- --c-header) \
+    > "$out/digest_settings.h" || die "cannot write digest_settings.h with the goldens binary"
+cflags=(-std=c99 -O2 -Wall -Wextra -Werror -pedantic -I "$here/include" -I "$here/examples" -I "$out")
 # shellcheck disable=SC2086 # $native is a list of linker flags.
 cc "${cflags[@]}" "$here/examples/digest.c" "$lib" $native -o "$out/digest" ||
     die "cc could not build examples/digest.c against $lib"
@@ -131,7 +134,7 @@ m4lib="$target_dir/thumbv7em-none-eabihf/capi-firmware/libwaveslice_capi.a"
 fw="$here/firmware"
 m4flags=(-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c99 -O2 -g -Wall -Wextra -Werror
     -ffunction-sections -fdata-sections --specs=nano.specs --specs=rdimon.specs -nostartfiles
-    -I "$here/include" -I "$here/examples")
+    -I "$here/include" -I "$here/examples" -I "$out")
 m4link=(-T "$fw/link.ld" -Wl,--gc-sections -Wl,-z,noexecstack "$m4lib" -lc_nano -lrdimon_nano -lgcc)
 arm-none-eabi-gcc "${m4flags[@]}" -Wa,-I,"$fixtures" "$fw/startup.c" "$fw/main.c" "$fw/fixtures.S" \
     "${m4link[@]}" -o "$out/firmware.elf" || die "arm-none-eabi-gcc could not build the C firmware"

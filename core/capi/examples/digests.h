@@ -3,9 +3,9 @@
  * example (digest.c) and the C firmware (../firmware/main.c), which print them for
  * ci-step.sh to compare with the Rust goldens (`cargo run -p waveslice-goldens --bin goldens`).
  *
- * The clocks, the query grid and the splash settings are those of tests/goldens/src/lib.rs
- * (DIGEST_CLOCKS, QUERY_GRID, QUERY_GRID_STEP_Q16, DIGEST_SPLASHES, DIGEST_SPLASH_STEP_Q16):
- * were they to drift, the digests would differ and ci-step.sh would fail.
+ * The clocks, the query grid and the splash settings come from digest_settings.h, which
+ * ci-step.sh generates from tests/goldens/src/lib.rs (`cargo run -p waveslice-goldens --bin
+ * goldens -- --c-header`): the Rust goldens are their one home.
  *
  * A includer that times frames defines DIGEST_TIMER_BEGIN() and DIGEST_TIMER_END(ticks)
  * before including this file (the firmware's SysTick); otherwise nothing is timed.
@@ -18,6 +18,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "digest_settings.h"
 #include "waveslice.h"
 
 #ifndef DIGEST_TIMER_BEGIN
@@ -25,13 +26,6 @@
 #define DIGEST_TIMER_END(ticks) ((void)((ticks) = 0))
 #endif
 
-static const uint32_t DIGEST_CLOCKS[6] = {0, 40000, 131072, 500000, 777777, 1048575};
-#define DIGEST_CLOCK_COUNT 6
-#define QUERY_GRID 12
-#define QUERY_GRID_STEP_Q16 95325
-#define DIGEST_SPLASH_STEP_Q16 (1u << 13)
-
-#define FNV_OFFSET 0xCBF29CE484222325ull
 #define FNV_PRIME 0x00000100000001B3ull
 
 static uint64_t fnv1a64(uint64_t h, const void *bytes, size_t len) {
@@ -160,12 +154,12 @@ static int height_at_digest(uint64_t *digest, uint32_t *slowest) {
  * splashes, hash the live and dropped counts and every particle's slice (16 bits) and position. */
 static int splashes_digest(uint64_t *digest) {
     const WavesliceSplashSettings settings = {
-        .per_spawn = 2,
-        .radius = 200,
-        .velocity_jitter = 5000,
-        .lifetime_q16 = 1u << 14,
-        .gravity = 98100,
-        .seed = 7,
+        .per_spawn = DIGEST_SPLASH_PER_SPAWN,
+        .radius = DIGEST_SPLASH_RADIUS,
+        .velocity_jitter = DIGEST_SPLASH_VELOCITY_JITTER,
+        .lifetime_q16 = DIGEST_SPLASH_LIFETIME_Q16,
+        .gravity = DIGEST_SPLASH_GRAVITY,
+        .seed = DIGEST_SPLASH_SEED,
     };
     uint64_t h = FNV_OFFSET;
     CHECK(waveslice_splashes_open(&splashes, sizeof splashes, &settings), "waveslice_splashes_open",

@@ -151,15 +151,18 @@ pub(crate) enum Command {
         #[arg(long)]
         small: bool,
     },
-    /// Play a blob in the browser: write the viewer page, its WebAssembly module and the blob
-    /// into a directory and serve it on 127.0.0.1 (until Ctrl-C).
+    /// Play blobs in the browser: write the viewer page, its WebAssembly module and the blobs
+    /// into a directory and serve those files on 127.0.0.1 (until Ctrl-C).
     View {
-        /// The blob.
-        blob: PathBuf,
+        /// The blobs (the printed address opens the first; the page's ?blob=NAME any of them).
+        #[arg(required = true)]
+        blobs: Vec<PathBuf>,
         /// TCP port on 127.0.0.1 (0: a free port the system picks).
         #[arg(long, default_value_t = 8000)]
         port: u16,
-        /// Directory for the page, the module and the blob (served as it is on each request).
+        /// Directory for the page, the module and the blobs: new, empty, or one `view` wrote
+        /// before (it holds its .waveslice-view list). Only the files written are served, as
+        /// they were written.
         #[arg(long, default_value = "out/view")]
         out: PathBuf,
     },

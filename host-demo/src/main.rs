@@ -88,7 +88,7 @@ fn run(command: Command) -> Result<()> {
                 println!("wrote {}", chart.display());
             }
         }
-        Command::View { blob, port, out } => serve_view(&blob, port, &out)?,
+        Command::View { blobs, port, out } => serve_view(&blobs, port, &out)?,
         Command::Demo { out, frames } => demo(&out, frames)?,
     }
     Ok(())

@@ -1,6 +1,6 @@
 //! The commands that show water: `render`, `figures`, `gallery`, `view` and `demo`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use waveslice::pipeline::{PipelineOptions, scene_to_blob};
@@ -103,24 +103,40 @@ pub(crate) fn gallery(output: &Path, small: bool, frames: usize) -> Result<()> {
     Ok(())
 }
 
-/// `view BLOB`: checks the blob (the host plays the same sizes as the viewer), writes the
-/// viewer and the blob into `out`, then serves `out` on 127.0.0.1:`port`.
-pub(crate) fn serve_view(blob: &Path, port: u16, out: &Path) -> Result<()> {
-    let bytes = read_blob(blob)?;
-    let parsed = parse_blob(blob, &bytes)?;
-    player(parsed, Settings::from_blob(&parsed))
-        .with_context(|| format!("{} cannot be played", blob.display()))?;
+/// `view BLOB... [--port P] [--out DIR]`: every blob checked, the port bound, then the
+/// page and the blobs written into `DIR` (see [`view::claim_dir`]) and served until Ctrl-C.
+pub(crate) fn serve_view(blobs: &[PathBuf], port: u16, out: &Path) -> Result<()> {
+    let mut served: Vec<(String, Vec<u8>)> = Vec::with_capacity(blobs.len());
+    for (i, blob) in blobs.iter().enumerate() {
+        let bytes = read_blob(blob)?;
+        let parsed = parse_blob(blob, &bytes)?;
+        player(parsed, Settings::from_blob(&parsed))
+            .with_context(|| format!("{} cannot be played", blob.display()))?;
+        let name = view::served_blob_name(blob);
+        if let Some(j) = served.iter().position(|(other, _)| *other == name) {
+            bail!(
+                "{} and {} would both be served as {name}: rename one (a blob keeps its file name \
+                 when it is plain: letters, digits, '.', '_', '-'; otherwise it is served as blob.wsb)",
+                blobs[j].display(),
+                blobs[i].display()
+            );
+        }
+        served.push((name, bytes));
+    }
     let wasm = view::locate_wasm()?;
     warn_if_stale(&wasm);
-    waveslice::showcase::check_output_dir(out)?;
-    let name = view::served_blob_name(blob);
-    let files = view::write_viewer(out, "index.html", &wasm, Some((&name, &bytes)))?;
-    println!("{}", view::describe_files(out, &files));
-    // Bound before the address is printed: a client that reads it can connect at once.
+    // Bound before anything is written, so that a port in use leaves no files behind, and
+    // before the address is printed, so that a client that reads it can connect at once.
     let listener = view::bind(port)?;
+    let first = served.first().map(|(name, _)| name.clone()).unwrap_or_default();
+    let files = view::viewer_files("index.html", &wasm, served);
+    waveslice::showcase::check_output_dir(out)?;
+    view::claim_dir(out, &files.iter().map(|(name, _)| name.as_str()).collect::<Vec<_>>())?;
+    let written = view::write_files(out, &files)?;
+    println!("{}", view::describe_files(out, &written));
     let address = listener.local_addr().context("cannot read the listening address")?;
-    println!("serving {} at http://{address}/?blob={name}  (Ctrl-C stops)", out.display());
-    view::serve(&listener, out, "index.html")
+    println!("serving {} at http://{address}/?blob={first}  (Ctrl-C stops)", out.display());
+    view::server::serve(&listener, view::server::Site::new(files, "index.html"))
 }
 
 pub(crate) fn warn_if_stale(wasm: &view::Wasm) {

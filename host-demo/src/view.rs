@@ -1,5 +1,5 @@
-//! `waveslice view BLOB`: the browser viewer (`host-demo/viewer/`) written into a directory
-//! with the blob, and served on 127.0.0.1 by a tiny std-only HTTP server.
+//! `waveslice view BLOB...`: the browser viewer (`host-demo/viewer/`) written into a directory
+//! with the blobs, and served on 127.0.0.1 by a tiny std-only HTTP server ([`server`]).
 //!
 //! The page's HTML and JavaScript are compiled into the binary (`include_str!`); the
 //! WebAssembly module is a build product of another target (`wasm32-unknown-unknown`), so it
@@ -9,15 +9,19 @@
 //! source tree this binary was built from (where `host-demo/viewer/build-wasm.sh` copies it),
 //! and otherwise fails with a message naming that script.
 //!
-//! The server answers `GET` only, serves regular files inside its directory only (no `..`,
-//! no symbolic link out of it), one thread per connection, `Connection: close`.
+//! The directory is `view`'s own: [`claim_dir`] takes a new or empty one, or one holding the
+//! [`MANIFEST`] an earlier `view` left, and never overwrites a file the manifest does not name.
+//! The server serves the files written, from memory, and nothing else under the directory.
 
+pub mod server;
+
+use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::fs;
-use std::io::{self, BufRead, BufReader, Read, Write};
-use std::net::{Ipv4Addr, SocketAddr, TcpListener, TcpStream};
-use std::path::{Component, Path, PathBuf};
-use std::time::{Duration, SystemTime};
+use std::io::{self, Read};
+use std::net::{Ipv4Addr, SocketAddr, TcpListener};
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
 
 use anyhow::{Context, Result, bail};
 
@@ -140,6 +144,23 @@ pub fn served_blob_name(path: &Path) -> String {
     if plain && !taken { name.to_owned() } else { "blob.wsb".to_owned() }
 }
 
+/// The page as `page` (with `viewer.js`, the module and its script form) and the blobs
+/// `(name, bytes)`, as the files `(name, bytes)` to write.
+pub fn viewer_files(page: &str, wasm: &Wasm, blobs: Vec<(String, Vec<u8>)>) -> Vec<(String, Vec<u8>)> {
+    let script = format!(
+        "// {WASM_FILE} as base64, for a page opened from a file.\nwindow.WAVESLICE_WASM_BASE64 = \"{}\";\n",
+        base64(&wasm.bytes)
+    );
+    let mut files = vec![
+        (page.to_owned(), PAGE_HTML.as_bytes().to_vec()),
+        ("viewer.js".to_owned(), PAGE_JS.as_bytes().to_vec()),
+        (WASM_FILE.to_owned(), wasm.bytes.clone()),
+        (WASM_JS_FILE.to_owned(), script.into_bytes()),
+    ];
+    files.extend(blobs);
+    files
+}
+
 /// Writes the page as `page` (with `viewer.js`, the module and its script form) into `dir`,
 /// and the blob if given as `(name, bytes)`; returns the files written.
 pub fn write_viewer(
@@ -148,19 +169,12 @@ pub fn write_viewer(
     wasm: &Wasm,
     blob: Option<(&str, &[u8])>,
 ) -> Result<Vec<PathBuf>> {
-    let script = format!(
-        "// {WASM_FILE} as base64, for a page opened from a file.\nwindow.WAVESLICE_WASM_BASE64 = \"{}\";\n",
-        base64(&wasm.bytes)
-    );
-    let mut files: Vec<(String, &[u8])> = vec![
-        (page.to_owned(), PAGE_HTML.as_bytes()),
-        ("viewer.js".to_owned(), PAGE_JS.as_bytes()),
-        (WASM_FILE.to_owned(), &wasm.bytes),
-        (WASM_JS_FILE.to_owned(), script.as_bytes()),
-    ];
-    if let Some((name, bytes)) = blob {
-        files.push((name.to_owned(), bytes));
-    }
+    let blobs = blob.map(|(name, bytes)| (name.to_owned(), bytes.to_vec())).into_iter().collect();
+    write_files(dir, &viewer_files(page, wasm, blobs))
+}
+
+/// Writes `files` `(name, bytes)` into `dir`; returns their paths.
+pub fn write_files(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     for (name, bytes) in files {
         let path = dir.join(name);
@@ -178,201 +192,93 @@ pub fn bind(port: u16) -> Result<TcpListener> {
     })
 }
 
-/// Serves `root` on `listener` until the process ends, one thread per connection, logging
-/// one line per request to stdout.
-pub fn serve(listener: &TcpListener, root: &Path, index: &str) -> Result<()> {
-    let root = root.canonicalize().with_context(|| format!("cannot serve {}", root.display()))?;
-    for stream in listener.incoming() {
-        let Ok(stream) = stream else { continue };
-        let (root, index) = (root.clone(), index.to_owned());
-        std::thread::spawn(move || {
-            if let Some(line) = handle(stream, &root, &index) {
-                println!("{line}");
+/// The file `view` leaves in its directory: the names of the files it wrote there, one a
+/// line, which a later `view` may overwrite. Hidden, so never served.
+pub const MANIFEST: &str = ".waveslice-view";
+/// The longest manifest read (a few dozen names are a few hundred bytes).
+const MAX_MANIFEST: u64 = 64 * 1024;
+
+/// Makes the existing directory `dir` `view`'s to write `names` into, or says why not: it
+/// must be empty, or hold a [`MANIFEST`] from an earlier `view` that names every one of
+/// `names` already there. Writes the manifest (the names it had and `names`) before the
+/// files, so a run cut short still leaves a directory `view` takes again.
+pub fn claim_dir(dir: &Path, names: &[&str]) -> Result<()> {
+    let manifest = dir.join(MANIFEST);
+    let mut owned = match read_manifest(&manifest)? {
+        Some(owned) => owned,
+        None => {
+            let entries = fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))?;
+            let mut found: Vec<String> = entries
+                .take(4)
+                .filter_map(|e| Some(e.ok()?.file_name().to_string_lossy().into_owned()))
+                .collect();
+            if !found.is_empty() {
+                found.sort();
+                bail!(
+                    "output directory {} is not empty and was not written by `waveslice view` (no {MANIFEST} \
+                     in it; it holds {}{}): view writes only into a new or empty directory, or one it \
+                     wrote before; pass another --out",
+                    dir.display(),
+                    found[..found.len().min(3)].join(", "),
+                    if found.len() > 3 { ", …" } else { "" }
+                );
             }
-        });
-    }
-    Ok(())
-}
-
-/// The most a request head may hold.
-const MAX_HEAD: u64 = 16 * 1024;
-
-/// An HTTP response: status, content type, body.
-#[derive(Debug, PartialEq)]
-pub struct Response {
-    /// Status code.
-    pub status: u16,
-    /// `Content-Type`.
-    pub content_type: &'static str,
-    /// The body.
-    pub body: Vec<u8>,
-}
-
-impl Response {
-    fn text(status: u16, message: String) -> Response {
-        Response {
-            status,
-            content_type: "text/plain; charset=utf-8",
-            body: format!("{message}\n").into_bytes(),
+            BTreeSet::new()
         }
-    }
-}
-
-fn reason(status: u16) -> &'static str {
-    match status {
-        200 => "OK",
-        400 => "Bad Request",
-        403 => "Forbidden",
-        404 => "Not Found",
-        405 => "Method Not Allowed",
-        408 => "Request Timeout",
-        431 => "Request Header Fields Too Large",
-        _ => "Internal Server Error",
-    }
-}
-
-/// Answers one connection; returns the log line (none for a connection that sent nothing).
-fn handle(mut stream: TcpStream, root: &Path, index: &str) -> Option<String> {
-    let _ = stream.set_read_timeout(Some(Duration::from_secs(10)));
-    let _ = stream.set_write_timeout(Some(Duration::from_secs(30)));
-    let (line, response) = match read_head(&mut stream) {
-        Ok(Some(head)) => {
-            let line = head.lines().next().unwrap_or("").to_owned();
-            (line, respond(&head, root, index))
-        }
-        Ok(None) => return None,
-        Err(response) => (String::from("(unreadable request)"), response),
     };
-    let mut head = format!(
-        "HTTP/1.1 {} {}\r\nContent-Type: {}\r\nContent-Length: {}\r\nCache-Control: no-store\r\n\
-         X-Content-Type-Options: nosniff\r\nConnection: close\r\n",
-        response.status,
-        reason(response.status),
-        response.content_type,
-        response.body.len()
+    for name in names {
+        let path = dir.join(name);
+        if path.symlink_metadata().is_ok() && !owned.contains(*name) {
+            bail!(
+                "{} exists and was not written by `waveslice view` ({} does not name it): not \
+                 overwriting it; move it away or pass another --out",
+                path.display(),
+                manifest.display()
+            );
+        }
+    }
+    owned.extend(names.iter().map(|n| (*n).to_owned()));
+    let mut text = String::from(
+        "# Written by `waveslice view`: the files it wrote into this directory, which it may overwrite.\n",
     );
-    if response.status == 405 {
-        head.push_str("Allow: GET\r\n");
+    for name in &owned {
+        let _ = writeln!(text, "{name}");
     }
-    head.push_str("\r\n");
-    let sent = stream.write_all(head.as_bytes()).and_then(|()| stream.write_all(&response.body));
-    let outcome = if sent.is_ok() { String::new() } else { " (client left)".to_owned() };
-    Some(format!("{line} -> {} ({} bytes){outcome}", response.status, response.body.len()))
+    waveslice_bake::baker::write_atomically(&manifest, text.as_bytes())
+        .with_context(|| format!("cannot write {}", manifest.display()))
 }
 
-/// The request head up to its blank line; `None` if the client closed without a byte.
-fn read_head(stream: &mut TcpStream) -> std::result::Result<Option<String>, Response> {
-    let mut reader = BufReader::new(stream.take(MAX_HEAD + 1));
-    let mut head = Vec::new();
-    loop {
-        let before = head.len();
-        match reader.read_until(b'\n', &mut head) {
-            Ok(0) if head.is_empty() => return Ok(None),
-            Ok(0) => return Err(Response::text(400, "incomplete request head".into())),
-            Ok(_) => {}
-            Err(e) if matches!(e.kind(), io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut) => {
-                return if head.is_empty() {
-                    Ok(None)
-                } else {
-                    Err(Response::text(408, "request timed out".into()))
-                };
-            }
-            Err(e) => return Err(Response::text(400, format!("cannot read the request: {e}"))),
+/// The names a manifest lists; `None` if there is none.
+fn read_manifest(path: &Path) -> Result<Option<BTreeSet<String>>> {
+    let context = || format!("cannot read {}, the list of the files `waveslice view` wrote", path.display());
+    match fs::symlink_metadata(path) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e).with_context(context),
+        Ok(meta) if !meta.is_file() => {
+            bail!(
+                "{} is not a regular file: it must be the list of the files `waveslice view` wrote",
+                path.display()
+            )
         }
-        if head.len() as u64 > MAX_HEAD {
-            return Err(Response::text(431, format!("request head longer than {MAX_HEAD} bytes")));
-        }
-        if &head[before..] == b"\r\n" || &head[before..] == b"\n" {
-            break;
-        }
+        Ok(_) => {}
     }
-    String::from_utf8(head).map(Some).map_err(|_| Response::text(400, "request head is not UTF-8".into()))
-}
-
-/// The response to a request head: GET of a regular file under `root` (`/` is `index`).
-pub fn respond(head: &str, root: &Path, index: &str) -> Response {
-    let mut parts = head.lines().next().unwrap_or("").split(' ');
-    let (Some(method), Some(target), Some(version)) = (parts.next(), parts.next(), parts.next()) else {
-        return Response::text(400, "malformed request line".into());
-    };
-    if !version.starts_with("HTTP/1.") {
-        return Response::text(400, format!("unsupported protocol {version}"));
+    let mut text = String::new();
+    fs::File::open(path)
+        .and_then(|f| f.take(MAX_MANIFEST + 1).read_to_string(&mut text))
+        .with_context(context)?;
+    if text.len() as u64 > MAX_MANIFEST {
+        bail!(
+            "{} is longer than {MAX_MANIFEST} bytes: it is not the list `waveslice view` wrote",
+            path.display()
+        );
     }
-    if method != "GET" {
-        return Response::text(405, format!("{method} is not served here: GET only"));
-    }
-    let relative = match request_path(target) {
-        Ok(relative) => relative,
-        Err(message) => return Response::text(400, message),
-    };
-    let relative = if relative.as_os_str().is_empty() { PathBuf::from(index) } else { relative };
-    let path = root.join(&relative);
-    // The canonical path must stay inside the root: a symbolic link out of it is refused.
-    let Ok(canonical) = path.canonicalize() else {
-        return Response::text(404, format!("{} does not exist", relative.display()));
-    };
-    if !canonical.starts_with(root) {
-        return Response::text(403, format!("{} is outside the served directory", relative.display()));
-    }
-    if !canonical.is_file() {
-        return Response::text(404, format!("{} is not a file", relative.display()));
-    }
-    match fs::read(&canonical) {
-        Ok(body) => Response { status: 200, content_type: content_type(&canonical), body },
-        Err(e) => Response::text(500, format!("cannot read {}: {e}", relative.display())),
-    }
-}
-
-/// The relative file path of a request target: the part before `?` or `#`, percent-decoded,
-/// made of plain segments only (no `..`, no `.`-hidden names, no backslash, no NUL).
-pub fn request_path(target: &str) -> std::result::Result<PathBuf, String> {
-    let Some(path) = target.strip_prefix('/') else {
-        return Err(format!("request target {target} does not start with /"));
-    };
-    let path = path.split(['?', '#']).next().unwrap_or("");
-    let decoded =
-        percent_decode(path).ok_or_else(|| format!("request target {target} has a bad % escape"))?;
-    let mut relative = PathBuf::new();
-    for segment in decoded.split('/').filter(|s| !s.is_empty()) {
-        if segment.starts_with('.') || segment.contains(['\\', '\0', ':']) {
-            return Err(format!("request target {target}: segment {segment:?} is not served"));
-        }
-        relative.push(segment);
-    }
-    // Belt and braces: only normal components remain.
-    if !relative.components().all(|c| matches!(c, Component::Normal(_))) {
-        return Err(format!("request target {target} is not a plain path"));
-    }
-    Ok(relative)
-}
-
-fn percent_decode(s: &str) -> Option<String> {
-    let bytes = s.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8(out).ok()
-}
-
-fn content_type(path: &Path) -> &'static str {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("html") => "text/html; charset=utf-8",
-        Some("js") => "text/javascript; charset=utf-8",
-        Some("wasm") => "application/wasm",
-        Some("png") => "image/png",
-        Some("css") => "text/css; charset=utf-8",
-        Some("txt" | "csv") => "text/plain; charset=utf-8",
-        _ => "application/octet-stream",
-    }
+    Ok(Some(
+        text.lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty() && !l.starts_with('#'))
+            .map(String::from)
+            .collect(),
+    ))
 }
 
 /// The served directory's listing line for the user: what was written, and where.
@@ -404,59 +310,6 @@ mod tests {
             assert_eq!(base64(plain.as_bytes()), encoded, "{plain}");
         }
         assert_eq!(base64(&[0xff, 0xfe, 0x00]), "//4A");
-    }
-
-    #[test]
-    fn request_paths_stay_inside_the_directory() {
-        assert_eq!(request_path("/").unwrap(), PathBuf::new());
-        assert_eq!(request_path("/index.html?blob=a.wsb&tau=1").unwrap(), PathBuf::from("index.html"));
-        assert_eq!(request_path("/a%20b.wsb").unwrap(), PathBuf::from("a b.wsb"));
-        assert_eq!(request_path("//viewer.js#x").unwrap(), PathBuf::from("viewer.js"));
-        for bad in [
-            "/../etc/passwd",
-            "/%2e%2e/secret",
-            "/a/../../b",
-            "/.hidden",
-            "/a%5c..%5cb",
-            "/%00",
-            "/%zz",
-            "x",
-            "/c:/x",
-        ] {
-            assert!(request_path(bad).is_err(), "{bad} was accepted");
-        }
-    }
-
-    #[test]
-    fn only_get_of_files_inside_the_root_is_answered() {
-        let dir = tempfile::tempdir().unwrap();
-        let root = dir.path().join("root");
-        fs::create_dir(&root).unwrap();
-        fs::write(root.join("index.html"), "<p>hi</p>").unwrap();
-        fs::write(dir.path().join("secret.txt"), "secret").unwrap();
-        fs::create_dir(root.join("sub")).unwrap();
-        let root = root.canonicalize().unwrap();
-        let get =
-            |target: &str| respond(&format!("GET {target} HTTP/1.1\r\nHost: x\r\n\r\n"), &root, "index.html");
-        let ok = get("/");
-        assert_eq!(
-            (ok.status, ok.content_type, &ok.body[..]),
-            (200, "text/html; charset=utf-8", &b"<p>hi</p>"[..])
-        );
-        assert_eq!(get("/index.html?blob=x").status, 200);
-        assert_eq!(get("/missing.wsb").status, 404);
-        assert_eq!(get("/sub").status, 404);
-        assert_eq!(get("/../secret.txt").status, 400);
-        assert_eq!(respond("POST / HTTP/1.1\r\n\r\n", &root, "index.html").status, 405);
-        assert_eq!(respond("HEAD / HTTP/1.1\r\n\r\n", &root, "index.html").status, 405);
-        assert_eq!(respond("GET /\r\n\r\n", &root, "index.html").status, 400);
-        assert_eq!(respond("GET / SPDY/3\r\n\r\n", &root, "index.html").status, 400);
-        #[cfg(unix)]
-        {
-            std::os::unix::fs::symlink(dir.path().join("secret.txt"), root.join("link.txt")).unwrap();
-            let r = get("/link.txt");
-            assert_eq!(r.status, 403, "{}", String::from_utf8_lossy(&r.body));
-        }
     }
 
     #[test]

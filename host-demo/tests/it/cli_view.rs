@@ -5,15 +5,16 @@
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
-const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/tiny.wsb");
+pub(super) const TINY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/tiny.wsb");
 
 /// A wasm module header: enough for `view`'s check, never run here.
-const FAKE_WASM: &[u8] = b"\0asm\x01\0\0\0";
+pub(super) const FAKE_WASM: &[u8] = b"\0asm\x01\0\0\0";
 
 /// Kills the server when the test ends, whatever happens.
-struct Server(Child);
+pub(super) struct Server(pub(super) Child);
 
 impl Drop for Server {
     fn drop(&mut self) {
@@ -22,9 +23,16 @@ impl Drop for Server {
     }
 }
 
-fn get(port: u16, request: &str) -> (u16, Vec<u8>) {
+/// The status and body of `request` (a request line) sent to 127.0.0.1:`port` with that
+/// address as its `Host`.
+pub(super) fn get(port: u16, request: &str) -> (u16, Vec<u8>) {
+    get_from(port, request, &format!("127.0.0.1:{port}"))
+}
+
+/// The status and body of `request` sent with `Host: host`.
+pub(super) fn get_from(port: u16, request: &str, host: &str) -> (u16, Vec<u8>) {
     let mut stream = TcpStream::connect(("127.0.0.1", port)).unwrap();
-    stream.write_all(format!("{request}\r\nHost: 127.0.0.1\r\n\r\n").as_bytes()).unwrap();
+    stream.write_all(format!("{request}\r\nHost: {host}\r\n\r\n").as_bytes()).unwrap();
     let mut response = Vec::new();
     stream.read_to_end(&mut response).unwrap();
     let split = response.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
@@ -33,27 +41,49 @@ fn get(port: u16, request: &str) -> (u16, Vec<u8>) {
     (status, response[split + 4..].to_vec())
 }
 
-#[test]
-fn view_writes_the_page_and_serves_its_directory_only() {
-    let dir = tempfile::tempdir().unwrap();
-    let wasm = dir.path().join("module.wasm");
-    std::fs::write(&wasm, FAKE_WASM).unwrap();
-    let out = dir.path().join("site");
+/// Starts `view BLOBS --port 0 --out OUT` with the stand-in module `wasm`; returns the
+/// server, its port and its first line (what it wrote). Its further output is drained, so that
+/// it never waits for the test to read it.
+pub(super) fn start(blobs: &[&str], out: &Path, wasm: &Path) -> (Server, u16, String) {
     let child = Command::new(env!("CARGO_BIN_EXE_waveslice"))
-        .args(["view", TINY, "--port", "0", "--out", out.to_str().unwrap()])
-        .env("WAVESLICE_VIEWER_WASM", &wasm)
+        .arg("view")
+        .args(blobs)
+        .args(["--port", "0", "--out", out.to_str().unwrap()])
+        .env("WAVESLICE_VIEWER_WASM", wasm)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     let mut server = Server(child);
     let mut lines = BufReader::new(server.0.stdout.take().unwrap()).lines();
-    let wrote = lines.next().unwrap().unwrap();
-    let serving = lines.next().unwrap().unwrap();
-    assert!(wrote.contains("index.html") && wrote.contains("tiny.wsb"), "{wrote}");
+    let (Some(Ok(wrote)), Some(Ok(serving))) = (lines.next(), lines.next()) else {
+        let mut stderr = String::new();
+        server.0.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+        panic!("view did not start: {stderr}");
+    };
+    std::thread::spawn(move || lines.for_each(drop));
     let url = serving.split_whitespace().find(|w| w.starts_with("http://127.0.0.1:")).unwrap();
-    assert!(url.ends_with("/?blob=tiny.wsb"), "{serving}");
+    assert!(
+        url.ends_with(&format!("/?blob={}", Path::new(blobs[0]).file_name().unwrap().to_str().unwrap())),
+        "{serving}"
+    );
     let port: u16 = url["http://127.0.0.1:".len()..].split('/').next().unwrap().parse().unwrap();
+    (server, port, wrote)
+}
+
+/// A stand-in module written into `dir`.
+pub(super) fn fake_wasm(dir: &Path) -> PathBuf {
+    let wasm = dir.join("module.wasm");
+    std::fs::write(&wasm, FAKE_WASM).unwrap();
+    wasm
+}
+
+#[test]
+fn view_writes_the_page_and_serves_its_directory_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("site");
+    let (_server, port, wrote) = start(&[TINY], &out, &fake_wasm(dir.path()));
+    assert!(wrote.contains("index.html") && wrote.contains("tiny.wsb"), "{wrote}");
     for file in ["index.html", "viewer.js", "waveslice_viewer.wasm", "waveslice_viewer.wasm.js", "tiny.wsb"] {
         assert!(out.join(file).is_file(), "{file} missing");
     }
@@ -67,6 +97,29 @@ fn view_writes_the_page_and_serves_its_directory_only() {
     let (status, body) = get(port, "DELETE /tiny.wsb HTTP/1.1");
     assert_eq!(status, 405, "{}", String::from_utf8_lossy(&body));
     assert!(out.join("tiny.wsb").is_file());
+}
+
+#[test]
+fn view_serves_every_blob_given_and_refuses_two_served_under_one_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let wasm = fake_wasm(dir.path());
+    let ripple = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/tiny-ripple.wsb");
+    let (_server, port, wrote) = start(&[TINY, ripple], &dir.path().join("site"), &wasm);
+    assert!(wrote.contains("tiny.wsb") && wrote.contains("tiny-ripple.wsb"), "{wrote}");
+    assert_eq!(get(port, "GET /tiny-ripple.wsb HTTP/1.1"), (200, std::fs::read(ripple).unwrap()));
+    assert_eq!(get(port, "GET /tiny.wsb HTTP/1.1"), (200, std::fs::read(TINY).unwrap()));
+    let copy = dir.path().join("elsewhere");
+    std::fs::create_dir(&copy).unwrap();
+    std::fs::copy(TINY, copy.join("tiny.wsb")).unwrap();
+    let r = Command::new(env!("CARGO_BIN_EXE_waveslice"))
+        .args(["view", TINY, copy.join("tiny.wsb").to_str().unwrap(), "--port", "0", "--out"])
+        .arg(dir.path().join("other"))
+        .env("WAVESLICE_VIEWER_WASM", &wasm)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && stderr.contains("would both be served as tiny.wsb"), "{stderr}");
+    assert!(!dir.path().join("other").exists());
 }
 
 #[test]

@@ -9,4 +9,5 @@ mod cli_implausible_blobs;
 mod cli_messages;
 mod cli_validate;
 mod cli_view;
+mod cli_view_hostile;
 mod pipeline;

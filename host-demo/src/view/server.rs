@@ -188,20 +188,31 @@ pub fn serve(listener: &TcpListener, site: Site) -> Result<()> {
         })
         .context("cannot start the log thread")?;
     let mut backoff = BACKOFF_MIN;
+    let mut failing = false;
     let mut next_id = 0u64;
     loop {
         let stream = match listener.accept() {
             Ok((stream, _)) => {
                 backoff = BACKOFF_MIN;
+                failing = false;
                 stream
             }
             Err(e) => {
-                if backoff == BACKOFF_MIN {
+                if !failing {
                     eprintln!("accept failed on {addr}: {e}; retrying with a pause of up to {BACKOFF_MAX:?}");
+                    failing = true;
                 }
-                // Out of file descriptors: the dribbling connection gives one back.
+                // Out of file descriptors: the oldest dribbling connection gives one back,
+                // and the loop goes on as soon as its thread has closed it.
                 if matches!(e.raw_os_error(), Some(EMFILE | ENFILE)) {
-                    lock(&slots).evict_oldest();
+                    let mut state = lock(&slots);
+                    if state.evict_oldest() {
+                        let threads = state.threads;
+                        let wait =
+                            slots.freed.wait_timeout_while(state, BACKOFF_MIN, |s| s.threads >= threads);
+                        drop(wait.unwrap_or_else(PoisonError::into_inner));
+                        continue;
+                    }
                 }
                 std::thread::sleep(backoff);
                 backoff = (backoff * 2).min(BACKOFF_MAX);
@@ -220,6 +231,8 @@ pub fn serve(listener: &TcpListener, site: Site) -> Result<()> {
         let (site, hosts, log) = (Arc::clone(&site), Arc::clone(&hosts), log.clone());
         let spawned = std::thread::Builder::new().name("view-conn".into()).spawn(move || {
             let guard = guard;
+            // Dropped before the guard: a freed slot has its descriptor closed.
+            let stream = stream;
             if let Some(line) = handle(&stream, accepted, &site, &hosts, &guard) {
                 // Never wait for stdout: a full queue drops the line.
                 let _ = log.try_send(line);

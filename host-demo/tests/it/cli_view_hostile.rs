@@ -5,7 +5,7 @@
 use std::io::{ErrorKind, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::Path;
-use std::process::Command;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use super::cli_view::{TINY, fake_wasm, get, get_from, start};
@@ -15,14 +15,40 @@ const TINY_RIPPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixture
 /// The server's cap on open connections (`view::server::MAX_CONNECTIONS`).
 const MAX_CONNECTIONS: usize = 64;
 
-/// Runs `view BLOB --port PORT --out OUT` to its end (it ends only when refused).
+/// Runs `view BLOB --port PORT --out OUT`, which must end (be refused) within a minute;
+/// returns whether it succeeded and its stderr. One still running then (serving) is killed
+/// and counts as not refused.
 fn run_view(blob: &str, port: u16, out: &Path, wasm: &Path) -> (bool, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_waveslice"))
+    let mut child = Command::new(env!("CARGO_BIN_EXE_waveslice"))
         .args(["view", blob, "--port", &port.to_string(), "--out", out.to_str().unwrap()])
         .env("WAVESLICE_VIEWER_WASM", wasm)
-        .output()
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
         .unwrap();
-    (output.status.success(), String::from_utf8_lossy(&output.stderr).into_owned())
+    let mut pipe = child.stderr.take().unwrap();
+    let stderr = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = pipe.read_to_string(&mut text);
+        text
+    });
+    let give_up = Instant::now() + Duration::from_secs(60);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break Some(status);
+        }
+        if Instant::now() > give_up {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let stderr = stderr.join().unwrap();
+    match status {
+        Some(status) => (status.success(), stderr),
+        None => (true, format!("still running (serving) after a minute; stderr: {stderr}")),
+    }
 }
 
 fn names_in(dir: &Path) -> Vec<String> {
@@ -170,8 +196,9 @@ fn many_slow_clients_leave_room_for_a_request_and_the_threads_bounded() {
     #[cfg(target_os = "linux")]
     {
         let threads = std::fs::read_dir(format!("/proc/{}/task", server.0.id())).unwrap().count();
-        // The connection threads, the accept loop (the main thread) and the log thread.
-        assert!(threads <= MAX_CONNECTIONS + 2, "{threads} threads for 201 connections");
+        // The connection threads, the accept loop (the main thread) and the log thread, and a
+        // little room for a thread whose slot is free but which has not quite ended.
+        assert!(threads <= MAX_CONNECTIONS + 4, "{threads} threads for 201 connections");
     }
     drop(slow);
     drop(server);

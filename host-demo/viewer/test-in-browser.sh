@@ -7,8 +7,9 @@
 #       and baked here) is not blank: many colours and luminance variance (png_stats.py);
 #   (c) frames per second of that blob and the time from opening the page to its first frame,
 #       printed by the page (?bench=N) and here;
-#   and a file that is not a blob shows the core's parse error in the page, the page opened from
-#   a file (file://) loads its module, and the server refuses what it must.
+#   and a file that is not a blob (the page's own viewer.js) shows the core's parse error in the
+#   page, the page opened from a file (file://) loads its module, and the server refuses what it
+#   must (a file it did not write, a Host that is not its address).
 # The page is served by `waveslice view`. Needs chromium and python3; builds the module with
 # build-wasm.sh and the waveslice binary with the `test` profile (what `cargo test --workspace`
 # already built; VIEWER_TEST_PROFILE=dev or release to choose another). Results, screenshots and
@@ -54,7 +55,9 @@ surge="$out/surge128.wsb"
 "$bin" bake "$here/surging-128.toml" -o "$surge" 2>"$out/bake.log" | tail -1
 
 step "serve the page with waveslice view"
-setsid "$bin" view "$root/tests/fixtures/tiny.wsb" --port 0 --out "$site" >"$out/server.log" 2>&1 &
+# Every blob the page opens is given to view: it serves only the files it wrote.
+setsid "$bin" view "$root/tests/fixtures/tiny.wsb" "$root/tests/fixtures/tiny-ripple.wsb" \
+  "$root/tests/fixtures/tiny-whirlpool.wsb" "$surge" --port 0 --out "$site" >"$out/server.log" 2>&1 &
 groups+=($!)
 url=""
 for _ in $(seq 1 100); do
@@ -63,9 +66,6 @@ for _ in $(seq 1 100); do
   sleep 0.1
 done
 [ -n "$url" ] || { cat "$out/server.log" >&2; fail "waveslice view did not start serving"; }
-cp "$root/tests/fixtures/tiny-ripple.wsb" "$root/tests/fixtures/tiny-whirlpool.wsb" "$surge" "$site/"
-# Longer than a header, so that the core's first complaint is the magic, not the length.
-for _ in 1 2 3 4; do printf 'This is a text file, not a waveslice blob: the viewer must say so.\n'; done >"$site/not-a-blob.wsb"
 echo "serving $site at $url"
 
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
@@ -106,16 +106,18 @@ for pair in tiny.wsb:GOLDEN_HEIGHTS tiny-ripple.wsb:GOLDEN_RIPPLE tiny-whirlpool
   summary+=("$line")
 done
 
-step "a file that is not a blob: the page shows the core's parse error"
-dom="$(browse --virtual-time-budget=20000 --dump-dom "${url}?blob=not-a-blob.wsb")"
+# A served file that is not a blob, longer than a header (so that the core's first complaint is
+# the magic, not the length): the page's own script.
+step "a file that is not a blob (viewer.js): the page shows the core's parse error"
+dom="$(browse --virtual-time-budget=20000 --dump-dom "${url}?blob=viewer.js")"
 shown="$(grep -o '<div id="error" role="alert" class="shown">[^<]*' <<<"$dom" | sed 's/.*class="shown">//' || true)"
-cli="$("$bin" inspect "$site/not-a-blob.wsb" 2>&1 || true)"
+cli="$("$bin" inspect "$site/viewer.js" 2>&1 || true)"
 core="${cli##*is not a valid blob: }"
-[ "$(report state <<<"$dom")" = error ] || fail "the page's state is not 'error' for not-a-blob.wsb"
-[ "$shown" = "not-a-blob.wsb: $core" ] ||
+[ "$(report state <<<"$dom")" = error ] || fail "the page's state is not 'error' for viewer.js"
+[ "$shown" = "viewer.js: $core" ] ||
   fail "the page shows '$shown'; expected the core's message '$core' (as waveslice inspect prints it)"
 browse --virtual-time-budget=20000 --window-size=1200,400 --screenshot="$out/not-a-blob.png" \
-  "${url}?blob=not-a-blob.wsb" >/dev/null
+  "${url}?blob=viewer.js" >/dev/null
 line="not a blob: the page shows \"$shown\""
 echo "$line (screenshot $out/not-a-blob.png)"
 summary+=("$line")
@@ -170,21 +172,27 @@ dom="$(browse --virtual-time-budget=20000 --dump-dom "file://$site/index.html")"
 [ "$(report state <<<"$dom")" = idle ] || fail "file://$site/index.html: state '$(report state <<<"$dom")' $(report error <<<"$dom")"
 summary+=("file://: the page loads its module and waits for a blob")
 
-step "the server answers GET of files inside its directory only"
+step "the server answers GET of the files it wrote only, for its own address only"
+# The status of REQUEST sent to URL's address with Host: HOST (default: that address).
 code() { python3 - "$@" <<'EOF'
 import socket, sys
-host, port = sys.argv[1].split("//")[1].strip("/").split(":")
+address = sys.argv[1].split("//")[1].strip("/")
+host, port = address.split(":")
 s = socket.create_connection((host, int(port)), timeout=10)
-s.sendall(sys.argv[2].encode() + b"\r\nHost: x\r\n\r\n")
+s.sendall(sys.argv[2].encode() + b"\r\nHost: " + (sys.argv[3] if len(sys.argv) > 3 else address).encode() + b"\r\n\r\n")
 print(s.recv(64).split(b" ")[1].decode())
 EOF
 }
+echo "API_KEY=x" >"$site/config.env"
 for case in "GET / HTTP/1.1:200" "GET /tiny.wsb HTTP/1.1:200" "GET /missing.wsb HTTP/1.1:404" \
-  "GET /../server.log HTTP/1.1:400" "GET /%2e%2e/server.log HTTP/1.1:400" "POST / HTTP/1.1:405"; do
+  "GET /config.env HTTP/1.1:404" "GET /../server.log HTTP/1.1:400" "GET /%2e%2e/server.log HTTP/1.1:400" \
+  "POST / HTTP/1.1:405"; do
   got="$(code "$url" "${case%:*}")"
   [ "$got" = "${case##*:}" ] || fail "'${case%:*}' answered $got, expected ${case##*:}"
 done
-summary+=("server: GET inside the directory 200, missing 404, .. 400, POST 405")
+got="$(code "$url" "GET /tiny.wsb HTTP/1.1" rebind.example)"
+[ "$got" = 421 ] || fail "a request with Host: rebind.example answered $got, expected 421"
+summary+=("server: its files 200, missing and planted (config.env) 404, .. 400, POST 405, Host rebind.example 421")
 
 printf '\n==> summary (%s s)\n' "$((SECONDS - started))"
 printf '%s\n' "${summary[@]}" | tee "$out/summary.txt"

@@ -13,7 +13,9 @@
 //!   and is closed [`CONNECTION_DEADLINE`] after it, whatever it is doing: the time left is
 //!   set anew before every read and write, so a byte a second does not extend it. When every
 //!   slot is taken, a new connection takes the slot of the oldest one still sending its head
-//!   (a browser sends its head at once; a client that dribbles it is the one to lose).
+//!   (a browser sends its head at once; a client that dribbles it is the one to lose); the
+//!   oldest few such are closed together, so that a flood of connections does not wait for a
+//!   thread to end at every one.
 //! - **`accept` failing** (no file descriptor left): the oldest connection still sending its
 //!   head is closed, and the loop sleeps, from [`BACKOFF_MIN`] doubling to [`BACKOFF_MAX`],
 //!   instead of spinning.
@@ -45,6 +47,8 @@ pub const BACKOFF_MIN: Duration = Duration::from_millis(10);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(1);
 /// The most a request head may hold.
 const MAX_HEAD: usize = 16 * 1024;
+/// How many dribbling connections a full server closes at once to make room.
+const EVICT_BATCH: usize = MAX_CONNECTIONS / 8;
 /// Log lines waiting for stdout before more are dropped.
 const LOG_QUEUE: usize = 1024;
 
@@ -83,7 +87,6 @@ pub fn allowed_hosts(addr: SocketAddr) -> Vec<String> {
 struct Conn {
     id: u64,
     stream: Arc<TcpStream>,
-    accepted: Instant,
     /// Its head is read: it is being answered and is not taken over.
     answering: bool,
     /// Shut down to free its slot; its thread is on its way out.
@@ -110,18 +113,22 @@ fn lock(slots: &Slots) -> MutexGuard<'_, State> {
 }
 
 impl State {
-    /// Shuts down the oldest connection still sending its head, unless one evicted before is
-    /// still ending (its slot is about to be free); true if a slot is on its way.
+    /// Shuts down the [`EVICT_BATCH`] oldest connections still sending their heads, unless
+    /// some evicted before are still ending (their slots are about to be free); true if a
+    /// slot is on its way. A batch, so that a stream of new connections waits for evicted
+    /// threads to end once every few connections, not at each.
     fn evict_oldest(&mut self) -> bool {
         if self.open.iter().any(|c| c.evicted) {
             return true;
         }
-        let Some(conn) = self.open.iter_mut().filter(|c| !c.answering).min_by_key(|c| c.accepted) else {
-            return false;
-        };
-        conn.evicted = true;
-        let _ = conn.stream.shutdown(Shutdown::Both);
-        true
+        // `open` is in the order of acceptance: the oldest first.
+        let mut evicted = 0;
+        for conn in self.open.iter_mut().filter(|c| !c.answering).take(EVICT_BATCH) {
+            conn.evicted = true;
+            let _ = conn.stream.shutdown(Shutdown::Both);
+            evicted += 1;
+        }
+        evicted > 0
     }
 }
 
@@ -188,19 +195,27 @@ pub fn serve(listener: &TcpListener, site: Site) -> Result<()> {
         })
         .context("cannot start the log thread")?;
     let mut backoff = BACKOFF_MIN;
-    let mut failing = false;
+    // Failures of `accept` since the last report, and when that was: one line in ten seconds.
+    let (mut failures, mut reported) = (0u64, None::<Instant>);
     let mut next_id = 0u64;
     loop {
         let stream = match listener.accept() {
             Ok((stream, _)) => {
                 backoff = BACKOFF_MIN;
-                failing = false;
                 stream
             }
             Err(e) => {
-                if !failing {
-                    eprintln!("accept failed on {addr}: {e}; retrying with a pause of up to {BACKOFF_MAX:?}");
-                    failing = true;
+                failures += 1;
+                if reported.is_none_or(|at| at.elapsed() >= Duration::from_secs(10)) {
+                    let times = if failures > 1 {
+                        format!(" ({failures} times since the last line)")
+                    } else {
+                        String::new()
+                    };
+                    eprintln!(
+                        "accept failed on {addr}{times}: {e}; retrying with a pause of up to {BACKOFF_MAX:?}"
+                    );
+                    (failures, reported) = (0, Some(Instant::now()));
                 }
                 // Out of file descriptors: the oldest dribbling connection gives one back,
                 // and the loop goes on as soon as its thread has closed it.
@@ -224,7 +239,7 @@ pub fn serve(listener: &TcpListener, site: Site) -> Result<()> {
         next_id += 1;
         let id = next_id;
         let mut state = slots.make_room();
-        state.open.push(Conn { id, stream: Arc::clone(&stream), accepted, answering: false, evicted: false });
+        state.open.push(Conn { id, stream: Arc::clone(&stream), answering: false, evicted: false });
         state.threads += 1;
         drop(state);
         let guard = SlotGuard { slots: Arc::clone(&slots), id };

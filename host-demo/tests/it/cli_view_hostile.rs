@@ -131,7 +131,7 @@ fn a_host_that_is_not_the_servers_address_is_refused() {
     let (_server, port, _) = start(&[TINY], &dir.path().join("site"), &fake_wasm(dir.path()));
     for host in ["rebind.example", &format!("rebind.example:{port}"), "127.0.0.1:1"] {
         let (status, body) = get_from(port, "GET /tiny.wsb HTTP/1.1", host);
-        assert_eq!(status, 421, "{host}: {}", String::from_utf8_lossy(&body));
+        assert_eq!(status, 421, "{host}: {} bytes answered", body.len());
         assert!(!body.starts_with(b"WSLB"), "{host}");
     }
     for host in [format!("127.0.0.1:{port}"), format!("localhost:{port}"), format!("[::1]:{port}")] {

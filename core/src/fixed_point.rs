@@ -15,11 +15,12 @@
 //!
 //! The named conversions at the end of this module ([`from_q14`], [`from_q15`], [`from_q16`],
 //! [`to_q16`], [`fluctuation_to_q14`], and the general [`to_unsigned_fixed`] and
-//! [`from_unsigned_fixed`]) are the only place a format's scale is written out: the host's
-//! baker, reports and reference use them instead of dividing by `16384.0` by hand. They live
-//! here, next to the constants, because the core itself needs them when it builds an animator
-//! (σ and the window from Q16.16); they run at construction and bake time only and are never
-//! called on the per-frame path, which stays integer.
+//! [`from_unsigned_fixed`], with [`checked_to_q16`] for values from outside) are the only
+//! place a format's scale is written out: the host's baker, reports and reference use them
+//! instead of dividing by `16384.0` by hand. They live here, next to the constants, because
+//! the core itself needs them when it builds an animator (σ and the window from Q16.16); they
+//! run at construction and bake time only and are never called on the per-frame path, which
+//! stays integer.
 
 /// `round(num / den)` with ties going up, i.e. `floor((2·num + den) / (2·den))`, for `den > 0`.
 ///
@@ -150,6 +151,23 @@ pub fn to_unsigned_fixed(x: f64, frac: u32) -> u32 {
     }
 }
 
+/// [`to_unsigned_fixed`] for a value from outside (a file, the command line), checked after
+/// rounding: `Some(floor(x · 2^frac + ½))` when that is a `u32`, `None` when it is NaN,
+/// negative or would saturate. A value just below the limit that rounds up to it is refused
+/// here, where the unchecked conversion would store the largest value instead.
+#[inline]
+pub fn checked_to_unsigned_fixed(x: f64, frac: u32) -> Option<u32> {
+    let scaled = libm::floor(x * (1u64 << frac.min(32)) as f64 + 0.5);
+    // Written so that NaN fails too; `u32::MAX as f64` is exact.
+    (scaled >= 0.0 && scaled <= u32::MAX as f64).then_some(scaled as u32)
+}
+
+/// [`checked_to_unsigned_fixed`] with 16 fractional bits: a Q16.16 setting as stored.
+#[inline]
+pub fn checked_to_q16(x: f64) -> Option<u32> {
+    checked_to_unsigned_fixed(x, 16)
+}
+
 /// The value of an unsigned fixed-point number as `f64` (exact for every `u32`).
 #[inline]
 pub const fn from_unsigned_fixed(raw: u32, frac: u32) -> f64 {
@@ -181,6 +199,21 @@ mod tests {
                 let d = den as i64;
                 assert!((2 * r - 1) * d <= twice && twice < (2 * r + 1) * d, "{num}/{den} -> {r}");
             }
+        }
+    }
+
+    #[test]
+    fn checked_q16_refuses_exactly_the_values_that_would_saturate() {
+        assert_eq!(checked_to_q16(1.0), Some(Q16_ONE));
+        assert_eq!(checked_to_q16(0.0), Some(0));
+        // The largest value, and the first that rounds past it.
+        let top = u32::MAX as f64 / 65_536.0;
+        assert_eq!(checked_to_q16(top), Some(u32::MAX));
+        assert_eq!(checked_to_q16(65_535.999_999_9), None);
+        assert_eq!(to_q16(65_535.999_999_9), u32::MAX, "the unchecked conversion saturates");
+        assert_eq!(checked_to_q16(-1e-6), Some(0), "rounds to zero, not below");
+        for bad in [f64::NAN, f64::INFINITY, -1.0, 1e300, -1e300] {
+            assert_eq!(checked_to_q16(bad), None, "{bad}");
         }
     }
 

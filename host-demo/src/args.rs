@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
+use waveslice::cli_values::Given;
 use waveslice_bake::fbm::NoiseFilter;
 
 #[derive(Parser, Debug)]
@@ -49,7 +50,7 @@ pub(crate) enum Command {
         // Negative values reach tau_q16's range message; without this clap reads `-1` as a
         // flag and suggests `-- -1`, which does not work here.
         #[arg(long, allow_negative_numbers = true)]
-        tau: f64,
+        tau: Given,
         /// Use the float64 literal reference over the particles (needs --frames).
         #[arg(long, conflicts_with = "at")]
         reference: bool,
@@ -118,7 +119,7 @@ pub(crate) enum Command {
         /// Clock (noise rows) at which every tile is shown [default: the middle of the clocks
         /// at which every slice's frame is stored].
         #[arg(long, allow_negative_numbers = true)]
-        tau: Option<f64>,
+        tau: Option<Given>,
         /// Tile size, WIDTHxHEIGHT.
         #[arg(long, default_value = "480x270")]
         size: String,

@@ -198,6 +198,10 @@ pub fn run(
     frames_to_render: usize,
     viewer: Option<WriteViewer<'_>>,
 ) -> Result<DemoOutput, DemoError> {
+    // Counts before any work: the bake takes seconds, and the renderer would refuse them after.
+    if !(1..=crate::showcase::MAX_FRAMES).contains(&frames_to_render) {
+        return Err(DemoError::Show(crate::showcase::ShowError::Frames { frames: frames_to_render }));
+    }
     crate::showcase::check_output_dir(out).map_err(DemoError::Output)?;
     let index = out.join("index.html");
     if index.exists() {

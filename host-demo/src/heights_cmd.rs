@@ -3,30 +3,15 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
+use waveslice::cli_values::{Given, clock_q16, parse_point, point_q16};
 use waveslice_bake::baker::write_atomically;
 use waveslice_bake::blob_info::reference_heights;
 use waveslice_bake::playback::player;
 use waveslice_core::Settings;
-use waveslice_core::fixed::types::U16F16;
-use waveslice_core::limits::CLOCK_AND_SPEED_LIMIT;
 use waveslice_core::query::QueryPoint;
 use waveslice_frames::read_frames_dir;
 
 use crate::blob_file::{parse_blob, read_blob};
-
-/// The clock in Q16.16, checked after rounding: a value just below the limit rounds up to it
-/// and would wrap to 0 in the fixed-point type.
-pub(crate) fn tau_q16(tau: f64) -> Result<U16F16> {
-    let limit = f64::from(CLOCK_AND_SPEED_LIMIT);
-    let rounded = (tau.is_finite() && (0.0..limit).contains(&tau)).then(|| U16F16::checked_from_num(tau));
-    match rounded.flatten() {
-        Some(clock) => Ok(clock),
-        None => bail!(
-            "--tau {tau} is out of range (allowed: 0 <= tau <= {} noise rows, the largest Q16.16 clock)",
-            U16F16::MAX.to_num::<f64>()
-        ),
-    }
-}
 
 pub(crate) fn write_csv_rows(path: &Path, columns: usize, values: &[f64]) -> Result<()> {
     let mut out = String::with_capacity(values.len() * 20);
@@ -42,7 +27,7 @@ pub(crate) fn write_csv_rows(path: &Path, columns: usize, values: &[f64]) -> Res
 /// reference over the particles of `frames` (which `--reference` requires).
 pub(crate) fn heights(
     blob: &Path,
-    tau: f64,
+    tau: &Given,
     use_reference: bool,
     frames: Option<&Path>,
     output: &Path,
@@ -50,7 +35,7 @@ pub(crate) fn heights(
     let bytes = read_blob(blob)?;
     let view = parse_blob(blob, &bytes)?;
     let fields = *view.fields();
-    let clock = tau_q16(tau)?;
+    let clock = clock_q16(tau)?;
     let metres = if use_reference {
         let Some(dir) = frames else {
             bail!("--reference needs --frames DIR: the blob holds profiles, not particles")
@@ -68,28 +53,17 @@ pub(crate) fn heights(
     write_csv_rows(output, fields.columns as usize, &metres)
 }
 
-/// A decimal coordinate in cells as Q16.16, rounded to nearest; values past `i32` saturate
-/// (they are outside every mesh, which the core then reports).
-pub(crate) fn cells_q16(v: f64) -> i32 {
-    (v * 65_536.0).round().clamp(i32::MIN as f64, i32::MAX as f64) as i32
-}
-
 /// `heights BLOB --tau T --at X,Z`: the played height at one point, in metres, with the cell
 /// centres and fractions the core blended.
-pub(crate) fn height_at(blob: &Path, tau: f64, at: &str) -> Result<()> {
-    let parsed = at
-        .split_once(',')
-        .and_then(|(x, z)| Some((x.trim().parse::<f64>().ok()?, z.trim().parse::<f64>().ok()?)));
-    let Some((x, z)) = parsed.filter(|(x, z)| x.is_finite() && z.is_finite()) else {
-        bail!("--at {at}: expected X,Z, two numbers in mesh cells (for example --at 3.5,7.25)")
-    };
+pub(crate) fn height_at(blob: &Path, tau: &Given, at: &str) -> Result<()> {
+    let (x, z) = parse_point(at)?;
     let bytes = read_blob(blob)?;
     let view = parse_blob(blob, &bytes)?;
     let fields = *view.fields();
-    let clock = tau_q16(tau)?;
+    let clock = clock_q16(tau)?;
+    let (x_q16, z_q16) = point_q16(at, (&x, &z), fields.columns, fields.rows)?;
     let mut animator = player(view, Settings::from_blob(&view))?;
     animator.set_clock(clock);
-    let (x_q16, z_q16) = (cells_q16(x), cells_q16(z));
     let h = match animator.height_at(x_q16, z_q16) {
         Ok(h) => h,
         Err(e) => bail!("--at {at}: {e}"),

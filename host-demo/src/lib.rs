@@ -4,6 +4,7 @@
 //! orchestration they share.
 //! The pipeline stages are crates of their own (see `docs/architecture.md`):
 //! `waveslice-frames`, `waveslice-mps`, `waveslice-bake`, `waveslice-render`.
+pub mod cli_values;
 pub mod demo;
 pub mod figures;
 pub mod gallery;

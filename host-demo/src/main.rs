@@ -61,11 +61,11 @@ fn run(command: Command) -> Result<()> {
             bake_frames(&dir, animation.as_deref(), &output)?;
         }
         Command::Heights { blob, tau, at: Some(at), .. } => {
-            height_at(&blob, tau, &at)?;
+            height_at(&blob, &tau, &at)?;
         }
         Command::Heights { blob, tau, reference: use_reference, frames, output, at: None } => {
             let Some(output) = output else { bail!("heights needs -o FILE.csv (or --at X,Z)") };
-            heights(&blob, tau, use_reference, frames.as_deref(), &output)?;
+            heights(&blob, &tau, use_reference, frames.as_deref(), &output)?;
         }
         Command::Noise { seed, rows, slices, beta, gamma, cutoff, filter, output } => {
             let table = fbm::synthesize(&NoiseParams { rows, slices, beta, gamma, cutoff, filter, seed })?;
@@ -80,7 +80,7 @@ fn run(command: Command) -> Result<()> {
             let options = ShowOptions { width, height, frames, animated, top_down, ..ShowOptions::default() };
             render(&blob, &output, &options)?;
         }
-        Command::Figures { output, tau, size, paper } => figures(&output, tau, &size, paper)?,
+        Command::Figures { output, tau, size, paper } => figures(&output, tau.as_ref(), &size, paper)?,
         Command::Gallery { output, small, frames } => gallery(&output, small, frames)?,
         Command::Validate { output, small } => {
             let report = waveslice::validate::run(&output, small)?;

@@ -10,8 +10,8 @@ use waveslice_core::Settings;
 use waveslice_mps::run::RunOptions;
 
 use crate::blob_file::{parse_blob, read_blob};
-use crate::heights_cmd::tau_q16;
 use crate::view;
+use waveslice::cli_values::{Given, clock_q16};
 
 /// `WIDTHxHEIGHT`, each 1..=8192.
 pub(crate) fn parse_size(size: &str) -> Result<(u32, u32)> {
@@ -37,12 +37,11 @@ pub(crate) fn render(blob: &Path, output: &Path, options: &ShowOptions) -> Resul
 }
 
 /// `figures [--paper]`: the paper's figures from the figures scene (or the paper-sized one).
-pub(crate) fn figures(output: &Path, tau: Option<f64>, size: &str, paper: bool) -> Result<()> {
+pub(crate) fn figures(output: &Path, tau: Option<&Given>, size: &str, paper: bool) -> Result<()> {
     use waveslice::figures::{figures_scene, paper_figures, ripple_figures, ripple_figures_scene};
     let size = parse_size(size)?;
-    if let Some(tau) = tau {
-        tau_q16(tau)?;
-    }
+    // Checked as the player's clock, then shown as that clock.
+    let tau = tau.map(clock_q16).transpose()?.map(|clock| clock.to_num::<f64>());
     waveslice::showcase::check_output_dir(output)?;
     figure_set(&figures_scene(paper)?, &paper_figures(), tau, size, output)?;
     figure_set(&ripple_figures_scene(paper)?, &ripple_figures(), tau, size, output)

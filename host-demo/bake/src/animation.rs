@@ -64,6 +64,7 @@ use serde::Deserialize;
 pub use waveslice_core::FramePolicy;
 pub use waveslice_core::blob::NoiseFilter;
 use waveslice_core::blob::Scene;
+use waveslice_core::fixed_point::{Q16_ONE, checked_to_q16};
 use waveslice_core::limits::{
     CLOCK_AND_SPEED_LIMIT, COLUMNS_RANGE, DIRECTIONS_RANGE, MAX_COLUMNS, MAX_DIRECTIONS, MAX_FRAMES,
     MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE,
@@ -202,9 +203,11 @@ impl LoopSettings {
         if let Some(s) = self.overlap_s {
             check("loop.overlap_s", s, s > 0.0, "> 0 s, at most a third of the frames' span")?;
         }
-        if let Some(f) = self.overlap_frames {
+        if let Some(f) = self.overlap_frames
+            && !(1..=i64::from(MAX_FRAMES / 3)).contains(&f)
+        {
             let allowed = format!("1..={} frames, at most a third of the frames", MAX_FRAMES / 3);
-            check("loop.overlap_frames", f as f64, (1..=i64::from(MAX_FRAMES / 3)).contains(&f), &allowed)?;
+            return Err(AnimationError::IntegerOutOfRange { key: "loop.overlap_frames", value: f, allowed });
         }
         if policy != FramePolicy::Wrap {
             return Err(AnimationError::LoopNeedsWrap { policy: policy.name() });
@@ -436,6 +439,7 @@ fn scene_error(error: BlobError) -> AnimationError {
                 "angles_deg" => "scene.angles_deg",
                 "spiral_a" => "scene.spiral_a",
                 "spiral_b" => "scene.spiral_b",
+                "length_z" => "mesh.length_z",
                 _ => "scene",
             };
             let value = match found {
@@ -521,6 +525,16 @@ pub enum AnimationError {
         /// The allowed range, in words.
         allowed: String,
     },
+    /// An integer value outside its range, kept exact (an `f64` would print
+    /// 9223372036854775807 as 9223372036854775808).
+    IntegerOutOfRange {
+        /// `table.key`.
+        key: &'static str,
+        /// The value as given.
+        value: i64,
+        /// The allowed range, in words.
+        allowed: String,
+    },
     /// Two keys that say the same thing in different units; give one.
     Exclusive {
         /// `table.key`.
@@ -548,7 +562,12 @@ impl fmt::Display for AnimationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             AnimationError::Parse { origin, message } => write!(f, "{origin}: {message}"),
+            // `Found` prints 1e300 as written, not as 301 digits.
             AnimationError::OutOfRange { key, value, allowed } => {
+                let value = Found::Float(*value);
+                write!(f, "animation setting {key} = {value} is out of range (allowed: {allowed})")
+            }
+            AnimationError::IntegerOutOfRange { key, value, allowed } => {
                 write!(f, "animation setting {key} = {value} is out of range (allowed: {allowed})")
             }
             AnimationError::Exclusive { key, other } => {
@@ -628,17 +647,20 @@ impl AnimationSettings {
         check("noise.cutoff", n.cutoff, n.cutoff > 0.0, "> 0 (fc = cutoff / K)")?;
         let s = &self.sampling;
         check("sampling.fluctuation", s.fluctuation, (0.0..=1.0).contains(&s.fluctuation), "0..=1")?;
-        // A, σ and the clock are U16F16 in the blob.
-        let q16_limit = CLOCK_AND_SPEED_LIMIT as f64;
+        // A, σ and the windows are U16F16 in the blob: checked as rounded there, so that a value
+        // just below the limit cannot round up to a saturated one, nor a tiny one down to 0.
+        let q16_positive = |v: f64| checked_to_q16(v).is_some_and(|q| q >= 1);
         if let Some(a) = s.speed {
-            let allowed = format!("> 0 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row");
-            check("sampling.speed", a, a > 0.0 && a < q16_limit, &allowed)?;
+            let allowed = format!(">= 1/65536 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row (Q16.16)");
+            check("sampling.speed", a, q16_positive(a), &allowed)?;
         }
         let f = &self.filter;
-        check("filter.sigma", f.sigma, f.sigma > 0.0 && f.sigma < q16_limit, "> 0 cells")?;
-        let windows = 1.0..=MAX_WINDOW_CELLS as f64;
-        check("filter.window_x", f.window_x, windows.contains(&f.window_x), WINDOW_CELLS_RANGE)?;
-        check("filter.window_z", f.window_z, windows.contains(&f.window_z), WINDOW_CELLS_RANGE)?;
+        let sigma_allowed = format!(">= 1/65536 and < {CLOCK_AND_SPEED_LIMIT} cells (Q16.16)");
+        check("filter.sigma", f.sigma, q16_positive(f.sigma), &sigma_allowed)?;
+        let windows = Q16_ONE..=MAX_WINDOW_CELLS * Q16_ONE;
+        let window = |w: f64| checked_to_q16(w).is_some_and(|q| windows.contains(&q));
+        check("filter.window_x", f.window_x, window(f.window_x), WINDOW_CELLS_RANGE)?;
+        check("filter.window_z", f.window_z, window(f.window_z), WINDOW_CELLS_RANGE)?;
         let bits = f.max_weight_bits_x;
         check(
             "filter.max_weight_bits_x",

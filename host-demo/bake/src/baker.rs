@@ -27,7 +27,7 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use waveslice_core::blob::{BlobWriter, HeaderFields, Scene, blob_len, ripple_scale};
-use waveslice_core::fixed_point::{Q14_ONE, fluctuation_to_q14, from_q14, from_q16, to_q16};
+use waveslice_core::fixed_point::{Q14_ONE, checked_to_q16, fluctuation_to_q14, from_q14, from_q16, to_q16};
 use waveslice_core::limits::{
     CLOCK_AND_SPEED_LIMIT, FRAMES_RANGE, MAX_COLUMN_WEIGHT, MAX_FRAMES, MAX_WEIGHT_BITS,
 };
@@ -130,6 +130,18 @@ impl fmt::Display for BakeError {
             BakeError::NoiseTables { expected, got } => {
                 write!(f, "{got} noise tables given, the scene needs {expected} (one per ripple direction)")
             }
+            // Named as the animation file's keys: these are settings, not a blob's header.
+            BakeError::Scene(waveslice_core::BlobError::OutOfRange { field, found, allowed }) => {
+                let (table, key) = match *field {
+                    "length_z" => ("mesh.", "length_z"),
+                    "length_x" => ("frames.toml ", "length_x"),
+                    other => ("scene.", other),
+                };
+                write!(
+                    f,
+                    "[scene] settings for these frames: {table}{key} = {found} is out of range (allowed: {allowed})"
+                )
+            }
             BakeError::Scene(e) => write!(f, "[scene] settings for these frames: {e}"),
             BakeError::NoiseShape { expected, got } => {
                 write!(f, "noise table has {got} entries, expected noise.rows x slices.count = {expected}")
@@ -139,7 +151,11 @@ impl fmt::Display for BakeError {
                 "sampling.fluctuation = {fluctuation} times max|N| = {max_abs} of noise table {table} exceeds 1 (constraint 6): lower F"
             ),
             BakeError::OutOfRange { key, value, allowed } => {
-                write!(f, "{key} = {value} is out of range (allowed: {allowed})")
+                write!(
+                    f,
+                    "{key} = {} is out of range (allowed: {allowed})",
+                    waveslice_core::Found::Float(*value)
+                )
             }
             BakeError::Noise(_) => write!(f, "[noise] settings"),
             BakeError::Settings(e) => write!(f, "{e}"),
@@ -299,12 +315,13 @@ fn quantised_noise(settings: &AnimationSettings, noise: NoiseGrid<'_>) -> Result
 /// A in frames per noise row for these frames (the default depends on their `dt`).
 fn checked_speed(settings: &AnimationSettings, dt: f64) -> Result<f64, BakeError> {
     let speed = settings.speed(dt);
-    if !(speed > 0.0 && speed < CLOCK_AND_SPEED_LIMIT as f64) {
+    // Checked as stored (Q16.16, rounded): a value that rounds to 0 or past the limit is refused.
+    if checked_to_q16(speed).is_none_or(|q| q == 0) {
         return Err(BakeError::OutOfRange {
             key: "sampling.speed",
             value: speed,
             allowed: format!(
-                "> 0 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row (the default is 4 / dt)"
+                ">= 1/65536 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row (Q16.16; the default is 4 / dt)"
             ),
         });
     }

@@ -28,8 +28,8 @@
 
 use std::fmt;
 
-use waveslice_core::Blob;
 use waveslice_core::profile::{MAX_HEIGHT_QUANTA, columns_in_window};
+use waveslice_core::{Blob, Found};
 use waveslice_frames::{FrameScales, SurfaceFrame};
 
 use crate::animation::{AnimationSettings, LoopSettings, Overlap};
@@ -62,8 +62,9 @@ pub enum LoopError {
         key: &'static str,
         /// Its value, in the key's unit.
         value: f64,
-        /// The overlap in frames.
-        overlap_frames: usize,
+        /// The overlap in frames (rounded; a float, since `1e300` seconds are more frames
+        /// than any integer holds).
+        overlap_frames: f64,
         /// Frames given.
         frames: usize,
         /// The longest overlap these frames allow, frames.
@@ -80,15 +81,19 @@ impl fmt::Display for LoopError {
                 f,
                 "[loop]: the scene has {frames} frames, too short to hold a loop (allowed: at least {needed} frames)"
             ),
+            // `Found` prints the value as written (1e300, not 301 digits).
             LoopError::OverlapUnderOneFrame { key, value, dt } => write!(
                 f,
-                "{key} = {value} is out of range: it rounds to 0 frames at dt = {dt} s (allowed: at least one frame, >= {} s)",
+                "{key} = {} is out of range: it rounds to 0 frames at dt = {dt} s (allowed: at least one frame, >= {} s)",
+                Found::Float(value),
                 dt / 2.0
             ),
             LoopError::OverlapTooLong { key, value, overlap_frames, frames, max_frames, dt } => write!(
                 f,
-                "{key} = {value} is out of range: {overlap_frames} frames, more than a third of the {frames} frames \
+                "{key} = {} is out of range: {} frames, more than a third of the {frames} frames \
                  (allowed: at most {max_frames} frames = {} s)",
+                Found::Float(value),
+                Found::Float(overlap_frames),
                 max_frames as f64 * dt
             ),
         }
@@ -240,12 +245,13 @@ pub fn plan_loop(
         return Err(LoopError::SceneTooShort { frames: count, needed: MIN_LOOP_FRAMES });
     }
     let given = looping.overlap();
-    let overlap = match given {
-        Overlap::Frames(f) => f as usize,
-        // `as` saturates: an overlap of 1e300 s is that many frames too long, not a wrap.
-        Overlap::Seconds(s) => libm::round(s / scales.dt) as usize,
+    // In frames, as a float until it is known to be in range: an overlap of 1e300 s is
+    // 1e302 frames, which no integer holds.
+    let overlap_f = match given {
+        Overlap::Frames(f) => f64::from(f),
+        Overlap::Seconds(s) => libm::round(s / scales.dt),
     };
-    if overlap == 0 {
+    if overlap_f.is_nan() || overlap_f < 1.0 {
         return Err(LoopError::OverlapUnderOneFrame {
             key: given.key(),
             value: given.value(),
@@ -253,16 +259,18 @@ pub fn plan_loop(
         });
     }
     let max_frames = count / 3;
-    if overlap > max_frames {
+    if overlap_f > max_frames as f64 {
         return Err(LoopError::OverlapTooLong {
             key: given.key(),
             value: given.value(),
-            overlap_frames: overlap,
+            overlap_frames: overlap_f,
             frames: count,
             max_frames,
             dt: scales.dt,
         });
     }
+    // 1 <= L <= S / 3: exact as an integer.
+    let overlap = overlap_f as usize;
     // 3L <= S, so last >= 2L >= first's lower bound: at least one candidate.
     let last = count - overlap;
     let first = (2 * overlap).max(last.saturating_sub(count / 3));

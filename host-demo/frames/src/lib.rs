@@ -121,8 +121,9 @@ impl fmt::Display for FramesError {
             FramesError::Read { path, .. } => write!(f, "cannot read {}", path.display()),
             FramesError::Write { path, .. } => write!(f, "cannot write {}", path.display()),
             FramesError::Scales { path, message } => write!(f, "{}: {message}", path.display()),
+            // `{:?}` prints 1e300 as written, not as 301 digits.
             FramesError::ScaleOutOfRange { key, value, allowed } => {
-                write!(f, "frames.toml: {key} = {value} is out of range (allowed: {allowed})")
+                write!(f, "frames.toml: {key} = {value:?} is out of range (allowed: {allowed})")
             }
             FramesError::Misnumbered { path, expected } => write!(
                 f,
@@ -254,7 +255,7 @@ pub fn parse_frame_csv(
             let v: f64 =
                 field.parse().map_err(|_| bad(line, format!("{name} = `{field}` is not a number")))?;
             if !v.is_finite() {
-                return Err(bad(line, format!("{name} = {v} is not finite")));
+                return Err(bad(line, format!("{name} = {field} is not finite")));
             }
             Ok(Some(v))
         };
@@ -263,16 +264,19 @@ pub fn parse_frame_csv(
         };
         let x = required(0, "x")?;
         let y = required(1, "y")?;
+        // The values as the file gives them (1e300, not 301 digits).
+        let given = |i: usize| record.get(i).unwrap_or("");
         if !(0.0..=length_x).contains(&x) {
-            return Err(bad(line, format!("x = {x} m lies outside the domain [0, {length_x}] m")));
+            return Err(bad(line, format!("x = {} m lies outside the domain [0, {length_x}] m", given(0))));
         }
         if (y - rest_level).abs() > length_x {
             let (low, high) = (rest_level - length_x, rest_level + length_x);
             return Err(bad(
                 line,
                 format!(
-                    "y = {y} m lies more than length_x = {length_x} m from the rest level {rest_level} m \
-                     (allowed: [{low}, {high}] m)"
+                    "y = {} m lies more than length_x = {length_x} m from the rest level {rest_level} m \
+                     (allowed: [{low}, {high}] m)",
+                    given(1)
                 ),
             ));
         }

@@ -185,7 +185,7 @@ fn a_loop_the_frames_cannot_hold_is_a_typed_error_naming_the_key_and_value() {
         Err(
             e @ BakeError::Loop(LoopError::OverlapTooLong {
                 key: "loop.overlap_frames",
-                overlap_frames: 86,
+                overlap_frames: 86.0,
                 frames: 256,
                 max_frames: 85,
                 ..
@@ -205,10 +205,22 @@ fn a_loop_the_frames_cannot_hold_is_a_typed_error_naming_the_key_and_value() {
     match bake_sequence(&sequence, &looped(&settings, 2.0)) {
         Err(
             e @ BakeError::Loop(LoopError::OverlapTooLong {
-                key: "loop.overlap_s", overlap_frames: 100, ..
+                key: "loop.overlap_s",
+                overlap_frames: 100.0,
+                ..
             }),
         ) => {
             assert!(e.to_string().contains("loop.overlap_s = 2"), "{e}");
+        }
+        other => panic!("expected the overlap refused, got {other:?}"),
+    }
+    // More frames than any integer holds: the value as given, and the frames as a float (an
+    // `as usize` saturated them to 18446744073709551615).
+    match bake_sequence(&sequence, &looped(&settings, 1e300)) {
+        Err(e @ BakeError::Loop(LoopError::OverlapTooLong { key: "loop.overlap_s", .. })) => {
+            let text = e.to_string();
+            assert!(text.contains("loop.overlap_s = 1e300 is out of range: 5"), "{text}");
+            assert!(text.contains("e301 frames") && !text.contains("18446744073709551615"), "{text}");
         }
         other => panic!("expected the overlap refused, got {other:?}"),
     }
@@ -241,9 +253,6 @@ fn bad_loop_settings_are_refused_by_key_and_value() {
         ("overlap_s = 0.0", "loop.overlap_s", 0.0),
         ("overlap_s = -0.5", "loop.overlap_s", -0.5),
         ("overlap_s = inf", "loop.overlap_s", f64::INFINITY),
-        ("overlap_frames = 0", "loop.overlap_frames", 0.0),
-        ("overlap_frames = -3", "loop.overlap_frames", -3.0),
-        ("overlap_frames = 30000", "loop.overlap_frames", 30000.0),
     ];
     for (line, key, value) in out_of_range {
         let text = format!("{wrap}{line}");
@@ -254,6 +263,18 @@ fn bad_loop_settings_are_refused_by_key_and_value() {
                 assert!(e.to_string().contains(key), "{e}");
             }
             other => panic!("{text}: expected {key} out of range, got {other:?}"),
+        }
+    }
+    // Frame counts stay integers, printed exactly (as a float, i64::MAX showed as
+    // 9223372036854775808).
+    for value in [0, -3, 30000, i64::MAX, i64::MIN] {
+        let text = format!("{wrap}overlap_frames = {value}");
+        match AnimationSettings::from_toml_str(&text, "anim.toml") {
+            Err(e @ AnimationError::IntegerOutOfRange { key: "loop.overlap_frames", value: v, .. }) => {
+                assert_eq!(v, value, "{text}");
+                assert!(e.to_string().contains(&format!("loop.overlap_frames = {value} ")), "{e}");
+            }
+            other => panic!("{text}: expected loop.overlap_frames out of range, got {other:?}"),
         }
     }
     let nan = AnimationSettings::from_toml_str(&format!("{wrap}overlap_s = nan"), "anim.toml");

@@ -5,3 +5,4 @@ mod fbm_oracles;
 mod loop_bake;
 mod reference_oracles;
 mod scene_bake;
+mod settings_rounding;

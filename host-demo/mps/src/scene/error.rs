@@ -115,7 +115,9 @@ impl fmt::Display for SceneError {
                 "{origin}: exactly one of [dam_break], [hydrostatic], [surging], [wavemaker], \
                  [ripple] is required, found {found}"
             ),
+            // `Found` prints 1e300 as written, not as 301 digits.
             SceneError::OutOfRange { key, value, allowed } => {
+                let value = waveslice_core::Found::Float(*value);
                 write!(f, "`{key}` = {value} is out of range: allowed {allowed}")
             }
             SceneError::SpacingDoesNotFill { key, length, spacing } => write!(

@@ -114,16 +114,17 @@ pub fn write_height_png(
     low: f64,
     high: f64,
 ) -> io::Result<()> {
-    let file = io::BufWriter::new(fs::File::create(path)?);
-    let mut encoder = png::Encoder::new(file, field.columns as u32, field.rows as u32);
-    encoder.set_color(png::ColorType::Grayscale);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header().map_err(io::Error::other)?;
     let span = (high - low).max(1e-12);
     let pixels: Vec<u8> =
         metres.iter().map(|&y| (((y - low) / span).clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-    writer.write_image_data(&pixels).map_err(io::Error::other)?;
-    writer.finish().map_err(io::Error::other)
+    waveslice_files::write_with(path, |file| {
+        let mut encoder = png::Encoder::new(file, field.columns as u32, field.rows as u32);
+        encoder.set_color(png::ColorType::Grayscale);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(io::Error::other)?;
+        writer.write_image_data(&pixels).map_err(io::Error::other)?;
+        writer.finish().map_err(io::Error::other)
+    })
 }
 
 /// What the demo wrote.

@@ -354,7 +354,11 @@ fn picture(
     image
         .save(&images.join(format!("{}.png", entry.name)))
         .map_err(|e| GalleryError::Show(ShowError::Render(e)))?;
-    let scratch = images.join(format!(".{}-animation", entry.name));
+    // A scratch directory of its own under a random name: a link planted at a fixed name
+    // would send the animation elsewhere.
+    let scratch_dir = waveslice_files::scratch_dir_in(images, &format!(".{}-animation.", entry.name))
+        .map_err(|source| GalleryError::Write { path: images.to_path_buf(), source })?;
+    let scratch = scratch_dir.path().to_path_buf();
     let animated = ShowOptions {
         width: options.animation.0,
         height: options.animation.1,
@@ -370,7 +374,7 @@ fn picture(
         let target = images.join(format!("{}-animation.png", entry.name));
         fs::rename(&written, &target).map_err(|source| GalleryError::Write { path: target, source })?;
     }
-    let _ = fs::remove_dir(&scratch);
+    drop(scratch_dir);
     Ok(Shown {
         name: entry.name,
         title: entry.title,

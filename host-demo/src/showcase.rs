@@ -157,9 +157,8 @@ pub fn check_output_dir(dir: &Path) -> Result<(), OutputDirError> {
         return Err(output(std::io::Error::new(kind, "a file of that name exists")));
     }
     fs::create_dir_all(dir).map_err(output)?;
-    let probe = dir.join(".waveslice-write-probe");
-    fs::write(&probe, b"").map_err(output)?;
-    fs::remove_file(&probe).map_err(output)
+    // Under a random name: a link planted at a fixed probe name would be written through.
+    waveslice_files::probe_writable(dir).map_err(output)
 }
 
 /// `count` clocks evenly spread over `[0, last_frame_clock)`, the clocks every rendered

@@ -22,9 +22,6 @@
 //! the integer `(Num, Den)` stage, and the report says what was chosen ([`LoopReport`]).
 
 use std::fmt;
-use std::fs;
-use std::io::{self, Write};
-use std::path::Path;
 
 use waveslice_core::blob::{BlobWriter, HeaderFields, Scene, blob_len, ripple_scale};
 use waveslice_core::fixed_point::{Q14_ONE, checked_to_q16, fluctuation_to_q14, from_q14, from_q16, to_q16};
@@ -541,23 +538,9 @@ pub fn bake_sequence(
     bake(&sequence.frames, &sequence.scales, settings, &noise_grids(&tables))
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
-/// synced, then renamed over the target. A reader sees the old file or the new one, never half.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| io::Error::other("output path has no file name"))?;
-    let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
-    let result = (|| {
-        let mut file = fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
-}
+/// Writes `bytes` to `path` atomically, never through a planted link: the host crates' one
+/// output writer ([`waveslice_files`]), here where the commands have always found it.
+pub use waveslice_files::write_atomically;
 
 #[cfg(test)]
 mod tests {

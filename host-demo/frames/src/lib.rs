@@ -25,6 +25,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
+use waveslice_files::write_atomically;
 
 /// One stored simulation instant (SPEC §3): surface particles `(x, y)` and splash particles
 /// `(x, y, vx, vy)`, in metres and metres per second, in the 2D simulation plane
@@ -299,7 +300,7 @@ pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), Fram
     let toml_path = dir.join("frames.toml");
     let text = toml::to_string(&sequence.scales)
         .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
-    fs::write(&toml_path, text).map_err(write_error(&toml_path))?;
+    write_atomically(&toml_path, text.as_bytes()).map_err(write_error(&toml_path))?;
     for (index, frame) in sequence.frames.iter().enumerate() {
         let path = dir.join(frame_file_name(index));
         let mut out = String::with_capacity(32 * (frame.surface.len() + frame.splash.len()) + 16);
@@ -311,7 +312,7 @@ pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), Fram
         for [x, y, vx, vy] in &frame.splash {
             out.push_str(&format!("{x:?},{y:?},splash,{vx:?},{vy:?}\n"));
         }
-        fs::write(&path, out).map_err(write_error(&path))?;
+        write_atomically(&path, out.as_bytes()).map_err(write_error(&path))?;
     }
     Ok(())
 }

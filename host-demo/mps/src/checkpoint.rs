@@ -21,8 +21,7 @@
 
 use std::borrow::Cow;
 use std::fmt;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use waveslice_frames::SurfaceFrame;
 
@@ -331,21 +330,13 @@ pub(crate) fn decode(bytes: &[u8], scene_digest: &[u8; 32]) -> Result<State<'sta
     if payload.bytes.is_empty() { Ok(state) } else { Err(CheckpointError::Malformed) }
 }
 
-/// Writes the checkpoint atomically: to `path.tmp`, synced, then renamed over `path`.
+/// Writes the checkpoint atomically, under a random temporary name that a planted link cannot
+/// redirect ([`waveslice_files::write_atomically`]), synced, then renamed over `path`.
 ///
 /// # Errors
 /// [`CheckpointError::Io`].
 pub(crate) fn write(path: &Path, scene_digest: &[u8; 32], state: &State<'_>) -> Result<(), CheckpointError> {
-    let bytes = encode(scene_digest, state);
-    let mut temp = path.as_os_str().to_owned();
-    temp.push(".tmp");
-    let temp = PathBuf::from(temp);
-    {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(&bytes)?;
-        file.sync_all()?;
-    }
-    std::fs::rename(&temp, path)?;
+    waveslice_files::write_atomically(path, &encode(scene_digest, state))?;
     Ok(())
 }
 

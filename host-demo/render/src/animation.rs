@@ -9,6 +9,8 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
+use waveslice_files::AtomicFile;
+
 use super::error::RenderError;
 use super::png_target::PngTarget;
 
@@ -20,6 +22,8 @@ pub struct ApngWriter {
     frames: u32,
     pushed: u32,
     writer: png::Writer<BufWriter<File>>,
+    /// The file `writer` fills (through a second handle), renamed into place by `finish`.
+    file: AtomicFile,
 }
 
 impl std::fmt::Debug for ApngWriter {
@@ -52,9 +56,11 @@ impl ApngWriter {
             return Err(RenderError::ZeroFrameDelay);
         }
         let png_error = |error| RenderError::from_png(path, error);
-        let file =
-            File::create(path).map_err(|source| RenderError::Io { path: path.to_path_buf(), source })?;
-        let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
+        let io = |source| RenderError::Io { path: path.to_path_buf(), source };
+        // Written beside `path` under a random name and renamed over it when finished: never
+        // through a planted link, and no half animation at `path` if a frame fails.
+        let file = AtomicFile::create(path).map_err(io)?;
+        let mut encoder = png::Encoder::new(file.writer().map_err(io)?, width, height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
         // fdeflate: with the structured environment, the default (`Balanced`) deflate took a
@@ -65,7 +71,7 @@ impl ApngWriter {
         encoder.set_animated(frames, 0).map_err(png_error)?;
         encoder.set_frame_delay(delay_ms, 1000).map_err(png_error)?;
         let writer = encoder.write_header().map_err(png_error)?;
-        Ok(ApngWriter { path: path.to_path_buf(), size: (width, height), frames, pushed: 0, writer })
+        Ok(ApngWriter { path: path.to_path_buf(), size: (width, height), frames, pushed: 0, writer, file })
     }
 
     /// Compresses the next frame into the file; it must have the animation's size.
@@ -93,8 +99,10 @@ impl ApngWriter {
         if self.pushed != self.frames {
             return Err(RenderError::MissingFrames { declared: self.frames, pushed: self.pushed });
         }
-        let path = self.path;
-        self.writer.finish().map_err(|e| RenderError::from_png(&path, e))
+        let ApngWriter { path, writer, file, .. } = self;
+        // Flushes the buffered handle, so that the commit syncs every byte.
+        writer.finish().map_err(|e| RenderError::from_png(&path, e))?;
+        file.commit().map_err(|source| RenderError::Io { path, source })
     }
 }
 
@@ -102,7 +110,7 @@ impl ApngWriter {
 /// `delay_ms` milliseconds.
 ///
 /// All frames must have the size of the first; the checks run before the file is created, so
-/// bad input leaves no partial file behind. A write failure part-way can leave a truncated file.
+/// bad input leaves no partial file behind, and a write failure part-way leaves `path` as it was.
 pub fn write_apng(path: &Path, frames: &[PngTarget], delay_ms: u16) -> Result<(), RenderError> {
     let first = frames.first().ok_or(RenderError::NoFrames)?;
     let expected = (first.width(), first.height());

@@ -3,8 +3,7 @@
 //! Pixels outside the image are clipped (ignored), as a real display would; the strict
 //! checks belong to the test mock, not here.
 
-use std::fs::File;
-use std::io::BufWriter;
+use std::io::Write;
 use std::path::Path;
 
 use embedded_graphics::pixelcolor::Rgb888;
@@ -80,11 +79,20 @@ impl PngTarget {
         self.rgb.chunks_exact(3).map(|rgb| Rgb888::new(rgb[0], rgb[1], rgb[2]))
     }
 
-    /// Write the image as an 8-bit RGB PNG at `path` (created or truncated).
+    /// Write the image as an 8-bit RGB PNG at `path`, replacing it atomically and never
+    /// through a planted link ([`waveslice_files::AtomicFile`]).
     pub fn save(&self, path: &Path) -> Result<(), RenderError> {
-        let file =
-            File::create(path).map_err(|source| RenderError::Io { path: path.to_path_buf(), source })?;
-        let mut encoder = png::Encoder::new(BufWriter::new(file), self.width, self.height);
+        let io = |source| RenderError::Io { path: path.to_path_buf(), source };
+        let file = waveslice_files::AtomicFile::create(path).map_err(io)?;
+        let mut out = file.writer().map_err(io)?;
+        self.encode(path, &mut out)?;
+        out.flush().map_err(io)?;
+        drop(out);
+        file.commit().map_err(io)
+    }
+
+    fn encode(&self, path: &Path, out: &mut impl Write) -> Result<(), RenderError> {
+        let mut encoder = png::Encoder::new(out, self.width, self.height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
         // fdeflate: with the structured environment, the default (`Balanced`) deflate took a

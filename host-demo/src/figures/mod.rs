@@ -22,7 +22,6 @@ mod side_view;
 
 pub use error::FiguresError;
 
-use std::fs;
 use std::path::{Path, PathBuf};
 
 use embedded_graphics::Pixel;
@@ -498,7 +497,7 @@ pub fn write_figures(
         ];
         lines.extend(captioned.iter().map(|(text, _)| format!("  {text}")));
         let text = dir.join(format!("{}.txt", figure.name));
-        fs::write(&text, lines.join("\n") + "\n")
+        waveslice_files::write_atomically(&text, (lines.join("\n") + "\n").as_bytes())
             .map_err(|source| FiguresError::Notes { path: text.clone(), source })?;
         written.push(FigureNotes { image, text, lines, tiles: notes });
     }

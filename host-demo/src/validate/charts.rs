@@ -56,13 +56,15 @@ where
 
 /// Writes an RGB8 buffer as PNG.
 fn save_png(path: &Path, buffer: &[u8], width: u32, height: u32) -> Result<PathBuf, ValidateError> {
-    let file = std::fs::File::create(path).map_err(|e| chart_error(path, e))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header().map_err(|e| chart_error(path, e))?;
-    writer.write_image_data(buffer).map_err(|e| chart_error(path, e))?;
-    writer.finish().map_err(|e| chart_error(path, e))?;
+    waveslice_files::write_with(path, |file| {
+        let mut encoder = png::Encoder::new(file, width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+        writer.write_image_data(buffer).map_err(std::io::Error::other)?;
+        writer.finish().map_err(std::io::Error::other)
+    })
+    .map_err(|e| chart_error(path, e))?;
     Ok(path.to_path_buf())
 }
 

@@ -48,3 +48,63 @@ fn the_demo_refuses_its_frame_count_before_baking() {
     assert!(stderr.contains("--frames 1000000000 is out of range"), "{stderr}");
     assert!(!out.join("scene.wsb").exists(), "the demo baked before refusing its frame count");
 }
+
+/// Every output is a new file renamed into place: a link planted at an output's name is
+/// replaced, and the file it points to is left alone (the PNG frames, the animation and the
+/// noise CSV were written through such a link).
+#[cfg(unix)]
+#[test]
+fn outputs_replace_a_planted_link_instead_of_writing_through_it() {
+    use std::os::unix::fs::symlink;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let victim = dir.path().join("victim");
+    std::fs::write(&victim, "keep me").expect("write");
+    let out = dir.path().join("render");
+    std::fs::create_dir(&out).expect("mkdir");
+    for name in ["frame_0000.png", "animation.png"] {
+        symlink(&victim, out.join(name)).expect("plant");
+    }
+    let noise = dir.path().join("noise.csv");
+    let csv = dir.path().join("heights.csv");
+    symlink(&victim, &noise).expect("plant");
+    symlink(&victim, &csv).expect("plant");
+    let runs = [
+        waveslice(&[
+            "render",
+            &tiny(),
+            "-o",
+            out.to_str().expect("utf-8"),
+            "--frames",
+            "2",
+            "--size",
+            "32x16",
+            "--animated",
+        ]),
+        waveslice(&[
+            "noise",
+            "--seed",
+            "1",
+            "--rows",
+            "4",
+            "--slices",
+            "4",
+            "--beta",
+            "2",
+            "--cutoff",
+            "2",
+            "--filter",
+            "lpf",
+            "-o",
+            noise.to_str().expect("utf-8"),
+        ]),
+        waveslice(&["heights", &tiny(), "--tau", "1", "-o", csv.to_str().expect("utf-8")]),
+    ];
+    for run in &runs {
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    }
+    assert_eq!(std::fs::read_to_string(&victim).expect("victim"), "keep me");
+    for written in [out.join("frame_0000.png"), out.join("animation.png"), noise, csv] {
+        let kind = std::fs::symlink_metadata(&written).expect("written").file_type();
+        assert!(kind.is_file(), "{} is still a link", written.display());
+    }
+}

@@ -1,7 +1,7 @@
 //! The synthesised table: periodic and bilinear lookup, the monotonicity figures of SPEC §5,
 //! and CSV output.
 
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
 use std::path::Path;
 
 /// A periodic `T × K` noise table, row-major (`values[i * slices + k] = N(i, k)`).
@@ -102,15 +102,16 @@ impl NoiseTable {
 /// Writes the table as CSV: `T` lines of `K` comma-separated values, each printed with
 /// Rust's shortest round-trip form (`{:?}`), so parsing gives back the same bits.
 pub fn write_csv(table: &NoiseTable, path: impl AsRef<Path>) -> io::Result<()> {
-    let mut out = BufWriter::new(std::fs::File::create(path)?);
-    for row in table.values.chunks(table.slices) {
-        for (k, value) in row.iter().enumerate() {
-            if k > 0 {
-                out.write_all(b",")?;
+    waveslice_files::write_with(path.as_ref(), |out| {
+        for row in table.values.chunks(table.slices) {
+            for (k, value) in row.iter().enumerate() {
+                if k > 0 {
+                    out.write_all(b",")?;
+                }
+                write!(out, "{value:?}")?;
             }
-            write!(out, "{value:?}")?;
+            out.write_all(b"\n")?;
         }
-        out.write_all(b"\n")?;
-    }
-    out.flush()
+        Ok(())
+    })
 }

@@ -91,7 +91,12 @@ pub(crate) fn check_output_file(output: &Path) -> Result<()> {
 pub(crate) fn bake_frames(dir: &Path, animation: Option<&Path>, output: &Path) -> Result<()> {
     let settings = match animation {
         Some(path) => {
-            let text = fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            let limit = waveslice_files::Limit {
+                bytes: waveslice_bake::animation::MAX_ANIMATION_FILE_BYTES,
+                what: "animation file",
+            };
+            let text = waveslice_files::read_regular_text(path, &limit)
+                .with_context(|| format!("cannot read {}", path.display()))?;
             AnimationSettings::from_toml_str(&text, &path.display().to_string())?
         }
         None => AnimationSettings::default(),

@@ -1,6 +1,5 @@
 //! Reading a blob file the commands take: header first, then the rest, checked.
 
-use std::fs;
 use std::path::Path;
 
 use anyhow::{Context, Result};
@@ -14,8 +13,10 @@ use waveslice_core::blob::{HEADER_READ_LEN, check_header};
 pub(crate) fn read_blob(path: &Path) -> Result<Vec<u8>> {
     use std::io::Read;
     let context = || format!("cannot read blob {}", path.display());
-    let mut file = fs::File::open(path).with_context(context)?;
-    let length = file.metadata().with_context(context)?.len();
+    // A regular file (not a link to a device or a FIFO), no longer than a blob's u32 total_len.
+    let limit = waveslice_files::Limit { bytes: u64::from(u32::MAX), what: "blob" };
+    let mut file = waveslice_files::open_regular(path, &limit).with_context(context)?;
+    let length = file.len().with_context(context)?;
     let mut header = Vec::with_capacity(usize::from(HEADER_READ_LEN));
     file.by_ref().take(u64::from(HEADER_READ_LEN)).read_to_end(&mut header).with_context(context)?;
     check_header(&header, length).with_context(|| format!("{} is not a valid blob", path.display()))?;

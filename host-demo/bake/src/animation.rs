@@ -60,6 +60,11 @@
 use std::fmt;
 
 use serde::Deserialize;
+
+/// The largest animation file, bytes (1 MiB; every key fits in a few hundred). A larger
+/// file, or one that is not a regular file once links are followed, is refused before it is
+/// read ([`waveslice_files::read_regular_text`]).
+pub const MAX_ANIMATION_FILE_BYTES: u64 = 1 << 20;
 // The animation file names these by the core's names ("clamp", "lpf", …): one set of enums.
 pub use waveslice_core::FramePolicy;
 pub use waveslice_core::blob::NoiseFilter;

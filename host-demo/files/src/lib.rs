@@ -150,7 +150,7 @@ impl Limit {
         };
         io::Error::new(
             io::ErrorKind::FileTooLarge,
-            format!("{size}, larger than the {} a {} may have", bytes_in_words(self.bytes), self.what),
+            format!("{size}, over the {} limit of {}", self.what, bytes_in_words(self.bytes)),
         )
     }
 }
@@ -186,14 +186,10 @@ fn kind_of(file_type: fs::FileType) -> &'static str {
     if file_type.is_dir() { "a directory" } else { "not a regular file" }
 }
 
-fn not_regular(file_type: fs::FileType, limit: &Limit) -> io::Error {
+fn not_regular(file_type: fs::FileType) -> io::Error {
     io::Error::new(
         io::ErrorKind::InvalidInput,
-        format!(
-            "is {} (after following links), not a regular file: a {} must be one",
-            kind_of(file_type),
-            limit.what
-        ),
+        format!("is {} (after following links), not a regular file", kind_of(file_type)),
     )
 }
 
@@ -246,13 +242,13 @@ pub fn open_regular(path: &Path, limit: &Limit) -> io::Result<BoundedFile> {
     // and the message should be the same.
     let before = fs::metadata(path)?;
     if !before.is_file() {
-        return Err(not_regular(before.file_type(), limit));
+        return Err(not_regular(before.file_type()));
     }
     let file = open_nonblocking(path)?;
     // The file as opened, whatever the path names now.
     let opened = file.metadata()?;
     if !opened.is_file() {
-        return Err(not_regular(opened.file_type(), limit));
+        return Err(not_regular(opened.file_type()));
     }
     if opened.len() > limit.bytes {
         return Err(limit.too_large(opened.len(), false));

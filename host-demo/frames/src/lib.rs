@@ -16,6 +16,12 @@
 //! no water in a tank rises or sinks by more than the tank's length; such a value is a unit or
 //! export mistake, and one of them would set the blob's height quantum and flatten every
 //! other height). Every error names the file and line.
+//!
+//! `frames.toml` and every frame file must be regular files once links are followed (a link
+//! to `/dev/zero`, a FIFO or a directory named `00000.csv` is refused by name before it is
+//! read), `frames.toml` at most [`MAX_SCALES_FILE_BYTES`], a frame file at most
+//! [`MAX_FRAME_FILE_BYTES`] with lines of at most [`MAX_FRAME_LINE_BYTES`]; files are read
+//! through a cap at those limits, so a file that grows while it is read is refused too.
 
 pub mod synthetic;
 
@@ -25,7 +31,18 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use waveslice_files::write_atomically;
+use waveslice_files::{Limit, open_regular, read_regular_text, write_atomically};
+
+/// The largest `frames.toml`, bytes (1 MiB; the file holds three numbers).
+pub const MAX_SCALES_FILE_BYTES: u64 = 1 << 20;
+/// The largest frame file, bytes (64 MiB: about two million particles at 32 bytes a row).
+pub const MAX_FRAME_FILE_BYTES: u64 = 64 << 20;
+/// The longest line of a frame file, bytes, its newline excluded (a row of five numbers in
+/// full precision is about 100).
+pub const MAX_FRAME_LINE_BYTES: usize = 1024;
+
+const SCALES_FILE: Limit = Limit { bytes: MAX_SCALES_FILE_BYTES, what: "frames.toml" };
+const FRAME_FILE: Limit = Limit { bytes: MAX_FRAME_FILE_BYTES, what: "frame file" };
 
 /// One stored simulation instant (SPEC §3): surface particles `(x, y)` and splash particles
 /// `(x, y, vx, vy)`, in metres and metres per second, in the 2D simulation plane
@@ -188,7 +205,7 @@ impl FrameScales {
 /// Reads a frames directory (see the module docs).
 pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
     let toml_path = dir.join("frames.toml");
-    let text = fs::read_to_string(&toml_path).map_err(read_error(&toml_path))?;
+    let text = read_regular_text(&toml_path, &SCALES_FILE).map_err(read_error(&toml_path))?;
     let scales: FrameScales = toml::from_str(&text)
         .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
     scales.validate()?;
@@ -218,12 +235,66 @@ pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
 /// Reads one frame file; `scales` bound the particles' x (`[0, length_x]`) and y (within
 /// `length_x` of the rest level).
 pub fn read_frame_csv(path: &Path, scales: &FrameScales) -> Result<SurfaceFrame, FramesError> {
-    let file = fs::File::open(path).map_err(|e| FramesError::Line {
-        path: path.to_path_buf(),
-        line: 1,
-        message: e.to_string(),
-    })?;
+    let file = open_regular(path, &FRAME_FILE).map_err(read_error(path))?;
     parse_frame_csv(std::io::BufReader::new(file), path, scales)
+}
+
+/// A reader that fails on a line longer than [`MAX_FRAME_LINE_BYTES`], so that the CSV
+/// parser never buffers more than one such line; it records the line's number.
+struct LineLimited<R> {
+    inner: R,
+    /// Bytes since the last newline.
+    run: usize,
+    /// Newlines read.
+    newlines: u64,
+    /// The 1-based number of the line that was too long.
+    overlong: Option<u64>,
+}
+
+impl<R: io::Read> io::Read for LineLimited<R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in buf.get(..n).unwrap_or(&[]) {
+            if b == b'\n' {
+                self.run = 0;
+                self.newlines += 1;
+            } else {
+                self.run += 1;
+                if self.run > MAX_FRAME_LINE_BYTES {
+                    self.overlong = Some(self.newlines + 1);
+                    return Err(io::Error::new(io::ErrorKind::InvalidData, "line too long"));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// A CSV reader's error as a frames error: a line over [`MAX_FRAME_LINE_BYTES`] by its
+/// number, a read that failed (or passed the file's size limit) as the I/O error, the rest
+/// with the parser's message.
+fn csv_error<R: io::Read>(
+    error: csv::Error,
+    reader: &csv::Reader<LineLimited<R>>,
+    path: &Path,
+) -> FramesError {
+    if let Some(line) = reader.get_ref().overlong {
+        return FramesError::Line {
+            path: path.to_path_buf(),
+            line,
+            message: format!(
+                "line longer than {MAX_FRAME_LINE_BYTES} bytes (allowed: at most {MAX_FRAME_LINE_BYTES})"
+            ),
+        };
+    }
+    let line = error.position().map_or(0, |p| p.line());
+    if !error.is_io_error() {
+        return FramesError::Line { path: path.to_path_buf(), line, message: error.to_string() };
+    }
+    match error.into_kind() {
+        csv::ErrorKind::Io(source) => FramesError::Read { path: path.to_path_buf(), source },
+        _ => FramesError::Line { path: path.to_path_buf(), line, message: "read failed".to_string() },
+    }
 }
 
 /// Parses one frame file's text from `input`; `path` names it in errors. What
@@ -235,18 +306,24 @@ pub fn parse_frame_csv(
 ) -> Result<SurfaceFrame, FramesError> {
     let FrameScales { length_x, rest_level, .. } = *scales;
     let bad = |line: u64, message: String| FramesError::Line { path: path.to_path_buf(), line, message };
+    let input = LineLimited { inner: input, run: 0, newlines: 0, overlong: None };
     let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(input);
-    let header = reader.headers().map_err(|e| bad(1, e.to_string()))?.clone();
+    let header = match reader.headers() {
+        Ok(header) => header.clone(),
+        Err(e) => return Err(csv_error(e, &reader, path)),
+    };
     let header: Vec<&str> = header.iter().collect();
     if header != CSV_HEADER.split(',').collect::<Vec<_>>() {
         return Err(bad(1, format!("header must be `{CSV_HEADER}`, found `{}`", header.join(","))));
     }
     let mut frame = SurfaceFrame::default();
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            bad(line, e.to_string())
-        })?;
+    let mut record = csv::StringRecord::new();
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(csv_error(e, &reader, path)),
+        }
         let line = record.position().map_or(0, |p| p.line());
         let number = |i: usize, name: &str| -> Result<Option<f64>, FramesError> {
             let field = record.get(i).unwrap_or("");

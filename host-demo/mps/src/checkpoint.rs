@@ -345,7 +345,9 @@ pub(crate) fn write(path: &Path, scene_digest: &[u8; 32], state: &State<'_>) -> 
 /// # Errors
 /// Whatever [`decode`] refuses, or [`CheckpointError::Io`].
 pub(crate) fn read(path: &Path, scene_digest: &[u8; 32]) -> Result<State<'static>, CheckpointError> {
-    decode(&std::fs::read(path)?, scene_digest)
+    // A regular file, not a link to a device; its size is its bake's state, so no cap here.
+    let limit = waveslice_files::Limit { bytes: u64::MAX, what: "checkpoint" };
+    decode(&waveslice_files::read_regular(path, &limit)?, scene_digest)
 }
 
 #[cfg(test)]

@@ -108,3 +108,108 @@ fn outputs_replace_a_planted_link_instead_of_writing_through_it() {
         assert!(kind.is_file(), "{} is still a link", written.display());
     }
 }
+
+/// `waveslice ARGS` under a 1 GB address-space cap, so that a regression that reads a device
+/// without end aborts instead of taking the machine's memory.
+#[cfg(unix)]
+fn capped(args: &[&str]) -> Output {
+    let mut script = String::from("ulimit -v 1000000; exec \"$0\"");
+    for i in 1..=args.len() {
+        script.push_str(&format!(" \"${i}\""));
+    }
+    Command::new("sh")
+        .arg("-c")
+        .arg(script)
+        .arg(env!("CARGO_BIN_EXE_waveslice"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+/// A frames directory whose `frames.toml` and two frame files are fine.
+#[cfg(unix)]
+fn frames_dir(dir: &Path) -> PathBuf {
+    let frames = dir.join("frames");
+    std::fs::create_dir(&frames).expect("mkdir");
+    std::fs::write(frames.join("frames.toml"), "length_x = 1.0\ndt = 0.01\nrest_level = 0.1\n")
+        .expect("write");
+    for i in 0..2 {
+        let rows: String = (0..=10).map(|x| format!("{},0.11,surface,,\n", f64::from(x) / 10.0)).collect();
+        std::fs::write(frames.join(format!("{i:05}.csv")), format!("x,y,kind,vx,vy\n{rows}")).expect("write");
+    }
+    frames
+}
+
+#[cfg(unix)]
+fn bake_frames(frames: &Path, animation: Option<&Path>, out: &Path) -> Output {
+    let mut args =
+        vec!["bake", "--frames", frames.to_str().expect("utf-8"), "-o", out.to_str().expect("utf-8")];
+    if let Some(a) = animation {
+        args.extend(["--animation", a.to_str().expect("utf-8")]);
+    }
+    capped(&args)
+}
+
+/// A frame file that is a link to `/dev/zero` grew `bake --frames` to all the machine's
+/// memory; a FIFO made it wait for ever; a directory named like a frame was read as one.
+#[cfg(unix)]
+#[test]
+fn frame_files_that_are_not_regular_files_are_refused_by_name() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let frames = frames_dir(dir.path());
+    let frame = frames.join("00001.csv");
+    let out = dir.path().join("out.wsb");
+    std::fs::remove_file(&frame).expect("remove");
+    std::os::unix::fs::symlink("/dev/zero", &frame).expect("link");
+    let stderr = refused(&bake_frames(&frames, None, &out));
+    assert!(stderr.contains("00001.csv") && stderr.contains("is a character device"), "{stderr}");
+    std::fs::remove_file(&frame).expect("remove");
+    assert!(Command::new("mkfifo").arg(&frame).status().expect("mkfifo").success());
+    let stderr = refused(&bake_frames(&frames, None, &out));
+    assert!(stderr.contains("00001.csv") && stderr.contains("is a FIFO"), "{stderr}");
+    std::fs::remove_file(&frame).expect("remove");
+    std::fs::create_dir(&frame).expect("mkdir");
+    let stderr = refused(&bake_frames(&frames, None, &out));
+    assert!(stderr.contains("00001.csv") && stderr.contains("is a directory"), "{stderr}");
+    // frames.toml and the animation file likewise.
+    let animation = dir.path().join("anim.toml");
+    std::os::unix::fs::symlink("/dev/zero", &animation).expect("link");
+    std::fs::remove_dir(&frame).expect("rmdir");
+    std::fs::copy(frames.join("00000.csv"), &frame).expect("copy");
+    let stderr = refused(&bake_frames(&frames, Some(&animation), &out));
+    assert!(stderr.contains("anim.toml") && stderr.contains("is a character device"), "{stderr}");
+    let scales = frames.join("frames.toml");
+    std::fs::remove_file(&scales).expect("remove");
+    std::os::unix::fs::symlink("/dev/zero", &scales).expect("link");
+    let stderr = refused(&bake_frames(&frames, None, &out));
+    assert!(stderr.contains("frames.toml") && stderr.contains("is a character device"), "{stderr}");
+}
+
+/// A frame line past the documented length is refused with its file and line number.
+#[cfg(unix)]
+#[test]
+fn an_overlong_frame_line_is_refused_by_file_and_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let frames = frames_dir(dir.path());
+    let long = format!("x,y,kind,vx,vy\n0.5,0.1,surface,,\n0.5,0.1{},surface,,\n", "0".repeat(5000));
+    std::fs::write(frames.join("00001.csv"), long).expect("write");
+    let stderr = refused(&bake_frames(&frames, None, &dir.path().join("out.wsb")));
+    assert!(stderr.contains("00001.csv:3: line longer than 1024 bytes"), "{stderr}");
+}
+
+/// A 32 MB scene file is refused from its size, before it is read (it peaked at 1.7 GB
+/// parsing before it was refused).
+#[cfg(unix)]
+#[test]
+fn a_scene_file_over_its_limit_is_refused_from_its_size() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let scene = dir.path().join("big.toml");
+    std::fs::File::create(&scene).expect("create").set_len(32 << 20).expect("sparse 32 MB");
+    let out = dir.path().join("out.wsb");
+    let stderr =
+        refused(&capped(&["bake", scene.to_str().expect("utf-8"), "-o", out.to_str().expect("utf-8")]));
+    assert!(
+        stderr.contains("big.toml: 33554432 bytes, over the scene file limit of 1 MiB (1048576 bytes)"),
+        "{stderr}"
+    );
+}

@@ -22,7 +22,10 @@ fn a_link_to_dev_zero_is_refused_as_a_device() {
     std::os::unix::fs::symlink("/dev/zero", &link).expect("link");
     let e = refused(&link);
     assert_eq!(e.kind(), ErrorKind::InvalidInput);
-    assert!(e.to_string().contains("a character device") && e.to_string().contains("test file"), "{e}");
+    assert!(
+        e.to_string().contains("is a character device (after following links), not a regular file"),
+        "{e}"
+    );
 }
 
 #[cfg(unix)]
@@ -58,10 +61,7 @@ fn a_file_over_its_limit_is_refused_from_its_size() {
     fs::write(&big, vec![b'x'; 1025]).expect("write");
     let e = refused(&big);
     assert_eq!(e.kind(), ErrorKind::FileTooLarge);
-    assert!(
-        e.to_string().contains("1025 bytes, larger than the 1 KiB (1024 bytes) a test file may have"),
-        "{e}"
-    );
+    assert!(e.to_string().contains("1025 bytes, over the test file limit of 1 KiB (1024 bytes)"), "{e}");
     let exact = dir.path().join("exact");
     fs::write(&exact, vec![b'x'; 1024]).expect("write");
     assert_eq!(read_regular(&exact, &LIMIT).expect("at the limit").len(), 1024);

@@ -47,6 +47,11 @@ pub const ANIMATION_TABLES: [&str; 7] = ["mesh", "slices", "noise", "sampling", 
 /// Relative mismatch allowed between a length and a whole number of spacings.
 pub const FILL_TOLERANCE: f64 = 0.02;
 
+/// The largest scene file, bytes (1 MiB; the bundled scenes are a few kB). A larger file, or
+/// one that is not a regular file once links are followed (a device, a FIFO, a directory),
+/// is refused before it is read.
+pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
+
 /// Fewest particles a water or wall dimension may have.
 pub const MIN_PARTICLES_ACROSS: f64 = 4.0;
 
@@ -98,12 +103,13 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Reads and validates a scene file.
+    /// Reads and validates a scene file: a regular file of at most [`MAX_SCENE_FILE_BYTES`].
     ///
     /// # Errors
     /// [`SceneError`] naming the key and the allowed range.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path)
+        let limit = waveslice_files::Limit { bytes: MAX_SCENE_FILE_BYTES, what: "scene file" };
+        let text = waveslice_files::read_regular_text(path, &limit)
             .map_err(|e| SceneError::Io { path: path.display().to_string(), source: e.into() })?;
         Scene::from_toml_str(&text, &path.display().to_string())
     }

@@ -104,6 +104,56 @@ pub enum BlobError {
         /// Frame whose index entry is wrong.
         frame: u32,
     },
+    /// The scene block after the header does not hold a valid scene of the header's
+    /// `scene_kind` (a surging blob relabelled a ripple reads its noise as a scene block).
+    SceneBlockMismatch {
+        /// The header's `scene_kind`.
+        scene_kind: u16,
+        /// The block's field that is wrong.
+        field: &'static str,
+        /// Its value.
+        found: Found,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// `total_len` agrees with the blob's length, but the sections the header's counts and
+    /// `scene_kind` imply do not fill it.
+    SectionsMismatch {
+        /// The header's `scene_kind`.
+        scene_kind: u16,
+        /// Bytes the sections of that kind and those counts take.
+        sections_len: u64,
+        /// Bytes of the blob (and its `total_len`).
+        got: u64,
+        /// The other scene kind whose sections would fill the blob exactly, if one does.
+        sized_for: Option<u16>,
+    },
+    /// A whirlpool map entry that is neither a point of the parameter plane nor the
+    /// outside-the-annulus mark.
+    MapEntryOutOfRange {
+        /// The output cell's row.
+        row: u32,
+        /// The output cell's column.
+        column: u32,
+        /// The entry's column coordinate, Q16.16.
+        x_q16: u32,
+        /// The entry's slice coordinate, Q16.16.
+        slice_q16: u32,
+        /// N: column coordinates must be at most `N − 1`.
+        columns: u16,
+        /// K: slice coordinates must be below `K`.
+        slices: u16,
+    },
+}
+
+/// The name of scene kind `code` as the header stores it.
+const fn kind_name(code: u16) -> &'static str {
+    match code {
+        0 => "surge",
+        1 => "ripple",
+        2 => "whirlpool",
+        _ => "unknown",
+    }
 }
 
 impl fmt::Display for BlobError {
@@ -145,6 +195,41 @@ impl fmt::Display for BlobError {
             BlobError::BadSplashIndex { frame } => {
                 write!(f, "splash index of frame {frame} decreases or passes splash_total")
             }
+            BlobError::SceneBlockMismatch { scene_kind, field, found, allowed } => {
+                let name = kind_name(scene_kind);
+                write!(
+                    f,
+                    "scene_kind = {scene_kind} ({name}), but the scene block after the header does not hold a \
+                     {name}'s parameters: its {field} = {found} (allowed: {allowed}); the scene kind does not \
+                     match the block (corrupted blob)"
+                )
+            }
+            BlobError::SectionsMismatch { scene_kind, sections_len, got, sized_for } => {
+                let name = kind_name(scene_kind);
+                match sized_for {
+                    Some(other) => write!(
+                        f,
+                        "scene_kind = {scene_kind} ({name}), but the blob's {got} bytes are sized for a {} scene \
+                         (kind {other}) with its scene block: the scene kind does not match the block (corrupted blob)",
+                        kind_name(other)
+                    ),
+                    None => write!(
+                        f,
+                        "the header's counts and scene_kind = {scene_kind} ({name}) make a blob of {sections_len} \
+                         bytes, but the blob and its total_len are {got}: a count or the scene kind is corrupted"
+                    ),
+                }
+            }
+            BlobError::MapEntryOutOfRange { row, column, x_q16, slice_q16, columns, slices } => write!(
+                f,
+                "whirlpool map entry of output cell (row {row}, column {column}) = (column {}, slice {}) \
+                 (Q16.16 {x_q16}, {slice_q16}) is out of range (allowed: column <= {}, slice < {slices}, or \
+                 both {} outside the annulus)",
+                Found::Float(x_q16 as f64 / 65_536.0),
+                Found::Float(slice_q16 as f64 / 65_536.0),
+                columns.saturating_sub(1),
+                u32::MAX
+            ),
         }
     }
 }
@@ -334,10 +419,24 @@ pub enum ProfileError {
         /// Its y in m.
         y: f64,
     },
-    /// A column's weight sum exceeds [`MAX_COLUMN_WEIGHT`] (32767) at the chosen weight bits.
+    /// A column's weight sum exceeds [`MAX_COLUMN_WEIGHT`] (32767) at the chosen weight bits:
+    /// too many surface particles in its x window.
     DenominatorOverflow {
         /// The mesh column.
         column: u32,
+        /// The x-weight bits the sum was formed at (1 is the fewest the format has).
+        weight_bits: u32,
+    },
+    /// A splash particle's value does not fit its `i32` record at the blob's height quantum.
+    SplashOutOfRange {
+        /// Index of the splash particle in the frame.
+        particle: u32,
+        /// `"x"`, `"y"`, `"vx"` or `"vy"`.
+        field: &'static str,
+        /// The value, m (`x`, `y`) or m/s (`vx`, `vy`).
+        value: f64,
+        /// The largest magnitude the record holds in the same unit (`y` from the rest level).
+        limit: f64,
     },
     /// The profiler's parameters are out of range.
     BadParameters {
@@ -361,11 +460,31 @@ impl fmt::Display for ProfileError {
                 f,
                 "particle {particle} at y = {y} m is beyond {MAX_HEIGHT_QUANTA} height quanta from the rest level"
             ),
-            ProfileError::DenominatorOverflow { column } => write!(
+            ProfileError::DenominatorOverflow { column, weight_bits: 1 } => write!(
                 f,
-                "column {column} holds more Gaussian weight than {MAX_COLUMN_WEIGHT} at these weight bits: \
-                 lower weight_bits_x"
+                "too many particles per column: the surface particles in column {column}'s x window weigh more \
+                 than {MAX_COLUMN_WEIGHT} even at the fewest weight bits (1); thin the particles, or use more \
+                 mesh columns or a narrower x window"
             ),
+            ProfileError::DenominatorOverflow { column, weight_bits } => write!(
+                f,
+                "too many particles per column: the surface particles in column {column}'s x window weigh more \
+                 than {MAX_COLUMN_WEIGHT} at {weight_bits} weight bits; use fewer weight bits or fewer particles"
+            ),
+            ProfileError::SplashOutOfRange { particle, field, value, limit } => {
+                let (unit, from) = match field {
+                    "vx" | "vy" => (" m/s", ""),
+                    "y" => (" m", " from the rest level"),
+                    _ => (" m", ""),
+                };
+                write!(
+                    f,
+                    "splash particle {particle}: {field} = {}{unit} does not fit the blob's splash record \
+                     (allowed: |{field}| <= {limit:.3e}{unit}{from}, {} height quanta)",
+                    Found::Float(value),
+                    i32::MAX
+                )
+            }
             ProfileError::BadParameters { field, allowed } => {
                 write!(f, "profiler parameter {field} out of range (allowed: {allowed})")
             }

@@ -105,7 +105,7 @@ impl ProfileBuilder {
                 *d = d
                     .checked_add(w as u16)
                     .filter(|&sum| w <= MAX_COLUMN_WEIGHT && sum as u32 <= MAX_COLUMN_WEIGHT)
-                    .ok_or(ProfileError::DenominatorOverflow { column: n as u32 })?;
+                    .ok_or(ProfileError::DenominatorOverflow { column: n as u32, weight_bits: self.bits })?;
                 // |Num| <= Den · 32767 < 2^31, so this cannot overflow once Den fits.
                 *v += w as i32 * height;
             }
@@ -121,7 +121,16 @@ impl ProfileBuilder {
         if !(0.0..=self.length_x).contains(&x) {
             return Err(ProfileError::OutsideDomain { particle, x });
         }
-        let q = |v: f64| quantise(v, self.quantum).ok_or(ProfileError::HeightOutOfRange { particle, y });
-        Ok(SplashParticle { x: q(x)?, y: q(y - self.rest_level)?, vx: q(vx)?, vy: q(vy)? })
+        // Each value names itself when it does not fit (a vx of 1e6 m/s is no height error).
+        let limit = i32::MAX as f64 * self.quantum;
+        let q = |field, v: f64, value| {
+            quantise(v, self.quantum).ok_or(ProfileError::SplashOutOfRange { particle, field, value, limit })
+        };
+        Ok(SplashParticle {
+            x: q("x", x, x)?,
+            y: q("y", y - self.rest_level, y)?,
+            vx: q("vx", vx, vx)?,
+            vy: q("vy", vy, vy)?,
+        })
     }
 }

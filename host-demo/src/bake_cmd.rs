@@ -8,8 +8,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, bail};
 use waveslice::pipeline::{PipelineOptions, scene_to_blob};
 use waveslice_bake::animation::AnimationSettings;
-use waveslice_bake::baker::{bake_sequence, write_atomically};
-use waveslice_frames::read_frames_dir;
+use waveslice_bake::baker::{BakeError, bake_sequence, write_atomically};
+use waveslice_core::ProfileError;
+use waveslice_frames::{frame_file_name, read_frames_dir, splash_line};
 use waveslice_mps::run::RunOptions;
 use waveslice_mps::scene::Scene;
 
@@ -45,11 +46,20 @@ pub(crate) fn bake_scene(path: &Path, resume: bool, frames_out: Option<&Path>, o
     // bake's finished steps: starting over would overwrite them (a long bake never loses
     // finished work without being told to).
     if !resume && checkpoint.exists() {
-        bail!(
-            "{} holds an interrupted bake of {}: pass --resume to continue it, or delete the file to start over",
-            checkpoint.display(),
-            output.display()
-        );
+        // --resume is worth suggesting only when it would work.
+        let c = checkpoint.display();
+        match waveslice_mps::checkpoint::scene_digest(&checkpoint) {
+            Ok(digest) if digest == scene.digest => bail!(
+                "{c} holds an interrupted bake of {}: pass --resume to continue it, or delete {c} to start over",
+                output.display()
+            ),
+            Ok(_) => bail!(
+                "{c} holds an interrupted bake of a different scene text (the scene file changed since that \
+                 bake was interrupted): delete {c} to bake {} from the start",
+                path.display()
+            ),
+            Err(e) => bail!("{c} cannot be resumed: {e}; delete {c} to start the bake over"),
+        }
     }
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&interrupt);
@@ -87,6 +97,19 @@ pub(crate) fn check_output_file(output: &Path) -> Result<()> {
     Ok(())
 }
 
+/// A profile error of external frames, named by the frame's file and, for a splash
+/// particle, its line (the baker knows only the frame's index and the particle's).
+fn in_frame_file(dir: &Path, error: BakeError) -> anyhow::Error {
+    let BakeError::Profile { frame, source } = error else { return error.into() };
+    let file = dir.join(frame_file_name(frame));
+    let line = match source {
+        ProfileError::SplashOutOfRange { particle, .. } => splash_line(&file, particle as usize),
+        _ => None,
+    };
+    let at = line.map(|l| format!(":{l}")).unwrap_or_default();
+    anyhow::anyhow!("{}{at}: {source}", file.display())
+}
+
 /// `bake --frames DIR [--animation FILE]`: external frames to a blob.
 pub(crate) fn bake_frames(dir: &Path, animation: Option<&Path>, output: &Path) -> Result<()> {
     let settings = match animation {
@@ -102,7 +125,7 @@ pub(crate) fn bake_frames(dir: &Path, animation: Option<&Path>, output: &Path) -
         None => AnimationSettings::default(),
     };
     let sequence = read_frames_dir(dir)?;
-    let (bytes, report) = bake_sequence(&sequence, &settings)?;
+    let (bytes, report) = bake_sequence(&sequence, &settings).map_err(|e| in_frame_file(dir, e))?;
     write_atomically(output, &bytes).with_context(|| format!("cannot write {}", output.display()))?;
     print_bake_report(output, &report);
     Ok(())

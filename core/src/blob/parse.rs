@@ -128,13 +128,18 @@ fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layou
     if header.magic != MAGIC {
         return Err(BlobError::BadMagic { found: header.magic });
     }
-    let scene = match header.version.get() {
-        FORMAT_VERSION if header.scene_kind.get() == 0 => Scene::Surge,
-        FORMAT_VERSION => header_bytes
+    let kind = header.scene_kind.get();
+    let block = || {
+        header_bytes
             .get(HEADER_LEN as usize..HEADER_READ_LEN as usize)
             .and_then(|b| SceneBlock::read_from_bytes(b).ok())
+    };
+    let scene = match header.version.get() {
+        FORMAT_VERSION if kind == 0 => Scene::Surge,
+        FORMAT_VERSION => block()
             .ok_or(BlobError::Truncated { section: "scene block", needed: HEADER_READ_LEN as u64, got })?
-            .decode(header.scene_kind.get())?,
+            .decode(kind)
+            .map_err(|e| block_mismatch(kind, e))?,
         found => return Err(BlobError::UnsupportedVersion { found, supported: FORMAT_VERSION }),
     };
     if header.header_len.get() != HEADER_LEN {
@@ -144,7 +149,7 @@ fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layou
             allowed: "128",
         });
     }
-    let fields = header.fields(scene)?;
+    let fields = header.fields(scene).map_err(|e| block_mismatch(kind, e))?;
     let layout = fields.layout()?;
     let sections = [
         ("noise table", layout.map),
@@ -159,10 +164,44 @@ fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layou
             return Err(BlobError::Truncated { section, needed: end, got });
         }
     }
-    if header.total_len.get() as u64 != got || layout.total != got {
+    if header.total_len.get() as u64 != got {
         return Err(BlobError::LengthMismatch { header_says: header.total_len.get() as u64, got });
     }
+    if layout.total != got {
+        // The length is what the header says, so the counts or the kind are wrong: name the
+        // kind whose sections would fill the blob, if one would (say a ripple relabelled 0).
+        let sized_for = [0u16, 1, 2].into_iter().filter(|&other| other != kind).find(|&other| {
+            let scene =
+                if other == 0 { Some(Scene::Surge) } else { block().and_then(|b| b.decode(other).ok()) };
+            scene
+                .and_then(|scene| HeaderFields { scene, ..fields }.layout().ok())
+                .is_some_and(|l| l.total == got)
+        });
+        return Err(BlobError::SectionsMismatch {
+            scene_kind: kind,
+            sections_len: layout.total,
+            got,
+            sized_for,
+        });
+    }
     Ok((fields, layout))
+}
+
+/// A refusal of a scene block's field as a mismatch between the block and the header's
+/// `scene_kind` (for kinds that have a block); other errors as they are.
+fn block_mismatch(scene_kind: u16, error: BlobError) -> BlobError {
+    match error {
+        BlobError::OutOfRange { field, found, allowed }
+            if scene_kind != 0
+                && matches!(
+                    field,
+                    "reserved bytes" | "directions" | "angles_deg" | "spiral_a" | "spiral_b"
+                ) =>
+        {
+            BlobError::SceneBlockMismatch { scene_kind, field, found, allowed }
+        }
+        other => other,
+    }
 }
 
 impl<T: AsRef<[u8]>> Blob<T> {
@@ -214,10 +253,15 @@ impl<T: AsRef<[u8]>> Blob<T> {
             let (x, kappa) = (x.get(), kappa.get());
             let outside = x == OUTSIDE_ANNULUS && kappa == OUTSIDE_ANNULUS;
             if !outside && (x > max_x || kappa >= max_kappa) {
-                return Err(BlobError::OutOfRange {
-                    field: "whirlpool map",
-                    found: Found::Int(cell as i64),
-                    allowed: "column coordinates <= N - 1 and slice coordinates < K (Q16.16), or both u32::MAX",
+                // Row-major M × N: the map's length was checked against the header's counts.
+                let columns = self.fields.columns;
+                return Err(BlobError::MapEntryOutOfRange {
+                    row: cell as u32 / n,
+                    column: cell as u32 % n,
+                    x_q16: x,
+                    slice_q16: kappa,
+                    columns,
+                    slices: self.fields.slices,
                 });
             }
         }

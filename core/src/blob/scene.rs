@@ -117,11 +117,20 @@ impl Scene {
                     }
                 }
                 let scale = ripple_scale(self.angles_deg(), length_x, length_z);
-                if scale.is_nan() || scale < MIN_RIPPLE_SCALE {
+                if scale.is_nan() {
+                    return bad("angles_deg", Found::Float(scale), "angles in [-90, 90] degrees");
+                }
+                if scale < MIN_RIPPLE_SCALE {
+                    // Any angle covers at least 1/√2 of a square domain, so a scale this small
+                    // comes from the domain's shape: its shorter side names it (length_z =
+                    // 1e-6 m under ±15° is no angle's fault).
+                    let (field, length) =
+                        if length_z <= length_x { ("length_z", length_z) } else { ("length_x", length_x) };
                     return bad(
-                        "angles_deg",
-                        Found::Float(scale),
-                        "angles whose rotated grids cover an output domain of at least half their side",
+                        field,
+                        Found::Float(length),
+                        "a length_x : length_z ratio nearer 1 (or smaller angles), at which the ripple's rotated \
+                         grids cover an output domain of at least half their side",
                     );
                 }
                 Ok(())
@@ -220,7 +229,12 @@ impl SceneBlock {
             );
         }
         if self.reserved16.get() != 0 || self.reserved32.get() != 0 {
-            return bad("scene reserved", (self.reserved16.get() as u64) | self.reserved32.get() as u64, "0");
+            let reserved = if self.reserved16.get() != 0 {
+                self.reserved16.get() as u64
+            } else {
+                self.reserved32.get() as u64
+            };
+            return bad("reserved bytes", reserved, "0");
         }
         let directions = self.directions.get();
         match code {
@@ -270,9 +284,19 @@ mod tests {
         assert_eq!(field(ripple(1, [91.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])), "angles_deg");
         assert_eq!(field(ripple(1, [f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])), "angles_deg");
         assert!(ripple(2, [15.0, -15.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).validate(1.0, 1.0).is_ok());
-        // 90° on a 3:1 domain leaves a third of the grid: too small.
+        // 90° on a 3:1 domain leaves a third of the grid: too small, named by the domain's
+        // shorter side (every angle covers at least 1/√2 of a square domain).
         let tall = ripple(1, [90.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).validate(3.0, 1.0);
-        assert!(matches!(tall, Err(BlobError::OutOfRange { field: "angles_deg", .. })), "{tall:?}");
+        assert!(matches!(tall, Err(BlobError::OutOfRange { field: "length_z", .. })), "{tall:?}");
+        let thin = ripple(2, [15.0, -15.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).validate(4.0, 1e-6);
+        match thin {
+            Err(BlobError::OutOfRange { field: "length_z", found: Found::Float(v), .. }) => {
+                assert_eq!(v, 1e-6)
+            }
+            other => panic!("{other:?}"),
+        }
+        let wide = ripple(1, [90.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).validate(1.0, 3.0);
+        assert!(matches!(wide, Err(BlobError::OutOfRange { field: "length_x", .. })), "{wide:?}");
         assert_eq!(field(Scene::Whirlpool { spiral_a: 0.0, spiral_b: 0.2 }), "spiral_a");
         assert_eq!(field(Scene::Whirlpool { spiral_a: 0.2, spiral_b: 0.5 }), "spiral_b");
         assert!(

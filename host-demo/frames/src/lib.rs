@@ -371,6 +371,26 @@ pub fn parse_frame_csv(
     Ok(frame)
 }
 
+/// The 1-based line of the `index`-th splash row (counting from 0) of frame file `path`, to
+/// name a splash particle that a later stage refuses; `None` if the file cannot be read again
+/// or has fewer splash rows.
+pub fn splash_line(path: &Path, index: usize) -> Option<u64> {
+    let file = open_regular(path, &FRAME_FILE).ok()?;
+    let input = LineLimited { inner: std::io::BufReader::new(file), run: 0, newlines: 0, overlong: None };
+    let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(input);
+    let mut record = csv::StringRecord::new();
+    let mut seen = 0;
+    while reader.read_record(&mut record).ok()? {
+        if record.get(2) == Some("splash") {
+            if seen == index {
+                return record.position().map(|p| p.line());
+            }
+            seen += 1;
+        }
+    }
+    None
+}
+
 /// Writes a frame sequence as a frames directory (creating `dir`).
 pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), FramesError> {
     fs::create_dir_all(dir).map_err(write_error(dir))?;

@@ -89,11 +89,9 @@ impl fmt::Display for CheckpointError {
         match self {
             CheckpointError::Io(e) => write!(f, "{e}"),
             CheckpointError::NotACheckpoint => write!(f, "not a waveslice MPS checkpoint"),
-            CheckpointError::UnsupportedVersion { found } => write!(
-                f,
-                "checkpoint format version {found}, this build reads version {FORMAT_VERSION} \
-                 (start without --resume)"
-            ),
+            CheckpointError::UnsupportedVersion { found } => {
+                write!(f, "checkpoint format version {found}, this build reads version {FORMAT_VERSION}")
+            }
             CheckpointError::ShorterThanHeader { length } => write!(
                 f,
                 "truncated: {length} bytes, fewer than the {} of an empty checkpoint",
@@ -110,14 +108,14 @@ impl fmt::Display for CheckpointError {
                 f,
                 "corrupt: CRC-32 {computed:08x} of the contents does not match the stored {stored:08x}"
             ),
-            CheckpointError::OtherScene => {
-                write!(f, "checkpoint belongs to a different scene file (start without --resume)")
-            }
-            CheckpointError::Malformed => write!(
+            CheckpointError::OtherScene => write!(
                 f,
-                "the contents pass the CRC but do not decode (written by an incompatible build; \
-                 start without --resume)"
+                "it was written by a bake of a different scene text (the scene file changed since that \
+                 bake was interrupted)"
             ),
+            CheckpointError::Malformed => {
+                write!(f, "the contents pass the CRC but do not decode (written by an incompatible build)")
+            }
         }
     }
 }
@@ -338,6 +336,40 @@ pub(crate) fn decode(bytes: &[u8], scene_digest: &[u8; 32]) -> Result<State<'sta
 pub(crate) fn write(path: &Path, scene_digest: &[u8; 32], state: &State<'_>) -> Result<(), CheckpointError> {
     waveslice_files::write_atomically(path, &encode(scene_digest, state))?;
     Ok(())
+}
+
+impl CheckpointError {
+    /// Whether no run can resume from the file: only deleting it lets the bake start over (an
+    /// I/O error may pass).
+    pub fn needs_deleting(&self) -> bool {
+        !matches!(self, CheckpointError::Io(_))
+    }
+}
+
+/// The SHA-256 of the scene text the checkpoint at `path` was written for, from its header
+/// alone (a bake that will not resume need not read its whole state).
+///
+/// # Errors
+/// [`CheckpointError`] for a file that is not a readable checkpoint of this format version.
+pub fn scene_digest(path: &Path) -> Result<[u8; 32], CheckpointError> {
+    use std::io::Read;
+    let limit = waveslice_files::Limit { bytes: u64::MAX, what: "checkpoint" };
+    let mut header = Vec::with_capacity(HEADER_LEN);
+    waveslice_files::open_regular(path, &limit)?.take(HEADER_LEN as u64).read_to_end(&mut header)?;
+    if header.get(..MAGIC.len()) == Some(&VERSION_1_MAGIC[..]) {
+        return Err(CheckpointError::UnsupportedVersion { found: 1 });
+    }
+    if header.len() < HEADER_LEN {
+        return Err(CheckpointError::ShorterThanHeader { length: header.len() });
+    }
+    if header[..MAGIC.len()] != MAGIC {
+        return Err(CheckpointError::NotACheckpoint);
+    }
+    let version = u32::from_le_bytes(header[8..12].try_into().map_err(|_| CheckpointError::Malformed)?);
+    if version != FORMAT_VERSION {
+        return Err(CheckpointError::UnsupportedVersion { found: version });
+    }
+    header[12..44].try_into().map_err(|_| CheckpointError::Malformed)
 }
 
 /// Reads the checkpoint at `path` for the scene with SHA-256 `scene_digest`.

@@ -110,6 +110,13 @@ impl fmt::Display for SimError {
                  simulation.ppe_max_iterations, loosen simulation.ppe_tolerance or reduce \
                  simulation.dt"
             ),
+            // Nothing can resume from it: say what to do, naming the file.
+            SimError::Checkpoint { path, error } if error.needs_deleting() => write!(
+                f,
+                "checkpoint {} cannot be resumed: {error}; delete {} to start the bake over",
+                path.display(),
+                path.display()
+            ),
             // The cause follows through `source()`.
             SimError::Checkpoint { path, .. } => write!(f, "checkpoint {}", path.display()),
             SimError::ResumeWithoutCheckpoint => write!(f, "resume needs a checkpoint path"),
@@ -130,6 +137,8 @@ impl std::error::Error for SimError {
         match self {
             // Transparent: the scene error's message is this one's.
             SimError::Scene(e) => e.source(),
+            // Shown in the message above.
+            SimError::Checkpoint { error, .. } if error.needs_deleting() => None,
             SimError::Checkpoint { error, .. } => Some(error),
             _ => None,
         }

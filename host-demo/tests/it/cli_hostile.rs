@@ -213,3 +213,89 @@ fn a_scene_file_over_its_limit_is_refused_from_its_size() {
         "{stderr}"
     );
 }
+
+/// A bake interrupted, its scene edited, then resumed: "start without --resume", and without
+/// it "pass --resume … or delete the file", a loop. Both say to delete the checkpoint now,
+/// naming it; an unedited scene is still offered --resume.
+#[test]
+fn an_edited_scene_is_told_to_delete_its_checkpoint() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use waveslice_mps::run::{RunOptions, simulate};
+    use waveslice_mps::scene::Scene;
+
+    let dir = tempfile::tempdir().expect("temp dir");
+    let scene_path = dir.path().join("scene.toml");
+    let text = include_str!("../../../scenes/surging-small.toml").replace("steps = 1500", "steps = 300");
+    std::fs::write(&scene_path, &text).expect("write");
+    let output = dir.path().join("scene.wsb");
+    let checkpoint = dir.path().join("scene.wsb.checkpoint");
+    // The interrupted bake, through the library the command runs.
+    let scene = Scene::load(&scene_path).expect("scene");
+    let flag = Arc::new(AtomicBool::new(false));
+    let options = RunOptions {
+        checkpoint: Some(checkpoint.clone()),
+        resume: false,
+        progress_bar: false,
+        interrupt: Some(flag.clone()),
+    };
+    let stop = flag.clone();
+    let _ = simulate(&scene, &options, move |p| {
+        if p.step == 5 {
+            stop.store(true, Ordering::SeqCst);
+        }
+    })
+    .expect_err("interrupted");
+    assert!(checkpoint.exists());
+    let bake = |resume: bool| {
+        let mut args =
+            vec!["bake", scene_path.to_str().expect("utf-8"), "-o", output.to_str().expect("utf-8")];
+        if resume {
+            args.push("--resume");
+        }
+        waveslice(&args)
+    };
+    let c = checkpoint.display().to_string();
+    let stderr = refused(&bake(false));
+    assert!(stderr.contains("pass --resume") && stderr.contains(&format!("delete {c}")), "{stderr}");
+
+    std::fs::write(&scene_path, format!("{text}\n# edited\n")).expect("edit");
+    for resume in [true, false] {
+        let stderr = refused(&bake(resume));
+        assert!(stderr.contains(&format!("delete {c}")), "--resume {resume}: {stderr}");
+        assert!(!stderr.contains("without --resume") && !stderr.contains("pass --resume"), "{stderr}");
+        assert!(stderr.contains("different scene text"), "{stderr}");
+    }
+    assert!(checkpoint.exists(), "the checkpoint is the user's to delete");
+}
+
+/// A splash row `0.06,0.15,splash,1e6,0` was refused as "particle 0 at y = 0.15 m is beyond
+/// 32767 height quanta", without the file: vx is the culprit.
+#[cfg(unix)]
+#[test]
+fn a_splash_row_that_does_not_fit_names_vx_its_value_the_file_and_the_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let frames = frames_dir(dir.path());
+    let file = frames.join("00001.csv");
+    let mut text = std::fs::read_to_string(&file).expect("read");
+    text.push_str("0.06,0.15,splash,1e6,0\n");
+    std::fs::write(&file, text).expect("write");
+    let stderr = refused(&bake_frames(&frames, None, &dir.path().join("out.wsb")));
+    let line = 1 + 11 + 1; // the header, eleven surface rows, then the splash row
+    assert!(stderr.contains(&format!("00001.csv:{line}: splash particle 0: vx = 1e6 m/s")), "{stderr}");
+    assert!(!stderr.contains("y = 0.15"), "{stderr}");
+}
+
+/// A frame with 1 000 000 rows: "lower weight_bits_x", a key that does not exist, though the
+/// baker had already dropped to its fewest bits.
+#[cfg(unix)]
+#[test]
+fn a_frame_with_a_million_rows_is_too_many_particles_per_column() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let frames = frames_dir(dir.path());
+    let rows = "0.5,0.12,surface,,\n".repeat(1_000_000);
+    std::fs::write(frames.join("00001.csv"), format!("x,y,kind,vx,vy\n{rows}")).expect("write");
+    let stderr = refused(&bake_frames(&frames, None, &dir.path().join("out.wsb")));
+    assert!(stderr.contains("00001.csv: too many particles per column"), "{stderr}");
+    assert!(!stderr.contains("weight_bits_x"), "{stderr}");
+}

@@ -106,7 +106,11 @@ fn a_bake_without_resume_keeps_an_existing_checkpoint() {
     let run = waveslice(&["bake", &scene("surging-small.toml"), "-o", output.to_str().expect("utf-8")]);
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("scene.wsb.checkpoint") && stderr.contains("--resume"), "{stderr}");
+    // Not a checkpoint this build can resume: it says to delete it, naming it.
+    assert!(
+        stderr.contains("scene.wsb.checkpoint cannot be resumed") && stderr.contains("delete"),
+        "{stderr}"
+    );
     assert_eq!(std::fs::read(&checkpoint).expect("kept"), b"finished steps");
     assert!(!output.exists());
 }

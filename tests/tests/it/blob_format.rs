@@ -186,11 +186,10 @@ fn each_bad_header_field_gets_its_own_error() {
             other => panic!("version {old}: {other:?}"),
         }
     }
-    // A surging blob relabelled a ripple has no scene block: refused by name.
+    // A surging blob relabelled a ripple has no scene block: refused as a kind that does not
+    // match the bytes after the header (its noise read as a scene block).
     match Blob::new_checked(&patched(94, &1u16.to_le_bytes())[..]) {
-        Err(
-            BlobError::OutOfRange { .. } | BlobError::LengthMismatch { .. } | BlobError::Truncated { .. },
-        ) => {}
+        Err(BlobError::SceneBlockMismatch { scene_kind: 1, .. } | BlobError::Truncated { .. }) => {}
         other => panic!("scene_kind 1 without a scene block: {other:?}"),
     }
     let field_errors: [(usize, Vec<u8>, &str); 10] = [

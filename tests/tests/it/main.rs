@@ -2,6 +2,7 @@
 //! instead of one per file): `cargo test -p waveslice-tests --test it <module>::` runs one.
 
 mod blob_format;
+mod blob_messages;
 mod core_query;
 mod core_sampling;
 mod core_scenes;

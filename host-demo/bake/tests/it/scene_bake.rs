@@ -96,9 +96,13 @@ fn the_ripple_scale_is_checked_at_bake_time_when_length_z_is_set() {
     settings.mesh.length_z = Some(sequence.scales.length_x / 4.0);
     settings.scene = ripple(&[90.0]);
     settings.validate().expect("the lengths' ratio is unknown at parse");
+    // A quarter as deep as long: the domain's shape, named by its shorter side, the key the
+    // file gave (90° covers a square domain whole).
     match bake_sequence(&sequence, &settings) {
-        Err(BakeError::Scene(waveslice_core::BlobError::OutOfRange { field: "angles_deg", .. })) => {}
-        other => panic!("expected the core's angles_deg refusal, got {other:?}"),
+        Err(e @ BakeError::Scene(waveslice_core::BlobError::OutOfRange { field: "length_z", .. })) => {
+            assert!(e.to_string().contains("mesh.length_z = "), "{e}");
+        }
+        other => panic!("expected the core's length_z refusal, got {other:?}"),
     }
 }
 

@@ -16,6 +16,12 @@
 //! no water in a tank rises or sinks by more than the tank's length; such a value is a unit or
 //! export mistake, and one of them would set the blob's height quantum and flatten every
 //! other height). Every error names the file and line.
+//!
+//! `frames.toml` and every frame file must be regular files once links are followed (a link
+//! to `/dev/zero`, a FIFO or a directory named `00000.csv` is refused by name before it is
+//! read), `frames.toml` at most [`MAX_SCALES_FILE_BYTES`], a frame file at most
+//! [`MAX_FRAME_FILE_BYTES`] with lines of at most [`MAX_FRAME_LINE_BYTES`]; files are read
+//! through a cap at those limits, so a file that grows while it is read is refused too.
 
 pub mod synthetic;
 
@@ -25,6 +31,18 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
+use waveslice_files::{Limit, open_regular, read_regular_text, write_atomically};
+
+/// The largest `frames.toml`, bytes (1 MiB; the file holds three numbers).
+pub const MAX_SCALES_FILE_BYTES: u64 = 1 << 20;
+/// The largest frame file, bytes (64 MiB: about two million particles at 32 bytes a row).
+pub const MAX_FRAME_FILE_BYTES: u64 = 64 << 20;
+/// The longest line of a frame file, bytes, its newline excluded (a row of five numbers in
+/// full precision is about 100).
+pub const MAX_FRAME_LINE_BYTES: usize = 1024;
+
+const SCALES_FILE: Limit = Limit { bytes: MAX_SCALES_FILE_BYTES, what: "frames.toml" };
+const FRAME_FILE: Limit = Limit { bytes: MAX_FRAME_FILE_BYTES, what: "frame file" };
 
 /// One stored simulation instant (SPEC §3): surface particles `(x, y)` and splash particles
 /// `(x, y, vx, vy)`, in metres and metres per second, in the 2D simulation plane
@@ -121,8 +139,9 @@ impl fmt::Display for FramesError {
             FramesError::Read { path, .. } => write!(f, "cannot read {}", path.display()),
             FramesError::Write { path, .. } => write!(f, "cannot write {}", path.display()),
             FramesError::Scales { path, message } => write!(f, "{}: {message}", path.display()),
+            // `{:?}` prints 1e300 as written, not as 301 digits.
             FramesError::ScaleOutOfRange { key, value, allowed } => {
-                write!(f, "frames.toml: {key} = {value} is out of range (allowed: {allowed})")
+                write!(f, "frames.toml: {key} = {value:?} is out of range (allowed: {allowed})")
             }
             FramesError::Misnumbered { path, expected } => write!(
                 f,
@@ -186,7 +205,7 @@ impl FrameScales {
 /// Reads a frames directory (see the module docs).
 pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
     let toml_path = dir.join("frames.toml");
-    let text = fs::read_to_string(&toml_path).map_err(read_error(&toml_path))?;
+    let text = read_regular_text(&toml_path, &SCALES_FILE).map_err(read_error(&toml_path))?;
     let scales: FrameScales = toml::from_str(&text)
         .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
     scales.validate()?;
@@ -216,12 +235,66 @@ pub fn read_frames_dir(dir: &Path) -> Result<FrameSequence, FramesError> {
 /// Reads one frame file; `scales` bound the particles' x (`[0, length_x]`) and y (within
 /// `length_x` of the rest level).
 pub fn read_frame_csv(path: &Path, scales: &FrameScales) -> Result<SurfaceFrame, FramesError> {
-    let file = fs::File::open(path).map_err(|e| FramesError::Line {
-        path: path.to_path_buf(),
-        line: 1,
-        message: e.to_string(),
-    })?;
+    let file = open_regular(path, &FRAME_FILE).map_err(read_error(path))?;
     parse_frame_csv(std::io::BufReader::new(file), path, scales)
+}
+
+/// A reader that fails on a line longer than [`MAX_FRAME_LINE_BYTES`], so that the CSV
+/// parser never buffers more than one such line; it records the line's number.
+struct LineLimited<R> {
+    inner: R,
+    /// Bytes since the last newline.
+    run: usize,
+    /// Newlines read.
+    newlines: u64,
+    /// The 1-based number of the line that was too long.
+    overlong: Option<u64>,
+}
+
+impl<R: io::Read> io::Read for LineLimited<R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in buf.get(..n).unwrap_or(&[]) {
+            if b == b'\n' {
+                self.run = 0;
+                self.newlines += 1;
+            } else {
+                self.run += 1;
+                if self.run > MAX_FRAME_LINE_BYTES {
+                    self.overlong = Some(self.newlines + 1);
+                    return Err(io::Error::new(io::ErrorKind::InvalidData, "line too long"));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// A CSV reader's error as a frames error: a line over [`MAX_FRAME_LINE_BYTES`] by its
+/// number, a read that failed (or passed the file's size limit) as the I/O error, the rest
+/// with the parser's message.
+fn csv_error<R: io::Read>(
+    error: csv::Error,
+    reader: &csv::Reader<LineLimited<R>>,
+    path: &Path,
+) -> FramesError {
+    if let Some(line) = reader.get_ref().overlong {
+        return FramesError::Line {
+            path: path.to_path_buf(),
+            line,
+            message: format!(
+                "line longer than {MAX_FRAME_LINE_BYTES} bytes (allowed: at most {MAX_FRAME_LINE_BYTES})"
+            ),
+        };
+    }
+    let line = error.position().map_or(0, |p| p.line());
+    if !error.is_io_error() {
+        return FramesError::Line { path: path.to_path_buf(), line, message: error.to_string() };
+    }
+    match error.into_kind() {
+        csv::ErrorKind::Io(source) => FramesError::Read { path: path.to_path_buf(), source },
+        _ => FramesError::Line { path: path.to_path_buf(), line, message: "read failed".to_string() },
+    }
 }
 
 /// Parses one frame file's text from `input`; `path` names it in errors. What
@@ -233,18 +306,24 @@ pub fn parse_frame_csv(
 ) -> Result<SurfaceFrame, FramesError> {
     let FrameScales { length_x, rest_level, .. } = *scales;
     let bad = |line: u64, message: String| FramesError::Line { path: path.to_path_buf(), line, message };
+    let input = LineLimited { inner: input, run: 0, newlines: 0, overlong: None };
     let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(input);
-    let header = reader.headers().map_err(|e| bad(1, e.to_string()))?.clone();
+    let header = match reader.headers() {
+        Ok(header) => header.clone(),
+        Err(e) => return Err(csv_error(e, &reader, path)),
+    };
     let header: Vec<&str> = header.iter().collect();
     if header != CSV_HEADER.split(',').collect::<Vec<_>>() {
         return Err(bad(1, format!("header must be `{CSV_HEADER}`, found `{}`", header.join(","))));
     }
     let mut frame = SurfaceFrame::default();
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            bad(line, e.to_string())
-        })?;
+    let mut record = csv::StringRecord::new();
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(csv_error(e, &reader, path)),
+        }
         let line = record.position().map_or(0, |p| p.line());
         let number = |i: usize, name: &str| -> Result<Option<f64>, FramesError> {
             let field = record.get(i).unwrap_or("");
@@ -254,7 +333,7 @@ pub fn parse_frame_csv(
             let v: f64 =
                 field.parse().map_err(|_| bad(line, format!("{name} = `{field}` is not a number")))?;
             if !v.is_finite() {
-                return Err(bad(line, format!("{name} = {v} is not finite")));
+                return Err(bad(line, format!("{name} = {field} is not finite")));
             }
             Ok(Some(v))
         };
@@ -263,16 +342,19 @@ pub fn parse_frame_csv(
         };
         let x = required(0, "x")?;
         let y = required(1, "y")?;
+        // The values as the file gives them (1e300, not 301 digits).
+        let given = |i: usize| record.get(i).unwrap_or("");
         if !(0.0..=length_x).contains(&x) {
-            return Err(bad(line, format!("x = {x} m lies outside the domain [0, {length_x}] m")));
+            return Err(bad(line, format!("x = {} m lies outside the domain [0, {length_x}] m", given(0))));
         }
         if (y - rest_level).abs() > length_x {
             let (low, high) = (rest_level - length_x, rest_level + length_x);
             return Err(bad(
                 line,
                 format!(
-                    "y = {y} m lies more than length_x = {length_x} m from the rest level {rest_level} m \
-                     (allowed: [{low}, {high}] m)"
+                    "y = {} m lies more than length_x = {length_x} m from the rest level {rest_level} m \
+                     (allowed: [{low}, {high}] m)",
+                    given(1)
                 ),
             ));
         }
@@ -289,13 +371,33 @@ pub fn parse_frame_csv(
     Ok(frame)
 }
 
+/// The 1-based line of the `index`-th splash row (counting from 0) of frame file `path`, to
+/// name a splash particle that a later stage refuses; `None` if the file cannot be read again
+/// or has fewer splash rows.
+pub fn splash_line(path: &Path, index: usize) -> Option<u64> {
+    let file = open_regular(path, &FRAME_FILE).ok()?;
+    let input = LineLimited { inner: std::io::BufReader::new(file), run: 0, newlines: 0, overlong: None };
+    let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(input);
+    let mut record = csv::StringRecord::new();
+    let mut seen = 0;
+    while reader.read_record(&mut record).ok()? {
+        if record.get(2) == Some("splash") {
+            if seen == index {
+                return record.position().map(|p| p.line());
+            }
+            seen += 1;
+        }
+    }
+    None
+}
+
 /// Writes a frame sequence as a frames directory (creating `dir`).
 pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), FramesError> {
     fs::create_dir_all(dir).map_err(write_error(dir))?;
     let toml_path = dir.join("frames.toml");
     let text = toml::to_string(&sequence.scales)
         .map_err(|e| FramesError::Scales { path: toml_path.clone(), message: e.to_string() })?;
-    fs::write(&toml_path, text).map_err(write_error(&toml_path))?;
+    write_atomically(&toml_path, text.as_bytes()).map_err(write_error(&toml_path))?;
     for (index, frame) in sequence.frames.iter().enumerate() {
         let path = dir.join(frame_file_name(index));
         let mut out = String::with_capacity(32 * (frame.surface.len() + frame.splash.len()) + 16);
@@ -307,7 +409,7 @@ pub fn write_frames_dir(dir: &Path, sequence: &FrameSequence) -> Result<(), Fram
         for [x, y, vx, vy] in &frame.splash {
             out.push_str(&format!("{x:?},{y:?},splash,{vx:?},{vy:?}\n"));
         }
-        fs::write(&path, out).map_err(write_error(&path))?;
+        write_atomically(&path, out.as_bytes()).map_err(write_error(&path))?;
     }
     Ok(())
 }

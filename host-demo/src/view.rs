@@ -61,7 +61,10 @@ pub fn locate_wasm() -> Result<Wasm> {
         Some(p) => (PathBuf::from(p), true),
         None => (built_wasm_path(), false),
     };
-    let bytes = match fs::read(&path) {
+    // A regular file under 64 MiB (the module is about 0.6 MB): a link to a device or a FIFO
+    // named by the environment is refused by name, never read without end.
+    let limit = waveslice_files::Limit { bytes: 64 << 20, what: "viewer module" };
+    let bytes = match waveslice_files::read_regular(&path, &limit) {
         Ok(bytes) => bytes,
         Err(e) if e.kind() == io::ErrorKind::NotFound && !from_env => bail!(
             "the browser viewer's WebAssembly module is not built: run {BUILD_SCRIPT} (it needs \

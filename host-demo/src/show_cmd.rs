@@ -122,7 +122,7 @@ pub(crate) fn serve_view(blobs: &[PathBuf], port: u16, out: &Path) -> Result<()>
         }
         served.push((name, bytes));
     }
-    let wasm = view::locate_wasm()?;
+    let wasm = view::locate_or_build_wasm()?;
     warn_if_stale(&wasm);
     // Bound before anything is written, so that a port in use leaves no files behind, and
     // before the address is printed, so that a client that reads it can connect at once.
@@ -153,7 +153,7 @@ pub(crate) fn warn_if_stale(wasm: &view::Wasm) {
 /// when its WebAssembly module is built.
 pub(crate) fn demo(out: &Path, frames: usize) -> Result<()> {
     let started = std::time::Instant::now();
-    let wasm = view::locate_wasm();
+    let wasm = view::locate_or_build_wasm();
     let write_viewer;
     let viewer: Option<waveslice::demo::WriteViewer<'_>> = match &wasm {
         Ok(module) => {

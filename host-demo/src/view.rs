@@ -6,8 +6,9 @@
 //! is found at run time, never at build time: the `waveslice` binary and `cargo test
 //! --workspace` build without that target installed. [`locate_wasm`] looks at
 //! `$WAVESLICE_VIEWER_WASM`, else at `host-demo/viewer/page/waveslice_viewer.wasm` of the
-//! source tree this binary was built from (where `host-demo/viewer/build-wasm.sh` copies it),
-//! and otherwise fails with a message naming that script.
+//! source tree this binary was built from (where `host-demo/viewer/build-wasm.sh` copies it);
+//! [`locate_or_build_wasm`], which `view` and `demo` call, runs that script first when the
+//! module is missing there (a fresh clone).
 //!
 //! The directory is `view`'s own: [`claim_dir`] takes a new or empty one, or one holding the
 //! [`MANIFEST`] an earlier `view` left, and never overwrites a file the manifest does not name.
@@ -53,6 +54,36 @@ pub struct Wasm {
     pub bytes: Vec<u8>,
     /// A source file newer than the module, if the source tree is here to compare with.
     pub stale: Option<PathBuf>,
+}
+
+/// [`locate_wasm`], and where the module is missing from the source tree (a fresh clone),
+/// builds it first with [`BUILD_SCRIPT`] (a release build for `wasm32-unknown-unknown`, the
+/// target `rust-toolchain.toml` brings; about a minute once), saying so on stderr. A module
+/// named by `$WAVESLICE_VIEWER_WASM` is never built, and a failed build is an error that
+/// names the script and ends with its output.
+pub fn locate_or_build_wasm() -> Result<Wasm> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("viewer/build-wasm.sh");
+    let missing = std::env::var_os(WASM_ENV).is_none() && !built_wasm_path().exists();
+    if missing && script.is_file() {
+        eprintln!(
+            "the browser viewer's WebAssembly module is not built yet: building it with {BUILD_SCRIPT} (once)"
+        );
+        let run = std::process::Command::new("bash")
+            .arg(&script)
+            .output()
+            .with_context(|| format!("cannot run {}", script.display()))?;
+        if !run.status.success() {
+            let output = String::from_utf8_lossy(&run.stderr);
+            let tail: Vec<&str> = output.lines().rev().take(12).collect();
+            let tail: Vec<&str> = tail.into_iter().rev().collect();
+            bail!(
+                "{BUILD_SCRIPT} could not build the viewer's module ({}):\n{}",
+                run.status,
+                tail.join("\n")
+            );
+        }
+    }
+    locate_wasm()
 }
 
 /// Finds the module: `$WAVESLICE_VIEWER_WASM` if set, else the source tree's built copy.

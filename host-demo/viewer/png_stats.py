@@ -2,9 +2,15 @@
 """Decodes an 8-bit RGB or RGBA PNG (what Chromium's --screenshot writes) with zlib alone and
 prints its size, its number of distinct colours and the standard deviation of its luminance.
 With --min-colours N and --min-stddev S it exits 1 when the image has fewer colours or less
-variance: a blank or single-colour canvas fails.
+variance: a blank or single-colour canvas fails. With --differs-from OTHER.png and
+--min-difference D it also prints the mean absolute difference of the two images' RGB channels
+(0..255) over the area they share (both anchored at the top left) and exits 1 below D: two
+pictures of different views must not be nearly the same picture; with --max-difference E it
+exits 1 above E: two pictures of the same view must be nearly the same picture.
 
     png_stats.py shot.png --min-colours 500 --min-stddev 4
+    png_stats.py scene.png --min-colours 1000 --min-stddev 4 --differs-from surface.png --min-difference 20
+    png_stats.py scene.png --differs-from host-frame.png --max-difference 6
 """
 import argparse
 import struct
@@ -59,6 +65,9 @@ def main():
     parser.add_argument("png")
     parser.add_argument("--min-colours", type=int, default=0)
     parser.add_argument("--min-stddev", type=float, default=0.0)
+    parser.add_argument("--differs-from", metavar="OTHER_PNG")
+    parser.add_argument("--min-difference", type=float, default=0.0)
+    parser.add_argument("--max-difference", type=float, default=float("inf"))
     args = parser.parse_args()
     width, height, channels, rows = decode(args.png)
     colours, total, squares, count = set(), 0.0, 0.0, 0
@@ -76,6 +85,28 @@ def main():
     if len(colours) < args.min_colours or stddev < args.min_stddev:
         print(f"{args.png} looks blank: fewer than {args.min_colours} colours or stddev below {args.min_stddev}")
         sys.exit(1)
+    if args.differs_from:
+        difference = mean_difference((width, height, channels, rows), decode(args.differs_from))
+        print(f"{args.png} against {args.differs_from}: mean absolute difference {difference:.1f} of 255")
+        if difference < args.min_difference:
+            print(f"{args.png} is nearly {args.differs_from}: difference below {args.min_difference}")
+            sys.exit(1)
+        if difference > args.max_difference:
+            print(f"{args.png} is not {args.differs_from}: difference above {args.max_difference}")
+            sys.exit(1)
+
+
+def mean_difference(a, b):
+    """Mean |a − b| over the RGB channels of the pixels both images have (top-left anchored)."""
+    (wa, ha, ca, ra), (wb, hb, cb, rb) = a, b
+    width, height = min(wa, wb), min(ha, hb)
+    total = 0
+    for y in range(height):
+        la, lb = ra[y], rb[y]
+        for x in range(width):
+            pa, pb = x * ca, x * cb
+            total += abs(la[pa] - lb[pb]) + abs(la[pa + 1] - lb[pb + 1]) + abs(la[pa + 2] - lb[pb + 2])
+    return total / (3 * width * height)
 
 
 main()

@@ -3,12 +3,16 @@
 #   (a) the heights the wasm core computes in the page at DIGEST_CLOCKS hash to the golden
 #       digests (both from waveslice_goldens, tests/goldens), for the surge, ripple and whirlpool
 #       fixtures (the page's ?selftest=1, read back with --dump-dom);
-#   (b) a screenshot of a real blob (the 128 x 128, K = 256 surge of surging-128.toml, simulated
-#       and baked here) is not blank: many colours and luminance variance (png_stats.py);
-#   (c) frames per second of that blob and the time from opening the page to its first frame,
-#       printed by the page (?bench=N) and here;
-#   and a file that is not a blob shows the core's parse error in the page, the page opened from
-#   a file (file://) loads its module, and the server refuses what it must.
+#   (b) screenshots of a real blob (the 128 x 128, K = 256 surge of surging-128.toml, simulated
+#       and baked here) in the 2D and the 3D (WebGL2, software GL) views are not blank: many
+#       colours and luminance variance (png_stats.py); the 3D one differs from the 2D one and
+#       from another orbit of the camera, and is nearly the host renderer's picture of the same
+#       clock (`waveslice render`, Camera::paper_view);
+#   (c) frames per second of that blob in both views and the time from opening the page to its
+#       first frame, printed by the page (?bench=N) and here;
+#   and a file that is not a blob shows the core's parse error in the page, a browser without
+#   WebGL2 (--disable-webgl2) shows a notice and the 2D view, the page opened from a file
+#   (file://) loads its module, and the server refuses what it must.
 # The page is served by `waveslice view`. Needs chromium and python3; builds the module with
 # build-wasm.sh and the waveslice binary with the `test` profile (what `cargo test --workspace`
 # already built; VIEWER_TEST_PROFILE=dev or release to choose another). Results, screenshots and
@@ -20,6 +24,9 @@ target_dir="${CARGO_TARGET_DIR:-$root/target}"
 out="${VIEWER_TEST_OUT:-$target_dir/viewer-test}"
 profile="${VIEWER_TEST_PROFILE:-test}"
 min_fps="${VIEWER_MIN_FPS:-20}"
+# The 3D view in software GL on a shared 2-core machine drew 5 to 15 frames/s: this floor only
+# catches a broken path (multisampling in SwiftShader more than halved it).
+min_fps_3d="${VIEWER_MIN_FPS_3D:-2}"
 started=$SECONDS
 
 step() { printf '\n==> [%3d s] %s\n' "$((SECONDS - started))" "$*"; }
@@ -120,50 +127,125 @@ line="not a blob: the page shows \"$shown\""
 echo "$line (screenshot $out/not-a-blob.png)"
 summary+=("$line")
 
-step "(b) a screenshot of the 128 x 128 surge playing"
+step "(b) screenshots of the 128 x 128 surge: the 2D view, the 3D view, another orbit"
 shot="${url}?blob=surge128.wsb&tau=6"
-browse --virtual-time-budget=20000 --window-size=640,392 --screenshot="$out/surface.png" "$shot&shot=1" >/dev/null
+browse --virtual-time-budget=20000 --window-size=640,392 --screenshot="$out/surface.png" "$shot&shot=1&view=2d" >/dev/null
 stats="$(python3 "$here/png_stats.py" "$out/surface.png" --min-colours 1000 --min-stddev 4)" ||
-  { echo "$stats" >&2; fail "the surface screenshot is blank"; }
+  { echo "$stats" >&2; fail "the 2D surface screenshot is blank"; }
 echo "$stats"
+summary+=("2D screenshot: $stats")
+dom="$(browse --virtual-time-budget=20000 --dump-dom "$shot&shot=1")"
+[ "$(report view <<<"$dom")" = 3d ] ||
+  fail "the page did not open in the 3D view: view '$(report view <<<"$dom")', webgl2 '$(report webgl2 <<<"$dom")' $(report notice <<<"$dom")"
+echo "WebGL2: $(report webgl2 <<<"$dom")"
+browse --virtual-time-budget=20000 --window-size=640,360 --screenshot="$out/scene.png" "$shot&shot=1" >/dev/null
+stats="$(python3 "$here/png_stats.py" "$out/scene.png" --min-colours 1000 --min-stddev 4 \
+  --differs-from "$out/surface.png" --min-difference 20)" ||
+  { echo "$stats" >&2; fail "the 3D screenshot is blank or nearly the 2D one"; }
+echo "$stats"
+summary+=("3D screenshot: $(tr '\n' ' ' <<<"$stats")")
+# The orbit camera: the eye low beside the tank's long side, farther away.
+browse --virtual-time-budget=20000 --window-size=640,360 --screenshot="$out/scene-orbit.png" \
+  "$shot&shot=1&orbit=100,6,2.5" >/dev/null
+stats="$(python3 "$here/png_stats.py" "$out/scene-orbit.png" --min-colours 1000 --min-stddev 4 \
+  --differs-from "$out/scene.png" --min-difference 10)" ||
+  { echo "$stats" >&2; fail "the 3D view from another orbit is blank or the same picture"; }
+echo "$stats"
+# The host renderer's picture of the clock a third of the way through (waveslice render's
+# frame 1 of 3, clock (S - 1) / A / 3), no splash points there: the 3D view at that clock
+# must be nearly the same picture.
+"$bin" render "$surge" -o "$out/host-render" --frames 3 >/dev/null 2>>"$out/bake.log" ||
+  fail "waveslice render failed on $surge"
+third="$("$bin" inspect "$surge" | awk '/frames +S = /{s=$4} /sampling/{for(i=1;i<=NF;i++) if($i=="A") a=$(i+2)} END {printf "%.10f", (s-1)/a/3}')"
+browse --virtual-time-budget=20000 --window-size=640,360 --screenshot="$out/scene-host-clock.png" \
+  "${url}?blob=surge128.wsb&tau=$third&pause=1&shot=1" >/dev/null
+stats="$(python3 "$here/png_stats.py" "$out/scene-host-clock.png" --differs-from "$out/host-render/frame_0001.png" \
+  --max-difference 6)" ||
+  { echo "$stats" >&2; fail "the 3D view at clock $third is not the host renderer's picture"; }
+echo "$stats"
+summary+=("3D view against waveslice render at clock $third: $(tail -1 <<<"$stats" | sed 's/.*: //')")
 # The check can fail: the page without a blob shows a blank canvas, which it must refuse.
-browse --virtual-time-budget=20000 --window-size=640,392 --screenshot="$out/blank.png" "${url}?shot=1" >/dev/null
-if blank="$(python3 "$here/png_stats.py" "$out/blank.png" --min-colours 1000 --min-stddev 4)"; then
-  fail "png_stats.py passes a blank canvas: $blank"
-fi
-echo "control: $(head -1 <<<"$blank") (refused, as it must be)"
+for view in 3d 2d; do
+  size=640,392
+  [ "$view" = 3d ] && size=640,360
+  browse --virtual-time-budget=20000 --window-size=$size --screenshot="$out/blank-$view.png" "${url}?shot=1&view=$view" >/dev/null
+  if blank="$(python3 "$here/png_stats.py" "$out/blank-$view.png" --min-colours 1000 --min-stddev 4)"; then
+    fail "png_stats.py passes a blank canvas: $blank"
+  fi
+  echo "control: $(head -1 <<<"$blank") (refused, as it must be)"
+done
 browse --virtual-time-budget=20000 --window-size=1200,720 --screenshot="$out/viewer.png" "$shot" >/dev/null
-summary+=("screenshot: $stats (the whole page: $out/viewer.png)")
+browse --virtual-time-budget=20000 --window-size=1200,720 --screenshot="$out/viewer-2d.png" "$shot&view=2d" >/dev/null
+summary+=("the whole page: $out/viewer.png (3D), $out/viewer-2d.png (2D)")
+
+step "WebGL2 missing (--disable-webgl2): a visible notice, and the 2D view"
+dom="$(browse --disable-webgl2 --virtual-time-budget=20000 --dump-dom "$shot")"
+notice="$(grep -o '<div id="notice" role="status" class="shown">[^<]*' <<<"$dom" | sed 's/.*class="shown">//' || true)"
+[ "$(report view <<<"$dom")" = 2d ] && [ "$(report webgl2 <<<"$dom")" = missing ] ||
+  fail "without WebGL2 the page reports view '$(report view <<<"$dom")', webgl2 '$(report webgl2 <<<"$dom")'"
+[ "$(report state <<<"$dom")" = ready ] || fail "without WebGL2 the page's state is '$(report state <<<"$dom")'"
+[[ "$notice" == "WebGL2 is not available"*"showing the 2D top-down view." ]] ||
+  fail "without WebGL2 the page shows the notice '$notice'"
+browse --disable-webgl2 --virtual-time-budget=20000 --window-size=1200,720 --screenshot="$out/no-webgl2.png" "$shot" >/dev/null
+browse --disable-webgl2 --virtual-time-budget=20000 --window-size=640,392 --screenshot="$out/no-webgl2-surface.png" \
+  "$shot&shot=1" >/dev/null
+stats="$(python3 "$here/png_stats.py" "$out/no-webgl2-surface.png" --min-colours 1000 --min-stddev 4)" ||
+  { echo "$stats" >&2; fail "without WebGL2 the 2D view is blank"; }
+line="no WebGL2: the page shows \"$notice\" and draws the 2D view ($(sed 's/.*: //' <<<"$stats"))"
+echo "$line (screenshot $out/no-webgl2.png)"
+summary+=("$line")
 
 step "(c) frames per second and time to the first frame (real time, no virtual clock)"
-log="$out/bench.log"
-profile_dir="$(mktemp -d)"
-setsid timeout 120 "$chromium" "${flags[@]}" --user-data-dir="$profile_dir" --enable-logging=stderr --v=0 \
-  "${url}?blob=surge128.wsb&bench=300" 2>"$log" &
-groups+=($!)
-for _ in $(seq 1 1200); do
-  grep -q '"WAVESLICE state=\(done\|error\)"' "$log" && break
-  sleep 0.1
-done
-kill -- "-${groups[-1]}" 2>/dev/null || true
-# Chromium's processes may still write into the profile while they exit: wait for them
-# before removing it, and retry the removal (a leftover temporary profile is not a failure).
-wait "${groups[-1]}" 2>/dev/null || true
-for _ in 1 2 3 4 5; do rm -rf "$profile_dir" 2>/dev/null && break; sleep 0.2; done
+# Runs the page with QUERY in real time until it reports state=done; the values it logged are
+# then read with value KEY.
+log=""
+bench_page() {
+  log="$out/bench-$1.log"
+  local profile_dir
+  profile_dir="$(mktemp -d)"
+  setsid timeout 180 "$chromium" "${flags[@]}" --user-data-dir="$profile_dir" --enable-logging=stderr --v=0 \
+    "${url}?$2" 2>"$log" &
+  groups+=($!)
+  for _ in $(seq 1 1700); do
+    grep -q '"WAVESLICE state=\(done\|error\)"' "$log" && break
+    sleep 0.1
+  done
+  kill -- "-${groups[-1]}" 2>/dev/null || true
+  # Chromium's processes may still write into the profile while they exit: wait for them
+  # before removing it, and retry the removal (a leftover temporary profile is not a failure).
+  wait "${groups[-1]}" 2>/dev/null || true
+  for _ in 1 2 3 4 5; do rm -rf "$profile_dir" 2>/dev/null && break; sleep 0.2; done
+  [ "$(value state)" = done ] || fail "the $1 bench did not finish: state '$(value state)' $(value error)"
+  [ "$(value bench_view)" = "$1" ] || fail "the $1 bench ran in the '$(value bench_view)' view"
+}
 value() { grep -o "\"WAVESLICE $1=[^\"]*\"" "$log" | tail -1 | sed -E "s/^\"WAVESLICE $1=(.*)\"$/\1/"; }
-[ "$(value state)" = done ] || fail "the bench did not finish: state '$(value state)' $(value error)"
-first="$(value first_frame_ms)"
-script="$(value script_ms)"
-own="$(awk -v f="$first" -v s="$script" 'BEGIN { printf "%.1f", f - s }')"
-line="128 x 128, K = 256 surge: $(value bench_fps) frames/s drawn back to back over $(value bench_frames) frames \
-(core $(value core_ms) ms + shading and canvas $(value draw_ms) ms per frame); $(value shown_fps) frames/s shown \
+for view in 3d 2d; do
+  if [ "$view" = 3d ]; then
+    bench_page 3d "blob=surge128.wsb&bench=100"
+    what="3D view (WebGL2: $(value webgl2))"
+    work="upload, WebGL and waiting for the GPU"
+    floor="$min_fps_3d"
+  else
+    bench_page 2d "blob=surge128.wsb&bench=300&view=2d"
+    what="2D view"
+    work="shading and canvas"
+    floor="$min_fps"
+  fi
+  first="$(value first_frame_ms)"
+  script="$(value script_ms)"
+  own="$(awk -v f="$first" -v s="$script" 'BEGIN { printf "%.1f", f - s }')"
+  setup=""
+  [ "$view" = 3d ] && setup=", WebGL2 setup $(value gl_setup_ms) ms"
+  line="128 x 128, K = 256 surge, $what: $(value bench_fps) frames/s drawn back to back over $(value bench_frames) frames \
+(core $(value core_ms) ms + $work $(value draw_ms) ms per frame); $(value shown_fps) frames/s shown \
 by requestAnimationFrame over $(value shown_ms) ms; first frame $first ms after opening the page, $own ms of \
 them the page's own (its script started at $script ms; the module took $(value wasm_ms) ms, fetching and \
-loading the blob $(value blob_ms) ms)"
-echo "$line"
-summary+=("$line")
-awk -v fps="$(value bench_fps)" -v min="$min_fps" 'BEGIN { exit !(fps + 0 >= min + 0) }' ||
-  fail "$(value bench_fps) frames/s is below the interactive floor of $min_fps (VIEWER_MIN_FPS)"
+loading the blob $(value blob_ms) ms$setup)"
+  echo "$line"
+  summary+=("$line")
+  awk -v fps="$(value bench_fps)" -v min="$floor" 'BEGIN { exit !(fps + 0 >= min + 0) }' ||
+    fail "$(value bench_fps) frames/s in the $view view is below its floor of $floor (VIEWER_MIN_FPS, VIEWER_MIN_FPS_3D)"
+done
 
 step "the page opened from a file loads its module from waveslice_viewer.wasm.js"
 dom="$(browse --virtual-time-budget=20000 --dump-dom "file://$site/index.html")"

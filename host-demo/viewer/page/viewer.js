@@ -1,16 +1,22 @@
 // waveslice viewer: plays a blob with the core built for wasm32-unknown-unknown and draws the
-// shaded height field on a 2D canvas. No framework, no network but files of this page's origin.
+// water in perspective with WebGL2 (the mesh shaded as host-demo/render shades it, an orbit
+// camera, the splash sprites), or the shaded height field top down on a 2D canvas: a toggle,
+// 3D by default where WebGL2 exists. No framework, no network but files of this page's origin.
 //
 // URL parameters (all optional):
 //   blob=NAME        fetch NAME from this page's origin and play it (a served page)
+//   view=2d|3d       start in this view (default 3d; 2d where WebGL2 is missing, with a notice)
 //   tau=T            start at clock T (noise rows), paused with pause=1
-//   shot=1           show the surface canvas alone (errors still show), for a screenshot
+//   orbit=B,E,Z      3D: the eye at bearing B and elevation E (degrees; the paper's view is
+//                    40,12) and Z times the paper view's distance
+//   shot=1           show the view's canvas alone (errors still show), for a screenshot
 //   selftest=1       with clocks=C1,C2,... (Q16.16 bits): hash the heights at those clocks
 //                    (FNV-1a 64 over i16 LE, row-major) and report digest=0x...
 //   bench=N          play for shown_ms=MS (default 2000) and report shown_fps, the frames the
 //                    requestAnimationFrame loop drew per second (capped by the display's
 //                    refresh); then draw N frames back to back (core + shading + canvas) and
-//                    report bench_fps, core_ms and draw_ms per frame. Needs real time, so not
+//                    report bench_fps, core_ms and draw_ms per frame (in 3D each frame waits
+//                    for the GPU to finish it: a one-pixel read). Needs real time, so not
 //                    under chromium's --virtual-time-budget.
 // Results go to <pre id="report"> as key=value lines, and <body data-state> ends as "ready",
 // "done" (selftest or bench finished) or "error" (with the message shown in #error). At each
@@ -48,6 +54,13 @@
     box.classList.add('shown');
     setReport('error', message.replace(/\s+/g, ' '));
     setState('error');
+  }
+  // A visible notice that is not a failure: the page goes on (in the 2D view).
+  function showNotice(message) {
+    $('notice').textContent = message;
+    $('notice').classList.add('shown');
+    setReport('notice', message.replace(/\s+/g, ' '));
+    console.log(`WAVESLICE notice=${message.replace(/\s+/g, ' ')}`);
   }
   function clearError() {
     $('error').classList.remove('shown');
@@ -96,6 +109,8 @@
   let playing = !params.has('pause');
   let range = 0; // running max |height| in metres, for the colours and the relief
   let firstFrameDone = false;
+  let scene = null; // the 3D view's renderer, null without WebGL2
+  let view3d = false;
 
   const off = document.createElement('canvas'); // the field at mesh resolution
   const offCtx = off.getContext('2d');
@@ -130,6 +145,7 @@
       columns: ws.ws_columns(), rows: ws.ws_rows(), slices: ws.ws_slices(), frames: ws.ws_frames(),
       noiseRows: ws.ws_noise_rows(), scene: ws.ws_scene(), lengthX: ws.ws_length_x(),
       lengthZ: ws.ws_length_z(), quantum: ws.ws_height_quantum(), frameDt: ws.ws_frame_dt(),
+      rest: ws.ws_rest_level(),
     };
     setReport('blob', name);
     setReport('size', `${blob.columns}x${blob.rows}/K=${blob.slices}`);
@@ -147,6 +163,7 @@
     const surface = $('surface');
     surface.height = Math.round(Math.min(640, Math.max(160, surface.width * blob.lengthZ / blob.lengthX)));
     range = 0;
+    if (scene) scene.setBlob(blob);
     return true;
   }
 
@@ -243,9 +260,6 @@
     const data = image.data;
     const dx = 2 * blob.lengthX / n;
     const dz = 2 * blob.lengthZ / m;
-    let peak = 0;
-    for (let i = 0; i < n * m; i++) peak = Math.max(peak, Math.abs(filled[i]));
-    range = Math.max(range, peak, blob.quantum * 8);
     const relief = Number($('relief').value) * 0.05 * Math.max(blob.lengthX, blob.lengthZ) / range;
     const sx = relief / dx;
     const sz = relief / dz;
@@ -279,11 +293,15 @@
     offCtx.putImageData(image, 0, 0);
   }
 
+  // The frame's splash points: x, y (quanta from the rest level), slice.
+  function splashPoints() {
+    const count = $('show-splashes').checked ? ws.ws_splash_count() : 0;
+    return { count, points: new Int32Array(ws.memory.buffer, ws.ws_splashes(), count * 3) };
+  }
+
   function drawSplashes(ctx, w, h) {
-    const count = ws.ws_splash_count();
-    setReport('splash_points', count);
-    if (!$('show-splashes').checked || count === 0) return;
-    const points = new Int32Array(ws.memory.buffer, ws.ws_splashes(), count * 3);
+    const { count, points } = splashPoints();
+    if (count === 0) return;
     ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
     for (let p = 0; p < count; p++) {
       const x = points[3 * p] * blob.quantum / blob.lengthX * w;
@@ -325,19 +343,33 @@
   let lastCore = 0;
   let lastDraw = 0;
   let drawn = 0; // frames drawn since the page opened
-  // One frame at the current clock: the core, then shading, the canvas and the splash points.
-  function draw() {
+  // One frame at the current clock: the core, then the view (3D: heights and splash points
+  // uploaded and drawn with WebGL2; 2D: shading, the canvas and the splash points) and the
+  // profile. `sync` waits for the GPU to finish a 3D frame.
+  function draw(sync = false) {
     if (!blob) return;
     const t0 = performance.now();
     const { heights, empty } = frame(tau);
     const t1 = performance.now();
     fillHeights(heights, empty);
-    shade();
-    const surface = $('surface');
-    const ctx = surface.getContext('2d');
-    ctx.imageSmoothingEnabled = true;
-    ctx.drawImage(off, 0, 0, surface.width, surface.height);
-    drawSplashes(ctx, surface.width, surface.height);
+    let peak = 0;
+    for (let i = 0; i < filled.length; i++) peak = Math.max(peak, Math.abs(filled[i]));
+    range = Math.max(range, peak, blob.quantum * 8);
+    setReport('splash_points', ws.ws_splash_count());
+    if (view3d) {
+      const { count, points } = splashPoints();
+      scene.upload(filled, points, count);
+      scene.render();
+      if (sync || !firstFrameDone) scene.finish();
+      orbitMoved = false;
+    } else {
+      shade();
+      const surface = $('surface');
+      const ctx = surface.getContext('2d');
+      ctx.imageSmoothingEnabled = true;
+      ctx.drawImage(off, 0, 0, surface.width, surface.height);
+      drawSplashes(ctx, surface.width, surface.height);
+    }
     drawProfile();
     const t2 = performance.now();
     lastCore = t1 - t0;
@@ -353,7 +385,476 @@
     }
   }
 
+  // ---------------------------------------------------------------- the 3D view (WebGL2)
+  // The height field as a mesh seen through an orbit camera, shaded in the fragment shaders of
+  // index.html as host-demo/render shades it. The core's frame goes up as a float texture of
+  // heights (the empty cells filled along their rows, as for the 2D view); the vertex shader
+  // places the mesh and its normals from it, so a frame uploads N·M floats and nothing else.
+
+  const DEG = Math.PI / 180;
+  const vec = {
+    add: (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]],
+    scale: (a, s) => [a[0] * s, a[1] * s, a[2] * s],
+    dot: (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+    cross: (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]],
+    unit: (a) => { const s = Math.hypot(...a) || 1; return [a[0] / s, a[1] / s, a[2] / s]; },
+  };
+
+  // The environment's baked noise, as environment.rs builds it (NoiseTables::build): the same
+  // integer hash (MurmurHash3's finaliser) and value noise, so the sky, clouds and skyline are
+  // the host renderer's. lattice(0, 0, 0) is 0.5733975800685585 there and here.
+  function lattice(x, y, layer) {
+    let h = Math.imul(x, 0x8da6b343) ^ Math.imul(y, 0xd8163841) ^ Math.imul(layer, 0xcb1ab31f) ^ 0x9e3779b9;
+    h ^= h >>> 16;
+    h = Math.imul(h, 0x85ebca6b);
+    h ^= h >>> 13;
+    h = Math.imul(h, 0xc2b2ae35);
+    h ^= h >>> 16;
+    return (h >>> 0) / 4294967296;
+  }
+  const smooth = (t) => { const c = Math.min(1, Math.max(0, t)); return c * c * (3 - 2 * c); };
+  // Value noise with `cells` lattice cells per period at (u, v) in [0, 1)², smoothstep
+  // interpolated, 0..1, over `values`, the lattice's hashes (row-major, `cells` a row).
+  function periodicNoise(values, cells, u, v) {
+    const x = u * cells;
+    const y = v * cells;
+    const column = Math.floor(x) % cells;
+    const row = Math.floor(y) % cells;
+    const sx = smooth(x - Math.floor(x));
+    const sy = smooth(y - Math.floor(y));
+    const c1 = (column + 1) % cells;
+    const r1 = (row + 1) % cells;
+    const lerp = (a, b, t) => a + (b - a) * t;
+    const near = lerp(values[row * cells + column], values[row * cells + c1], sx);
+    const far = lerp(values[r1 * cells + column], values[r1 * cells + c1], sx);
+    return lerp(near, far, sy);
+  }
+  // Lattice `layer`'s hashes for `rows` rows of `cells` (two rows for a 1D profile at v = 0).
+  function latticeValues(cells, rows, layer) {
+    const values = new Float64Array(cells * rows);
+    for (let r = 0; r < rows; r++) for (let c = 0; c < cells; c++) values[r * cells + c] = lattice(c, r, layer);
+    return values;
+  }
+  function noiseTables() {
+    const n = 256;
+    const clouds = new Float32Array(n * n);
+    // Four octaves of 5, 10, 20 and 40 cells per period, amplitudes halving.
+    const octaves = [0, 1, 2, 3].map((octave) => ({ cells: 5 << octave, values: latticeValues(5 << octave, 5 << octave, octave) }));
+    for (let row = 0; row < n; row++) {
+      for (let column = 0; column < n; column++) {
+        let sum = 0;
+        let total = 0;
+        let amplitude = 0.5;
+        for (const { cells, values } of octaves) {
+          sum += amplitude * periodicNoise(values, cells, column / n, row / n);
+          total += amplitude;
+          amplitude *= 0.5;
+        }
+        clouds[row * n + column] = sum / total;
+      }
+    }
+    const samples = 2048;
+    const skyline = new Float32Array(2 * samples); // hills, treeline
+    const profile = (cells, layer) => {
+      const values = latticeValues(cells, 2, layer);
+      return (t) => periodicNoise(values, cells, t, 0);
+    };
+    const [ridge7, ridge23, ridge71, clump, crowns] =
+      [[7, 11], [23, 12], [71, 13], [29, 21], [400, 22]].map(([cells, layer]) => profile(cells, layer));
+    for (let i = 0; i < samples; i++) {
+      const t = i / samples;
+      // Broad ridges with smaller shoulders; clumps of trees cut to leave gaps, jagged crowns.
+      const ridge = 0.6 * ridge7(t) + 0.3 * ridge23(t) + 0.1 * ridge71(t);
+      const present = Math.min(1, Math.max(0, (clump(t) - 0.35) * 4));
+      skyline[2 * i] = 0.15 + 0.85 * ridge;
+      skyline[2 * i + 1] = present * (0.45 + 0.55 * crowns(t));
+    }
+    return { clouds, skyline };
+  }
+
+  // Column-major 4 x 4 matrices, as WebGL takes them.
+  function perspective(fovY, aspect, near, far) {
+    const f = 1 / Math.tan(fovY / 2);
+    return [f / aspect, 0, 0, 0, 0, f, 0, 0, 0, 0, (far + near) / (near - far), -1, 0, 0, 2 * far * near / (near - far), 0];
+  }
+  function lookFrom(eye, right, up, forward) {
+    return [right[0], up[0], -forward[0], 0, right[1], up[1], -forward[1], 0, right[2], up[2], -forward[2], 0,
+      -vec.dot(right, eye), -vec.dot(up, eye), vec.dot(forward, eye), 1];
+  }
+  function multiply(a, b) {
+    const out = new Array(16).fill(0);
+    for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) out[c * 4 + r] += a[k * 4 + r] * b[c * 4 + k];
+    return out;
+  }
+
+  // The orbit camera: the eye on a sphere round the still surface's centre, at `bearing` (from
+  // +z towards +x) and `elevation`, `distance` away; it looks `tilt` above the centre, so that
+  // the default is Camera::paper_view's framing (the horizon 30 % down the frame).
+  const FOV = 40 * DEG;
+  function cameraOf(orbit, b) {
+    const centre = [b.lengthX / 2, b.rest, b.lengthZ / 2];
+    const { bearing, elevation } = orbit;
+    const towards = [Math.sin(bearing) * Math.cos(elevation), Math.sin(elevation), Math.cos(bearing) * Math.cos(elevation)];
+    const level = vec.unit([-towards[0], 0, -towards[2]]);
+    const pitch = elevation - orbit.tilt;
+    const forward = vec.add(vec.scale(level, Math.cos(pitch)), [0, -Math.sin(pitch), 0]);
+    const right = vec.unit(vec.cross(forward, [0, 1, 0]));
+    return { eye: vec.add(centre, vec.scale(towards, orbit.distance)), forward, right, up: vec.cross(right, forward) };
+  }
+
+  // Camera::paper_view (host-demo/render/src/camera.rs) for a canvas of `aspect`: low over the
+  // water, 12° above the centre, 40° off the long axis, as far back as keeps the still surface
+  // under the whole bottom edge, but at least a water depth above it over the water.
+  function paperView(b, aspect) {
+    const pitch = Math.atan((0.5 - 0.3) * 2 * Math.tan(FOV / 2));
+    const orbit = { bearing: 40 * DEG, elevation: 12 * DEG, tilt: 12 * DEG - pitch, distance: 0 };
+    const focal = 0.5 / Math.tan(FOV / 2);
+    const underBottomEdge = (distance) => {
+      const c = cameraOf({ ...orbit, distance }, b);
+      return [0.02, 0.5, 0.98].every((across) => {
+        const d = vec.unit(vec.add(c.forward, vec.add(vec.scale(c.right, (across - 0.5) * aspect / focal),
+          vec.scale(c.up, (0.5 - 0.98) / focal))));
+        if (d[1] >= 0) return false;
+        const t = (c.eye[1] - b.rest) / -d[1];
+        const x = c.eye[0] + t * d[0];
+        const z = c.eye[2] + t * d[2];
+        return x >= 0 && x <= b.lengthX && z >= 0 && z <= b.lengthZ;
+      });
+    };
+    let near = 0;
+    let far = 50 * Math.hypot(b.lengthX, b.lengthZ);
+    for (let i = 0; i < 48; i++) {
+      const middle = (near + far) / 2;
+      if (underBottomEdge(middle)) near = middle; else far = middle;
+    }
+    orbit.distance = near;
+    const eye = cameraOf(orbit, b).eye;
+    const over = eye[0] >= 0 && eye[0] <= b.lengthX && eye[2] >= 0 && eye[2] <= b.lengthZ;
+    const lowest = (over ? 1 : 0.5) * b.rest;
+    if (eye[1] - b.rest < lowest) orbit.distance = lowest / Math.sin(orbit.elevation);
+    return orbit;
+  }
+
+  // The WebGL2 renderer on `canvas`, or an Error saying why there is none.
+  function createScene(canvas) {
+    // No multisampling: software GL (SwiftShader) then shades every sample, which more than
+    // doubled a frame's time there.
+    const gl = canvas.getContext('webgl2', { antialias: false, alpha: false });
+    if (!gl) return new Error('WebGL2 is not available in this browser (canvas.getContext("webgl2") returned null)');
+    const started = performance.now();
+    // The environment map holds linear radiance above 1 (the sun's is 20): a half-float
+    // target, which WebGL2 renders to with this extension only. Without it the water shades
+    // its reflections procedurally, as the background does (slower, the same picture).
+    const floatTargets = gl.getExtension('EXT_color_buffer_float') !== null;
+    const source = (id) => document.getElementById(id).textContent;
+    const header = '#version 300 es\nprecision highp float;\nprecision highp int;\nprecision highp sampler2D;\n' +
+      `precision highp samplerCube;\n${floatTargets ? '#define ENVIRONMENT_MAP\n' : ''}`;
+    function compile(type, id) {
+      const shader = gl.createShader(type);
+      gl.shaderSource(shader, header + source('glsl-common') + source(id));
+      gl.compileShader(shader);
+      if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS) && !gl.isContextLost()) {
+        throw new Error(`the 3D view's shader ${id} does not compile: ${gl.getShaderInfoLog(shader)}`);
+      }
+      return shader;
+    }
+    function program(name, vertex = name) {
+      const p = gl.createProgram();
+      gl.attachShader(p, compile(gl.VERTEX_SHADER, `glsl-${vertex}-vertex`));
+      gl.attachShader(p, compile(gl.FRAGMENT_SHADER, `glsl-${name}-fragment`));
+      gl.linkProgram(p);
+      if (!gl.getProgramParameter(p, gl.LINK_STATUS) && !gl.isContextLost()) {
+        throw new Error(`the 3D view's ${name} shaders do not link: ${gl.getProgramInfoLog(p)}`);
+      }
+      const uniforms = {};
+      for (let i = 0; i < gl.getProgramParameter(p, gl.ACTIVE_UNIFORMS); i++) {
+        const name = gl.getActiveUniform(p, i).name;
+        uniforms[name] = gl.getUniformLocation(p, name);
+      }
+      gl.useProgram(p);
+      for (const [sampler, unit] of [['uHeights', 0], ['uClouds', 1], ['uSkyline', 2], ['uEnvironment', 3], ['uBackground', 4]]) {
+        if (uniforms[sampler]) gl.uniform1i(uniforms[sampler], unit);
+      }
+      return { p, u: uniforms, attribute: (a) => gl.getAttribLocation(p, a) };
+    }
+    let programs;
+    try {
+      programs = {
+        water: program('water'), wall: program('wall'), sky: program('sky'),
+        background: program('background', 'sky'), splash: program('splash'),
+      };
+    } catch (e) {
+      return e;
+    }
+
+    function texture(unit, internal, width, height, format, data, filter, wrap) {
+      const t = gl.createTexture();
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_2D, t);
+      const type = internal === gl.RGBA8 ? gl.UNSIGNED_BYTE : gl.FLOAT;
+      gl.texImage2D(gl.TEXTURE_2D, 0, internal, width, height, 0, format, type, data);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
+      return t;
+    }
+    const tables = noiseTables();
+    texture(1, gl.R16F, 256, 256, gl.RED, tables.clouds, gl.LINEAR, gl.REPEAT);
+    texture(2, gl.RG16F, 2048, 1, gl.RG, tables.skyline, gl.LINEAR, gl.REPEAT);
+    let heights = null;
+    const sun = vec.unit([-0.64, 0.643, -0.42]);
+    const sky = gl.createVertexArray();
+    const framebuffer = gl.createFramebuffer();
+
+    // The environment through a camera frame (forward, and right and up scaled to the half
+    // extents of the view) into the bound framebuffer: encoded, or linear for the cube map.
+    function drawEnvironment(forward, right, up, encode) {
+      const u = programs.sky.u;
+      gl.useProgram(programs.sky.p);
+      gl.uniform3fv(u.uSun, sun);
+      gl.uniform3fv(u.uForward, forward);
+      gl.uniform3fv(u.uRight, right);
+      gl.uniform3fv(u.uUp, up);
+      gl.uniform1i(u.uEncode, encode ? 1 : 0);
+      gl.disable(gl.DEPTH_TEST);
+      gl.bindVertexArray(sky);
+      gl.drawArrays(gl.TRIANGLES, 0, 3);
+      gl.bindVertexArray(null);
+    }
+
+    // The cube map of the environment the water reflects: 256 texels a face (0.35° a texel),
+    // mipmapped so that the reflection of a rippled surface averages rather than sparkles.
+    if (floatTargets) {
+      const size = 256;
+      const cube = gl.createTexture();
+      gl.activeTexture(gl.TEXTURE3);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, cube);
+      gl.texStorage2D(gl.TEXTURE_CUBE_MAP, Math.log2(size) + 1, gl.RGBA16F, size, size);
+      gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+      gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.viewport(0, 0, size, size);
+      // Each face's direction, and the directions of its texture's s and t axes (the cube
+      // map's convention: texel row 0 is t = −1, the framebuffer's bottom row).
+      const faces = [
+        [[1, 0, 0], [0, 0, -1], [0, -1, 0]], [[-1, 0, 0], [0, 0, 1], [0, -1, 0]],
+        [[0, 1, 0], [1, 0, 0], [0, 0, 1]], [[0, -1, 0], [1, 0, 0], [0, 0, -1]],
+        [[0, 0, 1], [1, 0, 0], [0, -1, 0]], [[0, 0, -1], [-1, 0, 0], [0, -1, 0]],
+      ];
+      faces.forEach(([forward, s, t], face) => {
+        gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, cube, 0);
+        drawEnvironment(forward, s, t, false);
+      });
+      gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    }
+
+    // The background for the current camera, baked when the camera or the canvas changes.
+    let background = null;
+    let backgroundKey = '';
+    function bakeBackground(camera, width, height, key) {
+      if (!background || background.width !== width || background.height !== height) {
+        if (background) gl.deleteTexture(background.texture);
+        background = { width, height, texture: texture(4, gl.RGBA8, width, height, gl.RGBA, null, gl.NEAREST, gl.CLAMP_TO_EDGE) };
+      }
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, background.texture, 0);
+      gl.viewport(0, 0, width, height);
+      const half = Math.tan(FOV / 2);
+      drawEnvironment(camera.forward, vec.scale(camera.right, half * width / height), vec.scale(camera.up, half), true);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      backgroundKey = key;
+    }
+
+    function vertexArray(prog, attribute, size, data) {
+      const vao = gl.createVertexArray();
+      gl.bindVertexArray(vao);
+      const buffer = gl.createBuffer();
+      gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+      gl.bufferData(gl.ARRAY_BUFFER, data, data.length ? gl.STATIC_DRAW : gl.DYNAMIC_DRAW);
+      const at = prog.attribute(attribute);
+      gl.enableVertexAttribArray(at);
+      gl.vertexAttribPointer(at, size, gl.FLOAT, false, 0, 0);
+      return { vao, buffer, buffers: [buffer] };
+    }
+    let water = null;
+    let walls = null;
+    let wallVertices = 0;
+    let waterIndices = 0;
+    const splash = vertexArray(programs.splash, 'aPosition', 3, new Float32Array(0));
+    let splashCount = 0;
+
+    let b = null;
+    let orbit = null;
+    let relief = 1;
+
+    // The mesh for N x M cells: a vertex per cell centre and a ring on the walls, (N + 2) x
+    // (M + 2), two triangles per square; and the four walls as quads from the floor up.
+    function setBlob(next) {
+      b = next;
+      for (const old of [water, walls]) {
+        if (!old) continue;
+        gl.deleteVertexArray(old.vao);
+        for (const buffer of old.buffers) gl.deleteBuffer(buffer);
+      }
+      const n = b.columns + 2;
+      const m = b.rows + 2;
+      const grid = new Float32Array(2 * n * m);
+      for (let j = 0; j < m; j++) for (let i = 0; i < n; i++) grid.set([i, j], 2 * (j * n + i));
+      // A triangle strip per row of squares, split by the restart index (always on in WebGL2).
+      const indices = new Uint32Array((2 * n + 1) * (m - 1));
+      let k = 0;
+      for (let j = 0; j + 1 < m; j++) {
+        for (let i = 0; i < n; i++) {
+          indices[k++] = j * n + i;
+          indices[k++] = (j + 1) * n + i;
+        }
+        indices[k++] = 0xffffffff;
+      }
+      water = vertexArray(programs.water, 'aVertex', 2, grid);
+      water.buffers.push(gl.createBuffer());
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, water.buffers[1]);
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
+      waterIndices = indices.length;
+      const ring = [];
+      const side = (from, to, steps) => {
+        for (let s = 0; s < steps; s++) {
+          const p = [from[0] + (to[0] - from[0]) * s / steps, from[1] + (to[1] - from[1]) * s / steps];
+          const q = [from[0] + (to[0] - from[0]) * (s + 1) / steps, from[1] + (to[1] - from[1]) * (s + 1) / steps];
+          ring.push(...p, 1, ...p, 0, ...q, 1, ...q, 1, ...p, 0, ...q, 0);
+        }
+      };
+      side([0, 0], [n - 1, 0], n - 1);
+      side([n - 1, 0], [n - 1, m - 1], m - 1);
+      side([n - 1, m - 1], [0, m - 1], n - 1);
+      side([0, m - 1], [0, 0], m - 1);
+      walls = vertexArray(programs.wall, 'aVertex', 3, new Float32Array(ring));
+      wallVertices = ring.length / 3;
+      gl.bindVertexArray(null);
+      if (heights) gl.deleteTexture(heights);
+      heights = texture(0, gl.R32F, b.columns, b.rows, gl.RED, null, gl.NEAREST, gl.CLAMP_TO_EDGE);
+      orbit = paperView(b, canvas.width / canvas.height);
+    }
+
+    // This frame's heights (metres from the rest level, N·M row-major) and splash points (the
+    // core's x, y, slice in quanta).
+    function upload(filled, points, count) {
+      gl.activeTexture(gl.TEXTURE0);
+      gl.bindTexture(gl.TEXTURE_2D, heights);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, b.columns, b.rows, gl.RED, gl.FLOAT, filled);
+      const positions = new Float32Array(3 * count);
+      for (let p = 0; p < count; p++) {
+        positions[3 * p] = points[3 * p] * b.quantum;
+        positions[3 * p + 1] = b.rest + relief * points[3 * p + 1] * b.quantum;
+        positions[3 * p + 2] = (points[3 * p + 2] + 0.5) / b.slices * b.lengthZ;
+      }
+      gl.bindBuffer(gl.ARRAY_BUFFER, splash.buffer);
+      gl.bufferData(gl.ARRAY_BUFFER, positions, gl.DYNAMIC_DRAW);
+      splashCount = count;
+    }
+
+    function render() {
+      if (!b || gl.isContextLost()) return;
+      const width = canvas.width;
+      const height = canvas.height;
+      const camera = cameraOf(orbit, b);
+      const key = [orbit.bearing, orbit.elevation, orbit.distance, width, height].join();
+      if (key !== backgroundKey) bakeBackground(camera, width, height, key);
+      const reach = Math.hypot(b.lengthX, b.lengthZ, b.rest);
+      const near = Math.max(1e-3, (orbit.distance - reach) * 0.5, orbit.distance * 0.01);
+      const viewProjection = multiply(perspective(FOV, width / height, near, orbit.distance + 4 * reach),
+        lookFrom(camera.eye, camera.right, camera.up, camera.forward));
+      gl.viewport(0, 0, width, height);
+      gl.clearColor(0.02, 0.03, 0.05, 1);
+      gl.clearDepth(1);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      gl.enable(gl.DEPTH_TEST);
+      gl.depthFunc(gl.LEQUAL);
+      gl.depthMask(true);
+      gl.activeTexture(gl.TEXTURE0);
+      gl.bindTexture(gl.TEXTURE_2D, heights);
+      const common = (prog) => {
+        const u = prog.u;
+        gl.useProgram(prog.p);
+        if (u.uEye) gl.uniform3fv(u.uEye, camera.eye);
+        if (u.uSun) gl.uniform3fv(u.uSun, sun);
+        if (u.uLength) gl.uniform2f(u.uLength, b.lengthX, b.lengthZ);
+        if (u.uRest) gl.uniform1f(u.uRest, b.rest);
+        // Optical depth (1.6, 0.55, 0.35) over the rest depth, per metre (WaterOptics).
+        if (u.uAbsorption) gl.uniform3f(u.uAbsorption, 1.6 / b.rest, 0.55 / b.rest, 0.35 / b.rest);
+        // A floor tile is 8 mesh cells along x (WaterOptics::floor_tile_cells).
+        if (u.uInverseTile) gl.uniform1f(u.uInverseTile, b.columns / (8 * b.lengthX));
+        if (u.uViewProjection) gl.uniformMatrix4fv(u.uViewProjection, false, viewProjection);
+        if (u.uRelief) gl.uniform1f(u.uRelief, relief);
+        return u;
+      };
+      common(programs.water);
+      gl.bindVertexArray(water.vao);
+      gl.drawElements(gl.TRIANGLE_STRIP, waterIndices, gl.UNSIGNED_INT, 0);
+      common(programs.wall);
+      gl.bindVertexArray(walls.vao);
+      gl.drawArrays(gl.TRIANGLES, 0, wallVertices);
+      // The background last, at the far plane: only where the tank left the depth buffer clear.
+      gl.useProgram(programs.background.p);
+      gl.activeTexture(gl.TEXTURE4);
+      gl.bindTexture(gl.TEXTURE_2D, background.texture);
+      gl.depthMask(false);
+      gl.bindVertexArray(sky);
+      gl.drawArrays(gl.TRIANGLES, 0, 3);
+      const halfHeight = Math.tan(FOV / 2);
+      if (splashCount > 0) {
+        const s = common(programs.splash);
+        const focal = height / 2 / halfHeight;
+        gl.uniform1f(s.uFocal, focal);
+        gl.uniform1f(s.uRadius, 0.6 * b.lengthX / b.columns);
+        gl.uniform1f(s.uCap, Math.max(0.006 * height, 1.5));
+        gl.uniform3f(s.uColor, 1.0, 0.96, 0.82);
+        gl.uniform1f(s.uOpacity, 0.85);
+        gl.enable(gl.BLEND);
+        gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
+        gl.bindVertexArray(splash.vao);
+        gl.drawArrays(gl.POINTS, 0, splashCount);
+        gl.disable(gl.BLEND);
+      }
+      gl.bindVertexArray(null);
+    }
+
+    // Waits for the GPU to finish the frame (a one-pixel read), for honest timings.
+    const pixel = new Uint8Array(4);
+    const finish = () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+
+    const debug = gl.getExtension('WEBGL_debug_renderer_info');
+    return {
+      gl, setBlob, upload, render, finish,
+      renderer: String(gl.getParameter(debug ? debug.UNMASKED_RENDERER_WEBGL : gl.RENDERER)),
+      setupMs: performance.now() - started,
+      setRelief: (r) => { relief = r; },
+      // Orbit by (dx, dy) pixels, zoom by a wheel's delta, or go back to the paper's view.
+      orbitBy(dx, dy) {
+        if (!orbit) return;
+        orbit.bearing -= dx * 0.3 * DEG;
+        orbit.elevation = Math.min(88 * DEG, Math.max(2 * DEG, orbit.elevation + dy * 0.3 * DEG));
+      },
+      zoomBy(delta) {
+        if (!orbit) return;
+        const radius = Math.hypot(b.lengthX, b.lengthZ) / 2;
+        orbit.distance = Math.min(40 * radius, Math.max(0.1 * radius, orbit.distance * Math.exp(delta * 0.001)));
+      },
+      resetView() { if (b) orbit = paperView(b, canvas.width / canvas.height); },
+      // The eye at `bearing` and `elevation` (degrees), `zoom` times the paper view's distance.
+      orbitTo(bearing, elevation, zoom) {
+        if (!orbit) return;
+        const paper = paperView(b, canvas.width / canvas.height);
+        orbit.bearing = bearing * DEG;
+        orbit.elevation = Math.min(88 * DEG, Math.max(2 * DEG, elevation * DEG));
+        orbit.distance = paper.distance * zoom;
+      },
+    };
+  }
+
   // ---------------------------------------------------------------- the loop
+  let orbitMoved = false; // the camera moved since the last 3D frame
   let frames = 0;
   let fpsSince = 0;
   let fps = 0;
@@ -369,6 +870,9 @@
       }
       draw();
       frames++;
+    } else if (orbitMoved && view3d && blob) {
+      scene.render();
+      orbitMoved = false;
     }
     previous = now;
     if (now - fpsSince >= 1000) {
@@ -379,7 +883,7 @@
     $('play').textContent = playing ? 'pause' : 'play';
     if (blob) {
       $('stats').textContent = `${fps.toFixed(0)} frames/s shown; last frame: core ${lastCore.toFixed(2)} ms, ` +
-        `shading and canvas ${lastDraw.toFixed(2)} ms; ${ws.ws_empty_cells()} empty cells`;
+        `${view3d ? 'WebGL' : 'shading and canvas'} ${lastDraw.toFixed(2)} ms; ${ws.ws_empty_cells()} empty cells`;
     }
     requestAnimationFrame(loop);
   }
@@ -411,10 +915,11 @@
     const start = performance.now();
     for (let i = 0; i < count; i++) {
       tau = blob.clockEnd * i / count;
-      draw();
+      draw(true);
       core += lastCore;
     }
     const elapsed = performance.now() - start;
+    setReport('bench_view', view3d ? '3d' : '2d');
     setReport('bench_frames', count);
     setReport('bench_ms', elapsed.toFixed(1));
     setReport('bench_fps', (count * 1000 / elapsed).toFixed(1));
@@ -447,6 +952,65 @@
     });
   }
 
+  // ---------------------------------------------------------------- the views
+  // The 3D view if asked for and WebGL2 works, else the 2D one; redrawn at once.
+  function setView(want3d) {
+    view3d = want3d && scene !== null;
+    $('view3d').checked = view3d;
+    $('scene').hidden = !view3d;
+    $('surface').hidden = view3d;
+    setReport('view', view3d ? '3d' : '2d');
+    draw();
+  }
+
+  // Drag to orbit, the wheel to zoom, a double click for the paper's view.
+  function wireOrbit(canvas) {
+    let last = null;
+    canvas.addEventListener('pointerdown', (e) => {
+      last = [e.clientX, e.clientY];
+      canvas.setPointerCapture(e.pointerId);
+    });
+    canvas.addEventListener('pointermove', (e) => {
+      if (!last || !scene) return;
+      scene.orbitBy(e.clientX - last[0], e.clientY - last[1]);
+      last = [e.clientX, e.clientY];
+      orbitMoved = true;
+    });
+    const release = () => { last = null; };
+    canvas.addEventListener('pointerup', release);
+    canvas.addEventListener('pointercancel', release);
+    canvas.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      if (scene) scene.zoomBy(e.deltaMode === 1 ? e.deltaY * 33 : e.deltaY);
+      orbitMoved = true;
+    }, { passive: false });
+    canvas.addEventListener('dblclick', () => { if (scene) scene.resetView(); orbitMoved = true; });
+  }
+
+  // The 3D view where WebGL2 works; otherwise a notice and the 2D view.
+  function startScene() {
+    const canvas = $('scene');
+    canvas.addEventListener('webglcontextlost', (e) => {
+      e.preventDefault();
+      scene = null;
+      $('view3d').disabled = true;
+      showNotice('The WebGL2 context was lost: showing the 2D top-down view (reload the page for the 3D view).');
+      setView(false);
+    });
+    const made = createScene(canvas);
+    if (made instanceof Error) {
+      $('view3d').disabled = true;
+      showNotice(`${made.message}: showing the 2D top-down view.`);
+      setReport('webgl2', 'missing');
+    } else {
+      scene = made;
+      setReport('webgl2', scene.renderer.replace(/\s+/g, ' '));
+      setReport('gl_setup_ms', scene.setupMs.toFixed(1));
+    }
+    if (scene) scene.setRelief(Number($('relief').value));
+    setView(params.get('view') !== '2d');
+  }
+
   // ---------------------------------------------------------------- start
   async function fetchBlob(name) {
     if (location.protocol === 'file:') {
@@ -475,7 +1039,13 @@
     $('fluctuation').addEventListener('input', updateSettingsText);
     $('clock').addEventListener('input', () => { tau = Number($('clock').value); playing = false; draw(); });
     $('play').addEventListener('click', () => { playing = !playing; });
-    $('relief').addEventListener('input', () => { $('relief-value').textContent = $('relief').value; draw(); });
+    $('relief').addEventListener('input', () => {
+      $('relief-value').textContent = $('relief').value;
+      if (scene) scene.setRelief(Number($('relief').value));
+      draw();
+    });
+    $('view3d').addEventListener('change', () => setView($('view3d').checked));
+    wireOrbit($('scene'));
     $('show-splashes').addEventListener('change', draw);
     $('relief-value').textContent = $('relief').value;
   }
@@ -484,6 +1054,7 @@
     setReport('script_ms', performance.now().toFixed(1));
     if (params.has('shot')) document.body.classList.add('shot');
     wireControls();
+    startScene();
     setState('loading');
     try {
       const t0 = performance.now();
@@ -519,6 +1090,8 @@
       if (!loadBlob(name, bytes)) return;
       setReport('blob_ms', (performance.now() - t1).toFixed(1));
       if (params.has('tau')) tau = Math.min(Math.max(Number(params.get('tau')) || 0, 0), blob.clockEnd);
+      const orbit = (params.get('orbit') ?? '').split(',').map(Number);
+      if (scene && orbit.length === 3 && orbit.every(Number.isFinite)) scene.orbitTo(...orbit);
       draw();
       if (params.has('selftest')) selftest();
       requestAnimationFrame(loop);

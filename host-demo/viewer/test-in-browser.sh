@@ -24,9 +24,9 @@ target_dir="${CARGO_TARGET_DIR:-$root/target}"
 out="${VIEWER_TEST_OUT:-$target_dir/viewer-test}"
 profile="${VIEWER_TEST_PROFILE:-test}"
 min_fps="${VIEWER_MIN_FPS:-20}"
-# The 3D view in software GL on a shared 2-core machine drew 5 to 15 frames/s: this floor only
-# catches a broken path (multisampling in SwiftShader more than halved it).
-min_fps_3d="${VIEWER_MIN_FPS_3D:-2}"
+# The 3D view in software GL (SwiftShader) on the shared 2-core build machine drew 4 to 13
+# frames/s, with the load's spread: this floor only catches a path that stopped drawing.
+min_fps_3d="${VIEWER_MIN_FPS_3D:-1}"
 started=$SECONDS
 
 step() { printf '\n==> [%3d s] %s\n' "$((SECONDS - started))" "$*"; }

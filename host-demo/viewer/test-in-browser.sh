@@ -178,6 +178,145 @@ browse --virtual-time-budget=20000 --window-size=1200,720 --screenshot="$out/vie
 browse --virtual-time-budget=20000 --window-size=1200,720 --screenshot="$out/viewer-2d.png" "$shot&view=2d" >/dev/null
 summary+=("the whole page: $out/viewer.png (3D), $out/viewer-2d.png (2D)")
 
+step "the orbit camera follows real input: a mouse drag and the wheel (DevTools protocol)"
+orbit_log="$(python3 - "$chromium" "${url}?blob=surge128.wsb&tau=6&pause=1" "$out" "${flags[@]}" 2>&1 <<'EOF'
+# Drags and wheels over the page's 3D canvas through the Chrome DevTools protocol (real input
+# events: pointer capture and all), saving a screenshot of the canvas before, after the drag and
+# after the wheel, and printing the page's reported camera each time. Standard library only: a
+# minimal WebSocket client (RFC 6455, client frames masked, one message at a time).
+#     python3 - CHROMIUM URL OUT_DIR [chromium flags...]
+import base64, json, os, re, socket, struct, subprocess, sys, tempfile, threading, time, urllib.request
+
+chromium, url, out, flags = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+profile = tempfile.mkdtemp()
+browser = subprocess.Popen([chromium, *flags, f"--user-data-dir={profile}", "--remote-debugging-port=0",
+                            "--window-size=800,600", "about:blank"],
+                           stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, start_new_session=True)
+try:
+    port = None
+    deadline = time.time() + 60
+    while port is None and time.time() < deadline:
+        line = browser.stderr.readline()
+        found = re.search(r"DevTools listening on ws://127\.0\.0\.1:(\d+)/", line)
+        port = found and int(found.group(1))
+    if port is None:
+        sys.exit("chromium printed no DevTools address")
+    # Keep reading Chromium's log, or a full pipe would stall it.
+    threading.Thread(target=lambda: [None for _ in browser.stderr], daemon=True).start()
+    targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list"))
+    page = next(t for t in targets if t["type"] == "page")
+    path = page["webSocketDebuggerUrl"].split(str(port), 1)[1]
+    sock = socket.create_connection(("127.0.0.1", port), timeout=60)
+    key = base64.b64encode(os.urandom(16)).decode()
+    sock.sendall(f"GET {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                 f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n".encode())
+    reply = b""
+    while b"\r\n\r\n" not in reply:
+        reply += sock.recv(1)
+    if b" 101 " not in reply.split(b"\r\n", 1)[0]:
+        sys.exit(f"no WebSocket upgrade: {reply[:80]!r}")
+
+    def read(n):
+        data = b""
+        while len(data) < n:
+            chunk = sock.recv(n - len(data))
+            if not chunk:
+                sys.exit("DevTools closed the connection")
+            data += chunk
+        return data
+
+    def receive():
+        message = b""
+        while True:
+            head, size = read(2)
+            size &= 0x7F
+            if size == 126:
+                size = struct.unpack(">H", read(2))[0]
+            elif size == 127:
+                size = struct.unpack(">Q", read(8))[0]
+            message += read(size)
+            if head & 0x80:
+                return json.loads(message)
+
+    ids = iter(range(1, 1 << 30))
+
+    def call(method, **params):
+        ident = next(ids)
+        body = json.dumps({"id": ident, "method": method, "params": params}).encode()
+        mask = os.urandom(4)
+        size = len(body)
+        header = bytes([0x81]) + (bytes([0x80 | size]) if size < 126 else
+                                   bytes([0x80 | 126]) + struct.pack(">H", size) if size < 65536 else
+                                   bytes([0x80 | 127]) + struct.pack(">Q", size))
+        sock.sendall(header + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(body)))
+        while True:
+            answer = receive()
+            if answer.get("id") == ident:
+                if "error" in answer:
+                    sys.exit(f"{method}: {answer['error']}")
+                return answer["result"]
+
+    def evaluate(expression):
+        return call("Runtime.evaluate", expression=expression, returnByValue=True)["result"].get("value")
+
+    def wait_for(expression, what):
+        deadline = time.time() + 60
+        while not evaluate(expression):
+            if time.time() > deadline:
+                sys.exit(f"timed out waiting for {what}")
+            time.sleep(0.2)
+
+    def camera():
+        return evaluate("(document.getElementById('report').textContent.match(/^camera=(.*)$/m) || [])[1]")
+
+    def shot(name, clip):
+        data = call("Page.captureScreenshot", format="png", clip={**clip, "scale": 1})["data"]
+        with open(os.path.join(out, name), "wb") as f:
+            f.write(base64.b64decode(data))
+
+    call("Page.navigate", url=url)
+    wait_for("document.body && ['ready', 'error'].includes(document.body.dataset.state)", "the page")
+    if evaluate("document.body.dataset.state") != "ready":
+        sys.exit("the page failed: " + str(evaluate("document.getElementById('error').textContent")))
+    rect = evaluate("(() => { const r = document.getElementById('scene').getBoundingClientRect();"
+                    " return {x: r.x, y: r.y, width: r.width, height: r.height}; })()")
+    x, y = rect["x"] + rect["width"] / 2, rect["y"] + rect["height"] / 2
+    time.sleep(0.5)
+    print(f"camera before: {camera()}")
+    shot("orbit-before.png", rect)
+    mouse = lambda kind, px, py, **extra: call("Input.dispatchMouseEvent", type=kind, x=px, y=py, **extra)
+    mouse("mousePressed", x, y, button="left", buttons=1, clickCount=1)
+    for step in range(1, 11):
+        mouse("mouseMoved", x + 12 * step, y + 6 * step, button="left", buttons=1)
+    mouse("mouseReleased", x + 120, y + 60, button="left", buttons=0, clickCount=1)
+    time.sleep(1.0)
+    print(f"camera after dragging 120 px right and 60 px down: {camera()}")
+    shot("orbit-dragged.png", rect)
+    mouse("mouseWheel", x, y, deltaX=0, deltaY=500)
+    time.sleep(1.0)
+    print(f"camera after the wheel (deltaY 500): {camera()}")
+    shot("orbit-zoomed.png", rect)
+finally:
+    os.killpg(browser.pid, 15)
+    browser.wait()
+    subprocess.run(["rm", "-rf", profile])
+EOF
+)" || { echo "$orbit_log" >&2; fail "driving the 3D view with the mouse failed"; }
+echo "$orbit_log"
+camera_at() { grep "^camera $1" <<<"$orbit_log" | sed 's/.*: //'; }
+# The paper's view, then 120 px right turns the bearing by -36 degrees and 60 px down raises the
+# eye by 18, then the wheel backs away.
+[[ "$(camera_at before)" == 40.0,12.0,* ]] || fail "the 3D view did not start at the paper's view: $(camera_at before)"
+[[ "$(camera_at after\ dragging)" == 4.0,30.0,* ]] || fail "the drag moved the camera to $(camera_at after\ dragging)"
+awk -v a="$(camera_at after\ dragging | cut -d, -f3)" -v b="$(camera_at after\ the | cut -d, -f3)" 'BEGIN { exit !(b > a * 1.2) }' ||
+  fail "the wheel did not zoom out: $(camera_at after\ dragging) then $(camera_at after\ the)"
+for pair in orbit-before:orbit-dragged orbit-dragged:orbit-zoomed; do
+  stats="$(python3 "$here/png_stats.py" "$out/${pair#*:}.png" --min-colours 1000 --min-stddev 4 \
+    --differs-from "$out/${pair%%:*}.png" --min-difference 10)" ||
+    { echo "$stats" >&2; fail "${pair#*:}.png is blank or the same picture as ${pair%%:*}.png"; }
+done
+summary+=("orbit camera: a drag took it from $(camera_at before) to $(camera_at after\ dragging), the wheel to $(camera_at after\ the) (bearing, elevation in degrees, distance in m)")
+
 step "WebGL2 missing (--disable-webgl2): a visible notice, and the 2D view"
 dom="$(browse --disable-webgl2 --virtual-time-budget=20000 --dump-dom "$shot")"
 notice="$(grep -o '<div id="notice" role="status" class="shown">[^<]*' <<<"$dom" | sed 's/.*class="shown">//' || true)"

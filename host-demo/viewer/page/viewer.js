@@ -8,7 +8,8 @@
 //   view=2d|3d       start in this view (default 3d; 2d where WebGL2 is missing, with a notice)
 //   tau=T            start at clock T (noise rows), paused with pause=1
 //   orbit=B,E,Z      3D: the eye at bearing B and elevation E (degrees; the paper's view is
-//                    40,12) and Z times the paper view's distance
+//                    40,12) and Z times the paper view's distance; the report's camera=B,E,D
+//                    says where it is (D in metres)
 //   shot=1           show the view's canvas alone (errors still show), for a screenshot
 //   selftest=1       with clocks=C1,C2,... (Q16.16 bits): hash the heights at those clocks
 //                    (FNV-1a 64 over i16 LE, row-major) and report digest=0x...
@@ -362,6 +363,7 @@
       scene.render();
       if (sync || !firstFrameDone) scene.finish();
       orbitMoved = false;
+      setReport('camera', scene.camera());
     } else {
       shade();
       const surface = $('surface');
@@ -842,6 +844,8 @@
         orbit.distance = Math.min(40 * radius, Math.max(0.1 * radius, orbit.distance * Math.exp(delta * 0.001)));
       },
       resetView() { if (b) orbit = paperView(b, canvas.width / canvas.height); },
+      // Bearing and elevation in degrees, distance in metres.
+      camera: () => (orbit ? `${(orbit.bearing / DEG).toFixed(1)},${(orbit.elevation / DEG).toFixed(1)},${orbit.distance.toFixed(3)}` : ''),
       // The eye at `bearing` and `elevation` (degrees), `zoom` times the paper view's distance.
       orbitTo(bearing, elevation, zoom) {
         if (!orbit) return;
@@ -873,6 +877,7 @@
     } else if (orbitMoved && view3d && blob) {
       scene.render();
       orbitMoved = false;
+      setReport('camera', scene.camera());
     }
     previous = now;
     if (now - fpsSince >= 1000) {

@@ -625,10 +625,11 @@
       gl.bindVertexArray(null);
     }
 
-    // The cube map of the environment the water reflects: 256 texels a face (0.35° a texel),
+    // The cube map of the environment the water reflects: 128 texels a face (0.7° a texel:
+    // against 256 it changed the picture by 0.2 of 255 on average, and bakes 4 times faster),
     // mipmapped so that the reflection of a rippled surface averages rather than sparkles.
     if (floatTargets) {
-      const size = 256;
+      const size = 128;
       const cube = gl.createTexture();
       gl.activeTexture(gl.TEXTURE3);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, cube);
@@ -1059,7 +1060,6 @@
     setReport('script_ms', performance.now().toFixed(1));
     if (params.has('shot')) document.body.classList.add('shot');
     wireControls();
-    startScene();
     setState('loading');
     try {
       const t0 = performance.now();
@@ -1082,6 +1082,9 @@
       showError(`the viewer's WebAssembly module did not load: ${e.message}`);
       return;
     }
+    // After the module: the GPU's share of the setup (shader compiles, the environment map)
+    // then overlaps the blob's fetch instead of slowing the module's compile.
+    startScene();
     const name = params.get('blob');
     if (!name) {
       $('info').textContent = 'no blob loaded: choose a .wsb file';

@@ -829,7 +829,7 @@
 
     const debug = gl.getExtension('WEBGL_debug_renderer_info');
     return {
-      gl, setBlob, upload, render, finish,
+      setBlob, upload, render, finish,
       renderer: String(gl.getParameter(debug ? debug.UNMASKED_RENDERER_WEBGL : gl.RENDERER)),
       setupMs: performance.now() - started,
       setRelief: (r) => { relief = r; },

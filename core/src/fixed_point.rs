@@ -56,12 +56,13 @@ pub const fn div_round_half_up(num: i64, den: u32) -> i64 {
 /// panic: both divisors are nonzero, every shift amount is masked and every sum wraps.
 #[inline(always)]
 pub const fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
-    if s_den == 0 {
-        return 0;
-    }
-    // 1. The estimate.
-    let lz = s_den.leading_zeros();
-    let divisor = s_den.wrapping_shl(lz) >> 16;
+    let Some(den) = core::num::NonZeroU32::new(s_den) else { return 0 };
+    // 1. The estimate. `den` is nonzero, so `lz <= 31` and the normalised `top` has bit 31 set:
+    // its top 16 bits, the divisor, have bit 15 set (the `|` says so to the compiler, which
+    // then needs no zero check).
+    let lz = den.leading_zeros();
+    let top = s_den << lz;
+    let divisor = (top >> 16) | 0x8000;
     let doubled = s_num.wrapping_mul(2).wrapping_add(s_den as i32);
     let doubled = if doubled < 0 { 0 } else { doubled as u32 };
     let estimate = doubled.wrapping_shl(lz.wrapping_sub(1)) / divisor;
@@ -72,7 +73,7 @@ pub const fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
         .wrapping_add((s_den >> 1) as i32)
         .wrapping_sub(biased.wrapping_mul(s_den as i32));
     let shifted = remainder.wrapping_add(s_den.wrapping_mul(2) as i32);
-    let correction = if shifted < 0 { 0 } else { shifted as u32 } / s_den;
+    let correction = if shifted < 0 { 0 } else { shifted as u32 } / den.get();
     let q = biased.wrapping_add(correction as i32).wrapping_sub(2);
     if q > i16::MAX as i32 {
         i16::MAX

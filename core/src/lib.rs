@@ -21,7 +21,7 @@
 //! | [`kernel`] | the integer Gaussian weights | `fixed_point`, `limits` |
 //! | [`profile`] | bake time: particles → integer column profiles (SPEC §3) | `blob`, `error`, `fixed_point`, `kernel`, `limits` |
 //! | [`noise`] | the Q1.14 fBm table: bilinear periodic lookup, monotonicity check | `fixed_point`, `invariant` |
-//! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ | `blob`, `noise` |
+//! | [`sampler`] | eq. (5)/(6): the frame each slice shows at clock τ | `blob`, `fixed_point`, `noise` |
 //! | [`query`] | points (locate, bilinear blend), slope scales and integer normals | `blob`, `fixed_point` |
 //! | [`height_field`] | the one interface of the three scenes and its vocabulary ([`Settings`], [`RowReport`], [`RowOutOfRange`]) | `blob`, `error`, `invariant`, `query` |
 //! | [`surge`] | eq. (7): per-row reconstruction in fixed point (z kernel, line window, row sums), splashes per slice, point heights | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `kernel`, `limits`, `noise`, `query`, `sampler` |

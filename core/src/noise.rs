@@ -63,6 +63,23 @@ impl<'a> NoiseLookup<'a> {
         held(self.values.get(index).map(|v| v.get() as i32), 0, "a view holds rows · slices values")
     }
 
+    /// Noise rows `row mod T` and `(row mod T + 1) mod T`, the two a clock in row `row`
+    /// interpolates, each `K` entries long (`None` only if the view is not `rows · K` long,
+    /// which [`new`](Self::new) rules out).
+    #[inline]
+    pub(crate) fn rows_at<const K: usize>(&self, row: u32) -> Option<(&'a [I16; K], &'a [I16; K])> {
+        if self.slices as usize != K {
+            return None;
+        }
+        let r0 = row % self.rows;
+        let r1 = r0.wrapping_add(1) % self.rows;
+        let row_of = |r: u32| {
+            let start = r as usize * K;
+            self.values.get(start..start + K).and_then(|v| <&[I16; K]>::try_from(v).ok())
+        };
+        row_of(r0).zip(row_of(r1))
+    }
+
     /// `2 · N(row, κ2 / 2)`: exact for real and inserted slices (see the module docs).
     #[inline]
     pub fn doubled(&self, row: u32, kappa2: u32) -> i32 {

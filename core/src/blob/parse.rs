@@ -165,6 +165,21 @@ fn check_header_of(header_bytes: &[u8], got: u64) -> Result<(HeaderFields, Layou
     Ok((fields, layout))
 }
 
+impl<'a> Blob<&'a [u8]> {
+    /// Every frame's column records, frame f at index f, for a player whose `N` is the blob's
+    /// columns (empty otherwise): one slice for the per-frame path, so that a line's records
+    /// are one bounds check away, and borrowed from the blob's bytes rather than from the view.
+    pub(crate) fn all_frame_records<const N: usize>(&self) -> &'a [[ColumnRecord; N]] {
+        if self.fields.columns as usize != N {
+            return &[];
+        }
+        let len = (self.fields.frames as usize).saturating_mul(size_of::<[ColumnRecord; N]>());
+        let bytes = self.bytes.get(self.layout.profiles as usize..).and_then(|b| b.get(..len));
+        <[[ColumnRecord; N]]>::ref_from_bytes(held(bytes, &[], "a checked layout's sections lie within the blob"))
+            .unwrap_or(&[])
+    }
+}
+
 impl<T: AsRef<[u8]>> Blob<T> {
     /// Validates `bytes` as a blob: length, magic, version, every header range, the section
     /// sizes, the CRC-32, the noise magnitudes and the splash index.

@@ -9,7 +9,6 @@
 use crate::blob::HeaderFields;
 use crate::error::{Found, SettingsError};
 use crate::fixed_point::{from_q16, gcd};
-use crate::invariant::held;
 use crate::kernel::gaussian_weight;
 use crate::limits::{MAX_WEIGHT_BITS, MAX_WEIGHT_SUM};
 
@@ -88,11 +87,19 @@ impl ZKernel {
         self.weights.get((d / self.step as i64 + self.half as i64) as usize).copied()
     }
 
-    /// The weight of a line of a row's window (`|d| <= half_span`, `d` a multiple of
-    /// `gcd(M, K)`), in `i32` (no 64-bit division on the Cortex-M4).
+    /// The table entry of a line at `d` (a multiple of `gcd(M, K)`; in the table if `|d| <=
+    /// half_span`), and the entries between neighbouring lines on a mesh of `m` rows (their `d`
+    /// differ by `m`), in `i32` (no 64-bit division on the Cortex-M4). An entry past the
+    /// table is past `weights()`' end.
     #[inline(always)]
-    pub(super) fn window_weight(&self, d: i32) -> u16 {
-        let e = (d / self.step as i32 + self.half as i32) as usize;
-        held(self.weights.get(e).copied(), 0, "a line of a row's window has a kernel entry")
+    pub(super) fn entry_of(&self, d: i32, m: u32) -> (usize, usize) {
+        let e = d / self.step as i32 + self.half as i32;
+        (if e < 0 { usize::MAX } else { e as usize }, (m / self.step) as usize)
+    }
+
+    /// The weights by table entry (see [`entry_of`](Self::entry_of)).
+    #[inline(always)]
+    pub(super) fn weights(&self) -> &[u16] {
+        &self.weights
     }
 }

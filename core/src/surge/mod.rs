@@ -59,7 +59,7 @@ use crate::invariant::held;
 pub use kernel::KERNEL_CAPACITY;
 use kernel::ZKernel;
 use sums::{RowOut, RowSums, line_records, line_terms, whole_chunks};
-use window::{LINE_BATCH, LineBatch, LineWindow};
+use window::{LINE_BATCH, LineWindow, gather};
 
 /// `Surge::last_row` before any row at the current clock (no mesh has this many rows).
 const NO_ROW: u16 = u16::MAX;
@@ -115,6 +115,9 @@ pub struct PlacedSplash {
 #[derive(Debug, Clone)]
 pub struct Surge<'a, const N: usize, const M: usize, const K: usize> {
     blob: Blob<&'a [u8]>,
+    /// The blob's column records, frame f at index f (its columns are N: checked at
+    /// construction).
+    profiles: &'a [[ColumnRecord; N]],
     /// Which of the blob's noise tables drives the sampling (a ripple direction; else 0),
     /// checked at construction.
     noise_table: u16,
@@ -187,6 +190,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         }
         let mut surge = Surge {
             blob,
+            profiles: blob.all_frame_records::<N>(),
             noise_table: table,
             sampler: SliceSampler {
                 fluctuation_q14: 0,
@@ -268,12 +272,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         debug_assert!(noise.is_some(), "invariant broken: {NOISE_CHECKED}");
         let Some(noise) = noise else { return };
         self.last_row = NO_ROW;
-        for (k, pair) in self.lines.iter_mut().enumerate() {
-            let kappa2 = 2 * k as u32;
-            pair[0] = self.sampler.frame(&noise, tau, kappa2) as u16;
-            // The inserted slice after the last real one is never used (lines end at 2K − 2).
-            pair[1] = if k + 1 < K { self.sampler.frame(&noise, tau, kappa2 + 1) as u16 } else { pair[0] };
-        }
+        // The inserted slice after the last real one is never used (lines end at 2K − 2).
+        self.sampler.frames_into(&noise, tau, &mut self.lines);
     }
 
     /// The frame line `j` (doubled index, `0..=2K−2`) shows, or `None` past the last line.
@@ -324,13 +324,13 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         if n >= N || self.last_row == NO_ROW {
             return false;
         }
-        let blob = self.blob;
+        let profiles = self.profiles;
         let mut weighed = false;
         self.window().batches::<M>(self.last_row as u32, |batch| {
             // The first line that weighs column n settles it.
             weighed = weighed
                 || batch.iter().any(|&(frame, w)| {
-                    let record = line_records::<N>(&blob, frame).and_then(|records| records.get(n));
+                    let record = line_records::<N>(profiles, frame).and_then(|records| records.get(n));
                     w != 0 && record.is_some_and(|record| record.den() != 0)
                 });
         });
@@ -355,65 +355,30 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     /// window: the weighted sums over the lines of its window, then one division per cell.
     ///
     /// Lines are taken in batches of [`LINE_BATCH`] (the largest window at the defaults holds
-    /// 9, which merge to 1–7, 2–4 on average); a batch's lines go through the columns with
-    /// each column's two sums in registers, and the last pass divides them straight into
-    /// `heights`, so a row that fits one batch costs one record load and three or four
-    /// instructions per merged line and cell, and one division per cell, with no accumulator
-    /// traffic (`sum_columns`). It cuts the same batches as the single-cell path,
-    /// [`LineWindow::batches`], from the same bounds, lines and merging (`window`).
+    /// 9, which merge to 1–7, 2–4 on average), each line's column records resolved as it joins
+    /// the batch; a batch's lines go through the columns with each column's two sums in
+    /// registers, and the last pass divides them straight into `heights`, so a row that fits
+    /// one batch costs one record load and three or four instructions per merged line and
+    /// cell, and one division per cell, with no accumulator traffic (`sum_columns`). It cuts
+    /// the same batches as the single-cell path, [`LineWindow::batches`], with the same
+    /// [`gather`] over the same [`LineWindow::lines`] (`window`).
     fn reconstruct(&mut self, m: u32, columns: core::ops::Range<usize>, heights: &mut [i16; N]) -> u32 {
-        let (centre, first, last) = self.window().bounds::<M>(m);
-        let mut batch = LineBatch::new();
+        let profiles = self.profiles;
+        let window = LineWindow { lines: &self.lines, kernel: &self.kernel };
+        let mut out = RowOut { acc: &mut self.acc, empty_cells: 0 };
+        let mut lines = window.lines::<M>(m);
+        let mut batch = [(RowOut::<N>::NO_COLUMNS, 0i32); LINE_BATCH];
         // Whether `acc` holds the sums of earlier batches of this row.
         let mut partial = false;
-        for t in first..=last {
-            let Some((frame, w)) = self.window().line::<M>(t, centre) else { continue };
-            batch.push(frame, w);
-            // A full batch goes into the accumulators; `LineWindow::batches` cuts the same
-            // batches (at `LINE_BATCH` lines, and at the window's end).
-            if batch.is_full() && t != last {
-                self.add_lines(batch.pairs(), columns.clone(), partial, false, heights);
-                partial = true;
-                batch.clear();
+        loop {
+            let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
+            let count = gather(&mut lines, &mut batch, records);
+            let last = lines.is_done();
+            out.add_lines(batch.get(..count).unwrap_or(&[]), columns.clone(), partial, last, heights);
+            if last {
+                break;
             }
-        }
-        self.add_lines(batch.pairs(), columns, partial, true, heights)
-    }
-
-    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the sums of the cells
-    /// `span`, which start from `acc` if `partial` and from 0 otherwise; then either divides
-    /// them into `heights` (if `finish`; returning the count of empty windows) or stores them
-    /// in `acc` for the row's next batch (returning 0, `heights` untouched).
-    pub(super) fn add_lines(
-        &mut self,
-        lines: &[(u16, u16)],
-        span: core::ops::Range<usize>,
-        partial: bool,
-        finish: bool,
-        heights: &mut [i16; N],
-    ) -> u32 {
-        // Resolve each line's column records once, as a fixed-size array: with N a constant
-        // the column indices below need no bounds checks, and a line is one pointer.
-        // A copy of the (Copy) view, so the records borrow it rather than `self`.
-        let blob = self.blob;
-        let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(RowOut::<N>::NO_COLUMNS, 0); LINE_BATCH];
-        let mut count = 0;
-        for &(frame, w) in lines {
-            let columns = line_records::<N>(&blob, frame);
-            let slot = batch.get_mut(count);
-            debug_assert!(slot.is_some(), "invariant broken: a batch holds at most LINE_BATCH lines");
-            if let (Some(columns), Some(slot)) = (columns, slot) {
-                *slot = (columns, w as i32);
-                count += 1;
-            }
-        }
-        let lines = batch.get(..count).unwrap_or(&[]);
-        let mut out = RowOut { acc: &mut self.acc, empty_cells: 0 };
-        match (partial, finish) {
-            (false, false) => out.sum_columns::<false, false>(lines, span, heights),
-            (true, false) => out.sum_columns::<true, false>(lines, span, heights),
-            (false, true) => out.sum_columns::<false, true>(lines, span, heights),
-            (true, true) => out.sum_columns::<true, true>(lines, span, heights),
+            partial = true;
         }
         out.empty_cells
     }
@@ -435,16 +400,16 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     pub(crate) fn cells_in_row<const C: usize>(&self, m: usize, columns: [usize; C]) -> [i16; C] {
         let m = m.min(M - 1) as u32;
         let columns = columns.map(|n| n.min(N - 1));
-        let blob = self.blob;
+        let profiles = self.profiles;
         let mut sums = [RowSums::ZERO; C];
         self.window().batches::<M>(m, |batch| {
             for &(frame, w) in batch {
-                // The same lines `add_lines` keeps.
-                let Some(records) = line_records::<N>(&blob, frame) else { continue };
+                // The same lines the row path keeps.
+                let Some(records) = line_records::<N>(profiles, frame) else { continue };
                 for (sum, &n) in sums.iter_mut().zip(&columns) {
                     // n <= N − 1 (clamped above).
                     if let Some(record) = records.get(n) {
-                        let (a, term) = line_terms(w as i32, record.word());
+                        let (a, term) = line_terms(w, record.word());
                         sum.add(a, term);
                     }
                 }

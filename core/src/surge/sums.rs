@@ -8,7 +8,7 @@
 //! `PASS_LINES` lines per pass with [`line_terms`]. Integer sums are exact, so both orders
 //! give the same bits.
 
-use crate::blob::{Blob, ColumnRecord};
+use crate::blob::ColumnRecord;
 use crate::fixed_point::mean_from_row_sums;
 #[cfg(not(target_arch = "arm"))]
 use crate::fixed_point::mean_from_row_sums_wide;
@@ -143,6 +143,27 @@ impl<const N: usize> RowOut<'_, N> {
         }
     }
 
+    /// Adds `w · profile` for each `(profile, w)` of `lines` to the sums of the cells `span`,
+    /// which start from `acc` if `partial` and from 0 otherwise; then either divides them into
+    /// `heights` (if `finish`, counting the empty windows in `empty_cells`) or stores them in
+    /// `acc` for the row's next batch (`heights` untouched).
+    #[inline(always)]
+    pub(super) fn add_lines(
+        &mut self,
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+        partial: bool,
+        finish: bool,
+        heights: &mut [i16; N],
+    ) {
+        match (partial, finish) {
+            (false, false) => self.sum_columns::<false, false>(lines, span, heights),
+            (true, false) => self.sum_columns::<true, false>(lines, span, heights),
+            (false, true) => self.sum_columns::<false, true>(lines, span, heights),
+            (true, true) => self.sum_columns::<true, true>(lines, span, heights),
+        }
+    }
+
     /// The last step for one cell: divide (`finish`) or keep the partial sums.
     #[inline(always)]
     fn store(&mut self, n: usize, sums: RowSums, finish: bool, heights: &mut [i16; N]) {
@@ -241,15 +262,15 @@ const fn lane_terms(w: i32, word: u32) -> (i32, i32) {
     (w16 * den, high + low)
 }
 
-/// The column records of `frame`, the frame a line shows: it exists, because the sampler
-/// clamps or wraps into the blob's frames and `N` is the blob's columns (checked when the
-/// surge was built).
+/// The column records of `frame`, the frame a line shows, from the blob's records (`profiles`,
+/// frame f at index f): they exist, because the sampler clamps or wraps into the blob's frames
+/// and `N` is the blob's columns (checked when the surge was built).
 #[inline(always)]
 pub(super) fn line_records<'b, const N: usize>(
-    blob: &'b Blob<&[u8]>,
+    profiles: &'b [[ColumnRecord; N]],
     frame: u16,
 ) -> Option<&'b [ColumnRecord; N]> {
-    let records = blob.frame_records::<N>(frame as u32);
+    let records = profiles.get(frame as usize);
     debug_assert!(records.is_some(), "invariant broken: line frame {frame} has no column records");
     records
 }

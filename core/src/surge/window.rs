@@ -30,7 +30,7 @@ pub(super) struct LineWindow<'b, const K: usize> {
     pub(super) kernel: &'b ZKernel,
 }
 
-impl<const K: usize> LineWindow<'_, K> {
+impl<'b, const K: usize> LineWindow<'b, K> {
     /// Row `m`'s window on a mesh of `M` rows: its centre `(2m + 1)·K` and its first and last
     /// line `t = j + 1` (`1 <= t <= 2K − 1`; `first > last` for an empty window).
     #[inline(always)]
@@ -46,93 +46,112 @@ impl<const K: usize> LineWindow<'_, K> {
         (centre, first, last)
     }
 
-    /// Line `t` (of [`bounds`](Self::bounds)) of the window around `centre`: its frame and z
-    /// weight, or `None` for an inserted line of a blob without them.
+    /// The lines of row `m`'s window (mesh rows `M`) in line order, each as its frame and z
+    /// weight; the odd (inserted) lines only if the blob has them. The weights are stepped
+    /// through the kernel table: from one line to the next `d` grows by M, its entry by
+    /// `M / gcd(M, K)` (one division per row, none per line).
     #[inline(always)]
-    pub(super) fn line<const M: usize>(&self, t: i32, centre: i32) -> Option<(u16, u16)> {
-        let j = (t - 1) as usize;
-        if !self.kernel.inserted && j % 2 == 1 {
-            return None;
+    pub(super) fn lines<const M: usize>(&self, m: u32) -> WindowLines<'b> {
+        let (centre, first, last) = self.bounds::<M>(m);
+        // Line index j = t − 1; without inserted slices only the even ones.
+        let stride = if self.kernel.inserted { 1 } else { 2 };
+        let mut first = first;
+        if stride == 2 && (first - 1) % 2 == 1 {
+            first += 1;
         }
-        let w = self.kernel.window_weight(t * M as i32 - centre);
-        let frame = self.lines.get(j / 2).and_then(|pair| pair.get(j % 2)).copied();
-        Some((held(frame, 0, "a window's lines are slice lines"), w))
+        let (entry, entry_step) = self.kernel.entry_of(first * M as i32 - centre, M as u32);
+        WindowLines {
+            frames: self.lines.as_flattened(),
+            weights: self.kernel.weights(),
+            j: (first - 1).max(0) as usize,
+            end: last as usize,
+            stride,
+            entry,
+            entry_step: entry_step * stride,
+        }
     }
 
     /// Calls `emit` with each batch of at most [`LINE_BATCH`] `(frame, w_z)` pairs of row
-    /// `m`'s window (mesh rows `M`), in line order: the batches the row path cuts.
+    /// `m`'s window (mesh rows `M`), in line order: the batches the row path cuts (both with
+    /// [`gather`]).
     #[inline(always)]
-    pub(super) fn batches<const M: usize>(&self, m: u32, mut emit: impl FnMut(&[(u16, u16)])) {
-        let (centre, first, last) = self.bounds::<M>(m);
-        let mut batch = LineBatch::new();
-        for t in first..=last {
-            let Some((frame, w)) = self.line::<M>(t, centre) else { continue };
-            batch.push(frame, w);
-            if batch.is_full() || t == last {
-                emit(batch.pairs());
-                batch.clear();
+    pub(super) fn batches<const M: usize>(&self, m: u32, mut emit: impl FnMut(&[(u16, i32)])) {
+        let mut lines = self.lines::<M>(m);
+        let mut batch = [(0u16, 0i32); LINE_BATCH];
+        loop {
+            let count = gather(&mut lines, &mut batch, |frame| frame);
+            emit(batch.get(..count).unwrap_or(&[]));
+            if lines.is_done() {
+                break;
             }
-        }
-        if !batch.is_empty() {
-            emit(batch.pairs());
         }
     }
 }
 
-/// One batch of a window's merged `(frame, w_z)` pairs.
-pub(super) struct LineBatch {
-    pairs: [(u16, u16); LINE_BATCH],
-    len: usize,
-}
-
-impl LineBatch {
-    /// No pairs.
-    #[inline(always)]
-    pub(super) const fn new() -> LineBatch {
-        LineBatch { pairs: [(0, 0); LINE_BATCH], len: 0 }
-    }
-
-    /// Adds line `(frame, w)`: to the last pair if that shows the same frame and the summed
-    /// weight stays below 2^15 (so that it still multiplies in signed 16-bit lanes), else as a
-    /// new pair. The caller cuts a full batch before the next line.
-    #[inline(always)]
-    pub(super) fn push(&mut self, frame: u16, w: u16) {
-        match self.len.checked_sub(1).and_then(|i| self.pairs.get_mut(i)) {
-            Some(previous) if previous.0 == frame && previous.1 as u32 + w as u32 <= i16::MAX as u32 => {
-                previous.1 += w
+/// Moves the next merged lines of `lines` into `batch` (each with payload `payload(frame)`
+/// and its summed z weight) and returns how many: neighbouring lines that show the same
+/// frame are one pair while their summed weight stays below 2^15 (so that it still multiplies
+/// in signed 16-bit lanes). Stops when the batch is full; the next batch starts with the next
+/// line, so a line never merges across batches. Every path cuts the same batches with it
+/// (merging changes the floors of eq. 7's sums, and so the bits).
+///
+/// Not inlined: the row path's column loops around it keep their registers, and this loop
+/// keeps its own (inlined into them, its state was spilled at every line).
+#[inline(never)]
+pub(super) fn gather<P: Copy>(
+    lines: &mut WindowLines<'_>,
+    batch: &mut [(P, i32); LINE_BATCH],
+    payload: impl Fn(u16) -> P,
+) -> usize {
+    // The walk's position in registers, written back once.
+    let WindowLines { frames, weights, mut j, end, stride, mut entry, entry_step } = *lines;
+    let mut count = 0usize;
+    // The last pair's frame (none yet: no frame is u32::MAX) and summed weight.
+    let (mut last, mut weight) = (u32::MAX, 0i32);
+    while j < end {
+        let frame = held(frames.get(j).copied(), 0, "a window's lines are slice lines");
+        let w = held(weights.get(entry).copied(), 0, "a line of a row's window has a kernel entry") as i32;
+        j += stride;
+        entry = entry.wrapping_add(entry_step);
+        if frame as u32 == last && weight + w <= i16::MAX as i32 {
+            weight += w;
+            if let Some(pair) = batch.get_mut(count.wrapping_sub(1)) {
+                pair.1 = weight;
             }
-            _ => {
-                let slot = self.pairs.get_mut(self.len);
-                debug_assert!(slot.is_some(), "invariant broken: a full batch is cut before the next line");
-                if let Some(slot) = slot {
-                    *slot = (frame, w);
-                    self.len += 1;
-                }
-            }
+            continue;
+        }
+        (last, weight) = (frame as u32, w);
+        if let Some(pair) = batch.get_mut(count) {
+            *pair = (payload(frame), weight);
+        }
+        count += 1;
+        if count == LINE_BATCH {
+            break;
         }
     }
+    (lines.j, lines.entry) = (j, entry);
+    count
+}
 
-    /// Whether the batch holds [`LINE_BATCH`] pairs.
-    #[inline(always)]
-    pub(super) fn is_full(&self) -> bool {
-        self.len == LINE_BATCH
-    }
+/// The lines of one row's window, from [`LineWindow::lines`]: each `(frame, w_z)`.
+#[derive(Clone, Copy)]
+pub(super) struct WindowLines<'b> {
+    /// Frame of line j at `frames[j]` (real slice j/2 if j is even, else the inserted one).
+    frames: &'b [u16],
+    weights: &'b [u16],
+    /// The next line index, the last one (inclusive, as `t = j + 1 <= end`), and the step.
+    j: usize,
+    end: usize,
+    stride: usize,
+    /// The kernel entry of line j, and its step per line taken.
+    entry: usize,
+    entry_step: usize,
+}
 
-    /// Whether the batch holds no pair.
+impl WindowLines<'_> {
+    /// Whether every line was taken.
     #[inline(always)]
-    pub(super) fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
-    /// The pairs, in line order.
-    #[inline(always)]
-    pub(super) fn pairs(&self) -> &[(u16, u16)] {
-        self.pairs.get(..self.len).unwrap_or(&[])
-    }
-
-    /// Empties the batch.
-    #[inline(always)]
-    pub(super) fn clear(&mut self) {
-        self.len = 0;
+    pub(super) fn is_done(&self) -> bool {
+        self.j >= self.end
     }
 }

@@ -94,8 +94,11 @@ pub struct Ripple<'a, const N: usize, const M: usize, const K: usize, const D: u
     /// local grid's corners outside the rotated output domain (a third of it at ±15°) are
     /// never reconstructed.
     spans: [[(u16, u16); M]; D],
-    /// Which cells of the row last computed had no particle in any sampled window.
+    /// Which cells of the row last computed had no particle in any sampled window (only
+    /// written for a row with such cells: `any_empty` says whether it has).
     last_empty: [bool; N],
+    /// Whether the row last computed had a cell with no particle in any sampled window.
+    any_empty: bool,
 }
 
 impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R: usize>
@@ -143,6 +146,7 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
             tags: [[0; R]; D],
             has_empty: [[false; R]; D],
             last_empty: [false; N],
+            any_empty: false,
         })
     }
 
@@ -278,76 +282,142 @@ fn widest_band<const N: usize, const M: usize>(maps: &[LocalMap]) -> usize {
     widest
 }
 
-/// Adds one direction's bilinear samples of output row `v2` to `total` (Q32 weights).
+/// An all-empty ring row: the fallback of a ring lookup that cannot miss.
+struct EmptyRow<const N: usize>;
+
+impl<const N: usize> EmptyRow<N> {
+    const ROW: [i16; N] = [EMPTY; N];
+}
+
+/// One direction's bilinear samples of output row `v2` (Q32 weights): stored in `total` after
+/// `bias` if `FIRST` (the first direction), else added; a cell none of whose taps had weight
+/// and a non-empty local cell sets bit `bit` of its `missed` mask. Returns whether one did.
 ///
 /// The local coordinates advance by a constant per column, so they are stepped, not
-/// recomputed. A cell whose two ring rows hold no empty window takes the branch-free
-/// four-tap sum; otherwise each tap checks for [`EMPTY`] (which counts as the rest level).
-fn sample_direction<const N: usize, const M: usize, const R: usize>(
+/// recomputed, in `i32` ([`Ripple::new`] checked that every sample coordinate and step fits).
+/// The row is walked in runs of cells that sample the same pair of local rows, so a run finds
+/// its two ring rows once (by their offset in the band: no division). A run whose two rows hold
+/// no empty window and are not clamped at the grid's edge takes the branch-free four-tap sum
+/// for its interior cells, in 32-bit products but for the last two: `a = h0 · (2^16 − f) + h1 ·
+/// f` is exact in `i32` (between `h0 · 2^16` and `h1 · 2^16`; the wrapping steps give it), and
+/// `a0 · (2^16 − fj) + a1 · fj` (below 2^47) is two multiply-accumulates into the cell's `i64`
+/// total; other cells check each tap for [`EMPTY`] (which counts as the rest level). The same
+/// integers as the definition in the module docs.
+#[allow(clippy::too_many_arguments)]
+fn sample_direction<const N: usize, const M: usize, const R: usize, const FIRST: bool>(
     map: &LocalMap,
     v2: i64,
     ring: &[[i16; N]; R],
     has_empty: &[bool; R],
     total: &mut [i64; N],
-    filled: &mut [bool; N],
-) {
+    missed: &mut [u8; N],
+    bit: u8,
+    bias: i64,
+) -> bool {
     let first = 1 - N as i64;
-    let mut i2 = map.xx * first + map.xz * v2 + ((N as i64 - 1) << 16);
-    let mut j2 = map.zx * first + map.zz * v2 + ((M as i64 - 1) << 16);
-    let (di, dj) = (2 * map.xx, 2 * map.zx);
-    // The two ring rows of the current local row pair, refetched only when the local row
-    // changes (every few cells: the rows advance by s·sin θ / ρ per column).
-    let empty_row = [EMPTY; N];
-    let mut current = i64::MIN;
-    let (mut r0, mut r1, mut clean, mut j_clamped) = (&empty_row, &empty_row, false, true);
-    for (t, f) in total.iter_mut().zip(filled.iter_mut()) {
-        let (i_q16, j_q16) = (i2 >> 1, j2 >> 1);
-        i2 += di;
-        j2 += dj;
-        if j_q16 >> 16 != current {
-            current = j_q16 >> 16;
-            let (j0, j1, _) = split(j_q16, M);
-            j_clamped = j0 == j1;
-            let (s0, s1) = (j0 % R, j1 % R);
-            r0 = ring.get(s0).unwrap_or(&empty_row);
-            r1 = ring.get(s1).unwrap_or(&empty_row);
-            clean =
-                !has_empty.get(s0).copied().unwrap_or(true) && !has_empty.get(s1).copied().unwrap_or(true);
-        }
-        let fj = if j_clamped { 0 } else { j_q16 & 0xFFFF };
-        let i_raw = i_q16 >> 16;
-        let inside = (i_raw as u64) < (N as u64).saturating_sub(1);
-        if clean && inside {
-            // Interior columns: the two taps of each row are adjacent, one bounds check each.
-            let pair = |row: &[i16; N]| {
-                row.get(i_raw as usize..i_raw as usize + 2).and_then(|p| <[i16; 2]>::try_from(p).ok())
-            };
-            if let (Some([h00, h01]), Some([h10, h11])) = (pair(r0), pair(r1)) {
-                let fi = i_q16 & 0xFFFF;
-                // (1 − f)·a + f·b as a·2^16 + (b − a)·f: exact, three multiplies.
-                let a0 = ((h00 as i64) << 16) + (h01 as i64 - h00 as i64) * fi;
-                let a1 = ((h10 as i64) << 16) + (h11 as i64 - h10 as i64) * fi;
-                *t += (a0 << 16) + (a1 - a0) * fj;
-                *f = true;
-                continue;
+    // Doubled Q16.16 coordinates of the row's first cell and the steps, within ±2^30
+    // (checked at construction: the cover condition keeps every sample near the grid).
+    let narrow = |v: i64| v.clamp(-(1 << 30), 1 << 30) as i32;
+    let mut i2 = narrow(map.xx * first + map.xz * v2 + ((N as i64 - 1) << 16));
+    let mut j2 = narrow(map.zx * first + map.zz * v2 + ((M as i64 - 1) << 16));
+    let (di, dj) = (narrow(2 * map.xx), narrow(2 * map.zx));
+    const Q: i32 = Q16_ONE as i32;
+    let empty_row = &EmptyRow::<N>::ROW;
+    // The band's ring rows in row order, each with whether it is free of empty windows.
+    let (lo, hi) = band::<N, M>(map, v2);
+    let mut rows: [(&[i16; N], bool); R] = [(empty_row, false); R];
+    let mut slot = lo % R;
+    for entry in rows.iter_mut().take(hi + 1 - lo) {
+        *entry = (ring.get(slot).unwrap_or(empty_row), !has_empty.get(slot).copied().unwrap_or(true));
+        slot = if slot + 1 == R { 0 } else { slot + 1 };
+    }
+    let mut cells = total.iter_mut().zip(missed.iter_mut());
+    let mut any_missed = false;
+    while cells.len() > 0 {
+        // The run's local rows j0 and j0 + 1, if neither is clamped at the grid's edge; the
+        // run ends where the cells' local row (j2 >> 17) changes.
+        let (j_q16, row) = (j2 >> 1, j2 >> 17);
+        let inside = j_q16 >= 0 && (row as usize) + 1 < M;
+        let at = (row as usize).wrapping_sub(lo);
+        let pair = if inside { rows.get(at).zip(rows.get(at.wrapping_add(1))) } else { None };
+        if let Some((&(r0, true), &(r1, true))) = pair {
+            for (t, m) in cells.by_ref() {
+                let (i_q16, fj) = (i2 >> 1, (j2 >> 1) & 0xFFFF);
+                i2 = i2.wrapping_add(di);
+                j2 = j2.wrapping_add(dj);
+                // Interior columns (0 <= i <= N − 2): the two taps of each row are adjacent.
+                let i = (i_q16 >> 16) as usize;
+                let pair = |row: &[i16; N]| row.get(i..i.wrapping_add(2)).and_then(|p| <[i16; 2]>::try_from(p).ok());
+                if let (Some([h00, h01]), Some([h10, h11])) = (pair(r0), pair(r1)) {
+                    let fi = i_q16 & 0xFFFF;
+                    let a0 = (h00 as i32).wrapping_mul(Q - fi).wrapping_add((h01 as i32).wrapping_mul(fi));
+                    let a1 = (h10 as i32).wrapping_mul(Q - fi).wrapping_add((h11 as i32).wrapping_mul(fi));
+                    let v = a0 as i64 * (Q - fj) as i64 + a1 as i64 * fj as i64;
+                    *t = if FIRST { bias + v } else { *t + v };
+                } else {
+                    any_missed |= edge_cell::<N, FIRST>(i_q16, fj, r0, r1, t, m, bit, bias);
+                }
+                if j2 >> 17 != row {
+                    break;
+                }
             }
-        }
-        let (i0, i1, fi) = split(i_q16, N);
-        let q = Q16_ONE as i64;
-        let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
-        let taps = [
-            (tap(r0, i0), (q - fi) * (q - fj)),
-            (tap(r0, i1), fi * (q - fj)),
-            (tap(r1, i0), (q - fi) * fj),
-            (tap(r1, i1), fi * fj),
-        ];
-        for (h, w) in taps {
-            if w != 0 && h != EMPTY {
-                *t += w * h as i64;
-                *f = true;
+        } else {
+            // Clamped rows (then both taps of a column come from the edge row, which weighs
+            // alone) or empty windows: tap by tap.
+            let (j0, j1, _) = split(j_q16 as i64, M);
+            let fj_mask = if j0 == j1 { 0 } else { 0xFFFF };
+            let (r0, r1) = (ring.get(j0 % R).unwrap_or(empty_row), ring.get(j1 % R).unwrap_or(empty_row));
+            for (t, m) in cells.by_ref() {
+                let (i_q16, fj) = (i2 >> 1, (j2 >> 1) & fj_mask);
+                i2 = i2.wrapping_add(di);
+                j2 = j2.wrapping_add(dj);
+                any_missed |= edge_cell::<N, FIRST>(i_q16, fj, r0, r1, t, m, bit, bias);
+                if j2 >> 17 != row {
+                    break;
+                }
             }
         }
     }
+    any_missed
+}
+
+/// One cell of [`sample_direction`] tap by tap: the column split with its clamping, a tap of
+/// weight 0 or an [`EMPTY`] local cell left out; `bit` set in `missed` (and `true` returned) if
+/// no tap is left.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn edge_cell<const N: usize, const FIRST: bool>(
+    i_q16: i32,
+    fj: i32,
+    r0: &[i16; N],
+    r1: &[i16; N],
+    t: &mut i64,
+    missed: &mut u8,
+    bit: u8,
+    bias: i64,
+) -> bool {
+    let (i0, i1, fi) = split(i_q16 as i64, N);
+    let (fj, q) = (fj as i64, Q16_ONE as i64);
+    let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
+    let taps = [
+        (tap(r0, i0), (q - fi) * (q - fj)),
+        (tap(r0, i1), fi * (q - fj)),
+        (tap(r1, i0), (q - fi) * fj),
+        (tap(r1, i1), fi * fj),
+    ];
+    let mut sum = if FIRST { bias } else { *t };
+    let mut any = false;
+    for (h, w) in taps {
+        if w != 0 && h != EMPTY {
+            sum += w * h as i64;
+            any = true;
+        }
+    }
+    *t = sum;
+    if !any {
+        *missed |= bit;
+    }
+    !any
 }
 
 impl<const N: usize, const M: usize, const K: usize, const D: usize, const R: usize> HeightField<N>
@@ -393,33 +463,58 @@ impl<const N: usize, const M: usize, const K: usize, const D: usize, const R: us
         for d in 0..self.used {
             self.fill_band(d, v2);
         }
-        // Per cell, the sum over directions of the Q32-weighted samples, and whether any
-        // sample with a non-zero weight came from a non-empty local cell.
+        // Per cell, the sum over directions of the Q32-weighted samples, and the directions
+        // none of whose samples had weight and a non-empty local cell (all of them: an empty
+        // cell).
         let mut total = [0i64; N];
-        let mut filled = [false; N];
+        let mut missed = [0u8; N];
+        let used = self.used.max(1) as i32;
+        // floor((t + D·2^31) / (D·2^32)) = floor(floor((t + D·2^31) / 2^32) / D) (nested
+        // floors): the biased total's high word (|t| < D·2^47, so it fits 19 bits), then one
+        // shift when D is a power of two (the paper's 2), else a division by D.
+        let bias = (used as i64) << 31;
+        let mut any_missed = false;
         let rings = self.ring.iter().zip(&self.has_empty);
-        for (map, (ring, has_empty)) in self.maps.iter().zip(rings).take(self.used) {
-            sample_direction::<N, M, R>(map, v2, ring, has_empty, &mut total, &mut filled);
+        for (d, (map, (ring, has_empty))) in self.maps.iter().zip(rings).take(self.used).enumerate() {
+            let (bit, t, m) = (1u8 << (d & 7), &mut total, &mut missed);
+            any_missed |= if d == 0 {
+                sample_direction::<N, M, R, true>(map, v2, ring, has_empty, t, m, bit, bias)
+            } else {
+                sample_direction::<N, M, R, false>(map, v2, ring, has_empty, t, m, bit, bias)
+            };
         }
+        let pow2 = used.count_ones() == 1;
+        let (shift, divisor) = if pow2 { (used.trailing_zeros(), 1) } else { (0, used) };
+        let mean = |t: i64| {
+            let high = (t >> 32) as i32;
+            let mean = if divisor == 1 { high >> shift } else { high.div_euclid(divisor) };
+            // Clamped to ±32767: saturated to 16 bits, then −32768 (0x8000) raised by its low bit.
+            let saturated = mean.clamp(i16::MIN as i32, i16::MAX as i32) as i16;
+            saturated | (saturated == i16::MIN) as i16
+        };
+        // A cell is empty when every direction missed it: only possible if one missed some.
+        let all_missed = (1u16 << self.used.min(8)).wrapping_sub(1) as u8;
         let mut report = RowReport::default();
-        let used = self.used.max(1) as i64;
-        // floor((t + D·2^31) / (D·2^32)): one shift when D is a power of two (the paper's 2),
-        // else the shift by 32 and then a division by D (nested floors are the same floor).
-        let (shift, divisor) =
-            if used.count_ones() == 1 { (32 + used.trailing_zeros(), 1) } else { (32, used) };
-        let cells = heights.iter_mut().zip(self.last_empty.iter_mut());
-        for ((h, empty), (&t, &f)) in cells.zip(total.iter().zip(&filled)) {
-            let shifted = (t + (used << 31)) >> shift;
-            let mean = if divisor == 1 { shifted } else { shifted.div_euclid(divisor) };
-            *h = if f { mean.clamp(-32767, 32767) as i16 } else { 0 };
-            *empty = !f;
-            report.empty_cells += !f as u32;
+        self.any_empty = false;
+        if any_missed {
+            let cells = heights.iter_mut().zip(self.last_empty.iter_mut());
+            for ((h, empty), (&t, &m)) in cells.zip(total.iter().zip(&missed)) {
+                let f = m != all_missed;
+                *h = if f { mean(t) } else { 0 };
+                *empty = !f;
+                report.empty_cells += !f as u32;
+            }
+            self.any_empty = report.empty_cells > 0;
+        } else {
+            for (h, &t) in heights.iter_mut().zip(&total) {
+                *h = mean(t);
+            }
         }
         Ok(report)
     }
 
     fn last_row_empty(&self, n: usize) -> bool {
-        self.last_empty.get(n).copied().unwrap_or(false)
+        self.any_empty && self.last_empty.get(n).copied().unwrap_or(false)
     }
 }
 

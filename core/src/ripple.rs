@@ -25,7 +25,7 @@
 use fixed::types::U16F16;
 
 use crate::blob::{Blob, Scene, ripple_scale};
-use crate::error::SettingsError;
+use crate::error::{Found, SettingsError};
 use crate::fixed_point::Q16_ONE;
 use crate::height_field::HeightField;
 use crate::height_field::{RowOutOfRange, RowReport, Settings};
@@ -86,10 +86,13 @@ pub struct Ripple<'a, const N: usize, const M: usize, const K: usize, const D: u
     used: usize,
     maps: [LocalMap; D],
     ring: [[[i16; N]; R]; D],
-    /// Local row + 1 each ring slot holds; 0 for none (after `set_clock`).
-    tags: [[u16; R]; D],
-    /// Whether a ring slot's row has an empty window (then its taps check for [`EMPTY`]).
-    has_empty: [[bool; R]; D],
+    /// How many column blocks a ring slot is cut into (1 or 2; see [`Ripple::new`]): block b
+    /// holds columns `b·W..(b + 1)·W`, `W = ⌈N / blocks⌉`, of its own local row.
+    blocks: usize,
+    /// Local row + 1 each ring slot's block holds; 0 for none (after `set_clock`).
+    tags: [[[u16; 2]; R]; D],
+    /// Whether a ring slot's block has an empty window (then its taps check for [`EMPTY`]).
+    has_empty: [[[bool; 2]; R]; D],
     /// Per direction and local row, the columns `lo..hi` some output cell samples: the
     /// local grid's corners outside the rotated output domain (a third of it at ±15°) are
     /// never reconstructed.
@@ -125,14 +128,25 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
             *slot = Surge::with_noise_table(blob, settings, d as u16)?;
         }
         let maps = local_maps::<N, M, D>(&scene, blob.fields().length_x, blob.fields().length_z);
-        let needed = widest_band::<N, M>(maps.get(..used).unwrap_or(&[]));
-        if needed > R {
+        let in_use = maps.get(..used).unwrap_or(&[]);
+        for map in in_use {
+            if !fits_i32::<N, M>(map) {
+                return Err(SettingsError::OutOfRange {
+                    field: "angles",
+                    found: Found::Int(used as i64),
+                    allowed: "local coordinates within 2^29 cells (the cover condition keeps them on the grid)",
+                });
+            }
+        }
+        // Whole rows if the ring holds the widest band, else two column blocks per slot (each
+        // block's band is about half as tall at ±15°).
+        let Some(blocks) = [1, 2].into_iter().find(|&blocks| widest_band::<N, M>(in_use, blocks) <= R) else {
             return Err(SettingsError::CapacityTooSmall {
                 what: "ring rows",
-                needed: needed as u32,
+                needed: widest_band::<N, M>(in_use, 2) as u32,
                 capacity: R as u32,
             });
-        }
+        };
         let mut spans = [[(0u16, 0u16); M]; D];
         for (map, rows) in maps.iter().zip(spans.iter_mut()).take(used) {
             *rows = sampled_spans::<N, M>(map);
@@ -143,8 +157,9 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
             used,
             maps,
             ring: [[[0; N]; R]; D],
-            tags: [[0; R]; D],
-            has_empty: [[false; R]; D],
+            blocks,
+            tags: [[[0; 2]; R]; D],
+            has_empty: [[[false; 2]; R]; D],
             last_empty: [false; N],
             any_empty: false,
         })
@@ -160,18 +175,32 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
         self.used
     }
 
-    /// Ring rows one output row needs at most (the capacity R must hold them).
+    /// Ring rows one output row needs at most with whole rows per slot; with two column
+    /// blocks per slot ([`block_band_rows`](Self::block_band_rows)) the ring may be smaller.
     pub fn band_rows(&self) -> usize {
-        widest_band::<N, M>(self.maps.get(..self.used).unwrap_or(&[]))
+        widest_band::<N, M>(self.maps.get(..self.used).unwrap_or(&[]), 1)
     }
 
-    /// Makes sure direction `d`'s ring holds every local row output row `v2` samples.
+    /// Ring rows one output row needs at most with two column blocks per ring slot: the
+    /// smallest capacity R this blob plays with.
+    pub fn block_band_rows(&self) -> usize {
+        widest_band::<N, M>(self.maps.get(..self.used).unwrap_or(&[]), 2)
+    }
+
+    /// Column blocks per ring slot in use (1: whole rows; 2: the ring is smaller than the
+    /// widest band of whole rows).
+    pub fn ring_blocks(&self) -> usize {
+        self.blocks
+    }
+
+    /// Makes sure direction `d`'s ring holds every local row output row `v2` samples, block
+    /// by block.
     fn fill_band(&mut self, d: usize, v2: i64) {
         // d < used <= D, so every per-direction array has its entry.
         let map = self.maps.get(d).copied();
         debug_assert!(map.is_some(), "invariant broken: direction {d} is below D");
         let Some(map) = map else { return };
-        let (lo, hi) = band::<N, M>(&map, v2);
+        let blocks = self.blocks;
         let parts = (
             self.directions.get_mut(d),
             self.ring.get_mut(d),
@@ -186,30 +215,40 @@ impl<'a, const N: usize, const M: usize, const K: usize, const D: usize, const R
         let (Some(animator), Some(ring), Some(tags), Some(has_empty), Some(spans)) = parts else {
             return;
         };
-        for j in lo..=hi {
-            let slot = j % R;
-            let (Some(tag), Some(row), Some(empty)) =
-                (tags.get_mut(slot), ring.get_mut(slot), has_empty.get_mut(slot))
-            else {
-                continue;
-            };
-            if *tag == j as u16 + 1 {
-                continue;
-            }
-            let (lo, hi) = spans.get(j).map_or((0, 0), |&(lo, hi)| (lo as usize, hi as usize));
-            // j <= hi < M (`band` clamps to the local rows).
-            let report = animator.row_span(j, lo..hi, row);
-            debug_assert!(report.is_ok(), "invariant broken: a band's rows are local rows");
-            if let Ok(report) = report {
-                *empty = report.empty_cells > 0;
-                if *empty {
-                    for (n, h) in row.iter_mut().enumerate().take(hi).skip(lo) {
-                        if animator.last_row_empty(n) {
-                            *h = EMPTY;
+        let width = N.div_ceil(blocks);
+        for (block, band) in block_bands::<N, M>(&map, v2, blocks).into_iter().enumerate() {
+            let Some((lo, hi)) = band else { continue };
+            let columns = block * width..((block + 1) * width).min(N);
+            for j in lo..=hi {
+                let slot = j % R;
+                let (Some(tag), Some(row), Some(empty)) = (
+                    tags.get_mut(slot).and_then(|t| t.get_mut(block)),
+                    ring.get_mut(slot),
+                    has_empty.get_mut(slot).and_then(|e| e.get_mut(block)),
+                ) else {
+                    continue;
+                };
+                if *tag == j as u16 + 1 {
+                    continue;
+                }
+                // The block's part of the row's sampled columns.
+                let (lo, hi) = spans.get(j).map_or((0, 0), |&(lo, hi)| (lo as usize, hi as usize));
+                let (lo, hi) = (lo.max(columns.start), hi.min(columns.end));
+                let (lo, hi) = (lo.min(hi), hi);
+                // j <= hi < M (`block_bands` clamps to the local rows).
+                let report = animator.row_span(j, lo..hi, row);
+                debug_assert!(report.is_ok(), "invariant broken: a band's rows are local rows");
+                if let Ok(report) = report {
+                    *empty = report.empty_cells > 0;
+                    if *empty {
+                        for (n, h) in row.iter_mut().enumerate().take(hi).skip(lo) {
+                            if animator.last_row_empty(n) {
+                                *h = EMPTY;
+                            }
                         }
                     }
+                    *tag = j as u16 + 1;
                 }
-                *tag = j as u16 + 1;
             }
         }
     }
@@ -235,14 +274,73 @@ fn local_maps<const N: usize, const M: usize, const D: usize>(
     maps
 }
 
-/// The local rows `lo..=hi` the output row at doubled offset `v2` samples: its line's
-/// extremes are at the first and last column, and bilinear adds the row above.
-fn band<const N: usize, const M: usize>(map: &LocalMap, v2: i64) -> (usize, usize) {
-    let (_, j_first) = map.local_q16::<N, M>(1 - N as i64, v2);
-    let (_, j_last) = map.local_q16::<N, M>(N as i64 - 1, v2);
+/// The local rows `lo..=hi` the output cells `cells` of the row at doubled offset `v2`
+/// sample (`None` for no cell): their line's extremes are at the first and last cell (the
+/// coordinates are affine in n), and bilinear adds the row above.
+fn rows_of_cells<const N: usize, const M: usize>(
+    map: &LocalMap,
+    v2: i64,
+    cells: core::ops::Range<usize>,
+) -> Option<(usize, usize)> {
+    let last = cells.end.checked_sub(1).filter(|&last| last >= cells.start)?;
+    let j_at = |n: usize| map.local_q16::<N, M>(2 * n as i64 + 1 - N as i64, v2).1;
+    let (j_first, j_last) = (j_at(cells.start), j_at(last));
     let (lo, _, _) = split(j_first.min(j_last), M);
     let (_, hi, _) = split(j_first.max(j_last), M);
-    (lo, hi)
+    Some((lo, hi))
+}
+
+/// Per column block of a ring slot (`blocks` of them, 1 or 2), the local rows the output row
+/// at doubled offset `v2` samples there: the rows of the cells with a tap in the block's
+/// columns (the cells with `i0 < W` for block 0 and `i1 >= W` for block 1, `W = ⌈N / 2⌉`; both
+/// for a cell whose taps straddle the blocks). The tap columns grow with `i_q16`, which is
+/// affine in n, so each block's cells are an interval found with one division, and its rows
+/// follow from the interval's ends.
+fn block_bands<const N: usize, const M: usize>(map: &LocalMap, v2: i64, blocks: usize) -> [Option<(usize, usize)>; 2] {
+    if blocks < 2 {
+        return [rows_of_cells::<N, M>(map, v2, 0..N), None];
+    }
+    let width = N.div_ceil(2);
+    // i_q16(n) = (a + n·b) >> 1 (doubled start and step), and i_q16 >= t <=> a + n·b >= 2t.
+    let a = map.xx * (1 - N as i64) + map.xz * v2 + ((N as i64 - 1) << 16);
+    let b = 2 * map.xx;
+    // The cells n in 0..N with i_q16(n) >= t, an interval.
+    let at_least = |t: i64| -> core::ops::Range<usize> {
+        let gap = 2 * t - a;
+        let clamp = |n: i64| n.clamp(0, N as i64) as usize;
+        if b > 0 {
+            // n >= ceil(gap / b)
+            clamp(-((-gap).div_euclid(b)))..N
+        } else if b < 0 {
+            // n <= floor(gap / b) (b < 0 turns the inequality)
+            0..clamp(gap.div_euclid(b) + 1)
+        } else if gap <= 0 {
+            0..N
+        } else {
+            0..0
+        }
+    };
+    // Block 1: i1 >= W, i.e. i_q16 >= (W − 1)·2^16. Block 0: i0 < W, i.e. not i_q16 >= W·2^16.
+    let right = at_least(((width as i64) - 1) << 16);
+    let beyond = at_least((width as i64) << 16);
+    let left = if beyond.start == 0 { beyond.end..N } else { 0..beyond.start };
+    [rows_of_cells::<N, M>(map, v2, left), rows_of_cells::<N, M>(map, v2, right)]
+}
+
+/// Whether every sample coordinate (doubled Q16.16) and step of `map` lies within ±2^30, so
+/// that [`sample_direction`] may step them in `i32`: the corners of the output mesh bound the
+/// affine coordinates.
+fn fits_i32<const N: usize, const M: usize>(map: &LocalMap) -> bool {
+    let limit = 1i64 << 30;
+    let corners = [(1 - N as i64, 1 - M as i64), (N as i64 - 1, 1 - M as i64), (1 - N as i64, M as i64 - 1), (N as i64 - 1, M as i64 - 1)];
+    let doubled = |u2: i64, v2: i64| {
+        (map.xx * u2 + map.xz * v2 + ((N as i64 - 1) << 16), map.zx * u2 + map.zz * v2 + ((M as i64 - 1) << 16))
+    };
+    corners.into_iter().all(|(u2, v2)| {
+        let (i2, j2) = doubled(u2, v2);
+        i2.abs() < limit && j2.abs() < limit
+    }) && (2 * map.xx).abs() < limit
+        && (2 * map.zx).abs() < limit
 }
 
 /// Per local row, the columns `lo..hi` the output cells sample through `map` (with exactly
@@ -270,13 +368,15 @@ fn sampled_spans<const N: usize, const M: usize>(map: &LocalMap) -> [(u16, u16);
     spans
 }
 
-/// The widest band over all output rows and the given directions.
-fn widest_band<const N: usize, const M: usize>(maps: &[LocalMap]) -> usize {
+/// The widest band of one ring block (`blocks` per slot) over all output rows and the given
+/// directions.
+fn widest_band<const N: usize, const M: usize>(maps: &[LocalMap], blocks: usize) -> usize {
     let mut widest = 0;
     for map in maps {
         for m in 0..M {
-            let (lo, hi) = band::<N, M>(map, 2 * m as i64 + 1 - M as i64);
-            widest = widest.max(hi - lo + 1);
+            for (lo, hi) in block_bands::<N, M>(map, 2 * m as i64 + 1 - M as i64, blocks).into_iter().flatten() {
+                widest = widest.max(hi - lo + 1);
+            }
         }
     }
     widest
@@ -308,7 +408,7 @@ fn sample_direction<const N: usize, const M: usize, const R: usize, const FIRST:
     map: &LocalMap,
     v2: i64,
     ring: &[[i16; N]; R],
-    has_empty: &[bool; R],
+    has_empty: &[[bool; 2]; R],
     total: &mut [i64; N],
     missed: &mut [u8; N],
     bit: u8,
@@ -323,14 +423,21 @@ fn sample_direction<const N: usize, const M: usize, const R: usize, const FIRST:
     let (di, dj) = (narrow(2 * map.xx), narrow(2 * map.zx));
     const Q: i32 = Q16_ONE as i32;
     let empty_row = &EmptyRow::<N>::ROW;
-    // The band's ring rows in row order, each with whether it is free of empty windows.
-    let (lo, hi) = band::<N, M>(map, v2);
-    let mut rows: [(&[i16; N], bool); R] = [(empty_row, false); R];
+    // The ring rows of every local row the output row samples (the union of its blocks'
+    // bands: at most 2R rows), in row order, each with whether its slot is free of empty
+    // windows (in every block, whichever rows they hold: the output row's cells only read
+    // blocks that hold their rows). A run then finds its two rows by their offset in the
+    // union, with no division.
+    let (lo, hi) = rows_of_cells::<N, M>(map, v2, 0..N).unwrap_or((0, 0));
+    let mut table: [[(&[i16; N], bool); R]; 2] = [[(empty_row, false); R]; 2];
+    let table = table.as_flattened_mut();
     let mut slot = lo % R;
-    for entry in rows.iter_mut().take(hi + 1 - lo) {
-        *entry = (ring.get(slot).unwrap_or(empty_row), !has_empty.get(slot).copied().unwrap_or(true));
+    for entry in table.iter_mut().take(hi + 1 - lo) {
+        let clean = has_empty.get(slot).is_some_and(|&[a, b]| !(a | b));
+        *entry = (ring.get(slot).unwrap_or(empty_row), clean);
         slot = if slot + 1 == R { 0 } else { slot + 1 };
     }
+    let table = &*table;
     let mut cells = total.iter_mut().zip(missed.iter_mut());
     let mut any_missed = false;
     while cells.len() > 0 {
@@ -339,7 +446,7 @@ fn sample_direction<const N: usize, const M: usize, const R: usize, const FIRST:
         let (j_q16, row) = (j2 >> 1, j2 >> 17);
         let inside = j_q16 >= 0 && (row as usize) + 1 < M;
         let at = (row as usize).wrapping_sub(lo);
-        let pair = if inside { rows.get(at).zip(rows.get(at.wrapping_add(1))) } else { None };
+        let pair = if inside { table.get(at).zip(table.get(at.wrapping_add(1))) } else { None };
         if let Some((&(r0, true), &(r1, true))) = pair {
             for (t, m) in cells.by_ref() {
                 let (i_q16, fj) = (i2 >> 1, (j2 >> 1) & 0xFFFF);
@@ -431,14 +538,14 @@ impl<const N: usize, const M: usize, const K: usize, const D: usize, const R: us
         for animator in self.directions.iter_mut().take(self.used) {
             animator.set_clock(tau);
         }
-        self.tags = [[0; R]; D];
+        self.tags = [[[0; 2]; R]; D];
     }
 
     fn set_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
         for animator in self.directions.iter_mut().take(self.used) {
             animator.set_settings(settings)?;
         }
-        self.tags = [[0; R]; D];
+        self.tags = [[[0; 2]; R]; D];
         Ok(())
     }
 
@@ -547,7 +654,7 @@ mod tests {
             }
         }
         // An unrotated grid needs its own row and the one above (clamped at the top).
-        assert_eq!(widest_band::<8, 8>(&[zero]), 2);
-        assert_eq!(widest_band::<8, 8>(&[quarter]), 8);
+        assert_eq!(widest_band::<8, 8>(&[zero], 1), 2);
+        assert_eq!(widest_band::<8, 8>(&[quarter], 1), 8);
     }
 }

@@ -58,8 +58,8 @@ mod window;
 use crate::invariant::held;
 pub use kernel::KERNEL_CAPACITY;
 use kernel::ZKernel;
-use sums::{RowOut, RowSums, line_records, line_terms, whole_chunks};
-use window::{LINE_BATCH, LineWindow, gather};
+use sums::{RowOut, RowSums, line_records, line_terms, one_pass, whole_chunks};
+use window::{LINE_BATCH, LineWindow, WindowLines, gather};
 
 /// `Surge::last_row` before any row at the current clock (no mesh has this many rows).
 const NO_ROW: u16 = u16::MAX;
@@ -126,11 +126,6 @@ pub struct Surge<'a, const N: usize, const M: usize, const K: usize> {
     kernel: ZKernel,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     lines: [[u16; 2]; K],
-    /// Partial row sums of each column between passes over a row's lines: `S_den = Σ w_z ·
-    /// Den` (below 2^29) and `S_num = Σ floor(w_z · Den · h / 2^16)` (`-S_den / 2 - L <=
-    /// S_num <= S_den / 2`), side by side so that the Cortex-M4 reads and writes both with one
-    /// `ldrd` / `strd`. A row whose merged lines fit one pass never touches them.
-    acc: [RowSums; N],
     /// The row last reconstructed at the current clock ([`NO_ROW`] after `set_clock`), which
     /// [`last_row_empty`](Self::last_row_empty) re-examines: emptiness is rare, so it is
     /// recomputed on demand rather than recorded per cell on the per-frame path.
@@ -200,7 +195,6 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
             },
             kernel: ZKernel::new(&fields, M as u32, K as u32)?,
             lines: [[0; 2]; K],
-            acc: [RowSums::ZERO; N],
             last_row: NO_ROW,
         };
         surge.set_settings(settings)?;
@@ -365,22 +359,49 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     fn reconstruct(&mut self, m: u32, columns: core::ops::Range<usize>, heights: &mut [i16; N]) -> u32 {
         let profiles = self.profiles;
         let window = LineWindow { lines: &self.lines, kernel: &self.kernel };
-        let mut out = RowOut { acc: &mut self.acc, empty_cells: 0 };
-        let mut lines = window.lines::<M>(m);
+        let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
         let mut batch = [(RowOut::<N>::NO_COLUMNS, 0i32); LINE_BATCH];
-        // Whether `acc` holds the sums of earlier batches of this row.
-        let mut partial = false;
+        let mut lines = window.lines::<M>(m);
+        let count = gather(&mut lines, &mut batch, records);
+        if !(lines.is_done() && one_pass(count)) {
+            return self.reconstruct_in_passes(lines, &mut batch, count, columns, heights);
+        }
+        // Every row of the paper-sized fixture: one pass, no partial sums.
+        let mut out = RowOut { acc: None, empty_cells: 0 };
+        out.add_lines(batch.get(..count).unwrap_or(&[]), columns, false, true, heights);
+        out.empty_cells
+    }
+
+    /// [`reconstruct`](Self::reconstruct) for a row with more merged lines than one pass
+    /// holds (none at the paper fixture's speed; most at 256 frames per noise row, when
+    /// neighbouring lines rarely share a frame): batch by batch and, on the Cortex-M4, in groups
+    /// of lines, the partial sums kept between passes in an accumulator of `8 N` bytes on this
+    /// call's stack (not inlined, so a row summed in one pass never reserves it).
+    #[inline(never)]
+    fn reconstruct_in_passes(
+        &self,
+        mut lines: WindowLines<'_>,
+        batch: &mut [(&'a [ColumnRecord; N], i32); LINE_BATCH],
+        first: usize,
+        columns: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) -> u32 {
+        let profiles = self.profiles;
+        let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
+        let mut acc = [RowSums::ZERO; N];
+        let mut out = RowOut { acc: Some(&mut acc), empty_cells: 0 };
+        // The first batch was gathered already; `partial`: whether `acc` holds the sums of
+        // earlier batches of this row.
+        let (mut count, mut partial) = (first, false);
         loop {
-            let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
-            let count = gather(&mut lines, &mut batch, records);
             let last = lines.is_done();
             out.add_lines(batch.get(..count).unwrap_or(&[]), columns.clone(), partial, last, heights);
             if last {
-                break;
+                return out.empty_cells;
             }
             partial = true;
+            count = gather(&mut lines, batch, records);
         }
-        out.empty_cells
     }
 
     /// The lines of row windows at the current clock (see [`LineWindow`]).

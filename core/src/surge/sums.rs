@@ -3,7 +3,8 @@
 //! A pass takes a batch of merged lines (their column records and z weights) over the cells of
 //! a row, keeping each cell's two sums `S_den`, `S_num` (see the [surge's docs](super)) in
 //! registers across the lines; the last pass of a row divides them straight into the heights
-//! ([`mean_from_row_sums`]), earlier ones leave them in the row accumulators. SIMD hosts block
+//! ([`mean_from_row_sums`]), earlier ones (a row with more merged lines than one pass holds)
+//! leave them in an accumulator on the stack of that row. SIMD hosts block
 //! [`CHUNK`] columns per pass and vectorise [`lane_terms`]; the Cortex-M4 streams up to
 //! `PASS_LINES` lines per pass with [`line_terms`]. Integer sums are exact, so both orders
 //! give the same bits.
@@ -21,6 +22,17 @@ const CHUNK: usize = 8;
 #[cfg(target_arch = "arm")]
 const PASS_LINES: usize = 7;
 
+/// Whether a row whose window is one batch of `lines` merged lines is summed in one pass per
+/// column (no partial sums): any batch on SIMD hosts, up to `PASS_LINES` on the Cortex-M4.
+#[inline(always)]
+pub(super) const fn one_pass(lines: usize) -> bool {
+    #[cfg(target_arch = "arm")]
+    let fits = lines <= PASS_LINES;
+    #[cfg(not(target_arch = "arm"))]
+    let fits = lines <= super::window::LINE_BATCH;
+    fits
+}
+
 /// `span` within `0..N`, widened to the whole [`CHUNK`]s the register-blocked sums work on
 /// (so that every partial sum a later pass of the row reads was written by its first pass).
 pub(super) fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> core::ops::Range<usize> {
@@ -33,7 +45,9 @@ pub(super) fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> cor
     span.start.min(N)..span.end.min(N).max(span.start.min(N))
 }
 
-/// A column's two row sums (see [`Surge`](super::Surge)'s `acc`).
+/// A column's two row sums `S_den` (below 2^29) and `S_num` (`-S_den / 2 - L <= S_num <=
+/// S_den / 2`), side by side so that the Cortex-M4 reads and writes both with one `ldrd` /
+/// `strd`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(C)]
 pub(super) struct RowSums {
@@ -53,16 +67,25 @@ impl RowSums {
     }
 }
 
-/// What the passes over one row's lines write: the partial row sums between batches, and the
-/// count of empty windows the last pass found (the heights go to the caller's row).
+/// What the passes over one row's lines write: the partial sums between passes (none for a
+/// row summed in one pass), and the count of empty windows the last pass found (the heights go
+/// to the caller's row).
 pub(super) struct RowOut<'s, const N: usize> {
-    pub(super) acc: &'s mut [RowSums; N],
+    pub(super) acc: Option<&'s mut [RowSums; N]>,
     pub(super) empty_cells: u32,
 }
 
 impl<const N: usize> RowOut<'_, N> {
     /// Empty column records, the filler of a batch's unused slots.
     pub(super) const NO_COLUMNS: &'static [ColumnRecord; N] = &[ColumnRecord::new(0, 0); N];
+
+    /// Column `n`'s partial sums (only a row summed in several passes loads them).
+    #[inline(always)]
+    fn partial(&self, n: usize) -> RowSums {
+        let sums = self.acc.as_ref().and_then(|acc| acc.get(n)).copied();
+        debug_assert!(sums.is_some(), "invariant broken: a row summed in passes has its accumulator");
+        sums.unwrap_or(RowSums::ZERO)
+    }
 
     /// Stores a cell's height, `mean()` ([`mean_from_row_sums`] of its sums), or for an empty
     /// window (`den = 0`) the rest level, counting it.
@@ -107,7 +130,8 @@ impl<const N: usize> RowOut<'_, N> {
             let mut num = [0i32; CHUNK];
             if PARTIAL {
                 for i in 0..CHUNK {
-                    (den[i], num[i]) = (self.acc[n0 + i].den as i32, self.acc[n0 + i].num);
+                    let sums = self.partial(n0 + i);
+                    (den[i], num[i]) = (sums.den as i32, sums.num);
                 }
             }
             for &(p, w) in lines {
@@ -128,13 +152,13 @@ impl<const N: usize> RowOut<'_, N> {
                 }
             } else {
                 for i in 0..CHUNK {
-                    self.acc[n0 + i] = RowSums { den: den[i] as u32, num: num[i] };
+                    self.store(n0 + i, RowSums { den: den[i] as u32, num: num[i] }, false, heights);
                 }
             }
         }
         // The last columns when N is not a multiple of CHUNK.
         for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
-            let mut sums = if PARTIAL { self.acc[n] } else { RowSums::ZERO };
+            let mut sums = if PARTIAL { self.partial(n) } else { RowSums::ZERO };
             for &(p, w) in lines {
                 let (a, term) = line_terms(w, p[n].word());
                 sums.add(a, term);
@@ -169,8 +193,12 @@ impl<const N: usize> RowOut<'_, N> {
     fn store(&mut self, n: usize, sums: RowSums, finish: bool, heights: &mut [i16; N]) {
         if finish {
             self.finish(heights.get_mut(n), sums.den, || mean_from_row_sums(sums.num, sums.den));
-        } else if let Some(acc) = self.acc.get_mut(n) {
-            *acc = sums;
+        } else {
+            let acc = self.acc.as_mut().and_then(|acc| acc.get_mut(n));
+            debug_assert!(acc.is_some(), "invariant broken: a row summed in passes has its accumulator");
+            if let Some(acc) = acc {
+                *acc = sums;
+            }
         }
     }
 
@@ -179,7 +207,7 @@ impl<const N: usize> RowOut<'_, N> {
     /// in registers, so a cell costs, per line, a word load and three DSP instructions
     /// (`smultb` for `a = w · Den`, an add, `smlawb` adding `floor(a · h / 2^16)`), and the
     /// last group divides: a row whose merged lines fit one group (every row of the paper-sized
-    /// fixture) never stores a partial sum. Why seven lines and one fused pass:
+    /// fixture) never stores a partial sum ([`one_pass`]). Why seven lines and one fused pass:
     /// `docs/decisions.md`, "Loop order per target, and fused passes".
     #[cfg(target_arch = "arm")]
     pub(super) fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
@@ -227,7 +255,7 @@ impl<const N: usize> RowOut<'_, N> {
         let weights = group.map(|(_, w)| w);
         // n < span.end <= N, so every index below is in range (and the compiler sees it).
         for n in span.start.min(N)..span.end.min(N) {
-            let mut sums = if LOAD { self.acc[n] } else { RowSums::ZERO };
+            let mut sums = if LOAD { self.partial(n) } else { RowSums::ZERO };
             for r in 0..R {
                 let (a, term) = line_terms(weights[r], records[r][n].word());
                 sums.add(a, term);

@@ -41,9 +41,10 @@ pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048
 
 /// Ring rows of the tiny ripple (its ±15° band is 6 local rows).
 pub const TINY_RIPPLE_RING: usize = 8;
-/// Ring rows of the paper-sized ripple: the ±15° band of a 128 × 128 ripple
-/// (`Ripple::band_rows`).
-pub const PAPER_RIPPLE_RING: usize = 29;
+/// Ring rows of the paper-sized ripple: the ±15° band of a 128 × 128 ripple whose ring slots
+/// hold two column blocks (`Ripple::block_band_rows`; whole rows need 29, `Ripple::band_rows`),
+/// so that the animator fits 16 KiB.
+pub const PAPER_RIPPLE_RING: usize = 19;
 
 /// Points per axis of the `height_at` digest's query grid on the 16 × 16 fixture.
 pub const QUERY_GRID: usize = 12;

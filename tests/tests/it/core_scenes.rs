@@ -102,6 +102,52 @@ fn ripple_rows_in_any_order_equal_rows_in_order() {
     assert_ne!(field(&mut *single, 5 << 16), in_order);
 }
 
+/// A ripple blob of the small scene's frames at `angles`, each direction with its own noise.
+fn ripple_bytes(angles: &[f64]) -> Vec<u8> {
+    let surge = surge_bytes();
+    let noise: Vec<i16> =
+        Blob::new_checked(&surge[..]).unwrap().noise_values().iter().map(|v| v.get()).collect();
+    let reversed: Vec<i16> = noise.iter().rev().copied().collect();
+    rescene(&surge, ripple_scene(angles), &[noise, reversed], None, None)
+}
+
+/// A ring of `R` rows, smaller than the whole-row band of `angles`, cuts its slots into two
+/// column blocks and still reproduces every height of the whole-row ring, rows in order or not;
+/// a ring one row smaller than the blocks' band is refused, naming the rows needed.
+fn ring_of_blocks_equals_whole_rows<const R: usize>(angles: [f64; 2]) {
+    let bytes = ripple_bytes(&angles);
+    let blob = Blob::new_checked(&bytes[..]).unwrap();
+    let mut whole = Box::new(Ripple::<N, N, K, 2, N>::new(blob, Settings::from_blob(&blob)).unwrap());
+    let (band, block_band) = (whole.band_rows(), whole.block_band_rows());
+    assert_eq!(whole.ring_blocks(), 1);
+    assert!(block_band <= R && R < band, "{angles:?}: R {R}, blocks {block_band}, whole rows {band}");
+    let mut blocked = Box::new(Ripple::<N, N, K, 2, R>::new(blob, Settings::from_blob(&blob)).unwrap());
+    assert_eq!(blocked.ring_blocks(), 2, "{angles:?}");
+    for tau in CLOCKS {
+        let expected = field(&mut *whole, tau);
+        assert_eq!(field(&mut *blocked, tau), expected, "{angles:?}, tau = {tau}");
+        for m in (0..N).rev().step_by(5).chain([3, 3, 0]) {
+            let mut row = [0i16; N];
+            blocked.row(m, &mut row).unwrap();
+            assert_eq!(row, expected[m], "{angles:?}, tau = {tau}, row {m} out of order");
+        }
+    }
+    match Ripple::<N, N, K, 2, 4>::new(blob, Settings::from_blob(&blob)) {
+        Err(SettingsError::CapacityTooSmall { what: "ring rows", needed, capacity: 4 }) => {
+            assert_eq!(needed as usize, block_band, "{angles:?}")
+        }
+        other => panic!("{angles:?}: a ring of 4 rows: {:?}", other.map(|_| ())),
+    }
+}
+
+#[test]
+fn a_ring_of_two_column_blocks_gives_the_whole_rows_ring_bit_for_bit() {
+    // N = 32: ±15° needs 9 whole rows or 6 rows of blocks; ±40° 17 or 16 (at steep angles an
+    // output row crosses nearly as many local rows in half its width).
+    ring_of_blocks_equals_whole_rows::<8>([15.0, -15.0]);
+    ring_of_blocks_equals_whole_rows::<16>([40.0, -40.0]);
+}
+
 /// The map of `docs/decisions.md` in float64, for a test blob (the baker has its own).
 fn whirlpool_map(n: usize, m: usize, k: usize, a: f64, b: f64) -> Vec<[u32; 2]> {
     use std::f64::consts::TAU;

@@ -14,6 +14,8 @@
 
 use fixed::types::U16F16;
 
+use zerocopy::little_endian::U32;
+
 use crate::blob::{Blob, OUTSIDE_ANNULUS, Scene};
 use crate::error::SettingsError;
 use crate::fixed_point::Q16_ONE;
@@ -29,12 +31,17 @@ const EMPTY: i16 = i16::MIN;
 #[derive(Debug, Clone)]
 pub struct Whirlpool<'a, const N: usize, const M: usize, const K: usize> {
     plane_animator: Surge<'a, N, K, K>,
+    /// The blob's per-cell map, `(c, κ)` of each output cell, row-major.
+    map: &'a [[U32; 2]],
     /// The parameter plane at the current clock, `EMPTY` where its window was empty.
     plane: [[i16; N]; K],
     /// Whether a plane row has an empty window (then its taps check for [`EMPTY`]).
     has_empty: [bool; K],
-    /// Which cells of the row last computed sampled only empty plane cells.
+    /// Which cells of the row last computed sampled only empty plane cells (only written for
+    /// a row with such cells: `any_empty` says whether it has).
     last_empty: [bool; N],
+    /// Whether the row last computed had a cell that sampled only empty plane cells.
+    any_empty: bool,
 }
 
 impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> {
@@ -55,9 +62,11 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
         }
         Ok(Whirlpool {
             plane_animator: Surge::with_noise_table(blob, settings, 0)?,
+            map: blob.whirlpool_cells(),
             plane: [[0; N]; K],
             has_empty: [false; K],
             last_empty: [false; N],
+            any_empty: false,
         })
     }
 
@@ -72,6 +81,36 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
 fn column_pair<const N: usize>(c: u32) -> (usize, usize, i64) {
     let i0 = (c >> 16) as usize;
     if i0 + 1 >= N { (N - 1, N - 1, 0) } else { (i0, i0 + 1, (c & 0xFFFF) as i64) }
+}
+
+/// A cell of [`Whirlpool`]'s row tap by tap (at the plane's last column, or next to an empty
+/// window): the Q32 total of its taps of non-zero weight outside empty windows, `None` if
+/// there is none (the cell then shows the rest level).
+#[inline(never)]
+fn edge_cell<const N: usize, const K: usize>(
+    plane: &[[i16; N]; K],
+    c: u32,
+    k0: usize,
+    k1: usize,
+    fk: i32,
+) -> Option<i64> {
+    let (i0, i1, fi) = column_pair::<N>(c);
+    let (fk, q) = (fk as i64, Q16_ONE as i64);
+    let tap = |k: usize, i: usize| plane.get(k).and_then(|row| row.get(i)).copied().unwrap_or(EMPTY);
+    let mut total = 0i64;
+    let mut filled = false;
+    for (v, w) in [
+        (tap(k0, i0), (q - fi) * (q - fk)),
+        (tap(k0, i1), fi * (q - fk)),
+        (tap(k1, i0), (q - fi) * fk),
+        (tap(k1, i1), fi * fk),
+    ] {
+        if w != 0 && v != EMPTY {
+            total += w * v as i64;
+            filled = true;
+        }
+    }
+    filled.then_some(total)
 }
 
 impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpool<'_, N, M, K> {
@@ -112,62 +151,59 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
         if m >= M {
             return Err(RowOutOfRange { row: m as u32, rows: M as u32 });
         }
-        let blob = *self.plane_animator.blob();
-        let map = blob.whirlpool_map();
         // The map holds M × N cells (checked at construction).
-        let entries = held(map.get(2 * m * N..2 * (m + 1) * N), &[], "the map holds every output row");
-        let (entries, _) = entries.as_chunks::<2>();
-        let q = Q16_ONE as i64;
+        let entries = held(self.map.get(m * N..(m + 1) * N), &[], "the map holds every output row");
+        let (plane, has_empty) = (&self.plane, &self.has_empty);
+        const Q: i32 = Q16_ONE as i32;
         let mut report = RowReport::default();
-        let cells = heights.iter_mut().zip(self.last_empty.iter_mut());
-        for ((h, empty), [c, kappa]) in cells.zip(entries) {
+        self.any_empty = false;
+        for (n, (h, [c, kappa])) in heights.iter_mut().zip(entries).enumerate() {
             let (c, kappa) = (c.get(), kappa.get());
             *h = 0;
-            *empty = false;
             if c == OUTSIDE_ANNULUS {
                 continue;
             }
-            let (i0, i1, fi) = column_pair::<N>(c);
-            // The map was checked at parse: κ < K, so k0 < K; row K wraps to row 0.
+            // The map was checked at parse: c <= (N − 1)·2^16 and κ < K, so k0 < K; row K
+            // wraps to row 0.
+            let (i, fi) = ((c >> 16) as usize, (c & 0xFFFF) as i32);
             let k0 = (kappa >> 16) as usize;
             let k1 = if k0 + 1 >= K { 0 } else { k0 + 1 };
-            let fk = (kappa & 0xFFFF) as i64;
-            let rows = (self.plane.get(k0), self.plane.get(k1));
-            debug_assert!(matches!(rows, (Some(_), Some(_))), "invariant broken: map slices are below K");
-            let (Some(r0), Some(r1)) = rows else { continue };
-            let tap = |row: &[i16; N], i: usize| row.get(i).copied().unwrap_or(EMPTY);
-            let (h00, h01, h10, h11) = (tap(r0, i0), tap(r0, i1), tap(r1, i0), tap(r1, i1));
-            let clean = !self.has_empty.get(k0).copied().unwrap_or(true)
-                && !self.has_empty.get(k1).copied().unwrap_or(true);
-            let total = if clean {
-                let a0 = h00 as i64 * (q - fi) + h01 as i64 * fi;
-                let a1 = h10 as i64 * (q - fi) + h11 as i64 * fi;
-                a0 * (q - fk) + a1 * fk
-            } else {
-                let mut total = 0i64;
-                let mut filled = false;
-                for (v, w) in
-                    [(h00, (q - fi) * (q - fk)), (h01, fi * (q - fk)), (h10, (q - fi) * fk), (h11, fi * fk)]
-                {
-                    if w != 0 && v != EMPTY {
-                        total += w * v as i64;
-                        filled = true;
+            let fk = (kappa & 0xFFFF) as i32;
+            let clean = |k: usize| !has_empty.get(k).copied().unwrap_or(true);
+            let pair = |k: usize| plane.get(k).and_then(|row| row.get(i..i + 2)).and_then(|p| <[i16; 2]>::try_from(p).ok());
+            let total = match (pair(k0), pair(k1)) {
+                // Inside the plane's columns, no empty window: a = h0 · (2^16 − f) + h1 · f is
+                // exact in wrapping i32 (between h0 · 2^16 and h1 · 2^16); the blend of the
+                // two rows (below 2^47) takes two 32 × 32-bit products.
+                (Some([h00, h01]), Some([h10, h11])) if clean(k0) && clean(k1) => {
+                    let a0 = (h00 as i32).wrapping_mul(Q - fi).wrapping_add((h01 as i32).wrapping_mul(fi));
+                    let a1 = (h10 as i32).wrapping_mul(Q - fi).wrapping_add((h11 as i32).wrapping_mul(fi));
+                    a0 as i64 * (Q - fk) as i64 + a1 as i64 * fk as i64
+                }
+                _ => match edge_cell::<N, K>(plane, c, k0, k1, fk) {
+                    Some(total) => total,
+                    None => {
+                        if !self.any_empty {
+                            self.last_empty = [false; N];
+                            self.any_empty = true;
+                        }
+                        if let Some(e) = self.last_empty.get_mut(n) {
+                            *e = true;
+                        }
+                        report.empty_cells += 1;
+                        continue;
                     }
-                }
-                if !filled {
-                    *empty = true;
-                    report.empty_cells += 1;
-                    continue;
-                }
-                total
+                },
             };
-            // Weights sum to 2^32: one rounded shift (ties up).
-            *h = ((total + (1 << 31)) >> 32).clamp(-32767, 32767) as i16;
+            // Weights sum to 2^32: one rounded shift (ties up), the high word; clamped to
+            // ±32767 (saturated to 16 bits, then −32768, 0x8000, raised by its low bit).
+            let saturated = (((total + (1 << 31)) >> 32) as i32).clamp(i16::MIN as i32, i16::MAX as i32) as i16;
+            *h = saturated | (saturated == i16::MIN) as i16;
         }
         Ok(report)
     }
 
     fn last_row_empty(&self, n: usize) -> bool {
-        self.last_empty.get(n).copied().unwrap_or(false)
+        self.any_empty && self.last_empty.get(n).copied().unwrap_or(false)
     }
 }

@@ -180,6 +180,17 @@ impl<'a> Blob<&'a [u8]> {
     }
 }
 
+impl<'a> Blob<&'a [u8]> {
+    /// [`whirlpool_map`](Blob::whirlpool_map) as `(c, κ)` pairs borrowed from the blob's
+    /// bytes rather than from the view, for a player to keep.
+    pub(crate) fn whirlpool_cells(&self) -> &'a [[U32; 2]] {
+        let len = (self.layout.profiles - self.layout.map) as usize;
+        let bytes = self.bytes.get(self.layout.map as usize..).and_then(|b| b.get(..len));
+        let entries = <[U32]>::ref_from_bytes(held(bytes, &[], "a checked layout's sections lie within the blob"));
+        entries.map(|e| e.as_chunks::<2>().0).unwrap_or(&[])
+    }
+}
+
 impl<T: AsRef<[u8]>> Blob<T> {
     /// Validates `bytes` as a blob: length, magic, version, every header range, the section
     /// sizes, the CRC-32, the noise magnitudes and the splash index.

@@ -20,7 +20,7 @@
 //! `Den <= 32767`, so `a < 2^29`, `S_den < 2^29` and `-S_den / 2 - L <= S_num < S_den / 2`
 //! (every `h <= 32767`): no overflow for any validated blob. Neighbouring lines that show the
 //! same frame are one line with their summed weight (exact). Then the exact rounded mean per
-//! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`]: two 32-bit divisions, so
+//! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`](crate::fixed_point::mean_from_row_sums): two 32-bit divisions, so
 //! that the Cortex-M4 needs no 64-bit arithmetic; 64-bit hosts compute the same integer with
 //! one 64-bit division).
 //!
@@ -44,13 +44,14 @@ use fixed::types::{U2F14, U16F16};
 
 use crate::blob::{Blob, ColumnRecord, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
-use crate::fixed_point::{Q14_ONE, mean_from_row_sums};
+use crate::fixed_point::Q14_ONE;
 use crate::height_field::{HeightField, RowOutOfRange, RowReport, Settings};
 use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES};
 use crate::noise::NoiseLookup;
 use crate::query::{QueryError, QueryPoint, SlopeScale};
 use crate::sampler::SliceSampler;
 
+mod cells;
 mod kernel;
 mod sums;
 mod window;
@@ -58,7 +59,7 @@ mod window;
 use crate::invariant::held;
 pub use kernel::KERNEL_CAPACITY;
 use kernel::ZKernel;
-use sums::{RowOut, RowSums, line_records, line_terms, one_pass, whole_chunks};
+use sums::{RowOut, RowSums, line_records, one_pass, whole_chunks};
 use window::{LINE_BATCH, LineWindow, WindowLines, gather};
 
 /// `Surge::last_row` before any row at the current clock (no mesh has this many rows).
@@ -409,39 +410,9 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         LineWindow { lines: &self.lines, kernel: &self.kernel }
     }
 
-    /// Cells `columns` of mesh row `m` (clamped to the last row and column), reconstructed
-    /// exactly as [`row`](Self::row) reconstructs them: the same window, the same batches of
-    /// merged lines, the same [`line_terms`] and [`mean_from_row_sums`]; so the result equals
-    /// `row(m)[n]` for every cell, bit for bit (tested at every cell of the fixtures).
-    ///
-    /// Reads the lines [`set_clock`](Self::set_clock) chose and leaves the row accumulators
-    /// (and so [`last_row_empty`](Self::last_row_empty)) as they were. Cost: one pass over
-    /// row m's window, one record load and [`line_terms`] per merged line and column, and one
-    /// [`mean_from_row_sums`] per column; no allocation, no floats.
-    pub(crate) fn cells_in_row<const C: usize>(&self, m: usize, columns: [usize; C]) -> [i16; C] {
-        let m = m.min(M - 1) as u32;
-        let columns = columns.map(|n| n.min(N - 1));
-        let profiles = self.profiles;
-        let mut sums = [RowSums::ZERO; C];
-        self.window().batches::<M>(m, |batch| {
-            for &(frame, w) in batch {
-                // The same lines the row path keeps.
-                let Some(records) = line_records::<N>(profiles, frame) else { continue };
-                for (sum, &n) in sums.iter_mut().zip(&columns) {
-                    // n <= N − 1 (clamped above).
-                    if let Some(record) = records.get(n) {
-                        let (a, term) = line_terms(w, record.word());
-                        sum.add(a, term);
-                    }
-                }
-            }
-        });
-        sums.map(|s| if s.den == 0 { 0 } else { mean_from_row_sums(s.num, s.den) })
-    }
-
     /// Cell `(n, m)` (column n, mesh row m) at the clock last set, exactly as
     /// [`row`](Self::row) reconstructs it (the same window, merged lines, `line_terms` and
-    /// [`mean_from_row_sums`]), without touching the row accumulators; `None` past the mesh.
+    /// [`mean_from_row_sums`](crate::fixed_point::mean_from_row_sums)), without touching the row accumulators; `None` past the mesh.
     /// Cost: one pass over row m's z window, integers only.
     pub fn cell(&self, n: usize, m: usize) -> Option<i16> {
         if n >= N || m >= M {

@@ -26,7 +26,7 @@
 //! | [`height_field`] | the one interface of the three scenes and its vocabulary ([`Settings`], [`RowReport`], [`RowOutOfRange`]) | `blob`, `error`, `invariant`, `query` |
 //! | [`surge`] | eq. (7): per-row reconstruction in fixed point (z kernel, line window, row sums), splashes per slice, point heights | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `kernel`, `limits`, `noise`, `query`, `sampler` |
 //! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged | `blob`, `error`, `fixed_point`, `height_field`, `surge` |
-//! | [`whirlpool`] | log-spiral slices: the parameter plane, sampled through the baked per-cell map | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `surge` |
+//! | [`whirlpool`] | log-spiral slices: the parameter plane (whole, or only its sampled cells: [`LeanWhirlpool`]), sampled through the baked per-cell map | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `surge` |
 //! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime | `error`, `limits`, `rng`, `surge` |
 //!
 //! Each module uses only those above it, so the imports form no circle. The scenes build on
@@ -78,7 +78,7 @@ pub use splashes::{ArtificialSplash, ArtificialSplashes, SpawnReport, SplashSett
 #[allow(deprecated)]
 pub use surge::Animator;
 pub use surge::{KERNEL_CAPACITY, PlacedSplash, Surge};
-pub use whirlpool::Whirlpool;
+pub use whirlpool::{LeanWhirlpool, Whirlpool};
 
 #[cfg(test)]
 mod tests {
@@ -113,13 +113,14 @@ mod tests {
             "surge",
             &[
                 include_str!("surge/mod.rs"),
+                include_str!("surge/cells.rs"),
                 include_str!("surge/kernel.rs"),
                 include_str!("surge/sums.rs"),
                 include_str!("surge/window.rs"),
             ],
         ),
         ("ripple", &[include_str!("ripple.rs")]),
-        ("whirlpool", &[include_str!("whirlpool.rs")]),
+        ("whirlpool", &[include_str!("whirlpool/mod.rs"), include_str!("whirlpool/lean.rs")]),
         ("splashes", &[include_str!("splashes.rs")]),
     ];
 

@@ -94,7 +94,10 @@ golden_of() {
 # Printed line, golden.
 for pair in digest:GOLDEN_HEIGHTS height_at_digest:GOLDEN_HEIGHT_AT splash_digest:GOLDEN_SPLASHES \
     ripple_digest:GOLDEN_RIPPLE whirlpool_digest:GOLDEN_WHIRLPOOL paper_surge_digest:GOLDEN_PAPER_SURGE \
-    paper_ripple_digest:GOLDEN_PAPER_RIPPLE paper_whirlpool_digest:GOLDEN_PAPER_WHIRLPOOL; do
+    paper_ripple_digest:GOLDEN_PAPER_RIPPLE paper_whirlpool_digest:GOLDEN_PAPER_WHIRLPOOL \
+    lean_whirlpool_digest:GOLDEN_WHIRLPOOL paper_lean_whirlpool_digest:GOLDEN_PAPER_WHIRLPOOL \
+    paper_surge_fast_digest:GOLDEN_PAPER_SURGE_FAST paper_height_at_digest:GOLDEN_PAPER_HEIGHT_AT \
+    normals_digest:GOLDEN_NORMALS; do
     line="${pair%%:*}"
     want="$(golden_of "${pair##*:}")"
     got="$(printed "$line")"
@@ -114,7 +117,9 @@ previous="$(cat "$counts" 2>/dev/null || true)"
     echo "name,instructions"
     for key in instructions_per_frame ripple_instructions_per_frame whirlpool_instructions_per_frame \
         paper_surge_instructions_per_frame paper_ripple_instructions_per_frame \
-        paper_whirlpool_instructions_per_frame paper_surge_fast_instructions_per_frame instructions_per_query; do
+        paper_whirlpool_instructions_per_frame paper_lean_whirlpool_instructions_per_frame \
+        paper_surge_fast_instructions_per_frame instructions_per_query paper_instructions_per_query \
+        normals_instructions_per_frame; do
         value="$(printf '%s\n' "$output" | sed -n "s/.*\b${key}=\([0-9]*\)$/\1/p" | head -1)"
         [[ -n "$value" ]] || die "firmware printed no $key= line"
         echo "$key,$value"
@@ -126,4 +131,4 @@ else
     echo "$name: warning: the counts changed; wrote $counts (commit it, then cargo test -p waveslice-tests m4_counts names the tables to update)" >&2
     diff <(printf '%s\n' "$previous") "$counts" >&2 || true
 fi
-echo "$name: OK: digests $(printed digest), $(printed height_at_digest) (height_at) and $(printed splash_digest), the tiny ripple's and whirlpool's $(printed ripple_digest) and $(printed whirlpool_digest), and the paper-sized surge's, ripple's and whirlpool's $(printed paper_surge_digest), $(printed paper_ripple_digest) and $(printed paper_whirlpool_digest) match the host's golden digests"
+echo "$name: OK: digests $(printed digest), $(printed height_at_digest) (height_at), $(printed normals_digest) (normals) and $(printed splash_digest), the tiny ripple's and whirlpool's $(printed ripple_digest) and $(printed whirlpool_digest) (the lean whirlpool's too), the paper-sized surge's, ripple's and whirlpool's $(printed paper_surge_digest), $(printed paper_ripple_digest) and $(printed paper_whirlpool_digest) (the lean whirlpool's too), the paper-sized surge's without shared frames $(printed paper_surge_fast_digest) and its height_at $(printed paper_height_at_digest) match the host's golden digests"

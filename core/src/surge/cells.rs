@@ -2,12 +2,13 @@
 //! queries' path ([`Surge::height_at`](super::Surge::height_at)), and the whirlpool's
 //! parameter plane, which evaluates only the plane cells its output cells sample.
 
-use super::sums::{RowSums, line_records, line_terms};
+use super::sums::{RowOut, RowSums, line_records, line_terms};
 use super::window::{LINE_BATCH, gather};
 use super::Surge;
+use crate::blob::ColumnRecord;
 use crate::fixed_point::mean_from_row_sums;
 
-impl<const N: usize, const M: usize, const K: usize> Surge<'_, N, M, K> {
+impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     /// Cells `columns` of mesh row `m` (clamped to the last row and column), reconstructed
     /// exactly as [`row`](Self::row) reconstructs them: the same window, the same batches of
     /// merged lines, the same [`line_terms`] and [`mean_from_row_sums`]; so the result equals
@@ -38,37 +39,42 @@ impl<const N: usize, const M: usize, const K: usize> Surge<'_, N, M, K> {
         sums.map(|s| if s.den == 0 { 0 } else { mean_from_row_sums(s.num, s.den) })
     }
 
-    /// Row `m`'s window at the current clock as its merged `(frame, z weight)` pairs, written to
-    /// the start of `out`, if they are one batch and fit `out`: the pairs the row path sums
-    /// (the same walk and [`gather`]). Their count, or `None` (then use
+    /// Row `m`'s window at the current clock as its merged lines (each line's column records
+    /// and z weight), written to the start of `out`, if they are one batch and fit `out`: the
+    /// lines the row path sums (the same walk and [`gather`]). Their count, or `None` (then use
     /// [`cells_or_empty_in_row`](Self::cells_or_empty_in_row)).
-    pub(crate) fn window_pairs(&self, m: usize, out: &mut [(u16, u16)]) -> Option<usize> {
+    pub(crate) fn window_records(&self, m: usize, out: &mut [(&'a [ColumnRecord; N], i32)]) -> Option<usize> {
         let m = m.min(M - 1) as u32;
+        let profiles = self.profiles;
+        let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
         let mut lines = self.window().lines::<M>(m);
-        let mut batch = [(0u16, 0i32); LINE_BATCH];
-        let count = gather(&mut lines, &mut batch, |frame| frame);
+        let mut batch = [(RowOut::<N>::NO_COLUMNS, 0i32); LINE_BATCH];
+        let count = gather(&mut lines, &mut batch, records);
         if !lines.is_done() || count > out.len() {
             return None;
         }
-        for (slot, &(frame, w)) in out.iter_mut().zip(batch.iter().take(count)) {
-            // A merged weight stays below 2^15 (`gather`).
-            *slot = (frame, w as u16);
+        for (slot, pair) in out.iter_mut().zip(batch.iter().take(count)) {
+            *slot = *pair;
         }
         Some(count)
     }
 
-    /// Cells `columns` (each below N) of a row whose window is `pairs` (from
-    /// [`window_pairs`](Self::window_pairs)), exactly as [`row`](Self::row) computes them:
+    /// Cells `columns` (each below N) of a row whose window is `lines` (from
+    /// [`window_records`](Self::window_records)), exactly as [`row`](Self::row) computes them:
     /// each its height, or `None` where its window is empty.
     #[inline(always)]
-    pub(crate) fn cells_of_pairs<const C: usize>(&self, pairs: &[(u16, u16)], columns: [usize; C]) -> [Option<i16>; C] {
-        let profiles = self.profiles;
+    pub(crate) fn cells_of_lines<const C: usize>(
+        lines: &[(&[ColumnRecord; N], i32)],
+        columns: [usize; C],
+    ) -> [Option<i16>; C] {
+        // Within the records (the caller's columns are), and visibly so to the compiler: no
+        // check per line.
+        let columns = columns.map(|n| n.min(N - 1));
         let mut sums = [RowSums::ZERO; C];
-        for &(frame, w) in pairs {
-            let Some(records) = line_records::<N>(profiles, frame) else { continue };
+        for &(records, w) in lines {
             for (sum, &n) in sums.iter_mut().zip(&columns) {
                 if let Some(record) = records.get(n) {
-                    let (a, term) = line_terms(w as i32, record.word());
+                    let (a, term) = line_terms(w, record.word());
                     sum.add(a, term);
                 }
             }

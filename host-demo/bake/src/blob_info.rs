@@ -179,7 +179,7 @@ pub const CORTEX_M4_INSTRUCTIONS: [(&str, &str, u16, u16, u16, u64); 7] = [
     ("whirlpool_instructions_per_frame", "whirlpool", 16, 16, 32, 39_120),
     ("paper_surge_instructions_per_frame", "surge", 128, 128, 256, 901_280),
     ("paper_ripple_instructions_per_frame", "ripple", 128, 128, 256, 3_285_280),
-    ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 1_318_880),
+    ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 1_319_520),
     ("paper_surge_fast_instructions_per_frame", "surge, no shared frames", 128, 128, 256, 1_709_480),
 ];
 

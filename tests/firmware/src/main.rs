@@ -11,7 +11,9 @@
 //! instruction); the ratio is measured at start-up on a loop of known length, not assumed.
 //!
 //! It then queries `height_at` on a fixed grid at the same clocks, hashes the heights as
-//! `height_at_digest` does, against `GOLDEN_HEIGHT_AT`, and counts instructions per query.
+//! `height_at_digest` does, against `GOLDEN_HEIGHT_AT`, and counts instructions per query; the
+//! same on the paper-sized surge (`GOLDEN_PAPER_HEIGHT_AT`); and hashes `normals_row` of every
+//! row against `GOLDEN_NORMALS`. The lean whirlpool must give the whirlpool's digests.
 //!
 //! Output (semihosting): `digest=0x…`, `height_at_digest=0x…`, `splash_digest=0x…`,
 //! `instructions_per_frame=…`, `instructions_per_query=…` and details; exit status success only if every digest matches.
@@ -24,13 +26,16 @@ use cortex_m::peripheral::SYST;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{Surge, ArtificialSplashes, Blob, FramePolicy, HeightField, Ripple, Settings, Whirlpool};
+use waveslice_core::{
+    ArtificialSplashes, Blob, FramePolicy, HeightField, LeanWhirlpool, Ripple, Settings, Surge, Whirlpool,
+};
 // The goldens and the clocks, settings and hash they are taken with: the host tests' copy.
 use waveslice_goldens::{
     DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, GOLDEN_BLOB_LEN,
-    GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_SURGE, GOLDEN_PAPER_WHIRLPOOL,
-    GOLDEN_RIPPLE, GOLDEN_SPLASHES, GOLDEN_WHIRLPOOL, PAPER_RIPPLE_RING, QUERY_GRID, QUERY_GRID_STEP_Q16,
-    TINY_RIPPLE_RING, fnv1a64,
+    GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS, GOLDEN_PAPER_HEIGHT_AT, GOLDEN_PAPER_RIPPLE,
+    GOLDEN_PAPER_SURGE, GOLDEN_PAPER_SURGE_FAST, GOLDEN_PAPER_WHIRLPOOL, GOLDEN_RIPPLE, GOLDEN_SPLASHES,
+    GOLDEN_WHIRLPOOL, PAPER_QUERY_GRID, PAPER_QUERY_GRID_STEP_Q16, PAPER_RIPPLE_RING, PAPER_SURGE_FAST_SPEED_Q16,
+    QUERY_GRID, QUERY_GRID_STEP_Q16, TINY_RIPPLE_RING, fnv1a64,
 };
 
 mod systick;
@@ -53,35 +58,68 @@ const _: () = assert!(
     "the paper-sized fixtures do not fit the mps2-an386's 4 MiB of flash"
 );
 
-/// `height_at_digest` of `tests/tests/it/determinism.rs`: the heights at the query grid at every
-/// `DIGEST_CLOCKS` clock. Also counts the instructions of each clock's grid of queries (after
-/// its `set_clock`, which is not counted) and prints the slowest clock's mean per query.
-fn height_at_digest(syst: &mut SYST, empty: u32, per_tick: u32, animator: &mut Surge<'_, 16, 16, 32>) -> u64 {
+/// `height_at_digest` / `query_grid_digest` of `tests/tests/it/determinism.rs`: the heights at
+/// the `grid × grid` points `(i · step, j · step)` at every `DIGEST_CLOCKS` clock. Also counts
+/// the instructions of each clock's grid of queries (after its `set_clock`, which is not
+/// counted) and prints the slowest clock's mean per query as `{name}=`.
+fn query_digest<const N: usize, const M: usize, const K: usize>(
+    syst: &mut SYST,
+    empty: u32,
+    per_tick: u32,
+    name: &str,
+    animator: &mut Surge<'_, N, M, K>,
+    (grid, step): (usize, i32),
+) -> u64 {
     let mut h = FNV_OFFSET;
     let mut worst = 0u32;
-    let mut grid = [[0i16; QUERY_GRID]; QUERY_GRID];
+    let mut values = [0i16; 16 * 16];
+    let points = grid * grid;
+    if points > values.len() {
+        fail(format_args!("{}: a query grid of {} points", name, points));
+    }
     for &tau in DIGEST_CLOCKS.iter() {
         animator.set_clock(U16F16::from_bits(tau));
         let (t, ()) = ticks(syst, || {
             let a = black_box(&*animator);
-            for (j, row) in grid.iter_mut().enumerate() {
-                for (i, v) in row.iter_mut().enumerate() {
-                    let (x, z) = (i as i32 * QUERY_GRID_STEP_Q16, j as i32 * QUERY_GRID_STEP_Q16);
-                    *v = a.height_at(black_box(x), black_box(z)).unwrap_or(i16::MIN);
-                }
+            for (p, v) in values.iter_mut().take(points).enumerate() {
+                let (x, z) = ((p % grid) as i32 * step, (p / grid) as i32 * step);
+                *v = a.height_at(black_box(x), black_box(z)).unwrap_or(i16::MIN);
             }
         });
         worst = worst.max(t.saturating_sub(empty));
-        for v in black_box(&grid).iter().flatten() {
+        for v in black_box(&values).iter().take(points) {
             h = fnv1a64(h, &v.to_le_bytes());
         }
     }
-    let queries = (QUERY_GRID * QUERY_GRID) as u32;
-    hprintln!("height_at: slowest clock's {} queries {} ticks", queries, worst);
-    hprintln!("instructions_per_query={}", (worst * per_tick + queries / 2) / queries);
+    hprintln!("{}: slowest clock's {} queries {} ticks", name, points, worst);
+    hprintln!("{}={}", name, (worst * per_tick + points as u32 / 2) / points as u32);
     h
 }
 
+/// `normals_digest` of `tests/tests/it/determinism.rs`: `normals_row` of every row at every
+/// `DIGEST_CLOCKS` clock, x, y, z of each normal; prints the slowest clock's instructions for
+/// all rows' normals as `normals_instructions_per_frame=`.
+fn normals_digest(syst: &mut SYST, empty: u32, per_tick: u32, animator: &mut Surge<'_, 16, 16, 32>) -> u64 {
+    let scale = animator.slope_scale();
+    let mut h = FNV_OFFSET;
+    let mut worst = 0u32;
+    let mut normals = [[[0i16; 3]; 16]; 16];
+    for &tau in DIGEST_CLOCKS.iter() {
+        animator.set_clock(U16F16::from_bits(tau));
+        let (t, ()) = ticks(syst, || {
+            let a = black_box(&mut *animator);
+            for (m, row) in normals.iter_mut().enumerate() {
+                let _ = a.normals_row(m, scale, row);
+            }
+        });
+        worst = worst.max(t.saturating_sub(empty));
+        for c in black_box(&normals).iter().flatten().flatten() {
+            h = fnv1a64(h, &c.to_le_bytes());
+        }
+    }
+    hprintln!("normals_instructions_per_frame={}", worst * per_tick);
+    h
+}
 
 #[entry]
 fn main() -> ! {
@@ -136,8 +174,17 @@ fn main() -> ! {
     // The figure reported: the slowest of the six frames (resolution: one tick).
     hprintln!("instructions_per_frame={}", max * per_tick);
     hprintln!("digest={:#018x}", h);
-    let height_at = height_at_digest(syst, empty, per_tick, &mut animator);
+    let height_at = query_digest(
+        syst,
+        empty,
+        per_tick,
+        "instructions_per_query",
+        &mut animator,
+        (QUERY_GRID, QUERY_GRID_STEP_Q16),
+    );
     hprintln!("height_at_digest={:#018x}", height_at);
+    let normals = normals_digest(syst, empty, per_tick, &mut animator);
+    hprintln!("normals_digest={:#018x}", normals);
     let splash = splashes_digest(&mut animator);
     hprintln!("splash_digest={:#018x}", splash);
     let ripple = scene_digest::<16, _, _>(syst, empty, per_tick, "ripple", RIPPLE_FIXTURE, |blob| {
@@ -145,6 +192,9 @@ fn main() -> ! {
     });
     let whirlpool = scene_digest::<16, _, _>(syst, empty, per_tick, "whirlpool", WHIRLPOOL_FIXTURE, |blob| {
         Whirlpool::<16, 16, 32>::new(blob, Settings::from_blob(&blob))
+    });
+    let lean = scene_digest::<16, _, _>(syst, empty, per_tick, "lean_whirlpool", WHIRLPOOL_FIXTURE, |blob| {
+        LeanWhirlpool::<16, 16, 32>::new(blob, Settings::from_blob(&blob))
     });
     let paper = [
         scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge", PAPER_SURGE, |blob| {
@@ -157,17 +207,48 @@ fn main() -> ! {
             Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob))
         }),
     ];
-    // A budget's worst case rather than a digest: at A = 256 frames per noise row (wrapping)
-    // neighbouring lines rarely show the same frame, so the core's merging of shared frames
-    // saves next to nothing.
-    let _ = scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge_fast", PAPER_SURGE, |blob| {
+    let paper_lean = scene_digest::<128, _, _>(syst, empty, per_tick, "paper_lean_whirlpool", PAPER_WHIRLPOOL, |blob| {
+        LeanWhirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob))
+    });
+    // The budget's worst case: at A = 256 frames per noise row (wrapping) neighbouring lines
+    // rarely show the same frame, so the core's merging of shared frames saves next to nothing
+    // and most rows take several passes.
+    let paper_fast = scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge_fast", PAPER_SURGE, |blob| {
         let fast = Settings {
-            speed: U16F16::from_num(256),
+            speed: U16F16::from_bits(PAPER_SURGE_FAST_SPEED_Q16),
             policy: FramePolicy::Wrap,
             ..Settings::from_blob(&blob)
         };
         Surge::<128, 128, 256>::new(blob, fast)
     });
+    // Point queries at the paper's size.
+    let paper_height_at = {
+        let blob = match Blob::new_checked(black_box(PAPER_SURGE)) {
+            Ok(b) => b,
+            Err(e) => fail(format_args!("paper surge: Blob::new_checked: {:?}", e)),
+        };
+        let mut animator = match Surge::<128, 128, 256>::new(blob, Settings::from_blob(&blob)) {
+            Ok(a) => a,
+            Err(e) => fail(format_args!("paper surge: {:?}", e)),
+        };
+        query_digest(
+            syst,
+            empty,
+            per_tick,
+            "paper_instructions_per_query",
+            &mut animator,
+            (PAPER_QUERY_GRID, PAPER_QUERY_GRID_STEP_Q16),
+        )
+    };
+    hprintln!("paper_height_at_digest={:#018x}", paper_height_at);
+    let extra = [paper_lean, paper_fast, paper_height_at, lean, normals];
+    let want = [GOLDEN_PAPER_WHIRLPOOL, GOLDEN_PAPER_SURGE_FAST, GOLDEN_PAPER_HEIGHT_AT, GOLDEN_WHIRLPOOL, GOLDEN_NORMALS];
+    if extra != want {
+        fail(format_args!(
+            "lean whirlpool (paper, tiny), no-shared-frames surge, paper height_at, normals digests {:#018x?} differ from the host's {:#018x?}",
+            extra, want
+        ));
+    }
     if paper != [GOLDEN_PAPER_SURGE, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_WHIRLPOOL] {
         fail(format_args!(
             "paper-sized digests {:#018x}, {:#018x}, {:#018x} differ from the host's {:#018x}, {:#018x}, {:#018x}",

@@ -36,6 +36,26 @@ pub const GOLDEN_PAPER_RIPPLE: u64 = 0xd66d_45b0_7bb0_c890;
 /// The paper-sized whirlpool's rows (K = 128, `Whirlpool<128, 128, 128>`).
 pub const GOLDEN_PAPER_WHIRLPOOL: u64 = 0xb054_489f_7baa_2ba9;
 
+/// The paper-sized surge at [`PAPER_SURGE_FAST_SPEED_Q16`] frames per noise row, wrapping
+/// (`Surge<128, 128, 256>`): neighbouring lines rarely share a frame, so most rows hold more
+/// merged lines than one pass (the budget's worst case; this pins that path's bits too).
+pub const GOLDEN_PAPER_SURGE_FAST: u64 = 0x56f6_dcc4_cc73_bea3;
+/// The tiny fixture's normals: `normals_row` of every row at every clock (`Surge<16, 16, 32>`,
+/// the surge's own `slope_scale`), each normal's x, y, z as i16 LE.
+pub const GOLDEN_NORMALS: u64 = 0xc854_9cb0_9e2f_26f0;
+/// The paper-sized surge's point queries: `height_at` on the `PAPER_QUERY_GRID` grid at every
+/// clock.
+pub const GOLDEN_PAPER_HEIGHT_AT: u64 = 0x5959_9de3_39fe_3c2b;
+
+/// Speed (Q16.16 frames per noise row) of [`GOLDEN_PAPER_SURGE_FAST`]: 256, with the wrap
+/// policy.
+pub const PAPER_SURGE_FAST_SPEED_Q16: u32 = 256 << 16;
+/// Points per axis of the paper-sized `height_at` digest's query grid on the 128 × 128 surge.
+pub const PAPER_QUERY_GRID: usize = 12;
+/// Its spacing, Q16.16 cells: from the corner to within 0.1 cell of the far edge, rarely at a
+/// cell centre.
+pub const PAPER_QUERY_GRID_STEP_Q16: i32 = 756_000;
+
 /// Clocks (Q16.16 noise rows) at which every digest samples its fixture.
 pub const DIGEST_CLOCKS: [u32; 6] = [0, 40_000, 131_072, 500_000, 777_777, 1_048_575];
 

@@ -13,6 +13,9 @@ fn main() {
         ("GOLDEN_PAPER_SURGE", g::GOLDEN_PAPER_SURGE),
         ("GOLDEN_PAPER_RIPPLE", g::GOLDEN_PAPER_RIPPLE),
         ("GOLDEN_PAPER_WHIRLPOOL", g::GOLDEN_PAPER_WHIRLPOOL),
+        ("GOLDEN_PAPER_SURGE_FAST", g::GOLDEN_PAPER_SURGE_FAST),
+        ("GOLDEN_NORMALS", g::GOLDEN_NORMALS),
+        ("GOLDEN_PAPER_HEIGHT_AT", g::GOLDEN_PAPER_HEIGHT_AT),
     ] {
         println!("{name}={value:#018x}");
     }

@@ -5,11 +5,11 @@
 
 use sha2::{Digest, Sha256};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{ArtificialSplashes, Blob, Settings, Surge};
+use waveslice_core::{ArtificialSplashes, Blob, HeightField, Settings, Surge};
 use waveslice_tests::{
     DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
-    GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_SPLASHES, QUERY_GRID,
-    QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
+    GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS, GOLDEN_SPLASHES,
+    QUERY_GRID, QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
 };
 
 const FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
@@ -50,6 +50,46 @@ pub fn height_at_digest(bytes: &[u8]) -> u64 {
                 let v =
                     animator.height_at(i * QUERY_GRID_STEP_Q16, j * QUERY_GRID_STEP_Q16).unwrap_or(i16::MIN);
                 h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+    h
+}
+
+/// The `height_at` digest of `animator` on a `grid × grid` grid of points `(i · step, j · step)`
+/// at each `DIGEST_CLOCKS` clock, z outer, x inner (i16 LE; an error hashes as `i16::MIN`).
+pub fn query_grid_digest<const N: usize, const M: usize, const K: usize>(
+    animator: &mut Surge<'_, N, M, K>,
+    grid: usize,
+    step: i32,
+) -> u64 {
+    let mut h = FNV_OFFSET;
+    for tau in DIGEST_CLOCKS {
+        animator.set_clock(U16F16::from_bits(tau));
+        for j in 0..grid as i32 {
+            for i in 0..grid as i32 {
+                let v = animator.height_at(i * step, j * step).unwrap_or(i16::MIN);
+                h = fnv1a64(h, &v.to_le_bytes());
+            }
+        }
+    }
+    h
+}
+
+/// The normals digest the firmware prints: at each `DIGEST_CLOCKS` clock, `normals_row` of
+/// every row (the surge's own `slope_scale`), each normal's x, y, z (i16 LE).
+pub fn normals_digest(bytes: &[u8]) -> u64 {
+    let blob = Blob::new_checked(bytes).unwrap();
+    let mut animator = Surge::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let scale = animator.slope_scale();
+    let mut h = FNV_OFFSET;
+    for tau in DIGEST_CLOCKS {
+        animator.set_clock(U16F16::from_bits(tau));
+        for m in 0..16 {
+            let mut normals = [[0i16; 3]; 16];
+            animator.normals_row(m, scale, &mut normals).unwrap();
+            for c in normals.iter().flatten() {
+                h = fnv1a64(h, &c.to_le_bytes());
             }
         }
     }
@@ -117,6 +157,11 @@ fn golden_digest_of_its_point_queries() {
 }
 
 #[test]
+fn golden_digest_of_its_normals() {
+    assert_eq!(normals_digest(FIXTURE), GOLDEN_NORMALS, "got {:#018x}", normals_digest(FIXTURE));
+}
+
+#[test]
 fn golden_digest_of_its_artificial_splashes() {
     assert_eq!(splashes_digest(FIXTURE), GOLDEN_SPLASHES, "got {:#018x}", splashes_digest(FIXTURE));
 }
@@ -125,7 +170,7 @@ fn golden_digest_of_its_artificial_splashes() {
 /// `WAVESLICE_BLESS=1`), and the digests the firmware must reproduce on the Cortex-M4.
 mod scenes {
     use super::*;
-    use waveslice_core::{Ripple, Whirlpool};
+    use waveslice_core::{LeanWhirlpool, Ripple, Whirlpool};
     use waveslice_tests::{
         GOLDEN_RIPPLE, GOLDEN_WHIRLPOOL, TINY_RIPPLE_RING, field_digest, tiny_ripple_scene,
         tiny_whirlpool_scene,
@@ -144,7 +189,10 @@ mod scenes {
     pub fn whirlpool_digest(bytes: &[u8]) -> u64 {
         let blob = Blob::new_checked(bytes).unwrap();
         let mut whirlpool = Whirlpool::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
-        field_digest(&mut whirlpool)
+        let whole = field_digest(&mut whirlpool);
+        let mut lean = LeanWhirlpool::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+        assert_eq!(field_digest(&mut lean), whole, "the lean whirlpool's heights differ from the plane's");
+        whole
     }
 
     #[test]
@@ -180,9 +228,11 @@ mod paper {
     use super::*;
     use waveslice_bake::animation::SceneKind;
     use waveslice_bake::presets::paper_fixture;
-    use waveslice_core::{Ripple, Whirlpool};
+    use waveslice_core::{FramePolicy, LeanWhirlpool, Ripple, Whirlpool};
     use waveslice_tests::{
-        GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_SURGE, GOLDEN_PAPER_WHIRLPOOL, PAPER_RIPPLE_RING, field_digest,
+        GOLDEN_PAPER_HEIGHT_AT, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_SURGE, GOLDEN_PAPER_SURGE_FAST,
+        GOLDEN_PAPER_WHIRLPOOL, PAPER_QUERY_GRID, PAPER_QUERY_GRID_STEP_Q16, PAPER_RIPPLE_RING,
+        PAPER_SURGE_FAST_SPEED_Q16, field_digest,
     };
 
     fn bake(kind: SceneKind) -> Vec<u8> {
@@ -207,11 +257,32 @@ mod paper {
         let mut animator =
             Box::new(Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob)).unwrap());
         let whirlpool = field_digest(&mut *animator);
+        let mut lean =
+            Box::new(LeanWhirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob)).unwrap());
+        assert_eq!(field_digest(&mut *lean), whirlpool, "the lean whirlpool's heights differ from the plane's");
         println!("paper digests: surge {surge:#018x}, ripple {ripple:#018x}, whirlpool {whirlpool:#018x}");
         assert_eq!(
             (surge, ripple, whirlpool),
             (GOLDEN_PAPER_SURGE, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_WHIRLPOOL),
             "got {surge:#018x}, {ripple:#018x}, {whirlpool:#018x}"
         );
+    }
+
+    #[test]
+    fn golden_digests_of_the_paper_sized_surge_without_shared_frames_and_of_its_point_queries() {
+        let surge = bake(SceneKind::Surge);
+        let blob = Blob::new_checked(&surge[..]).unwrap();
+        let fast = Settings {
+            speed: U16F16::from_bits(PAPER_SURGE_FAST_SPEED_Q16),
+            policy: FramePolicy::Wrap,
+            ..Settings::from_blob(&blob)
+        };
+        let mut animator = Box::new(Surge::<128, 128, 256>::new(blob, fast).unwrap());
+        let digest = field_digest(&mut *animator);
+        let mut animator = Box::new(Surge::<128, 128, 256>::new(blob, Settings::from_blob(&blob)).unwrap());
+        let queries = super::query_grid_digest(&mut *animator, PAPER_QUERY_GRID, PAPER_QUERY_GRID_STEP_Q16);
+        println!("paper surge without shared frames {digest:#018x}, point queries {queries:#018x}");
+        assert_eq!(digest, GOLDEN_PAPER_SURGE_FAST, "got {digest:#018x}");
+        assert_eq!(queries, GOLDEN_PAPER_HEIGHT_AT, "got {queries:#018x}");
     }
 }

@@ -10,7 +10,8 @@
 //!
 //! RAM: the plane is reconstructed whole at [`HeightField::set_clock`] into `[[i16; N]; K]`
 //! (32 KiB at 128 × 128): every output row crosses every κ, so no band of plane rows serves
-//! a row of output. The map stays in the blob (flash).
+//! a row of output. [`LeanWhirlpool`] gives the same heights without the plane, in a few KiB
+//! and more instructions (`lean`). The map stays in the blob (flash).
 
 use fixed::types::U16F16;
 
@@ -23,6 +24,9 @@ use crate::height_field::HeightField;
 use crate::height_field::{RowOutOfRange, RowReport, Settings};
 use crate::invariant::held;
 use crate::surge::Surge;
+
+mod lean;
+pub use lean::{LeanWhirlpool, PLANE_LINES};
 
 /// A plane cell whose window was empty (heights are at most 32767 in magnitude).
 const EMPTY: i16 = i16::MIN;
@@ -78,9 +82,18 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
 
 /// Bilinear weights and indices along the plane's columns (clamped) for a Q16.16 coordinate.
 #[inline]
-fn column_pair<const N: usize>(c: u32) -> (usize, usize, i64) {
+pub(crate) fn column_pair<const N: usize>(c: u32) -> (usize, usize, i64) {
     let i0 = (c >> 16) as usize;
     if i0 + 1 >= N { (N - 1, N - 1, 0) } else { (i0, i0 + 1, (c & 0xFFFF) as i64) }
+}
+
+/// A cell's height from its Q32 total (weights summing to 2^32): one rounded shift (ties up),
+/// the high word, clamped to ±32767 (saturated to 16 bits, then −32768, 0x8000, raised by its
+/// low bit).
+#[inline(always)]
+pub(crate) fn rounded_height(total: i64) -> i16 {
+    let saturated = (((total + (1 << 31)) >> 32) as i32).clamp(i16::MIN as i32, i16::MAX as i32) as i16;
+    saturated | (saturated == i16::MIN) as i16
 }
 
 /// A cell of [`Whirlpool`]'s row tap by tap (at the plane's last column, or next to an empty
@@ -195,10 +208,7 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
                     }
                 },
             };
-            // Weights sum to 2^32: one rounded shift (ties up), the high word; clamped to
-            // ±32767 (saturated to 16 bits, then −32768, 0x8000, raised by its low bit).
-            let saturated = (((total + (1 << 31)) >> 32) as i32).clamp(i16::MIN as i32, i16::MAX as i32) as i16;
-            *h = saturated | (saturated == i16::MIN) as i16;
+            *h = rounded_height(total);
         }
         Ok(report)
     }

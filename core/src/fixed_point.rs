@@ -89,14 +89,43 @@ pub const fn mean_from_row_sums(s_num: i32, s_den: u32) -> i16 {
 /// sum (tested against the exact rational rounding, like `mean_from_row_sums`), and no panic
 /// for any other (a zero `S_den` gives 0; the caller treats that case first).
 ///
-/// (An exact `f64` form exists but stays out: the per-frame path is integers only;
-/// `docs/decisions.md`, "The division".)
+/// (Hosts now use the exact `f64` form, [`mean_from_row_sums_f64`]; this one stays the
+/// integer definition they are tested against.)
 #[cfg(not(target_arch = "arm"))]
 #[inline(always)]
 pub fn mean_from_row_sums_wide(s_num: i32, s_den: u32) -> i16 {
     let Some(den) = core::num::NonZeroI64::new(s_den as i64) else { return 0 };
     let q = (((s_num as i64) << 16) + (s_den >> 1) as i64).div_euclid(den.get());
     q.clamp(i16::MIN as i64, i16::MAX as i64) as i16
+}
+
+/// [`mean_from_row_sums`] with one `f64` division, for hosts with a floating-point unit (SIMD
+/// lanes divide two or more at a time): the same height for every valid sum and every sum
+/// whose exact mean saturates (tested against the exact rational rounding, like the integer
+/// forms), 0 for `S_den = 0`, and no panic for any other (an `S_den` of 2^31 or more, which
+/// no valid sum reaches, is read as a signed lane).
+///
+/// Why it is exact: the biased dividend `D = S_num · 2^16 + floor(S_den / 2) + 2^15 · S_den`
+/// is below 2^45 in magnitude, so it and `S_den` are exact `f64`s, and `q = floor(D / S_den)
+/// − 2^15` is the rounded mean. For `D >= 0` the correctly rounded quotient has the same floor
+/// (truncation): if `D / S_den = n − δ` for an integer `n <= 2^16`, then `δ >= 1 / S_den >=
+/// 2^-29`, at least `2^-45` of `n`, far above the `2^-53` of a rounding. For `D < 0` the mean is
+/// below −32768 and both forms saturate to −32768 (truncation towards zero stays at or below
+/// −32768 + 0).
+#[cfg(not(target_arch = "arm"))]
+#[inline(always)]
+pub fn mean_from_row_sums_f64(s_num: i32, s_den: u32) -> i16 {
+    // Branch-free, so that SIMD lanes divide together: a zero `S_den` divides by 1 and is
+    // then replaced by 0.
+    // `S_den` as a signed 32-bit lane (below 2^29 for every valid sum; SIMD converts signed
+    // lanes only).
+    let den = s_den as i32;
+    let dividend = s_num as f64 * 65_536.0 + (den >> 1) as f64 + den as f64 * 32_768.0;
+    // Saturated in f64 to the biased i16 range (the quotient is never NaN: the divisor is
+    // nonzero), then truncated.
+    let biased = (dividend / (if den == 0 { 1 } else { den }) as f64).clamp(0.0, 65_535.0) as i32;
+    let mean = (biased - 32_768) as i16;
+    if s_den == 0 { 0 } else { mean }
 }
 
 /// One (1.0) in Q1.14 and Q2.14: noise entries and the fluctuation F.
@@ -221,16 +250,17 @@ mod tests {
             let exact = exact_mean(s_num, s_den).clamp(i16::MIN as i64, i16::MAX as i64);
             let got = mean_from_row_sums(s_num, s_den) as i64;
             assert_eq!(got, exact, "{s_num} / {s_den}");
-            // The host's lanes divide in 64 bits: the same height.
+            // The host's lanes divide in 64 bits or in f64: the same height.
             assert_eq!(
                 mean_from_row_sums_wide(s_num, s_den) as i64,
                 exact,
                 "wide mean of {s_num} / {s_den} (sum {i})"
             );
+            assert_eq!(mean_from_row_sums_f64(s_num, s_den) as i64, exact, "f64 mean of {s_num} / {s_den} (sum {i})");
         }
         assert_eq!(mean_from_row_sums(5, 0), 0);
         let top = (1u32 << 29) - 1;
-        for mean in [mean_from_row_sums, mean_from_row_sums_wide] {
+        for mean in [mean_from_row_sums, mean_from_row_sums_wide, mean_from_row_sums_f64] {
             assert_eq!(mean(-1, 1), i16::MIN);
             assert_eq!(mean(0, 1), 0);
             assert_eq!(mean(1 << 13, 1 << 15), 1 << 14);
@@ -245,6 +275,7 @@ mod tests {
                 let exact = exact_mean(s_num, s_den).clamp(i16::MIN as i64, i16::MAX as i64);
                 assert_eq!(mean_from_row_sums(s_num, s_den) as i64, exact, "flat {h}, a = {a}");
                 assert_eq!(mean_from_row_sums_wide(s_num, s_den) as i64, exact, "wide: flat {h}, a = {a}");
+                assert_eq!(mean_from_row_sums_f64(s_num, s_den) as i64, exact, "f64: flat {h}, a = {a}");
                 if a >= 1 << 20 {
                     assert_eq!(exact, h, "flat {h}, a = {a}: the floors cost less than 1/16 quantum");
                 }
@@ -255,6 +286,7 @@ mod tests {
             [(i32::MAX, 3), (i32::MIN, u32::MAX), (i32::MIN, 1), (i32::MAX, u32::MAX), (0, u32::MAX)]
         {
             let _ = (mean_from_row_sums(s_num, s_den), mean_from_row_sums_wide(s_num, s_den));
+            let _ = mean_from_row_sums_f64(s_num, s_den);
         }
     }
 

@@ -12,7 +12,7 @@
 use crate::blob::ColumnRecord;
 use crate::fixed_point::mean_from_row_sums;
 #[cfg(not(target_arch = "arm"))]
-use crate::fixed_point::mean_from_row_sums_wide;
+use crate::fixed_point::mean_from_row_sums_f64;
 
 /// Columns whose sums stay in (SIMD) registers while the lines of a batch are added.
 #[cfg(not(target_arch = "arm"))]
@@ -108,8 +108,8 @@ impl<const N: usize> RowOut<'_, N> {
     /// registers across all lines, so each record costs one load. The terms are
     /// [`lane_terms`]: the same integers as the Cortex-M4's [`line_terms`], from 16 × 16-bit
     /// multiplies only, which vectorise on any SIMD width (SSE2 has no 32-bit multiply); the
-    /// means take one 64-bit division each ([`mean_from_row_sums_wide`]: the same heights as
-    /// [`mean_from_row_sums`]). The Cortex-M4 replay checks the digest.
+    /// means take one `f64` division each ([`mean_from_row_sums_f64`]: the same heights as
+    /// [`mean_from_row_sums`], proven and tested). The Cortex-M4 replay checks the digest.
     ///
     /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
     /// tail loop runs `n < N`, over `[_; N]` records and accumulators. With `N` a constant the
@@ -142,10 +142,11 @@ impl<const N: usize> RowOut<'_, N> {
                 }
             }
             if FINISH {
-                // `mean_from_row_sums` lane by lane, with 64-bit divisions (the same heights).
+                // `mean_from_row_sums` lane by lane, with f64 divisions (the same heights; SIMD
+                // divides two or more lanes at a time).
                 let mut mean = [0i16; CHUNK];
                 for i in 0..CHUNK {
-                    mean[i] = mean_from_row_sums_wide(num[i], den[i] as u32);
+                    mean[i] = mean_from_row_sums_f64(num[i], den[i] as u32);
                 }
                 for i in 0..CHUNK {
                     self.finish(Some(&mut heights[n0 + i]), den[i] as u32, || mean[i]);

@@ -20,7 +20,7 @@
 //! `Den <= 32767`, so `a < 2^29`, `S_den < 2^29` and `-S_den / 2 - L <= S_num < S_den / 2`
 //! (every `h <= 32767`): no overflow for any validated blob. Neighbouring lines that show the
 //! same frame are one line with their summed weight (exact). Then the exact rounded mean per
-//! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`]: two 32-bit divisions, so
+//! cell, `h = round(S_num · 2^16 / S_den)` ([`mean_from_row_sums`](crate::fixed_point::mean_from_row_sums): two 32-bit divisions, so
 //! that the Cortex-M4 needs no 64-bit arithmetic; 64-bit hosts compute the same integer with
 //! one 64-bit division).
 //!
@@ -44,13 +44,14 @@ use fixed::types::{U2F14, U16F16};
 
 use crate::blob::{Blob, ColumnRecord, FramePolicy, Scene, SplashParticle};
 use crate::error::{Found, SettingsError};
-use crate::fixed_point::{Q14_ONE, mean_from_row_sums};
+use crate::fixed_point::Q14_ONE;
 use crate::height_field::{HeightField, RowOutOfRange, RowReport, Settings};
 use crate::limits::{MAX_COLUMNS, MAX_ROWS, MAX_SLICES};
 use crate::noise::NoiseLookup;
 use crate::query::{QueryError, QueryPoint, SlopeScale};
 use crate::sampler::SliceSampler;
 
+mod cells;
 mod kernel;
 mod sums;
 mod window;
@@ -58,8 +59,8 @@ mod window;
 use crate::invariant::held;
 pub use kernel::KERNEL_CAPACITY;
 use kernel::ZKernel;
-use sums::{RowOut, RowSums, line_records, line_terms, whole_chunks};
-use window::{LINE_BATCH, LineBatch, LineWindow};
+use sums::{RowOut, RowSums, line_records, one_pass, whole_chunks};
+use window::{LINE_BATCH, LineWindow, WindowLines, gather};
 
 /// `Surge::last_row` before any row at the current clock (no mesh has this many rows).
 const NO_ROW: u16 = u16::MAX;
@@ -115,6 +116,9 @@ pub struct PlacedSplash {
 #[derive(Debug, Clone)]
 pub struct Surge<'a, const N: usize, const M: usize, const K: usize> {
     blob: Blob<&'a [u8]>,
+    /// The blob's column records, frame f at index f (its columns are N: checked at
+    /// construction).
+    profiles: &'a [[ColumnRecord; N]],
     /// Which of the blob's noise tables drives the sampling (a ripple direction; else 0),
     /// checked at construction.
     noise_table: u16,
@@ -123,11 +127,6 @@ pub struct Surge<'a, const N: usize, const M: usize, const K: usize> {
     kernel: ZKernel,
     /// Frame of each line: `[k][0]` real slice k, `[k][1]` inserted slice k + ½.
     lines: [[u16; 2]; K],
-    /// Partial row sums of each column between passes over a row's lines: `S_den = Σ w_z ·
-    /// Den` (below 2^29) and `S_num = Σ floor(w_z · Den · h / 2^16)` (`-S_den / 2 - L <=
-    /// S_num <= S_den / 2`), side by side so that the Cortex-M4 reads and writes both with one
-    /// `ldrd` / `strd`. A row whose merged lines fit one pass never touches them.
-    acc: [RowSums; N],
     /// The row last reconstructed at the current clock ([`NO_ROW`] after `set_clock`), which
     /// [`last_row_empty`](Self::last_row_empty) re-examines: emptiness is rare, so it is
     /// recomputed on demand rather than recorded per cell on the per-frame path.
@@ -187,6 +186,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         }
         let mut surge = Surge {
             blob,
+            profiles: blob.all_frame_records::<N>(),
             noise_table: table,
             sampler: SliceSampler {
                 fluctuation_q14: 0,
@@ -196,7 +196,6 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
             },
             kernel: ZKernel::new(&fields, M as u32, K as u32)?,
             lines: [[0; 2]; K],
-            acc: [RowSums::ZERO; N],
             last_row: NO_ROW,
         };
         surge.set_settings(settings)?;
@@ -268,12 +267,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         debug_assert!(noise.is_some(), "invariant broken: {NOISE_CHECKED}");
         let Some(noise) = noise else { return };
         self.last_row = NO_ROW;
-        for (k, pair) in self.lines.iter_mut().enumerate() {
-            let kappa2 = 2 * k as u32;
-            pair[0] = self.sampler.frame(&noise, tau, kappa2) as u16;
-            // The inserted slice after the last real one is never used (lines end at 2K − 2).
-            pair[1] = if k + 1 < K { self.sampler.frame(&noise, tau, kappa2 + 1) as u16 } else { pair[0] };
-        }
+        // The inserted slice after the last real one is never used (lines end at 2K − 2).
+        self.sampler.frames_into(&noise, tau, &mut self.lines);
     }
 
     /// The frame line `j` (doubled index, `0..=2K−2`) shows, or `None` past the last line.
@@ -324,13 +319,13 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         if n >= N || self.last_row == NO_ROW {
             return false;
         }
-        let blob = self.blob;
+        let profiles = self.profiles;
         let mut weighed = false;
         self.window().batches::<M>(self.last_row as u32, |batch| {
             // The first line that weighs column n settles it.
             weighed = weighed
                 || batch.iter().any(|&(frame, w)| {
-                    let record = line_records::<N>(&blob, frame).and_then(|records| records.get(n));
+                    let record = line_records::<N>(profiles, frame).and_then(|records| records.get(n));
                     w != 0 && record.is_some_and(|record| record.den() != 0)
                 });
         });
@@ -355,67 +350,59 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     /// window: the weighted sums over the lines of its window, then one division per cell.
     ///
     /// Lines are taken in batches of [`LINE_BATCH`] (the largest window at the defaults holds
-    /// 9, which merge to 1–7, 2–4 on average); a batch's lines go through the columns with
-    /// each column's two sums in registers, and the last pass divides them straight into
-    /// `heights`, so a row that fits one batch costs one record load and three or four
-    /// instructions per merged line and cell, and one division per cell, with no accumulator
-    /// traffic (`sum_columns`). It cuts the same batches as the single-cell path,
-    /// [`LineWindow::batches`], from the same bounds, lines and merging (`window`).
+    /// 9, which merge to 1–7, 2–4 on average), each line's column records resolved as it joins
+    /// the batch; a batch's lines go through the columns with each column's two sums in
+    /// registers, and the last pass divides them straight into `heights`, so a row that fits
+    /// one batch costs one record load and three or four instructions per merged line and
+    /// cell, and one division per cell, with no accumulator traffic (`sum_columns`). It cuts
+    /// the same batches as the single-cell path, [`LineWindow::batches`], with the same
+    /// [`gather`] over the same [`LineWindow::lines`] (`window`).
     fn reconstruct(&mut self, m: u32, columns: core::ops::Range<usize>, heights: &mut [i16; N]) -> u32 {
-        let (centre, first, last) = self.window().bounds::<M>(m);
-        let mut batch = LineBatch::new();
-        // Whether `acc` holds the sums of earlier batches of this row.
-        let mut partial = false;
-        for t in first..=last {
-            let Some((frame, w)) = self.window().line::<M>(t, centre) else { continue };
-            batch.push(frame, w);
-            // A full batch goes into the accumulators; `LineWindow::batches` cuts the same
-            // batches (at `LINE_BATCH` lines, and at the window's end).
-            if batch.is_full() && t != last {
-                self.add_lines(batch.pairs(), columns.clone(), partial, false, heights);
-                partial = true;
-                batch.clear();
-            }
+        let profiles = self.profiles;
+        let window = LineWindow { lines: &self.lines, kernel: &self.kernel };
+        let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
+        let mut batch = [(RowOut::<N>::NO_COLUMNS, 0i32); LINE_BATCH];
+        let mut lines = window.lines::<M>(m);
+        let count = gather(&mut lines, &mut batch, records);
+        if !(lines.is_done() && one_pass(count)) {
+            return self.reconstruct_in_passes(lines, &mut batch, count, columns, heights);
         }
-        self.add_lines(batch.pairs(), columns, partial, true, heights)
+        // Every row of the paper-sized fixture: one pass, no partial sums.
+        let mut out = RowOut { acc: None, empty_cells: 0 };
+        out.add_lines(batch.get(..count).unwrap_or(&[]), columns, false, true, heights);
+        out.empty_cells
     }
 
-    /// Adds `w · profile(frame)` for each `(frame, w)` of `lines` to the sums of the cells
-    /// `span`, which start from `acc` if `partial` and from 0 otherwise; then either divides
-    /// them into `heights` (if `finish`; returning the count of empty windows) or stores them
-    /// in `acc` for the row's next batch (returning 0, `heights` untouched).
-    pub(super) fn add_lines(
-        &mut self,
-        lines: &[(u16, u16)],
-        span: core::ops::Range<usize>,
-        partial: bool,
-        finish: bool,
+    /// [`reconstruct`](Self::reconstruct) for a row with more merged lines than one pass
+    /// holds (none at the paper fixture's speed; most at 256 frames per noise row, when
+    /// neighbouring lines rarely share a frame): batch by batch and, on the Cortex-M4, in groups
+    /// of lines, the partial sums kept between passes in an accumulator of `8 N` bytes on this
+    /// call's stack (not inlined, so a row summed in one pass never reserves it).
+    #[inline(never)]
+    fn reconstruct_in_passes(
+        &self,
+        mut lines: WindowLines<'_>,
+        batch: &mut [(&'a [ColumnRecord; N], i32); LINE_BATCH],
+        first: usize,
+        columns: core::ops::Range<usize>,
         heights: &mut [i16; N],
     ) -> u32 {
-        // Resolve each line's column records once, as a fixed-size array: with N a constant
-        // the column indices below need no bounds checks, and a line is one pointer.
-        // A copy of the (Copy) view, so the records borrow it rather than `self`.
-        let blob = self.blob;
-        let mut batch: [(&[ColumnRecord; N], i32); LINE_BATCH] = [(RowOut::<N>::NO_COLUMNS, 0); LINE_BATCH];
-        let mut count = 0;
-        for &(frame, w) in lines {
-            let columns = line_records::<N>(&blob, frame);
-            let slot = batch.get_mut(count);
-            debug_assert!(slot.is_some(), "invariant broken: a batch holds at most LINE_BATCH lines");
-            if let (Some(columns), Some(slot)) = (columns, slot) {
-                *slot = (columns, w as i32);
-                count += 1;
+        let profiles = self.profiles;
+        let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
+        let mut acc = [RowSums::ZERO; N];
+        let mut out = RowOut { acc: Some(&mut acc), empty_cells: 0 };
+        // The first batch was gathered already; `partial`: whether `acc` holds the sums of
+        // earlier batches of this row.
+        let (mut count, mut partial) = (first, false);
+        loop {
+            let last = lines.is_done();
+            out.add_lines(batch.get(..count).unwrap_or(&[]), columns.clone(), partial, last, heights);
+            if last {
+                return out.empty_cells;
             }
+            partial = true;
+            count = gather(&mut lines, batch, records);
         }
-        let lines = batch.get(..count).unwrap_or(&[]);
-        let mut out = RowOut { acc: &mut self.acc, empty_cells: 0 };
-        match (partial, finish) {
-            (false, false) => out.sum_columns::<false, false>(lines, span, heights),
-            (true, false) => out.sum_columns::<true, false>(lines, span, heights),
-            (false, true) => out.sum_columns::<false, true>(lines, span, heights),
-            (true, true) => out.sum_columns::<true, true>(lines, span, heights),
-        }
-        out.empty_cells
     }
 
     /// The lines of row windows at the current clock (see [`LineWindow`]).
@@ -423,39 +410,9 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         LineWindow { lines: &self.lines, kernel: &self.kernel }
     }
 
-    /// Cells `columns` of mesh row `m` (clamped to the last row and column), reconstructed
-    /// exactly as [`row`](Self::row) reconstructs them: the same window, the same batches of
-    /// merged lines, the same [`line_terms`] and [`mean_from_row_sums`]; so the result equals
-    /// `row(m)[n]` for every cell, bit for bit (tested at every cell of the fixtures).
-    ///
-    /// Reads the lines [`set_clock`](Self::set_clock) chose and leaves the row accumulators
-    /// (and so [`last_row_empty`](Self::last_row_empty)) as they were. Cost: one pass over
-    /// row m's window, one record load and [`line_terms`] per merged line and column, and one
-    /// [`mean_from_row_sums`] per column; no allocation, no floats.
-    pub(crate) fn cells_in_row<const C: usize>(&self, m: usize, columns: [usize; C]) -> [i16; C] {
-        let m = m.min(M - 1) as u32;
-        let columns = columns.map(|n| n.min(N - 1));
-        let blob = self.blob;
-        let mut sums = [RowSums::ZERO; C];
-        self.window().batches::<M>(m, |batch| {
-            for &(frame, w) in batch {
-                // The same lines `add_lines` keeps.
-                let Some(records) = line_records::<N>(&blob, frame) else { continue };
-                for (sum, &n) in sums.iter_mut().zip(&columns) {
-                    // n <= N − 1 (clamped above).
-                    if let Some(record) = records.get(n) {
-                        let (a, term) = line_terms(w as i32, record.word());
-                        sum.add(a, term);
-                    }
-                }
-            }
-        });
-        sums.map(|s| if s.den == 0 { 0 } else { mean_from_row_sums(s.num, s.den) })
-    }
-
     /// Cell `(n, m)` (column n, mesh row m) at the clock last set, exactly as
     /// [`row`](Self::row) reconstructs it (the same window, merged lines, `line_terms` and
-    /// [`mean_from_row_sums`]), without touching the row accumulators; `None` past the mesh.
+    /// [`mean_from_row_sums`](crate::fixed_point::mean_from_row_sums)), without touching the row accumulators; `None` past the mesh.
     /// Cost: one pass over row m's z window, integers only.
     pub fn cell(&self, n: usize, m: usize) -> Option<i16> {
         if n >= N || m >= M {

@@ -3,15 +3,16 @@
 //! A pass takes a batch of merged lines (their column records and z weights) over the cells of
 //! a row, keeping each cell's two sums `S_den`, `S_num` (see the [surge's docs](super)) in
 //! registers across the lines; the last pass of a row divides them straight into the heights
-//! ([`mean_from_row_sums`]), earlier ones leave them in the row accumulators. SIMD hosts block
+//! ([`mean_from_row_sums`]), earlier ones (a row with more merged lines than one pass holds)
+//! leave them in an accumulator on the stack of that row. SIMD hosts block
 //! [`CHUNK`] columns per pass and vectorise [`lane_terms`]; the Cortex-M4 streams up to
 //! `PASS_LINES` lines per pass with [`line_terms`]. Integer sums are exact, so both orders
 //! give the same bits.
 
-use crate::blob::{Blob, ColumnRecord};
+use crate::blob::ColumnRecord;
 use crate::fixed_point::mean_from_row_sums;
 #[cfg(not(target_arch = "arm"))]
-use crate::fixed_point::mean_from_row_sums_wide;
+use crate::fixed_point::mean_from_row_sums_f64;
 
 /// Columns whose sums stay in (SIMD) registers while the lines of a batch are added.
 #[cfg(not(target_arch = "arm"))]
@@ -20,6 +21,17 @@ const CHUNK: usize = 8;
 /// weights and a cell's two sums fill its registers.
 #[cfg(target_arch = "arm")]
 const PASS_LINES: usize = 7;
+
+/// Whether a row whose window is one batch of `lines` merged lines is summed in one pass per
+/// column (no partial sums): any batch on SIMD hosts, up to `PASS_LINES` on the Cortex-M4.
+#[inline(always)]
+pub(super) const fn one_pass(lines: usize) -> bool {
+    #[cfg(target_arch = "arm")]
+    let fits = lines <= PASS_LINES;
+    #[cfg(not(target_arch = "arm"))]
+    let fits = lines <= super::window::LINE_BATCH;
+    fits
+}
 
 /// `span` within `0..N`, widened to the whole [`CHUNK`]s the register-blocked sums work on
 /// (so that every partial sum a later pass of the row reads was written by its first pass).
@@ -33,7 +45,9 @@ pub(super) fn whole_chunks<const N: usize>(span: core::ops::Range<usize>) -> cor
     span.start.min(N)..span.end.min(N).max(span.start.min(N))
 }
 
-/// A column's two row sums (see [`Surge`](super::Surge)'s `acc`).
+/// A column's two row sums `S_den` (below 2^29) and `S_num` (`-S_den / 2 - L <= S_num <=
+/// S_den / 2`), side by side so that the Cortex-M4 reads and writes both with one `ldrd` /
+/// `strd`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(C)]
 pub(super) struct RowSums {
@@ -53,16 +67,25 @@ impl RowSums {
     }
 }
 
-/// What the passes over one row's lines write: the partial row sums between batches, and the
-/// count of empty windows the last pass found (the heights go to the caller's row).
+/// What the passes over one row's lines write: the partial sums between passes (none for a
+/// row summed in one pass), and the count of empty windows the last pass found (the heights go
+/// to the caller's row).
 pub(super) struct RowOut<'s, const N: usize> {
-    pub(super) acc: &'s mut [RowSums; N],
+    pub(super) acc: Option<&'s mut [RowSums; N]>,
     pub(super) empty_cells: u32,
 }
 
 impl<const N: usize> RowOut<'_, N> {
     /// Empty column records, the filler of a batch's unused slots.
     pub(super) const NO_COLUMNS: &'static [ColumnRecord; N] = &[ColumnRecord::new(0, 0); N];
+
+    /// Column `n`'s partial sums (only a row summed in several passes loads them).
+    #[inline(always)]
+    fn partial(&self, n: usize) -> RowSums {
+        let sums = self.acc.as_ref().and_then(|acc| acc.get(n)).copied();
+        debug_assert!(sums.is_some(), "invariant broken: a row summed in passes has its accumulator");
+        sums.unwrap_or(RowSums::ZERO)
+    }
 
     /// Stores a cell's height, `mean()` ([`mean_from_row_sums`] of its sums), or for an empty
     /// window (`den = 0`) the rest level, counting it.
@@ -85,8 +108,8 @@ impl<const N: usize> RowOut<'_, N> {
     /// registers across all lines, so each record costs one load. The terms are
     /// [`lane_terms`]: the same integers as the Cortex-M4's [`line_terms`], from 16 × 16-bit
     /// multiplies only, which vectorise on any SIMD width (SSE2 has no 32-bit multiply); the
-    /// means take one 64-bit division each ([`mean_from_row_sums_wide`]: the same heights as
-    /// [`mean_from_row_sums`]). The Cortex-M4 replay checks the digest.
+    /// means take one `f64` division each ([`mean_from_row_sums_f64`]: the same heights as
+    /// [`mean_from_row_sums`], proven and tested). The Cortex-M4 replay checks the digest.
     ///
     /// Every index is in range: `c < N / CHUNK` and `i < CHUNK` give `n0 + i < N`, and the
     /// tail loop runs `n < N`, over `[_; N]` records and accumulators. With `N` a constant the
@@ -107,7 +130,8 @@ impl<const N: usize> RowOut<'_, N> {
             let mut num = [0i32; CHUNK];
             if PARTIAL {
                 for i in 0..CHUNK {
-                    (den[i], num[i]) = (self.acc[n0 + i].den as i32, self.acc[n0 + i].num);
+                    let sums = self.partial(n0 + i);
+                    (den[i], num[i]) = (sums.den as i32, sums.num);
                 }
             }
             for &(p, w) in lines {
@@ -118,23 +142,24 @@ impl<const N: usize> RowOut<'_, N> {
                 }
             }
             if FINISH {
-                // `mean_from_row_sums` lane by lane, with 64-bit divisions (the same heights).
+                // `mean_from_row_sums` lane by lane, with f64 divisions (the same heights; SIMD
+                // divides two or more lanes at a time).
                 let mut mean = [0i16; CHUNK];
                 for i in 0..CHUNK {
-                    mean[i] = mean_from_row_sums_wide(num[i], den[i] as u32);
+                    mean[i] = mean_from_row_sums_f64(num[i], den[i] as u32);
                 }
                 for i in 0..CHUNK {
                     self.finish(Some(&mut heights[n0 + i]), den[i] as u32, || mean[i]);
                 }
             } else {
                 for i in 0..CHUNK {
-                    self.acc[n0 + i] = RowSums { den: den[i] as u32, num: num[i] };
+                    self.store(n0 + i, RowSums { den: den[i] as u32, num: num[i] }, false, heights);
                 }
             }
         }
         // The last columns when N is not a multiple of CHUNK.
         for n in ((N / CHUNK) * CHUNK).max(span.start)..span.end.min(N) {
-            let mut sums = if PARTIAL { self.acc[n] } else { RowSums::ZERO };
+            let mut sums = if PARTIAL { self.partial(n) } else { RowSums::ZERO };
             for &(p, w) in lines {
                 let (a, term) = line_terms(w, p[n].word());
                 sums.add(a, term);
@@ -143,13 +168,38 @@ impl<const N: usize> RowOut<'_, N> {
         }
     }
 
+    /// Adds `w · profile` for each `(profile, w)` of `lines` to the sums of the cells `span`,
+    /// which start from `acc` if `partial` and from 0 otherwise; then either divides them into
+    /// `heights` (if `finish`, counting the empty windows in `empty_cells`) or stores them in
+    /// `acc` for the row's next batch (`heights` untouched).
+    #[inline(always)]
+    pub(super) fn add_lines(
+        &mut self,
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+        partial: bool,
+        finish: bool,
+        heights: &mut [i16; N],
+    ) {
+        match (partial, finish) {
+            (false, false) => self.sum_columns::<false, false>(lines, span, heights),
+            (true, false) => self.sum_columns::<true, false>(lines, span, heights),
+            (false, true) => self.sum_columns::<false, true>(lines, span, heights),
+            (true, true) => self.sum_columns::<true, true>(lines, span, heights),
+        }
+    }
+
     /// The last step for one cell: divide (`finish`) or keep the partial sums.
     #[inline(always)]
     fn store(&mut self, n: usize, sums: RowSums, finish: bool, heights: &mut [i16; N]) {
         if finish {
             self.finish(heights.get_mut(n), sums.den, || mean_from_row_sums(sums.num, sums.den));
-        } else if let Some(acc) = self.acc.get_mut(n) {
-            *acc = sums;
+        } else {
+            let acc = self.acc.as_mut().and_then(|acc| acc.get_mut(n));
+            debug_assert!(acc.is_some(), "invariant broken: a row summed in passes has its accumulator");
+            if let Some(acc) = acc {
+                *acc = sums;
+            }
         }
     }
 
@@ -158,7 +208,7 @@ impl<const N: usize> RowOut<'_, N> {
     /// in registers, so a cell costs, per line, a word load and three DSP instructions
     /// (`smultb` for `a = w · Den`, an add, `smlawb` adding `floor(a · h / 2^16)`), and the
     /// last group divides: a row whose merged lines fit one group (every row of the paper-sized
-    /// fixture) never stores a partial sum. Why seven lines and one fused pass:
+    /// fixture) never stores a partial sum ([`one_pass`]). Why seven lines and one fused pass:
     /// `docs/decisions.md`, "Loop order per target, and fused passes".
     #[cfg(target_arch = "arm")]
     pub(super) fn sum_columns<const PARTIAL: bool, const FINISH: bool>(
@@ -206,7 +256,7 @@ impl<const N: usize> RowOut<'_, N> {
         let weights = group.map(|(_, w)| w);
         // n < span.end <= N, so every index below is in range (and the compiler sees it).
         for n in span.start.min(N)..span.end.min(N) {
-            let mut sums = if LOAD { self.acc[n] } else { RowSums::ZERO };
+            let mut sums = if LOAD { self.partial(n) } else { RowSums::ZERO };
             for r in 0..R {
                 let (a, term) = line_terms(weights[r], records[r][n].word());
                 sums.add(a, term);
@@ -241,15 +291,15 @@ const fn lane_terms(w: i32, word: u32) -> (i32, i32) {
     (w16 * den, high + low)
 }
 
-/// The column records of `frame`, the frame a line shows: it exists, because the sampler
-/// clamps or wraps into the blob's frames and `N` is the blob's columns (checked when the
-/// surge was built).
+/// The column records of `frame`, the frame a line shows, from the blob's records (`profiles`,
+/// frame f at index f): they exist, because the sampler clamps or wraps into the blob's frames
+/// and `N` is the blob's columns (checked when the surge was built).
 #[inline(always)]
 pub(super) fn line_records<'b, const N: usize>(
-    blob: &'b Blob<&[u8]>,
+    profiles: &'b [[ColumnRecord; N]],
     frame: u16,
 ) -> Option<&'b [ColumnRecord; N]> {
-    let records = blob.frame_records::<N>(frame as u32);
+    let records = profiles.get(frame as usize);
     debug_assert!(records.is_some(), "invariant broken: line frame {frame} has no column records");
     records
 }

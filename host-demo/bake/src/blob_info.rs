@@ -112,13 +112,14 @@ pub fn player_ram_bytes<T: AsRef<[u8]>>(blob: &Blob<T>) -> usize {
         .map_or_else(|| animator_ram_bytes(f.columns as usize, f.slices as usize), |p| p.ram_bytes())
 }
 
-/// Bytes of RAM the core's animator takes for `(N, K)`: its row sums (`8 N`), line frames
-/// (`4 K`), z kernel and bookkeeping. Matches `size_of::<Surge<N, M, K>>()` for the sizes
+/// Bytes of RAM the core's animator takes for `(N, K)`: its line frames (`4 K`), z kernel and
+/// bookkeeping (N does not enter). Matches `size_of::<Surge<N, M, K>>()` for the sizes
 /// the host instantiates (checked by a test).
-pub fn animator_ram_bytes(columns: usize, slices: usize) -> usize {
-    // Two columns and slices: whole 8-byte units, so no padding hides in the difference.
-    let fixed = std::mem::size_of::<waveslice_core::Surge<'static, 2, 1, 2>>() - 8 * 2 - 4 * 2;
-    fixed + 8 * columns + 4 * slices
+pub fn animator_ram_bytes(_columns: usize, slices: usize) -> usize {
+    // Two slices: whole 8-byte units, so no padding hides in the difference. The surge keeps
+    // no per-column state (its row sums stay in registers), only its line frames.
+    let fixed = std::mem::size_of::<waveslice_core::Surge<'static, 2, 1, 2>>() - 4 * 2;
+    fixed + 4 * slices
 }
 
 /// The whirlpool's annulus in output cells from the domain centre, `(a · N, a e^{2πb} · N)`

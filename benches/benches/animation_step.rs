@@ -1,7 +1,8 @@
 //! One animation step (slice sampling + reconstruction of the whole field) with the paper's
 //! surging parameters (Table 4/5: LPF, c = K/2, β = 2, F = 0.3), on the synthetic scene.
 //!
-//! `cargo bench -p waveslice-benches --bench animation_step` (also `height_at`, one point query)
+//! `cargo bench -p waveslice-benches --bench animation_step` (also `height_at`, one point query,
+//! and the hosts' row mean: the 64-bit integer division against the exact `f64` one)
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -62,7 +63,51 @@ fn bench_height_at<const N: usize, const K: usize>(c: &mut Criterion) {
     });
 }
 
+/// The row mean of 16 384 valid row sums (one 128 × 128 frame's divisions), by the 64-bit
+/// integer division the hosts used before and by the exact `f64` division they use now: the
+/// same heights (asserted), in the same run.
+fn bench_row_means(c: &mut Criterion) {
+    use waveslice_core::fixed_point::{mean_from_row_sums_f64, mean_from_row_sums_wide};
+    let mut x = 0x2545_F491_4F6C_DD1Du64;
+    let sums: Vec<(i32, u32)> = (0..128 * 128)
+        .map(|_| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            // S_den of a paper-sized window (2^20..2^28), S_num within its valid range.
+            let den = ((x >> 36) as u32 | 1 << 20) & ((1 << 28) - 1);
+            let num = ((x as u32 % den) as i64 - den as i64 / 2) as i32;
+            (num, den)
+        })
+        .collect();
+    let mut out = vec![0i16; sums.len()];
+    for (&(num, den), o) in sums.iter().zip(out.iter_mut()) {
+        *o = mean_from_row_sums_wide(num, den);
+        assert_eq!(mean_from_row_sums_f64(num, den), *o, "{num} / {den}");
+    }
+    // Generic, so that each form is inlined into its loop as in the core's lanes.
+    fn means(
+        c: &mut Criterion,
+        name: &str,
+        sums: &[(i32, u32)],
+        out: &mut [i16],
+        mean: impl Fn(i32, u32) -> i16,
+    ) {
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                for (&(num, den), o) in black_box(sums).iter().zip(out.iter_mut()) {
+                    *o = mean(num, den);
+                }
+                black_box(&*out);
+            })
+        });
+    }
+    means(c, "row means 16384 (i64 division, before)", &sums, &mut out, mean_from_row_sums_wide);
+    means(c, "row means 16384 (f64 division, now)", &sums, &mut out, mean_from_row_sums_f64);
+}
+
 fn animation_step(c: &mut Criterion) {
+    bench_row_means(c);
     bench_height_at::<128, 256>(c);
     bench_size::<128, 256>(c);
     bench_size::<64, 128>(c);

@@ -256,7 +256,11 @@ mod tests {
                 exact,
                 "wide mean of {s_num} / {s_den} (sum {i})"
             );
-            assert_eq!(mean_from_row_sums_f64(s_num, s_den) as i64, exact, "f64 mean of {s_num} / {s_den} (sum {i})");
+            assert_eq!(
+                mean_from_row_sums_f64(s_num, s_den) as i64,
+                exact,
+                "f64 mean of {s_num} / {s_den} (sum {i})"
+            );
         }
         assert_eq!(mean_from_row_sums(5, 0), 0);
         let top = (1u32 << 29) - 1;

@@ -119,7 +119,14 @@ mod tests {
                 include_str!("surge/window.rs"),
             ],
         ),
-        ("ripple", &[include_str!("ripple.rs")]),
+        (
+            "ripple",
+            &[
+                include_str!("ripple/mod.rs"),
+                include_str!("ripple/geometry.rs"),
+                include_str!("ripple/sample.rs"),
+            ],
+        ),
         ("whirlpool", &[include_str!("whirlpool/mod.rs"), include_str!("whirlpool/lean.rs")]),
         ("splashes", &[include_str!("splashes.rs")]),
     ];

@@ -72,7 +72,12 @@ impl SliceSampler {
     ///   128-bit multiply.
     ///
     /// An `F` above 1 (which no animator accepts) takes the general [`frame`](Self::frame).
-    pub fn frames_into<const K: usize>(&self, noise: &NoiseLookup<'_>, tau_q16: u32, lines: &mut [[u16; 2]; K]) {
+    pub fn frames_into<const K: usize>(
+        &self,
+        noise: &NoiseLookup<'_>,
+        tau_q16: u32,
+        lines: &mut [[u16; 2]; K],
+    ) {
         let f = self.fluctuation_q14 as i64;
         let rows = noise.rows_at::<K>(tau_q16 >> 16);
         let (Some((n0, n1)), true) = (rows, f <= Q14_ONE as i64) else {
@@ -192,8 +197,13 @@ mod tests {
             sampler.frames_into(&noise, tau, &mut lines);
             for (k, pair) in lines.iter().enumerate() {
                 let kappa2 = 2 * k as u32;
-                assert_eq!(pair[0] as u32, sampler.frame(&noise, tau, kappa2), "{sampler:?}, tau {tau}, line {kappa2}");
-                let inserted = if k + 1 < K { sampler.frame(&noise, tau, kappa2 + 1) } else { pair[0] as u32 };
+                assert_eq!(
+                    pair[0] as u32,
+                    sampler.frame(&noise, tau, kappa2),
+                    "{sampler:?}, tau {tau}, line {kappa2}"
+                );
+                let inserted =
+                    if k + 1 < K { sampler.frame(&noise, tau, kappa2 + 1) } else { pair[0] as u32 };
                 assert_eq!(pair[1] as u32, inserted, "{sampler:?}, tau {tau}, line {}", kappa2 + 1);
             }
         }

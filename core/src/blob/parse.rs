@@ -175,8 +175,12 @@ impl<'a> Blob<&'a [u8]> {
         }
         let len = (self.fields.frames as usize).saturating_mul(size_of::<[ColumnRecord; N]>());
         let bytes = self.bytes.get(self.layout.profiles as usize..).and_then(|b| b.get(..len));
-        <[[ColumnRecord; N]]>::ref_from_bytes(held(bytes, &[], "a checked layout's sections lie within the blob"))
-            .unwrap_or(&[])
+        <[[ColumnRecord; N]]>::ref_from_bytes(held(
+            bytes,
+            &[],
+            "a checked layout's sections lie within the blob",
+        ))
+        .unwrap_or(&[])
     }
 }
 
@@ -186,7 +190,8 @@ impl<'a> Blob<&'a [u8]> {
     pub(crate) fn whirlpool_cells(&self) -> &'a [[U32; 2]] {
         let len = (self.layout.profiles - self.layout.map) as usize;
         let bytes = self.bytes.get(self.layout.map as usize..).and_then(|b| b.get(..len));
-        let entries = <[U32]>::ref_from_bytes(held(bytes, &[], "a checked layout's sections lie within the blob"));
+        let entries =
+            <[U32]>::ref_from_bytes(held(bytes, &[], "a checked layout's sections lie within the blob"));
         entries.map(|e| e.as_chunks::<2>().0).unwrap_or(&[])
     }
 }

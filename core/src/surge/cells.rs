@@ -2,9 +2,9 @@
 //! queries' path ([`Surge::height_at`](super::Surge::height_at)), and the whirlpool's
 //! parameter plane, which evaluates only the plane cells its output cells sample.
 
+use super::Surge;
 use super::sums::{RowOut, RowSums, line_records, line_terms};
 use super::window::{LINE_BATCH, gather};
-use super::Surge;
 use crate::blob::ColumnRecord;
 use crate::fixed_point::mean_from_row_sums;
 
@@ -83,7 +83,11 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     }
 
     /// [`cells_in_row`](Self::cells_in_row) with `None` where a cell's window is empty.
-    pub(crate) fn cells_or_empty_in_row<const C: usize>(&self, m: usize, columns: [usize; C]) -> [Option<i16>; C] {
+    pub(crate) fn cells_or_empty_in_row<const C: usize>(
+        &self,
+        m: usize,
+        columns: [usize; C],
+    ) -> [Option<i16>; C] {
         let m = m.min(M - 1) as u32;
         let columns = columns.map(|n| n.min(N - 1));
         let profiles = self.profiles;
@@ -101,5 +105,4 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         });
         sums.map(|s| if s.den == 0 { None } else { Some(mean_from_row_sums(s.num, s.den)) })
     }
-
 }

@@ -295,10 +295,10 @@ const fn lane_terms(w: i32, word: u32) -> (i32, i32) {
 /// frame f at index f): they exist, because the sampler clamps or wraps into the blob's frames
 /// and `N` is the blob's columns (checked when the surge was built).
 #[inline(always)]
-pub(super) fn line_records<'b, const N: usize>(
-    profiles: &'b [[ColumnRecord; N]],
+pub(super) fn line_records<const N: usize>(
+    profiles: &[[ColumnRecord; N]],
     frame: u16,
-) -> Option<&'b [ColumnRecord; N]> {
+) -> Option<&[ColumnRecord; N]> {
     let records = profiles.get(frame as usize);
     debug_assert!(records.is_some(), "invariant broken: line frame {frame} has no column records");
     records

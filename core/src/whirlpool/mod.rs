@@ -183,7 +183,9 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
             let k1 = if k0 + 1 >= K { 0 } else { k0 + 1 };
             let fk = (kappa & 0xFFFF) as i32;
             let clean = |k: usize| !has_empty.get(k).copied().unwrap_or(true);
-            let pair = |k: usize| plane.get(k).and_then(|row| row.get(i..i + 2)).and_then(|p| <[i16; 2]>::try_from(p).ok());
+            let pair = |k: usize| {
+                plane.get(k).and_then(|row| row.get(i..i + 2)).and_then(|p| <[i16; 2]>::try_from(p).ok())
+            };
             let total = match (pair(k0), pair(k1)) {
                 // Inside the plane's columns, no empty window: a = h0 · (2^16 − f) + h1 · f is
                 // exact in wrapping i32 (between h0 · 2^16 and h1 · 2^16); the blend of the

@@ -254,21 +254,27 @@ sizes!(
 #[cfg(test)]
 mod ram_tests {
     use std::mem::size_of;
-    use waveslice_core::{Ripple, Surge, Whirlpool};
+    use waveslice_core::{LeanWhirlpool, Ripple, Surge, Whirlpool};
 
     #[test]
     fn scene_animator_ram_at_the_papers_sizes() {
         let surge = size_of::<Surge<'static, 128, 128, 256>>();
-        // The ring the ±15° band needs (29 local rows at 128 × 128), and the host's margin.
+        // The ring the ±15° band needs in whole rows (29 local rows at 128 × 128), in two
+        // column blocks (19, the firmware's), and the host's margin.
         let ripple = size_of::<Ripple<'static, 128, 128, 256, 2, 29>>();
+        let ripple_blocks = size_of::<Ripple<'static, 128, 128, 256, 2, 19>>();
         let ripple_host = size_of::<Ripple<'static, 128, 128, 256, 2, { crate::ripple_ring_rows(128) }>>();
         let whirlpool = size_of::<Whirlpool<'static, 128, 128, 128>>();
+        let lean = size_of::<LeanWhirlpool<'static, 128, 128, 128>>();
+        let tiny = size_of::<Surge<'static, 16, 16, 32>>();
         println!(
-            "surge {surge} B, ripple (R = 29) {ripple} B, ripple (R = 36) {ripple_host} B, whirlpool {whirlpool} B"
+            "surge {surge} B, ripple (R = 29) {ripple} B, ripple (R = 19) {ripple_blocks} B, ripple (R = 36) \
+             {ripple_host} B, whirlpool {whirlpool} B, lean whirlpool {lean} B, tiny surge {tiny} B"
         );
+        // The surge fits the issue's 4 KiB, the ripple's 19-row ring and the lean whirlpool 16 KiB.
+        assert!(surge <= 4096 && ripple_blocks <= 16384 && lean <= 16384, "{surge}, {ripple_blocks}, {lean}");
         // The ring dominates the ripple: two directions' animators plus 2 · R rows of 256 B.
         assert!(ripple >= 2 * surge + 2 * 29 * 256 && ripple <= 2 * surge + 2 * 29 * 256 + 2048, "{ripple}");
-        // The whirlpool holds its whole parameter plane, K rows of 2N bytes.
         assert!(whirlpool >= 128 * 256 && whirlpool <= 128 * 256 + surge + 1024, "{whirlpool}");
     }
 }

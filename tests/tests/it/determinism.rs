@@ -259,7 +259,11 @@ mod paper {
         let whirlpool = field_digest(&mut *animator);
         let mut lean =
             Box::new(LeanWhirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob)).unwrap());
-        assert_eq!(field_digest(&mut *lean), whirlpool, "the lean whirlpool's heights differ from the plane's");
+        assert_eq!(
+            field_digest(&mut *lean),
+            whirlpool,
+            "the lean whirlpool's heights differ from the plane's"
+        );
         println!("paper digests: surge {surge:#018x}, ripple {ripple:#018x}, whirlpool {whirlpool:#018x}");
         assert_eq!(
             (surge, ripple, whirlpool),

@@ -276,12 +276,20 @@ mod ram_tests {
         // The ring dominates the ripple: two directions' animators plus 2 · R rows of 256 B.
         assert!(ripple >= 2 * surge + 2 * 29 * 256 && ripple <= 2 * surge + 2 * 29 * 256 + 2048, "{ripple}");
         assert!(whirlpool >= 128 * 256 && whirlpool <= 128 * 256 + surge + 1024, "{whirlpool}");
-        // The README's memory table quotes these sizes (and the tiny fixture's).
-        let tiny = size_of::<Surge<'static, 16, 16, 32>>();
+        // The README's memory table quotes these sizes.
         let readme = include_str!("../../../README.md");
-        for (scene, bytes) in [("surge", surge), ("ripple", ripple), ("whirlpool", whirlpool), ("tiny", tiny)]
-        {
+        let quoted_sizes = [
+            ("surge", surge),
+            ("ripple (two-block ring)", ripple_blocks),
+            ("whirlpool", whirlpool),
+            ("tiny surge", tiny),
+        ];
+        for (scene, bytes) in quoted_sizes {
             let quoted = format!("| {} B", grouped(bytes));
+            assert!(readme.contains(&quoted), "README.md's memory table must quote the {scene}'s {quoted}");
+        }
+        for (scene, bytes) in [("ripple (whole rows)", ripple), ("lean whirlpool", lean)] {
+            let quoted = format!(": {} B", grouped(bytes));
             assert!(readme.contains(&quoted), "README.md's memory table must quote the {scene}'s {quoted}");
         }
     }

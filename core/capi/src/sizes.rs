@@ -20,7 +20,7 @@
 //! targets alike (checked at compile time on each target: a formula too small does not build;
 //! the test `storage_formulas_are_tight` checks on the host that they waste at
 //! most a few bytes). The animators' own shares are those of the core's docs
-//! (`Surge`: `8 N + 4 K` and its kernel and blob view; the ripple's ring `2 D R N`; the
+//! (`Surge`: `4 K` of line frames and its kernel and blob view; the ripple's ring `2 D R N`; the
 //! whirlpool's plane `2 N K`; 36 bytes per artificial splash).
 
 // `(x + 7) / 8` rather than `div_ceil` below: cbindgen writes arithmetic into the header, not calls.
@@ -59,28 +59,25 @@ pub const WAVESLICE_SPLASH_CAPACITY: usize = 256;
 pub const WAVESLICE_HANDLE_OVERHEAD: usize = 80;
 
 /// Size in bytes of `WavesliceSurge`.
-pub const WAVESLICE_SURGE_STORAGE_SIZE: usize =
-    WAVESLICE_HANDLE_OVERHEAD + 8 * WAVESLICE_SURGE_COLUMNS + 4 * WAVESLICE_SURGE_SLICES + 568;
+pub const WAVESLICE_SURGE_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD + 4 * WAVESLICE_SURGE_SLICES + 580;
 /// Size in bytes of `WavesliceRipple`.
 pub const WAVESLICE_RIPPLE_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD
     + WAVESLICE_RIPPLE_DIRECTIONS
-        * (8 * WAVESLICE_RIPPLE_COLUMNS
-            + 4 * WAVESLICE_RIPPLE_SLICES
-            + 600
+        * (4 * WAVESLICE_RIPPLE_SLICES
+            + 612
             + 2 * WAVESLICE_RIPPLE_COLUMNS * WAVESLICE_RIPPLE_RING_ROWS
-            + 3 * WAVESLICE_RIPPLE_RING_ROWS
+            + 6 * WAVESLICE_RIPPLE_RING_ROWS
             + 4 * WAVESLICE_RIPPLE_ROWS)
     + WAVESLICE_RIPPLE_COLUMNS
-    + 16;
+    + 24;
 /// Size in bytes of `WavesliceWhirlpool`.
 pub const WAVESLICE_WHIRLPOOL_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD
-    + 8 * WAVESLICE_WHIRLPOOL_COLUMNS
     + 4 * WAVESLICE_WHIRLPOOL_SLICES
-    + 568
+    + 596
     + 2 * WAVESLICE_WHIRLPOOL_COLUMNS * WAVESLICE_WHIRLPOOL_SLICES
     + WAVESLICE_WHIRLPOOL_SLICES
     + WAVESLICE_WHIRLPOOL_COLUMNS
-    + 8;
+    + 12;
 /// Size in bytes of `WavesliceSplashes`.
 pub const WAVESLICE_SPLASHES_STORAGE_SIZE: usize =
     WAVESLICE_HANDLE_OVERHEAD + 36 * WAVESLICE_SPLASH_CAPACITY + 56;
@@ -95,18 +92,18 @@ pub const WAVESLICE_WHIRLPOOL_STORAGE_WORDS: usize = (WAVESLICE_WHIRLPOOL_STORAG
 pub const WAVESLICE_SPLASHES_STORAGE_WORDS: usize = (WAVESLICE_SPLASHES_STORAGE_SIZE + 7) / 8;
 
 /// [`WAVESLICE_SURGE_STORAGE_SIZE`] for other sizes: the same formula, for the tests.
-pub(crate) const fn surge_storage_size(n: usize, k: usize) -> usize {
-    WAVESLICE_HANDLE_OVERHEAD + 8 * n + 4 * k + 568
+pub(crate) const fn surge_storage_size(_n: usize, k: usize) -> usize {
+    WAVESLICE_HANDLE_OVERHEAD + 4 * k + 580
 }
 
 /// [`WAVESLICE_RIPPLE_STORAGE_SIZE`] for other sizes.
 pub(crate) const fn ripple_storage_size(n: usize, m: usize, k: usize, d: usize, r: usize) -> usize {
-    WAVESLICE_HANDLE_OVERHEAD + d * (8 * n + 4 * k + 600 + 2 * n * r + 3 * r + 4 * m) + n + 16
+    WAVESLICE_HANDLE_OVERHEAD + d * (4 * k + 612 + 2 * n * r + 6 * r + 4 * m) + n + 24
 }
 
 /// [`WAVESLICE_WHIRLPOOL_STORAGE_SIZE`] for other sizes.
 pub(crate) const fn whirlpool_storage_size(n: usize, k: usize) -> usize {
-    WAVESLICE_HANDLE_OVERHEAD + 8 * n + 4 * k + 568 + 2 * n * k + k + n + 8
+    WAVESLICE_HANDLE_OVERHEAD + 4 * k + 596 + 2 * n * k + k + n + 12
 }
 
 /// [`WAVESLICE_SPLASHES_STORAGE_SIZE`] for another capacity.

@@ -10,8 +10,15 @@
 
 use std::sync::Arc;
 
+use rustfft::Fft;
+// The chart times the SIMD planner. The unit tests check the spectrum, not the speed: with
+// the scalar planner their build took 4 s instead of 100 s of a fresh clone's test build
+// (the SIMD planner instantiates every butterfly for AVX, SSE and scalar in this crate).
+#[cfg(not(test))]
+use rustfft::FftPlanner as Planner;
+#[cfg(test)]
+use rustfft::FftPlannerScalar as Planner;
 use rustfft::num_complex::Complex32;
-use rustfft::{Fft, FftPlanner};
 
 /// The classic two-buffer integer ripple effect on an `n × n` grid of `i16` heights (edges held
 /// at 0).
@@ -132,7 +139,7 @@ impl FftOcean {
         }
         let minus = |i: usize| (n - i) % n;
         let h0_minus_conj = (0..n * n).map(|i| h0[minus(i / n) * n + minus(i % n)].conj()).collect();
-        let fft = FftPlanner::new().plan_fft_inverse(n);
+        let fft = Planner::new().plan_fft_inverse(n);
         let scratch = vec![Complex32::new(0.0, 0.0); fft.get_inplace_scratch_len()];
         FftOcean {
             n,

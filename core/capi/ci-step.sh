@@ -10,6 +10,8 @@
 #      newlib-nano, run under QEMU mps2-an386 with -icount shift=0: the same digests, and its
 #      instructions per frame against the Rust firmware's (tests/firmware/m4_counts.csv): the
 #      surge's frame must be within 1 %; the others are reported;
+#   0. the committed header is what cbindgen generates now (the test `header::`, feature
+#      `header-check`, which the README's `cargo test --workspace` leaves out);
 #   3. the flash each handle kind's API takes (arm-none-eabi-size of one firmware per kind,
 #      less one without any) and the RAM (its storage struct), printed as a table.
 #
@@ -62,6 +64,14 @@ out="$target_dir/capi-c"
 mkdir -p "$out"
 fixtures="$root/tests/fixtures"
 blobs=("$fixtures/tiny.wsb" "$fixtures/tiny-ripple.wsb" "$fixtures/tiny-whirlpool.wsb")
+
+# --- the header -----------------------------------------------------------------------------
+note "checking include/waveslice.h against cbindgen (cargo test -p waveslice-capi --features header-check --test it header::)"
+header_log="$out/header-check.log"
+(cd "$root" && cargo test -p waveslice-capi --features header-check --test it header::) > "$header_log" 2>&1 ||
+    { cat "$header_log" >&2; die "include/waveslice.h is stale or the header check failed (regenerate: WAVESLICE_BLESS=1 cargo test -p waveslice-capi --features header-check --test it header::)"; }
+grep -q "test result: ok. [1-9]" "$header_log" || { cat "$header_log" >&2; die "the header check ran no test"; }
+note "OK: the committed header is current"
 
 # --- the goldens --------------------------------------------------------------------------
 goldens="$(cd "$root" && cargo run --quiet --profile test -p waveslice-goldens --bin goldens)" ||

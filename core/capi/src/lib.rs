@@ -3,7 +3,7 @@
 //! The core ([`waveslice_core`]) behind a C API, for firmware and engines written in C or
 //! C++: a static library (`libwaveslice_capi.a`, also a shared one on hosts) and its header,
 //! `include/waveslice.h`, generated from this crate by cbindgen and committed (the test
-//! `header::` fails when it is stale).
+//! `header::`, feature `header-check`, run by `ci-step.sh`, fails when it is stale).
 //!
 //! ## Handles over caller-owned storage
 //!

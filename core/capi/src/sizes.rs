@@ -3,7 +3,7 @@
 //! The core's animators are sized by const generics, so a C library is built for one set of
 //! sizes, as a firmware is built for one scene. **To pick other sizes, edit the literals of
 //! the `WAVESLICE_*_COLUMNS` … `WAVESLICE_SPLASH_CAPACITY` constants below, then regenerate the
-//! header** (`WAVESLICE_BLESS=1 cargo test -p waveslice-capi --test it header::`; without
+//! header** (`WAVESLICE_BLESS=1 cargo test -p waveslice-capi --features header-check --test it header::`; without
 //! `WAVESLICE_BLESS` that test fails while the committed header is stale). A blob opens only in
 //! a handle of its own sizes (otherwise `WAVESLICE_STATUS_SIZE_MISMATCH`); `waveslice inspect
 //! BLOB` prints a blob's columns, rows and slices.

@@ -1,7 +1,9 @@
 //! The committed header, `include/waveslice.h`, is what cbindgen generates from the sources
 //! now; and that check does fail when an exported function changes.
 //!
-//! `WAVESLICE_BLESS=1 cargo test -p waveslice-capi --test it header::` rewrites the header.
+//! `WAVESLICE_BLESS=1 cargo test -p waveslice-capi --features header-check --test it header::` rewrites the header.
+//! Only with the feature `header-check` (cbindgen), which `ci-step.sh` turns on.
+#![cfg(feature = "header-check")]
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -37,7 +39,7 @@ fn compare(generated: &str, committed: &str) -> Result<(), String> {
     Err(format!(
         "include/waveslice.h is stale.\n  lines of the committed header that cbindgen no longer generates:\n{}\n  \
          lines cbindgen generates that it lacks:\n{}\nregenerate it with: \
-         WAVESLICE_BLESS=1 cargo test -p waveslice-capi --test it header::",
+         WAVESLICE_BLESS=1 cargo test -p waveslice-capi --features header-check --test it header::",
         only(committed, generated).join("\n"),
         only(generated, committed).join("\n"),
     ))

@@ -40,6 +40,7 @@ use crate::looping::{
 };
 use crate::whirlpool_map::WhirlpoolGeometry;
 use waveslice_frames::{FrameScales, SurfaceFrame};
+use waveslice_range::RangeError;
 
 /// Quanta the largest surface deviation maps to (of the 32 767 a height may use).
 const HEIGHT_QUANTA_USED: f64 = 32000.0;
@@ -105,14 +106,7 @@ pub enum BakeError {
     /// The frames cannot hold the `[loop]` asked for.
     Loop(LoopError),
     /// A setting that only the frames can check.
-    OutOfRange {
-        /// `table.key`.
-        key: &'static str,
-        /// The value.
-        value: f64,
-        /// The allowed range, in words.
-        allowed: String,
-    },
+    OutOfRange(RangeError),
 }
 
 impl fmt::Display for BakeError {
@@ -147,13 +141,7 @@ impl fmt::Display for BakeError {
                 f,
                 "sampling.fluctuation = {fluctuation} times max|N| = {max_abs} of noise table {table} exceeds 1 (constraint 6): lower F"
             ),
-            BakeError::OutOfRange { key, value, allowed } => {
-                write!(
-                    f,
-                    "{key} = {} is out of range (allowed: {allowed})",
-                    waveslice_core::Found::Float(*value)
-                )
-            }
+            BakeError::OutOfRange(e) => write!(f, "{e}"),
             BakeError::Noise(_) => write!(f, "[noise] settings"),
             BakeError::Settings(e) => write!(f, "{e}"),
             BakeError::Loop(e) => write!(f, "{e}"),
@@ -175,7 +163,7 @@ impl std::error::Error for BakeError {
             | BakeError::NoiseShape { .. }
             | BakeError::Constraint6 { .. }
             | BakeError::Loop(_)
-            | BakeError::OutOfRange { .. } => None,
+            | BakeError::OutOfRange(_) => None,
         }
     }
 }
@@ -314,13 +302,10 @@ fn checked_speed(settings: &AnimationSettings, dt: f64) -> Result<f64, BakeError
     let speed = settings.speed(dt);
     // Checked as stored (Q16.16, rounded): a value that rounds to 0 or past the limit is refused.
     if checked_to_q16(speed).is_none_or(|q| q == 0) {
-        return Err(BakeError::OutOfRange {
-            key: "sampling.speed",
-            value: speed,
-            allowed: format!(
-                ">= 1/65536 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row (Q16.16; the default is 4 / dt)"
-            ),
-        });
+        let allowed = format!(
+            ">= 1/65536 and < {CLOCK_AND_SPEED_LIMIT} frames per noise row (Q16.16; the default is 4 / dt)"
+        );
+        return Err(BakeError::OutOfRange(RangeError::new("sampling.speed", speed, allowed)));
     }
     Ok(speed)
 }
@@ -384,10 +369,8 @@ fn header_fields(
         slices: settings.slices.count as u16,
         noise_rows: settings.noise.rows as u16,
         frames: stored.len() as u32,
-        splash_total: u32::try_from(splash_total).map_err(|_| BakeError::OutOfRange {
-            key: "splash particles",
-            value: splash_total as f64,
-            allowed: "< 2^32".to_string(),
+        splash_total: u32::try_from(splash_total).map_err(|_| {
+            BakeError::OutOfRange(RangeError::new("splash particles", splash_total, "< 2^32"))
         })?,
         inserted: settings.slices.inserted,
         weight_bits_x: weight_bits(used, columns, scales.length_x, f),

@@ -17,3 +17,6 @@ pub mod looping;
 pub mod presets;
 pub mod reference;
 pub mod whirlpool_map;
+
+// Every settings table's range error: one type, so callers need not depend on its crate.
+pub use waveslice_range::{Given, RangeError};

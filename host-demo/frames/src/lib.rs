@@ -25,6 +25,8 @@
 
 pub mod synthetic;
 
+pub use waveslice_range::{Given, RangeError};
+
 use std::fmt;
 use std::fs;
 use std::io;
@@ -101,14 +103,7 @@ pub enum FramesError {
         message: String,
     },
     /// A value of `frames.toml` is out of range.
-    ScaleOutOfRange {
-        /// The key.
-        key: &'static str,
-        /// The value.
-        value: f64,
-        /// The allowed range.
-        allowed: &'static str,
-    },
+    ScaleOutOfRange(RangeError),
     /// A `.csv` file that does not continue the sequence 00000.csv, 00001.csv, …
     Misnumbered {
         /// The unexpected file.
@@ -139,10 +134,7 @@ impl fmt::Display for FramesError {
             FramesError::Read { path, .. } => write!(f, "cannot read {}", path.display()),
             FramesError::Write { path, .. } => write!(f, "cannot write {}", path.display()),
             FramesError::Scales { path, message } => write!(f, "{}: {message}", path.display()),
-            // `{:?}` prints 1e300 as written, not as 301 digits.
-            FramesError::ScaleOutOfRange { key, value, allowed } => {
-                write!(f, "frames.toml: {key} = {value:?} is out of range (allowed: {allowed})")
-            }
+            FramesError::ScaleOutOfRange(e) => write!(f, "frames.toml: {e}"),
             FramesError::Misnumbered { path, expected } => write!(
                 f,
                 "{}: frame files must be numbered 00000.csv, 00001.csv, … without gaps; expected {expected} here",
@@ -151,6 +143,12 @@ impl fmt::Display for FramesError {
             FramesError::NoFrames { dir } => write!(f, "{}: no frame files (00000.csv, …)", dir.display()),
             FramesError::Line { path, line, message } => write!(f, "{}:{line}: {message}", path.display()),
         }
+    }
+}
+
+impl From<RangeError> for FramesError {
+    fn from(e: RangeError) -> Self {
+        FramesError::ScaleOutOfRange(e)
     }
 }
 
@@ -182,22 +180,10 @@ pub fn frame_file_name(index: usize) -> String {
 impl FrameScales {
     /// Checks the ranges of every field.
     pub fn validate(&self) -> Result<(), FramesError> {
-        let positive = |key, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(FramesError::ScaleOutOfRange { key, value, allowed: "finite and > 0" })
-            }
-        };
+        let positive = |key, value: f64| RangeError::check(key, value, value > 0.0, "finite and > 0");
         positive("length_x", self.length_x)?;
         positive("dt", self.dt)?;
-        if !self.rest_level.is_finite() {
-            return Err(FramesError::ScaleOutOfRange {
-                key: "rest_level",
-                value: self.rest_level,
-                allowed: "finite",
-            });
-        }
+        RangeError::check("rest_level", self.rest_level, true, "finite")?;
         Ok(())
     }
 }

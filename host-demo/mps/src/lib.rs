@@ -57,3 +57,6 @@ pub mod source;
 pub mod surface;
 pub mod validation;
 pub mod viscosity;
+
+// The scene file's range error, shared with every settings table of the host crates.
+pub use waveslice_range::{Given, RangeError};

@@ -12,25 +12,8 @@ pub enum AnimationError {
         /// The parser's message.
         message: String,
     },
-    /// A value outside its range.
-    OutOfRange {
-        /// `table.key`.
-        key: &'static str,
-        /// The value.
-        value: f64,
-        /// The allowed range, in words.
-        allowed: String,
-    },
-    /// An integer value outside its range, kept exact (an `f64` would print
-    /// 9223372036854775807 as 9223372036854775808).
-    IntegerOutOfRange {
-        /// `table.key`.
-        key: &'static str,
-        /// The value as given.
-        value: i64,
-        /// The allowed range, in words.
-        allowed: String,
-    },
+    /// A value outside its range (its key is `table.key`).
+    OutOfRange(RangeError),
     /// Two keys that say the same thing in different units; give one.
     Exclusive {
         /// `table.key`.
@@ -58,14 +41,7 @@ impl fmt::Display for AnimationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             AnimationError::Parse { origin, message } => write!(f, "{origin}: {message}"),
-            // `Found` prints 1e300 as written, not as 301 digits.
-            AnimationError::OutOfRange { key, value, allowed } => {
-                let value = Found::Float(*value);
-                write!(f, "animation setting {key} = {value} is out of range (allowed: {allowed})")
-            }
-            AnimationError::IntegerOutOfRange { key, value, allowed } => {
-                write!(f, "animation setting {key} = {value} is out of range (allowed: {allowed})")
-            }
+            AnimationError::OutOfRange(e) => write!(f, "animation setting {e}"),
             AnimationError::Exclusive { key, other } => {
                 write!(f, "animation settings {key} and {other} are both given (allowed: one of them)")
             }
@@ -84,12 +60,14 @@ impl fmt::Display for AnimationError {
 
 impl std::error::Error for AnimationError {}
 
-pub(super) fn check(key: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), AnimationError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(AnimationError::OutOfRange { key, value, allowed: allowed.to_string() })
+impl From<RangeError> for AnimationError {
+    fn from(e: RangeError) -> Self {
+        AnimationError::OutOfRange(e)
     }
+}
+
+pub(super) fn check(key: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), AnimationError> {
+    Ok(RangeError::check(key, value, ok, allowed)?)
 }
 
 /// `1 <= value <= max`, for the counts the core bounds.
@@ -99,5 +77,9 @@ pub(super) fn check_count(
     max: u16,
     allowed: &str,
 ) -> Result<(), AnimationError> {
-    check(key, value as f64, (1..=max as u32).contains(&value), allowed)
+    if (1..=u32::from(max)).contains(&value) {
+        Ok(())
+    } else {
+        Err(RangeError::new(key, value, allowed).into())
+    }
 }

@@ -68,7 +68,7 @@ impl LoopSettings {
             && !(1..=i64::from(MAX_FRAMES / 3)).contains(&f)
         {
             let allowed = format!("1..={} frames, at most a third of the frames", MAX_FRAMES / 3);
-            return Err(AnimationError::IntegerOutOfRange { key: "loop.overlap_frames", value: f, allowed });
+            return Err(RangeError::new("loop.overlap_frames", f, allowed).into());
         }
         if policy != FramePolicy::Wrap {
             return Err(AnimationError::LoopNeedsWrap { policy: policy.name() });

@@ -66,6 +66,7 @@ use serde::Deserialize;
 /// read ([`waveslice_files::read_regular_text`]).
 pub const MAX_ANIMATION_FILE_BYTES: u64 = 1 << 20;
 // The animation file names these by the core's names ("clamp", "lpf", …): one set of enums.
+use waveslice_core::BlobError;
 pub use waveslice_core::FramePolicy;
 pub use waveslice_core::blob::NoiseFilter;
 use waveslice_core::blob::Scene;
@@ -75,7 +76,7 @@ use waveslice_core::limits::{
     MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE,
     SLICES_RANGE, WEIGHT_BITS_RANGE, WINDOW_CELLS_RANGE,
 };
-use waveslice_core::{BlobError, Found};
+use waveslice_range::RangeError;
 
 mod error;
 mod loop_table;
@@ -327,7 +328,7 @@ mod tests {
         ];
         for (text, key) in cases {
             match AnimationSettings::from_toml_str(text, "test") {
-                Err(AnimationError::OutOfRange { key: k, .. }) => assert_eq!(k, key, "{text}"),
+                Err(AnimationError::OutOfRange(RangeError { key: k, .. })) => assert_eq!(k, key, "{text}"),
                 other => panic!("{text}: expected an out-of-range error for {key}, got {other:?}"),
             }
         }
@@ -354,7 +355,7 @@ mod tests {
         for (text, key) in cases {
             let text = format!("[scene]\n{text}");
             match AnimationSettings::from_toml_str(&text, "test") {
-                Err(AnimationError::OutOfRange { key: k, allowed, .. }) => {
+                Err(AnimationError::OutOfRange(RangeError { key: k, allowed, .. })) => {
                     assert_eq!(k, key, "{text}");
                     assert!(!allowed.is_empty());
                 }

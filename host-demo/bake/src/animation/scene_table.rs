@@ -196,11 +196,8 @@ impl SceneSettings {
                 check_count("scene.directions", d, MAX_DIRECTIONS as u16, DIRECTIONS_RANGE)?;
                 let angles = self.angles_deg();
                 if angles.len() != d as usize {
-                    return Err(AnimationError::OutOfRange {
-                        key: "scene.angles_deg",
-                        value: angles.len() as f64,
-                        allowed: format!("one angle per direction: {d} (scene.directions) angles"),
-                    });
+                    let allowed = format!("one angle per direction: {d} (scene.directions) angles");
+                    return Err(RangeError::new("scene.angles_deg", angles.len(), allowed).into());
                 }
                 for &a in angles.as_slice() {
                     check("scene.angles_deg", a, (-90.0..=90.0).contains(&a), "[-90, 90] degrees")?;
@@ -228,12 +225,8 @@ fn scene_error(error: BlobError) -> AnimationError {
                 "length_z" => "mesh.length_z",
                 _ => "scene",
             };
-            let value = match found {
-                Found::Int(v) => v as f64,
-                Found::Float(v) => v,
-            };
-            AnimationError::OutOfRange { key, value, allowed: allowed.to_string() }
+            RangeError::new(key, found, allowed).into()
         }
-        other => AnimationError::OutOfRange { key: "scene", value: f64::NAN, allowed: other.to_string() },
+        other => RangeError::new("scene", f64::NAN, other.to_string()).into(),
     }
 }

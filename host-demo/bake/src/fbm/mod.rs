@@ -33,6 +33,7 @@ use std::fmt;
 
 use rustfft::FftDirection;
 pub use waveslice_core::rng::SplitMix64;
+use waveslice_range::{Given, RangeError};
 
 mod spectrum;
 mod table;
@@ -102,12 +103,12 @@ impl NoiseParams {
 
     /// Checks every field against its documented range; the error names the field.
     pub fn validate(&self) -> Result<(), NoiseError> {
-        let out_of_range = |field, value, allowed| Err(NoiseError::OutOfRange { field, value, allowed });
+        let out_of_range = |field, value: Given, allowed| Err(RangeError::new(field, value, allowed).into());
         if self.rows < MIN_SIDE {
-            return out_of_range("rows", self.rows as f64, format!("rows ≥ {MIN_SIDE}"));
+            return out_of_range("rows", self.rows.into(), format!("rows ≥ {MIN_SIDE}"));
         }
         if self.slices < MIN_SIDE {
-            return out_of_range("slices", self.slices as f64, format!("slices ≥ {MIN_SIDE}"));
+            return out_of_range("slices", self.slices.into(), format!("slices ≥ {MIN_SIDE}"));
         }
         match self.rows.checked_mul(self.slices) {
             Some(entries) if entries <= MAX_ENTRIES => {}
@@ -118,15 +119,15 @@ impl NoiseParams {
         let (low, high) = EXPONENT_RANGE;
         let in_range = |v: f64| v >= low && v <= high; // false for NaN
         if !in_range(self.beta) {
-            return out_of_range("beta", self.beta, format!("{low} ≤ beta ≤ {high}"));
+            return out_of_range("beta", self.beta.into(), format!("{low} ≤ beta ≤ {high}"));
         }
         if let Some(gamma) = self.gamma
             && !in_range(gamma)
         {
-            return out_of_range("gamma", gamma, format!("{low} ≤ gamma ≤ {high}"));
+            return out_of_range("gamma", gamma.into(), format!("{low} ≤ gamma ≤ {high}"));
         }
         if self.cutoff.is_nan() || self.cutoff <= 0.0 {
-            return out_of_range("cutoff", self.cutoff, "cutoff > 0".to_string());
+            return out_of_range("cutoff", self.cutoff.into(), "cutoff > 0".to_string());
         }
         Ok(())
     }
@@ -136,15 +137,9 @@ impl NoiseParams {
 #[derive(Debug, Clone, PartialEq)]
 pub enum NoiseError {
     /// A parameter outside its range: `rows` or `slices` below [`MIN_SIDE`], β or γ NaN or
-    /// outside [`EXPONENT_RANGE`], the cut-off not a number > 0.
-    OutOfRange {
-        /// The field of [`NoiseParams`].
-        field: &'static str,
-        /// The rejected value (counts converted to f64).
-        value: f64,
-        /// The allowed range, in words.
-        allowed: String,
-    },
+    /// outside [`EXPONENT_RANGE`], the cut-off not a number > 0. Its key is the field of
+    /// [`NoiseParams`].
+    OutOfRange(RangeError),
     /// `T · K` above [`MAX_ENTRIES`] (or overflowing `usize`).
     TooLarge {
         /// The requested rows.
@@ -169,8 +164,9 @@ pub enum NoiseError {
 impl fmt::Display for NoiseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            NoiseError::OutOfRange { field, value, allowed } => {
-                write!(f, "noise {field} = {value} is out of range: need {allowed}")
+            // The noise's own wording ("need"), older than the shared type's "(allowed: …)".
+            NoiseError::OutOfRange(RangeError { key, value, allowed }) => {
+                write!(f, "noise {key} = {value} is out of range: need {allowed}")
             }
             NoiseError::TooLarge { rows, slices } => {
                 write!(f, "noise table {rows} × {slices} is too large: need rows · slices ≤ {MAX_ENTRIES}")
@@ -188,6 +184,12 @@ impl fmt::Display for NoiseError {
 }
 
 impl std::error::Error for NoiseError {}
+
+impl From<RangeError> for NoiseError {
+    fn from(e: RangeError) -> Self {
+        NoiseError::OutOfRange(e)
+    }
+}
 
 /// The fBm table of SPEC §4 (see the module docs for the formula).
 ///

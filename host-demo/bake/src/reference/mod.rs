@@ -46,6 +46,7 @@ use rayon::prelude::*;
 
 use crate::fbm::NoiseTable;
 use waveslice_frames::SurfaceFrame;
+use waveslice_range::RangeError;
 
 pub mod scenes;
 
@@ -115,24 +116,15 @@ impl Default for ReferenceParams {
     }
 }
 
-/// A reference parameter out of range: names the field, the value and the allowed range.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReferenceError {
-    /// The field of [`ReferenceParams`].
-    pub field: &'static str,
-    /// The rejected value (counts converted to f64).
-    pub value: f64,
-    /// The allowed range, human-readable.
-    pub allowed: &'static str,
-}
+/// A reference parameter out of range: names the field (its key), the value and the allowed
+/// range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceError(pub RangeError);
 
 impl fmt::Display for ReferenceError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "reference parameter {} = {} is out of range: allowed {}",
-            self.field, self.value, self.allowed
-        )
+        let RangeError { key, value, allowed } = &self.0;
+        write!(f, "reference parameter {key} = {value} is out of range: allowed {allowed}")
     }
 }
 
@@ -175,14 +167,14 @@ impl ReferenceParams {
             if (1..=MAX_SIDE).contains(&value) {
                 Ok(())
             } else {
-                Err(ReferenceError { field, value: value as f64, allowed: "1 ..= 2^20" })
+                Err(ReferenceError(RangeError::new(field, value, "1 ..= 2^20")))
             }
         };
         count("columns", self.columns)?;
         count("rows", self.rows)?;
         count("slices", self.slices)?;
         let real = |field: &'static str, value: f64, ok: bool, allowed: &'static str| {
-            if ok && value.is_finite() { Ok(()) } else { Err(ReferenceError { field, value, allowed }) }
+            RangeError::check(field, value, ok, allowed).map_err(ReferenceError)
         };
         real("length_x", self.length_x, self.length_x > 0.0, "(0, ∞) m")?;
         real("length_z", self.length_z, self.length_z > 0.0, "(0, ∞) m")?;

@@ -10,6 +10,7 @@ use waveslice_bake::fbm::{
     NoiseError, NoiseFilter, NoiseParams, NoiseTable, SplitMix64, spectrum_slope, synthesize, white_noise,
     write_csv,
 };
+use waveslice_bake::{Given, RangeError};
 
 // ---------------------------------------------------------------------------------------------
 // Independent helpers
@@ -344,7 +345,7 @@ fn every_bad_parameter_is_a_typed_error_naming_its_field() {
     }
     assert!(matches!(
         synthesize(&NoiseParams { beta: -1.0, ..good }),
-        Err(NoiseError::OutOfRange { field: "beta", value, .. }) if value == -1.0
+        Err(NoiseError::OutOfRange(RangeError { key: "beta", value, .. })) if value == Given::Float(-1.0)
     ));
 }
 

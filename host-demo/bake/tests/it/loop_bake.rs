@@ -10,6 +10,7 @@ use waveslice_bake::animation::{AnimationError, AnimationSettings, FramePolicy, 
 use waveslice_bake::baker::{BakeError, bake_sequence};
 use waveslice_bake::looping::{LoopError, MIN_LOOP_FRAMES};
 use waveslice_bake::presets::synthetic_scene;
+use waveslice_bake::{Given, RangeError};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 use waveslice_frames::FrameSequence;
@@ -256,10 +257,10 @@ fn bad_loop_settings_are_refused_by_key_and_value() {
     ];
     for (line, key, value) in out_of_range {
         let text = format!("{wrap}{line}");
-        match AnimationSettings::from_toml_str(&text, "anim.toml") {
-            Err(e @ AnimationError::OutOfRange { key: k, value: v, .. }) => {
-                assert_eq!(k, key, "{text}");
-                assert_eq!(v, value, "{text}");
+        match &AnimationSettings::from_toml_str(&text, "anim.toml") {
+            Err(e @ AnimationError::OutOfRange(RangeError { key: k, value: v, .. })) => {
+                assert_eq!(*k, key, "{text}");
+                assert_eq!(*v, Given::Float(value), "{text}");
                 assert!(e.to_string().contains(key), "{e}");
             }
             other => panic!("{text}: expected {key} out of range, got {other:?}"),
@@ -269,16 +270,19 @@ fn bad_loop_settings_are_refused_by_key_and_value() {
     // 9223372036854775808).
     for value in [0, -3, 30000, i64::MAX, i64::MIN] {
         let text = format!("{wrap}overlap_frames = {value}");
-        match AnimationSettings::from_toml_str(&text, "anim.toml") {
-            Err(e @ AnimationError::IntegerOutOfRange { key: "loop.overlap_frames", value: v, .. }) => {
-                assert_eq!(v, value, "{text}");
+        match &AnimationSettings::from_toml_str(&text, "anim.toml") {
+            Err(e @ AnimationError::OutOfRange(RangeError { key: "loop.overlap_frames", value: v, .. })) => {
+                assert_eq!(*v, Given::Int(value), "{text}");
                 assert!(e.to_string().contains(&format!("loop.overlap_frames = {value} ")), "{e}");
             }
             other => panic!("{text}: expected loop.overlap_frames out of range, got {other:?}"),
         }
     }
     let nan = AnimationSettings::from_toml_str(&format!("{wrap}overlap_s = nan"), "anim.toml");
-    assert!(matches!(nan, Err(AnimationError::OutOfRange { key: "loop.overlap_s", .. })), "{nan:?}");
+    assert!(
+        matches!(nan, Err(AnimationError::OutOfRange(RangeError { key: "loop.overlap_s", .. }))),
+        "{nan:?}"
+    );
     match AnimationSettings::from_toml_str(
         &format!("{wrap}overlap_s = 0.5\noverlap_frames = 10"),
         "anim.toml",

@@ -517,7 +517,7 @@ fn every_bad_parameter_is_named() {
     ];
     for (bad, field) in cases {
         let error = bad.validate().expect_err(field);
-        assert_eq!(error.field, field);
+        assert_eq!(error.0.key, field);
         assert!(error.to_string().contains(field) && error.to_string().contains("allowed"));
     }
     assert!(good.validate().is_ok());

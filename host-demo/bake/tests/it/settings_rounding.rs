@@ -2,13 +2,14 @@
 //! that passes a check on the float but rounds past the limit (or to 0) is refused by key,
 //! and messages quote the value as written, not 301 digits of it.
 
+use waveslice_bake::RangeError;
 use waveslice_bake::animation::{AnimationError, AnimationSettings};
 use waveslice_bake::baker::{BakeError, bake_sequence};
 use waveslice_bake::presets::synthetic_scene;
 
 fn refused_key(text: &str) -> (&'static str, String) {
     match AnimationSettings::from_toml_str(text, "anim.toml") {
-        Err(e @ AnimationError::OutOfRange { key, .. }) => (key, e.to_string()),
+        Err(e @ AnimationError::OutOfRange(RangeError { key, .. })) => (key, e.to_string()),
         other => panic!("{text}: expected a setting out of range, got {other:?}"),
     }
 }
@@ -45,7 +46,7 @@ fn a_default_speed_that_rounds_past_the_limit_is_refused_at_bake_time() {
     settings.sampling.speed = None;
     sequence.scales.dt = 4.0 / 65_535.999_999_9;
     match bake_sequence(&sequence, &settings) {
-        Err(e @ BakeError::OutOfRange { key: "sampling.speed", .. }) => {
+        Err(e @ BakeError::OutOfRange(RangeError { key: "sampling.speed", .. })) => {
             assert!(e.to_string().contains("the default is 4 / dt"), "{e}");
         }
         other => panic!("expected sampling.speed refused, got {other:?}"),

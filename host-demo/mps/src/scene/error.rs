@@ -4,6 +4,7 @@ use std::fmt;
 
 use super::{FILL_TOLERANCE, MIN_PARTICLES_ACROSS};
 use crate::io_error::IoError;
+use waveslice_range::RangeError;
 
 /// Why a scene file was rejected.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,15 +47,8 @@ pub enum SceneError {
         /// How many setup tables there were.
         found: usize,
     },
-    /// A value outside its range.
-    OutOfRange {
-        /// Dotted key, e.g. `simulation.dt`.
-        key: &'static str,
-        /// The value given.
-        value: f64,
-        /// The allowed range, in words.
-        allowed: String,
-    },
+    /// A value outside its range (its key dotted, e.g. `simulation.dt`).
+    OutOfRange(RangeError),
     /// A length that the particle spacing cannot fill with whole particles.
     SpacingDoesNotFill {
         /// Dotted key of the length.
@@ -115,9 +109,8 @@ impl fmt::Display for SceneError {
                 "{origin}: exactly one of [dam_break], [hydrostatic], [surging], [wavemaker], \
                  [ripple] is required, found {found}"
             ),
-            // `Found` prints 1e300 as written, not as 301 digits.
-            SceneError::OutOfRange { key, value, allowed } => {
-                let value = waveslice_core::Found::Float(*value);
+            // Backticked keys, as every message of a scene file quotes its keys.
+            SceneError::OutOfRange(RangeError { key, value, allowed }) => {
                 write!(f, "`{key}` = {value} is out of range: allowed {allowed}")
             }
             SceneError::SpacingDoesNotFill { key, length, spacing } => write!(
@@ -145,6 +138,12 @@ impl std::error::Error for SceneError {
             SceneError::Syntax { source, .. } => Some(source),
             _ => None,
         }
+    }
+}
+
+impl From<RangeError> for SceneError {
+    fn from(e: RangeError) -> Self {
+        SceneError::OutOfRange(e)
     }
 }
 

@@ -5,6 +5,7 @@
 //! one loop; the setups' checks mix ranges with fill and wall checks and are written out.
 
 use waveslice_core::limits::MAX_FRAMES;
+use waveslice_range::RangeError;
 
 use super::{
     DIFFUSION_LIMIT, DamBreakSetup, FILL_TOLERANCE, HydrostaticSetup, INFLOW_BUFFER_COLUMNS,
@@ -399,10 +400,10 @@ fn keeps_water_in_tank(w: &SurgingSetup, gravity: f64) -> Result<(), SceneError>
     let runup = 2.0 * crest_per_stroke * w.stroke;
     if w.depth + runup > w.wall_height {
         let largest = (w.wall_height - w.depth) / (2.0 * crest_per_stroke);
-        return Err(SceneError::OutOfRange {
-            key: "surging.stroke",
-            value: w.stroke,
-            allowed: format!(
+        return Err(SceneError::OutOfRange(RangeError::new(
+            "surging.stroke",
+            w.stroke,
+            format!(
                 "[0, {largest:.4}] m for stroke_period = {} s and wall_height = {} m: the piston's \
                  waves would run up the far wall to about {:.3} m (depth + 2 U h / √(g h), U the mean \
                  piston speed) and leave the tank; raise surging.wall_height or surging.stroke_period",
@@ -410,7 +411,7 @@ fn keeps_water_in_tank(w: &SurgingSetup, gravity: f64) -> Result<(), SceneError>
                 w.wall_height,
                 w.depth + runup
             ),
-        });
+        )));
     }
     Ok(())
 }
@@ -449,31 +450,31 @@ fn validate_linear_wave(w: &WavemakerSetup, g: f64) -> Result<(), SceneError> {
     if !(kh_min..=kh_max).contains(&kh) {
         // The periods of the kh bounds at this depth (ω falls with the period).
         let period_at = |kh: f64| std::f64::consts::TAU / angular_frequency(kh / h, h, g);
-        return Err(SceneError::OutOfRange {
-            key: "wavemaker.period",
-            value: w.period,
-            allowed: format!(
+        return Err(SceneError::OutOfRange(RangeError::new(
+            "wavemaker.period",
+            w.period,
+            format!(
                 "[{:.4}, {:.4}] s: k·h = {kh:.4} must lie in [{kh_min}, {kh_max}] at depth {h} m \
                  (linear dispersion ω² = g k tanh(kh))",
                 period_at(kh_max),
                 period_at(kh_min)
             ),
-        });
+        )));
     }
     let wavelength = std::f64::consts::TAU * h / kh;
     let ratio = biesel_height_ratio(kh);
     let height = ratio * w.stroke;
     if height / wavelength > WAVEMAKER_MAX_STEEPNESS {
         let largest = WAVEMAKER_MAX_STEEPNESS * wavelength / ratio;
-        return Err(SceneError::OutOfRange {
-            key: "wavemaker.stroke",
-            value: w.stroke,
-            allowed: format!(
+        return Err(SceneError::OutOfRange(RangeError::new(
+            "wavemaker.stroke",
+            w.stroke,
+            format!(
                 "(0, {largest:.4}] m: Biesel's wave height H = {height:.4} m gives the steepness \
                  H/L = {:.3} with L = {wavelength:.4} m, beyond {WAVEMAKER_MAX_STEEPNESS} (the wave breaks)",
                 height / wavelength
             ),
-        });
+        )));
     }
     Ok(())
 }
@@ -511,11 +512,7 @@ fn check(key: &'static str, value: f64, range: Range, allowed: &str) -> Result<(
 /// [`SceneError::OutOfRange`] unless `ok` holds and `value` is finite: for the conditions
 /// that are not one range.
 fn check_that(key: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), SceneError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(SceneError::OutOfRange { key, value, allowed: allowed.to_string() })
-    }
+    Ok(RangeError::check(key, value, ok, allowed)?)
 }
 
 /// [`SceneError::SpacingDoesNotFill`] unless `length` is a whole number of spacings, at

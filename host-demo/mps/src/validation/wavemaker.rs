@@ -18,6 +18,7 @@ use crate::guards::SimError;
 use crate::particles::Kind;
 use crate::scene::{Scene, SceneError, Setup, SimulationParams, WavemakerSetup};
 use crate::solver::Simulation;
+use waveslice_range::RangeError;
 
 /// Probe positions, in depths from the paddle's rest face.
 pub const PROBE_DEPTHS: [f64; 3] = [2.0, 2.5, 3.0];
@@ -218,24 +219,24 @@ fn no_full_period(w: &WavemakerSetup, p: &SimulationParams, window: &Window) -> 
     let Window { start: window_start, reflection_arrival, farthest, group_speed: cg } = *window;
     let need = window_start + w.period;
     if reflection_arrival < need {
-        SceneError::OutOfRange {
-            key: "wavemaker.tank_length",
-            value: w.tank_length,
-            allowed: format!(
+        SceneError::OutOfRange(RangeError::new(
+            "wavemaker.tank_length",
+            w.tank_length,
+            format!(
                 "≥ {:.3} m for one period before the reflection returns to the probe at {farthest:.3} m \
                  (group speed {cg:.3} m/s, spin-up until {window_start:.3} s)",
                 0.5 * (need * cg + farthest)
             ),
-        }
+        ))
     } else {
-        SceneError::OutOfRange {
-            key: "simulation.steps",
-            value: p.steps as f64,
-            allowed: format!(
+        SceneError::OutOfRange(RangeError::new(
+            "simulation.steps",
+            p.steps,
+            format!(
                 "≥ {} to measure one period after the spin-up ({window_start:.3} s)",
                 (need / p.dt).ceil()
             ),
-        }
+        ))
     }
 }
 

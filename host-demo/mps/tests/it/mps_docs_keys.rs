@@ -2,6 +2,7 @@
 //! every default it states is the parser's, and every numeric range end it states is where the
 //! validator starts refusing the key.
 
+use waveslice_mps::RangeError;
 use waveslice_mps::scene::{REQUIRED_KEYS, Scene, SceneError};
 
 const DOCS: &str = include_str!("../../../../docs/mps.md");
@@ -124,7 +125,8 @@ fn the_documented_numeric_range_ends_are_where_the_validator_refuses() {
             match scene_with(&format!("{key} = {written}")) {
                 // The layer counts are refused with the walls' reason, naming the key.
                 Err(
-                    SceneError::OutOfRange { key: refused, .. } | SceneError::OpenWalls { key: refused, .. },
+                    SceneError::OutOfRange(RangeError { key: refused, .. })
+                    | SceneError::OpenWalls { key: refused, .. },
                 ) => {
                     assert_eq!(refused, format!("simulation.{key}"), "{key} = {written}")
                 }

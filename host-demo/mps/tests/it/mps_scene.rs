@@ -2,6 +2,7 @@
 //! "Bad input").
 
 use waveslice_mps::scene::{Scene, SceneError, Setup};
+use waveslice_mps::{Given, RangeError};
 
 const GOOD: &str = "
 [simulation]
@@ -170,7 +171,7 @@ fn values_out_of_range_name_key_and_range() {
     ] {
         let e = error(&GOOD.replace("steps = 100", &format!("steps = 100\n{line}")));
         match &e {
-            SceneError::OutOfRange { key: k, allowed, .. } => {
+            SceneError::OutOfRange(RangeError { key: k, allowed, .. }) => {
                 assert_eq!(*k, key);
                 assert!(!allowed.is_empty());
                 assert!(message(&e).contains(key));
@@ -179,7 +180,7 @@ fn values_out_of_range_name_key_and_range() {
         }
     }
     let e = error(&GOOD.replace("dt = 0.001", "dt = -0.001"));
-    assert!(matches!(e, SceneError::OutOfRange { key: "simulation.dt", .. }), "{e:?}");
+    assert!(matches!(e, SceneError::OutOfRange(RangeError { key: "simulation.dt", .. })), "{e:?}");
 }
 
 #[test]
@@ -188,7 +189,7 @@ fn surging_and_ripple_specific_ranges() {
                    depth = 0.16\nwall_height = 0.32\nstroke = 0.03\nstroke_period = 0.8\n";
     parse(surging).expect("valid");
     let e = error(&surging.replace("stroke = 0.03", "stroke = 0.5"));
-    assert!(matches!(e, SceneError::OutOfRange { key: "surging.stroke", .. }), "{e:?}");
+    assert!(matches!(e, SceneError::OutOfRange(RangeError { key: "surging.stroke", .. })), "{e:?}");
     // Within tank_length / 4, but its waves would run up the far wall over the 0.32 m wall.
     let e = error(
         &surging
@@ -196,8 +197,8 @@ fn surging_and_ripple_specific_ranges() {
             .replace("stroke_period = 0.8", "stroke_period = 0.5"),
     );
     match &e {
-        SceneError::OutOfRange { key: "surging.stroke", value, allowed } => {
-            assert_eq!(*value, 0.25);
+        SceneError::OutOfRange(RangeError { key: "surging.stroke", value, allowed }) => {
+            assert_eq!(*value, Given::Float(0.25));
             assert!(
                 allowed.contains("wall_height = 0.32") && allowed.contains("leave the tank"),
                 "{allowed}"
@@ -206,14 +207,14 @@ fn surging_and_ripple_specific_ranges() {
         other => panic!("{other:?}"),
     }
     let e = error(&surging.replace("stroke_period = 0.8", "stroke_period = 0.01"));
-    assert!(matches!(e, SceneError::OutOfRange { key: "surging.stroke_period", .. }), "{e:?}");
+    assert!(matches!(e, SceneError::OutOfRange(RangeError { key: "surging.stroke_period", .. })), "{e:?}");
     let ripple = "[simulation]\nspacing = 0.02\ndt = 0.002\nsteps = 10\n[ripple]\nchannel_length = 1.6\n\
                   depth = 0.12\ninflow_speed = 0.2\nobstacle_x = 0.5\nobstacle_width = 0.08\nobstacle_height = 0.06\n";
     parse(ripple).expect("valid");
     let e = error(&ripple.replace("obstacle_x = 0.5", "obstacle_x = 0.05"));
-    assert!(matches!(e, SceneError::OutOfRange { key: "ripple.obstacle_x", .. }), "{e:?}");
+    assert!(matches!(e, SceneError::OutOfRange(RangeError { key: "ripple.obstacle_x", .. })), "{e:?}");
     let e = error(&ripple.replace("obstacle_height = 0.06", "obstacle_height = 0.2"));
-    assert!(matches!(e, SceneError::OutOfRange { key: "ripple.obstacle_height", .. }), "{e:?}");
+    assert!(matches!(e, SceneError::OutOfRange(RangeError { key: "ripple.obstacle_height", .. })), "{e:?}");
 }
 
 /// The small wavemaker: kh = 1.04, Biesel H = 35.5 mm, H/L = 0.029.
@@ -222,7 +223,7 @@ const WAVEMAKER: &str = "[simulation]\nspacing = 0.02\ndt = 0.002\nsteps = 10\n[
 
 fn out_of_range(text: &str, key: &str) -> String {
     match error(text) {
-        e @ SceneError::OutOfRange { key: k, .. } if k == key => {
+        e @ SceneError::OutOfRange(RangeError { key: k, .. }) if k == key => {
             let message = e.to_string();
             assert!(message.contains(key), "{message}");
             message
@@ -333,7 +334,7 @@ fn model_keys_are_checked_with_the_key_and_the_allowed_range() {
         ("mixed_source = true", "simulation.mixed_source"),
     ] {
         match error(&with(line)) {
-            SceneError::OutOfRange { key: k, allowed, .. } => {
+            SceneError::OutOfRange(RangeError { key: k, allowed, .. }) => {
                 assert_eq!(k, key, "{line}");
                 assert!(!allowed.is_empty(), "{line}: no allowed range");
             }

@@ -15,8 +15,8 @@ use waveslice_mps::run::{RunOptions, RunSummary};
 use waveslice_mps::scene::{Scene, SceneError};
 use waveslice_player::{PlayError, QuantaField, player};
 
+use crate::blob_render::{OutputDirError, ShowError, frame_clocks};
 use crate::pipeline::{PipelineError, PipelineOptions, SceneBake, scene_to_blob};
-use crate::showcase::{OutputDirError, ShowError, frame_clocks};
 
 /// The demo's scene file, built in so that `waveslice demo` works from any directory.
 pub const DEMO_SCENE: &str = include_str!("../../scenes/surging-small.toml");
@@ -200,10 +200,10 @@ pub fn run(
     viewer: Option<WriteViewer<'_>>,
 ) -> Result<DemoOutput, DemoError> {
     // Counts before any work: the bake takes seconds, and the renderer would refuse them after.
-    if !(1..=crate::showcase::MAX_FRAMES).contains(&frames_to_render) {
-        return Err(DemoError::Show(crate::showcase::ShowError::Frames { frames: frames_to_render }));
+    if !(1..=crate::blob_render::MAX_FRAMES).contains(&frames_to_render) {
+        return Err(DemoError::Show(crate::blob_render::ShowError::Frames { frames: frames_to_render }));
     }
-    crate::showcase::check_output_dir(out).map_err(DemoError::Output)?;
+    crate::blob_render::check_output_dir(out).map_err(DemoError::Output)?;
     let index = out.join("index.html");
     if index.exists() {
         fs::remove_file(&index).map_err(write_error(&index))?;
@@ -214,8 +214,9 @@ pub fn run(
     write_atomically(&blob_path, &bytes).map_err(write_error(&blob_path))?;
     let blob = Blob::new_checked(&bytes[..]).map_err(DemoError::Blob)?;
     let height_maps = write_height_maps(blob, &sequence, &out.join("heights"), frames_to_render)?;
-    let show = crate::showcase::ShowOptions { frames: frames_to_render, ..Default::default() };
-    let shaded = crate::showcase::render_blob(blob, &out.join("frames"), &show).map_err(DemoError::Show)?;
+    let show = crate::blob_render::ShowOptions { frames: frames_to_render, ..Default::default() };
+    let shaded =
+        crate::blob_render::render_blob(blob, &out.join("frames"), &show).map_err(DemoError::Show)?;
     let viewer = match viewer {
         Some(write) => Some(write(out).map_err(write_error(out))?),
         None => None,

@@ -20,8 +20,8 @@ use waveslice_mps::run::RunOptions;
 use waveslice_mps::scene::Scene;
 use waveslice_player::{Player, player};
 
+use crate::blob_render::{ShowError, ShowOptions, check_output_dir, frame_clocks, render_blob, render_frame};
 use crate::pipeline::{PipelineOptions, SceneBake, bake_frames_of, scene_to_blob};
-use crate::showcase::{ShowError, ShowOptions, check_output_dir, frame_clocks, render_blob, render_frame};
 
 /// One scene of the gallery: its paper-sized file and its small twin.
 #[derive(Debug, Clone, Copy)]
@@ -216,7 +216,7 @@ pub enum GalleryError {
     /// A blob could not be played or rendered.
     Show(ShowError),
     /// The output directory cannot be created or written.
-    Output(crate::showcase::OutputDirError),
+    Output(crate::blob_render::OutputDirError),
     /// The output could not be written.
     Write {
         /// The file or directory.

@@ -4,11 +4,11 @@
 //! orchestration they share.
 //! The pipeline stages are crates of their own (see `docs/architecture.md`):
 //! `waveslice-frames`, `waveslice-mps`, `waveslice-bake`, `waveslice-render`.
+pub mod blob_render;
 pub mod cli_values;
 pub mod demo;
 pub mod figures;
 pub mod gallery;
 pub mod pipeline;
-pub mod showcase;
 pub mod splashes;
 pub mod validate;

@@ -19,7 +19,7 @@ use bake_cmd::{bake_frames, bake_scene};
 use blob_file::{parse_blob, read_blob};
 use heights_cmd::{height_at, heights};
 use show_cmd::{demo, figures, gallery, parse_size, render, serve_view};
-use waveslice::showcase::ShowOptions;
+use waveslice::blob_render::ShowOptions;
 
 /// The exit code of a run stopped by Ctrl-C: 128 + SIGINT, as shells report it.
 const INTERRUPTED_EXIT: u8 = 130;

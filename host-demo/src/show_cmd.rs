@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use waveslice::blob_render::{ShowOptions, render_blob};
 use waveslice::pipeline::{PipelineOptions, scene_to_blob};
-use waveslice::showcase::{ShowOptions, render_blob};
 use waveslice_core::Settings;
 use waveslice_mps::run::RunOptions;
 use waveslice_player::player;
@@ -42,7 +42,7 @@ pub(crate) fn figures(output: &Path, tau: Option<&Given>, size: &str, paper: boo
     let size = parse_size(size)?;
     // Checked as the player's clock, then shown as that clock.
     let tau = tau.map(clock_q16).transpose()?.map(|clock| clock.to_num::<f64>());
-    waveslice::showcase::check_output_dir(output)?;
+    waveslice::blob_render::check_output_dir(output)?;
     figure_set(&figures_scene(paper)?, &paper_figures(), tau, size, output)?;
     figure_set(&ripple_figures_scene(paper)?, &ripple_figures(), tau, size, output)
 }
@@ -129,7 +129,7 @@ pub(crate) fn serve_view(blobs: &[PathBuf], port: u16, out: &Path) -> Result<()>
     let listener = view::bind(port)?;
     let first = served.first().map(|(name, _)| name.clone()).unwrap_or_default();
     let files = view::viewer_files("index.html", &wasm, served);
-    waveslice::showcase::check_output_dir(out)?;
+    waveslice::blob_render::check_output_dir(out)?;
     view::claim_dir(out, &files.iter().map(|(name, _)| name.as_str()).collect::<Vec<_>>())?;
     let written = view::write_files(out, &files)?;
     println!("{}", view::describe_files(out, &written));

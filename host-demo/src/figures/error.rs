@@ -10,7 +10,7 @@ use waveslice_core::BlobError;
 use waveslice_player::PlayError;
 use waveslice_render::RenderError;
 
-use crate::showcase::OutputDirError;
+use crate::blob_render::OutputDirError;
 
 /// Why a figure could not be made.
 #[derive(Debug)]

@@ -32,7 +32,7 @@ use waveslice_core::fixed::types::U16F16;
 use waveslice_core::fixed_point::from_q14;
 use waveslice_core::{Blob, Settings};
 
-use crate::showcase::field_view;
+use crate::blob_render::field_view;
 use crate::splashes::{ArtificialSplashSettings, sprites};
 use waveslice_bake::animation::{AnimationSettings, NoiseFilter, SceneKind, SceneSettings};
 use waveslice_bake::baker::bake_sequence;
@@ -471,7 +471,7 @@ pub fn write_figures(
     let tau = figure_clock(input, figures, tau)?;
     waveslice_render::check_render_size(width, height)
         .map_err(|source| FiguresError::Render { figure: "tiles", source })?;
-    crate::showcase::check_output_dir(dir).map_err(FiguresError::Output)?;
+    crate::blob_render::check_output_dir(dir).map_err(FiguresError::Output)?;
     let (speed, dt) = (input.speed(), input.sequence.scales.dt);
     let mut written = Vec::new();
     for figure in figures {

@@ -35,7 +35,7 @@ fn demo_writes_frames_animation_height_maps_and_an_index_page() {
     let frames = blob.fields().frames;
     let with_splash = (0..frames).filter(|&i| blob.splashes(i).next().is_some()).count();
     assert!(5 * with_splash >= frames as usize, "splash in {with_splash} of {frames} frames");
-    let clocks = waveslice::showcase::frame_clocks(&blob, 6);
+    let clocks = waveslice::blob_render::frame_clocks(&blob, 6);
     let spread = waveslice::gallery::height_spread(blob, &clocks).unwrap();
     assert!(spread >= 0.25, "height spread {spread:.3} h");
 }

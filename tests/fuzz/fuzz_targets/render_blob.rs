@@ -7,7 +7,7 @@
 mod valid_crc;
 
 use libfuzzer_sys::fuzz_target;
-use waveslice::showcase::field_view;
+use waveslice::blob_render::field_view;
 use waveslice_player::player;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};

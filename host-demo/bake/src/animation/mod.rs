@@ -17,10 +17,10 @@
 //! seed = 1           # white-noise seed (SplitMix64)
 //! [sampling]
 //! fluctuation = 0.3  # F, 0..=1 and F·max|N| <= 1 (constraint 6)
-//! speed = 400.0      # A, stored frames per noise row, > 0 (default: 4 s of simulation per row, 4 / dt)
+//! speed = 400.0      # A, stored frames per noise row, > 0 and < 65536 (Q16.16; default: 4 s of simulation per row, 4 / dt)
 //! policy = "clamp"   # "clamp" | "wrap" past the last frame
 //! [filter]
-//! sigma = 2.0        # Gaussian σ, cells, > 0
+//! sigma = 2.0        # Gaussian σ, cells, > 0 and < 65536 (Q16.16)
 //! window_x = 3.0     # full window width along x, cells, 1..=64
 //! window_z = 2.0     # full window width along z, cells, 1..=64
 //! max_weight_bits_x = 14  # cap on the x-weight bits q_x the baker picks, 1..=14 (a study knob)
@@ -32,7 +32,7 @@
 //! # spiral_b = 0.1953125  # whirlpool: b per radian (25/128); a e^{2πb} <= 0.5
 //! [loop]             # present: bake a seamless loop (needs sampling.policy = "wrap")
 //! overlap_s = 0.5    # cross-fade, s of simulation, > 0 (default 0.5), at most a third of the frames
-//! # overlap_frames = 50  # or the cross-fade in stored frames, >= 1 (not with overlap_s)
+//! # overlap_frames = 50  # or the cross-fade in stored frames, >= 1 (default: none; not with overlap_s)
 //! ```
 //!
 //! `[loop]` is off when the table is absent. With it the baker ([`crate::looping`]) chooses

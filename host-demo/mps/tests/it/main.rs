@@ -3,6 +3,7 @@
 
 mod mps_determinism;
 mod mps_docs_keys;
+mod mps_docs_setups;
 mod mps_guards;
 mod mps_scene;
 mod mps_stabilised;

@@ -267,21 +267,13 @@ where
     K: Kind<Value = Animated<H>>,
     H: Scene<N>,
 {
-    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
-        // SAFETY: the caller's contract.
-        let out = unsafe { out_slice(heights, len, N, "heights", &[region]) }?;
-        let heights_region = Region::of(out.as_ptr(), N, "heights");
-        // SAFETY: the caller's contract.
-        let empty = unsafe { optional_out(empty_cells, "empty_cells", &[region, heights_region]) }?;
+    let write = |a: &mut Animated<H>, out: &mut [i16]| -> Result<RowReport, Failure> {
         let row: &mut [i16; N] = out.try_into().map_err(|_| short("heights", N, len))?;
-        let report = a.animator.row(m as usize, row)?;
-        if let Some(empty) = empty {
-            *empty = report.empty_cells;
-        }
-        Ok(())
+        Ok(a.animator.row(m as usize, row)?)
     };
+    let out = Out { values: heights, len, name: "heights", empty_cells };
     // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
+    unsafe { write_out::<K, H, N>(storage, out, |_| N, write) }
 }
 
 /// Reconstructs every row into `field` (row-major, `len >= N · M`; N · M entries written).
@@ -298,22 +290,13 @@ where
     K: Kind<Value = Animated<H>>,
     H: Scene<N>,
 {
-    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
-        let count = N * a.animator.rows();
-        // SAFETY: the caller's contract.
-        let out = unsafe { out_slice(field, len, count, "field", &[region]) }?;
-        let field_region = Region::of(out.as_ptr(), count, "field");
-        // SAFETY: the caller's contract.
-        let empty = unsafe { optional_out(empty_cells, "empty_cells", &[region, field_region]) }?;
+    let write = |a: &mut Animated<H>, out: &mut [i16]| -> Result<RowReport, Failure> {
         let (rows, _) = out.as_chunks_mut::<N>();
-        let report = a.animator.fill(rows);
-        if let Some(empty) = empty {
-            *empty = report.empty_cells;
-        }
-        Ok(())
+        Ok(a.animator.fill(rows))
     };
+    let out = Out { values: field, len, name: "field", empty_cells };
     // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
+    unsafe { write_out::<K, H, N>(storage, out, |a| N * a.animator.rows(), write) }
 }
 
 /// The height at `(x_q16, z_q16)` (Q16.16 cells) into `height`.
@@ -356,15 +339,51 @@ where
     K: Kind<Value = Animated<H>>,
     H: Scene<N>,
 {
-    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
-        // SAFETY: the caller's contract.
-        let out = unsafe { out_slice(normals, len, 3 * N, "normals", &[region]) }?;
-        let normals_region = Region::of(out.as_ptr(), 3 * N, "normals");
-        // SAFETY: the caller's contract.
-        let empty = unsafe { optional_out(empty_cells, "empty_cells", &[region, normals_region]) }?;
+    let write = |a: &mut Animated<H>, out: &mut [i16]| -> Result<RowReport, Failure> {
         let (cells, _) = out.as_chunks_mut::<3>();
         let cells: &mut [[i16; 3]; N] = cells.try_into().map_err(|_| short("normals", 3 * N, len))?;
-        let report = a.animator.normals_row(m as usize, a.scale, cells)?;
+        Ok(a.animator.normals_row(m as usize, a.scale, cells)?)
+    };
+    let out = Out { values: normals, len, name: "normals", empty_cells };
+    // SAFETY: the caller's contract.
+    unsafe { write_out::<K, H, N>(storage, out, |_| 3 * N, write) }
+}
+
+/// The out-parameters of a function that writes heights or normals: `len` values at
+/// `values` (the argument `name`) and the optional count of empty cells.
+struct Out {
+    values: *mut i16,
+    len: usize,
+    name: &'static str,
+    empty_cells: *mut u32,
+}
+
+/// What [`row`], [`fill`] and [`normals_row`] share: `count` of the `out.len` values checked
+/// writable (and clear of the storage), the empty-cells out-parameter checked clear of both,
+/// then `write` into the values and its report's empty cells into the out-parameter.
+///
+/// # Safety
+/// `storage` as [`set_clock`]; `out.values` NULL or pointing to `out.len` writable values;
+/// `out.empty_cells` NULL or pointing to one.
+unsafe fn write_out<K, H, const N: usize>(
+    storage: *mut K::Storage,
+    out: Out,
+    count: impl FnOnce(&Animated<H>) -> usize,
+    write: impl FnOnce(&mut Animated<H>, &mut [i16]) -> Result<RowReport, Failure>,
+) -> WavesliceStatus
+where
+    K: Kind<Value = Animated<H>>,
+    H: Scene<N>,
+{
+    let Out { values, len, name, empty_cells } = out;
+    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
+        let count = count(a);
+        // SAFETY: the caller's contract.
+        let values = unsafe { out_slice(values, len, count, name, &[region]) }?;
+        let values_region = Region::of(values.as_ptr(), count, name);
+        // SAFETY: the caller's contract.
+        let empty = unsafe { optional_out(empty_cells, "empty_cells", &[region, values_region]) }?;
+        let report = write(a, values)?;
         if let Some(empty) = empty {
             *empty = report.empty_cells;
         }

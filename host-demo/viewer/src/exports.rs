@@ -345,34 +345,8 @@ mod tests {
 
     #[test]
     fn a_blob_of_an_unsupported_size_is_refused_naming_the_sizes() {
-        use waveslice_core::blob::*;
-        let fields = HeaderFields {
-            columns: 4,
-            rows: 2,
-            slices: 2,
-            noise_rows: 1,
-            frames: 1,
-            splash_total: 0,
-            inserted: true,
-            weight_bits_x: 12,
-            length_x: 1.0,
-            length_z: 1.0,
-            rest_level: 0.5,
-            height_quantum: 1e-3,
-            frame_dt: 0.01,
-            sigma_q16: 2 << 16,
-            window_x_q16: 3 << 16,
-            window_z_q16: 2 << 16,
-            speed_q16: 1 << 16,
-            fluctuation_q14: 0,
-            policy: FramePolicy::Clamp,
-            noise_filter: NoiseFilter::None,
-            noise_seed: 0,
-            noise_beta: 2.0,
-            noise_gamma: 2.0,
-            noise_cutoff: 128.0,
-            scene: Scene::Surge,
-        };
+        use waveslice_core::blob::{BlobWriter, blob_len};
+        let fields = waveslice_goldens::support::tiny_surge_fields(4, 2, 2);
         let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
         let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
         w.set_noise(&[0, 0]).unwrap();

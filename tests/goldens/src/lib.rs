@@ -9,10 +9,15 @@
 //! every [`DIGEST_CLOCKS`] clock; what each one hashes is documented beside it. To re-derive
 //! one after an intended change of the core, run the host test that pins it (its failure
 //! prints the new value) and the firmware (`tests/firmware/run.sh`), which must agree.
+//!
+//! [`support`] holds what those tests share besides: a small surge blob's header of any size
+//! and the README's digit grouping of measured figures.
 #![no_std]
 
 use waveslice_core::SplashSettings;
 use waveslice_core::fixed::types::U16F16;
+
+pub mod support;
 
 /// Size in bytes of `tests/fixtures/tiny.wsb`.
 pub const GOLDEN_BLOB_LEN: usize = 3560;

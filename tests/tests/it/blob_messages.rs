@@ -3,9 +3,10 @@
 //! whirlpool map's cell and value. Each blob here has its CRC recomputed, as a deliberate edit
 //! would, so the check that fires is the one under test.
 
-use waveslice_core::blob::{FramePolicy, HeaderFields, NoiseFilter, Scene, crc32};
+use waveslice_core::blob::{HeaderFields, crc32};
 use waveslice_core::profile::ProfileBuilder;
 use waveslice_core::{Blob, BlobError, Found, ProfileError};
+use waveslice_goldens::support::tiny_surge_fields;
 
 const SURGE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");
 const RIPPLE: &[u8] = include_bytes!("../../fixtures/tiny-ripple.wsb");
@@ -96,31 +97,12 @@ fn a_whirlpool_map_entry_out_of_range_names_its_cell_and_value() {
 #[test]
 fn a_splash_velocity_that_does_not_fit_is_named_as_such() {
     let fields = HeaderFields {
-        columns: 4,
-        rows: 4,
-        slices: 2,
         noise_rows: 2,
-        frames: 1,
         splash_total: 1,
-        inserted: true,
-        weight_bits_x: 12,
-        length_x: 1.0,
-        length_z: 1.0,
         rest_level: 0.1,
         height_quantum: 2e-6,
-        frame_dt: 0.01,
-        sigma_q16: 2 << 16,
-        window_x_q16: 3 << 16,
-        window_z_q16: 2 << 16,
-        speed_q16: 1 << 16,
-        fluctuation_q14: 0,
-        policy: FramePolicy::Clamp,
-        noise_filter: NoiseFilter::None,
-        noise_seed: 0,
-        noise_beta: 2.0,
-        noise_gamma: 2.0,
         noise_cutoff: 1.0,
-        scene: Scene::Surge,
+        ..tiny_surge_fields(4, 4, 2)
     };
     let builder = ProfileBuilder::new(&fields).expect("valid");
     let e = builder.splash(0, [0.06, 0.15, 1e6, 0.0]).expect_err("vx does not fit");

@@ -5,7 +5,8 @@ use std::mem::size_of;
 use std::ptr::{null, null_mut};
 
 use waveslice_capi::*;
-use waveslice_core::blob::{BlobWriter, FramePolicy, HeaderFields, NoiseFilter, Scene, blob_len};
+use waveslice_core::blob::{BlobWriter, blob_len};
+use waveslice_goldens::support::tiny_surge_fields;
 
 pub const TINY: &[u8] = include_bytes!("../../../../tests/fixtures/tiny.wsb");
 pub const TINY_RIPPLE: &[u8] = include_bytes!("../../../../tests/fixtures/tiny-ripple.wsb");
@@ -85,33 +86,7 @@ pub unsafe fn message(write: impl Fn(*mut std::ffi::c_char, usize) -> usize) -> 
 /// A valid surge blob of `columns × rows` cells and `slices` slices (one flat frame), for
 /// handles of other sizes than the blob's.
 pub fn surge_blob(columns: u16, rows: u16, slices: u16) -> &'static [u8] {
-    let fields = HeaderFields {
-        columns,
-        rows,
-        slices,
-        noise_rows: 1,
-        frames: 1,
-        splash_total: 0,
-        inserted: true,
-        weight_bits_x: 12,
-        length_x: 1.0,
-        length_z: 1.0,
-        rest_level: 0.5,
-        height_quantum: 1e-3,
-        frame_dt: 0.01,
-        sigma_q16: 2 << 16,
-        window_x_q16: 3 << 16,
-        window_z_q16: 2 << 16,
-        speed_q16: 1 << 16,
-        fluctuation_q14: 0,
-        policy: FramePolicy::Clamp,
-        noise_filter: NoiseFilter::None,
-        noise_seed: 0,
-        noise_beta: 2.0,
-        noise_gamma: 2.0,
-        noise_cutoff: 128.0,
-        scene: Scene::Surge,
-    };
+    let fields = tiny_surge_fields(columns, rows, slices);
     let mut bytes = vec![0u8; blob_len(&fields).unwrap()];
     let mut w = BlobWriter::new(&mut bytes, &fields).unwrap();
     w.set_noise(&vec![0; slices as usize]).unwrap();

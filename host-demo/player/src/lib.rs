@@ -255,6 +255,7 @@ sizes!(
 mod ram_tests {
     use std::mem::size_of;
     use waveslice_core::{LeanWhirlpool, Ripple, Surge, Whirlpool};
+    use waveslice_goldens::support::Grouped;
 
     #[test]
     fn scene_animator_ram_at_the_papers_sizes() {
@@ -285,25 +286,12 @@ mod ram_tests {
             ("tiny surge", tiny),
         ];
         for (scene, bytes) in quoted_sizes {
-            let quoted = format!("| {} B", grouped(bytes));
+            let quoted = format!("| {} B", Grouped(bytes as u64));
             assert!(readme.contains(&quoted), "README.md's memory table must quote the {scene}'s {quoted}");
         }
         for (scene, bytes) in [("ripple (whole rows)", ripple), ("lean whirlpool", lean)] {
-            let quoted = format!(": {} B", grouped(bytes));
+            let quoted = format!(": {} B", Grouped(bytes as u64));
             assert!(readme.contains(&quoted), "README.md's memory table must quote the {scene}'s {quoted}");
         }
-    }
-
-    /// `n` with its digits grouped by spaces, as the README writes them.
-    fn grouped(n: usize) -> String {
-        let digits = n.to_string();
-        let mut out = String::new();
-        for (i, c) in digits.chars().enumerate() {
-            if i > 0 && (digits.len() - i).is_multiple_of(3) {
-                out.push(' ');
-            }
-            out.push(c);
-        }
-        out
     }
 }

@@ -5,6 +5,7 @@
 //! name every copy to update.
 
 use waveslice_bake::blob_info::CORTEX_M4_INSTRUCTIONS;
+use waveslice_goldens::support::Grouped;
 
 const COUNTS: &str = include_str!("../../firmware/m4_counts.csv");
 const README: &str = include_str!("../../../README.md");
@@ -24,15 +25,7 @@ fn counts() -> Vec<(&'static str, u64)> {
 
 /// `n` with its digits grouped by spaces as the README writes them (`1 027 040`).
 pub(crate) fn grouped(n: u64) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
+    Grouped(n).to_string()
 }
 
 /// `x` rounded to three significant digits and grouped (`38 912.4` → `38 900`), as the README

@@ -1,6 +1,7 @@
 //! The MPS solver's integration tests, one module per subject, in one test binary (one link
 //! instead of one per file): `cargo test -p waveslice-mps --test it <module>::` runs one.
 
+mod docs_table;
 mod mps_determinism;
 mod mps_docs_keys;
 mod mps_docs_setups;

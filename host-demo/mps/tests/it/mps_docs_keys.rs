@@ -3,6 +3,8 @@
 //! validator starts refusing the key.
 
 use waveslice_mps::RangeError;
+
+use crate::docs_table::rows_after;
 use waveslice_mps::scene::{REQUIRED_KEYS, Scene, SceneError};
 
 const DOCS: &str = include_str!("../../../../docs/mps.md");
@@ -31,16 +33,9 @@ fn scene_with(extra: &str) -> Result<Scene, SceneError> {
 
 /// `(key, default, range)` of every row of the `[simulation]` table.
 fn simulation_rows() -> Vec<(String, String, String)> {
-    let start = DOCS.find("### `[simulation]`").expect("docs/mps.md has the [simulation] table");
-    DOCS[start..]
-        .lines()
-        .skip_while(|line| !line.starts_with("| key |"))
-        .skip(2)
-        .take_while(|line| line.starts_with('|'))
-        .map(|line| {
-            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-            (cells[1].trim_matches('`').to_string(), cells[2].to_string(), cells[4].to_string())
-        })
+    rows_after(DOCS, "### `[simulation]`")
+        .into_iter()
+        .map(|cells| (cells[0].trim_matches('`').to_string(), cells[1].clone(), cells[3].clone()))
         .collect()
 }
 

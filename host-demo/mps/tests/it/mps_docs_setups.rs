@@ -9,6 +9,8 @@
 //! Each check can fail: `a_drifted_table_is_caught` runs them on edited copies of the docs.
 
 use waveslice_mps::RangeError;
+
+use crate::docs_table::rows_after;
 use waveslice_mps::scene::{Scene, SceneError};
 
 const DOCS: &str = include_str!("../../../../docs/mps.md");
@@ -32,16 +34,12 @@ struct Row {
 
 /// The rows of `### \`[setup]\``'s table in `docs`.
 fn rows(docs: &str, setup: &str) -> Vec<Row> {
-    let heading = format!("### `[{setup}]`");
-    let start = docs.find(&heading).unwrap_or_else(|| panic!("docs/mps.md has {heading}"));
-    docs[start..]
-        .lines()
-        .skip_while(|line| !line.starts_with("| key |"))
-        .skip(2)
-        .take_while(|line| line.starts_with('|'))
-        .map(|line| {
-            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-            Row { key: cells[1].trim_matches('`').into(), default: cells[2].into(), range: cells[4].into() }
+    rows_after(docs, &format!("### `[{setup}]`"))
+        .into_iter()
+        .map(|cells| Row {
+            key: cells[0].trim_matches('`').into(),
+            default: cells[1].clone(),
+            range: cells[3].clone(),
         })
         .collect()
 }

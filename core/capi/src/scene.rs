@@ -152,82 +152,74 @@ where
     unsafe { handle::open::<K>(storage, storage_size, f) }
 }
 
-/// Sets the clock, τ in noise rows, Q16.16.
-///
-/// # Safety
-/// `storage` is NULL or points to a whole storage struct of kind `K`.
-pub(crate) unsafe fn set_clock<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    tau_q16: u32,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let f = |a: &mut Animated<H>, _: Region| -> Result<(), Failure> {
-        a.animator.set_clock(U16F16::from_bits(tau_q16));
-        Ok(())
+/// Defines an operation on an open scene handle, as the exported functions of every scene
+/// call it: `pub(crate) unsafe fn NAME<K, H, const N: usize>(storage: *mut K::Storage, ARGS)
+/// -> WavesliceStatus`, generic over the handle's kind `K`, its animator `H` and its columns
+/// N, whose body runs on the handle's open value `a` (with `region`, the storage's bytes)
+/// through [`handle::call`], which checks the storage and records a failure in it.
+macro_rules! operation {
+    (
+        $(#[$doc:meta])*
+        fn $name:ident($storage:ident $(, $arg:ident: $ty:ty)* $(,)?) |$a:ident, $region:ident| $body:block
+    ) => {
+        $(#[$doc])*
+        pub(crate) unsafe fn $name<K, H, const N: usize>(
+            $storage: *mut K::Storage
+            $(, $arg: $ty)*
+        ) -> WavesliceStatus
+        where
+            K: Kind<Value = Animated<H>>,
+            H: Scene<N>,
+        {
+            let f = |$a: &mut Animated<H>, $region: Region| -> Result<(), Failure> { $body };
+            // SAFETY: the caller's contract.
+            unsafe { handle::call::<K>($storage, f) }
+        }
     };
-    // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
 }
 
-/// Writes the current settings.
-///
-/// # Safety
-/// `storage` as [`set_clock`]; `out` NULL or pointing to one writable struct.
-pub(crate) unsafe fn settings<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    out: *mut WavesliceSettings,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
+operation! {
+    /// Sets the clock, τ in noise rows, Q16.16.
+    ///
+    /// # Safety
+    /// `storage` is NULL or points to a whole storage struct of kind `K`.
+    fn set_clock(storage, tau_q16: u32) |a, _region| {
+        a.animator.set_clock(U16F16::from_bits(tau_q16));
+        Ok(())
+    }
+}
+
+operation! {
+    /// Writes the current settings.
+    ///
+    /// # Safety
+    /// `storage` as [`set_clock`]; `out` NULL or pointing to one writable struct.
+    fn settings(storage, out: *mut WavesliceSettings) |a, region| {
         // SAFETY: the caller's contract.
         let out = unsafe { out_value(out, "settings", &[region]) }?;
         *out = c_settings(a.animator.settings());
         Ok(())
-    };
-    // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
+    }
 }
 
-/// Replaces F, A and the policy (checked against every noise table of the blob).
-///
-/// # Safety
-/// `storage` as [`set_clock`]; `settings` NULL or pointing to one struct.
-pub(crate) unsafe fn set_settings<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    settings: *const WavesliceSettings,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let f = |a: &mut Animated<H>, _: Region| -> Result<(), Failure> {
+operation! {
+    /// Replaces F, A and the policy (checked against every noise table of the blob).
+    ///
+    /// # Safety
+    /// `storage` as [`set_clock`]; `settings` NULL or pointing to one struct.
+    fn set_settings(storage, settings: *const WavesliceSettings) |a, _region| {
         // SAFETY: the caller's contract.
         let settings = core_settings(unsafe { in_value(settings, "settings") }?)?;
         Ok(a.animator.set_settings(settings)?)
-    };
-    // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
+    }
 }
 
-/// Writes what the handle plays.
-///
-/// # Safety
-/// `storage` as [`set_clock`]; `out` NULL or pointing to one writable struct.
-pub(crate) unsafe fn info<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    out: *mut WavesliceInfo,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
+operation! {
+    /// Writes what the handle plays.
+    ///
+    /// # Safety
+    /// `storage` as [`set_clock`]; `out` NULL or pointing to one writable struct.
+    fn info(storage, out: *mut WavesliceInfo) |a, region| {
         // SAFETY: the caller's contract.
         let out = unsafe { out_value(out, "info", &[region]) }?;
         let Some(blob) = a.animator.blob() else { return Err(ApiError::NotOpen { kind: K::NAME }.into()) };
@@ -246,151 +238,110 @@ where
             frame_dt: fields.frame_dt,
         };
         Ok(())
-    };
-    // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
+    }
 }
 
-/// Reconstructs mesh row `m` into `heights` (`len >= N`; N entries written).
-///
-/// # Safety
-/// `storage` as [`set_clock`]; `heights` NULL or pointing to `len` writable values;
-/// `empty_cells` NULL or pointing to one.
-pub(crate) unsafe fn row<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    m: u32,
-    heights: *mut i16,
-    len: usize,
-    empty_cells: *mut u32,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let write = |a: &mut Animated<H>, out: &mut [i16]| -> Result<RowReport, Failure> {
-        let row: &mut [i16; N] = out.try_into().map_err(|_| short("heights", N, len))?;
-        Ok(a.animator.row(m as usize, row)?)
-    };
-    let out = Out { values: heights, len, name: "heights", empty_cells };
-    // SAFETY: the caller's contract.
-    unsafe { write_out::<K, H, N>(storage, out, |_| N, write) }
+operation! {
+    /// Reconstructs mesh row `m` into `heights` (`len >= N`; N entries written).
+    ///
+    /// # Safety
+    /// `storage` as [`set_clock`]; `heights` NULL or pointing to `len` writable values;
+    /// `empty_cells` NULL or pointing to one.
+    fn row(storage, m: u32, heights: *mut i16, len: usize, empty_cells: *mut u32) |a, region| {
+        let out = Out { values: heights, len, count: N, name: "heights", empty_cells };
+        // SAFETY: the caller's contract.
+        unsafe {
+            write_out(out, region, |out| {
+                let row: &mut [i16; N] = out.try_into().map_err(|_| short("heights", N, len))?;
+                Ok(a.animator.row(m as usize, row)?)
+            })
+        }
+    }
 }
 
-/// Reconstructs every row into `field` (row-major, `len >= N · M`; N · M entries written).
-///
-/// # Safety
-/// As [`row`], with `field` for `heights`.
-pub(crate) unsafe fn fill<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    field: *mut i16,
-    len: usize,
-    empty_cells: *mut u32,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let write = |a: &mut Animated<H>, out: &mut [i16]| -> Result<RowReport, Failure> {
-        let (rows, _) = out.as_chunks_mut::<N>();
-        Ok(a.animator.fill(rows))
-    };
-    let out = Out { values: field, len, name: "field", empty_cells };
-    // SAFETY: the caller's contract.
-    unsafe { write_out::<K, H, N>(storage, out, |a| N * a.animator.rows(), write) }
+operation! {
+    /// Reconstructs every row into `field` (row-major, `len >= N · M`; N · M entries written).
+    ///
+    /// # Safety
+    /// As [`row`], with `field` for `heights`.
+    fn fill(storage, field: *mut i16, len: usize, empty_cells: *mut u32) |a, region| {
+        let out = Out { values: field, len, count: N * a.animator.rows(), name: "field", empty_cells };
+        // SAFETY: the caller's contract.
+        unsafe {
+            write_out(out, region, |out| {
+                let (rows, _) = out.as_chunks_mut::<N>();
+                Ok(a.animator.fill(rows))
+            })
+        }
+    }
 }
 
-/// The height at `(x_q16, z_q16)` (Q16.16 cells) into `height`.
-///
-/// # Safety
-/// `storage` as [`set_clock`]; `height` NULL or pointing to one writable value.
-pub(crate) unsafe fn height_at<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    x_q16: i32,
-    z_q16: i32,
-    height: *mut i16,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
+operation! {
+    /// The height at `(x_q16, z_q16)` (Q16.16 cells) into `height`.
+    ///
+    /// # Safety
+    /// `storage` as [`set_clock`]; `height` NULL or pointing to one writable value.
+    fn height_at(storage, x_q16: i32, z_q16: i32, height: *mut i16) |a, region| {
         // SAFETY: the caller's contract.
         let out = unsafe { out_value(height, "height", &[region]) }?;
         *out = a.animator.height_at(x_q16, z_q16)?;
         Ok(())
-    };
-    // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
+    }
 }
 
-/// The unit normals of row `m`, Q1.14 `(x, y, z)` per cell, into `normals` (`len >= 3 N`
-/// values; 3 N written).
-///
-/// # Safety
-/// As [`row`], with `normals` for `heights`.
-pub(crate) unsafe fn normals_row<K, H, const N: usize>(
-    storage: *mut K::Storage,
-    m: u32,
-    normals: *mut i16,
-    len: usize,
-    empty_cells: *mut u32,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let write = |a: &mut Animated<H>, out: &mut [i16]| -> Result<RowReport, Failure> {
-        let (cells, _) = out.as_chunks_mut::<3>();
-        let cells: &mut [[i16; 3]; N] = cells.try_into().map_err(|_| short("normals", 3 * N, len))?;
-        Ok(a.animator.normals_row(m as usize, a.scale, cells)?)
-    };
-    let out = Out { values: normals, len, name: "normals", empty_cells };
-    // SAFETY: the caller's contract.
-    unsafe { write_out::<K, H, N>(storage, out, |_| 3 * N, write) }
+operation! {
+    /// The unit normals of row `m`, Q1.14 `(x, y, z)` per cell, into `normals` (`len >= 3 N`
+    /// values; 3 N written).
+    ///
+    /// # Safety
+    /// As [`row`], with `normals` for `heights`.
+    fn normals_row(storage, m: u32, normals: *mut i16, len: usize, empty_cells: *mut u32) |a, region| {
+        let out = Out { values: normals, len, count: 3 * N, name: "normals", empty_cells };
+        // SAFETY: the caller's contract.
+        unsafe {
+            write_out(out, region, |out| {
+                let (cells, _) = out.as_chunks_mut::<3>();
+                let cells: &mut [[i16; 3]; N] = cells.try_into().map_err(|_| short("normals", 3 * N, len))?;
+                Ok(a.animator.normals_row(m as usize, a.scale, cells)?)
+            })
+        }
+    }
 }
 
-/// The out-parameters of a function that writes heights or normals: `len` values at
-/// `values` (the argument `name`) and the optional count of empty cells.
+/// The out-parameters of an operation that writes heights or normals: `count` of the `len`
+/// values at `values` (the argument `name`), and the optional count of empty cells.
 struct Out {
     values: *mut i16,
     len: usize,
+    count: usize,
     name: &'static str,
     empty_cells: *mut u32,
 }
 
-/// What [`row`], [`fill`] and [`normals_row`] share: `count` of the `out.len` values checked
-/// writable (and clear of the storage), the empty-cells out-parameter checked clear of both,
-/// then `write` into the values and its report's empty cells into the out-parameter.
+/// What [`row`], [`fill`] and [`normals_row`] share: `out.count` of the `out.len` values
+/// checked writable and clear of the storage's `region`, the empty-cells out-parameter checked
+/// clear of both, then `write` into the values and its report's empty cells into the
+/// out-parameter.
 ///
 /// # Safety
-/// `storage` as [`set_clock`]; `out.values` NULL or pointing to `out.len` writable values;
-/// `out.empty_cells` NULL or pointing to one.
-unsafe fn write_out<K, H, const N: usize>(
-    storage: *mut K::Storage,
+/// `out.values` NULL or pointing to `out.len` writable values; `out.empty_cells` NULL or
+/// pointing to one.
+unsafe fn write_out(
     out: Out,
-    count: impl FnOnce(&Animated<H>) -> usize,
-    write: impl FnOnce(&mut Animated<H>, &mut [i16]) -> Result<RowReport, Failure>,
-) -> WavesliceStatus
-where
-    K: Kind<Value = Animated<H>>,
-    H: Scene<N>,
-{
-    let Out { values, len, name, empty_cells } = out;
-    let f = |a: &mut Animated<H>, region: Region| -> Result<(), Failure> {
-        let count = count(a);
-        // SAFETY: the caller's contract.
-        let values = unsafe { out_slice(values, len, count, name, &[region]) }?;
-        let values_region = Region::of(values.as_ptr(), count, name);
-        // SAFETY: the caller's contract.
-        let empty = unsafe { optional_out(empty_cells, "empty_cells", &[region, values_region]) }?;
-        let report = write(a, values)?;
-        if let Some(empty) = empty {
-            *empty = report.empty_cells;
-        }
-        Ok(())
-    };
+    region: Region,
+    write: impl FnOnce(&mut [i16]) -> Result<RowReport, Failure>,
+) -> Result<(), Failure> {
+    let Out { values, len, count, name, empty_cells } = out;
     // SAFETY: the caller's contract.
-    unsafe { handle::call::<K>(storage, f) }
+    let values = unsafe { out_slice(values, len, count, name, &[region]) }?;
+    let values_region = Region::of(values.as_ptr(), count, name);
+    // SAFETY: the caller's contract.
+    let empty = unsafe { optional_out(empty_cells, "empty_cells", &[region, values_region]) }?;
+    let report = write(values)?;
+    if let Some(empty) = empty {
+        *empty = report.empty_cells;
+    }
+    Ok(())
 }
 
 fn short(argument: &'static str, needed: usize, got: usize) -> Failure {

@@ -17,10 +17,10 @@
 //! seed = 1           # white-noise seed (SplitMix64)
 //! [sampling]
 //! fluctuation = 0.3  # F, 0..=1 and F·max|N| <= 1 (constraint 6)
-//! speed = 400.0      # A, stored frames per noise row, > 0 (default: 4 s of simulation per row, 4 / dt)
+//! speed = 400.0      # A, stored frames per noise row, > 0 and < 65536 (Q16.16; default: 4 s of simulation per row, 4 / dt)
 //! policy = "clamp"   # "clamp" | "wrap" past the last frame
 //! [filter]
-//! sigma = 2.0        # Gaussian σ, cells, > 0
+//! sigma = 2.0        # Gaussian σ, cells, > 0 and < 65536 (Q16.16)
 //! window_x = 3.0     # full window width along x, cells, 1..=64
 //! window_z = 2.0     # full window width along z, cells, 1..=64
 //! max_weight_bits_x = 14  # cap on the x-weight bits q_x the baker picks, 1..=14 (a study knob)
@@ -32,7 +32,7 @@
 //! # spiral_b = 0.1953125  # whirlpool: b per radian (25/128); a e^{2πb} <= 0.5
 //! [loop]             # present: bake a seamless loop (needs sampling.policy = "wrap")
 //! overlap_s = 0.5    # cross-fade, s of simulation, > 0 (default 0.5), at most a third of the frames
-//! # overlap_frames = 50  # or the cross-fade in stored frames, >= 1 (not with overlap_s)
+//! # overlap_frames = 50  # or the cross-fade in stored frames, >= 1 (default: none; not with overlap_s)
 //! ```
 //!
 //! `[loop]` is off when the table is absent. With it the baker ([`crate::looping`]) chooses
@@ -66,6 +66,7 @@ use serde::Deserialize;
 /// read ([`waveslice_files::read_regular_text`]).
 pub const MAX_ANIMATION_FILE_BYTES: u64 = 1 << 20;
 // The animation file names these by the core's names ("clamp", "lpf", …): one set of enums.
+use waveslice_core::BlobError;
 pub use waveslice_core::FramePolicy;
 pub use waveslice_core::blob::NoiseFilter;
 use waveslice_core::blob::Scene;
@@ -75,7 +76,7 @@ use waveslice_core::limits::{
     MAX_NOISE_ROWS, MAX_ROWS, MAX_SLICES, MAX_WEIGHT_BITS, MAX_WINDOW_CELLS, NOISE_ROWS_RANGE, ROWS_RANGE,
     SLICES_RANGE, WEIGHT_BITS_RANGE, WINDOW_CELLS_RANGE,
 };
-use waveslice_core::{BlobError, Found};
+use waveslice_range::RangeError;
 
 mod error;
 mod loop_table;
@@ -327,7 +328,7 @@ mod tests {
         ];
         for (text, key) in cases {
             match AnimationSettings::from_toml_str(text, "test") {
-                Err(AnimationError::OutOfRange { key: k, .. }) => assert_eq!(k, key, "{text}"),
+                Err(AnimationError::OutOfRange(RangeError { key: k, .. })) => assert_eq!(k, key, "{text}"),
                 other => panic!("{text}: expected an out-of-range error for {key}, got {other:?}"),
             }
         }
@@ -354,7 +355,7 @@ mod tests {
         for (text, key) in cases {
             let text = format!("[scene]\n{text}");
             match AnimationSettings::from_toml_str(&text, "test") {
-                Err(AnimationError::OutOfRange { key: k, allowed, .. }) => {
+                Err(AnimationError::OutOfRange(RangeError { key: k, allowed, .. })) => {
                     assert_eq!(k, key, "{text}");
                     assert!(!allowed.is_empty());
                 }

@@ -2,6 +2,9 @@
 //! every default it states is the parser's, and every numeric range end it states is where the
 //! validator starts refusing the key.
 
+use waveslice_mps::RangeError;
+
+use crate::docs_table::rows_after;
 use waveslice_mps::scene::{REQUIRED_KEYS, Scene, SceneError};
 
 const DOCS: &str = include_str!("../../../../docs/mps.md");
@@ -30,16 +33,9 @@ fn scene_with(extra: &str) -> Result<Scene, SceneError> {
 
 /// `(key, default, range)` of every row of the `[simulation]` table.
 fn simulation_rows() -> Vec<(String, String, String)> {
-    let start = DOCS.find("### `[simulation]`").expect("docs/mps.md has the [simulation] table");
-    DOCS[start..]
-        .lines()
-        .skip_while(|line| !line.starts_with("| key |"))
-        .skip(2)
-        .take_while(|line| line.starts_with('|'))
-        .map(|line| {
-            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-            (cells[1].trim_matches('`').to_string(), cells[2].to_string(), cells[4].to_string())
-        })
+    rows_after(DOCS, "### `[simulation]`")
+        .into_iter()
+        .map(|cells| (cells[0].trim_matches('`').to_string(), cells[1].clone(), cells[3].clone()))
         .collect()
 }
 
@@ -124,7 +120,8 @@ fn the_documented_numeric_range_ends_are_where_the_validator_refuses() {
             match scene_with(&format!("{key} = {written}")) {
                 // The layer counts are refused with the walls' reason, naming the key.
                 Err(
-                    SceneError::OutOfRange { key: refused, .. } | SceneError::OpenWalls { key: refused, .. },
+                    SceneError::OutOfRange(RangeError { key: refused, .. })
+                    | SceneError::OpenWalls { key: refused, .. },
                 ) => {
                     assert_eq!(refused, format!("simulation.{key}"), "{key} = {written}")
                 }

@@ -26,7 +26,7 @@
 //! | [`height_field`] | the one interface of the three scenes and its vocabulary ([`Settings`], [`RowReport`], [`RowOutOfRange`]) | `blob`, `error`, `invariant`, `query` |
 //! | [`surge`] | eq. (7): per-row reconstruction in fixed point (z kernel, line window, row sums), splashes per slice, point heights | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `kernel`, `limits`, `noise`, `query`, `sampler` |
 //! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged | `blob`, `error`, `fixed_point`, `height_field`, `surge` |
-//! | [`whirlpool`] | log-spiral slices: the parameter plane (whole, or only its sampled cells: [`LeanWhirlpool`]), sampled through the baked per-cell map | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `surge` |
+//! | [`whirlpool`] | log-spiral slices: the parameter plane (whole, or in tiles held from their first use to their last: [`LeanWhirlpool`]), sampled through the baked per-cell map | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `surge` |
 //! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime | `error`, `limits`, `rng`, `surge` |
 //!
 //! Each module uses only those above it, so the imports form no circle. The scenes build on
@@ -127,7 +127,14 @@ mod tests {
                 include_str!("ripple/sample.rs"),
             ],
         ),
-        ("whirlpool", &[include_str!("whirlpool/mod.rs"), include_str!("whirlpool/lean.rs")]),
+        (
+            "whirlpool",
+            &[
+                include_str!("whirlpool/mod.rs"),
+                include_str!("whirlpool/lean.rs"),
+                include_str!("whirlpool/tiles.rs"),
+            ],
+        ),
         ("splashes", &[include_str!("splashes.rs")]),
     ];
 

@@ -3,7 +3,7 @@
 //! parameter plane, which evaluates only the plane cells its output cells sample.
 
 use super::Surge;
-use super::sums::{RowOut, RowSums, line_records, line_terms};
+use super::sums::{RowOut, RowSums, line_records, line_terms, one_pass};
 use super::window::{LINE_BATCH, gather};
 use crate::blob::ColumnRecord;
 use crate::fixed_point::mean_from_row_sums;
@@ -39,28 +39,8 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         sums.map(|s| if s.den == 0 { 0 } else { mean_from_row_sums(s.num, s.den) })
     }
 
-    /// Row `m`'s window at the current clock as its merged lines (each line's column records
-    /// and z weight), written to the start of `out`, if they are one batch and fit `out`: the
-    /// lines the row path sums (the same walk and [`gather`]). Their count, or `None` (then use
-    /// [`cells_or_empty_in_row`](Self::cells_or_empty_in_row)).
-    pub(crate) fn window_records(&self, m: usize, out: &mut [(&'a [ColumnRecord; N], i32)]) -> Option<usize> {
-        let m = m.min(M - 1) as u32;
-        let profiles = self.profiles;
-        let records = |frame| line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS);
-        let mut lines = self.window().lines::<M>(m);
-        let mut batch = [(RowOut::<N>::NO_COLUMNS, 0i32); LINE_BATCH];
-        let count = gather(&mut lines, &mut batch, records);
-        if !lines.is_done() || count > out.len() {
-            return None;
-        }
-        for (slot, pair) in out.iter_mut().zip(batch.iter().take(count)) {
-            *slot = *pair;
-        }
-        Some(count)
-    }
-
-    /// Cells `columns` (each below N) of a row whose window is `lines` (from
-    /// [`window_records`](Self::window_records)), exactly as [`row`](Self::row) computes them:
+    /// Cells `columns` (each below N) of a row whose window is `lines` (their column records
+    /// and z weights), exactly as [`row`](Self::row) computes them:
     /// each its height, or `None` where its window is empty.
     #[inline(always)]
     pub(crate) fn cells_of_lines<const C: usize>(
@@ -80,6 +60,74 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
             }
         }
         sums.map(|s| if s.den == 0 { None } else { Some(mean_from_row_sums(s.num, s.den)) })
+    }
+
+    /// Row `m`'s window at the current clock as its merged lines, each its frame and z weight
+    /// (4 bytes a line), written to the start of `out`, if they are one batch and fit `out`: the same
+    /// walk and [`gather`] as the row path. Their count, or `None`.
+    pub(crate) fn window_frames(&self, m: usize, out: &mut [(u16, u16)]) -> Option<usize> {
+        let m = m.min(M - 1) as u32;
+        let mut lines = self.window().lines::<M>(m);
+        let mut batch = [(0u16, 0i32); LINE_BATCH];
+        let count = gather(&mut lines, &mut batch, |frame| frame);
+        if !lines.is_done() || count > out.len() {
+            return None;
+        }
+        // Merged weights stay below 2^15 (`gather`), so they fit u16.
+        for (slot, &(frame, w)) in out.iter_mut().zip(batch.iter().take(count)) {
+            *slot = (frame, w as u16);
+        }
+        Some(count)
+    }
+
+    /// The column records and weights of `L` or fewer merged lines from
+    /// [`window_frames`](Self::window_frames), and how many.
+    #[inline(always)]
+    fn records_of_frames<const L: usize>(
+        &self,
+        lines: &[(u16, u16)],
+    ) -> ([(&'a [ColumnRecord; N], i32); L], usize) {
+        let profiles = self.profiles;
+        let mut out = [(RowOut::<N>::NO_COLUMNS, 0i32); L];
+        let mut count = 0;
+        for (slot, &(frame, w)) in out.iter_mut().zip(lines) {
+            *slot = (line_records::<N>(profiles, frame).unwrap_or(RowOut::<N>::NO_COLUMNS), w as i32);
+            count += 1;
+        }
+        (out, count)
+    }
+
+    /// Cells `span` of a row whose window is `lines` (at most `L`, from
+    /// [`window_frames`](Self::window_frames)) into `heights[span]`, exactly as
+    /// [`row`](Self::row) computes them (the same sums and division; 0 for an empty window);
+    /// the other entries of `heights` are left as they were. Returns the count of empty
+    /// windows. `L` must fit one pass ([`one_pass`]), else nothing is written and `None` is
+    /// returned.
+    #[inline(always)]
+    pub(crate) fn span_of_frames<const L: usize>(
+        &self,
+        lines: &[(u16, u16)],
+        span: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) -> Option<u32> {
+        if !one_pass(L) {
+            return None;
+        }
+        let (records, count) = self.records_of_frames::<L>(lines);
+        let mut out = RowOut { acc: None, empty_cells: 0 };
+        out.finish_span(records.get(..count).unwrap_or(&[]), span, heights);
+        Some(out.empty_cells)
+    }
+
+    /// [`cells_of_lines`](Self::cells_of_lines) for lines from
+    /// [`window_frames`](Self::window_frames) (at most `L`).
+    pub(crate) fn cells_of_frames<const L: usize, const C: usize>(
+        &self,
+        lines: &[(u16, u16)],
+        columns: [usize; C],
+    ) -> [Option<i16>; C] {
+        let (records, count) = self.records_of_frames::<L>(lines);
+        Self::cells_of_lines(records.get(..count).unwrap_or(&[]), columns)
     }
 
     /// [`cells_in_row`](Self::cells_in_row) with `None` where a cell's window is empty.

@@ -189,6 +189,56 @@ impl<const N: usize> RowOut<'_, N> {
         }
     }
 
+    /// The lines' sums and heights of the cells `span` (one pass: [`one_pass`] of the lines'
+    /// count), written to `heights[span]` only, counting empty windows: the whirlpool's tiles
+    /// of a plane row, which share a row buffer with other tiles. The register-blocked SIMD
+    /// pass writes whole [`CHUNK`]s, so a span not cut at them takes the scalar form (the
+    /// same integers).
+    #[cfg(not(target_arch = "arm"))]
+    #[inline(always)]
+    pub(super) fn finish_span(
+        &mut self,
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) {
+        if !span.start.is_multiple_of(CHUNK) || (!span.end.is_multiple_of(CHUNK) && span.end < N) {
+            for n in span.start.min(N)..span.end.min(N) {
+                let mut sums = RowSums::ZERO;
+                for &(p, w) in lines {
+                    if let Some(record) = p.get(n) {
+                        let (a, term) = line_terms(w, record.word());
+                        sums.add(a, term);
+                    }
+                }
+                self.store(n, sums, true, heights);
+            }
+            return;
+        }
+        self.add_lines(lines, span, false, true, heights);
+    }
+
+    /// The lines' sums and heights of the cells `span` (see the SIMD hosts' form): on the
+    /// Cortex-M4 one streamed pass of `lines.len()` lines, without the row path's grouping.
+    #[cfg(target_arch = "arm")]
+    #[inline(always)]
+    pub(super) fn finish_span(
+        &mut self,
+        lines: &[(&[ColumnRecord; N], i32)],
+        span: core::ops::Range<usize>,
+        heights: &mut [i16; N],
+    ) {
+        macro_rules! pass {
+            ($($r:literal),*) => {
+                match lines.len() {
+                    $($r => self.stream::<$r, false, true>(lines, span, heights),)*
+                    _ => self.add_lines(lines, span, false, true, heights),
+                }
+            };
+        }
+        pass!(1, 2, 3, 4, 5, 6, 7)
+    }
+
     /// The last step for one cell: divide (`finish`) or keep the partial sums.
     #[inline(always)]
     fn store(&mut self, n: usize, sums: RowSums, finish: bool, heights: &mut [i16; N]) {

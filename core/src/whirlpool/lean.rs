@@ -1,49 +1,55 @@
-//! The whirlpool in a few KiB: [`LeanWhirlpool`] gives [`Whirlpool`](super::Whirlpool)'s heights
-//! bit for bit without holding its parameter plane.
+//! The whirlpool in 16 KiB: [`LeanWhirlpool`] gives [`Whirlpool`](super::Whirlpool)'s heights
+//! bit for bit without holding its whole parameter plane.
 //!
-//! Every output row crosses nearly every κ, so no band of plane rows serves a row of output;
-//! but each plane cell is sampled by only one to three neighbouring output rows. So
+//! Every output row crosses nearly every κ, so no band of whole plane rows serves a row of
+//! output; but each plane cell is sampled by only one to a few neighbouring output rows. So
 //! [`HeightField::set_clock`] keeps, per plane row, only its window's merged lines (up to
-//! [`PLANE_LINES`] column-record pointers with their z weights, 8 bytes each), and an output
-//! cell evaluates the two pairs of plane cells it samples from them, exactly as the plane's
-//! own row would (the same lines, merging, terms and division as [`Surge::row`]'s single-cell
-//! path). 7.7 KiB instead of 34 KiB at 128 × 128 × 128; about 1.7 times the instructions of
-//! the whole plane: each sampled plane cell is evaluated about twice (7 509 annulus cells
-//! sample 12 796 distinct plane cells, four each), each with its own division.
+//! [`PLANE_LINES`] frames with their z weights, 4 bytes each), and the plane is held in tiles
+//! of a few columns, each computed (the row path's sums and division over its columns) when
+//! an output row first samples it and kept in a pool row until its last use (`tiles`). A
+//! tile without a pool row, or with an empty window, is evaluated cell by cell from its
+//! lines, exactly as the plane's row would hold it (the row path's single-cell form).
 
 use fixed::types::U16F16;
 
 use zerocopy::little_endian::U32;
 
-use crate::blob::{Blob, ColumnRecord, OUTSIDE_ANNULUS, Scene};
+use crate::blob::{Blob, OUTSIDE_ANNULUS};
 use crate::error::SettingsError;
-use crate::fixed_point::Q16_ONE;
 use crate::height_field::HeightField;
 use crate::height_field::{RowOutOfRange, RowReport, Settings};
 use crate::invariant::held;
 use crate::surge::Surge;
 
-use super::{column_pair, rounded_height};
+use super::tiles::{DEFAULT_TILE_ROWS, Tiles};
+use super::{PLANE_LINES, Taps, WALK, blend, mark_empty, plane_of, rounded_height, taps, taps_total};
 
-/// Merged lines kept per plane row (the paper's plane window holds 5 lines: real slices
-/// k − 1, k, k + 1 and the inserted ones between); a row with more is evaluated through its
-/// whole window walk instead.
-pub const PLANE_LINES: usize = 6;
-
-/// [`LeanWhirlpool`]'s `counts` entry of a plane row whose window does not fit `PLANE_LINES`.
-const WALK: u8 = u8::MAX;
-
-/// The whirlpool animation for an `N × M` output mesh and `K` spiral slices, without its
-/// parameter plane (see the module docs): the same heights as [`Whirlpool`](super::Whirlpool).
+/// The whirlpool animation for an `N × M` output mesh and `K` spiral slices, without the
+/// whole parameter plane: the same heights as [`Whirlpool`](super::Whirlpool), with `R` pool
+/// rows per column block for the plane's tiles (see the module docs; a tile that finds none
+/// free is evaluated cell by cell, exactly, at several times the instructions:
+/// [`uncached_tiles`](Self::uncached_tiles) says how many).
+///
+/// RAM: `size_of::<LeanWhirlpool<N, M, K, R>>()`, about `2 R N + 16 R + 37 K + N + 0.6 KiB`
+/// bytes (15.2 KiB at 128 × 128 × 128 with the default R; the README's memory table gives
+/// it).
 #[derive(Debug, Clone)]
-pub struct LeanWhirlpool<'a, const N: usize, const M: usize, const K: usize> {
+pub struct LeanWhirlpool<
+    'a,
+    const N: usize,
+    const M: usize,
+    const K: usize,
+    const R: usize = DEFAULT_TILE_ROWS,
+> {
     plane_animator: Surge<'a, N, K, K>,
     /// The blob's per-cell map, `(c, κ)` of each output cell, row-major.
     map: &'a [[U32; 2]],
-    /// Per plane row at the current clock, its window's merged lines, each its column records
-    /// and z weight (`counts` of them; [`WALK`] for a window that does not fit).
-    lines: [[(&'a [ColumnRecord; N], i32); PLANE_LINES]; K],
+    /// Per plane row at the current clock, its window's merged lines (frame and z weight),
+    /// `counts` of them ([`WALK`] for a window that does not fit).
+    lines: [[(u16, u16); PLANE_LINES]; K],
     counts: [u8; K],
+    /// The plane's tiles sampled at the current clock.
+    tiles: Tiles<N, K, R>,
     /// Which cells of the row last computed sampled only empty plane cells (only written for
     /// a row with such cells: `any_empty` says whether it has).
     last_empty: [bool; N],
@@ -51,27 +57,18 @@ pub struct LeanWhirlpool<'a, const N: usize, const M: usize, const K: usize> {
     any_empty: bool,
 }
 
-impl<'a, const N: usize, const M: usize, const K: usize> LeanWhirlpool<'a, N, M, K> {
+impl<'a, const N: usize, const M: usize, const K: usize, const R: usize> LeanWhirlpool<'a, N, M, K, R> {
     /// Builds the whirlpool animator: checks the scene, the output rows against the map and
-    /// the parameter plane's surging animator.
+    /// the parameter plane's surging animator, and gives the plane's tiles their pool rows
+    /// (one pass over the map).
     pub fn new(blob: Blob<&'a [u8]>, settings: Settings) -> Result<Self, SettingsError> {
-        let scene = *blob.scene();
-        if !matches!(scene, Scene::Whirlpool { .. }) {
-            return Err(SettingsError::SceneMismatch { blob: scene.name(), animator: "whirlpool" });
-        }
-        let rows = blob.fields().rows as u32;
-        if rows != M as u32 {
-            return Err(SettingsError::SizeMismatch {
-                what: "rows (the per-cell map)",
-                blob: rows,
-                animator: M as u32,
-            });
-        }
+        let (plane_animator, map) = plane_of::<N, M, K>(blob, settings)?;
         Ok(LeanWhirlpool {
-            plane_animator: Surge::with_noise_table(blob, settings, 0)?,
-            map: blob.whirlpool_cells(),
-            lines: [[(NoColumns::<N>::RECORDS, 0); PLANE_LINES]; K],
-            counts: [0; K],
+            plane_animator,
+            map,
+            lines: [[(0, 0); PLANE_LINES]; K],
+            counts: [WALK; K],
+            tiles: Tiles::new(map),
             last_empty: [false; N],
             any_empty: false,
         })
@@ -81,58 +78,78 @@ impl<'a, const N: usize, const M: usize, const K: usize> LeanWhirlpool<'a, N, M,
     pub fn plane_animator(&self) -> &Surge<'a, N, K, K> {
         &self.plane_animator
     }
+
+    /// How many of the plane's tiles found no free pool row at construction (their cells are
+    /// evaluated one by one, at several times the instructions): 0 when `R` suffices.
+    pub fn uncached_tiles(&self) -> usize {
+        self.tiles.uncached()
+    }
 }
 
-/// Empty column records, the filler of unused line slots.
-struct NoColumns<const N: usize>;
-
-impl<const N: usize> NoColumns<N> {
-    const RECORDS: &'static [ColumnRecord; N] = &[ColumnRecord::new(0, 0); N];
-}
-
-impl<const N: usize, const M: usize, const K: usize> LeanWhirlpool<'_, N, M, K> {
-    /// Plane cells `[i0, i1]` of plane row `k` at the current clock, exactly as the plane's
-    /// row would hold them: each its height, or `None` where its window is empty.
-    #[inline(always)]
+impl<const N: usize, const M: usize, const K: usize, const R: usize> LeanWhirlpool<'_, N, M, K, R> {
+    /// Plane cells `[i0, i1]` of plane row `k` evaluated one by one, exactly as the plane's
+    /// row holds them: each its height, or `None` where its window is empty.
+    #[inline(never)]
     fn plane_pair(&self, k: usize, i0: usize, i1: usize) -> [Option<i16>; 2] {
         let count = self.counts.get(k).copied().unwrap_or(WALK);
         match self.lines.get(k).and_then(|lines| lines.get(..count as usize)) {
-            Some(lines) if count != WALK => Surge::<N, K, K>::cells_of_lines(lines, [i0, i1]),
+            Some(lines) if count != WALK => {
+                self.plane_animator.cells_of_frames::<PLANE_LINES, 2>(lines, [i0, i1])
+            }
             _ => self.plane_animator.cells_or_empty_in_row(k, [i0, i1]),
         }
     }
-}
 
-/// The Q32 total of a cell's taps of non-zero weight outside empty windows, `None` if there
-/// is none (the cell then shows the rest level).
-#[inline(never)]
-fn taps_total(taps: [Option<i16>; 4], fi: i64, fk: i64) -> Option<i64> {
-    let q = Q16_ONE as i64;
-    let weights = [(q - fi) * (q - fk), fi * (q - fk), (q - fi) * fk, fi * fk];
-    let mut total = 0i64;
-    let mut filled = false;
-    for (v, w) in taps.into_iter().zip(weights) {
-        if let Some(v) = v
-            && w != 0
-        {
-            total += w * v as i64;
-            filled = true;
+    /// A cell's Q32 total when its taps' tiles are not all held clean: computes them, or
+    /// evaluates the taps one by one ([`plane_pair`](Self::plane_pair)) where a tile has no
+    /// pool row or an empty window; `None` if every tap of non-zero weight is empty.
+    #[inline(never)]
+    fn cell_total(&mut self, c: u32, kappa: u32) -> Option<i64> {
+        let t = &taps::<N, K>(c, kappa)?;
+        if let Some(total) = self.tiled_total(t) {
+            return Some(total);
         }
+        let ([h00, h01], [h10, h11]) = (self.plane_pair(t.k0, t.i0, t.i1), self.plane_pair(t.k1, t.i0, t.i1));
+        taps_total([h00, h01, h10, h11], t.fi as i64, t.fk as i64)
     }
-    filled.then_some(total)
+
+    /// A cell's Q32 total through the tiles (computing those not held), `None` if a tap's
+    /// tile has no pool row or an empty window.
+    #[inline(always)]
+    fn tiled_total(&mut self, t: &Taps) -> Option<i64> {
+        let width = Tiles::<N, K, R>::WIDTH;
+        let (b0, b1) = (t.i0 / width, t.i1 / width);
+        // Each height read as soon as its tile is held (the next tile may take its pool row).
+        let mut tap = |k: usize, block: usize, i: usize| -> Option<i16> {
+            let (plane_animator, lines, counts) = (&self.plane_animator, &self.lines, &self.counts);
+            let row = self.tiles.clean_row(k, block, |columns, row| {
+                let count = counts.get(k).copied().filter(|&c| c != WALK)?;
+                let lines = lines.get(k)?.get(..count as usize)?;
+                plane_animator.span_of_frames::<PLANE_LINES>(lines, columns, row)
+            })?;
+            row.get(i).copied()
+        };
+        let heights =
+            [tap(t.k0, b0, t.i0)?, tap(t.k0, b1, t.i1)?, tap(t.k1, b0, t.i0)?, tap(t.k1, b1, t.i1)?];
+        Some(blend(heights, t.fi, t.fk))
+    }
 }
 
-impl<const N: usize, const M: usize, const K: usize> HeightField<N> for LeanWhirlpool<'_, N, M, K> {
+impl<const N: usize, const M: usize, const K: usize, const R: usize> HeightField<N>
+    for LeanWhirlpool<'_, N, M, K, R>
+{
     fn rows(&self) -> usize {
         M
     }
 
-    /// Slice sampling, then each plane row's merged lines.
+    /// Slice sampling, then each plane row's merged lines; no plane cell yet (the rows compute
+    /// the tiles they sample).
     fn set_clock(&mut self, tau: U16F16) {
         self.plane_animator.set_clock(tau);
         for (k, (lines, count)) in self.lines.iter_mut().zip(self.counts.iter_mut()).enumerate() {
-            *count = self.plane_animator.window_records(k, lines).map_or(WALK, |c| c as u8);
+            *count = self.plane_animator.window_frames(k, lines).map_or(WALK, |c| c as u8);
         }
+        self.tiles.clear();
     }
 
     /// Takes effect at the next [`set_clock`](HeightField::set_clock).
@@ -150,44 +167,26 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for LeanWhir
             return Err(RowOutOfRange { row: m as u32, rows: M as u32 });
         }
         // The map holds M × N cells (checked at construction).
-        let entries = held(self.map.get(m * N..(m + 1) * N), &[], "the map holds every output row");
-        const Q: i32 = Q16_ONE as i32;
+        let map = self.map;
+        let entries = held(map.get(m * N..(m + 1) * N), &[], "the map holds every output row");
         let mut report = RowReport::default();
         self.any_empty = false;
         for (n, (h, [c, kappa])) in heights.iter_mut().zip(entries).enumerate() {
             let (c, kappa) = (c.get(), kappa.get());
-            *h = 0;
             if c == OUTSIDE_ANNULUS {
+                *h = 0;
                 continue;
             }
-            // The map was checked at parse: c <= (N − 1)·2^16 and κ < K, so k0 < K; row K
-            // wraps to row 0.
-            let (i0, i1, fi) = column_pair::<N>(c);
-            let k0 = (kappa >> 16) as usize;
-            let k1 = if k0 + 1 >= K { 0 } else { k0 + 1 };
-            let fk = (kappa & 0xFFFF) as i32;
-            let ([h00, h01], [h10, h11]) = (self.plane_pair(k0, i0, i1), self.plane_pair(k1, i0, i1));
-            let total = match (h00, h01, h10, h11) {
-                // No empty window: a = h0 · (2^16 − f) + h1 · f is exact in wrapping i32
-                // (between h0 · 2^16 and h1 · 2^16); the blend of the two rows (below 2^47)
-                // takes two 32 × 32-bit products.
-                (Some(h00), Some(h01), Some(h10), Some(h11)) => {
-                    let fi = fi as i32;
-                    let a0 = (h00 as i32).wrapping_mul(Q - fi).wrapping_add((h01 as i32).wrapping_mul(fi));
-                    let a1 = (h10 as i32).wrapping_mul(Q - fi).wrapping_add((h11 as i32).wrapping_mul(fi));
-                    a0 as i64 * (Q - fk) as i64 + a1 as i64 * fk as i64
-                }
-                _ => match taps_total([h00, h01, h10, h11], fi, fk as i64) {
+            // The map was checked at parse: c <= (N − 1)·2^16 and κ < K.
+            let (i0, k0) = ((c >> 16) as usize, (kappa >> 16) as usize);
+            let held = self.tiles.held_taps(i0, k0);
+            let total = match held {
+                Some(heights) => blend(heights, (c & 0xFFFF) as i32, (kappa & 0xFFFF) as i32),
+                None => match self.cell_total(c, kappa) {
                     Some(total) => total,
                     None => {
-                        if !self.any_empty {
-                            self.last_empty = [false; N];
-                            self.any_empty = true;
-                        }
-                        if let Some(e) = self.last_empty.get_mut(n) {
-                            *e = true;
-                        }
-                        report.empty_cells += 1;
+                        *h = 0;
+                        mark_empty(&mut self.last_empty, &mut self.any_empty, &mut report, n);
                         continue;
                     }
                 },

@@ -5,7 +5,7 @@
 
 use waveslice_core::blob::{Blob, OUTSIDE_ANNULUS, Scene};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{HeightField, Ripple, Settings, SettingsError, Surge, Whirlpool};
+use waveslice_core::{HeightField, LeanWhirlpool, Ripple, Settings, SettingsError, Surge, Whirlpool};
 use waveslice_frames::{FrameScales, FrameSequence, SurfaceFrame};
 use waveslice_tests::{bake_or_panic, rescene, small_scene};
 
@@ -248,4 +248,47 @@ fn animators_refuse_blobs_of_another_scene_and_too_small_capacities() {
         Whirlpool::<N, 16, K>::new(spiral_blob, settings).err(),
         Some(SettingsError::SizeMismatch { blob: 32, animator: 16, .. })
     ));
+}
+
+/// The lean whirlpool's tiles against the whole plane, bit for bit: rows in order (with the
+/// plane's empty-cell report), reversed and strided (tiles evicted before their last use are
+/// computed again), with the default pool and with one pool row per block, where most tiles
+/// find none and are evaluated cell by cell.
+#[test]
+fn the_lean_whirlpool_equals_the_whole_plane_in_any_row_order_and_pool() {
+    let surge = surge_bytes();
+    let map = whirlpool_map(N, N, K, 15.0 / 128.0, 25.0 / 128.0);
+    let spiral = rescene(&surge, whirlpool_scene(), &[], Some(&map), None);
+    let blob = Blob::new_checked(&spiral[..]).unwrap();
+    let settings = Settings::from_blob(&blob);
+    let mut plane = Box::new(Whirlpool::<N, N, K>::new(blob, settings).unwrap());
+    let mut lean = Box::new(LeanWhirlpool::<N, N, K>::new(blob, settings).unwrap());
+    let mut one_row = Box::new(LeanWhirlpool::<N, N, K, 1>::new(blob, settings).unwrap());
+    assert_eq!(lean.uncached_tiles(), 0, "the default pool holds this spiral's tiles");
+    assert!(one_row.uncached_tiles() > 0, "one pool row per block cannot hold them");
+    let reversed: Vec<usize> = (0..N).rev().collect();
+    let strided: Vec<usize> = (0..N).map(|i| i * 7 % N).collect();
+    for tau in CLOCKS {
+        let (mut want, mut got) = ([0i16; N], [0i16; N]);
+        for animator in [&mut *lean as &mut dyn HeightField<N>, &mut *one_row] {
+            plane.set_clock(U16F16::from_bits(tau));
+            animator.set_clock(U16F16::from_bits(tau));
+            for m in 0..N {
+                let expected = plane.row(m, &mut want).unwrap();
+                assert_eq!(animator.row(m, &mut got).unwrap(), expected, "row {m} at tau = {tau}");
+                assert_eq!(got, want, "row {m} at tau = {tau}");
+                for n in 0..N {
+                    assert_eq!(animator.last_row_empty(n), plane.last_row_empty(n), "cell ({n}, {m})");
+                }
+            }
+        }
+        let whole = field(&mut *plane, tau);
+        for order in [&reversed, &strided] {
+            lean.set_clock(U16F16::from_bits(tau));
+            for &m in order {
+                lean.row(m, &mut got).unwrap();
+                assert_eq!(got, whole[m], "row {m} out of order at tau = {tau}");
+            }
+        }
+    }
 }

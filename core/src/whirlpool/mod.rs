@@ -75,6 +75,9 @@ pub struct Whirlpool<'a, const N: usize, const M: usize, const K: usize> {
     plane: [[i16; N]; K],
     /// Whether a plane row has an empty window (then its taps check for [`EMPTY`]).
     has_empty: [bool; K],
+    /// Per plane row, the columns `lo..hi` some output cell samples (from the map, at
+    /// construction): the rest of the row is never reconstructed.
+    spans: [(u16, u16); K],
     /// Which cells of the row last computed sampled only empty plane cells (only written for
     /// a row with such cells: `any_empty` says whether it has).
     last_empty: [bool; N],
@@ -92,6 +95,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
             map,
             plane: [[0; N]; K],
             has_empty: [false; K],
+            spans: sampled_spans::<N, K>(map),
             last_empty: [false; N],
             any_empty: false,
         })
@@ -192,6 +196,21 @@ fn mark_empty<const N: usize>(
     report.empty_cells += 1;
 }
 
+/// Per plane row, the columns `lo..hi` the map's cells sample (both taps of each).
+fn sampled_spans<const N: usize, const K: usize>(map: &[[U32; 2]]) -> [(u16, u16); K] {
+    let mut spans = [(u16::MAX, 0u16); K];
+    for t in map.iter().filter_map(|&[c, kappa]| taps::<N, K>(c.get(), kappa.get())) {
+        for k in [t.k0, t.k1] {
+            if let Some((lo, hi)) = spans.get_mut(k) {
+                // Columns are below N <= MAX_COLUMNS < 2^16.
+                *lo = (*lo).min(t.i0 as u16);
+                *hi = (*hi).max(t.i1 as u16 + 1);
+            }
+        }
+    }
+    spans.map(|(lo, hi)| if lo > hi { (0, 0) } else { (lo, hi) })
+}
+
 /// A cell of [`Whirlpool`]'s row tap by tap (at the plane's last column, or next to an empty
 /// window): the Q32 total of its taps of non-zero weight outside empty windows, `None` if
 /// there is none (the cell then shows the rest level).
@@ -232,7 +251,8 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
         self.plane_animator.set_clock(tau);
         for (r, (row, has_empty)) in self.plane.iter_mut().zip(self.has_empty.iter_mut()).enumerate() {
             // r < K, the plane's rows.
-            let report = self.plane_animator.row(r, row);
+            let (lo, hi) = self.spans.get(r).map_or((0, 0), |&(lo, hi)| (lo as usize, hi as usize));
+            let report = self.plane_animator.row_span(r, lo..hi, row);
             debug_assert!(report.is_ok(), "invariant broken: the plane has K rows");
             let empty_cells = report.map_or(0, |report| report.empty_cells);
             *has_empty = empty_cells > 0;

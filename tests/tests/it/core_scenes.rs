@@ -252,8 +252,9 @@ fn animators_refuse_blobs_of_another_scene_and_too_small_capacities() {
 
 /// The lean whirlpool's tiles against the whole plane, bit for bit: rows in order (with the
 /// plane's empty-cell report), reversed and strided (tiles evicted before their last use are
-/// computed again), with the default pool and with one pool row per block, where most tiles
-/// find none and are evaluated cell by cell.
+/// computed again), with a pool row per plane row (every tile finds one), the default pool
+/// (too small for this spiral at 32 columns: some tiles are evaluated cell by cell) and one
+/// pool row per block (most are).
 #[test]
 fn the_lean_whirlpool_equals_the_whole_plane_in_any_row_order_and_pool() {
     let surge = surge_bytes();
@@ -262,15 +263,16 @@ fn the_lean_whirlpool_equals_the_whole_plane_in_any_row_order_and_pool() {
     let blob = Blob::new_checked(&spiral[..]).unwrap();
     let settings = Settings::from_blob(&blob);
     let mut plane = Box::new(Whirlpool::<N, N, K>::new(blob, settings).unwrap());
-    let mut lean = Box::new(LeanWhirlpool::<N, N, K>::new(blob, settings).unwrap());
+    let mut lean = Box::new(LeanWhirlpool::<N, N, K, K>::new(blob, settings).unwrap());
+    let mut default = Box::new(LeanWhirlpool::<N, N, K>::new(blob, settings).unwrap());
     let mut one_row = Box::new(LeanWhirlpool::<N, N, K, 1>::new(blob, settings).unwrap());
-    assert_eq!(lean.uncached_tiles(), 0, "the default pool holds this spiral's tiles");
-    assert!(one_row.uncached_tiles() > 0, "one pool row per block cannot hold them");
+    assert_eq!(lean.uncached_tiles(), 0, "a pool row per plane row holds every tile");
+    assert!(one_row.uncached_tiles() > default.uncached_tiles(), "one pool row per block holds fewer");
     let reversed: Vec<usize> = (0..N).rev().collect();
     let strided: Vec<usize> = (0..N).map(|i| i * 7 % N).collect();
     for tau in CLOCKS {
         let (mut want, mut got) = ([0i16; N], [0i16; N]);
-        for animator in [&mut *lean as &mut dyn HeightField<N>, &mut *one_row] {
+        for animator in [&mut *lean as &mut dyn HeightField<N>, &mut *default, &mut *one_row] {
             plane.set_clock(U16F16::from_bits(tau));
             animator.set_clock(U16F16::from_bits(tau));
             for m in 0..N {

@@ -259,6 +259,8 @@ mod paper {
         let whirlpool = field_digest(&mut *animator);
         let mut lean =
             Box::new(LeanWhirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob)).unwrap());
+        // The default pool holds every tile of the paper's spiral from its first use to its last.
+        assert_eq!(lean.uncached_tiles(), 0, "tiles evaluated cell by cell");
         assert_eq!(
             field_digest(&mut *lean),
             whirlpool,

@@ -72,7 +72,7 @@ pub const WAVESLICE_RIPPLE_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD
     + 24;
 /// Size in bytes of `WavesliceWhirlpool`.
 pub const WAVESLICE_WHIRLPOOL_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD
-    + 4 * WAVESLICE_WHIRLPOOL_SLICES
+    + 8 * WAVESLICE_WHIRLPOOL_SLICES
     + 596
     + 2 * WAVESLICE_WHIRLPOOL_COLUMNS * WAVESLICE_WHIRLPOOL_SLICES
     + WAVESLICE_WHIRLPOOL_SLICES
@@ -103,7 +103,7 @@ pub(crate) const fn ripple_storage_size(n: usize, m: usize, k: usize, d: usize, 
 
 /// [`WAVESLICE_WHIRLPOOL_STORAGE_SIZE`] for other sizes.
 pub(crate) const fn whirlpool_storage_size(n: usize, k: usize) -> usize {
-    WAVESLICE_HANDLE_OVERHEAD + 4 * k + 596 + 2 * n * k + k + n + 12
+    WAVESLICE_HANDLE_OVERHEAD + 8 * k + 596 + 2 * n * k + k + n + 12
 }
 
 /// [`WAVESLICE_SPLASHES_STORAGE_SIZE`] for another capacity.

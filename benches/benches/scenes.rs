@@ -2,7 +2,7 @@
 //! K = 256, ripple 128 × 128 with K = 256 and two directions at ±15°, whirlpool 128 × 128
 //! with K = 128, on the synthetic scene with each scene's Table 4 noise; and the small-RAM
 //! forms the Cortex-M4 budget uses: the ripple with a ring of two column blocks per slot (19
-//! rows) and the whirlpool without its plane (`LeanWhirlpool`).
+//! rows) and the whirlpool with its plane in tiles (`LeanWhirlpool`).
 //!
 //! `cargo bench -p waveslice-benches --bench scenes`
 
@@ -66,7 +66,7 @@ fn scenes(c: &mut Criterion) {
     frame(c, "scene whirlpool 128x128 K=128", &mut *animator);
     let mut animator =
         Box::new(LeanWhirlpool::<N, N, 128>::new(blob, Settings::from_blob(&blob)).expect("whirlpool"));
-    frame(c, "scene whirlpool 128x128 K=128, no plane (LeanWhirlpool)", &mut *animator);
+    frame(c, "scene whirlpool 128x128 K=128, plane in tiles (LeanWhirlpool)", &mut *animator);
 }
 
 criterion_group!(benches, scenes);

@@ -65,7 +65,11 @@ fn plane_of<'a, const N: usize, const M: usize, const K: usize>(
     Ok((Surge::with_noise_table(blob, settings, 0)?, blob.whirlpool_cells()))
 }
 
-/// The whirlpool animation for an `N × M` output mesh and `K` spiral slices.
+/// The whirlpool animation for an `N × M` output mesh and `K` spiral slices, with its whole
+/// parameter plane (the fewest instructions; [`LeanWhirlpool`] for 16 KiB).
+///
+/// RAM: `size_of::<Whirlpool<N, M, K>>()`, about `2 N K + 9 K + N + 0.6 KiB` bytes (34 648 B at
+/// 128 × 128 × 128).
 #[derive(Debug, Clone)]
 pub struct Whirlpool<'a, const N: usize, const M: usize, const K: usize> {
     plane_animator: Surge<'a, N, K, K>,

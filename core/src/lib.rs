@@ -28,6 +28,7 @@
 //! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged | `blob`, `error`, `fixed_point`, `height_field`, `surge` |
 //! | [`whirlpool`] | log-spiral slices: the parameter plane (whole, or only its sampled cells: [`LeanWhirlpool`]), sampled through the baked per-cell map | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `surge` |
 //! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime | `error`, `limits`, `rng`, `surge` |
+//! | [`foam`] | foam intensity on a coarse grid: steep crests of any height field's rows and splash particles as sources, decay, upsampled rows | `error`, `height_field`, `invariant`, `limits`, `query`, `surge` |
 //!
 //! Each module uses only those above it, so the imports form no circle. The scenes build on
 //! the [`Surge`]: a ripple direction and the whirlpool's parameter plane are each one.
@@ -54,6 +55,7 @@
 pub mod blob;
 pub mod error;
 pub mod fixed_point;
+pub mod foam;
 pub mod height_field;
 mod invariant;
 pub mod kernel;
@@ -69,8 +71,9 @@ pub mod surge;
 pub mod whirlpool;
 
 pub use blob::{Blob, FramePolicy};
-pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, SplashError, UnknownName};
+pub use error::{BlobError, EmitError, FoamError, Found, ProfileError, SettingsError, SplashError, UnknownName};
 pub use fixed;
+pub use foam::{Foam, FoamMesh, FoamSettings};
 pub use height_field::{HeightField, RowOutOfRange, RowReport, Settings};
 pub use query::{QueryError, QueryPoint, SlopeScale};
 pub use ripple::Ripple;
@@ -129,6 +132,7 @@ mod tests {
         ),
         ("whirlpool", &[include_str!("whirlpool/mod.rs"), include_str!("whirlpool/lean.rs")]),
         ("splashes", &[include_str!("splashes.rs")]),
+        ("foam", &[include_str!("foam.rs")]),
     ];
 
     /// The modules a file's code (not its comments or its test module) names as `crate::…`.

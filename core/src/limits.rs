@@ -138,6 +138,14 @@ range_limit!(
     /// velocity plus the jitter saturates rather than wraps.
     MAX_SPLASH_JITTER: u32 = 0..=1073741824; SPLASH_JITTER_RANGE + " height quanta per second"
 );
+range_limit!(
+    /// Steepest foam threshold, a slope of 256 (rise over run, Q16.16: 2^24), so that its
+    /// square and the squared slopes of a row stay far inside `u64`.
+    MAX_FOAM_SLOPE_Q16: u32 = 1..=16777216; FOAM_SLOPE_RANGE + " (Q16.16 slope)"
+);
+
+/// Largest splash radius of the foam grid, coarse cells: a splash foams at most 17 × 17 cells.
+pub const MAX_FOAM_SPLASH_RADIUS: u8 = 8;
 
 #[cfg(test)]
 mod tests {

@@ -200,7 +200,7 @@ impl SlopeScale {
 
 /// A slope in Q16.16 from a height difference `dh` (quanta) over `span` cells (1 or 2) and a
 /// scale (Q32): `round(dh · scale / (span · 2^16))`, half up, clamped to ±32 768.
-const fn slope_q16(dh: i32, span: u32, scale_q32: u64) -> i64 {
+pub(crate) const fn slope_q16(dh: i32, span: u32, scale_q32: u64) -> i64 {
     let scale = if scale_q32 > SCALE_LIMIT_Q32 { SCALE_LIMIT_Q32 } else { scale_q32 };
     // |dh| < 2^16 for i16 heights, scale <= 2^45: the product stays below 2^61.
     let g = div_round_half_up(dh as i64 * scale as i64, (if span == 0 { 1 } else { span }) << 16);

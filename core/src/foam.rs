@@ -7,12 +7,16 @@
 //! - **Steep crests.** A cell of a row a scene produced foams when its surface slope
 //!   `|∇h|` (the differences [`HeightField::normals_row`] uses: central inside, one-sided at
 //!   the mesh's edges, scaled by the scene's [`SlopeScale`]) exceeds
-//!   [`FoamSettings::steep_from_q16`] and the cell stands at least
-//!   [`FoamSettings::crest_above`] quanta above the rest level: the upper half of a steepening
-//!   front, where a real crest spills, not the trough in front of it. The source grows linearly
-//!   in `|∇h|²` from 0 there to 255 at [`FoamSettings::steep_full_q16`]. Any [`HeightField`]
-//!   feeds it, so a layer that adds disturbances to a scene's rows (and is itself a
-//!   `HeightField`) feeds its steep fronts too.
+//!   [`FoamSettings::steep_from_q16`] and the surface bends down there: the slope falls by at
+//!   least [`FoamSettings::crest_bend_q16`] across the cell (the second differences along x
+//!   and z, summed; negative on the crest side of a front, positive on its trough side). So
+//!   the upper half of a steepening front foams, where a real crest spills, not the trough in
+//!   front of it, whatever the water's mean level there (a sloshing tank tilts its whole
+//!   surface). A cell must also stand at least [`FoamSettings::crest_above`] quanta above the
+//!   rest level (`i16::MIN`: anywhere). The source grows linearly in `|∇h|²` from 0 at the
+//!   threshold to 255 at [`FoamSettings::steep_full_q16`]. Any [`HeightField`] feeds it, so a
+//!   layer that adds disturbances to a scene's rows (and is itself a `HeightField`) feeds its
+//!   steep fronts too.
 //! - **Splashes.** Each splash particle the bake stored (eq. 4's "splash-like" particles at
 //!   crest tips, which the animator places per real slice) leaves [`FoamSettings::splash`] in
 //!   the coarse cells within [`FoamSettings::splash_radius`] of it.
@@ -50,7 +54,12 @@ pub struct FoamSettings {
     pub steep_from_q16: u32,
     /// Slope at which a crest cell foams fully (255), up to [`MAX_FOAM_SLOPE_Q16`].
     pub steep_full_q16: u32,
-    /// Lowest height, quanta from the rest level, at which a steep cell counts as a crest.
+    /// Least fall of the slope across one cell (the summed second differences along x and z,
+    /// as a slope, Q16.16) at which a steep cell counts as the crest side of its front, up to
+    /// [`MAX_FOAM_SLOPE_Q16`] (0: any cell that does not bend up).
+    pub crest_bend_q16: u32,
+    /// Lowest height, quanta from the rest level, at which a steep cell counts as a crest
+    /// (`i16::MIN`: any height).
     pub crest_above: i16,
     /// Share of the foam kept per step, in 256ths (0: gone after one step, 255: the slowest).
     pub decay: u8,
@@ -74,6 +83,9 @@ impl FoamSettings {
         }
         if self.steep_from_q16 == 0 || self.steep_from_q16 >= self.steep_full_q16 {
             return Err(out("steep_from_q16", self.steep_from_q16, "1 to below steep_full_q16 (Q16.16)"));
+        }
+        if self.crest_bend_q16 > MAX_FOAM_SLOPE_Q16 {
+            return Err(out("crest_bend_q16", self.crest_bend_q16, "0..=16777216 (Q16.16 slope)"));
         }
         if self.splash_radius > MAX_FOAM_SPLASH_RADIUS {
             return Err(out("splash_radius", u32::from(self.splash_radius), "0..=8 coarse cells"));
@@ -189,16 +201,28 @@ impl<const X: usize, const Z: usize> Foam<X, Z> {
         }
         self.decay();
         let (mut below, mut centre, mut above) = ([0i16; N], [0i16; N], [0i16; N]);
+        let (mut below_empty, mut centre_empty, mut above_empty) = ([false; N], [false; N], [false; N]);
+        let read = |field: &mut H, m: usize, heights: &mut [i16; N], empty: &mut [bool; N]| {
+            let ok = field.row(m, heights).is_ok();
+            for (n, e) in empty.iter_mut().enumerate() {
+                *e = field.last_row_empty(n);
+            }
+            ok
+        };
         // Rows below `rows` exist: `row` cannot fail for them.
-        let ok = field.row(0, &mut centre).is_ok();
+        let ok = read(field, 0, &mut centre, &mut centre_empty);
         debug_assert!(ok, "invariant broken: row 0 of a checked mesh exists");
         for m in 0..rows {
-            let has_above = m + 1 < rows && field.row(m + 1, &mut above).is_ok();
-            let b: &[i16] = if m > 0 { &below } else { &centre };
-            let a: &[i16] = if has_above { &above } else { &centre };
-            self.mark_row(m, [b, &centre, a])?;
+            let has_above = m + 1 < rows && read(field, m + 1, &mut above, &mut above_empty);
+            let (b, be): (&[i16], &[bool]) =
+                if m > 0 { (&below, &below_empty) } else { (&centre, &centre_empty) };
+            let (a, ae): (&[i16], &[bool]) =
+                if has_above { (&above, &above_empty) } else { (&centre, &centre_empty) };
+            self.mark_row(m, [b, &centre, a], Some([be, &centre_empty, ae]))?;
             core::mem::swap(&mut below, &mut centre);
             core::mem::swap(&mut centre, &mut above);
+            core::mem::swap(&mut below_empty, &mut centre_empty);
+            core::mem::swap(&mut centre_empty, &mut above_empty);
         }
         for splash in splashes {
             self.add_splash(&splash);
@@ -209,7 +233,16 @@ impl<const X: usize, const Z: usize> Foam<X, Z> {
     /// Marks the steep crests of mesh row `m` from the rows around it: `[m − 1, m, m + 1]`,
     /// each of N heights (quanta from the rest level); at the mesh's first and last row, pass
     /// row `m` itself for the missing neighbour (then its z slope is one-sided).
-    pub fn mark_row(&mut self, m: usize, rows: [&[i16]; 3]) -> Result<(), FoamError> {
+    ///
+    /// `empty`, if given, marks the same rows' cells whose window held no particle (see
+    /// [`HeightField::last_row_empty`]): the scene put them at the rest level, so the step to
+    /// their neighbours is no front, and a cell that uses one of them is not marked.
+    pub fn mark_row(
+        &mut self,
+        m: usize,
+        rows: [&[i16]; 3],
+        empty: Option<[&[bool]; 3]>,
+    ) -> Result<(), FoamError> {
         let columns = self.mesh.columns as usize;
         let mesh_rows = self.mesh.rows as usize;
         if m >= mesh_rows {
@@ -218,7 +251,16 @@ impl<const X: usize, const Z: usize> Foam<X, Z> {
         if let Some(bad) = rows.iter().find(|r| r.len() != columns) {
             return Err(FoamError::RowLength { found: bad.len() as u32, expected: self.mesh.columns });
         }
+        if let Some(bad) = empty.iter().flatten().find(|r| r.len() != columns) {
+            return Err(FoamError::RowLength { found: bad.len() as u32, expected: self.mesh.columns });
+        }
         let [below, centre, above] = rows;
+        let hole = |n: usize| {
+            empty.is_some_and(|[b, c, a]| {
+                let at = |row: &[bool], i: usize| row.get(i).copied().unwrap_or(false);
+                at(c, n.saturating_sub(1)) || at(c, n) || at(c, n + 1) || at(b, n) || at(a, n)
+            })
+        };
         let z_span = if mesh_rows < 2 {
             0
         } else if m == 0 || m + 1 >= mesh_rows {
@@ -230,7 +272,7 @@ impl<const X: usize, const Z: usize> Foam<X, Z> {
         let crest = self.settings.crest_above;
         let at = |row: &[i16], n: usize| i32::from(held(row.get(n).copied(), 0, "a column of a checked row"));
         for (n, &h) in centre.iter().enumerate() {
-            if h < crest {
+            if h < crest || hole(n) {
                 continue;
             }
             let (dx, span_x) = if columns < 2 {
@@ -247,9 +289,22 @@ impl<const X: usize, const Z: usize> Foam<X, Z> {
             let gz = slope_q16(dz, z_span.max(1), self.mesh.scale.z_q32).unsigned_abs();
             // |g| <= 2^31 (slope_q16's clamp): each square <= 2^62, their sum fits u64.
             let g2 = gx * gx + gz * gz;
-            let source = if g2 <= self.from2 {
+            if g2 <= self.from2 {
                 continue;
-            } else if g2 >= self.full2 {
+            }
+            // Second differences (0 at an edge, where one neighbour is missing); each term is
+            // within ±2^18 quanta, its slope within ±2^31, the sum fits i64.
+            let second = |before: i32, after: i32| before + after - 2 * i32::from(h);
+            let bend_x = match (n.checked_sub(1), n + 1 < columns) {
+                (Some(left), true) => second(at(centre, left), at(centre, n + 1)),
+                _ => 0,
+            };
+            let bend_z = if z_span == 2 { second(at(below, n), at(above, n)) } else { 0 };
+            let bend = slope_q16(bend_x, 1, self.mesh.scale.x_q32) + slope_q16(bend_z, 1, self.mesh.scale.z_q32);
+            if bend > -i64::from(self.settings.crest_bend_q16) {
+                continue;
+            }
+            let source = if g2 >= self.full2 {
                 255
             } else {
                 // from2 < g2 < full2 <= 2^48: the product stays below 2^56.
@@ -373,6 +428,7 @@ mod tests {
     const SETTINGS: FoamSettings = FoamSettings {
         steep_from_q16: 1 << 16,
         steep_full_q16: 4 << 16,
+        crest_bend_q16: 0,
         crest_above: 0,
         decay: 200,
         splash: 180,
@@ -425,6 +481,29 @@ mod tests {
             assert_eq!((row[7], row[8]), (255, 255), "slope 6 is past steep_full");
             // Slope 3: (3² − 1²) / (4² − 1²) of the way to full.
             assert_eq!(row[9], (8 * 255 / 15) as u8);
+        }
+        // At any height, a bend threshold keeps the crest side only: column 9, where the slope
+        // falls by 6 per cell; the trough side (5 bends up by 6) and the straight face (6..=8)
+        // do not foam.
+        let bent = FoamSettings { crest_bend_q16: 1 << 16, crest_above: i16::MIN, ..SETTINGS };
+        let mut foam = Foam::<16, 16>::new(bent, mesh(16, 16)).unwrap();
+        foam.step(&mut front(), []).unwrap();
+        for row in foam.cells() {
+            let foamed: heapless::Vec<usize, 16> = (0..16).filter(|&n| row[n] > 0).collect();
+            assert_eq!(&foamed[..], &[9]);
+        }
+        // An empty cell (put at the rest level by the scene) and its neighbours never foam.
+        let mut foam = Foam::<16, 16>::new(SETTINGS, mesh(16, 16)).unwrap();
+        let f = front();
+        let mut empty = [false; 16];
+        empty[7] = true;
+        for m in 0..16usize {
+            let [b, a] = [m.saturating_sub(1), (m + 1).min(15)];
+            foam.mark_row(m, [&f.rows[b], &f.rows[m], &f.rows[a]], Some([&empty; 3])).unwrap();
+        }
+        for row in foam.cells() {
+            let foamed: heapless::Vec<usize, 16> = (0..16).filter(|&n| row[n] > 0).collect();
+            assert_eq!(&foamed[..], &[9], "columns 6..=8 touch the empty column 7");
         }
         // Raising the crest threshold above the crest removes it.
         let high = FoamSettings { crest_above: 15, ..SETTINGS };
@@ -535,6 +614,7 @@ mod tests {
             FoamSettings { steep_from_q16: 0, ..SETTINGS },
             FoamSettings { steep_from_q16: SETTINGS.steep_full_q16, ..SETTINGS },
             FoamSettings { splash_radius: MAX_FOAM_SPLASH_RADIUS + 1, ..SETTINGS },
+            FoamSettings { crest_bend_q16: MAX_FOAM_SLOPE_Q16 + 1, ..SETTINGS },
         ];
         for settings in bad {
             let error = Foam::<4, 4>::new(settings, mesh(16, 16)).unwrap_err();
@@ -555,10 +635,18 @@ mod tests {
             Err(FoamError::MeshMismatch { found: (16, 16), expected: (16, 8) })
         );
         let row = [0i16; 16];
-        assert_eq!(foam.mark_row(8, [&row, &row, &row]), Err(FoamError::RowOutOfRange { row: 8, rows: 8 }));
         assert_eq!(
-            foam.mark_row(0, [&row, &row[..3], &row]),
+            foam.mark_row(8, [&row, &row, &row], None),
+            Err(FoamError::RowOutOfRange { row: 8, rows: 8 })
+        );
+        assert_eq!(
+            foam.mark_row(0, [&row, &row[..3], &row], None),
             Err(FoamError::RowLength { found: 3, expected: 16 })
+        );
+        let empty = [false; 16];
+        assert_eq!(
+            foam.mark_row(0, [&row; 3], Some([&empty, &empty, &empty[..2]])),
+            Err(FoamError::RowLength { found: 2, expected: 16 })
         );
     }
 

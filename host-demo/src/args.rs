@@ -113,6 +113,12 @@ pub(crate) enum Command {
         /// Orthographic top-down view.
         #[arg(long)]
         top_down: bool,
+        /// Draw no foam (by default steep crests and splashes foam the water).
+        #[arg(long)]
+        no_foam: bool,
+        /// Draw no artificial splashes around the simulation's splash particles.
+        #[arg(long)]
+        no_artificial_splashes: bool,
     },
     /// Reproduce the paper's Figures 8, 9, 12, 13 and 14 as labelled contact sheets.
     Figures {

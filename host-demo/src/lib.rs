@@ -1,5 +1,5 @@
 //! The `waveslice` command line and what only it needs: the one-command demo, the gallery of
-//! every scene, the paper's figures, rendered animations with artificial splashes, and the
+//! every scene, the paper's figures, rendered animations with artificial splashes and foam, and the
 //! validation report with its charts, and [`pipeline::scene_to_blob`], the one scene-to-blob
 //! orchestration they share.
 //! The pipeline stages are crates of their own (see `docs/architecture.md`):
@@ -7,6 +7,7 @@
 pub mod cli_values;
 pub mod demo;
 pub mod figures;
+pub mod foam;
 pub mod gallery;
 pub mod pipeline;
 pub mod showcase;

@@ -9,6 +9,7 @@ use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};
 
+use crate::foam::{FoamOptions, FoamTracker};
 use crate::splashes::{ArtificialSplashSettings, sprites};
 use waveslice_bake::blob_info::last_frame_clock;
 use waveslice_player::{PlayError, Player, player};
@@ -39,6 +40,8 @@ pub struct ShowOptions {
     pub top_down: bool,
     /// Artificial splashes.
     pub splashes: ArtificialSplashSettings,
+    /// Foam on steep crests and under splashes (on by default).
+    pub foam: FoamOptions,
     /// Show a progress bar (hidden anyway when stderr is not a terminal).
     pub progress: bool,
 }
@@ -53,6 +56,7 @@ impl Default for ShowOptions {
             frame_files: true,
             top_down: false,
             splashes: ArtificialSplashSettings::default(),
+            foam: FoamOptions::default(),
             progress: true,
         }
     }
@@ -145,6 +149,7 @@ pub fn field_view<'a>(fields: &HeaderFields, metres: &'a [f64]) -> HeightFieldVi
         heights: metres,
         rest_level: fields.rest_level,
         floor: FLOOR,
+        foam: None,
     }
 }
 
@@ -168,17 +173,31 @@ pub fn frame_clocks<T: AsRef<[u8]>>(blob: &Blob<T>, count: usize) -> Vec<f64> {
     (0..count).map(|i| end * i as f64 / count as f64).collect()
 }
 
-/// Renders the field `animator` plays at clock `tau` (noise rows), with its splashes, into an
-/// image of `options`' size and view.
+/// Renders the field `animator` plays at clock `tau` (noise rows), with its splashes and foam,
+/// into an image of `options`' size and view.
 pub fn render_frame(
     animator: &mut dyn Player,
     fields: &HeaderFields,
     tau: f64,
     options: &ShowOptions,
 ) -> Result<PngTarget, ShowError> {
+    let mut foam = FoamTracker::new(fields, animator.columns(), animator.rows(), &options.foam);
+    render_frame_with(animator, fields, tau, options, foam.as_mut())
+}
+
+/// [`render_frame`] with the foam of `foam` (which steps on from the last clock it was asked
+/// for when it can; the cover is the same either way).
+fn render_frame_with(
+    animator: &mut dyn Player,
+    fields: &HeaderFields,
+    tau: f64,
+    options: &ShowOptions,
+    foam: Option<&mut FoamTracker>,
+) -> Result<PngTarget, ShowError> {
+    let cover = foam.map(|foam| foam.cover_at(animator, tau));
     animator.set_clock(U16F16::from_num(tau));
     let metres = animator.field().metres_filled(fields.rest_level, fields.height_quantum);
-    let view = field_view(fields, &metres);
+    let view = HeightFieldView { foam: cover.as_deref(), ..field_view(fields, &metres) };
     // The renderer panics on an invalid field; a validated blob gives a valid one, but check.
     view.validate().map_err(ShowError::Render)?;
     let splashes = sprites(fields, animator, tau, &options.splashes);
@@ -224,8 +243,9 @@ pub fn render_blob(blob: Blob<&[u8]>, dir: &Path, options: &ShowOptions) -> Resu
         None
     };
     let mut out = ShowOutput { frames: Vec::new(), animation: None, clocks: Vec::new() };
+    let mut foam = FoamTracker::new(&fields, animator.columns(), animator.rows(), &options.foam);
     for (i, &tau) in clocks.iter().enumerate() {
-        let image = render_frame(&mut *animator, &fields, tau, options)?;
+        let image = render_frame_with(&mut *animator, &fields, tau, options, foam.as_mut())?;
         if options.frame_files {
             let path = dir.join(format!("frame_{i:04}.png"));
             image.save(&path).map_err(ShowError::Render)?;

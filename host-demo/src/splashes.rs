@@ -20,8 +20,8 @@ use waveslice_render::Splash;
 const GRAVITY: f64 = 9.81;
 
 /// Artificial particles the store holds at most; spawns beyond it are dropped (the core counts
-/// them). About 590 KiB, on the heap.
-const CAPACITY: usize = 16_384;
+/// them). About 2.3 MiB, on the heap.
+const CAPACITY: usize = 65_536;
 
 /// How artificial splashes are spawned, in metres and seconds: the core's [`SplashSettings`]
 /// as a user states them ([`Self::core_settings`] converts them to the blob's units).
@@ -41,7 +41,7 @@ pub struct ArtificialSplashSettings {
 
 impl Default for ArtificialSplashSettings {
     fn default() -> Self {
-        ArtificialSplashSettings { per_real: 4, radius: 0.03, velocity_jitter: 0.4, lifetime: 0.25, seed: 7 }
+        ArtificialSplashSettings { per_real: 10, radius: 0.03, velocity_jitter: 0.4, lifetime: 0.4, seed: 7 }
     }
 }
 

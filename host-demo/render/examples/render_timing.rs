@@ -110,6 +110,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         heights: &heights,
         rest_level: REST_LEVEL,
         floor: 0.0,
+        foam: None,
     };
     field.validate()?;
     let splashes = splashes();

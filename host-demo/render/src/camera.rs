@@ -161,7 +161,7 @@ impl Camera {
     /// let heights = vec![0.16; 64 * 32];
     /// let field = HeightFieldView {
     ///     columns: 64, rows: 32, length_x: 1.6, length_z: 1.0,
-    ///     heights: &heights, rest_level: 0.16, floor: 0.0,
+    ///     heights: &heights, rest_level: 0.16, floor: 0.0, foam: None,
     /// };
     /// let camera = Camera::paper_view(&field)?;
     /// // Low: the eye is within a tank length of the water, but at least half a depth above it.
@@ -406,6 +406,7 @@ mod tests {
                 heights: &heights,
                 rest_level: 0.4,
                 floor: 0.0,
+                foam: None,
             };
             let camera = Camera::overview(&field).expect("valid camera");
             let (width, height) = (640, 360);
@@ -487,6 +488,7 @@ mod tests {
                 heights: &heights,
                 rest_level: rest,
                 floor: rest - depth,
+                foam: None,
             };
             let camera = Camera::paper_view(&field).expect("valid camera");
             let tank = format!("{length_x}×{length_z}");

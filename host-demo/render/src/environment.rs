@@ -443,7 +443,7 @@ fn periodic_value_noise_1d(t: f64, cells: u32, layer: u32) -> f64 {
 
 /// A value in [0, 1) for lattice point (`x`, `y`) of lattice `layer`: an integer hash (the
 /// multiply–xorshift finaliser of MurmurHash3) of the three, so the noise needs no stored state.
-fn lattice_value(x: u32, y: u32, layer: u32) -> f64 {
+pub(crate) fn lattice_value(x: u32, y: u32, layer: u32) -> f64 {
     // The odd constant keeps lattice point (0, 0) of layer 0 from hashing to 0.
     let mut h = x.wrapping_mul(0x8da6_b343)
         ^ y.wrapping_mul(0xd816_3841)

@@ -23,6 +23,9 @@ pub struct HeightFieldView<'a> {
     pub rest_level: f64,
     /// Tank bottom y, metres: refraction depth is `surface − floor`. Must lie below every height.
     pub floor: f64,
+    /// Foam cover per cell, 0 (none) to 1 (white water), row-major like `heights`; `None`: no
+    /// foam. The shader whitens and roughens the water by it (`WaterOptics::foam_color`).
+    pub foam: Option<&'a [f64]>,
 }
 
 impl HeightFieldView<'_> {
@@ -64,6 +67,22 @@ impl HeightFieldView<'_> {
             return invalid(format!(
                 "the height at column {column}, row {row} is {h:e} m: heights must be finite and within ±{MAX_EXTENT_M:e} m"
             ));
+        }
+        if let Some(foam) = self.foam {
+            if foam.len() != self.heights.len() {
+                return invalid(format!(
+                    "foam.len() = {} is not columns × rows = {} × {}",
+                    foam.len(),
+                    self.columns,
+                    self.rows
+                ));
+            }
+            if let Some((i, f)) = foam.iter().enumerate().find(|(_, f)| !(0.0..=1.0).contains(*f)) {
+                let (column, row) = at(i);
+                return invalid(format!(
+                    "the foam at column {column}, row {row} is {f}: foam must be in 0..=1"
+                ));
+            }
         }
         if let Some((i, h)) = self.heights.iter().enumerate().find(|(_, h)| **h <= self.floor) {
             let (column, row) = at(i);
@@ -125,6 +144,18 @@ impl<'a> SurfaceSampler<'a> {
         let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
         let near = lerp(heights[row * width + column], heights[row * width + column_next], along_x);
         let far = lerp(heights[row_next * width + column], heights[row_next * width + column_next], along_x);
+        lerp(near, far, along_z)
+    }
+
+    /// Foam cover at (`x`, `z`), 0..=1, bilinear like the heights (0 without foam).
+    pub fn foam(&self, x: f64, z: f64) -> f64 {
+        let Some(foam) = self.field.foam else { return 0.0 };
+        let (column, column_next, along_x) = self.along_x.locate(x);
+        let (row, row_next, along_z) = self.along_z.locate(z);
+        let width = self.field.columns;
+        let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
+        let near = lerp(foam[row * width + column], foam[row * width + column_next], along_x);
+        let far = lerp(foam[row_next * width + column], foam[row_next * width + column_next], along_x);
         lerp(near, far, along_z)
     }
 
@@ -217,7 +248,7 @@ mod tests {
     use super::*;
 
     fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
-        HeightFieldView { columns, rows, length_x: 1.0, length_z: 1.0, heights, rest_level: 0.5, floor: 0.0 }
+        HeightFieldView { columns, rows, length_x: 1.0, length_z: 1.0, heights, rest_level: 0.5, floor: 0.0, foam: None}
     }
 
     #[test]
@@ -250,5 +281,23 @@ mod tests {
         let below_floor = [0.5, -0.1, 0.5, 0.5];
         assert!(view(&below_floor, 2, 2).validate().is_err());
         assert!(view(&[], 0, 0).validate().is_err());
+        let heights = [0.5; 4];
+        let short = [0.0; 3];
+        let error = HeightFieldView { foam: Some(&short), ..view(&heights, 2, 2) }.validate().unwrap_err();
+        assert!(error.to_string().contains("foam.len() = 3"), "{error}");
+        let bright = [0.0, 0.2, 1.5, 0.0];
+        let error = HeightFieldView { foam: Some(&bright), ..view(&heights, 2, 2) }.validate().unwrap_err();
+        assert!(error.to_string().contains("column 0, row 1 is 1.5"), "{error}");
+    }
+
+    #[test]
+    fn foam_is_sampled_bilinearly_and_absent_without_it() {
+        let heights = [0.5; 4];
+        let foam = [0.0, 1.0, 0.0, 1.0];
+        let sampler = SurfaceSampler::new(&HeightFieldView { foam: Some(&foam), ..view(&heights, 2, 2) });
+        assert_eq!(sampler.foam(0.25, 0.25), 0.0);
+        assert_eq!(sampler.foam(0.75, 0.5), 1.0);
+        assert!((sampler.foam(0.5, 0.7) - 0.5).abs() < 1e-15);
+        assert_eq!(SurfaceSampler::new(&view(&heights, 2, 2)).foam(0.75, 0.5), 0.0);
     }
 }

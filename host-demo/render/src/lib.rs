@@ -55,7 +55,7 @@
 //! let heights = vec![0.5; 16 * 8];
 //! let field = HeightFieldView {
 //!     columns: 16, rows: 8, length_x: 2.0, length_z: 1.0,
-//!     heights: &heights, rest_level: 0.5, floor: 0.0,
+//!     heights: &heights, rest_level: 0.5, floor: 0.0, foam: None,
 //! };
 //! let mut image = PngTarget::new(64, 36)?;
 //! render_perspective(&mut image, &field, &[], &Camera::paper_view(&field)?, &RenderOptions::default())?;

@@ -75,7 +75,9 @@ fn shade_frame(
             RayHit::Miss => Sample { color: shader.sky.radiance_towards(direction), distance: f64::INFINITY },
             RayHit::Surface { distance, point } => {
                 let normal = sampler.normal(point.x, point.z);
-                Sample { color: shader.surface_light(direction, normal, point).total(), distance }
+                let water = shader.surface_light(direction, normal, point).total();
+                let color = shader.with_foam(water, normal, point, sampler.foam(point.x, point.z));
+                Sample { color, distance }
             }
             RayHit::CrossSection { distance, point, surface } => {
                 Sample { color: shader.cross_section(direction, point, surface - point.y), distance }

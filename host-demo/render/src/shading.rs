@@ -6,7 +6,7 @@
 //! the Fresnel approximation; Beer–Lambert attenuation `exp(−σ·path)` per colour channel.
 
 use super::color::LinearRgb;
-use super::environment::{Environment, PreparedSky, grout_tone, tile_tone};
+use super::environment::{Environment, PreparedSky, grout_tone, lattice_value, tile_tone};
 use super::height_field::HeightFieldView;
 use super::vector::Vec3;
 
@@ -60,6 +60,9 @@ pub struct WaterOptics {
     pub sun_highlight_strength: f64,
     /// Blinn–Phong exponent of the highlight (sharper when larger). Default 600.
     pub sun_highlight_shininess: i32,
+    /// Albedo of foam (white water, a diffuse surface of bubbles), where a field's foam covers
+    /// the water. Default (0.8, 0.84, 0.86).
+    pub foam_color: LinearRgb,
 }
 
 impl Default for WaterOptics {
@@ -72,6 +75,7 @@ impl Default for WaterOptics {
             floor_tile_cells: 8.0,
             sun_highlight_strength: 0.8,
             sun_highlight_shininess: 600,
+            foam_color: LinearRgb::new(0.8, 0.84, 0.86),
         }
     }
 }
@@ -98,6 +102,8 @@ pub(crate) struct SurfaceShader<'a> {
     length_z: f64,
     /// `1 /` the floor tile side, 1/m (0: a plain floor).
     inverse_tile: f64,
+    /// `1 /` the smaller cell side, 1/m: the foam's texture scale.
+    inverse_foam_cell: f64,
     pattern: FloorPattern,
     /// Smallest `n·h` whose highlight is worth computing (it adds under 10⁻³ below it).
     highlight_cutoff: f64,
@@ -143,6 +149,7 @@ impl<'a> SurfaceShader<'a> {
             length_x: field.length_x,
             length_z: field.length_z,
             inverse_tile: if tile > 0.0 && tile.is_finite() { 1.0 / tile } else { 0.0 },
+            inverse_foam_cell: 1.0 / field.cell_x().min(field.cell_z()).max(1e-9),
             pattern,
             highlight_cutoff: (1e-3 / water.sun_highlight_strength.max(1e-3))
                 .powf(1.0 / f64::from(water.sun_highlight_shininess.max(1))),
@@ -169,6 +176,28 @@ impl<'a> SurfaceShader<'a> {
         };
         let highlight = self.sun_highlight(view, normal);
         SurfaceLight { fresnel, reflected, refracted, highlight }
+    }
+
+    /// `water` (the light leaving the surface at `point`) covered by foam of density `foam`
+    /// (0..=1): a diffuse, bright surface lit by the sky and the sun through `normal`, broken
+    /// into patches and streaks by value noise at the scale of a few mesh cells, so that thin
+    /// foam is lace over the water and dense foam (1) covers it all.
+    pub fn with_foam(&self, water: LinearRgb, normal: Vec3, point: Vec3, foam: f64) -> LinearRgb {
+        if foam <= 0.0 {
+            return water;
+        }
+        let (u, v) = (point.x * self.inverse_foam_cell, point.z * self.inverse_foam_cell);
+        // Two octaves: bubble patches about two cells across, and finer grain within them.
+        let breakup = 0.65 * value_noise(u * 0.5, v * 0.5, 0) + 0.35 * value_noise(u * 1.7, v * 1.7, 1);
+        let cover = ((1.6 * foam - breakup) * 2.5).clamp(0.0, 1.0);
+        if cover <= 0.0 {
+            return water;
+        }
+        let sunlit = if self.sky.sun.y > 0.0 { normal.dot(self.sky.sun).max(0.0) } else { 0.0 };
+        // Shade within the foam too, darker in the troughs of its grain: a rough, not a flat, white.
+        let grain = 0.85 + 0.15 * breakup;
+        let lit = self.water.foam_color * ((0.55 + 0.45 * sunlit) * grain);
+        water.lerp(lit, cover)
     }
 
     /// The water seen through a tank side wall, entered at `point` `below` metres under the
@@ -261,6 +290,20 @@ impl<'a> SurfaceShader<'a> {
     }
 }
 
+/// Value noise on the unit lattice at (`u`, `v`), smoothstep-interpolated, 0..1; `layer`
+/// picks an independent lattice. Wraps every 2^32 cells (far beyond any tank).
+fn value_noise(u: f64, v: f64, layer: u32) -> f64 {
+    let (x, y) = (u.floor(), v.floor());
+    let (fx, fy) = (u - x, v - y);
+    // Wrapping through i64: the lattice repeats, it never fails.
+    let (column, row) = ((x as i64) as u32, (y as i64) as u32);
+    let smooth = |t: f64| t * t * (3.0 - 2.0 * t);
+    let (sx, sy) = (smooth(fx), smooth(fy));
+    let at = |dx: u32, dy: u32| lattice_value(column.wrapping_add(dx), row.wrapping_add(dy), 7 + layer);
+    let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
+    lerp(lerp(at(0, 0), at(1, 0), sx), lerp(at(0, 1), at(1, 1), sx), sy)
+}
+
 /// Snell refraction of the unit `incident` direction through a surface with unit `normal`
 /// (pointing against `incident`), `eta = n_from / n_to`; `None` on total internal reflection
 /// or when the ray meets the surface from behind.
@@ -306,6 +349,7 @@ mod tests {
             heights: &heights,
             rest_level: 1.0,
             floor: 0.0,
+            foam: None,
         };
         let shader = SurfaceShader::new(&environment, &water, &field, FloorPattern::Tiles);
         let down = Vec3::new(0.0, -1.0, 0.0);
@@ -331,6 +375,7 @@ mod tests {
             heights: &heights,
             rest_level: 0.1,
             floor: 0.0,
+            foam: None,
         };
         let tiles = SurfaceShader::new(&environment, &water, &field, FloorPattern::Tiles);
         let bands = SurfaceShader::new(&environment, &water, &field, FloorPattern::StripesAcrossX);
@@ -361,6 +406,7 @@ mod tests {
             heights: &heights,
             rest_level: 0.2,
             floor: 0.0,
+            foam: None,
         };
         let shader = SurfaceShader::new(&environment, &water, &field, FloorPattern::Tiles);
         let view = Vec3::new(0.0, -0.3, 1.0).normalized();

@@ -72,8 +72,9 @@ fn shade_frame(sampler: &SurfaceSampler, options: &RenderOptions, size: Size) ->
         let (x, z) = (u * metres_per_pixel.0, v * metres_per_pixel.1);
         let point = Vec3::new(x, sampler.height(x, z), z);
         let normal = sampler.normal(x, z);
+        let water = shader.surface_light(down, normal, point).total();
         Sample {
-            color: shader.surface_light(down, normal, point).total(),
+            color: shader.with_foam(water, normal, point, sampler.foam(x, z)),
             // Sprites are depth-tested against the height at their own position instead.
             distance: f64::INFINITY,
         }

@@ -32,7 +32,7 @@ proptest! {
         let rest_level = 32767.0 * quantum + lift;
         let heights: Vec<f64> =
             offsets.iter().take(columns * rows).map(|&q| rest_level + q as f64 * quantum).collect();
-        let view = HeightFieldView { columns, rows, length_x, length_z, heights: &heights, rest_level, floor: 0.0 };
+        let view = HeightFieldView { columns, rows, length_x, length_z, heights: &heights, rest_level, floor: 0.0, foam: None};
         prop_assert!(view.validate().is_ok(), "{:?}", view.validate());
         let mut image = PngTarget::new(16, 9).unwrap();
         let options = RenderOptions::default();

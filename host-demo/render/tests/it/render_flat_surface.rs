@@ -29,6 +29,7 @@ fn field(heights: &[f64]) -> HeightFieldView<'_> {
         heights,
         rest_level: REST,
         floor: 0.0,
+        foam: None,
     }
 }
 

@@ -26,6 +26,7 @@ fn flat_tank(heights: &[f64]) -> HeightFieldView<'_> {
         heights,
         rest_level: WATER_LEVEL,
         floor: 0.0,
+        foam: None,
     }
 }
 
@@ -142,6 +143,7 @@ fn a_top_down_splash_lands_on_its_pixel() {
         heights: &heights,
         rest_level: WATER_LEVEL,
         floor: 0.0,
+        foam: None,
     };
     let options = RenderOptions { splash_radius_cells: 0.9, ..options() };
     let area = Rectangle::new(Point::zero(), Size::new(8, 4));

@@ -22,6 +22,7 @@ fn render(heights: &[f64], options: &RenderOptions, splashes: &[Splash]) -> PngT
         heights,
         rest_level: 0.3,
         floor: 0.0,
+        foam: None,
     };
     field.validate().unwrap();
     let mut image = PngTarget::new(96, 40).unwrap();

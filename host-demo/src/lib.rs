@@ -7,7 +7,8 @@
 pub mod cli_values;
 pub mod demo;
 pub mod figures;
-pub mod foam;
+/// Foam for rendering (shared with the browser viewer through the player crate).
+pub use waveslice_player::foam;
 pub mod gallery;
 pub mod pipeline;
 pub mod showcase;

@@ -14,8 +14,10 @@
 //! | [`Player`] | what a host asks of an animator, whatever its sizes (the type-erasing trait) |
 //! | [`player`], [`SUPPORTED`], [`ripple_ring_rows`] | the sizes list and the dispatch on a blob's header |
 //! | [`QuantaField`] | a whole played field with its empty cells, and its metres |
+//! | [`foam`] | the core's foam grid at a size picked for the mesh, stepped over a played blob on a fixed tick grid, as a cover per cell |
 
 mod field;
+pub mod foam;
 
 use core::fmt;
 

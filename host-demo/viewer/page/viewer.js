@@ -220,6 +220,13 @@
     };
   }
 
+  // The frame's foam cover, 0..255 per cell (all 0 when the foam box is unticked).
+  function foamCover() {
+    const cells = blob.columns * blob.rows;
+    if (!$('show-foam').checked) return new Uint8Array(cells);
+    return bytesAt(ws.ws_foam(), cells);
+  }
+
   // Heights in metres from the rest level; an empty cell (the core puts it at the rest level)
   // takes the linear interpolation of its row's nearest non-empty cells, for display only.
   function fillHeights(heights, empty) {
@@ -256,6 +263,7 @@
   // running range over a twentieth of the domain's length tilts the normal by 45 degrees, times
   // the relief control: centimetre swells in a metre tank read as well as steep waves.
   function shade() {
+    const foam = foamCover();
     const n = blob.columns;
     const m = blob.rows;
     const data = image.data;
@@ -285,9 +293,13 @@
         const b = PALETTE[k + 1];
         const light = 0.3 + 0.95 * diffuse;
         const o = i * 4;
-        data[o] = (a[0] + (b[0] - a[0]) * f) * light + 230 * spec;
-        data[o + 1] = (a[1] + (b[1] - a[1]) * f) * light + 235 * spec;
-        data[o + 2] = (a[2] + (b[2] - a[2]) * f) * light + 240 * spec;
+        // Foam whitens the water towards a lit white (host-demo/render's foam_color).
+        const white = Math.min(1, 1.4 * foam[i] / 255);
+        const lit = (0.55 + 0.45 * diffuse) * 225;
+        const mixed = (value, tint) => value + (lit * tint - value) * white;
+        data[o] = mixed((a[0] + (b[0] - a[0]) * f) * light + 230 * spec, 0.95);
+        data[o + 1] = mixed((a[1] + (b[1] - a[1]) * f) * light + 235 * spec, 0.98);
+        data[o + 2] = mixed((a[2] + (b[2] - a[2]) * f) * light + 240 * spec, 1.0);
         data[o + 3] = 255;
       }
     }
@@ -359,7 +371,7 @@
     setReport('splash_points', ws.ws_splash_count());
     if (view3d) {
       const { count, points } = splashPoints();
-      scene.upload(filled, points, count);
+      scene.upload(filled, points, count, foamCover());
       scene.render();
       if (sync || !firstFrameDone) scene.finish();
       orbitMoved = false;
@@ -574,7 +586,7 @@
         uniforms[name] = gl.getUniformLocation(p, name);
       }
       gl.useProgram(p);
-      for (const [sampler, unit] of [['uHeights', 0], ['uClouds', 1], ['uSkyline', 2], ['uEnvironment', 3], ['uBackground', 4]]) {
+      for (const [sampler, unit] of [['uHeights', 0], ['uClouds', 1], ['uSkyline', 2], ['uEnvironment', 3], ['uBackground', 4], ['uFoam', 5]]) {
         if (uniforms[sampler]) gl.uniform1i(uniforms[sampler], unit);
       }
       return { p, u: uniforms, attribute: (a) => gl.getAttribLocation(p, a) };
@@ -593,7 +605,7 @@
       const t = gl.createTexture();
       gl.activeTexture(gl.TEXTURE0 + unit);
       gl.bindTexture(gl.TEXTURE_2D, t);
-      const type = internal === gl.RGBA8 ? gl.UNSIGNED_BYTE : gl.FLOAT;
+      const type = internal === gl.RGBA8 || internal === gl.R8 ? gl.UNSIGNED_BYTE : gl.FLOAT;
       gl.texImage2D(gl.TEXTURE_2D, 0, internal, width, height, 0, format, type, data);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
@@ -605,6 +617,7 @@
     texture(1, gl.R16F, 256, 256, gl.RED, tables.clouds, gl.LINEAR, gl.REPEAT);
     texture(2, gl.RG16F, 2048, 1, gl.RG, tables.skyline, gl.LINEAR, gl.REPEAT);
     let heights = null;
+    let foamTexture = null;
     const sun = vec.unit([-0.64, 0.643, -0.42]);
     const sky = gl.createVertexArray();
     const framebuffer = gl.createFramebuffer();
@@ -737,15 +750,22 @@
       gl.bindVertexArray(null);
       if (heights) gl.deleteTexture(heights);
       heights = texture(0, gl.R32F, b.columns, b.rows, gl.RED, null, gl.NEAREST, gl.CLAMP_TO_EDGE);
+      if (foamTexture) gl.deleteTexture(foamTexture);
+      gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+      foamTexture = texture(5, gl.R8, b.columns, b.rows, gl.RED, null, gl.NEAREST, gl.CLAMP_TO_EDGE);
       orbit = paperView(b, canvas.width / canvas.height);
     }
 
-    // This frame's heights (metres from the rest level, N·M row-major) and splash points (the
-    // core's x, y, slice in quanta).
-    function upload(filled, points, count) {
+    // This frame's heights (metres from the rest level, N·M row-major), splash points (the
+    // core's x, y, slice in quanta) and foam cover (0..255 per cell).
+    function upload(filled, points, count, foam) {
       gl.activeTexture(gl.TEXTURE0);
       gl.bindTexture(gl.TEXTURE_2D, heights);
       gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, b.columns, b.rows, gl.RED, gl.FLOAT, filled);
+      gl.activeTexture(gl.TEXTURE5);
+      gl.bindTexture(gl.TEXTURE_2D, foamTexture);
+      gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, b.columns, b.rows, gl.RED, gl.UNSIGNED_BYTE, foam);
       const positions = new Float32Array(3 * count);
       for (let p = 0; p < count; p++) {
         positions[3 * p] = points[3 * p] * b.quantum;
@@ -775,6 +795,8 @@
       gl.enable(gl.DEPTH_TEST);
       gl.depthFunc(gl.LEQUAL);
       gl.depthMask(true);
+      gl.activeTexture(gl.TEXTURE5);
+      gl.bindTexture(gl.TEXTURE_2D, foamTexture);
       gl.activeTexture(gl.TEXTURE0);
       gl.bindTexture(gl.TEXTURE_2D, heights);
       const common = (prog) => {
@@ -1053,6 +1075,7 @@
     $('view3d').addEventListener('change', () => setView($('view3d').checked));
     wireOrbit($('scene'));
     $('show-splashes').addEventListener('change', draw);
+    $('show-foam').addEventListener('change', draw);
     $('relief-value').textContent = $('relief').value;
   }
 

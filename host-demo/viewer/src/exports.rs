@@ -109,6 +109,14 @@ pub extern "C" fn ws_splashes() -> *const i32 {
     with_viewer(|v| v.splashes().as_ptr())
 }
 
+/// The last frame's foam cover, one byte per cell like [`ws_frame`]'s heights (0: none, 255:
+/// white water): steep crests and splash particles, decaying from frame to frame.
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_foam() -> *const u8 {
+    with_viewer(|v| v.foam().as_ptr())
+}
+
 /// Defines exports that read one value of the loaded blob, with a default when none is.
 macro_rules! reader {
     ($($(#[$doc:meta])* $name:ident -> $ty:ty = $default:expr, |$v:ident| $body:expr;)*) => {$(
@@ -223,6 +231,34 @@ mod tests {
             let got = digest();
             assert_eq!(got, want, "{name}: got {got:#018x}, want {want:#018x}");
         }
+    }
+
+    /// The foam the page reads is one byte per cell, steps once per frame played forward,
+    /// and starts afresh when the clock goes back: replaying the same clocks gives the same
+    /// bytes, and a jump back gives what a fresh load shows at that clock.
+    #[test]
+    fn the_foam_steps_per_frame_and_restarts_when_the_clock_goes_back() {
+        assert_eq!(load(TINY), 0, "{}", message());
+        let cells = (ws_columns() * ws_rows()) as usize;
+        let foam = |tau: u32| {
+            frame(tau);
+            let ptr = ws_foam();
+            with_viewer(|v| {
+                assert_eq!(v.foam().as_ptr(), ptr);
+                v.foam().to_vec()
+            })
+        };
+        let clocks: Vec<u32> = (0..40).map(|i| (4 << 16) + i * 6_000).collect();
+        let played: Vec<Vec<u8>> = clocks.iter().map(|&t| foam(t)).collect();
+        assert!(played.iter().all(|f| f.len() == cells));
+        // Back to the first clock: afresh, so the same sequence again gives the same bytes.
+        let replayed: Vec<Vec<u8>> = clocks.iter().map(|&t| foam(t)).collect();
+        assert_eq!(played, replayed);
+        // The first frame after a reset is that frame's own sources: a reload agrees.
+        let last = *clocks.last().unwrap();
+        let back = foam(last - 1);
+        assert_eq!(load(TINY), 0);
+        assert_eq!(foam(last - 1), back);
     }
 
     #[test]

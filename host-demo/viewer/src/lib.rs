@@ -10,7 +10,7 @@
 //! | module | owns |
 //! |---|---|
 //! | [`waveslice_player`] | the core's three animators at compiled sizes, picked at run time for a blob (the CLI plays blobs with the same crate) |
-//! | [`Viewer`] (here) | the loaded blob, its settings, and the buffers a frame fills: heights, empty cells, splash points |
+//! | [`Viewer`] (here) | the loaded blob, its settings, and the buffers a frame fills: heights, empty cells, splash points, foam |
 //! | [`exports`] | the `extern "C"` functions the page calls, each a thin wrapper over the global [`Viewer`] |
 //!
 //! ## The call sequence
@@ -21,7 +21,7 @@
 //! ws_columns(), ws_rows(), …      the blob's sizes, scales and default settings
 //! ws_set_settings(f, a, policy)   optional: F (Q2.14), A (Q16.16), 0 clamp / 1 wrap
 //! heights = ws_frame(tau_q16)     N·M i16 row-major, height quanta from the rest level
-//! ws_empty(), ws_splashes(), …    the frame's empty cells and splash points
+//! ws_empty(), ws_splashes(), …    the frame's empty cells, splash points and foam (ws_foam)
 //! ```
 //!
 //! Every pointer stays valid until the next call that can reallocate its buffer
@@ -47,6 +47,7 @@ pub mod exports;
 use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::{U2F14, U16F16};
 use waveslice_core::{Blob, FramePolicy, Settings};
+use waveslice_player::foam::{FoamOptions, FoamTracker};
 use waveslice_player::{PlayError, Player};
 
 /// Why a call failed, as the page sees it: a small integer (the exports' return value) and a
@@ -74,11 +75,15 @@ pub enum Status {
 /// (a paper-sized whirlpool is about 0.4 MB), well below wasm32's 4 GiB.
 pub const MAX_BLOB_BYTES: u32 = 256 << 20;
 
-/// A loaded blob: its header, its animator, the settings in force.
+/// A loaded blob: its header, its animator, the settings in force, its foam.
 struct Loaded {
     fields: HeaderFields,
     field: Box<dyn Player>,
     settings: Settings,
+    /// The foam grid (`None`: the mesh or the blob's clock cannot carry one).
+    foam: Option<FoamTracker>,
+    /// The clock of the last frame the foam was stepped at.
+    foam_tau: Option<u32>,
 }
 
 /// The state behind the exports: the bytes received, the loaded blob and the last frame.
@@ -97,6 +102,8 @@ pub struct Viewer {
     empty_cells: u32,
     /// The last frame's splash points, `[x, y, slice]` per point (x and y in height quanta).
     splashes: Vec<i32>,
+    /// The last frame's foam cover per cell, 0..=255, like `heights`.
+    foam: Vec<u8>,
     error: String,
 }
 
@@ -123,6 +130,7 @@ impl Viewer {
             empty: Vec::new(),
             empty_cells: 0,
             splashes: Vec::new(),
+            foam: Vec::new(),
             error: String::new(),
         }
     }
@@ -183,7 +191,10 @@ impl Viewer {
         let settings = Settings::from_blob(&blob);
         match waveslice_player::player(blob, settings) {
             Ok(field) => {
-                self.loaded = Some(Loaded { fields: *blob.fields(), field, settings });
+                let fields = *blob.fields();
+                let foam = FoamTracker::new(&fields, field.columns(), field.rows(), &FoamOptions::default());
+                self.loaded = Some(Loaded { fields, field, settings, foam, foam_tau: None });
+                self.foam.clear();
                 self.heights.clear();
                 self.empty.clear();
                 self.splashes.clear();
@@ -241,7 +252,12 @@ impl Viewer {
     }
 
     /// Plays the loaded blob at clock `tau_q16` (noise rows, Q16.16): fills the heights, the
-    /// empty cells and the splash points.
+    /// empty cells, the splash points and the foam.
+    ///
+    /// The foam steps once per frame drawn (decay, then this frame's crests and splashes), so
+    /// that playing costs no extra field: it starts afresh when the clock goes back or jumps
+    /// by more than its memory (the CLI's renderer replays a fixed tick grid instead, which
+    /// costs up to a window of fields per frame).
     pub fn frame(&mut self, tau_q16: u32) -> Status {
         let Some(loaded) = self.loaded.as_mut() else {
             self.error = "no blob loaded".into();
@@ -255,6 +271,23 @@ impl Viewer {
         self.splashes.clear();
         let splashes = loaded.field.splashes();
         self.splashes.extend(splashes.iter().flat_map(|s| [s.particle.x, s.particle.y, i32::from(s.slice)]));
+        if let Some(foam) = loaded.foam.as_mut() {
+            // Memory: the window's ticks of the CLI's grid, in Q16.16 noise rows.
+            let seconds_per_row = f64::from(loaded.settings.speed) * loaded.fields.frame_dt;
+            let memory = f64::from(foam.window()) * FoamOptions::default().tick / seconds_per_row;
+            let fresh = loaded.foam_tau.is_none_or(|last| {
+                tau_q16 < last || f64::from(tau_q16 - last) / 65_536.0 > memory
+            });
+            if fresh {
+                foam.clear();
+            }
+            foam.step_field(&self.heights, &self.empty, &splashes);
+            foam.cover_bytes(&mut self.foam);
+            loaded.foam_tau = Some(tau_q16);
+        } else {
+            self.foam.clear();
+            self.foam.resize(cells, 0);
+        }
         Status::Ok
     }
 
@@ -277,6 +310,11 @@ impl Viewer {
     /// z is `(slice + ½) · Lz / K`). Only surging blobs place splashes.
     pub fn splashes(&self) -> &[i32] {
         &self.splashes
+    }
+
+    /// The last frame's foam cover per cell (0 none, 255 white water), like [`Self::heights`].
+    pub fn foam(&self) -> &[u8] {
+        &self.foam
     }
 
     /// The message of the last failed call (empty after a successful load).

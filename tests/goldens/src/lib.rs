@@ -11,7 +11,7 @@
 //! prints the new value) and the firmware (`tests/firmware/run.sh`), which must agree.
 #![no_std]
 
-use waveslice_core::SplashSettings;
+use waveslice_core::{FoamSettings, SplashSettings};
 use waveslice_core::fixed::types::U16F16;
 
 /// Size in bytes of `tests/fixtures/tiny.wsb`.
@@ -88,6 +88,23 @@ pub const DIGEST_SPLASH_STEP_Q16: u32 = 1 << 13;
 /// Capacity of the splash digest's store: smaller than three ticks of spawns (2 × 64 each),
 /// so the digest also pins what a full store drops.
 pub const DIGEST_SPLASH_CAPACITY: usize = 256;
+
+/// The tiny fixture's foam (`DIGEST_FOAM` on a `Foam<8, 8>`): at every `DIGEST_CLOCKS` clock
+/// one `step` of the surge's rows and its splashes, then `foam_row` of every mesh row (u8).
+pub const GOLDEN_FOAM: u64 = 0xa648_8ec2_6454_1191;
+
+/// Settings of the foam the foam digest steps on the tiny fixture: thresholds low enough for
+/// its gentle waves to foam (slopes 0.02 to 0.08, any bend, any height), a slow decay (200/256
+/// per step) and splashes that foam the 3 × 3 coarse cells around them.
+pub const DIGEST_FOAM: FoamSettings = FoamSettings {
+    steep_from_q16: 1_311,
+    steep_full_q16: 5_243,
+    crest_bend_q16: 0,
+    crest_above: i16::MIN,
+    decay: 200,
+    splash: 180,
+    splash_radius: 1,
+};
 
 /// The FNV-1a 64 offset basis: the state every digest starts from.
 pub const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;

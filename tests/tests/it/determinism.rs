@@ -5,10 +5,10 @@
 
 use sha2::{Digest, Sha256};
 use waveslice_core::fixed::types::U16F16;
-use waveslice_core::{ArtificialSplashes, Blob, HeightField, Settings, Surge};
+use waveslice_core::{ArtificialSplashes, Blob, Foam, FoamMesh, HeightField, Settings, SlopeScale, Surge};
 use waveslice_tests::{
-    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
-    GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS, GOLDEN_SPLASHES,
+    DIGEST_CLOCKS, DIGEST_FOAM, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
+    GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256, GOLDEN_FOAM, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS, GOLDEN_SPLASHES,
     QUERY_GRID, QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
 };
 
@@ -118,6 +118,36 @@ pub fn splashes_digest(bytes: &[u8]) -> u64 {
         }
     }
     h
+}
+
+/// The foam digest: at each `DIGEST_CLOCKS` clock, one `Foam::step` of the surge's rows and
+/// every slice's splash particles, then `foam_row` of every mesh row (u8); also the total cover,
+/// which must not be 0 (else the digest pins nothing but decay).
+pub fn foam_digest(bytes: &[u8]) -> (u64, u32) {
+    let blob = Blob::new_checked(bytes).unwrap();
+    let mut animator = Surge::<16, 16, 32>::new(blob, Settings::from_blob(&blob)).unwrap();
+    let mesh = FoamMesh { columns: 16, rows: 16, slices: 32, scale: SlopeScale::new(blob.fields(), 16, 16) };
+    let mut foam = Foam::<8, 8>::new(DIGEST_FOAM, mesh).unwrap();
+    let (mut h, mut total) = (FNV_OFFSET, 0u32);
+    for tau in DIGEST_CLOCKS {
+        animator.set_clock(U16F16::from_bits(tau));
+        let splashes: Vec<_> = (0..32).flat_map(|k| animator.slice_splashes(k)).collect();
+        foam.step(&mut animator, splashes).unwrap();
+        let mut row = [0u8; 16];
+        for m in 0..16 {
+            foam.foam_row(m, &mut row).unwrap();
+            h = fnv1a64(h, &row);
+            total += row.iter().map(|&v| u32::from(v)).sum::<u32>();
+        }
+    }
+    (h, total)
+}
+
+#[test]
+fn golden_digest_of_its_foam() {
+    let (digest, total) = foam_digest(FIXTURE);
+    assert!(total > 0, "the foam digest's settings leave the tiny fixture without foam");
+    assert_eq!(digest, GOLDEN_FOAM, "got {digest:#018x}");
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! Foam for rendering: the core's [`Foam`] grid ([`waveslice_core::foam`]) stepped on a fixed
+//! Foam for the CLI's renderer and the browser viewer: the core's [`Foam`] grid ([`waveslice_core::foam`]) stepped on a fixed
 //! tick grid over a played blob, fed the steep crests of every tick's field and the splash
 //! particles the animator places, and read back as a cover in 0..=1 per mesh cell.
 //!
@@ -12,7 +12,7 @@ use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::fixed_point::from_q16;
 use waveslice_core::{Foam, FoamError, FoamMesh, FoamSettings, PlacedSplash, SlopeScale};
-use waveslice_player::Player;
+use crate::Player;
 
 /// Largest coarse grid side the host uses: half the paper's 128-cell mesh.
 const MAX_GRID: usize = 64;
@@ -188,6 +188,16 @@ impl FoamTracker {
     /// The foam cover at clock `tau` (noise rows), 0..=1 per mesh cell, row-major: the grid
     /// of the last tick at or before `tau`. Leaves `player` at `tau`.
     pub fn cover_at(&mut self, player: &mut dyn Player, tau: f64) -> Vec<f64> {
+        self.advance_to(player, tau);
+        player.set_clock(U16F16::saturating_from_num(tau));
+        let mut cover = Vec::new();
+        self.cover_bytes(&mut cover);
+        cover.into_iter().map(|v| f64::from(v) / 255.0).collect()
+    }
+
+    /// Steps the grid to the last tick at or before `tau`: on from the last tick when that is
+    /// in the window, else a replay of the window from an empty grid (the same bits).
+    fn advance_to(&mut self, player: &mut dyn Player, tau: f64) {
         let target = (tau / self.tick_rows).floor().max(0.0) as i64;
         let window = i64::from(self.window());
         let first = (target - window + 1).max(0);
@@ -199,37 +209,49 @@ impl FoamTracker {
             }
         };
         for tick in start..=target {
-            self.step(player, tick);
+            player.set_clock(U16F16::saturating_from_num(tick as f64 * self.tick_rows));
+            let field = player.field();
+            self.step_field(&field.quanta, &field.empty, &player.splashes());
         }
         self.last = Some(target);
-        player.set_clock(U16F16::saturating_from_num(tau));
-        let mut cover = Vec::with_capacity(self.columns * self.rows);
-        let mut row = vec![0u8; self.columns];
-        for m in 0..self.rows {
-            // m < rows and row has the mesh's columns: foam_row cannot fail.
-            if self.grid.foam_row(m, &mut row).is_err() {
-                row.fill(0);
-            }
-            cover.extend(row.iter().map(|&v| f64::from(v) / 255.0));
-        }
-        cover
     }
 
-    fn step(&mut self, player: &mut dyn Player, tick: i64) {
-        player.set_clock(U16F16::saturating_from_num(tick as f64 * self.tick_rows));
-        let field = player.field();
+    /// The grid's cover per mesh cell (0..=255, row-major) into `out`.
+    pub fn cover_bytes(&self, out: &mut Vec<u8>) {
+        out.clear();
+        out.resize(self.columns * self.rows, 0);
+        for (m, row) in out.chunks_exact_mut(self.columns).enumerate() {
+            // m < rows and the chunk has the mesh's columns: foam_row cannot fail.
+            if self.grid.foam_row(m, row).is_err() {
+                row.fill(0);
+            }
+        }
+    }
+
+    /// Forgets every tick: no foam, and the next [`cover_at`](Self::cover_at) replays.
+    pub fn clear(&mut self) {
+        self.grid.clear();
+        self.last = None;
+    }
+
+    /// One tick from a field the caller has played already (`M · N` quanta and empty cells,
+    /// row-major, and the splash particles at that clock): decay, then its crests and splashes.
+    /// The viewer steps once per drawn frame this way; [`cover_at`](Self::cover_at) keeps to
+    /// the fixed tick grid instead.
+    pub fn step_field(&mut self, quanta: &[i16], empty_cells: &[bool], splashes: &[PlacedSplash]) {
         self.grid.decay();
-        let (columns, rows) = (self.columns, self.rows.min(field.rows));
+        let columns = self.columns;
+        let rows = self.rows.min(quanta.len() / columns.max(1));
         let span = |m: usize| m * columns..(m + 1) * columns;
-        let row = |m: usize| field.quanta.get(span(m)).unwrap_or(&[]);
-        let empty = |m: usize| field.empty.get(span(m)).unwrap_or(&[]);
+        let row = |m: usize| quanta.get(span(m)).unwrap_or(&[]);
+        let empty = |m: usize| empty_cells.get(span(m)).unwrap_or(&[]);
         for m in 0..rows {
             let (below, above) = (m.saturating_sub(1), if m + 1 < rows { m + 1 } else { m });
             // Rows of the played field have the mesh's columns; a mismatch marks nothing.
             let _ = self.grid.mark_row(m, [row(below), row(m), row(above)], [empty(below), empty(m), empty(above)]);
         }
-        for splash in player.splashes() {
-            self.grid.add_splash(&splash);
+        for splash in splashes {
+            self.grid.add_splash(splash);
         }
     }
 }
@@ -238,9 +260,9 @@ impl FoamTracker {
 mod tests {
     use super::*;
     use waveslice_core::{Blob, Settings};
-    use waveslice_player::player;
+    use crate::player;
 
-    const TINY: &[u8] = include_bytes!("../../tests/fixtures/tiny.wsb");
+    const TINY: &[u8] = include_bytes!("../../../tests/fixtures/tiny.wsb");
 
     #[test]
     fn grid_sides_are_powers_of_two_up_to_half_the_mesh() {

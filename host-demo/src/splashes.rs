@@ -82,7 +82,8 @@ fn real_sprites(fields: &HeaderFields, placed: &[PlacedSplash]) -> impl Iterator
 }
 
 /// Real and artificial splashes at clock `tau` (noise rows) as sprites; leaves `player` at
-/// `tau`. Artificial sprites outside the domain or below the floor are not drawn.
+/// `tau`. Artificial sprites outside the domain, or deeper under the water surface of their
+/// cell than the spawn radius (droplets that fell back in, hidden anyway), are not drawn.
 pub fn sprites(
     fields: &HeaderFields,
     player: &mut dyn Player,
@@ -122,14 +123,19 @@ pub fn sprites(
         store.advance(U16F16::saturating_from_num(now) - U16F16::saturating_from_num(previous));
     }
     player.set_clock(U16F16::saturating_from_num(tau));
+    let field = player.field();
     let q = fields.height_quantum;
     let dz = fields.length_z / f64::from(fields.slices);
+    let surface = |x: f64, z: f64| {
+        let cell = |v: f64, length: f64, cells: usize| ((v / length * cells as f64) as usize).min(cells - 1);
+        let (n, m) = (cell(x, fields.length_x, field.columns), cell(z, fields.length_z, field.rows));
+        field.quanta.get(m * field.columns + n).map_or(0.0, |&h| f64::from(h) * q)
+    };
     for (slice, [x, y, z]) in store.positions() {
-        let x = f64::from(x) * q;
-        let y = fields.rest_level + f64::from(y) * q;
-        let z = (f64::from(slice) + 0.5) * dz + f64::from(z) * q;
-        if (0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z) && y > 0.0 {
-            out.push(Splash { position: [x, y, z] });
+        let (x, y, z) = (f64::from(x) * q, f64::from(y) * q, (f64::from(slice) + 0.5) * dz + f64::from(z) * q);
+        let inside = (0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z);
+        if inside && y > surface(x, z) - artificial.radius && fields.rest_level + y > 0.0 {
+            out.push(Splash { position: [x, fields.rest_level + y, z] });
         }
     }
     out
@@ -144,8 +150,8 @@ mod tests {
     const TINY: &[u8] = include_bytes!("../../tests/fixtures/tiny.wsb");
 
     /// At each clock: the real sprites come first and the rest is about `per_real` artificial
-    /// ones per real particle (the tick period's promise), all inside the domain and above the
-    /// floor; the same clock gives the same sprites.
+    /// ones per real particle (the tick period's promise, less those that fell back into the
+    /// water), all inside the domain and above the floor; the same clock gives the same sprites.
     #[test]
     fn artificial_sprites_are_comparable_to_the_settings_and_deterministic() {
         let blob = Blob::new_checked(TINY).unwrap();
@@ -169,7 +175,9 @@ mod tests {
             }
         }
         let per_real = extras as f64 / reals as f64;
-        assert!((2.0..=6.0).contains(&per_real), "{per_real} artificial sprites per real one");
+        // Fewer than `per_real` alive once those that fell back under the water are culled.
+        let wanted = artificial.per_real as f64;
+        assert!((0.4 * wanted..=1.5 * wanted).contains(&per_real), "{per_real} artificial sprites per real one");
     }
 
     #[test]

@@ -14,3 +14,4 @@ mod cli_values_props;
 mod cli_view;
 mod cli_view_hostile;
 mod pipeline;
+mod render_spray_and_foam;

@@ -14,8 +14,10 @@ use waveslice_core::fixed_point::from_q16;
 use waveslice_core::{Foam, FoamError, FoamMesh, FoamSettings, PlacedSplash, SlopeScale};
 use crate::Player;
 
-/// Largest coarse grid side the host uses: half the paper's 128-cell mesh.
-const MAX_GRID: usize = 64;
+/// Largest grid side the host uses: the paper's 128-cell mesh, cell for cell (16 KiB). A
+/// device would take a coarser grid; on a host the mesh's own resolution keeps the foam on
+/// the crest instead of smearing it over a coarse cell's width of the front.
+const MAX_GRID: usize = 128;
 
 /// How foam is made and kept, as a user states it (metres, seconds, slopes);
 /// [`FoamOptions::core_settings`] converts it to the core's integers.
@@ -86,11 +88,11 @@ impl FoamOptions {
     }
 }
 
-/// The grid side for a `columns × rows` mesh: the largest power of two at most half the
-/// smaller side (at least 1) and at most [`MAX_GRID`].
+/// The grid side for a `columns × rows` mesh: the largest power of two at most the smaller
+/// side (at least 1) and at most [`MAX_GRID`].
 pub fn grid_side(columns: usize, rows: usize) -> usize {
-    let half = (columns.min(rows) / 2).clamp(1, MAX_GRID);
-    1 << half.ilog2()
+    let side = columns.min(rows).clamp(1, MAX_GRID);
+    1 << side.ilog2()
 }
 
 /// A [`Foam`] of any of the host's grid sizes.
@@ -168,6 +170,7 @@ impl FoamTracker {
             scale: SlopeScale::new(fields, columns as u32, rows as u32),
         };
         let grid = match side {
+            128 => boxed::<128>(settings, mesh),
             64 => boxed::<64>(settings, mesh),
             32 => boxed::<32>(settings, mesh),
             16 => boxed::<16>(settings, mesh),
@@ -265,11 +268,11 @@ mod tests {
     const TINY: &[u8] = include_bytes!("../../../tests/fixtures/tiny.wsb");
 
     #[test]
-    fn grid_sides_are_powers_of_two_up_to_half_the_mesh() {
-        assert_eq!(grid_side(128, 128), 64);
-        assert_eq!(grid_side(256, 512), 64);
-        assert_eq!(grid_side(16, 16), 8);
-        assert_eq!(grid_side(100, 30), 8);
+    fn grid_sides_are_powers_of_two_up_to_the_mesh() {
+        assert_eq!(grid_side(128, 128), 128);
+        assert_eq!(grid_side(256, 512), 128);
+        assert_eq!(grid_side(16, 16), 16);
+        assert_eq!(grid_side(100, 30), 16);
         assert_eq!(grid_side(1, 1), 1);
     }
 

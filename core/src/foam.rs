@@ -300,7 +300,8 @@ impl<const X: usize, const Z: usize> Foam<X, Z> {
                 _ => 0,
             };
             let bend_z = if z_span == 2 { second(at(below, n), at(above, n)) } else { 0 };
-            let bend = slope_q16(bend_x, 1, self.mesh.scale.x_q32) + slope_q16(bend_z, 1, self.mesh.scale.z_q32);
+            let bend =
+                slope_q16(bend_x, 1, self.mesh.scale.x_q32) + slope_q16(bend_z, 1, self.mesh.scale.z_q32);
             if bend > -i64::from(self.settings.crest_bend_q16) {
                 continue;
             }
@@ -394,8 +395,8 @@ fn coarse_position(i: usize, cells: usize, coarse: usize) -> (usize, usize, u64)
 mod tests {
     use super::*;
     use crate::blob::{FramePolicy, SplashParticle};
-    use crate::height_field::{RowOutOfRange, RowReport, Settings};
     use crate::error::SettingsError;
+    use crate::height_field::{RowOutOfRange, RowReport, Settings};
     use fixed::types::{U2F14, U16F16};
 
     /// A scene of fixed rows: `rows[m][n]` quanta.
@@ -648,6 +649,14 @@ mod tests {
             foam.mark_row(0, [&row; 3], Some([&empty, &empty, &empty[..2]])),
             Err(FoamError::RowLength { found: 2, expected: 16 })
         );
+    }
+
+    /// The README's memory figures: the grid's bytes plus a fixed 72 for settings, mesh and
+    /// thresholds.
+    #[test]
+    fn a_grid_takes_its_cells_plus_a_few_words() {
+        assert_eq!(core::mem::size_of::<Foam<32, 32>>(), 32 * 32 + 72);
+        assert_eq!(core::mem::size_of::<Foam<128, 128>>(), 128 * 128 + 72);
     }
 
     /// The error's message, formatted into a fixed buffer (the core has no `alloc`).

@@ -71,7 +71,9 @@ pub mod surge;
 pub mod whirlpool;
 
 pub use blob::{Blob, FramePolicy};
-pub use error::{BlobError, EmitError, FoamError, Found, ProfileError, SettingsError, SplashError, UnknownName};
+pub use error::{
+    BlobError, EmitError, FoamError, Found, ProfileError, SettingsError, SplashError, UnknownName,
+};
 pub use fixed;
 pub use foam::{Foam, FoamMesh, FoamSettings};
 pub use height_field::{HeightField, RowOutOfRange, RowReport, Settings};

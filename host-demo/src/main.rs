@@ -68,9 +68,19 @@ fn run(command: Command) -> Result<()> {
             let bytes = read_blob(&blob)?;
             print!("{}", describe(&parse_blob(&blob, &bytes)?));
         }
-        Command::Render { blob, output, frames, size, animated, top_down, no_foam, no_artificial_splashes } => {
+        Command::Render {
+            blob,
+            output,
+            frames,
+            size,
+            animated,
+            top_down,
+            no_foam,
+            no_artificial_splashes,
+        } => {
             let (width, height) = parse_size(&size)?;
-            let mut options = ShowOptions { width, height, frames, animated, top_down, ..ShowOptions::default() };
+            let mut options =
+                ShowOptions { width, height, frames, animated, top_down, ..ShowOptions::default() };
             options.foam.enabled = !no_foam;
             if no_artificial_splashes {
                 options.splashes.per_real = 0;

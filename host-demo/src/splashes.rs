@@ -132,7 +132,8 @@ pub fn sprites(
         field.quanta.get(m * field.columns + n).map_or(0.0, |&h| f64::from(h) * q)
     };
     for (slice, [x, y, z]) in store.positions() {
-        let (x, y, z) = (f64::from(x) * q, f64::from(y) * q, (f64::from(slice) + 0.5) * dz + f64::from(z) * q);
+        let (x, y, z) =
+            (f64::from(x) * q, f64::from(y) * q, (f64::from(slice) + 0.5) * dz + f64::from(z) * q);
         let inside = (0.0..=fields.length_x).contains(&x) && (0.0..=fields.length_z).contains(&z);
         if inside && y > surface(x, z) - artificial.radius && fields.rest_level + y > 0.0 {
             out.push(Splash { position: [x, fields.rest_level + y, z] });
@@ -177,7 +178,10 @@ mod tests {
         let per_real = extras as f64 / reals as f64;
         // Fewer than `per_real` alive once those that fell back under the water are culled.
         let wanted = artificial.per_real as f64;
-        assert!((0.4 * wanted..=1.5 * wanted).contains(&per_real), "{per_real} artificial sprites per real one");
+        assert!(
+            (0.4 * wanted..=1.5 * wanted).contains(&per_real),
+            "{per_real} artificial sprites per real one"
+        );
     }
 
     #[test]

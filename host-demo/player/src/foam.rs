@@ -8,11 +8,11 @@
 //! the same bits, so a rendered frame depends on its clock alone, not on which frames were
 //! rendered before it.
 
+use crate::Player;
 use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::fixed_point::from_q16;
 use waveslice_core::{Foam, FoamError, FoamMesh, FoamSettings, PlacedSplash, SlopeScale};
-use crate::Player;
 
 /// Largest grid side the host uses: the paper's 128-cell mesh, cell for cell (16 KiB). A
 /// device would take a coarser grid; on a host the mesh's own resolution keeps the foam on
@@ -74,7 +74,8 @@ impl FoamOptions {
         let crest = self
             .crest_above_of_depth
             .map_or(f64::from(i16::MIN), |share| (share * depth / fields.height_quantum).round());
-        let decay = if self.half_life > 0.0 { (256.0 * (-self.tick / self.half_life).exp2()).floor() } else { 0.0 };
+        let decay =
+            if self.half_life > 0.0 { (256.0 * (-self.tick / self.half_life).exp2()).floor() } else { 0.0 };
         let coarse_cell = (fields.length_x / grid.max(1) as f64).min(fields.length_z / grid.max(1) as f64);
         FoamSettings {
             steep_from_q16: from,
@@ -251,7 +252,11 @@ impl FoamTracker {
         for m in 0..rows {
             let (below, above) = (m.saturating_sub(1), if m + 1 < rows { m + 1 } else { m });
             // Rows of the played field have the mesh's columns; a mismatch marks nothing.
-            let _ = self.grid.mark_row(m, [row(below), row(m), row(above)], [empty(below), empty(m), empty(above)]);
+            let _ = self.grid.mark_row(
+                m,
+                [row(below), row(m), row(above)],
+                [empty(below), empty(m), empty(above)],
+            );
         }
         for splash in splashes {
             self.grid.add_splash(splash);
@@ -262,8 +267,8 @@ impl FoamTracker {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use waveslice_core::{Blob, Settings};
     use crate::player;
+    use waveslice_core::{Blob, Settings};
 
     const TINY: &[u8] = include_bytes!("../../../tests/fixtures/tiny.wsb");
 
@@ -284,7 +289,8 @@ mod tests {
         let fields = *blob.fields();
         let mut animator = player(blob, Settings::from_blob(&blob)).unwrap();
         let (columns, rows) = (animator.columns(), animator.rows());
-        let options = FoamOptions { steep_from: 0.02, steep_full: 0.1, crest_bend: 0.0, ..FoamOptions::default() };
+        let options =
+            FoamOptions { steep_from: 0.02, steep_full: 0.1, crest_bend: 0.0, ..FoamOptions::default() };
         let mut sequential = FoamTracker::new(&fields, columns, rows, &options).unwrap();
         let clocks = [1.0, 1.3, 2.0, 2.1, 6.0, 9.5];
         let mut any = false;

@@ -104,7 +104,8 @@ fn foam_lies_on_crests_and_the_render_shows_it() {
     let mut animator = player(blob, Settings::from_blob(&blob)).unwrap();
     let (columns, rows) = (animator.columns(), animator.rows());
     // The tiny fixture's waves are gentle: thresholds for its slopes, crests as the default.
-    let options = FoamOptions { steep_from: 0.02, steep_full: 0.08, crest_bend: 0.002, ..FoamOptions::default() };
+    let options =
+        FoamOptions { steep_from: 0.02, steep_full: 0.08, crest_bend: 0.002, ..FoamOptions::default() };
     let mut tracker = FoamTracker::new(&fields, columns, rows, &options).unwrap();
     let (mut foamed, mut lift) = (0usize, 0.0);
     for i in 16..48 {

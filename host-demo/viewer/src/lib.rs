@@ -275,9 +275,9 @@ impl Viewer {
             // Memory: the window's ticks of the CLI's grid, in Q16.16 noise rows.
             let seconds_per_row = f64::from(loaded.settings.speed) * loaded.fields.frame_dt;
             let memory = f64::from(foam.window()) * FoamOptions::default().tick / seconds_per_row;
-            let fresh = loaded.foam_tau.is_none_or(|last| {
-                tau_q16 < last || f64::from(tau_q16 - last) / 65_536.0 > memory
-            });
+            let fresh = loaded
+                .foam_tau
+                .is_none_or(|last| tau_q16 < last || f64::from(tau_q16 - last) / 65_536.0 > memory);
             if fresh {
                 foam.clear();
             }

@@ -8,7 +8,16 @@ use embedded_graphics::primitives::Rectangle;
 use waveslice_render::{Camera, HeightFieldView, RenderOptions, Splash, render_perspective, render_top_down};
 
 fn field(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
-    HeightFieldView { columns, rows, length_x: 1.5, length_z: 0.5, heights, rest_level: 0.3, floor: 0.0, foam: None}
+    HeightFieldView {
+        columns,
+        rows,
+        length_x: 1.5,
+        length_z: 0.5,
+        heights,
+        rest_level: 0.3,
+        floor: 0.0,
+        foam: None,
+    }
 }
 
 /// Render both views of `field` into a `size × size` corner of fresh mock displays and check

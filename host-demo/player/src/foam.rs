@@ -159,7 +159,7 @@ impl FoamTracker {
     pub fn new(fields: &HeaderFields, columns: usize, rows: usize, options: &FoamOptions) -> Option<Self> {
         let seconds_per_row = from_q16(fields.speed_q16) * fields.frame_dt;
         let tick_rows = options.tick / seconds_per_row;
-        if !options.enabled || !(tick_rows.is_finite() && tick_rows > 0.0) {
+        if !(options.enabled && tick_rows.is_finite() && tick_rows > 0.0) {
             return None;
         }
         let side = grid_side(columns, rows);

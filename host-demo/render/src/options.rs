@@ -26,13 +26,14 @@ pub struct RenderOptions {
     pub environment: Environment,
     /// Water, floor and highlight optics.
     pub water: WaterOptics,
-    /// Splash sprite radius in mesh cells (`min(Δx, Δz)`). Default 0.6; range > 0.
+    /// Splash sprite radius in mesh cells (`min(Δx, Δz)`). Default 0.8; range > 0.
     /// Sprites smaller than a pixel are drawn one pixel wide with their opacity scaled by
     /// their true area, so distant splashes fade instead of flickering.
     pub splash_radius_cells: f64,
     /// Largest sprite radius on screen, as a fraction of the image height, but never below 1.5
-    /// pixels. Default 0.006 (2.2 pixels at 360 lines): a droplet passing close to a low
-    /// camera stays a droplet instead of a blurred disc the size of a cloud. Range ≥ 0 (0: no
+    /// pixels. Default 0.009 (3.2 pixels at 360 lines): spray along a crest reads as spray at
+    /// 640 × 360, and a droplet passing close to a low camera stays a droplet instead of a
+    /// blurred disc the size of a cloud. Range ≥ 0 (0: no
     /// cap).
     pub splash_max_radius_of_height: f64,
     /// Opacity at a sprite's centre, falling to 0 at its rim as `(1 − r²)²`. Default 0.85; range 0..=1.

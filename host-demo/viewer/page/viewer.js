@@ -832,8 +832,9 @@
         const s = common(programs.splash);
         const focal = height / 2 / halfHeight;
         gl.uniform1f(s.uFocal, focal);
-        gl.uniform1f(s.uRadius, 0.6 * b.lengthX / b.columns);
-        gl.uniform1f(s.uCap, Math.max(0.006 * height, 1.5));
+        // RenderOptions' splash_radius_cells and splash_max_radius_of_height.
+        gl.uniform1f(s.uRadius, 0.8 * Math.min(b.lengthX / b.columns, b.lengthZ / b.rows));
+        gl.uniform1f(s.uCap, Math.max(0.009 * height, 1.5));
         gl.uniform3f(s.uColor, 1.0, 0.96, 0.82);
         gl.uniform1f(s.uOpacity, 0.85);
         gl.enable(gl.BLEND);

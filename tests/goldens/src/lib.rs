@@ -11,8 +11,8 @@
 //! prints the new value) and the firmware (`tests/firmware/run.sh`), which must agree.
 #![no_std]
 
-use waveslice_core::{FoamSettings, SplashSettings};
 use waveslice_core::fixed::types::U16F16;
+use waveslice_core::{FoamSettings, SplashSettings};
 
 /// Size in bytes of `tests/fixtures/tiny.wsb`.
 pub const GOLDEN_BLOB_LEN: usize = 3560;

@@ -8,8 +8,8 @@ use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{ArtificialSplashes, Blob, Foam, FoamMesh, HeightField, Settings, SlopeScale, Surge};
 use waveslice_tests::{
     DIGEST_CLOCKS, DIGEST_FOAM, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
-    GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256, GOLDEN_FOAM, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS, GOLDEN_SPLASHES,
-    QUERY_GRID, QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
+    GOLDEN_BLOB_LEN, GOLDEN_BLOB_SHA256, GOLDEN_FOAM, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS,
+    GOLDEN_SPLASHES, QUERY_GRID, QUERY_GRID_STEP_Q16, bake_or_panic, fnv1a64, tiny_scene,
 };
 
 const FIXTURE: &[u8] = include_bytes!("../../fixtures/tiny.wsb");

@@ -139,7 +139,7 @@ fn a_droplet_next_to_the_eye_stays_small() {
     let camera = Camera::paper_view(&field(&heights)).expect("valid camera");
     let [x, y, z] = camera.position();
     let ray = camera.ray_direction(80.5, 30.5, WIDTH, HEIGHT);
-    // 5 cm from the eye: uncapped, 0.6 cells of 2.5 cm would be tens of pixels wide.
+    // 5 cm from the eye: uncapped, 0.8 cells of 2.5 cm would be tens of pixels wide.
     let at = [x + 0.05 * ray[0], y + 0.05 * ray[1], z + 0.05 * ray[2]];
     let with = render(&heights, &[Splash { position: at }]);
     let without = render(&heights, &[]);

@@ -4,7 +4,7 @@
 //! scattered; the foam lies on crests and whitens the picture.
 
 use waveslice::foam::{FoamOptions, FoamTracker};
-use waveslice::showcase::field_view;
+use waveslice::blob_render::field_view;
 use waveslice::splashes::{ArtificialSplashSettings, sprites};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};

@@ -7,8 +7,8 @@
 //!
 //! `cargo run --release -p waveslice --example foam_on_crests -- BLOB [FRAMES]` (default 6).
 
-use waveslice::foam::{FoamOptions, FoamTracker};
 use waveslice::blob_render::frame_clocks;
+use waveslice::foam::{FoamOptions, FoamTracker};
 use waveslice::splashes::{ArtificialSplashSettings, sprites};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};

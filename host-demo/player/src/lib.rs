@@ -169,25 +169,33 @@ pub const fn ripple_ring_rows(n: usize) -> usize {
 }
 
 /// A boxed player for `blob`'s scene at the compiled size `N × M × K`.
+///
+/// Not inlined, and each scene built in its own non-inlined function: the animators are built
+/// on the stack before they are boxed, and inlined into [`player`] the twelve sizes' frames
+/// added up (the 256-cell ripple of 8 directions alone is 1 MiB), which overflowed the 2 MiB
+/// stack of a test or rayon thread.
+#[inline(never)]
 fn scene_player<'a, const N: usize, const M: usize, const K: usize, const R: usize>(
     blob: Blob<&'a [u8]>,
     settings: Settings,
 ) -> Result<Box<dyn Player + 'a>, PlayError> {
-    fn boxed<'a, const N: usize, H: HeightField<N> + SceneExtras + 'a>(h: H) -> Box<dyn Player + 'a> {
-        Box::new(Compiled::<N, H>(Box::new(h)))
+    #[inline(never)]
+    fn boxed<'a, const N: usize, H: HeightField<N> + SceneExtras + 'a>(
+        new: impl FnOnce() -> Result<H, SettingsError>,
+    ) -> Result<Box<dyn Player + 'a>, SettingsError> {
+        Ok(Box::new(Compiled::<N, H>(Box::new(new()?))))
     }
-    let refused = PlayError::Settings;
-    Ok(match blob.scene() {
-        Scene::Surge => boxed(Surge::<N, M, K>::new(blob, settings).map_err(refused)?),
-        Scene::Ripple { .. } => match Ripple::<N, M, K, 2, R>::new(blob, settings) {
-            Ok(ripple) => boxed(ripple),
+    let player = match blob.scene() {
+        Scene::Surge => boxed(|| Surge::<N, M, K>::new(blob, settings)),
+        Scene::Ripple { .. } => match boxed(|| Ripple::<N, M, K, 2, R>::new(blob, settings)) {
             Err(SettingsError::CapacityTooSmall { .. }) => {
-                boxed(Ripple::<N, M, K, 8, M>::new(blob, settings).map_err(refused)?)
+                boxed(|| Ripple::<N, M, K, 8, M>::new(blob, settings))
             }
-            Err(e) => return Err(refused(e)),
+            other => other,
         },
-        Scene::Whirlpool { .. } => boxed(Whirlpool::<N, M, K>::new(blob, settings).map_err(refused)?),
-    })
+        Scene::Whirlpool { .. } => boxed(|| Whirlpool::<N, M, K>::new(blob, settings)),
+    };
+    player.map_err(PlayError::Settings)
 }
 
 /// Why a blob cannot be played.

@@ -3,8 +3,8 @@
 //! frame without them lacks), gathered round the real particles and near the water, not
 //! scattered; the foam lies on crests and whitens the picture.
 
-use waveslice::foam::{FoamOptions, FoamTracker};
 use waveslice::blob_render::field_view;
+use waveslice::foam::{FoamOptions, FoamTracker};
 use waveslice::splashes::{ArtificialSplashSettings, sprites};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings};

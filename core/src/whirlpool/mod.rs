@@ -79,6 +79,8 @@ pub struct Whirlpool<'a, const N: usize, const M: usize, const K: usize> {
     plane: [[i16; N]; K],
     /// Whether a plane row has an empty window (then its taps check for [`EMPTY`]).
     has_empty: [bool; K],
+    /// Whether any plane row has one (else no tap checks `has_empty`).
+    plane_empty: bool,
     /// Per plane row, the columns `lo..hi` some output cell samples (from the map, at
     /// construction): the rest of the row is never reconstructed.
     spans: [(u16, u16); K],
@@ -99,6 +101,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Whirlpool<'a, N, M, K> 
             map,
             plane: [[0; N]; K],
             has_empty: [false; K],
+            plane_empty: false,
             spans: sampled_spans::<N, K>(map),
             last_empty: [false; N],
             any_empty: false,
@@ -253,6 +256,7 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
     /// Slice sampling, then the whole parameter plane (most of the frame's cost is here).
     fn set_clock(&mut self, tau: U16F16) {
         self.plane_animator.set_clock(tau);
+        self.plane_empty = false;
         for (r, (row, has_empty)) in self.plane.iter_mut().zip(self.has_empty.iter_mut()).enumerate() {
             // r < K, the plane's rows.
             let (lo, hi) = self.spans.get(r).map_or((0, 0), |&(lo, hi)| (lo as usize, hi as usize));
@@ -260,6 +264,7 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
             debug_assert!(report.is_ok(), "invariant broken: the plane has K rows");
             let empty_cells = report.map_or(0, |report| report.empty_cells);
             *has_empty = empty_cells > 0;
+            self.plane_empty |= *has_empty;
             if *has_empty {
                 for (n, h) in row.iter_mut().enumerate() {
                     if self.plane_animator.last_row_empty(n) {
@@ -286,13 +291,13 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
         }
         // The map holds M × N cells (checked at construction).
         let entries = held(self.map.get(m * N..(m + 1) * N), &[], "the map holds every output row");
-        let (plane, has_empty) = (&self.plane, &self.has_empty);
+        let (plane, has_empty, plane_empty) = (&self.plane, &self.has_empty, self.plane_empty);
         let mut report = RowReport::default();
         self.any_empty = false;
         for (n, (h, [c, kappa])) in heights.iter_mut().zip(entries).enumerate() {
             let (c, kappa) = (c.get(), kappa.get());
-            *h = 0;
             if c == OUTSIDE_ANNULUS {
+                *h = 0;
                 continue;
             }
             // The map was checked at parse: c <= (N − 1)·2^16 and κ < K, so k0 < K; row K
@@ -301,7 +306,7 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
             let k0 = (kappa >> 16) as usize;
             let k1 = if k0 + 1 >= K { 0 } else { k0 + 1 };
             let fk = (kappa & 0xFFFF) as i32;
-            let clean = |k: usize| !has_empty.get(k).copied().unwrap_or(true);
+            let clean = |k: usize| !plane_empty || !has_empty.get(k).copied().unwrap_or(true);
             let pair = |k: usize| {
                 plane.get(k).and_then(|row| row.get(i..i + 2)).and_then(|p| <[i16; 2]>::try_from(p).ok())
             };
@@ -313,6 +318,7 @@ impl<const N: usize, const M: usize, const K: usize> HeightField<N> for Whirlpoo
                 _ => match edge_cell::<N, K>(plane, c, k0, k1, fk) {
                     Some(total) => total,
                     None => {
+                        *h = 0;
                         mark_empty(&mut self.last_empty, &mut self.any_empty, &mut report, n);
                         continue;
                     }

@@ -28,6 +28,7 @@
 //! | [`ripple`] | Algorithm 2b: D rotated surging fields, streamed through a ring of rows, averaged | `blob`, `error`, `fixed_point`, `height_field`, `surge` |
 //! | [`whirlpool`] | log-spiral slices: the parameter plane (whole, or only its sampled cells: [`LeanWhirlpool`]), sampled through the baked per-cell map | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `surge` |
 //! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime | `error`, `limits`, `rng`, `surge` |
+//! | [`disturbance`] | the disturbance layer (a damped integer wave equation on a coarse grid, impulses, moving sources), [`Disturbed`] over any scene, the tick clock, `velocity_at` and `footprint_height` | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `query` |
 //!
 //! Each module uses only those above it, so the imports form no circle. The scenes build on
 //! the [`Surge`]: a ripple direction and the whirlpool's parameter plane are each one.
@@ -52,6 +53,7 @@
 )]
 
 pub mod blob;
+pub mod disturbance;
 pub mod error;
 pub mod fixed_point;
 pub mod height_field;
@@ -69,6 +71,7 @@ pub mod surge;
 pub mod whirlpool;
 
 pub use blob::{Blob, FramePolicy};
+pub use disturbance::{Disturbance, Disturbed, TickClock};
 pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, SplashError, UnknownName};
 pub use fixed;
 pub use height_field::{HeightField, RowOutOfRange, RowReport, Settings};
@@ -129,6 +132,17 @@ mod tests {
         ),
         ("whirlpool", &[include_str!("whirlpool/mod.rs"), include_str!("whirlpool/lean.rs")]),
         ("splashes", &[include_str!("splashes.rs")]),
+        (
+            "disturbance",
+            &[
+                include_str!("disturbance/mod.rs"),
+                include_str!("disturbance/clock.rs"),
+                include_str!("disturbance/disturbed.rs"),
+                include_str!("disturbance/error.rs"),
+                include_str!("disturbance/sample.rs"),
+                include_str!("disturbance/source.rs"),
+            ],
+        ),
     ];
 
     /// The modules a file's code (not its comments or its test module) names as `crate::…`.

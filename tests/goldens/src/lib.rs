@@ -11,6 +11,9 @@
 //! prints the new value) and the firmware (`tests/firmware/run.sh`), which must agree.
 #![no_std]
 
+mod disturb;
+
+pub use disturb::*;
 use waveslice_core::SplashSettings;
 use waveslice_core::fixed::types::U16F16;
 
@@ -46,6 +49,10 @@ pub const GOLDEN_NORMALS: u64 = 0xc854_9cb0_9e2f_26f0;
 /// The paper-sized surge's point queries: `height_at` on the `PAPER_QUERY_GRID` grid at every
 /// clock.
 pub const GOLDEN_PAPER_HEIGHT_AT: u64 = 0x5959_9de3_39fe_3c2b;
+
+/// The scripted disturbance sequence on the tiny fixture ([`disturbance_digest`]: the
+/// disturbed rows every tick, motion queries every 8 ticks, every input's report).
+pub const GOLDEN_DISTURBANCE: u64 = 0xdf7e_aed2_38d1_ae96;
 
 /// Speed (Q16.16 frames per noise row) of [`GOLDEN_PAPER_SURGE_FAST`]: 256, with the wrap
 /// policy.

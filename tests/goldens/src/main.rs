@@ -22,6 +22,7 @@ fn main() {
         ("GOLDEN_PAPER_SURGE_FAST", g::GOLDEN_PAPER_SURGE_FAST),
         ("GOLDEN_NORMALS", g::GOLDEN_NORMALS),
         ("GOLDEN_PAPER_HEIGHT_AT", g::GOLDEN_PAPER_HEIGHT_AT),
+        ("GOLDEN_DISTURBANCE", g::GOLDEN_DISTURBANCE),
     ] {
         println!("{name}={value:#018x}");
     }

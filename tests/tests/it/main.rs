@@ -9,4 +9,5 @@ mod core_scenes;
 mod core_scenes_vs_reference;
 mod core_vs_reference;
 mod determinism;
+mod disturbance;
 mod m4_counts;

@@ -91,19 +91,28 @@ golden_of() {
     [[ -n "$value" ]] || die "the goldens binary printed no $1"
     echo "$value"
 }
-# Printed line, golden.
+# Printed line, golden (disturbance_digest: the scripted disturbance sequence, replayed by the
+# firmware's own build of waveslice_goldens::disturbance_digest).
 for pair in digest:GOLDEN_HEIGHTS height_at_digest:GOLDEN_HEIGHT_AT splash_digest:GOLDEN_SPLASHES \
     ripple_digest:GOLDEN_RIPPLE whirlpool_digest:GOLDEN_WHIRLPOOL paper_surge_digest:GOLDEN_PAPER_SURGE \
     paper_ripple_digest:GOLDEN_PAPER_RIPPLE paper_whirlpool_digest:GOLDEN_PAPER_WHIRLPOOL \
     lean_whirlpool_digest:GOLDEN_WHIRLPOOL paper_lean_whirlpool_digest:GOLDEN_PAPER_WHIRLPOOL \
     paper_surge_fast_digest:GOLDEN_PAPER_SURGE_FAST paper_height_at_digest:GOLDEN_PAPER_HEIGHT_AT \
-    normals_digest:GOLDEN_NORMALS; do
+    normals_digest:GOLDEN_NORMALS disturbance_digest:GOLDEN_DISTURBANCE; do
     line="${pair%%:*}"
     want="$(golden_of "${pair##*:}")"
     got="$(printed "$line")"
     [[ -n "$got" ]] || die "firmware printed no $line= line"
     [[ "$got" == "$want" ]] || die "$line $got differs from ${pair##*:} = $want (tests/goldens)"
 done
+
+# The disturbance layer's budgets at the paper's 128 x 128 mesh (issue 25): reported, not failed,
+# like every instruction count; its RAM is a size, fixed by the types.
+ram="$(printed disturbance_ram_bytes)"
+[[ -n "$ram" && "$ram" -le 16384 ]] || echo "$name: warning: the disturbance layer takes ${ram:-?} bytes of RAM (budget 16384)" >&2
+per_frame="$(printed disturbance_instructions_per_frame)"
+[[ -n "$per_frame" && "$per_frame" -le 176000 ]] ||
+    echo "$name: warning: the disturbance layer takes ${per_frame:-?} instructions per frame (budget 176000)" >&2
 
 printf '%s\n' "$output" | grep -q '^instructions_per_tick=40$' ||
     echo "$name: warning: SysTick did not count 40 instructions per tick (see instructions_per_tick above)" >&2
@@ -119,7 +128,9 @@ previous="$(cat "$counts" 2>/dev/null || true)"
         paper_surge_instructions_per_frame paper_ripple_instructions_per_frame \
         paper_whirlpool_instructions_per_frame paper_lean_whirlpool_instructions_per_frame \
         paper_surge_fast_instructions_per_frame instructions_per_query paper_instructions_per_query \
-        normals_instructions_per_frame; do
+        normals_instructions_per_frame disturbance_instructions_per_frame disturbance_step_instructions \
+        disturbance_rows_instructions velocity_instructions_per_query footprint_instructions_per_query \
+        disturbed_height_at_instructions_per_query disturbance_ram_bytes; do
         value="$(printf '%s\n' "$output" | sed -n "s/.*\b${key}=\([0-9]*\)$/\1/p" | head -1)"
         [[ -n "$value" ]] || die "firmware printed no $key= line"
         echo "$key,$value"

@@ -26,6 +26,23 @@ const fn grid_axis(v_q16: i32, shift: u32, cells: usize) -> (u16, u16, u32) {
     (i0 as u16, i1 as u16, (u & 0xffff) as u32)
 }
 
+/// Fractional bits of the z weights: `2 S_z <= 2 · MAX_RATIO = 2^7`.
+const Z_BITS: u32 = 7;
+const _: () = assert!(2 * super::MAX_RATIO == 1 << Z_BITS);
+
+/// [`grid_axis`] at the centre of mesh row `m < 4096` (in 32 bits: every term is below 2^29),
+/// the rows' per-call set-up.
+#[inline(always)]
+fn row_axis(m: usize, shift: u32, cells: usize) -> (u16, u16, u32) {
+    let centre = ((m.min(4095) as i32) << 16) | (1 << 15);
+    let u = (centre - (1 << (15 + shift))) >> shift;
+    let last = (cells.min(4096) as i32 - 1) << 16;
+    let u = u.clamp(0, last.max(0));
+    let i0 = u >> 16;
+    let i1 = if i0 + 1 < cells as i32 { i0 + 1 } else { i0 };
+    (i0 as u16, i1 as u16, (u & 0xffff) as u32)
+}
+
 /// `h + d`, saturated to `i16`.
 #[inline(always)]
 fn add_saturating(h: &mut i16, d: i32) {
@@ -51,10 +68,16 @@ impl<const N: usize, const GX: usize, const GZ: usize> Disturbance<N, GX, GZ> {
         }
         let (i0, i1, fx_q16) = grid_axis(x_q16, Self::X_SHIFT, GX);
         let (j0, j1, fz_q16) = grid_axis(z_q16, self.z_shift, GZ);
-        let grid = self.grid_of(which);
+        let (quanta, grid) = (&self.quanta, self.grid_of(which));
+        let current = which == self.current;
         let at = |j: u16, i: u16| {
-            let cell = grid.get(j as usize).and_then(|row| row.get(i as usize)).copied();
-            to_quanta(held(cell, 0, "a located grid cell is in the grid"))
+            let (j, i) = (j as usize, i as usize);
+            let cell = if current {
+                quanta.get(j).and_then(|row| row.get(i)).copied()
+            } else {
+                grid.get(j).and_then(|row| row.get(i)).map(|&v| to_quanta(v))
+            };
+            held(cell, 0, "a located grid cell is in the grid")
         };
         let corners = [[at(j0, i0), at(j0, i1)], [at(j1, i0), at(j1, i1)]];
         Ok(QueryPoint { columns: [i0, i1], rows: [j0, j1], fx_q16, fz_q16 }.blend(corners))
@@ -64,60 +87,55 @@ impl<const N: usize, const GX: usize, const GZ: usize> Disturbance<N, GX, GZ> {
     /// what [`value_at`](Self::value_at) gives at its centre. Returns whether it added
     /// anything (false for an idle layer, an all-zero stretch of the grid, or `m` past the mesh).
     ///
-    /// Cost: `GX` blends along z, then per mesh cell one add, one shift and the saturating
-    /// add (spans between two zero grid cells are skipped).
+    /// Cost: per grid column one blend along z, then per mesh cell one add, one shift and the
+    /// saturating add (a row between two quiet grid rows is skipped).
     pub fn add_to_row(&self, m: usize, heights: &mut [i16; N]) -> bool {
         if !self.active || m >= self.rows as usize {
             return false;
         }
-        // The row's centre, exact in Q16.16 (m < rows <= 2^15).
-        let (j0, j1, fz_q16) = grid_axis(((m as i32) << 16) | (1 << 15), self.z_shift, GZ);
-        let dz_bits = self.z_shift + 1;
-        let (dz, wz) = (1i32 << dz_bits, (fz_q16 >> (16 - dz_bits)) as i32);
-        let grid = self.grid();
-        let zero = [0i32; GX];
-        let lower = grid.get(j0 as usize).unwrap_or(&zero);
-        let upper = grid.get(j1 as usize).unwrap_or(&zero);
-        // The z blends of the grid's quanta, in units of 1 / (2 S_z): |zs| <= 2^15 · 2^7.
-        let mut zs = [0i32; GX];
-        let mut any = 0;
-        for ((z, &a), &b) in zs.iter_mut().zip(lower).zip(upper) {
-            *z = to_quanta(a) as i32 * (dz - wz) + to_quanta(b) as i32 * wz;
-            any |= *z;
-        }
-        if any == 0 {
+        let (j0, j1, fz_q16) = row_axis(m, self.z_shift, GZ);
+        // The z weight in Q7 (exact: the fraction is a multiple of 1 / (2 S_z) and 2 S_z <= 2^7),
+        // so that every shift below is a constant.
+        let wz = (fz_q16 >> (16 - Z_BITS)) as i32;
+        let (Some(lower), Some(upper)) = (self.quanta.get(j0 as usize), self.quanta.get(j1 as usize)) else {
+            return false;
+        };
+        let active = |j: u16| self.row_active.get(j as usize).copied().unwrap_or(false);
+        if !active(j0) && !active(j1) {
             return false;
         }
         let s = 1usize << Self::X_SHIFT;
         let half = s >> 1;
         let dx_bits = Self::X_SHIFT + 1;
-        let dx = 1i32 << dx_bits;
-        let shift = dx_bits + dz_bits;
+        let shift = dx_bits + Z_BITS;
         let round = 1i32 << (shift - 1);
         // The first cell of a span sits at 1 / (2S) past its grid centre (0 when S = 1).
         let wx0 = 1 + 2 * half as i32 - s as i32;
+        // The z blend of grid column i's quanta in Q7 (|z| <= 2^22); times 2 S_x (<= 2^7) the
+        // sums below stay within ±2^30.
+        let blend = |a: i16, b: i16| ((a as i32) << Z_BITS) + (b as i32 - a as i32) * wz;
         let constant = |z: i32, cells: &mut [i16]| {
-            let v = (z * dx + round) >> shift;
+            let v = ((z << dx_bits) + round) >> shift;
             if v != 0 {
                 cells.iter_mut().for_each(|h| add_saturating(h, v));
             }
         };
         let Some((lead, rest)) = heights.split_at_mut_checked(half) else { return false };
         let Some((mid, trail)) = rest.split_at_mut_checked((GX - 1) * s) else { return false };
-        constant(zs.first().copied().unwrap_or(0), lead);
-        for (span, pair) in mid.chunks_exact_mut(s).zip(zs.windows(2)) {
-            let &[a, b] = pair else { continue };
-            if a == 0 && b == 0 {
-                continue;
-            }
+        let mut columns = lower.iter().zip(upper).map(|(&a, &b)| blend(a, b));
+        let first = columns.next().unwrap_or(0);
+        constant(first, lead);
+        let mut a = first;
+        for (span, b) in mid.chunks_exact_mut(s).zip(columns) {
             let delta = b - a;
-            let mut acc = a * dx + delta * wx0 + round;
+            let mut acc = (a << dx_bits) + delta * wx0 + round;
             for h in span {
                 add_saturating(h, acc >> shift);
                 acc += 2 * delta;
             }
+            a = b;
         }
-        constant(zs.last().copied().unwrap_or(0), trail);
+        constant(a, trail);
         true
     }
 

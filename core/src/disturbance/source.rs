@@ -1,6 +1,6 @@
 //! Sources: an impulse at a point, and moving sources that push every tick (wakes).
 
-use super::{Disturbance, MAX_STRENGTH, MOVERS, SourceError, UNIT_BITS, UNIT_MAX, UNIT_MIN};
+use super::{Disturbance, MAX_STRENGTH, MOVERS, SourceError, UNIT_BITS, UNIT_MAX, UNIT_MIN, to_quanta};
 
 /// A moving source: it adds its bump every tick after the step, then moves by its velocity.
 /// Positions and radii in Q16.16 mesh cells (as the point queries), the velocity in Q16.16
@@ -126,7 +126,7 @@ impl<const N: usize, const GX: usize, const GZ: usize> Disturbance<N, GX, GZ> {
     ///
     /// In Q8.8 mesh cells: `d² < r² <= 2^38`, so `q = d² · 2^16 / r²` fits `u64`; `q` in
     /// `[0, 2^16)`, `w = (2^16 − q)² / 2^16` in Q16, and the cell gets
-    /// `floor((strength · w + 2^2) / 2^3)` units of `2^-13` quanta (half up).
+    /// `floor((strength · w + 2^3) / 2^4)` units of `2^-12` quanta (half up).
     fn add_bump(&mut self, x_q16: i32, z_q16: i32, radius_q16: i32, strength: i32) -> SourceReport {
         let mut report = SourceReport::default();
         let (x8, z8, r8) = ((x_q16 >> 8) as i64, (z_q16 >> 8) as i64, (radius_q16 >> 8) as i64);
@@ -147,9 +147,13 @@ impl<const N: usize, const GX: usize, const GZ: usize> Disturbance<N, GX, GZ> {
         let current = self.current;
         let [a, b] = &mut self.grids;
         let grid = if current == 0 { a } else { b };
-        for (j, row) in grid.iter_mut().enumerate().take(j_hi).skip(j_lo) {
+        for (j, (row, quanta)) in
+            grid.iter_mut().zip(self.quanta.iter_mut()).enumerate().take(j_hi).skip(j_lo)
+        {
             let dz = (2 * j as i64 + 1) * sz * 128 - z8;
-            for (i, cell) in row.iter_mut().enumerate().take(i_hi).skip(i_lo) {
+            for (i, (cell, quantum)) in
+                row.iter_mut().zip(quanta.iter_mut()).enumerate().take(i_hi).skip(i_lo)
+            {
                 let dx = (2 * i as i64 + 1) * sx * 128 - x8;
                 let d2 = (dx * dx + dz * dz) as u64;
                 if d2 >= r2 {
@@ -166,10 +170,15 @@ impl<const N: usize, const GX: usize, const GZ: usize> Disturbance<N, GX, GZ> {
                 report.cells += 1;
                 report.saturated += (clamped != new) as u32;
                 *cell = clamped as i32;
+                *quantum = to_quanta(*cell);
+            }
+            if let Some(active) = self.row_active.get_mut(j) {
+                *active = quanta.iter().any(|&q| q != 0);
             }
         }
         if report.cells > 0 {
             self.active = true;
+            self.quiet_streak = false;
         }
         report
     }

@@ -73,7 +73,7 @@ fn energy_never_grows<const N: usize, const GX: usize, const GZ: usize>(
                 assert!(
                     e_new <= e,
                     "episode {episode}: energy grew from {e} to {e_new} (k = {:?}, damping {damping})",
-                    layer.coefficients_q16()
+                    layer.coefficients()
                 );
                 assert!(e_new >= 0, "energy {e_new} < 0");
                 checked += 1;

@@ -52,7 +52,7 @@ pub const GOLDEN_PAPER_HEIGHT_AT: u64 = 0x5959_9de3_39fe_3c2b;
 
 /// The scripted disturbance sequence on the tiny fixture ([`disturbance_digest`]: the
 /// disturbed rows every tick, motion queries every 8 ticks, every input's report).
-pub const GOLDEN_DISTURBANCE: u64 = 0xdf7e_aed2_38d1_ae96;
+pub const GOLDEN_DISTURBANCE: u64 = 0x783f_ce48_e9a5_210f;
 
 /// Speed (Q16.16 frames per noise row) of [`GOLDEN_PAPER_SURGE_FAST`]: 256, with the wrap
 /// policy.

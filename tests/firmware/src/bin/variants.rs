@@ -20,10 +20,10 @@ use cortex_m_semihosting::{debug, hprintln};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::{Blob, Settings, Surge};
 
-#[path = "../exit.rs"]
-mod exit;
 #[path = "../systick.rs"]
 mod systick;
+#[path = "../exit.rs"]
+mod exit;
 use exit::fail;
 use systick::ticks;
 
@@ -86,3 +86,5 @@ fn main() -> ! {
         cortex_m::asm::bkpt();
     }
 }
+
+

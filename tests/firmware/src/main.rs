@@ -13,7 +13,9 @@
 //! It then queries `height_at` on a fixed grid at the same clocks, hashes the heights as
 //! `height_at_digest` does, against `GOLDEN_HEIGHT_AT`, and counts instructions per query; the
 //! same on the paper-sized surge (`GOLDEN_PAPER_HEIGHT_AT`); and hashes `normals_row` of every
-//! row against `GOLDEN_NORMALS`. The lean whirlpool must give the whirlpool's digests.
+//! row against `GOLDEN_NORMALS`. The lean whirlpool must give the whirlpool's digests. The
+//! scripted disturbance sequence must give `GOLDEN_DISTURBANCE`, and the layer's cost at the
+//! paper's size is printed (`disturb.rs`).
 //!
 //! Output (semihosting): `digest=0x…`, `height_at_digest=0x…`, `splash_digest=0x…`,
 //! `instructions_per_frame=…`, `instructions_per_query=…` and details; exit status success only if every digest matches.
@@ -31,17 +33,16 @@ use waveslice_core::{
 };
 // The goldens and the clocks, settings and hash they are taken with: the host tests' copy.
 use waveslice_goldens::{
-    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET,
-    GOLDEN_BLOB_LEN, GOLDEN_DISTURBANCE, GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS,
-    GOLDEN_PAPER_HEIGHT_AT, GOLDEN_PAPER_RIPPLE, GOLDEN_PAPER_SURGE, GOLDEN_PAPER_SURGE_FAST,
-    GOLDEN_PAPER_WHIRLPOOL, GOLDEN_RIPPLE, GOLDEN_SPLASHES, GOLDEN_WHIRLPOOL, PAPER_QUERY_GRID,
-    PAPER_QUERY_GRID_STEP_Q16, PAPER_RIPPLE_RING, PAPER_SURGE_FAST_SPEED_Q16, QUERY_GRID,
-    QUERY_GRID_STEP_Q16, TINY_RIPPLE_RING, fnv1a64,
+    DIGEST_CLOCKS, DIGEST_SPLASH_CAPACITY, DIGEST_SPLASH_STEP_Q16, DIGEST_SPLASHES, FNV_OFFSET, GOLDEN_BLOB_LEN,
+    GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS, GOLDEN_PAPER_HEIGHT_AT, GOLDEN_PAPER_RIPPLE,
+    GOLDEN_PAPER_SURGE, GOLDEN_PAPER_SURGE_FAST, GOLDEN_PAPER_WHIRLPOOL, GOLDEN_RIPPLE, GOLDEN_SPLASHES,
+    GOLDEN_WHIRLPOOL, PAPER_QUERY_GRID, PAPER_QUERY_GRID_STEP_Q16, PAPER_RIPPLE_RING, PAPER_SURGE_FAST_SPEED_Q16,
+    GOLDEN_DISTURBANCE, QUERY_GRID, QUERY_GRID_STEP_Q16, TINY_RIPPLE_RING, fnv1a64,
 };
 
 mod disturb;
-mod exit;
 mod systick;
+mod exit;
 use exit::fail;
 use systick::ticks;
 
@@ -209,22 +210,20 @@ fn main() -> ! {
             Whirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob))
         }),
     ];
-    let paper_lean =
-        scene_digest::<128, _, _>(syst, empty, per_tick, "paper_lean_whirlpool", PAPER_WHIRLPOOL, |blob| {
-            LeanWhirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob))
-        });
+    let paper_lean = scene_digest::<128, _, _>(syst, empty, per_tick, "paper_lean_whirlpool", PAPER_WHIRLPOOL, |blob| {
+        LeanWhirlpool::<128, 128, 128>::new(blob, Settings::from_blob(&blob))
+    });
     // The budget's worst case: at A = 256 frames per noise row (wrapping) neighbouring lines
     // rarely show the same frame, so the core's merging of shared frames saves next to nothing
     // and most rows take several passes.
-    let paper_fast =
-        scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge_fast", PAPER_SURGE, |blob| {
-            let fast = Settings {
-                speed: U16F16::from_bits(PAPER_SURGE_FAST_SPEED_Q16),
-                policy: FramePolicy::Wrap,
-                ..Settings::from_blob(&blob)
-            };
-            Surge::<128, 128, 256>::new(blob, fast)
-        });
+    let paper_fast = scene_digest::<128, _, _>(syst, empty, per_tick, "paper_surge_fast", PAPER_SURGE, |blob| {
+        let fast = Settings {
+            speed: U16F16::from_bits(PAPER_SURGE_FAST_SPEED_Q16),
+            policy: FramePolicy::Wrap,
+            ..Settings::from_blob(&blob)
+        };
+        Surge::<128, 128, 256>::new(blob, fast)
+    });
     // Point queries at the paper's size.
     let paper_height_at = {
         let blob = match Blob::new_checked(black_box(PAPER_SURGE)) {
@@ -253,13 +252,7 @@ fn main() -> ! {
         ));
     }
     let extra = [paper_lean, paper_fast, paper_height_at, lean, normals];
-    let want = [
-        GOLDEN_PAPER_WHIRLPOOL,
-        GOLDEN_PAPER_SURGE_FAST,
-        GOLDEN_PAPER_HEIGHT_AT,
-        GOLDEN_WHIRLPOOL,
-        GOLDEN_NORMALS,
-    ];
+    let want = [GOLDEN_PAPER_WHIRLPOOL, GOLDEN_PAPER_SURGE_FAST, GOLDEN_PAPER_HEIGHT_AT, GOLDEN_WHIRLPOOL, GOLDEN_NORMALS];
     if extra != want {
         fail(format_args!(
             "lean whirlpool (paper, tiny), no-shared-frames surge, paper height_at, normals digests {:#018x?} differ from the host's {:#018x?}",
@@ -379,3 +372,4 @@ fn splashes_digest(animator: &mut Surge<'_, 16, 16, 32>) -> u64 {
     }
     h
 }
+

@@ -46,6 +46,8 @@ pub enum MotionError {
     Query(QueryError),
     /// `velocity_at` at tick 0: there is no tick before it to difference against.
     FirstTick,
+    /// The tick's τ is past the clock's range.
+    Tick(TickError),
     /// A footprint half-size outside `0..=` the mesh's extent along its axis.
     Footprint {
         /// `"rx"` or `"rz"`.
@@ -67,6 +69,7 @@ impl fmt::Display for MotionError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             MotionError::Query(e) => e.fmt(f),
+            MotionError::Tick(e) => e.fmt(f),
             MotionError::FirstTick => {
                 write!(
                     f,
@@ -165,11 +168,6 @@ impl<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize> Distur
         Ok(report)
     }
 
-    /// τ at the tick now (valid: `step` and `new` checked it).
-    fn tau_now(&self) -> U16F16 {
-        self.clock.tau(self.tick).unwrap_or(U16F16::ZERO)
-    }
-
     /// The vertical velocity at `(x_q16, z_q16)`, height quanta per tick: the height there
     /// now minus the height there a tick before, both exactly as [`height_at`](HeightField::height_at)
     /// gives them (the baked field at τ(tick) and τ(tick − 1), the layer now and a tick
@@ -178,15 +176,7 @@ impl<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize> Distur
     /// Leaves the scene's clock at τ(tick). Cost: two `set_clock` and two `height_at` of the
     /// scene, and two blends of the layer. Errors: a point outside the mesh; tick 0.
     pub fn velocity_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i32, MotionError> {
-        QueryPoint::locate(x_q16, z_q16, N as u32, self.layer.rows())?;
-        let Some(before) = self.tick.checked_sub(1) else { return Err(MotionError::FirstTick) };
-        // τ(before) < τ(tick), which `step` checked.
-        self.field.set_clock(self.clock.tau(before).unwrap_or(U16F16::ZERO));
-        let base_before = self.field.height_at(x_q16, z_q16)?;
-        let then = saturate(base_before as i32 + self.layer.previous_value_at(x_q16, z_q16)? as i32);
-        self.field.set_clock(self.tau_now());
-        let now = self.height_at(x_q16, z_q16)?;
-        Ok(now as i32 - then as i32)
+        velocity_at(&mut self.field, &self.layer, self.clock, self.tick, x_q16, z_q16)
     }
 
     /// The mean height over the rectangle `[x − rx, x + rx] × [z − rz, z + rz]` (Q16.16 mesh
@@ -204,40 +194,103 @@ impl<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize> Distur
         rx_q16: i32,
         rz_q16: i32,
     ) -> Result<i16, MotionError> {
-        let rows = self.layer.rows();
-        QueryPoint::locate(x_q16, z_q16, N as u32, rows)?;
-        let extent = |cells: u32| ((cells as i64) << 16).min(i32::MAX as i64) as i32;
-        for (what, value_q16, max_q16) in [("rx", rx_q16, extent(N as u32)), ("rz", rz_q16, extent(rows))] {
-            if !(0..=max_q16).contains(&value_q16) {
-                return Err(MotionError::Footprint { what, value_q16, max_q16 });
-            }
-        }
-        // Cells n with centre (n + ½) · 2^16 in [v − r, v + r], clipped to 0..cells.
-        let span = |v: i32, r: i32, cells: u32| -> (i64, i64) {
-            let lo = (v as i64 - r as i64 - (1 << 15) + 0xffff).div_euclid(1 << 16).max(0);
-            let hi = (v as i64 + r as i64 - (1 << 15)).div_euclid(1 << 16).min(cells as i64 - 1);
-            (lo, hi)
-        };
-        let (n0, n1) = span(x_q16, rx_q16, N as u32);
-        let (m0, m1) = span(z_q16, rz_q16, rows);
-        if n0 > n1 || m0 > m1 {
-            return Ok(self.height_at(x_q16, z_q16)?);
-        }
-        let (mut sum, mut count) = (0i64, 0u32);
-        let mut heights = [0i16; N];
-        for m in m0..=m1 {
-            // 0 <= m < rows: `row` accepts it.
-            if self.row(m as usize, &mut heights).is_err() {
-                continue;
-            }
-            for h in heights.iter().take(n1 as usize + 1).skip(n0 as usize) {
-                sum += *h as i64;
-                count += 1;
-            }
-        }
-        // A mean of i16 values: within i16.
-        Ok(saturate(div_round_half_up(sum, count) as i32))
+        footprint_height(&mut self.field, &self.layer, x_q16, z_q16, rx_q16, rz_q16)
     }
+}
+
+/// [`HeightField::row`] of `field` with `layer` on top: what [`Disturbed`] gives, for a scene
+/// and a layer held apart (the C API's handles).
+pub fn disturbed_row<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize>(
+    field: &mut F,
+    layer: &Disturbance<N, GX, GZ>,
+    m: usize,
+    heights: &mut [i16; N],
+) -> Result<RowReport, RowOutOfRange> {
+    let report = field.row(m, heights)?;
+    layer.add_to_row(m, heights);
+    Ok(report)
+}
+
+/// [`HeightField::height_at`] of `field` with `layer` on top (see [`disturbed_row`]).
+pub fn disturbed_height_at<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize>(
+    field: &mut F,
+    layer: &Disturbance<N, GX, GZ>,
+    x_q16: i32,
+    z_q16: i32,
+) -> Result<i16, QueryError> {
+    let base = field.height_at(x_q16, z_q16)?;
+    if !layer.is_active() {
+        return Ok(base);
+    }
+    Ok(saturate(base as i32 + layer.value_at(x_q16, z_q16)? as i32))
+}
+
+/// [`Disturbed::velocity_at`] for a scene and a layer held apart, at `tick` of `clock` (the
+/// field's clock is left at τ(tick)).
+pub fn velocity_at<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize>(
+    field: &mut F,
+    layer: &Disturbance<N, GX, GZ>,
+    clock: TickClock,
+    tick: u64,
+    x_q16: i32,
+    z_q16: i32,
+) -> Result<i32, MotionError> {
+    QueryPoint::locate(x_q16, z_q16, N as u32, layer.rows())?;
+    let Some(before) = tick.checked_sub(1) else { return Err(MotionError::FirstTick) };
+    let (tau_before, tau_now) = match (clock.tau(before), clock.tau(tick)) {
+        (Ok(a), Ok(b)) => (a, b),
+        (_, Err(e)) | (Err(e), _) => return Err(MotionError::Tick(e)),
+    };
+    field.set_clock(tau_before);
+    let base_before = field.height_at(x_q16, z_q16)?;
+    let then = saturate(base_before as i32 + layer.previous_value_at(x_q16, z_q16)? as i32);
+    field.set_clock(tau_now);
+    let now = disturbed_height_at(field, layer, x_q16, z_q16)?;
+    Ok(now as i32 - then as i32)
+}
+
+/// [`Disturbed::footprint_height`] for a scene and a layer held apart.
+pub fn footprint_height<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize>(
+    field: &mut F,
+    layer: &Disturbance<N, GX, GZ>,
+    x_q16: i32,
+    z_q16: i32,
+    rx_q16: i32,
+    rz_q16: i32,
+) -> Result<i16, MotionError> {
+    let rows = layer.rows();
+    QueryPoint::locate(x_q16, z_q16, N as u32, rows)?;
+    let extent = |cells: u32| ((cells as i64) << 16).min(i32::MAX as i64) as i32;
+    for (what, value_q16, max_q16) in [("rx", rx_q16, extent(N as u32)), ("rz", rz_q16, extent(rows))] {
+        if !(0..=max_q16).contains(&value_q16) {
+            return Err(MotionError::Footprint { what, value_q16, max_q16 });
+        }
+    }
+    // Cells n with centre (n + ½) · 2^16 in [v − r, v + r], clipped to 0..cells.
+    let span = |v: i32, r: i32, cells: u32| -> (i64, i64) {
+        let lo = (v as i64 - r as i64 - (1 << 15) + 0xffff).div_euclid(1 << 16).max(0);
+        let hi = (v as i64 + r as i64 - (1 << 15)).div_euclid(1 << 16).min(cells as i64 - 1);
+        (lo, hi)
+    };
+    let (n0, n1) = span(x_q16, rx_q16, N as u32);
+    let (m0, m1) = span(z_q16, rz_q16, rows);
+    if n0 > n1 || m0 > m1 {
+        return Ok(disturbed_height_at(field, layer, x_q16, z_q16)?);
+    }
+    let (mut sum, mut count) = (0i64, 0u32);
+    let mut heights = [0i16; N];
+    for m in m0..=m1 {
+        // 0 <= m < rows: `row` accepts it.
+        if disturbed_row(field, layer, m as usize, &mut heights).is_err() {
+            continue;
+        }
+        for h in heights.iter().take(n1 as usize + 1).skip(n0 as usize) {
+            sum += *h as i64;
+            count += 1;
+        }
+    }
+    // A mean of i16 values: within i16.
+    Ok(saturate(div_round_half_up(sum, count) as i32))
 }
 
 /// `v` saturated to `i16`.
@@ -263,19 +316,13 @@ impl<F: HeightField<N>, const N: usize, const GX: usize, const GZ: usize> Height
         self.field.settings()
     }
     fn row(&mut self, m: usize, heights: &mut [i16; N]) -> Result<RowReport, RowOutOfRange> {
-        let report = self.field.row(m, heights)?;
-        self.layer.add_to_row(m, heights);
-        Ok(report)
+        disturbed_row(&mut self.field, &self.layer, m, heights)
     }
     fn last_row_empty(&self, n: usize) -> bool {
         self.field.last_row_empty(n)
     }
     fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError> {
-        let base = self.field.height_at(x_q16, z_q16)?;
-        if !self.layer.is_active() {
-            return Ok(base);
-        }
-        Ok(saturate(base as i32 + self.layer.value_at(x_q16, z_q16)? as i32))
+        disturbed_height_at(&mut self.field, &self.layer, x_q16, z_q16)
     }
     /// The scene's own normals while the layer is idle; else those of the disturbed rows
     /// (the trait's default method, over [`row`](HeightField::row) above).

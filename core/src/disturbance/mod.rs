@@ -86,7 +86,9 @@ mod sample;
 mod source;
 
 pub use clock::{TickClock, TickError};
-pub use disturbed::{Disturbed, DisturbedError, MotionError};
+pub use disturbed::{
+    Disturbed, DisturbedError, MotionError, disturbed_height_at, disturbed_row, footprint_height, velocity_at,
+};
 pub use error::{LayerError, SourceError};
 pub use source::{Mover, SourceReport};
 

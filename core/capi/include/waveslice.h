@@ -52,6 +52,15 @@
 // Artificial splash particles a splash store holds at most.
 #define WAVESLICE_SPLASH_CAPACITY 256
 
+// Mesh columns N of a disturbance layer: the surge handle's, whose rows it is added to.
+#define WAVESLICE_DISTURBANCE_COLUMNS 16
+
+// Grid columns GX of a disturbance layer (`N / GX` a power of two, 1..=64).
+#define WAVESLICE_DISTURBANCE_GRID_X 8
+
+// Grid rows GZ of a disturbance layer (the scene's rows over GZ a power of two, 1..=64).
+#define WAVESLICE_DISTURBANCE_GRID_Z 8
+
 // Bytes of a handle's storage beside its animator: its header word and its last error.
 #define WAVESLICE_HANDLE_OVERHEAD 80
 
@@ -67,6 +76,10 @@
 // Size in bytes of `WavesliceSplashes`.
 #define WAVESLICE_SPLASHES_STORAGE_SIZE ((WAVESLICE_HANDLE_OVERHEAD + (36 * WAVESLICE_SPLASH_CAPACITY)) + 56)
 
+// Size in bytes of `WavesliceDisturbance`: two `i32` grids, their quanta and row flags, the
+// moving sources, the clock and the tick.
+#define WAVESLICE_DISTURBANCE_STORAGE_SIZE (((WAVESLICE_HANDLE_OVERHEAD + ((10 * WAVESLICE_DISTURBANCE_GRID_X) * WAVESLICE_DISTURBANCE_GRID_Z)) + WAVESLICE_DISTURBANCE_GRID_Z) + 160)
+
 // `uint64_t` words of `WavesliceSurge`.
 #define WAVESLICE_SURGE_STORAGE_WORDS ((WAVESLICE_SURGE_STORAGE_SIZE + 7) / 8)
 
@@ -75,6 +88,9 @@
 
 // `uint64_t` words of `WavesliceWhirlpool`.
 #define WAVESLICE_WHIRLPOOL_STORAGE_WORDS ((WAVESLICE_WHIRLPOOL_STORAGE_SIZE + 7) / 8)
+
+// `uint64_t` words of `WavesliceDisturbance`.
+#define WAVESLICE_DISTURBANCE_STORAGE_WORDS ((WAVESLICE_DISTURBANCE_STORAGE_SIZE + 7) / 8)
 
 // `uint64_t` words of `WavesliceSplashes`.
 #define WAVESLICE_SPLASHES_STORAGE_WORDS ((WAVESLICE_SPLASHES_STORAGE_SIZE + 7) / 8)
@@ -156,6 +172,32 @@ enum WavesliceStatus
     WAVESLICE_STATUS_SPLASH_SETTING_OUT_OF_RANGE = 51,
     // The splash settings were refused for a reason this build has no code for.
     WAVESLICE_STATUS_SPLASH_INVALID = 52,
+    // The mesh is not a power-of-two multiple (1..=64) of the disturbance grid.
+    WAVESLICE_STATUS_DISTURBANCE_GRID = 60,
+    // The scene's depth (rest_level), a length or the tick's duration is not positive.
+    WAVESLICE_STATUS_DISTURBANCE_SCALE = 61,
+    // The disturbance layer's Courant number exceeds its bound 1, or rounds to 0.
+    WAVESLICE_STATUS_DISTURBANCE_COURANT = 62,
+    // The disturbance layer's damping is out of range.
+    WAVESLICE_STATUS_DISTURBANCE_DAMPING = 63,
+    // A disturbance source's centre is outside the mesh.
+    WAVESLICE_STATUS_SOURCE_OUTSIDE_MESH = 64,
+    // A disturbance source's radius is out of range.
+    WAVESLICE_STATUS_SOURCE_RADIUS = 65,
+    // A disturbance source's strength is out of range.
+    WAVESLICE_STATUS_SOURCE_STRENGTH = 66,
+    // A moving source's velocity exceeds one grid cell per tick.
+    WAVESLICE_STATUS_SOURCE_VELOCITY = 67,
+    // A moving-source slot past the layer's slots.
+    WAVESLICE_STATUS_SOURCE_SLOT = 68,
+    // A velocity asked for at tick 0 (it differences against the tick before).
+    WAVESLICE_STATUS_FIRST_TICK = 69,
+    // A footprint half-size out of range.
+    WAVESLICE_STATUS_FOOTPRINT_OUT_OF_RANGE = 70,
+    // A tick whose τ is past the clock's range.
+    WAVESLICE_STATUS_TICK_OUT_OF_RANGE = 71,
+    // The disturbance layer refused an input for a reason this build has no code for.
+    WAVESLICE_STATUS_DISTURBANCE_INVALID = 72,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -275,6 +317,39 @@ typedef struct {
     // z from the slice's centre, height quanta.
     int32_t z;
 } WavesliceSplashPosition;
+
+// Storage of a disturbance layer (`waveslice_disturbance_open`).
+typedef struct {
+    uint64_t opaque[WAVESLICE_DISTURBANCE_STORAGE_WORDS];
+} WavesliceDisturbance;
+
+// What a source or a step did to the grid.
+typedef struct {
+    // A source: grid cells it changed. A step: 1 if the layer was idle and the step skipped.
+    uint32_t cells;
+    // Grid cells that saturated at the i16 range of quanta.
+    uint32_t saturated;
+    // A step: moving sources that left the mesh (their slots are now empty).
+    uint32_t movers_left;
+} WavesliceLayerReport;
+
+// A moving source (`waveslice_disturbance_set_mover`): positions and radius in Q16.16 mesh
+// cells, velocity in Q16.16 mesh cells per tick (at most one grid cell per tick along each
+// axis), strength in height quanta added per tick.
+typedef struct {
+    // Centre x, Q16.16 mesh cells.
+    int32_t x_q16;
+    // Centre z, Q16.16 mesh cells.
+    int32_t z_q16;
+    // Velocity along x, Q16.16 mesh cells per tick.
+    int32_t vx_q16;
+    // Velocity along z, Q16.16 mesh cells per tick.
+    int32_t vz_q16;
+    // Radius, Q16.16 mesh cells.
+    int32_t radius_q16;
+    // Peak of the bump added per tick, height quanta.
+    int32_t strength;
+} WavesliceMover;
 
 #ifdef __cplusplus
 extern "C" {
@@ -670,6 +745,149 @@ size_t waveslice_splashes_last_error_message(const WavesliceSplashes *storage,
 
 // Bytes of its storage a splash store uses (at most `sizeof(WavesliceSplashes)`).
 size_t waveslice_splashes_storage_used(void);
+
+// Opens a disturbance layer in `storage` (`storage_size` must be
+// `sizeof(WavesliceDisturbance)`) for the scene `info` describes (from
+// `waveslice_surge_info`: its columns must be `WAVESLICE_DISTURBANCE_COLUMNS`, its rows a
+// power-of-two multiple of `WAVESLICE_DISTURBANCE_GRID_Z`) played at `settings` (from
+// `waveslice_surge_settings`; its speed A sets the seconds per tick), with a clock of
+// `tau_per_tick_q16` noise rows per tick (Q16.16) at tick 0 and `damping_q16` (Q0.16 per tick,
+// 0..=4096). The wave speed is sqrt(9.81 · rest_level); a Courant number past 1 is
+// `WAVESLICE_STATUS_DISTURBANCE_COURANT`, and the message names it and its bound.
+//
+// # Safety
+// `storage` points to `storage_size` writable bytes; `info` and `settings` to one struct
+// each; any may be NULL (an error code then).
+WavesliceStatus waveslice_disturbance_open(WavesliceDisturbance *storage,
+                                           size_t storage_size,
+                                           const WavesliceInfo *info,
+                                           const WavesliceSettings *settings,
+                                           uint32_t tau_per_tick_q16,
+                                           uint32_t damping_q16);
+
+// One tick: the layer steps (the leapfrog step, then every moving source pushes and moves
+// on) and the tick advances; `report` (may be NULL) receives what it did. Past the clock's
+// last tick: `WAVESLICE_STATUS_TICK_OUT_OF_RANGE`, nothing changes. Set the scene's clock to
+// the new tick's τ (`waveslice_disturbance_tick`) before drawing it.
+//
+// # Safety
+// `storage` is NULL or points to a `WavesliceDisturbance` (opened or not); `report` NULL or
+// writable.
+WavesliceStatus waveslice_disturbance_step(WavesliceDisturbance *storage,
+                                           WavesliceLayerReport *report);
+
+// The tick now into `*tick` and τ at `tick + ahead` (Q16.16 noise rows, exact) into `*tau_q16`
+// (`ahead` 0 for the tick now: any future tick of the baked field can be sampled directly).
+// Either output may be NULL.
+//
+// # Safety
+// `storage` as in `waveslice_disturbance_step`; `tick`, `tau_q16` NULL or writable.
+WavesliceStatus waveslice_disturbance_tick(WavesliceDisturbance *storage,
+                                           uint64_t ahead,
+                                           uint64_t *tick,
+                                           uint32_t *tau_q16);
+
+// Adds the bump `strength · (1 − d²/r²)²` around `(x_q16, z_q16)` (Q16.16 mesh cells, radius
+// `radius_q16`) to the layer now; `report` (may be NULL) receives the cells changed and
+// saturated. A centre outside the mesh, a radius or strength out of range: an error code, the
+// layer unchanged.
+//
+// # Safety
+// `storage` as in `waveslice_disturbance_step`; `report` NULL or writable.
+WavesliceStatus waveslice_disturbance_impulse(WavesliceDisturbance *storage,
+                                              int32_t x_q16,
+                                              int32_t z_q16,
+                                              int32_t radius_q16,
+                                              int32_t strength,
+                                              WavesliceLayerReport *report);
+
+// Puts `*mover` into slot `slot` (0..4), or empties the slot (`mover` NULL). Out of range:
+// an error code, the slot unchanged.
+//
+// # Safety
+// `storage` as in `waveslice_disturbance_step`; `mover` NULL or readable.
+WavesliceStatus waveslice_disturbance_set_mover(WavesliceDisturbance *storage,
+                                                uint32_t slot,
+                                                const WavesliceMover *mover);
+
+// The layer alone at `(x_q16, z_q16)` now into `*value` (height quanta).
+//
+// # Safety
+// `storage` as in `waveslice_disturbance_step`; `value` NULL or writable.
+WavesliceStatus waveslice_disturbance_value_at(WavesliceDisturbance *storage,
+                                               int32_t x_q16,
+                                               int32_t z_q16,
+                                               int16_t *value);
+
+// Mesh row `m` of the surge at its clock with the layer on top, saturating in i16 quanta,
+// into `heights` (`len` entries, at least `WAVESLICE_SURGE_COLUMNS`); `empty_cells` (may be
+// NULL) as in `waveslice_surge_row`. Failures are recorded in the surge handle.
+//
+// # Safety
+// `surge` NULL or a `WavesliceSurge`; `layer` NULL or a `WavesliceDisturbance`; `heights`
+// NULL or `len` writable values; `empty_cells` NULL or writable.
+WavesliceStatus waveslice_surge_disturbed_row(WavesliceSurge *surge,
+                                              const WavesliceDisturbance *layer,
+                                              uint32_t m,
+                                              int16_t *heights,
+                                              size_t len,
+                                              uint32_t *empty_cells);
+
+// The height at `(x_q16, z_q16)` of the surge at its clock with the layer on top into
+// `*height` (the surge's `height_at` plus the layer's `value_at`, saturating).
+//
+// # Safety
+// `surge`, `layer` as in `waveslice_surge_disturbed_row`; `height` NULL or writable.
+WavesliceStatus waveslice_surge_disturbed_height_at(WavesliceSurge *surge,
+                                                    const WavesliceDisturbance *layer,
+                                                    int32_t x_q16,
+                                                    int32_t z_q16,
+                                                    int16_t *height);
+
+// The vertical velocity at `(x_q16, z_q16)` at the layer's tick, quanta per tick, into
+// `*velocity`: the disturbed height there at τ(tick) minus the one at τ(tick − 1), exactly
+// (the surge's clock is left at τ(tick)). At tick 0: `WAVESLICE_STATUS_FIRST_TICK`.
+//
+// # Safety
+// `surge`, `layer` as in `waveslice_surge_disturbed_row`; `velocity` NULL or writable.
+WavesliceStatus waveslice_surge_velocity_at(WavesliceSurge *surge,
+                                            const WavesliceDisturbance *layer,
+                                            int32_t x_q16,
+                                            int32_t z_q16,
+                                            int32_t *velocity);
+
+// The mean disturbed height over `[x − rx, x + rx] × [z − rz, z + rz]` (Q16.16 mesh cells:
+// the mesh cells whose centres lie inside, rounded half up) into `*height`; a half-size
+// outside `0..=` the mesh's extent: `WAVESLICE_STATUS_FOOTPRINT_OUT_OF_RANGE`.
+//
+// # Safety
+// `surge`, `layer` as in `waveslice_surge_disturbed_row`; `height` NULL or writable.
+WavesliceStatus waveslice_surge_footprint_height(WavesliceSurge *surge,
+                                                 const WavesliceDisturbance *layer,
+                                                 int32_t x_q16,
+                                                 int32_t z_q16,
+                                                 int32_t rx_q16,
+                                                 int32_t rz_q16,
+                                                 int16_t *height);
+
+// The code of the last failure recorded in the layer handle (`WAVESLICE_STATUS_OK` if none),
+// or why the storage has none.
+//
+// # Safety
+// `storage` is NULL or points to a `WavesliceDisturbance`.
+WavesliceStatus waveslice_disturbance_last_error(const WavesliceDisturbance *storage);
+
+// The message of the layer handle's last failure into `buf` (as
+// `waveslice_surge_last_error_message`).
+//
+// # Safety
+// `storage` as in `waveslice_disturbance_last_error`; `buf` NULL or `len` writable bytes.
+size_t waveslice_disturbance_last_error_message(const WavesliceDisturbance *storage,
+                                                char *buf,
+                                                size_t len);
+
+// Bytes of its storage a disturbance handle uses (at most `sizeof(WavesliceDisturbance)`).
+size_t waveslice_disturbance_storage_used(void);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -18,8 +18,8 @@
 use core::mem::{MaybeUninit, align_of, offset_of, size_of};
 
 use crate::sizes::{
-    WAVESLICE_RIPPLE_STORAGE_WORDS, WAVESLICE_SPLASHES_STORAGE_WORDS, WAVESLICE_SURGE_STORAGE_WORDS,
-    WAVESLICE_WHIRLPOOL_STORAGE_WORDS,
+    WAVESLICE_DISTURBANCE_STORAGE_WORDS, WAVESLICE_RIPPLE_STORAGE_WORDS, WAVESLICE_SPLASHES_STORAGE_WORDS,
+    WAVESLICE_SURGE_STORAGE_WORDS, WAVESLICE_WHIRLPOOL_STORAGE_WORDS,
 };
 use crate::status::{ApiError, Failure, WavesliceStatus};
 
@@ -54,6 +54,13 @@ pub struct WavesliceSplashes {
     opaque: [u64; WAVESLICE_SPLASHES_STORAGE_WORDS],
 }
 
+/// Storage of a disturbance layer (`waveslice_disturbance_open`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WavesliceDisturbance {
+    opaque: [u64; WAVESLICE_DISTURBANCE_STORAGE_WORDS],
+}
+
 macro_rules! zeroed {
     ($($storage:ident),*) => {$(
         impl $storage {
@@ -64,7 +71,7 @@ macro_rules! zeroed {
         }
     )*};
 }
-zeroed!(WavesliceSurge, WavesliceRipple, WavesliceWhirlpool, WavesliceSplashes);
+zeroed!(WavesliceSurge, WavesliceRipple, WavesliceWhirlpool, WavesliceSplashes, WavesliceDisturbance);
 
 /// One kind of handle: its storage type, the value it holds and its tags.
 pub(crate) trait Kind {

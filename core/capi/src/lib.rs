@@ -36,6 +36,7 @@
 //! | `handle` | the storage structs, the slot an open call writes, every pointer check: all the unsafe code |
 //! | `scene` | the settings and info structs, each scene operation once, generic over the core's `HeightField` |
 //! | `surge`, `ripple`, `whirlpool`, `splashes` | the exported functions of each handle |
+//! | `disturbance` | the disturbance layer's handle, and the disturbed surge's rows, heights, velocities and footprints |
 //!
 //! `no_std` on every target; on hosted targets the crate links `std` only for its panic
 //! runtime, so that a host static or shared library links without a panic handler of its own.
@@ -65,7 +66,12 @@ mod whirlpool;
 
 mod splashes;
 
-pub use handle::{WavesliceRipple, WavesliceSplashes, WavesliceSurge, WavesliceWhirlpool};
+mod disturbance;
+
+pub use disturbance::*;
+pub use handle::{
+    WavesliceDisturbance, WavesliceRipple, WavesliceSplashes, WavesliceSurge, WavesliceWhirlpool,
+};
 pub use ripple::*;
 pub use scene::{WAVESLICE_POLICY_CLAMP, WAVESLICE_POLICY_WRAP, WavesliceInfo, WavesliceSettings};
 pub use sizes::*;

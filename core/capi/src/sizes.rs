@@ -55,6 +55,13 @@ pub const WAVESLICE_WHIRLPOOL_SLICES: usize = 32;
 /// Artificial splash particles a splash store holds at most.
 pub const WAVESLICE_SPLASH_CAPACITY: usize = 256;
 
+/// Mesh columns N of a disturbance layer: the surge handle's, whose rows it is added to.
+pub const WAVESLICE_DISTURBANCE_COLUMNS: usize = 16;
+/// Grid columns GX of a disturbance layer (`N / GX` a power of two, 1..=64).
+pub const WAVESLICE_DISTURBANCE_GRID_X: usize = 8;
+/// Grid rows GZ of a disturbance layer (the scene's rows over GZ a power of two, 1..=64).
+pub const WAVESLICE_DISTURBANCE_GRID_Z: usize = 8;
+
 /// Bytes of a handle's storage beside its animator: its header word and its last error.
 pub const WAVESLICE_HANDLE_OVERHEAD: usize = 80;
 
@@ -82,12 +89,21 @@ pub const WAVESLICE_WHIRLPOOL_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD
 pub const WAVESLICE_SPLASHES_STORAGE_SIZE: usize =
     WAVESLICE_HANDLE_OVERHEAD + 36 * WAVESLICE_SPLASH_CAPACITY + 56;
 
+/// Size in bytes of `WavesliceDisturbance`: two `i32` grids, their quanta and row flags, the
+/// moving sources, the clock and the tick.
+pub const WAVESLICE_DISTURBANCE_STORAGE_SIZE: usize = WAVESLICE_HANDLE_OVERHEAD
+    + 10 * WAVESLICE_DISTURBANCE_GRID_X * WAVESLICE_DISTURBANCE_GRID_Z
+    + WAVESLICE_DISTURBANCE_GRID_Z
+    + 160;
+
 /// `uint64_t` words of `WavesliceSurge`.
 pub const WAVESLICE_SURGE_STORAGE_WORDS: usize = (WAVESLICE_SURGE_STORAGE_SIZE + 7) / 8;
 /// `uint64_t` words of `WavesliceRipple`.
 pub const WAVESLICE_RIPPLE_STORAGE_WORDS: usize = (WAVESLICE_RIPPLE_STORAGE_SIZE + 7) / 8;
 /// `uint64_t` words of `WavesliceWhirlpool`.
 pub const WAVESLICE_WHIRLPOOL_STORAGE_WORDS: usize = (WAVESLICE_WHIRLPOOL_STORAGE_SIZE + 7) / 8;
+/// `uint64_t` words of `WavesliceDisturbance`.
+pub const WAVESLICE_DISTURBANCE_STORAGE_WORDS: usize = (WAVESLICE_DISTURBANCE_STORAGE_SIZE + 7) / 8;
 /// `uint64_t` words of `WavesliceSplashes`.
 pub const WAVESLICE_SPLASHES_STORAGE_WORDS: usize = (WAVESLICE_SPLASHES_STORAGE_SIZE + 7) / 8;
 
@@ -104,6 +120,11 @@ pub(crate) const fn ripple_storage_size(n: usize, m: usize, k: usize, d: usize, 
 /// [`WAVESLICE_WHIRLPOOL_STORAGE_SIZE`] for other sizes.
 pub(crate) const fn whirlpool_storage_size(n: usize, k: usize) -> usize {
     WAVESLICE_HANDLE_OVERHEAD + 4 * k + 596 + 2 * n * k + k + n + 12
+}
+
+/// [`WAVESLICE_DISTURBANCE_STORAGE_SIZE`] for other grids.
+pub(crate) const fn disturbance_storage_size(gx: usize, gz: usize) -> usize {
+    WAVESLICE_HANDLE_OVERHEAD + 10 * gx * gz + gz + 160
 }
 
 /// [`WAVESLICE_SPLASHES_STORAGE_SIZE`] for another capacity.
@@ -123,7 +144,9 @@ const _: () = assert!(
             )
         && WAVESLICE_WHIRLPOOL_STORAGE_SIZE
             == whirlpool_storage_size(WAVESLICE_WHIRLPOOL_COLUMNS, WAVESLICE_WHIRLPOOL_SLICES)
-        && WAVESLICE_SPLASHES_STORAGE_SIZE == splashes_storage_size(WAVESLICE_SPLASH_CAPACITY),
+        && WAVESLICE_SPLASHES_STORAGE_SIZE == splashes_storage_size(WAVESLICE_SPLASH_CAPACITY)
+        && WAVESLICE_DISTURBANCE_STORAGE_SIZE
+            == disturbance_storage_size(WAVESLICE_DISTURBANCE_GRID_X, WAVESLICE_DISTURBANCE_GRID_Z),
     "the storage constants and their formulas disagree"
 );
 
@@ -173,8 +196,17 @@ mod tests {
         );
     }
 
+    fn disturbance<const N: usize, const GX: usize, const GZ: usize>() {
+        let used = size_of::<Slot<crate::disturbance::TickingOf<N, GX, GZ>>>();
+        check(&format!("Disturbance<{N}, {GX}, {GZ}>"), used, disturbance_storage_size(GX, GZ));
+    }
+
     #[test]
     fn storage_formulas_are_tight() {
+        disturbance::<16, 8, 8>();
+        disturbance::<128, 32, 32>();
+        disturbance::<17, 17, 3>();
+        disturbance::<4, 1, 1>();
         // The defaults, the paper's sizes and odd ones (padding at every remainder).
         surge::<16, 16, 32>();
         surge::<128, 128, 256>();

@@ -8,6 +8,7 @@
 use core::ffi::c_char;
 use core::fmt;
 
+use waveslice_core::disturbance::{LayerError, MotionError, SourceError, TickError};
 use waveslice_core::{BlobError, QueryError, RowOutOfRange, SettingsError, SplashError};
 
 /// What a call did: `WAVESLICE_STATUS_OK` (0) or why it failed.
@@ -79,10 +80,36 @@ pub enum WavesliceStatus {
     SplashSettingOutOfRange = 51,
     /// The splash settings were refused for a reason this build has no code for.
     SplashInvalid = 52,
+    /// The mesh is not a power-of-two multiple (1..=64) of the disturbance grid.
+    DisturbanceGrid = 60,
+    /// The scene's depth (rest_level), a length or the tick's duration is not positive.
+    DisturbanceScale = 61,
+    /// The disturbance layer's Courant number exceeds its bound 1, or rounds to 0.
+    DisturbanceCourant = 62,
+    /// The disturbance layer's damping is out of range.
+    DisturbanceDamping = 63,
+    /// A disturbance source's centre is outside the mesh.
+    SourceOutsideMesh = 64,
+    /// A disturbance source's radius is out of range.
+    SourceRadius = 65,
+    /// A disturbance source's strength is out of range.
+    SourceStrength = 66,
+    /// A moving source's velocity exceeds one grid cell per tick.
+    SourceVelocity = 67,
+    /// A moving-source slot past the layer's slots.
+    SourceSlot = 68,
+    /// A velocity asked for at tick 0 (it differences against the tick before).
+    FirstTick = 69,
+    /// A footprint half-size out of range.
+    FootprintOutOfRange = 70,
+    /// A tick whose τ is past the clock's range.
+    TickOutOfRange = 71,
+    /// The disturbance layer refused an input for a reason this build has no code for.
+    DisturbanceInvalid = 72,
 }
 
 /// Every code, in declaration order (for the message lookup and the tests).
-pub(crate) const ALL_STATUSES: [WavesliceStatus; 30] = {
+pub(crate) const ALL_STATUSES: [WavesliceStatus; 43] = {
     use WavesliceStatus::*;
     [
         Ok,
@@ -115,6 +142,19 @@ pub(crate) const ALL_STATUSES: [WavesliceStatus; 30] = {
         SplashZeroCapacity,
         SplashSettingOutOfRange,
         SplashInvalid,
+        DisturbanceGrid,
+        DisturbanceScale,
+        DisturbanceCourant,
+        DisturbanceDamping,
+        SourceOutsideMesh,
+        SourceRadius,
+        SourceStrength,
+        SourceVelocity,
+        SourceSlot,
+        FirstTick,
+        FootprintOutOfRange,
+        TickOutOfRange,
+        DisturbanceInvalid,
     ]
 };
 
@@ -158,6 +198,21 @@ impl WavesliceStatus {
             SplashZeroCapacity => c"an artificial splash store of capacity 0 cannot hold any particle",
             SplashSettingOutOfRange => c"a splash setting is out of range",
             SplashInvalid => c"the splash settings are invalid",
+            DisturbanceGrid => c"the mesh is not a power-of-two multiple (1..=64) of the disturbance grid",
+            DisturbanceScale => c"the scene's depth (rest_level), a length or the tick's duration is not positive",
+            DisturbanceCourant => {
+                c"the disturbance layer's Courant number exceeds its bound 1 (or rounds to 0): change the tick"
+            }
+            DisturbanceDamping => c"the disturbance layer's damping is out of range (0..=4096, Q0.16 per tick)",
+            SourceOutsideMesh => c"a disturbance source's centre is outside the mesh",
+            SourceRadius => c"a disturbance source's radius is out of range",
+            SourceStrength => c"a disturbance source's strength is out of range",
+            SourceVelocity => c"a moving source's velocity exceeds one grid cell per tick",
+            SourceSlot => c"a moving-source slot past the layer's slots",
+            FirstTick => c"a velocity at tick 0 (it differences against the tick before)",
+            FootprintOutOfRange => c"a footprint half-size is out of range",
+            TickOutOfRange => c"a tick is past the clock's range",
+            DisturbanceInvalid => c"the disturbance layer refused the input",
         }
     }
 }
@@ -256,6 +311,14 @@ pub enum Failure {
     Query(QueryError),
     /// The core refused the splash settings.
     Splash(SplashError),
+    /// The core refused to build a disturbance layer.
+    Layer(LayerError),
+    /// The core refused a disturbance source.
+    Source(SourceError),
+    /// A motion query failed (other than a point outside the mesh).
+    Motion(MotionError),
+    /// A tick past the clock's range.
+    Tick(TickError),
 }
 
 impl Failure {
@@ -300,6 +363,26 @@ impl Failure {
                 SplashError::OutOfRange { .. } => S::SplashSettingOutOfRange,
                 _ => S::SplashInvalid,
             },
+            Failure::Layer(e) => match e {
+                LayerError::GridRatio { .. } => S::DisturbanceGrid,
+                LayerError::Depth { .. } | LayerError::Scale { .. } => S::DisturbanceScale,
+                LayerError::Courant { .. } | LayerError::CourantRoundsToZero { .. } => S::DisturbanceCourant,
+                LayerError::Damping { .. } => S::DisturbanceDamping,
+            },
+            Failure::Source(e) => match e {
+                SourceError::OutsideMesh { .. } => S::SourceOutsideMesh,
+                SourceError::Radius { .. } => S::SourceRadius,
+                SourceError::Strength { .. } => S::SourceStrength,
+                SourceError::Velocity { .. } => S::SourceVelocity,
+                SourceError::Slot { .. } => S::SourceSlot,
+            },
+            Failure::Motion(e) => match e {
+                MotionError::Query(_) => S::OutsideMesh,
+                MotionError::FirstTick => S::FirstTick,
+                MotionError::Footprint { .. } => S::FootprintOutOfRange,
+                MotionError::Tick(_) => S::TickOutOfRange,
+            },
+            Failure::Tick(_) => S::TickOutOfRange,
         }
     }
 }
@@ -314,6 +397,10 @@ impl fmt::Display for Failure {
             Failure::Row(e) => e.fmt(f),
             Failure::Query(e) => e.fmt(f),
             Failure::Splash(e) => e.fmt(f),
+            Failure::Layer(e) => e.fmt(f),
+            Failure::Source(e) => e.fmt(f),
+            Failure::Motion(e) => e.fmt(f),
+            Failure::Tick(e) => e.fmt(f),
         }
     }
 }
@@ -341,6 +428,21 @@ impl From<RowOutOfRange> for Failure {
 impl From<QueryError> for Failure {
     fn from(e: QueryError) -> Failure {
         Failure::Query(e)
+    }
+}
+impl From<LayerError> for Failure {
+    fn from(e: LayerError) -> Failure {
+        Failure::Layer(e)
+    }
+}
+impl From<SourceError> for Failure {
+    fn from(e: SourceError) -> Failure {
+        Failure::Source(e)
+    }
+}
+impl From<TickError> for Failure {
+    fn from(e: TickError) -> Failure {
+        Failure::Tick(e)
     }
 }
 impl From<SplashError> for Failure {

@@ -77,7 +77,7 @@ printed() { printf '%s\n' "$2" | sed -n "s/^$1=\([0-9a-fx]*\)$/\1/p" | head -1; 
 check_digests() { # $1: what, $2: its output
     local pair line want got
     for pair in digest:GOLDEN_HEIGHTS height_at_digest:GOLDEN_HEIGHT_AT splash_digest:GOLDEN_SPLASHES \
-        ripple_digest:GOLDEN_RIPPLE whirlpool_digest:GOLDEN_WHIRLPOOL; do
+        ripple_digest:GOLDEN_RIPPLE whirlpool_digest:GOLDEN_WHIRLPOOL disturbance_digest:GOLDEN_DISTURBANCE; do
         line="${pair%%:*}"
         want="$(golden_of "${pair##*:}")"
         got="$(printed "$line" "$2")"

@@ -6,8 +6,9 @@
  *   ./digest tests/fixtures/tiny.wsb tests/fixtures/tiny-ripple.wsb tests/fixtures/tiny-whirlpool.wsb
  *
  * Prints `digest=0x…` (the tiny fixture's heights), `height_at_digest=0x…`, `splash_digest=0x…`,
- * `ripple_digest=0x…` and `whirlpool_digest=0x…`, which must be GOLDEN_HEIGHTS, GOLDEN_HEIGHT_AT,
- * GOLDEN_SPLASHES, GOLDEN_RIPPLE and GOLDEN_WHIRLPOOL of tests/goldens (ci-step.sh compares),
+ * `ripple_digest=0x…`, `whirlpool_digest=0x…` and `disturbance_digest=0x…` (the scripted
+ * disturbance sequence), which must be GOLDEN_HEIGHTS, GOLDEN_HEIGHT_AT, GOLDEN_SPLASHES,
+ * GOLDEN_RIPPLE, GOLDEN_WHIRLPOOL and GOLDEN_DISTURBANCE of tests/goldens (ci-step.sh compares),
  * and the storage each handle takes. Exit status 0 unless a call or a bad-input check failed.
  */
 #include <stdio.h>
@@ -80,6 +81,10 @@ int main(int argc, char **argv) {
         return 1;
     }
     printf("whirlpool_digest=%s\n", hex64(digest, hex));
+    if (disturbance_digest(&digest) != 0) {
+        return 1;
+    }
+    printf("disturbance_digest=%s\n", hex64(digest, hex));
     if (bad_input_checks(blob[0], len[0]) != 0) {
         return 1;
     }

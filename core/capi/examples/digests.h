@@ -245,6 +245,82 @@ static int whirlpool_digest(const uint8_t *blob, size_t len, uint64_t *digest, u
     return 0;
 }
 
+/* GOLDEN_DISTURBANCE: the scripted disturbance sequence (DISTURB_SCRIPT of tests/goldens) on
+ * the open surge with a disturbance layer on top, hashed as waveslice_goldens'
+ * disturbance_digest does: per tick the step's saturated cells and movers that left (from
+ * tick 1), each input's cells and saturated cells (0xffffffff and 0 when refused), every
+ * disturbed row, and every 8 ticks velocity_at and footprint_height at DISTURB_PROBES. */
+static WavesliceDisturbance layer;
+static int disturbance_digest(uint64_t *digest) {
+    WavesliceInfo info;
+    WavesliceSettings settings;
+    int16_t row[WAVESLICE_SURGE_COLUMNS];
+    uint64_t h = FNV_OFFSET;
+    int next = 0;
+    CHECK(waveslice_surge_info(&surge, &info), "waveslice_surge_info", waveslice_surge_last_error_message, &surge);
+    CHECK(waveslice_surge_settings(&surge, &settings), "waveslice_surge_settings",
+          waveslice_surge_last_error_message, &surge);
+    CHECK(waveslice_disturbance_open(&layer, sizeof layer, &info, &settings, DISTURB_TAU_PER_TICK_Q16,
+                                     DISTURB_DAMPING_Q16),
+          "waveslice_disturbance_open", waveslice_disturbance_last_error_message, &layer);
+    CHECK(waveslice_surge_set_clock(&surge, 0), "waveslice_surge_set_clock", waveslice_surge_last_error_message,
+          &surge);
+    for (uint32_t tick = 0; tick <= DISTURB_TICKS; tick++) {
+        if (tick > 0) {
+            WavesliceLayerReport r;
+            uint32_t tau;
+            CHECK(waveslice_disturbance_step(&layer, &r), "waveslice_disturbance_step",
+                  waveslice_disturbance_last_error_message, &layer);
+            CHECK(waveslice_disturbance_tick(&layer, 0, NULL, &tau), "waveslice_disturbance_tick",
+                  waveslice_disturbance_last_error_message, &layer);
+            CHECK(waveslice_surge_set_clock(&surge, tau), "waveslice_surge_set_clock",
+                  waveslice_surge_last_error_message, &surge);
+            h = fnv_u32(h, r.saturated);
+            h = fnv_u32(h, r.movers_left);
+        }
+        for (; next < DISTURB_SCRIPT_COUNT && DISTURB_SCRIPT[next].tick == tick; next++) {
+            const DisturbInput *in = &DISTURB_SCRIPT[next];
+            WavesliceLayerReport r = {0, 0, 0};
+            WavesliceStatus status;
+            if (in->kind == DISTURB_IMPULSE) {
+                status = waveslice_disturbance_impulse(&layer, in->x_q16, in->z_q16, in->radius_q16, in->strength, &r);
+            } else if (in->kind == DISTURB_MOVER) {
+                WavesliceMover m = {in->x_q16, in->z_q16, in->vx_q16, in->vz_q16, in->radius_q16, in->strength};
+                status = waveslice_disturbance_set_mover(&layer, in->slot, &m);
+            } else {
+                status = waveslice_disturbance_set_mover(&layer, in->slot, NULL);
+            }
+            h = fnv_u32(h, status == WAVESLICE_STATUS_OK ? r.cells : 0xffffffffu);
+            h = fnv_u32(h, status == WAVESLICE_STATUS_OK ? r.saturated : 0u);
+        }
+        for (uint32_t m = 0; m < WAVESLICE_SURGE_ROWS; m++) {
+            CHECK(waveslice_surge_disturbed_row(&surge, &layer, m, row, WAVESLICE_SURGE_COLUMNS, NULL),
+                  "waveslice_surge_disturbed_row", waveslice_surge_last_error_message, &surge);
+            for (int n = 0; n < WAVESLICE_SURGE_COLUMNS; n++) {
+                h = fnv_i16(h, row[n]);
+            }
+        }
+        if (tick % 8 == 0) {
+            for (int p = 0; p < DISTURB_PROBE_COUNT; p++) {
+                int32_t v = 0;
+                int16_t f = 0;
+                int32_t x = DISTURB_PROBES[p][0], z = DISTURB_PROBES[p][1];
+                if (waveslice_surge_velocity_at(&surge, &layer, x, z, &v) != WAVESLICE_STATUS_OK) {
+                    v = INT32_MIN;
+                }
+                if (waveslice_surge_footprint_height(&surge, &layer, x, z, DISTURB_FOOTPRINT_RX_Q16,
+                                                     DISTURB_FOOTPRINT_RZ_Q16, &f) != WAVESLICE_STATUS_OK) {
+                    f = INT16_MIN;
+                }
+                h = fnv_u32(h, (uint32_t)v);
+                h = fnv_i16(h, f);
+            }
+        }
+    }
+    *digest = h;
+    return 0;
+}
+
 /* Bad input through the API from C: each is a code, never a crash. Returns the number of
  * checks that did not give the expected code. */
 static int bad_input_checks(const uint8_t *blob, size_t len) {

@@ -5,7 +5,7 @@
  * instructions of the same measurements, for ci-step.sh to compare with the goldens and with
  * tests/firmware/m4_counts.csv:
  *
- *   digest=, height_at_digest=, splash_digest=, ripple_digest=, whirlpool_digest=
+ *   digest=, height_at_digest=, splash_digest=, ripple_digest=, whirlpool_digest=, disturbance_digest=
  *   instructions_per_frame= (the tiny surge's slowest set_clock + fill), instructions_per_query=,
  *   ripple_instructions_per_frame=, whirlpool_instructions_per_frame=, instructions_per_tick=
  *
@@ -145,6 +145,10 @@ int main(void) {
     }
     printf("whirlpool_instructions_per_frame=%lu\n", (unsigned long)(sub_floor(ticks, empty) * per_tick));
     printf("whirlpool_digest=%s\n", hex64(digest, hex));
+    if (disturbance_digest(&digest) != 0) {
+        return 1;
+    }
+    printf("disturbance_digest=%s\n", hex64(digest, hex));
     if (bad_input_checks(tiny_blob, tiny_len) != 0) {
         return 1;
     }

@@ -82,8 +82,11 @@ pub const DISTURB_SCRIPT: &[(u64, DisturbInput)] = &[
     (100, impulse(0.0, 16.0, 8.0, -8000)),
 ];
 
+/// Half-sizes (Q16.16 mesh cells) of the replay's `footprint_height`: 1.5 × 0.75 cells.
+pub const DISTURB_FOOTPRINT_Q16: (i32, i32) = (cells(1.5), cells(0.75));
+
 /// Points (Q16.16 mesh cells) where the replay hashes `velocity_at` and `footprint_height`
-/// (half-sizes 1.5 × 0.75 cells) every 8 ticks.
+/// ([`DISTURB_FOOTPRINT_Q16`]) every 8 ticks.
 pub const DISTURB_PROBES: [(i32, i32); 4] =
     [(cells(5.5), cells(6.0)), (cells(8.0), cells(8.0)), (cells(12.3), cells(3.1)), (0, cells(16.0))];
 
@@ -132,7 +135,8 @@ pub fn hash_tick(field: &mut TinyDisturbed<'_>, mut h: u64) -> u64 {
     if field.tick() % 8 == 0 {
         for (x, z) in DISTURB_PROBES {
             let v = field.velocity_at(x, z).unwrap_or(i32::MIN);
-            let f = field.footprint_height(x, z, cells(1.5), cells(0.75)).unwrap_or(i16::MIN);
+            let (rx, rz) = DISTURB_FOOTPRINT_Q16;
+            let f = field.footprint_height(x, z, rx, rz).unwrap_or(i16::MIN);
             h = fnv1a64(h, &v.to_le_bytes());
             h = fnv1a64(h, &f.to_le_bytes());
         }

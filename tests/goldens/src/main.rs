@@ -53,6 +53,7 @@ fn c_header() -> String {
          #define DIGEST_SPLASH_GRAVITY {gravity}u\n\
          #define DIGEST_SPLASH_SEED {seed}ull\n\
          #define FNV_OFFSET {offset:#018x}ull\n\
+         {disturb}\
          #endif\n",
         count = clocks.len(),
         clocks = clocks.join(", "),
@@ -66,5 +67,48 @@ fn c_header() -> String {
         gravity = s.gravity,
         seed = s.seed,
         offset = g::FNV_OFFSET,
+        disturb = disturb_c(),
+    )
+}
+
+/// The scripted disturbance sequence (`DISTURB_SCRIPT` and the replay's settings) as C.
+fn disturb_c() -> String {
+    let inputs: Vec<String> = g::DISTURB_SCRIPT
+        .iter()
+        .map(|&(tick, input)| match input {
+            g::DisturbInput::Impulse { x_q16, z_q16, radius_q16, strength } => {
+                format!("    {{{tick}u, DISTURB_IMPULSE, 0u, {x_q16}, {z_q16}, 0, 0, {radius_q16}, {strength}}}")
+            }
+            g::DisturbInput::Mover { slot, mover: None } => {
+                format!("    {{{tick}u, DISTURB_STOP, {slot}u, 0, 0, 0, 0, 0, 0}}")
+            }
+            g::DisturbInput::Mover { slot, mover: Some(m) } => format!(
+                "    {{{tick}u, DISTURB_MOVER, {slot}u, {}, {}, {}, {}, {}, {}}}",
+                m.x_q16, m.z_q16, m.vx_q16, m.vz_q16, m.radius_q16, m.strength
+            ),
+        })
+        .collect();
+    let probes: Vec<String> = g::DISTURB_PROBES.iter().map(|(x, z)| format!("{{{x}, {z}}}")).collect();
+    format!(
+        "#define DISTURB_TICKS {ticks}u\n\
+         #define DISTURB_TAU_PER_TICK_Q16 {tau}u\n\
+         #define DISTURB_DAMPING_Q16 {damping}u\n\
+         #define DISTURB_FOOTPRINT_RX_Q16 {rx}\n\
+         #define DISTURB_FOOTPRINT_RZ_Q16 {rz}\n\
+         enum {{ DISTURB_IMPULSE = 0, DISTURB_MOVER = 1, DISTURB_STOP = 2 }};\n\
+         typedef struct {{ uint32_t tick; int kind; uint32_t slot; int32_t x_q16, z_q16, vx_q16, vz_q16, radius_q16, strength; }} DisturbInput;\n\
+         static const DisturbInput DISTURB_SCRIPT[{count}] = {{\n{inputs}\n}};\n\
+         #define DISTURB_SCRIPT_COUNT {count}\n\
+         static const int32_t DISTURB_PROBES[{probe_count}][2] = {{{probes}}};\n\
+         #define DISTURB_PROBE_COUNT {probe_count}\n",
+        ticks = g::DISTURB_TICKS,
+        tau = g::DISTURB_TAU_PER_TICK_Q16,
+        damping = g::DISTURB_DAMPING_Q16,
+        rx = g::DISTURB_FOOTPRINT_Q16.0,
+        rz = g::DISTURB_FOOTPRINT_Q16.1,
+        count = inputs.len(),
+        inputs = inputs.join(",\n"),
+        probe_count = probes.len(),
+        probes = probes.join(", "),
     )
 }

@@ -77,7 +77,9 @@ fn disturb_c() -> String {
         .iter()
         .map(|&(tick, input)| match input {
             g::DisturbInput::Impulse { x_q16, z_q16, radius_q16, strength } => {
-                format!("    {{{tick}u, DISTURB_IMPULSE, 0u, {x_q16}, {z_q16}, 0, 0, {radius_q16}, {strength}}}")
+                format!(
+                    "    {{{tick}u, DISTURB_IMPULSE, 0u, {x_q16}, {z_q16}, 0, 0, {radius_q16}, {strength}}}"
+                )
             }
             g::DisturbInput::Mover { slot, mover: None } => {
                 format!("    {{{tick}u, DISTURB_STOP, {slot}u, 0, 0, 0, 0, 0, 0}}")

@@ -15,7 +15,9 @@ use std::time::Instant;
 use waveslice_bake::animation::SceneKind;
 use waveslice_bake::baker::bake_sequence;
 use waveslice_bake::presets::paper_fixture;
-use waveslice_core::disturbance::{DEFAULT_DAMPING_Q16, Disturbance, Disturbed, LayerScales, TickClock, UNIT_BITS};
+use waveslice_core::disturbance::{
+    DEFAULT_DAMPING_Q16, Disturbance, Disturbed, LayerScales, TickClock, UNIT_BITS,
+};
 use waveslice_core::rng::SplitMix64;
 use waveslice_core::{Blob, HeightField, Settings, Surge};
 
@@ -27,7 +29,8 @@ fn main() -> Result<(), String> {
     let settings = Settings::from_blob(&blob);
     let clock = TickClock::per_second(60.0, &settings, blob.fields());
     let scales = LayerScales::of(blob.fields(), 128, &settings, clock);
-    let mut layer = Disturbance::<128, 32, 32>::new(scales, DEFAULT_DAMPING_Q16).map_err(|e| e.to_string())?;
+    let mut layer =
+        Disturbance::<128, 32, 32>::new(scales, DEFAULT_DAMPING_Q16).map_err(|e| e.to_string())?;
     let mut rng = SplitMix64::new(25);
     let mut grids = [[[0i32; 32]; 32]; 2];
     for v in grids.iter_mut().flatten().flatten() {

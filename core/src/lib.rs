@@ -29,6 +29,7 @@
 //! | [`whirlpool`] | log-spiral slices: the parameter plane (whole, or in tiles held from their first use to their last: [`LeanWhirlpool`]), sampled through the baked per-cell map | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `surge` |
 //! | [`splashes`] | artificial splashes around the real ones: seeded spawn, ballistic flight, lifetime | `error`, `limits`, `rng`, `surge` |
 //! | [`foam`] | foam intensity on a coarse grid: steep crests of any height field's rows and splash particles as sources, decay, upsampled rows | `error`, `height_field`, `invariant`, `limits`, `query`, `surge` |
+//! | [`disturbance`] | the disturbance layer (a damped integer wave equation on a coarse grid, impulses, moving sources), [`Disturbed`] over any scene, the tick clock, `velocity_at` and `footprint_height` | `blob`, `error`, `fixed_point`, `height_field`, `invariant`, `query` |
 //!
 //! Each module uses only those above it, so the imports form no circle. The scenes build on
 //! the [`Surge`]: a ripple direction and the whirlpool's parameter plane are each one.
@@ -53,6 +54,7 @@
 )]
 
 pub mod blob;
+pub mod disturbance;
 pub mod error;
 pub mod fixed_point;
 pub mod foam;
@@ -71,6 +73,7 @@ pub mod surge;
 pub mod whirlpool;
 
 pub use blob::{Blob, FramePolicy};
+pub use disturbance::{Disturbance, Disturbed, TickClock};
 pub use error::{
     BlobError, EmitError, FoamError, Found, ProfileError, SettingsError, SplashError, UnknownName,
 };
@@ -142,6 +145,17 @@ mod tests {
         ),
         ("splashes", &[include_str!("splashes.rs")]),
         ("foam", &[include_str!("foam.rs")]),
+        (
+            "disturbance",
+            &[
+                include_str!("disturbance/mod.rs"),
+                include_str!("disturbance/clock.rs"),
+                include_str!("disturbance/disturbed.rs"),
+                include_str!("disturbance/error.rs"),
+                include_str!("disturbance/sample.rs"),
+                include_str!("disturbance/source.rs"),
+            ],
+        ),
     ];
 
     /// The modules a file's code (not its comments or its test module) names as `crate::…`.

@@ -13,7 +13,9 @@
 //! It then queries `height_at` on a fixed grid at the same clocks, hashes the heights as
 //! `height_at_digest` does, against `GOLDEN_HEIGHT_AT`, and counts instructions per query; the
 //! same on the paper-sized surge (`GOLDEN_PAPER_HEIGHT_AT`); and hashes `normals_row` of every
-//! row against `GOLDEN_NORMALS`. The lean whirlpool must give the whirlpool's digests.
+//! row against `GOLDEN_NORMALS`. The lean whirlpool must give the whirlpool's digests. The
+//! scripted disturbance sequence must give `GOLDEN_DISTURBANCE`, and the layer's cost at the
+//! paper's size is printed (`disturb.rs`).
 //!
 //! Output (semihosting): `digest=0x…`, `height_at_digest=0x…`, `splash_digest=0x…`,
 //! `instructions_per_frame=…`, `instructions_per_query=…` and details; exit status success only if every digest matches.
@@ -35,9 +37,10 @@ use waveslice_goldens::{
     GOLDEN_HEIGHT_AT, GOLDEN_HEIGHTS, GOLDEN_NORMALS, GOLDEN_PAPER_HEIGHT_AT, GOLDEN_PAPER_RIPPLE,
     GOLDEN_PAPER_SURGE, GOLDEN_PAPER_SURGE_FAST, GOLDEN_PAPER_WHIRLPOOL, GOLDEN_RIPPLE, GOLDEN_SPLASHES,
     GOLDEN_WHIRLPOOL, PAPER_QUERY_GRID, PAPER_QUERY_GRID_STEP_Q16, PAPER_RIPPLE_RING, PAPER_SURGE_FAST_SPEED_Q16,
-    QUERY_GRID, QUERY_GRID_STEP_Q16, TINY_RIPPLE_RING, fnv1a64,
+    GOLDEN_DISTURBANCE, QUERY_GRID, QUERY_GRID_STEP_Q16, TINY_RIPPLE_RING, fnv1a64,
 };
 
+mod disturb;
 mod systick;
 mod exit;
 use exit::fail;
@@ -241,6 +244,13 @@ fn main() -> ! {
         )
     };
     hprintln!("paper_height_at_digest={:#018x}", paper_height_at);
+    let disturbance = disturb::run(syst, empty, per_tick, FIXTURE, PAPER_SURGE);
+    if disturbance != GOLDEN_DISTURBANCE {
+        fail(format_args!(
+            "scripted disturbance digest {:#018x} differs from the host's {:#018x}",
+            disturbance, GOLDEN_DISTURBANCE
+        ));
+    }
     let extra = [paper_lean, paper_fast, paper_height_at, lean, normals];
     let want = [GOLDEN_PAPER_WHIRLPOOL, GOLDEN_PAPER_SURGE_FAST, GOLDEN_PAPER_HEIGHT_AT, GOLDEN_WHIRLPOOL, GOLDEN_NORMALS];
     if extra != want {

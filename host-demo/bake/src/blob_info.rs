@@ -175,12 +175,12 @@ pub fn describe_scene(fields: &HeaderFields) -> String {
 /// cheaper, so another blob of the same size costs about as much, not exactly as much (the
 /// paper-sized surge with no shared frames is `paper_surge_fast`).
 pub const CORTEX_M4_INSTRUCTIONS: [(&str, &str, u16, u16, u16, u64); 7] = [
-    ("instructions_per_frame", "surge", 16, 16, 32, 17_680),
-    ("ripple_instructions_per_frame", "ripple", 16, 16, 32, 78_680),
+    ("instructions_per_frame", "surge", 16, 16, 32, 17_440),
+    ("ripple_instructions_per_frame", "ripple", 16, 16, 32, 78_200),
     ("whirlpool_instructions_per_frame", "whirlpool", 16, 16, 32, 33_800),
     ("paper_surge_instructions_per_frame", "surge", 128, 128, 256, 901_280),
     ("paper_ripple_instructions_per_frame", "ripple", 128, 128, 256, 3_285_280),
-    ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 1_205_000),
+    ("paper_whirlpool_instructions_per_frame", "whirlpool", 128, 128, 128, 1_173_720),
     ("paper_surge_fast_instructions_per_frame", "surge, no shared frames", 128, 128, 256, 1_709_480),
 ];
 

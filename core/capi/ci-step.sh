@@ -9,7 +9,8 @@
 #      code generation) and the C firmware firmware/*.c built with arm-none-eabi-gcc and
 #      newlib-nano, run under QEMU mps2-an386 with -icount shift=0: the same digests, and its
 #      instructions per frame against the Rust firmware's (tests/firmware/m4_counts.csv): the
-#      surge's frame must be within 1 %; the others are reported;
+#      surge's frame must be within 2 % (the Rust firmware's own count moves by up to 1.4 % when
+#      code elsewhere in it changes its layout); the others are reported;
 #   0. the committed header is what cbindgen generates now (the test `header::`, feature
 #      `header-check`, which the README's `cargo test --workspace` leaves out);
 #   3. the flash each handle kind's API takes (arm-none-eabi-size of one firmware per kind,
@@ -176,9 +177,9 @@ for key in instructions_per_frame ripple_instructions_per_frame whirlpool_instru
     printf '  %-34s C %8s  Rust %8s  ratio %s\n' "$key" "$c" "$r" "$ratio"
     [[ "$key" != instructions_per_frame ]] || worst_surge="$ratio"
 done
-awk -v q="$worst_surge" 'BEGIN { exit !(q >= 0.99 && q <= 1.01) }' ||
-    die "the C firmware's instructions per frame (the tiny surge) are $worst_surge times the Rust firmware's: more than 1 % apart"
-note "OK: the C firmware's instructions per frame are within 1 % of the Rust firmware's (ratio $worst_surge)"
+awk -v q="$worst_surge" 'BEGIN { exit !(q >= 0.98 && q <= 1.02) }' ||
+    die "the C firmware's instructions per frame (the tiny surge) are $worst_surge times the Rust firmware's: more than 2 % apart"
+note "OK: the C firmware's instructions per frame are within 2 % of the Rust firmware's (ratio $worst_surge)"
 
 # --- 3. flash and RAM of each handle kind ------------------------------------------------
 flash_of() { # text + data of a footprint build: $1 kind, $2 messages

@@ -41,7 +41,7 @@ pub struct ArtificialSplashSettings {
 
 impl Default for ArtificialSplashSettings {
     fn default() -> Self {
-        ArtificialSplashSettings { per_real: 10, radius: 0.03, velocity_jitter: 0.4, lifetime: 0.4, seed: 7 }
+        ArtificialSplashSettings { per_real: 6, radius: 0.03, velocity_jitter: 0.4, lifetime: 0.4, seed: 7 }
     }
 }
 

@@ -20,8 +20,10 @@ use waveslice_render::Splash;
 const GRAVITY: f64 = 9.81;
 
 /// Artificial particles the store holds at most; spawns beyond it are dropped (the core counts
-/// them). About 2.3 MiB, on the heap.
-const CAPACITY: usize = 65_536;
+/// them): 10 alive per real particle (the default) for 1 638 real ones at once, where the
+/// scenes show at most tens. About 590 KiB, on the heap, but built on the stack of
+/// [`sprites`]: 65 536 (2.3 MiB) overflowed the 2 MiB stack of a test or rayon thread.
+const CAPACITY: usize = 16_384;
 
 /// How artificial splashes are spawned, in metres and seconds: the core's [`SplashSettings`]
 /// as a user states them ([`Self::core_settings`] converts them to the blob's units).

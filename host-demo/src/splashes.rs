@@ -20,9 +20,9 @@ use waveslice_render::Splash;
 const GRAVITY: f64 = 9.81;
 
 /// Artificial particles the store holds at most; spawns beyond it are dropped (the core counts
-/// them): 10 alive per real particle (the default) for 1 638 real ones at once, where the
-/// scenes show at most tens. About 590 KiB, on the heap, but built on the stack of
-/// [`sprites`]: 65 536 (2.3 MiB) overflowed the 2 MiB stack of a test or rayon thread.
+/// them): 6 alive per real particle (the default) for 2 730 real ones at once, where the
+/// paper-sized surge's largest burst is 2 027. About 590 KiB, on the heap, but built on the
+/// stack of [`sprites`] first, so it must stay well inside a 2 MiB test or rayon thread.
 const CAPACITY: usize = 16_384;
 
 /// How artificial splashes are spawned, in metres and seconds: the core's [`SplashSettings`]

@@ -39,7 +39,9 @@
 //! [`Foam::mark_row`] instead and pays only the slopes. Integers only, no allocation, no panic:
 //! out-of-range rows and splashes outside the mesh are reported or skipped, never indexed.
 
-use crate::error::{FoamError, Found};
+use core::fmt;
+
+use crate::error::Found;
 use crate::height_field::HeightField;
 use crate::invariant::held;
 use crate::limits::{FOAM_SLOPE_RANGE, MAX_FOAM_SLOPE_Q16, MAX_FOAM_SPLASH_RADIUS};
@@ -390,6 +392,80 @@ fn coarse_position(i: usize, cells: usize, coarse: usize) -> (usize, usize, u64)
     let f = if i1 == i0 { 0 } else { u & 0xFFFF };
     (i0, i1, f)
 }
+
+/// Why a [`Foam`] grid could not be built or fed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum FoamError {
+    /// A foam setting outside its allowed range.
+    OutOfRange {
+        /// Setting name (as in [`FoamSettings`]).
+        field: &'static str,
+        /// The value found.
+        found: Found,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// The const-generic grid is empty or finer than the mesh, or the mesh has no slices.
+    GridDoesNotFit {
+        /// The grid's `(X, Z)`.
+        grid: (u32, u32),
+        /// The mesh's `(N, M)`.
+        mesh: (u32, u32),
+        /// The mesh's real slices K.
+        slices: u16,
+    },
+    /// A height field whose size is not the mesh the grid was built for.
+    MeshMismatch {
+        /// The field's `(N, M)`.
+        found: (u32, u32),
+        /// The grid's mesh `(N, M)`.
+        expected: (u32, u32),
+    },
+    /// A mesh row index past the mesh.
+    RowOutOfRange {
+        /// The row asked for.
+        row: u32,
+        /// Mesh rows M.
+        rows: u32,
+    },
+    /// A row buffer that does not hold one value per mesh column.
+    RowLength {
+        /// Its length.
+        found: u32,
+        /// Mesh columns N.
+        expected: u32,
+    },
+}
+
+impl fmt::Display for FoamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            FoamError::OutOfRange { field, found, allowed } => {
+                write!(f, "foam setting {field} = {found} is out of range (allowed: {allowed})")
+            }
+            FoamError::GridDoesNotFit { grid, mesh, slices } => write!(
+                f,
+                "a foam grid of {} x {} cells does not fit a mesh of {} x {} cells with {slices} slices \
+                 (allowed: 1..=N by 1..=M cells, at least 1 slice)",
+                grid.0, grid.1, mesh.0, mesh.1
+            ),
+            FoamError::MeshMismatch { found, expected } => write!(
+                f,
+                "a height field of {} x {} cells cannot feed a foam grid built for {} x {}",
+                found.0, found.1, expected.0, expected.1
+            ),
+            FoamError::RowOutOfRange { row, rows } => {
+                write!(f, "mesh row {row} does not exist (the mesh has {rows} rows)")
+            }
+            FoamError::RowLength { found, expected } => {
+                write!(f, "a foam row of {found} values does not match the mesh's {expected} columns")
+            }
+        }
+    }
+}
+
+impl core::error::Error for FoamError {}
 
 #[cfg(test)]
 mod tests {

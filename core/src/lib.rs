@@ -74,11 +74,9 @@ pub mod whirlpool;
 
 pub use blob::{Blob, FramePolicy};
 pub use disturbance::{Disturbance, Disturbed, TickClock};
-pub use error::{
-    BlobError, EmitError, FoamError, Found, ProfileError, SettingsError, SplashError, UnknownName,
-};
+pub use error::{BlobError, EmitError, Found, ProfileError, SettingsError, SplashError, UnknownName};
 pub use fixed;
-pub use foam::{Foam, FoamMesh, FoamSettings};
+pub use foam::{Foam, FoamError, FoamMesh, FoamSettings};
 pub use height_field::{HeightField, RowOutOfRange, RowReport, Settings};
 pub use query::{QueryError, QueryPoint, SlopeScale};
 pub use ripple::Ripple;

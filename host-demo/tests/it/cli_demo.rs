@@ -108,6 +108,7 @@ fn render_refuses_bad_sizes_missing_and_corrupt_blobs_before_writing_anything() 
 /// animated PNG each, and a page whose table holds the measured rows; the surging tank's row
 /// shows splash, the still tank's none.
 #[test]
+#[ignore = "long (about 10 s): .ci/run's long-tests step runs it"]
 fn the_small_gallery_pictures_every_scene_with_its_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_waveslice"))

@@ -161,6 +161,7 @@ const CALM: f64 = 0.005;
 /// escaping, and classification keeps only a fraction of the water (the paper's Table 3
 /// reports 26× and 18× at its resolution; a coarse small scene has relatively more surface).
 #[test]
+#[ignore = "long (about 9 s): .ci/run's long-tests step runs it"]
 fn small_animation_scenes_run_to_the_end() {
     use waveslice_mps::run::{RunOptions, simulate};
     for name in ["surging-small", "ripple-small"] {

@@ -14,18 +14,22 @@
 //! | [`Player`] | what a host asks of an animator, whatever its sizes (the type-erasing trait) |
 //! | [`player`], [`SUPPORTED`], [`ripple_ring_rows`] | the sizes list and the dispatch on a blob's header |
 //! | [`QuantaField`] | a whole played field with its empty cells, and its metres |
+//! | [`disturb`] | the core's disturbance layer at a grid picked for the mesh ([`Player::disturbance`]), behind a trait that hides its sizes |
 //! | [`foam`] | the core's foam grid at a size picked for the mesh, stepped over a played blob on a fixed tick grid, as a cover per cell |
 
+pub mod disturb;
 mod field;
 pub mod foam;
 
 use core::fmt;
 
 use waveslice_core::blob::Scene;
+use waveslice_core::disturbance::{LayerError, LayerScales};
 use waveslice_core::fixed::types::U16F16;
 use waveslice_core::query::QueryError;
 use waveslice_core::{Blob, HeightField, PlacedSplash, Ripple, Settings, SettingsError, Surge, Whirlpool};
 
+pub use disturb::DisturbanceLayer;
 pub use field::QuantaField;
 
 /// What a host asks of an animator, whatever its const sizes.
@@ -54,6 +58,10 @@ pub trait Player {
     fn z_weight_bits(&self) -> u32;
     /// The height at a point in Q16.16 cells (the core's `HeightField::height_at`).
     fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError>;
+    /// A quiet disturbance layer for this player's mesh ([`disturb::layer_cells`] grid cells
+    /// per axis) at `scales` and `damping_q16`, as the core checks them (its Courant bound
+    /// among them). `scales.rows` must be this player's rows.
+    fn disturbance(&self, scales: LayerScales, damping_q16: u32) -> Result<Box<dyn DisturbanceLayer>, LayerError>;
 
     /// The whole field at the current clock.
     fn field(&mut self) -> QuantaField {
@@ -115,10 +123,13 @@ impl<const N: usize, const M: usize, const K: usize> SceneExtras for Whirlpool<'
 }
 
 /// One of the core's animators at a compiled size, boxed because its arrays are large (a
-/// ripple's ring of rows); [`player`] picks the scene and size that match a blob.
-struct Compiled<const N: usize, H>(Box<H>);
+/// ripple's ring of rows); [`player`] picks the scene and size that match a blob. `GX × GZ`
+/// is the grid of its disturbance layer ([`disturb::layer_cells`]).
+struct Compiled<const N: usize, const GX: usize, const GZ: usize, H>(Box<H>);
 
-impl<const N: usize, H: HeightField<N> + SceneExtras> Player for Compiled<N, H> {
+impl<const N: usize, const GX: usize, const GZ: usize, H: HeightField<N> + SceneExtras> Player
+    for Compiled<N, GX, GZ, H>
+{
     fn columns(&self) -> usize {
         N
     }
@@ -159,6 +170,9 @@ impl<const N: usize, H: HeightField<N> + SceneExtras> Player for Compiled<N, H> 
     fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError> {
         self.0.height_at(x_q16, z_q16)
     }
+    fn disturbance(&self, scales: LayerScales, damping_q16: u32) -> Result<Box<dyn DisturbanceLayer>, LayerError> {
+        disturb::boxed_layer::<N, GX, GZ>(scales, damping_q16)
+    }
 }
 
 /// Ring rows of the ripple animators for an N-column square mesh: the band of the paper's
@@ -175,25 +189,33 @@ pub const fn ripple_ring_rows(n: usize) -> usize {
 /// added up (the 256-cell ripple of 8 directions alone is 1 MiB), which overflowed the 2 MiB
 /// stack of a test or rayon thread.
 #[inline(never)]
-fn scene_player<'a, const N: usize, const M: usize, const K: usize, const R: usize>(
+fn scene_player<
+    'a,
+    const N: usize,
+    const M: usize,
+    const K: usize,
+    const R: usize,
+    const GX: usize,
+    const GZ: usize,
+>(
     blob: Blob<&'a [u8]>,
     settings: Settings,
 ) -> Result<Box<dyn Player + 'a>, PlayError> {
     #[inline(never)]
-    fn boxed<'a, const N: usize, H: HeightField<N> + SceneExtras + 'a>(
+    fn boxed<'a, const N: usize, const GX: usize, const GZ: usize, H: HeightField<N> + SceneExtras + 'a>(
         new: impl FnOnce() -> Result<H, SettingsError>,
     ) -> Result<Box<dyn Player + 'a>, SettingsError> {
-        Ok(Box::new(Compiled::<N, H>(Box::new(new()?))))
+        Ok(Box::new(Compiled::<N, GX, GZ, H>(Box::new(new()?))))
     }
     let player = match blob.scene() {
-        Scene::Surge => boxed(|| Surge::<N, M, K>::new(blob, settings)),
-        Scene::Ripple { .. } => match boxed(|| Ripple::<N, M, K, 2, R>::new(blob, settings)) {
+        Scene::Surge => boxed::<N, GX, GZ, _>(|| Surge::<N, M, K>::new(blob, settings)),
+        Scene::Ripple { .. } => match boxed::<N, GX, GZ, _>(|| Ripple::<N, M, K, 2, R>::new(blob, settings)) {
             Err(SettingsError::CapacityTooSmall { .. }) => {
-                boxed(|| Ripple::<N, M, K, 8, M>::new(blob, settings))
+                boxed::<N, GX, GZ, _>(|| Ripple::<N, M, K, 8, M>::new(blob, settings))
             }
             other => other,
         },
-        Scene::Whirlpool { .. } => boxed(|| Whirlpool::<N, M, K>::new(blob, settings)),
+        Scene::Whirlpool { .. } => boxed::<N, GX, GZ, _>(|| Whirlpool::<N, M, K>::new(blob, settings)),
     };
     player.map_err(PlayError::Settings)
 }
@@ -244,7 +266,9 @@ macro_rules! sizes {
         pub fn player<'a>(blob: Blob<&'a [u8]>, settings: Settings) -> Result<Box<dyn Player + 'a>, PlayError> {
             let f = blob.fields();
             match (f.columns, f.rows, f.slices) {
-                $(($n, $m, $k) => scene_player::<$n, $m, $k, { ripple_ring_rows($n) }>(blob, settings)),*,
+                $(($n, $m, $k) => scene_player::<
+                    $n, $m, $k, { ripple_ring_rows($n) }, { disturb::layer_cells($n) }, { disturb::layer_cells($m) },
+                >(blob, settings)),*,
                 size => Err(PlayError::UnsupportedSize { size }),
             }
         }

@@ -160,6 +160,100 @@ reader! {
     ws_policy -> u32 = 0, |v| v.settings().map(|s| u32::from(s.policy.code()));
 }
 
+/// Builds a quiet disturbance layer over the loaded scene: `ticks_per_second` ticks per second
+/// of the scene (at the settings in force; the page uses 60) and `damping_q16` (Q0.16 per tick,
+/// 0..=4096; the core's default is 256). 0, or a [`Status`] code with the core's message (a
+/// Courant number above 1 among them); the previous layer is dropped either way. Call again
+/// after `ws_set_settings` (the tick's duration follows A).
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_disturb_new(ticks_per_second: f64, damping_q16: u32) -> i32 {
+    with_viewer(|v| v.build_disturbance(ticks_per_second, damping_q16)) as i32
+}
+
+/// Adds an impulse of `radius_q16` (Q16.16 mesh cells) and `strength` height quanta at
+/// `(x_q16, z_q16)` (Q16.16 mesh cells: cell n spans n..n + 1): 0, or a [`Status`] code with
+/// the core's message (outside the mesh, a radius or strength out of range).
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_disturb_impulse(x_q16: i32, z_q16: i32, radius_q16: i32, strength: i32) -> i32 {
+    with_viewer(|v| v.disturb(x_q16, z_q16, radius_q16, strength).map_or_else(|s| s as i32, |_| 0))
+}
+
+/// Steps the layer `ticks` ticks: 0, or a [`Status`] code.
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_disturb_step(ticks: u32) -> i32 {
+    with_viewer(|v| v.step_disturbance(ticks).map_or_else(|s| s as i32, |_| 0))
+}
+
+/// Steps the layer to the last tick at or before the page's clock `tau_q16` (Q16.16 noise
+/// rows; at most `MAX_CATCH_UP` ticks a call, none when the clock went back): 0, or a
+/// [`Status`] code.
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_disturb_advance(tau_q16: u32) -> i32 {
+    with_viewer(|v| v.advance_disturbance(tau_q16).map_or_else(|s| s as i32, |_| 0))
+}
+
+/// Clears the layer: 0, or a [`Status`] code.
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_disturb_clear() -> i32 {
+    with_viewer(|v| v.clear_disturbance()) as i32
+}
+
+thread_local! {
+    static REPLAYED: core::cell::Cell<u64> = const { core::cell::Cell::new(0) };
+}
+
+/// Replays the scripted disturbance sequence of `waveslice_goldens` on the loaded blob (the
+/// tiny fixture): 0, and [`ws_disturb_digest`] is its digest; or a [`Status`] code with a
+/// message.
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_disturb_replay() -> i32 {
+    match with_viewer(|v| v.replay_disturbances()) {
+        Ok(digest) => {
+            REPLAYED.set(digest);
+            0
+        }
+        Err(status) => status as i32,
+    }
+}
+
+/// The digest of the last [`ws_disturb_replay`] (a BigInt in JavaScript; 0 before one).
+#[allow(unsafe_code)]
+#[unsafe(no_mangle)]
+pub extern "C" fn ws_disturb_digest() -> u64 {
+    REPLAYED.get()
+}
+
+reader! {
+    /// Grid cells of the layer along x (0 without a layer).
+    ws_disturb_grid_x -> u32 = 0, |v| v.disturbance_layer().map(|l| l.grid().0 as u32);
+    /// Grid cells of the layer along z.
+    ws_disturb_grid_z -> u32 = 0, |v| v.disturbance_layer().map(|l| l.grid().1 as u32);
+    /// The layer's Courant number (at most 1).
+    ws_disturb_courant -> f64 = 0.0, |v| v.disturbance_layer().map(|l| l.courant());
+    /// Long waves' speed along x, grid cells per tick.
+    ws_disturb_cells_per_tick -> f64 = 0.0, |v| v.disturbance_layer().map(|l| l.cells_per_tick_x());
+    /// Noise rows per tick, Q16.16 bits.
+    ws_disturb_tau_per_tick -> u32 = 0, |v| v.disturbance_clock().map(|c| c.tau_per_tick().to_bits());
+    /// The smallest source radius, Q16.16 mesh cells (one grid cell).
+    ws_disturb_radius_min_q16 -> i32 = 0, |v| v.disturbance_layer().map(|l| l.radius_range_q16().0);
+    /// The largest source radius, Q16.16 mesh cells (half the mesh's shorter side).
+    ws_disturb_radius_max_q16 -> i32 = 0, |v| v.disturbance_layer().map(|l| l.radius_range_q16().1);
+    /// 1 while the layer holds anything, else 0.
+    ws_disturb_active -> u32 = 0, |v| v.disturbance_layer().map(|l| u32::from(l.is_active()));
+    /// The tick the layer has been stepped to (-1 before the first advance or without a layer).
+    ws_disturb_tick -> f64 = -1.0, |v| v.disturbance_tick().map(|t| t as f64);
+    /// Cells saturated since the layer was built.
+    ws_disturb_saturated -> f64 = 0.0, |v| Some(v.disturbance_saturated() as f64);
+    /// The largest |strength| of a source, height quanta.
+    ws_disturb_max_strength -> i32 = 0, |_v| Some(waveslice_core::disturbance::MAX_STRENGTH);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,6 +22,12 @@
 //! ws_set_settings(f, a, policy)   optional: F (Q2.14), A (Q16.16), 0 clamp / 1 wrap
 //! heights = ws_frame(tau_q16)     N·M i16 row-major, height quanta from the rest level
 //! ws_empty(), ws_splashes(), …    the frame's empty cells, splash points and foam (ws_foam)
+//! ws_disturb_new(rate, damping)   optional: a disturbance layer over the scene (the core's
+//!                                 Courant check); then ws_disturb_impulse(x, z, r, s) where
+//!                                 clicked, ws_disturb_advance(tau_q16) before each ws_frame,
+//!                                 whose heights then include the layer
+//! ws_disturb_replay()             the scripted disturbance sequence on the tiny fixture:
+//!                                 ws_disturb_digest() is its digest (GOLDEN_DISTURBANCE)
 //! ```
 //!
 //! Every pointer stays valid until the next call that can reallocate its buffer
@@ -42,7 +48,10 @@
 //! at the determinism test's clocks and compares the digests with the golden ones of
 //! `waveslice_goldens` (`tests/goldens`) (and this crate's unit tests do the same on the host).
 
+mod disturb;
 pub mod exports;
+
+pub use disturb::{DEFAULT_TICKS_PER_SECOND, MAX_CATCH_UP};
 
 use waveslice_core::blob::HeaderFields;
 use waveslice_core::fixed::types::{U2F14, U16F16};
@@ -69,6 +78,11 @@ pub enum Status {
     OutOfMemory = 5,
     /// An argument no setting takes (a policy code other than 0 or 1).
     BadArgument = 6,
+    /// The core refused the disturbance layer (its Courant bound, its grid against the mesh,
+    /// the scene's scales) or its replay failed.
+    Disturbance = 7,
+    /// No disturbance layer is built.
+    NoLayer = 8,
 }
 
 /// Largest blob the page may hand over: 256 MiB, far above any blob the baker writes
@@ -84,6 +98,8 @@ struct Loaded {
     foam: Option<FoamTracker>,
     /// The clock of the last frame the foam was stepped at.
     foam_tau: Option<u32>,
+    /// The blob's bytes (kept for the page's lifetime, see "Memory"), for the disturbance replay.
+    bytes: &'static [u8],
 }
 
 /// The state behind the exports: the bytes received, the loaded blob and the last frame.
@@ -105,6 +121,8 @@ pub struct Viewer {
     /// The last frame's foam cover per cell, 0..=255, like `heights`.
     foam: Vec<u8>,
     error: String,
+    /// The disturbance layer over the loaded scene ([`Viewer::build_disturbance`]).
+    disturbance: Option<disturb::ViewerLayer>,
 }
 
 impl core::fmt::Debug for Viewer {
@@ -132,6 +150,7 @@ impl Viewer {
             splashes: Vec::new(),
             foam: Vec::new(),
             error: String::new(),
+            disturbance: None,
         }
     }
 
@@ -193,7 +212,8 @@ impl Viewer {
             Ok(field) => {
                 let fields = *blob.fields();
                 let foam = FoamTracker::new(&fields, field.columns(), field.rows(), &FoamOptions::default());
-                self.loaded = Some(Loaded { fields, field, settings, foam, foam_tau: None });
+                self.loaded = Some(Loaded { fields, field, settings, foam, foam_tau: None, bytes });
+                self.disturbance = None;
                 self.foam.clear();
                 self.heights.clear();
                 self.empty.clear();
@@ -268,6 +288,7 @@ impl Viewer {
         self.empty.resize(cells, false);
         loaded.field.set_clock(U16F16::from_bits(tau_q16));
         self.empty_cells = loaded.field.fill(&mut self.heights, &mut self.empty);
+        disturb::add_layer(self.disturbance.as_ref(), &mut self.heights);
         self.splashes.clear();
         let splashes = loaded.field.splashes();
         self.splashes.extend(splashes.iter().flat_map(|s| [s.particle.x, s.particle.y, i32::from(s.slice)]));

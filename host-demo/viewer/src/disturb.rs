@@ -199,3 +199,152 @@ pub(crate) fn add_layer(layer: Option<&ViewerLayer>, heights: &mut [i16]) {
         d.layer.add_to_rows(heights);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use waveslice_core::disturbance::{Disturbance, Disturbed, LayerScales, TickClock};
+    use waveslice_core::{Blob, HeightField, Settings, Surge};
+    use waveslice_goldens::GOLDEN_DISTURBANCE;
+
+    use crate::exports::*;
+    use crate::{MAX_CATCH_UP, Status};
+
+    const TINY: &[u8] = include_bytes!("../../../tests/fixtures/tiny.wsb");
+    const TINY_RIPPLE: &[u8] = include_bytes!("../../../tests/fixtures/tiny-ripple.wsb");
+
+    fn load(bytes: &[u8]) {
+        assert!(!ws_blob_buffer(bytes.len() as u32).is_null());
+        with_viewer(|v| {
+            v.blob_buffer(bytes.len() as u32).unwrap().copy_from_slice(bytes);
+            assert_eq!(v.load(), Status::Ok, "{}", v.error_message());
+        });
+    }
+
+    fn message() -> String {
+        with_viewer(|v| v.error_message().to_owned())
+    }
+
+    fn frame(tau_q16: u32) -> Vec<i16> {
+        assert!(!ws_frame(tau_q16).is_null(), "{}", message());
+        with_viewer(|v| v.heights().to_vec())
+    }
+
+    #[test]
+    fn the_replay_through_the_exports_has_the_golden_digest() {
+        load(TINY);
+        assert_eq!(ws_disturb_replay(), 0, "{}", message());
+        let got = ws_disturb_digest();
+        assert_eq!(got, GOLDEN_DISTURBANCE, "got {got:#018x}, want {GOLDEN_DISTURBANCE:#018x}");
+        // Another scene of the same size is refused, naming what the replay needs.
+        load(TINY_RIPPLE);
+        assert_eq!(ws_disturb_replay(), Status::BadArgument as i32);
+        assert!(message().contains("16 x 16, K = 32 surge") && message().contains("ripple"), "{}", message());
+    }
+
+    /// The layer the viewer adds to its frames is the core's `Disturbed` on the same scene,
+    /// clock and sources, cell for cell, tick after tick.
+    #[test]
+    fn disturbed_frames_are_the_cores_disturbed_rows() {
+        load(TINY);
+        let rate = 70.0;
+        assert_eq!(ws_disturb_new(rate, 256), 0, "{}", message());
+        assert_eq!((ws_disturb_grid_x(), ws_disturb_grid_z()), (8, 8));
+        let blob = Blob::new_checked(TINY).unwrap();
+        let settings = Settings::from_blob(&blob);
+        let clock = TickClock::per_second(rate, &settings, blob.fields());
+        assert_eq!(ws_disturb_tau_per_tick(), clock.tau_per_tick().to_bits());
+        let surge = Surge::<16, 16, 32>::new(blob, settings).unwrap();
+        let layer = Disturbance::<16, 8, 8>::new(LayerScales::of(blob.fields(), 16, &settings, clock), 256).unwrap();
+        let mut core = Disturbed::new(surge, layer, clock).unwrap();
+        let cells = |c: f64| (c * 65536.0) as i32;
+        let undisturbed = frame(0);
+        assert_eq!(ws_disturb_advance(0), 0);
+        assert_eq!(ws_disturb_impulse(cells(5.5), cells(6.0), cells(3.0), -3000), 0, "{}", message());
+        core.layer_mut().impulse(cells(5.5), cells(6.0), cells(3.0), -3000).unwrap();
+        assert_eq!(ws_disturb_active(), 1);
+        let mut changed = 0;
+        for tick in 0..=60u64 {
+            if tick > 0 {
+                core.step().unwrap();
+            }
+            // The tick's inputs after its step (docs/netcode.md): the page advances first.
+            let tau = clock.tau(tick).unwrap().to_bits();
+            assert_eq!(ws_disturb_advance(tau), 0);
+            assert_eq!(ws_disturb_tick(), tick as f64);
+            if tick == 30 {
+                assert_eq!(ws_disturb_impulse(cells(12.0), cells(3.0), cells(2.0), 2500), 0);
+                core.layer_mut().impulse(cells(12.0), cells(3.0), cells(2.0), 2500).unwrap();
+            }
+            let got = frame(tau);
+            let mut want = [0i16; 16];
+            for m in 0..16 {
+                core.row(m, &mut want).unwrap();
+                assert_eq!(got[m * 16..m * 16 + 16], want, "tick {tick}, row {m}");
+            }
+            changed += (tick > 0 && got != frame_without_layer(tau)) as u32;
+        }
+        assert!(changed > 50, "the layer changed only {changed} of 60 frames");
+        // The first frame: the impulse's bump, a trough round (5.5, 6).
+        let first = {
+            ws_disturb_new(rate, 256);
+            ws_disturb_impulse(cells(5.5), cells(6.0), cells(3.0), -3000);
+            frame(0)
+        };
+        assert!(first[6 * 16 + 5] < undisturbed[6 * 16 + 5] - 1000, "{} {}", first[6 * 16 + 5], undisturbed[6 * 16 + 5]);
+        assert_eq!(first[15 * 16 + 15], undisturbed[15 * 16 + 15]);
+    }
+
+    /// The frame at `tau` without the layer: the host player's own fill.
+    fn frame_without_layer(tau: u32) -> Vec<i16> {
+        let blob = Blob::new_checked(TINY).unwrap();
+        let mut host = waveslice_player::player(blob, Settings::from_blob(&blob)).unwrap();
+        host.set_clock(waveslice_core::fixed::types::U16F16::from_bits(tau));
+        host.field().quanta
+    }
+
+    #[test]
+    fn the_clock_steps_the_layer_forward_only_and_at_most_the_catch_up() {
+        load(TINY);
+        assert_eq!(ws_disturb_new(60.0, 256), 0, "{}", message());
+        let per_tick = ws_disturb_tau_per_tick();
+        assert_eq!(ws_disturb_tick(), -1.0);
+        assert_eq!(with_viewer(|v| v.advance_disturbance(10 * per_tick)), Ok(0), "placed, not stepped");
+        assert_eq!(with_viewer(|v| v.advance_disturbance(13 * per_tick + per_tick / 2)), Ok(3));
+        assert_eq!(ws_disturb_tick(), 13.0);
+        assert_eq!(with_viewer(|v| v.advance_disturbance(2 * per_tick)), Ok(0), "back: no step");
+        assert_eq!(ws_disturb_tick(), 2.0);
+        let far = 2 + 5 * MAX_CATCH_UP as u32;
+        assert_eq!(with_viewer(|v| v.advance_disturbance(far * per_tick)), Ok(MAX_CATCH_UP));
+        assert_eq!(ws_disturb_tick(), far as f64);
+    }
+
+    #[test]
+    fn bad_layers_and_sources_get_the_cores_message() {
+        load(TINY);
+        // No layer yet.
+        assert_eq!(ws_disturb_impulse(0, 0, 1 << 17, 100), Status::NoLayer as i32);
+        assert!(message().contains("no disturbance layer"), "{}", message());
+        // One tick per second of the scene: c·Δt far above a grid cell.
+        assert_eq!(ws_disturb_new(1.0, 256), Status::Disturbance as i32);
+        assert!(message().contains("Courant number") && message().contains("exceeds its bound 1"), "{}", message());
+        assert_eq!(ws_disturb_grid_x(), 0);
+        assert_eq!(ws_disturb_new(f64::NAN, 256), Status::BadArgument as i32);
+        assert_eq!(ws_disturb_new(60.0, 5000), Status::BadArgument as i32);
+        assert!(message().contains("damping = 5000") && message().contains("0..=4096"), "{}", message());
+        assert_eq!(ws_disturb_new(60.0, 256), 0, "{}", message());
+        let (min, max) = (ws_disturb_radius_min_q16(), ws_disturb_radius_max_q16());
+        assert_eq!((min, max), (2 << 16, 8 << 16));
+        assert_eq!(ws_disturb_impulse(17 << 16, 0, min, 100), Status::BadArgument as i32);
+        assert!(message().contains("outside the mesh"), "{}", message());
+        assert_eq!(ws_disturb_impulse(8 << 16, 8 << 16, max + 1, 100), Status::BadArgument as i32);
+        assert!(message().contains("radius"), "{}", message());
+        assert_eq!(ws_disturb_impulse(8 << 16, 8 << 16, min, ws_disturb_max_strength() + 1), Status::BadArgument as i32);
+        assert!(message().contains("strength = 16385"), "{}", message());
+        assert_eq!(ws_disturb_active(), 0, "refused sources leave the layer quiet");
+        // A load drops the layer (its grid and clock belong to the old blob).
+        assert_eq!(ws_disturb_impulse(8 << 16, 8 << 16, min, 100), 0);
+        load(TINY);
+        assert_eq!(ws_disturb_grid_x(), 0);
+        assert_eq!(ws_disturb_clear(), Status::NoLayer as i32);
+    }
+}

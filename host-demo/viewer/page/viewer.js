@@ -11,6 +11,10 @@
 //                    40,12) and Z times the paper view's distance; the report's camera=B,E,D
 //                    says where it is (D in metres)
 //   shot=1           show the view's canvas alone (errors still show), for a screenshot
+//   ticks=R          the disturbance layer's ticks per second of the scene (default 60); a
+//                    rate whose Courant number exceeds 1 shows the core's message
+//   replay=1         replay the scripted disturbance sequence of tests/goldens in the wasm
+//                    core (the tiny fixture only) and report disturbance_digest=0x...
 //   selftest=1       with clocks=C1,C2,... (Q16.16 bits): hash the heights at those clocks
 //                    (FNV-1a 64 over i16 LE, row-major) and report digest=0x...
 //   bench=N          play for shown_ms=MS (default 2000) and report shown_fps, the frames the
@@ -31,7 +35,7 @@
   const WASM = 'waveslice_viewer.wasm';
   const STATUS = {
     1: 'no blob', 2: 'not a blob', 3: 'unsupported size', 4: 'settings refused',
-    5: 'out of memory', 6: 'bad argument',
+    5: 'out of memory', 6: 'bad argument', 7: 'disturbance layer refused', 8: 'no disturbance layer',
   };
   const SCENES = ['surge', 'ripple', 'whirlpool'];
 
@@ -165,6 +169,7 @@
     surface.height = Math.round(Math.min(640, Math.max(160, surface.width * blob.lengthZ / blob.lengthX)));
     range = 0;
     if (scene) scene.setBlob(blob);
+    setupDisturbance();
     return true;
   }
 
@@ -199,6 +204,8 @@
         clearError();
         setState('ready');
       }
+      // The tick's duration follows A: a new (quiet) layer.
+      setupDisturbance();
     }
     updateSettingsText();
     updateClockRange();
@@ -362,6 +369,7 @@
   function draw(sync = false) {
     if (!blob) return;
     const t0 = performance.now();
+    advanceDisturbance();
     const { heights, empty } = frame(tau);
     const t1 = performance.now();
     fillHeights(heights, empty);
@@ -398,6 +406,170 @@
       setState('ready');
     }
   }
+
+  // ---------------------------------------------------------------- the disturbance layer
+  // The core's disturbance layer over the scene (a damped integer wave equation on a coarse
+  // grid, waveslice_core::disturbance): a click on the water adds an impulse there, and the
+  // layer steps one tick per 1/ticks of a second of the scene as the clock plays (the tick
+  // clock of docs/netcode.md; at 60 ticks per second, one tick per displayed frame at 60
+  // frames per second). The heights ws_frame returns include it, so both views draw it.
+  let disturb = null; // the layer's grid and ranges, null without one
+
+  // A quiet layer for the loaded blob at the settings in force; the core's message if it
+  // refuses (a Courant number above 1: a shorter tick, i.e. more ticks per second).
+  function setupDisturbance() {
+    disturb = null;
+    if (!blob) return;
+    const rate = Number($('ticks').value);
+    const status = ws.ws_disturb_new(rate, 256);
+    if ($('notice').textContent.startsWith('disturbance layer')) {
+      $('notice').classList.remove('shown');
+      $('notice').textContent = '';
+      report.delete('notice');
+    }
+    if (status !== 0) {
+      showNotice(`disturbance layer (${STATUS[status] ?? status}): ${coreMessage()}`);
+      setReport('disturb', 'off');
+      return;
+    }
+    disturb = {
+      gridX: ws.ws_disturb_grid_x(), gridZ: ws.ws_disturb_grid_z(), courant: ws.ws_disturb_courant(),
+      tauPerTick: ws.ws_disturb_tau_per_tick() / 65536, cellsPerTick: ws.ws_disturb_cells_per_tick(),
+      radiusMin: ws.ws_disturb_radius_min_q16() / 65536, radiusMax: ws.ws_disturb_radius_max_q16() / 65536,
+      maxStrength: ws.ws_disturb_max_strength(), impulses: 0,
+    };
+    // The radius in mesh cells, two grid cells by default (a ring that travels at c, within 5 %).
+    const radius = $('disturb-radius');
+    radius.min = disturb.radiusMin;
+    radius.max = disturb.radiusMax;
+    radius.step = disturb.radiusMin / 2;
+    radius.value = Math.min(disturb.radiusMax, 2 * disturb.radiusMin);
+    // The strength in millimetres, up to the core's limit in quanta.
+    const strength = $('disturb-strength');
+    const limit = disturb.maxStrength * blob.quantum * 1000;
+    strength.min = -limit;
+    strength.max = limit;
+    strength.step = limit / 200;
+    strength.value = -limit / 8;
+    updateDisturbText();
+    setReport('disturb', `${disturb.gridX}x${disturb.gridZ}`);
+    setReport('disturb_courant', disturb.courant.toFixed(4));
+    setReport('disturb_tau_per_tick', disturb.tauPerTick.toFixed(6));
+    // Seconds of the scene per tick, and the long waves' speed c in m/s.
+    const seconds = 1 / rate;
+    setReport('disturb_wave_speed', (disturb.cellsPerTick * blob.lengthX / disturb.gridX / seconds).toFixed(4));
+  }
+
+  function updateDisturbText() {
+    $('disturb-radius-value').textContent = `${Number($('disturb-radius').value).toFixed(1)} cells`;
+    $('disturb-strength-value').textContent = `${Number($('disturb-strength').value).toFixed(2)} mm`;
+  }
+
+  // Steps the layer to the clock (none when the clock went back).
+  function advanceDisturbance() {
+    if (disturb) ws.ws_disturb_advance(tauBits(tau));
+  }
+
+  // Bilinear height (metres from the rest level, as drawn) at mesh coordinates (x, z) in cells,
+  // constant past the outer cell centres, as the 3D view's mesh.
+  function drawnHeightAt(x, z) {
+    const n = blob.columns;
+    const m = blob.rows;
+    const u = Math.min(Math.max(x - 0.5, 0), n - 1);
+    const v = Math.min(Math.max(z - 0.5, 0), m - 1);
+    const i = Math.min(Math.floor(u), n - 2 < 0 ? 0 : n - 2);
+    const j = Math.min(Math.floor(v), m - 2 < 0 ? 0 : m - 2);
+    const fu = u - i;
+    const fv = v - j;
+    const at = (a, b) => filled[Math.min(b, m - 1) * n + Math.min(a, n - 1)];
+    return (at(i, j) * (1 - fu) + at(i + 1, j) * fu) * (1 - fv) + (at(i, j + 1) * (1 - fu) + at(i + 1, j + 1) * fu) * fv;
+  }
+
+  // The 3D view: where the ray through canvas pixel (px, py) first meets the drawn surface, in
+  // mesh cells, or null (the sky, the walls). It marches the height field (times the relief)
+  // through the band of heights drawn, then bisects; past the band, the rest-level plane.
+  function pickWater(px, py) {
+    const ray = scene.ray(px, py);
+    if (!ray || ray.dir[1] >= 0) return null;
+    const cellsX = blob.columns / blob.lengthX;
+    const cellsZ = blob.rows / blob.lengthZ;
+    const inside = (p) => p[0] >= 0 && p[0] <= blob.lengthX && p[2] >= 0 && p[2] <= blob.lengthZ;
+    const at = (t) => vec.add(ray.eye, vec.scale(ray.dir, t));
+    const above = (t) => { const p = at(t); return p[1] - (blob.rest + ray.relief * drawnHeightAt(p[0] * cellsX, p[2] * cellsZ)); };
+    const band = ray.relief * range + blob.quantum;
+    const t0 = Math.max(0, (ray.eye[1] - (blob.rest + band)) / -ray.dir[1]);
+    const t1 = (ray.eye[1] - (blob.rest - band)) / -ray.dir[1];
+    const steps = 256;
+    let hit = null;
+    for (let s = 1; s <= steps && hit === null; s++) {
+      const a = t0 + (t1 - t0) * (s - 1) / steps;
+      const b = t0 + (t1 - t0) * s / steps;
+      if (!inside(at(b)) || above(b) > 0) continue;
+      let [lo, hi] = [a, b];
+      for (let k = 0; k < 30; k++) {
+        const mid = (lo + hi) / 2;
+        if (above(mid) > 0) lo = mid; else hi = mid;
+      }
+      hit = at(hi);
+    }
+    if (hit === null) hit = at((ray.eye[1] - blob.rest) / -ray.dir[1]);
+    if (!inside(hit)) return null;
+    return { x: hit[0] * cellsX, z: hit[2] * cellsZ };
+  }
+
+  // The mesh point under a pointer event on the visible view's canvas, in cells, or null.
+  function meshPointOf(e) {
+    const canvas = view3d ? $('scene') : $('surface');
+    const rect = canvas.getBoundingClientRect();
+    const px = (e.clientX - rect.left - canvas.clientLeft) * canvas.width / canvas.clientWidth;
+    const py = (e.clientY - rect.top - canvas.clientTop) * canvas.height / canvas.clientHeight;
+    if (view3d) return pickWater(px, py);
+    // The 2D view draws the whole mesh over the canvas, row 0 at the top.
+    const x = px / canvas.width * blob.columns;
+    const z = py / canvas.height * blob.rows;
+    return x >= 0 && x <= blob.columns && z >= 0 && z <= blob.rows ? { x, z } : null;
+  }
+
+  // An impulse at (x, z) mesh cells of the controls' radius and strength; the core's message
+  // when it refuses one.
+  function disturbAt(x, z) {
+    if (!disturb || !$('disturb-on').checked) return;
+    const q16 = (v) => Math.round(v * 65536) | 0;
+    const strength = Math.round(Number($('disturb-strength').value) / 1000 / blob.quantum);
+    const clamped = Math.min(disturb.maxStrength, Math.max(-disturb.maxStrength, strength));
+    const status = ws.ws_disturb_impulse(q16(x), q16(z), q16(Number($('disturb-radius').value)), clamped);
+    setReport('disturb_at', `${x.toFixed(3)},${z.toFixed(3)}`);
+    if (status !== 0) {
+      setReport('disturb_refused', coreMessage());
+      showNotice(`disturbance refused: ${coreMessage()}`);
+      return;
+    }
+    disturb.impulses++;
+    setReport('disturb_impulses', disturb.impulses);
+    if (!playing) draw();
+  }
+
+  // A click (pressed and released within 4 px: a drag orbits the 3D camera) on either view.
+  function wireDisturb(canvas) {
+    let down = null;
+    canvas.addEventListener('pointerdown', (e) => { down = e.button === 0 ? [e.clientX, e.clientY] : null; });
+    canvas.addEventListener('pointerup', (e) => {
+      if (!down || !blob) return;
+      const moved = Math.hypot(e.clientX - down[0], e.clientY - down[1]);
+      down = null;
+      if (moved > 4) return;
+      const point = meshPointOf(e);
+      if (point) disturbAt(point.x, point.z); else setReport('disturb_at', 'miss');
+    });
+  }
+
+  // For the headless test: the heights drawn last (metres from the rest level, N·M row-major),
+  // and the canvas pixel the last 3D frame drew a mesh point (cells, at the drawn height) at.
+  window.wavesliceProbe = {
+    drawn: () => ({ columns: blob.columns, rows: blob.rows, quantum: blob.quantum, metres: Array.from(filled) }),
+    pixelOf: (x, z) => (scene && view3d ? scene.project([x * blob.lengthX / blob.columns,
+      blob.rest + scene.relief() * drawnHeightAt(x, z), z * blob.lengthZ / blob.rows]) : null),
+  };
 
   // ---------------------------------------------------------------- the 3D view (WebGL2)
   // The height field as a mesh seen through an orbit camera, shaded in the fragment shaders of
@@ -704,6 +876,7 @@
     let b = null;
     let orbit = null;
     let relief = 1;
+    let lastViewProjection = null; // the last frame's, for project()
 
     // The mesh for N x M cells: a vertex per cell centre and a ring on the walls, (N + 2) x
     // (M + 2), two triangles per square; and the four walls as quads from the floor up.
@@ -788,6 +961,7 @@
       const near = Math.max(1e-3, (orbit.distance - reach) * 0.5, orbit.distance * 0.01);
       const viewProjection = multiply(perspective(FOV, width / height, near, orbit.distance + 4 * reach),
         lookFrom(camera.eye, camera.right, camera.up, camera.forward));
+      lastViewProjection = viewProjection;
       gl.viewport(0, 0, width, height);
       gl.clearColor(0.02, 0.03, 0.05, 1);
       gl.clearDepth(1);
@@ -856,6 +1030,23 @@
       renderer: String(gl.getParameter(debug ? debug.UNMASKED_RENDERER_WEBGL : gl.RENDERER)),
       setupMs: performance.now() - started,
       setRelief: (r) => { relief = r; },
+      relief: () => relief,
+      // The ray from the eye through canvas pixel (px, py) (pixel centres at +0.5), for picking.
+      ray(px, py) {
+        if (!orbit) return null;
+        const c = cameraOf(orbit, b);
+        const half = Math.tan(FOV / 2);
+        const sx = (2 * px / canvas.width - 1) * half * canvas.width / canvas.height;
+        const sy = (1 - 2 * py / canvas.height) * half;
+        return { eye: c.eye, dir: vec.unit(vec.add(c.forward, vec.add(vec.scale(c.right, sx), vec.scale(c.up, sy)))), relief };
+      },
+      // The canvas pixel at which the last frame's view-projection put world point p.
+      project(p) {
+        if (!lastViewProjection) return null;
+        const m = lastViewProjection;
+        const clip = [0, 1, 2, 3].map((r) => m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r]);
+        return [(clip[0] / clip[3] + 1) / 2 * canvas.width, (1 - clip[1] / clip[3]) / 2 * canvas.height];
+      },
       // Orbit by (dx, dy) pixels, zoom by a wheel's delta, or go back to the paper's view.
       orbitBy(dx, dy) {
         if (!orbit) return;
@@ -937,6 +1128,15 @@
     }
     setReport('clocks', clocks.join(','));
     setReport('digest', `0x${h.toString(16).padStart(16, '0')}`);
+  }
+
+  // The scripted disturbance sequence of tests/goldens/src/disturb.rs replayed by the wasm
+  // core on the loaded tiny fixture: its digest, for the test to compare with GOLDEN_DISTURBANCE.
+  function replayDisturbances() {
+    const status = ws.ws_disturb_replay();
+    if (status !== 0) throw new Error(`disturbance replay (${STATUS[status] ?? status}): ${coreMessage()}`);
+    const digest = BigInt.asUintN(64, BigInt(ws.ws_disturb_digest()));
+    setReport('disturbance_digest', `0x${digest.toString(16).padStart(16, '0')}`);
   }
 
   function bench(count) {
@@ -1075,6 +1275,12 @@
     });
     $('view3d').addEventListener('change', () => setView($('view3d').checked));
     wireOrbit($('scene'));
+    wireDisturb($('scene'));
+    wireDisturb($('surface'));
+    for (const id of ['disturb-radius', 'disturb-strength']) $(id).addEventListener('input', updateDisturbText);
+    $('ticks').addEventListener('change', () => { setupDisturbance(); draw(); });
+    $('disturb-calm').addEventListener('click', () => { if (disturb) ws.ws_disturb_clear(); draw(); });
+    if (params.has('ticks')) $('ticks').value = params.get('ticks');
     $('show-splashes').addEventListener('change', draw);
     $('show-foam').addEventListener('change', draw);
     $('relief-value').textContent = $('relief').value;
@@ -1126,6 +1332,7 @@
       if (scene && orbit.length === 3 && orbit.every(Number.isFinite)) scene.orbitTo(...orbit);
       draw();
       if (params.has('selftest')) selftest();
+      if (params.has('replay')) replayDisturbances();
       requestAnimationFrame(loop);
       if (params.has('bench')) {
         // Shown frames first: after seconds of back-to-back frames in one task, headless
@@ -1133,7 +1340,7 @@
         await measureShown(Math.max(100, Number(params.get('shown_ms')) || 2000));
         bench(Math.max(1, Math.min(100000, Number(params.get('bench')) || 100)));
       }
-      if (params.has('selftest') || params.has('bench')) setState('done');
+      if (params.has('selftest') || params.has('bench') || params.has('replay')) setState('done');
     } catch (e) {
       showError(e.message);
     }

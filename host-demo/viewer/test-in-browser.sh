@@ -10,6 +10,14 @@
 #       clock (`waveslice render`, Camera::paper_view);
 #   (c) frames per second of that blob in both views and the time from opening the page to its
 #       first frame, printed by the page (?bench=N) and here;
+#   (d) the scripted disturbance sequence of tests/goldens replayed by the wasm core in the page
+#       (?replay=1) has the digest GOLDEN_DISTURBANCE; a layer whose Courant number exceeds 1
+#       (?ticks=2) shows the core's message;
+#   (e) a click on the water (a real pointer event through the DevTools protocol, click_test.py)
+#       changes the drawn heights near the clicked cell and not far from it, in the 3D view (the
+#       camera's ray through the pixel, checked against the frame's projection) and the 2D view
+#       (the pixel's cell), at clock 0.3 (calm water); after 20 of the layer's ticks the ring has travelled c·t within
+#       50 %, and the 3D screenshot (ring-3d.png) differs from the calmed one at the same clock;
 #   and a file that is not a blob (the page's own viewer.js) shows the core's parse error in the page, a browser without
 #   WebGL2 (--disable-webgl2) shows a notice and the 2D view, the page opened from a file
 #   (file://) loads its module, and the server refuses what it must (a file it did not write,
@@ -112,6 +120,26 @@ for pair in tiny.wsb:GOLDEN_HEIGHTS tiny-ripple.wsb:GOLDEN_RIPPLE tiny-whirlpool
   echo "$line"
   summary+=("$line")
 done
+
+step "(d) the scripted disturbance sequence replayed by the wasm core"
+want="$(golden GOLDEN_DISTURBANCE)"
+[[ "$want" =~ ^0x[0-9a-f]{16}$ ]] || fail "the goldens binary printed no GOLDEN_DISTURBANCE (got '$want')"
+dom="$(browse --virtual-time-budget=20000 --dump-dom "${url}?blob=tiny.wsb&replay=1")"
+got="$(report disturbance_digest <<<"$dom")"
+if [ "$got" != "$want" ]; then
+  report error <<<"$dom" >&2 || true
+  fail "tiny.wsb: the page's disturbance digest '$got' differs from GOLDEN_DISTURBANCE = $want"
+fi
+line="disturbance replay tiny.wsb in Chromium: $got = GOLDEN_DISTURBANCE (tests/goldens)"
+echo "$line"
+summary+=("$line")
+dom="$(browse --virtual-time-budget=20000 --dump-dom "${url}?blob=surge128.wsb&ticks=2")"
+notice="$(grep -o '<div id="notice" role="status" class="shown">[^<]*' <<<"$dom" | sed 's/.*class="shown">//' || true)"
+[[ "$notice" == "disturbance layer (disturbance layer refused): disturbance layer: Courant number c*dt*sqrt(1/dx^2 + 1/dz^2) = "*" exceeds its bound 1 "* ]] ||
+  fail "a layer of 2 ticks per second shows the notice '$notice'"
+[ "$(report state <<<"$dom")" = ready ] && [ "$(report disturb <<<"$dom")" = off ] ||
+  fail "with a refused layer the page's state is '$(report state <<<"$dom")', disturb '$(report disturb <<<"$dom")'"
+summary+=("refused layer (2 ticks/s): the page shows \"$notice\" and plays undisturbed")
 
 # A served file that is not a blob, longer than a header (so that the core's first complaint is
 # the magic, not the length): the page's own script.
@@ -318,6 +346,17 @@ for pair in orbit-before:orbit-dragged orbit-dragged:orbit-zoomed; do
     { echo "$stats" >&2; fail "${pair#*:}.png is blank or the same picture as ${pair%%:*}.png"; }
 done
 summary+=("orbit camera: a drag took it from $(camera_at before) to $(camera_at after\ dragging), the wheel to $(camera_at after\ the) (bearing, elevation in degrees, distance in m)")
+
+step "(e) a click on the water disturbs it there (DevTools protocol, click_test.py)"
+click_log="$(python3 "$here/click_test.py" "$chromium" "${url}?blob=surge128.wsb&tau=0.3&pause=1" "$out" "${flags[@]}" 2>&1)" ||
+  { echo "$click_log" >&2; fail "clicking the water failed"; }
+echo "$click_log"
+stats="$(python3 "$here/png_stats.py" "$out/ring-3d.png" --min-colours 1000 --min-stddev 4 \
+  --differs-from "$out/ring-3d-calm.png" --min-difference 0.5)" ||
+  { echo "$stats" >&2; fail "the 3D view after the click shows no ring: ring-3d.png is nearly ring-3d-calm.png"; }
+echo "$stats"
+summary+=("click: $(grep -o '3d_reprojection_px=[^ ]*' <<<"$click_log"), $(grep -o '3d_far_changed_cells=.*' <<<"$click_log"), \
+$(grep -o '2d_hit_cells=.*' <<<"$click_log"); $(grep -o 'ring_radius_m=.*' <<<"$click_log"); ring-3d.png against ring-3d-calm.png: $(tail -1 <<<"$stats" | sed 's/.*: //')")
 
 step "WebGL2 missing (--disable-webgl2): a visible notice, and the 2D view"
 dom="$(browse --disable-webgl2 --virtual-time-budget=20000 --dump-dom "$shot")"

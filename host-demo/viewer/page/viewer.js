@@ -444,13 +444,14 @@
     radius.max = disturb.radiusMax;
     radius.step = disturb.radiusMin / 2;
     radius.value = Math.min(disturb.radiusMax, 2 * disturb.radiusMin);
-    // The strength in millimetres, up to the core's limit in quanta.
+    // The strength in millimetres, up to the core's limit in quanta; by default a trough of
+    // 15 % of the water's depth (a finger's poke; 24 mm in the test's 16 cm tank).
     const strength = $('disturb-strength');
     const limit = disturb.maxStrength * blob.quantum * 1000;
     strength.min = -limit;
     strength.max = limit;
     strength.step = limit / 200;
-    strength.value = -limit / 8;
+    strength.value = -Math.min(limit, 150 * blob.rest);
     updateDisturbText();
     setReport('disturb', `${disturb.gridX}x${disturb.gridZ}`);
     setReport('disturb_courant', disturb.courant.toFixed(4));
@@ -514,7 +515,7 @@
     }
     if (hit === null) hit = at((ray.eye[1] - blob.rest) / -ray.dir[1]);
     if (!inside(hit)) return null;
-    return { x: hit[0] * cellsX, z: hit[2] * cellsZ };
+    return { x: hit[0] * cellsX, z: hit[2] * cellsZ, y: hit[1] };
   }
 
   // The mesh point under a pointer event on the visible view's canvas, in cells, or null.
@@ -559,16 +560,21 @@
       down = null;
       if (moved > 4) return;
       const point = meshPointOf(e);
+      if (point && point.y !== undefined) setReport('disturb_hit_y', point.y.toFixed(6));
       if (point) disturbAt(point.x, point.z); else setReport('disturb_at', 'miss');
     });
   }
 
   // For the headless test: the heights drawn last (metres from the rest level, N·M row-major),
-  // and the canvas pixel the last 3D frame drew a mesh point (cells, at the drawn height) at.
+  // and the canvas pixel at which the last 3D frame drew a world point (metres).
   window.wavesliceProbe = {
-    drawn: () => ({ columns: blob.columns, rows: blob.rows, quantum: blob.quantum, metres: Array.from(filled) }),
-    pixelOf: (x, z) => (scene && view3d ? scene.project([x * blob.lengthX / blob.columns,
-      blob.rest + scene.relief() * drawnHeightAt(x, z), z * blob.lengthZ / blob.rows]) : null),
+    drawn: () => ({
+      columns: blob.columns, rows: blob.rows, quantum: blob.quantum, lengthX: blob.lengthX, lengthZ: blob.lengthZ,
+      metres: Array.from(filled),
+    }),
+    pixelOf: (world) => (scene && view3d ? scene.project(world) : null),
+    relief: () => (scene ? scene.relief() : 1),
+    rest: () => blob.rest,
   };
 
   // ---------------------------------------------------------------- the 3D view (WebGL2)

@@ -135,7 +135,7 @@ echo "$line"
 summary+=("$line")
 dom="$(browse --virtual-time-budget=20000 --dump-dom "${url}?blob=surge128.wsb&ticks=2")"
 notice="$(grep -o '<div id="notice" role="status" class="shown">[^<]*' <<<"$dom" | sed 's/.*class="shown">//' || true)"
-[[ "$notice" == "disturbance layer (disturbance layer refused): disturbance layer: Courant number c*dt*sqrt(1/dx^2 + 1/dz^2) = "*" exceeds its bound 1 "* ]] ||
+[[ "$notice" == "disturbance layer: Courant number c*dt*sqrt(1/dx^2 + 1/dz^2) = "*" exceeds its bound 1 "* ]] ||
   fail "a layer of 2 ticks per second shows the notice '$notice'"
 [ "$(report state <<<"$dom")" = ready ] && [ "$(report disturb <<<"$dom")" = off ] ||
   fail "with a refused layer the page's state is '$(report state <<<"$dom")', disturb '$(report disturb <<<"$dom")'"

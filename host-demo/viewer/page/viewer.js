@@ -428,7 +428,8 @@
       report.delete('notice');
     }
     if (status !== 0) {
-      showNotice(`disturbance layer (${STATUS[status] ?? status}): ${coreMessage()}`);
+      // The core's refusals name the layer already ("disturbance layer: Courant number …").
+      showNotice(status === 7 ? coreMessage() : `disturbance layer (${STATUS[status] ?? status}): ${coreMessage()}`);
       setReport('disturb', 'off');
       return;
     }

@@ -39,8 +39,13 @@ pub trait DisturbanceLayer {
     /// The smallest and largest source radius, Q16.16 mesh cells.
     fn radius_range_q16(&self) -> (i32, i32);
     /// [`Disturbance::impulse`].
-    fn impulse(&mut self, x_q16: i32, z_q16: i32, radius_q16: i32, strength: i32)
-    -> Result<SourceReport, SourceError>;
+    fn impulse(
+        &mut self,
+        x_q16: i32,
+        z_q16: i32,
+        radius_q16: i32,
+        strength: i32,
+    ) -> Result<SourceReport, SourceError>;
     /// [`Disturbance::set_mover`].
     fn set_mover(&mut self, slot: usize, mover: Option<Mover>) -> Result<(), SourceError>;
     /// [`Disturbance::step`]: one tick.

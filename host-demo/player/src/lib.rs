@@ -61,7 +61,11 @@ pub trait Player {
     /// A quiet disturbance layer for this player's mesh ([`disturb::layer_cells`] grid cells
     /// per axis) at `scales` and `damping_q16`, as the core checks them (its Courant bound
     /// among them). `scales.rows` must be this player's rows.
-    fn disturbance(&self, scales: LayerScales, damping_q16: u32) -> Result<Box<dyn DisturbanceLayer>, LayerError>;
+    fn disturbance(
+        &self,
+        scales: LayerScales,
+        damping_q16: u32,
+    ) -> Result<Box<dyn DisturbanceLayer>, LayerError>;
 
     /// The whole field at the current clock.
     fn field(&mut self) -> QuantaField {
@@ -170,7 +174,11 @@ impl<const N: usize, const GX: usize, const GZ: usize, H: HeightField<N> + Scene
     fn height_at(&mut self, x_q16: i32, z_q16: i32) -> Result<i16, QueryError> {
         self.0.height_at(x_q16, z_q16)
     }
-    fn disturbance(&self, scales: LayerScales, damping_q16: u32) -> Result<Box<dyn DisturbanceLayer>, LayerError> {
+    fn disturbance(
+        &self,
+        scales: LayerScales,
+        damping_q16: u32,
+    ) -> Result<Box<dyn DisturbanceLayer>, LayerError> {
         disturb::boxed_layer::<N, GX, GZ>(scales, damping_q16)
     }
 }
@@ -209,12 +217,14 @@ fn scene_player<
     }
     let player = match blob.scene() {
         Scene::Surge => boxed::<N, GX, GZ, _>(|| Surge::<N, M, K>::new(blob, settings)),
-        Scene::Ripple { .. } => match boxed::<N, GX, GZ, _>(|| Ripple::<N, M, K, 2, R>::new(blob, settings)) {
-            Err(SettingsError::CapacityTooSmall { .. }) => {
-                boxed::<N, GX, GZ, _>(|| Ripple::<N, M, K, 8, M>::new(blob, settings))
+        Scene::Ripple { .. } => {
+            match boxed::<N, GX, GZ, _>(|| Ripple::<N, M, K, 2, R>::new(blob, settings)) {
+                Err(SettingsError::CapacityTooSmall { .. }) => {
+                    boxed::<N, GX, GZ, _>(|| Ripple::<N, M, K, 8, M>::new(blob, settings))
+                }
+                other => other,
             }
-            other => other,
-        },
+        }
         Scene::Whirlpool { .. } => boxed::<N, GX, GZ, _>(|| Whirlpool::<N, M, K>::new(blob, settings)),
     };
     player.map_err(PlayError::Settings)

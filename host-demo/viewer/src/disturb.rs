@@ -54,7 +54,9 @@ impl Viewer {
         if !(ticks_per_second.is_finite() && ticks_per_second > 0.0) {
             return self.fail(
                 Status::BadArgument,
-                format!("disturbance layer: ticks per second = {ticks_per_second}, allowed: a finite number > 0"),
+                format!(
+                    "disturbance layer: ticks per second = {ticks_per_second}, allowed: a finite number > 0"
+                ),
             );
         }
         if damping_q16 > MAX_DAMPING_Q16 {
@@ -93,7 +95,13 @@ impl Viewer {
     /// Adds an impulse at `(x_q16, z_q16)` (Q16.16 mesh cells, as the point queries) of
     /// `radius_q16` (Q16.16 mesh cells) and `strength` height quanta: the core checks all
     /// four. The cells it changed, or an error with the core's message.
-    pub fn disturb(&mut self, x_q16: i32, z_q16: i32, radius_q16: i32, strength: i32) -> Result<SourceReport, Status> {
+    pub fn disturb(
+        &mut self,
+        x_q16: i32,
+        z_q16: i32,
+        radius_q16: i32,
+        strength: i32,
+    ) -> Result<SourceReport, Status> {
         let Some(d) = self.disturbance.as_mut() else {
             return Err(self.fail(Status::NoLayer, NO_LAYER.into()));
         };
@@ -180,13 +188,18 @@ impl Viewer {
             let message = format!(
                 "the scripted disturbance sequence replays on the tiny fixture (a 16 x 16, K = 32 surge); \
                  the loaded blob is a {} x {}, K = {} {}",
-                f.columns, f.rows, f.slices, ["surge", "ripple", "whirlpool"].get(usize::from(f.scene.code())).unwrap_or(&"scene")
+                f.columns,
+                f.rows,
+                f.slices,
+                ["surge", "ripple", "whirlpool"].get(usize::from(f.scene.code())).unwrap_or(&"scene")
             );
             return Err(self.fail(Status::BadArgument, message));
         }
         match waveslice_goldens::disturbance_digest(loaded.bytes) {
             Ok(digest) => Ok(digest),
-            Err(what) => Err(self.fail(Status::Disturbance, format!("the disturbance replay failed at {what}"))),
+            Err(what) => {
+                Err(self.fail(Status::Disturbance, format!("the disturbance replay failed at {what}")))
+            }
         }
     }
 }
@@ -254,7 +267,8 @@ mod tests {
         let clock = TickClock::per_second(rate, &settings, blob.fields());
         assert_eq!(ws_disturb_tau_per_tick(), clock.tau_per_tick().to_bits());
         let surge = Surge::<16, 16, 32>::new(blob, settings).unwrap();
-        let layer = Disturbance::<16, 8, 8>::new(LayerScales::of(blob.fields(), 16, &settings, clock), 256).unwrap();
+        let layer =
+            Disturbance::<16, 8, 8>::new(LayerScales::of(blob.fields(), 16, &settings, clock), 256).unwrap();
         let mut core = Disturbed::new(surge, layer, clock).unwrap();
         let cells = |c: f64| (c * 65536.0) as i32;
         let undisturbed = frame(0);
@@ -290,7 +304,12 @@ mod tests {
             ws_disturb_impulse(cells(5.5), cells(6.0), cells(3.0), -3000);
             frame(0)
         };
-        assert!(first[6 * 16 + 5] < undisturbed[6 * 16 + 5] - 1000, "{} {}", first[6 * 16 + 5], undisturbed[6 * 16 + 5]);
+        assert!(
+            first[6 * 16 + 5] < undisturbed[6 * 16 + 5] - 1000,
+            "{} {}",
+            first[6 * 16 + 5],
+            undisturbed[6 * 16 + 5]
+        );
         assert_eq!(first[15 * 16 + 15], undisturbed[15 * 16 + 15]);
     }
 
@@ -326,7 +345,11 @@ mod tests {
         assert!(message().contains("no disturbance layer"), "{}", message());
         // One tick per second of the scene: c·Δt far above a grid cell.
         assert_eq!(ws_disturb_new(1.0, 256), Status::Disturbance as i32);
-        assert!(message().contains("Courant number") && message().contains("exceeds its bound 1"), "{}", message());
+        assert!(
+            message().contains("Courant number") && message().contains("exceeds its bound 1"),
+            "{}",
+            message()
+        );
         assert_eq!(ws_disturb_grid_x(), 0);
         assert_eq!(ws_disturb_new(f64::NAN, 256), Status::BadArgument as i32);
         assert_eq!(ws_disturb_new(60.0, 5000), Status::BadArgument as i32);
@@ -338,7 +361,10 @@ mod tests {
         assert!(message().contains("outside the mesh"), "{}", message());
         assert_eq!(ws_disturb_impulse(8 << 16, 8 << 16, max + 1, 100), Status::BadArgument as i32);
         assert!(message().contains("radius"), "{}", message());
-        assert_eq!(ws_disturb_impulse(8 << 16, 8 << 16, min, ws_disturb_max_strength() + 1), Status::BadArgument as i32);
+        assert_eq!(
+            ws_disturb_impulse(8 << 16, 8 << 16, min, ws_disturb_max_strength() + 1),
+            Status::BadArgument as i32
+        );
         assert!(message().contains("strength = 16385"), "{}", message());
         assert_eq!(ws_disturb_active(), 0, "refused sources leave the layer quiet");
         // A load drops the layer (its grid and clock belong to the old blob).

@@ -321,6 +321,26 @@ mod tests {
         host.field().quanta
     }
 
+    /// Every scene gets the layer (the player builds it whatever the animator).
+    #[test]
+    fn the_ripple_and_the_whirlpool_are_disturbed_too() {
+        const TINY_WHIRLPOOL: &[u8] = include_bytes!("../../../tests/fixtures/tiny-whirlpool.wsb");
+        for bytes in [TINY_RIPPLE, TINY_WHIRLPOOL] {
+            load(bytes);
+            let calm = frame(50_000);
+            assert_eq!(ws_disturb_new(60.0, 256), 0, "{}", message());
+            assert_eq!(ws_disturb_impulse(8 << 16, 8 << 16, 3 << 16, 4000), 0, "{}", message());
+            let poked = frame(50_000);
+            assert!(
+                poked[8 * 16 + 8] > calm[8 * 16 + 8] + 2000,
+                "{} {}",
+                poked[8 * 16 + 8],
+                calm[8 * 16 + 8]
+            );
+            assert_eq!(poked[0], calm[0], "a corner far from the bump is untouched");
+        }
+    }
+
     #[test]
     fn the_clock_steps_the_layer_forward_only_and_at_most_the_catch_up() {
         load(TINY);

@@ -11,6 +11,7 @@
 //! |---|---|
 //! | [`waveslice_player`] | the core's three animators at compiled sizes, picked at run time for a blob (the CLI plays blobs with the same crate) |
 //! | [`Viewer`] (here) | the loaded blob, its settings, and the buffers a frame fills: heights, empty cells, splash points, foam |
+//! | `disturb` (here) | the disturbance layer over the loaded scene on its tick clock (the page's clicks), and the replay of the scripted disturbance sequence of `waveslice_goldens` |
 //! | [`exports`] | the `extern "C"` functions the page calls, each a thin wrapper over the global [`Viewer`] |
 //!
 //! ## The call sequence

@@ -90,7 +90,7 @@ impl FoamOptions {
 }
 
 /// The grid side for a `columns × rows` mesh: the largest power of two at most the smaller
-/// side (at least 1) and at most [`MAX_GRID`].
+/// side (at least 1) and at most `MAX_GRID` (128).
 pub fn grid_side(columns: usize, rows: usize) -> usize {
     let side = columns.min(rows).clamp(1, MAX_GRID);
     1 << side.ilog2()

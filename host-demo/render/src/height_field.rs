@@ -244,10 +244,12 @@ impl GridAxis {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
+    /// A unit-square view of `heights` over a floor at 0 and a rest level at 0.5 (also the
+    /// ray marcher's tests' field).
+    pub(crate) fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
         HeightFieldView {
             columns,
             rows,

@@ -356,18 +356,7 @@ fn slab(
 mod tests {
     use super::*;
 
-    fn view(heights: &[f64], columns: usize, rows: usize) -> HeightFieldView<'_> {
-        HeightFieldView {
-            columns,
-            rows,
-            length_x: 1.0,
-            length_z: 1.0,
-            heights,
-            rest_level: 0.5,
-            floor: 0.0,
-            foam: None,
-        }
-    }
+    use crate::height_field::tests::view;
 
     fn intersect(field: &HeightFieldView, origin: Vec3, direction: Vec3, step_cells: f64) -> RayHit {
         let surface = SurfaceSampler::new(field);

@@ -19,6 +19,15 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
     /// row m's window, one record load and [`line_terms`] per merged line and column, and one
     /// [`mean_from_row_sums`] per column; no allocation, no floats.
     pub(crate) fn cells_in_row<const C: usize>(&self, m: usize, columns: [usize; C]) -> [i16; C] {
+        self.row_cell_sums(m, columns).map(|s| if s.den == 0 { 0 } else { mean_from_row_sums(s.num, s.den) })
+    }
+
+    /// The row sums of `columns` (clamped into the mesh) over row m's window: what
+    /// [`cells_in_row`](Self::cells_in_row) and
+    /// [`cells_or_empty_in_row`](Self::cells_or_empty_in_row) divide. Inlined into both, as the
+    /// loop was written in each.
+    #[inline(always)]
+    fn row_cell_sums<const C: usize>(&self, m: usize, columns: [usize; C]) -> [RowSums; C] {
         let m = m.min(M - 1) as u32;
         let columns = columns.map(|n| n.min(N - 1));
         let profiles = self.profiles;
@@ -36,7 +45,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
                 }
             }
         });
-        sums.map(|s| if s.den == 0 { 0 } else { mean_from_row_sums(s.num, s.den) })
+        sums
     }
 
     /// Cells `columns` (each below N) of a row whose window is `lines` (their column records
@@ -136,21 +145,7 @@ impl<'a, const N: usize, const M: usize, const K: usize> Surge<'a, N, M, K> {
         m: usize,
         columns: [usize; C],
     ) -> [Option<i16>; C] {
-        let m = m.min(M - 1) as u32;
-        let columns = columns.map(|n| n.min(N - 1));
-        let profiles = self.profiles;
-        let mut sums = [RowSums::ZERO; C];
-        self.window().batches::<M>(m, |batch| {
-            for &(frame, w) in batch {
-                let Some(records) = line_records::<N>(profiles, frame) else { continue };
-                for (sum, &n) in sums.iter_mut().zip(&columns) {
-                    if let Some(record) = records.get(n) {
-                        let (a, term) = line_terms(w, record.word());
-                        sum.add(a, term);
-                    }
-                }
-            }
-        });
-        sums.map(|s| if s.den == 0 { None } else { Some(mean_from_row_sums(s.num, s.den)) })
+        self.row_cell_sums(m, columns)
+            .map(|s| if s.den == 0 { None } else { Some(mean_from_row_sums(s.num, s.den)) })
     }
 }
